@@ -1,0 +1,50 @@
+"""The flat space R^dim."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import Manifold
+
+
+class Euclidean(Manifold):
+    """The Euclidean space ``R^dim`` with the standard inner product.
+
+    Points and tangent vectors are arrays of shape ``(..., dim)``. ``exp(p, v) = p + v``,
+    ``log(p, q) = q - p``; every point is on the manifold and there is no cut locus.
+    """
+
+    def __init__(self, dim: int):
+        if int(dim) != dim or dim < 1:
+            raise ValueError(f"dim must be a positive integer, got {dim!r}")
+        self.dim = int(dim)
+        self.point_shape = (self.dim,)
+        self.injectivity_radius = np.inf
+
+    def exp(self, p, v):
+        """``Exp_p(v) = p + v``."""
+        return np.asarray(p, dtype=float) + np.asarray(v, dtype=float)
+
+    def log(self, p, q):
+        """``Log_p(q) = q - p``."""
+        return np.asarray(q, dtype=float) - np.asarray(p, dtype=float)
+
+    def geodesic(self, p, q, t):
+        """Straight line ``(1 - t) p + t q``."""
+        p = np.asarray(p, dtype=float)
+        return p + self._scale(t, np.asarray(q, dtype=float) - p)
+
+    def check_point(self, p):
+        """Every finite array of the right shape is a point of ``R^dim``."""
+
+    def project_tangent(self, p, v):
+        """The tangent space is all of ``R^dim``."""
+        return np.broadcast_to(np.asarray(v, dtype=float), np.broadcast_shapes(np.shape(p), np.shape(v))).copy()
+
+    def tangent_basis(self, p):
+        """The standard basis, shape ``(*batch, dim, dim)``."""
+        p = np.asarray(p, dtype=float)
+        return np.broadcast_to(np.eye(self.dim), p.shape + (self.dim,)).copy()
+
+    def __repr__(self):
+        return f"Euclidean({self.dim})"
