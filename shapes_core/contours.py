@@ -1,0 +1,569 @@
+"""Image -> outline: find the main object of a keyframe image and trace its outer boundary.
+
+Conventions
+-----------
+Outlines are ndarrays of shape ``(M, 2)``, float64 ``(x, y)`` in **image pixel coordinates**: x to the right,
+y down, pixel (row r, column c) covering the unit square ``[c, c + 1] x [r, r + 1]`` (its centre is at
+``(c + 0.5, r + 0.5)``; the image spans ``[0, W] x [0, H]``, as in SVG and Pillow's ``ImageDraw``). The polygon
+is closed (the first vertex is not repeated at the end) and its shoelace signed area computed on the numbers
+``(x, y)`` as given is **positive**: counter-clockwise in math orientation of those numbers, which is
+*clockwise as seen on the screen*, where y points down.
+
+Pipeline of :func:`extract_contour`
+-----------------------------------
+1. Read the image with Pillow (any format Pillow reads: PNG, JPEG, BMP, TIFF, GIF incl. palette mode; 8/16-bit,
+   grey, RGB, RGBA; unicode paths; EXIF orientation applied; first frame of animations), refusing images over
+   ``max_pixels`` before decoding them.
+2. Build a *feature* image where the object is high: the alpha channel when it is present and not constant;
+   otherwise, by default, the colour distance to the background colour (the median of the border pixels),
+   so black-on-white, white-on-black and coloured objects on a plain background all work; with a manual
+   ``threshold`` or ``invert``, the grey level (``1 - grey`` for a dark object).
+3. Threshold it (Otsu on a lightly blurred copy by default), label the connected pieces, drop specks (pieces
+   under ``min_area`` pixels or under 0.5 % of the largest), keep the largest piece.
+4. Trace the outer boundary at sub-pixel level with :func:`skimage.measure.find_contours` on the feature image
+   restricted to that piece, Gaussian-blurred by ``smoothing`` pixels and padded with background so that a
+   shape touching the border closes along the edge. The level is the mid-point between the typical background
+   and object values, which is where an antialiased edge lies. Holes are ignored (only counted).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import cv2
+import numpy as np
+from PIL import Image, ImageOps, UnidentifiedImageError
+from scipy import ndimage
+from skimage.filters import threshold_otsu
+from skimage.measure import find_contours
+
+from shapes_core.errors import ContourError, ExportError
+
+__all__ = ["ContourInfo", "extract_contour", "load_image", "save_contour", "SUPPORTED_OUTPUTS"]
+
+DEFAULT_MAX_PIXELS = 50_000_000
+"""Default limit on width x height of an input image (a guard against decompression bombs)."""
+
+SUPPORTED_OUTPUTS = (".svg", ".json", ".png")
+"""File extensions :func:`save_contour` writes."""
+
+_SPECK_FRACTION = 0.005  # pieces smaller than this fraction of the largest are specks
+_PAD = 3  # background pixels added on every side before tracing
+_OUTLINE_COLOUR = (255, 0, 128)  # magenta-pink: visible on black, white and most photos
+
+
+@dataclass(frozen=True)
+class ContourInfo:
+    """What :func:`extract_contour` found and decided, for display to the user.
+
+    Attributes
+    ----------
+    threshold : float
+        Level at which the outline was traced, on the ``feature`` scale (0 to 1).
+    inverted : bool
+        True when the object is lighter than the background (e.g. white on black; for an alpha mask: False).
+    feature : str
+        What was thresholded: ``"alpha"``, ``"colour-distance"`` (distance to the background colour) or
+        ``"grey"`` (the grey level, with a manual threshold or invert).
+    n_components : int
+        Number of separate pieces of foreground found, specks included.
+    n_specks : int
+        Number of those pieces dropped as specks.
+    n_holes : int
+        Number of holes in the kept piece (ignored: only the outer boundary is returned).
+    touches_border : bool
+        True when the kept piece reaches the edge of the image (its outline is then closed along the edge).
+    image_size : tuple of int
+        ``(width, height)`` of the image in pixels.
+    warnings : list of str
+        Human-readable remarks, e.g. ``"3 separate pieces found; kept the largest"``.
+    """
+
+    threshold: float
+    inverted: bool
+    feature: str
+    n_components: int
+    n_specks: int
+    n_holes: int
+    touches_border: bool
+    image_size: tuple[int, int]
+    warnings: list[str] = field(default_factory=list)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# Reading
+# --------------------------------------------------------------------------------------------------------------
+def load_image(path_or_array, *, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+    """Read an image file (or check an array) into a float array scaled to [0, 1].
+
+    Parameters
+    ----------
+    path_or_array : str, os.PathLike or ndarray
+        A file Pillow can read, or an array of shape (H, W), (H, W, 1), (H, W, 3) (RGB) or (H, W, 4) (RGBA)
+        of integer, boolean or float dtype. Integer arrays are scaled by their dtype's maximum; float arrays
+        must lie in [0, 1].
+    max_pixels : int, default 50_000_000
+        Largest accepted ``H * W``; larger images are refused before being decoded.
+
+    Returns
+    -------
+    ndarray of shape (H, W) or (H, W, C), C in {2, 3, 4}, float64 in [0, 1]
+        Grey, grey + alpha, RGB or RGBA.
+
+    Raises
+    ------
+    ContourError
+        Missing, unreadable or non-image file; bad array; image over ``max_pixels``; empty image.
+    """
+    if isinstance(max_pixels, bool) or not isinstance(max_pixels, (int, np.integer)) or max_pixels < 1:
+        raise ContourError(f"max_pixels must be a positive integer; got {max_pixels!r}")
+    if isinstance(path_or_array, np.ndarray):
+        return _check_array(path_or_array, max_pixels)
+    if not isinstance(path_or_array, (str, os.PathLike)):
+        raise ContourError(
+            f"expected an image file path or a numpy array; got {type(path_or_array).__name__}"
+        )
+    return _read_file(Path(path_or_array), max_pixels)
+
+
+def _check_array(a: np.ndarray, max_pixels: int) -> np.ndarray:
+    if a.ndim == 3 and a.shape[2] == 1:
+        a = a[..., 0]
+    if a.ndim not in (2, 3) or (a.ndim == 3 and a.shape[2] not in (3, 4)):
+        raise ContourError(
+            f"image array must have shape (H, W), (H, W, 3) or (H, W, 4); got shape {a.shape}"
+        )
+    if a.size == 0:
+        raise ContourError(f"the image is empty (shape {a.shape})")
+    _check_pixels(a.shape[1], a.shape[0], max_pixels)
+    if a.dtype == bool:
+        return a.astype(np.float64)
+    if np.issubdtype(a.dtype, np.integer):
+        if np.issubdtype(a.dtype, np.signedinteger) and a.min() < 0:
+            raise ContourError(f"image array of dtype {a.dtype} has negative values (min {a.min()})")
+        top = np.iinfo(a.dtype).max
+        if a.dtype.itemsize > 2:  # 32/64-bit integers: scale by the values present (Pillow's mode "I")
+            top = max(int(a.max()), 255 if a.max() <= 255 else 65535)
+        return a.astype(np.float64) / top
+    if np.issubdtype(a.dtype, np.floating):
+        f = a.astype(np.float64)
+        if not np.all(np.isfinite(f)):
+            raise ContourError("image array has NaN or infinite values")
+        if f.min() < 0 or f.max() > 1:
+            raise ContourError(
+                f"float image array must lie in [0, 1]; got values in [{f.min():.4g}, {f.max():.4g}]"
+            )
+        return f
+    raise ContourError(f"image array has unsupported dtype {a.dtype}")
+
+
+def _check_pixels(width: int, height: int, max_pixels: int) -> None:
+    if width * height > max_pixels:
+        raise ContourError(
+            f"the image is {width} x {height} = {width * height:,} pixels, over the limit of "
+            f"{max_pixels:,} (max_pixels); shrink it or raise the limit"
+        )
+    if width == 0 or height == 0:
+        raise ContourError(f"the image is empty ({width} x {height} pixels)")
+
+
+def _read_file(path: Path, max_pixels: int) -> np.ndarray:
+    if not path.exists():
+        raise ContourError(f"image file not found: {path}")
+    if path.is_dir():
+        raise ContourError(f"expected an image file, got a folder: {path}")
+    try:
+        with warnings.catch_warnings():
+            # Pillow warns (and past twice its limit raises) on huge images; we apply our own limit instead,
+            # checked from the header before any pixel is decoded.
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            with Image.open(path) as im:
+                _check_pixels(im.width, im.height, max_pixels)
+                im.seek(0)
+                im = ImageOps.exif_transpose(im)
+                a = _pil_to_array(im)
+    except ContourError:
+        raise
+    except Image.DecompressionBombError as exc:
+        raise ContourError(f"refusing to decode {path.name}: {exc}") from None
+    except UnidentifiedImageError:
+        raise ContourError(
+            f"{path.name} is not an image file shapemorph can read (PNG, JPEG, BMP, TIFF or GIF)"
+        ) from None
+    except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt data, unreadable file
+        raise ContourError(f"could not read the image {path.name}: {exc}") from None
+    return _check_array(a, max_pixels)
+
+
+def _pil_to_array(im: Image.Image) -> np.ndarray:
+    """Decode a Pillow image into an array: grey, grey+alpha, RGB or RGBA, keeping 16-bit precision."""
+    mode = im.mode
+    if mode == "P":
+        im = im.convert("RGBA" if "transparency" in im.info else "RGB")
+    elif mode == "PA":
+        im = im.convert("RGBA")
+    elif mode == "1":
+        im = im.convert("L")
+    elif mode in ("CMYK", "YCbCr", "LAB", "HSV", "RGBX"):
+        im = im.convert("RGB")
+    elif mode in ("I;16", "I;16L", "I;16B", "I;16N"):
+        return np.asarray(im).astype(np.uint16)
+    elif mode == "I":
+        return np.asarray(im).astype(np.int64)
+    elif mode == "F":
+        f = np.asarray(im).astype(np.float64)
+        lo, hi = float(np.min(f)), float(np.max(f))
+        return (f - lo) / (hi - lo) if hi > lo else np.zeros_like(f)
+    elif mode == "LA":
+        return np.asarray(im)
+    elif mode not in ("L", "RGB", "RGBA"):
+        im = im.convert("RGBA")
+    return np.asarray(im)
+
+
+# --------------------------------------------------------------------------------------------------------------
+# Extraction
+# --------------------------------------------------------------------------------------------------------------
+def extract_contour(
+    path_or_array,
+    *,
+    threshold: float | None = None,
+    invert: bool | None = None,
+    smoothing: float = 1.0,
+    min_area: int = 64,
+    max_pixels: int = DEFAULT_MAX_PIXELS,
+    return_info: bool = False,
+):
+    """Outer boundary of the main object of an image, at sub-pixel accuracy.
+
+    Parameters
+    ----------
+    path_or_array : str, os.PathLike or ndarray
+        An image file (PNG, JPEG, BMP, TIFF, GIF, ...) or an array of shape (H, W), (H, W, 3) or (H, W, 4);
+        see :func:`load_image`.
+    threshold : float in (0, 1), optional
+        Manual threshold on the grey level, as a fraction of the full range (0.5 is 128 of 255). With an alpha
+        mask, the threshold on alpha. Default: automatic (Otsu).
+    invert : bool, optional
+        False: the object is darker than the background (black on white); True: the object is lighter (white
+        on black). Default: decided from the border, which is taken to be background. Ignored with an alpha
+        mask (opaque is the object).
+    smoothing : float, default 1.0
+        Standard deviation in pixels of the Gaussian blur applied before tracing (0 for none). Removes the
+        pixel staircase of binary images and noise of photos; rounds corners at about this scale.
+    min_area : int, default 64
+        Smallest object accepted, in pixels; smaller pieces of foreground are dropped as specks.
+    max_pixels : int, default 50_000_000
+        Largest accepted width x height.
+    return_info : bool, default False
+        Also return a :class:`ContourInfo`.
+
+    Returns
+    -------
+    xy : ndarray of shape (M, 2)
+        The outline, float64 ``(x, y)`` in image pixel coordinates (x right, y down, pixel centres at
+        half-integers), positive shoelace area on ``(x, y)`` as given (clockwise as seen on screen), the first
+        vertex not repeated. Vertices are about one pixel apart.
+    info : ContourInfo
+        Only with ``return_info=True``.
+
+    Raises
+    ------
+    ContourError
+        Missing, unreadable or non-image file; empty or constant image; no object found; object smaller than
+        ``min_area``; image over ``max_pixels``; bad parameter.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> img = np.ones((60, 80)); img[20:40, 10:50] = 0          # a black 40 x 20 rectangle on white
+    >>> xy = extract_contour(img, smoothing=0)
+    >>> xy.min(axis=0).round(1), xy.max(axis=0).round(1)
+    (array([10., 20.]), array([50., 40.]))
+    """
+    threshold, invert, smoothing, min_area = _check_params(threshold, invert, smoothing, min_area)
+    img = load_image(path_or_array, max_pixels=max_pixels)
+    h, w = img.shape[:2]
+    if np.ptp(img) == 0:
+        raise ContourError(f"the image is constant (every pixel has the value {img.flat[0]:.4g}): no object")
+    feature, name, inverted = _feature(img, threshold, invert)
+
+    seg = ndimage.gaussian_filter(feature, 1.0, mode="nearest") if threshold is None else feature
+    if threshold is not None:
+        cut = threshold if name == "alpha" or inverted else 1.0 - threshold
+    elif name == "alpha":
+        cut = 0.5
+    else:
+        cut = _otsu(seg)
+    fg = seg > cut
+    if not fg.any():
+        raise ContourError("no object found: nothing stands out from the background")
+    if fg.all():
+        raise ContourError("no object found: the whole image is foreground (try invert or threshold)")
+
+    labels, n_components = ndimage.label(fg, structure=np.ones((3, 3), bool))
+    # Areas count the pixels over the cut before the denoising blur, which spreads small objects.
+    areas = np.bincount(labels.ravel(), weights=(feature > cut).ravel(), minlength=n_components + 1)[1:]
+    areas = areas.astype(np.int64)
+    largest = int(np.argmax(areas))
+    if areas[largest] < min_area:
+        raise ContourError(
+            f"the object is too small: {areas[largest]} pixels, at least {min_area} needed (min_area)"
+        )
+    speck_limit = max(min_area, _SPECK_FRACTION * areas[largest])
+    n_specks = int(np.sum(areas < speck_limit))
+    n_pieces = n_components - n_specks
+    piece = labels == largest + 1
+
+    filled = ndimage.binary_fill_holes(piece)
+    hole_labels, n_hole_regions = ndimage.label(filled & ~piece)
+    hole_areas = np.bincount(hole_labels.ravel())[1:]
+    n_holes = int(np.sum(hole_areas >= 4))
+    touches = bool(piece[0].any() or piece[-1].any() or piece[:, 0].any() or piece[:, -1].any())
+
+    # The level at which an antialiased edge lies: halfway between typical background and object values.
+    if threshold is None and name != "alpha":
+        level = 0.5 * (np.median(feature[~fg]) + np.median(feature[filled]))
+    else:
+        level = cut
+    xy = _trace(feature, filled, level, smoothing)
+
+    notes = []
+    if n_pieces > 1:
+        notes.append(f"{n_pieces} separate pieces found; kept the largest ({areas[largest]} pixels)")
+    if n_specks:
+        notes.append(f"{n_specks} speck{'s' if n_specks > 1 else ''} under {int(np.ceil(speck_limit))} pixels dropped")
+    if touches:
+        notes.append("the object touches the image border; its outline was closed along the edge")
+    if n_holes:
+        notes.append(f"{n_holes} hole{'s' if n_holes > 1 else ''} ignored (only the outer boundary is kept)")
+    if not return_info:
+        return xy
+    info = ContourInfo(
+        threshold=float(level),
+        inverted=inverted,
+        feature=name,
+        n_components=int(n_components),
+        n_specks=n_specks,
+        n_holes=n_holes,
+        touches_border=touches,
+        image_size=(w, h),
+        warnings=notes,
+    )
+    return xy, info
+
+
+def _check_params(threshold, invert, smoothing, min_area):
+    if threshold is not None:
+        if isinstance(threshold, bool) or not isinstance(threshold, (int, float, np.floating, np.integer)):
+            raise ContourError(f"threshold must be a number in (0, 1) or None; got {threshold!r}")
+        if not 0 < threshold < 1:
+            raise ContourError(
+                f"threshold must be in (0, 1), a fraction of the full grey range (0.5 is 128 of 255); "
+                f"got {threshold!r}"
+            )
+        threshold = float(threshold)
+    if invert is not None and not isinstance(invert, (bool, np.bool_)):
+        raise ContourError(f"invert must be True, False or None; got {invert!r}")
+    if isinstance(smoothing, bool) or not isinstance(smoothing, (int, float, np.floating, np.integer)):
+        raise ContourError(f"smoothing must be a number >= 0 (pixels); got {smoothing!r}")
+    if not (np.isfinite(smoothing) and 0 <= smoothing <= 50):
+        raise ContourError(f"smoothing must be between 0 and 50 pixels; got {smoothing!r}")
+    if isinstance(min_area, bool) or not isinstance(min_area, (int, np.integer)) or min_area < 1:
+        raise ContourError(f"min_area must be a positive integer (pixels); got {min_area!r}")
+    return threshold, None if invert is None else bool(invert), float(smoothing), int(min_area)
+
+
+def _grey(img: np.ndarray) -> np.ndarray:
+    if img.ndim == 2:
+        return img
+    if img.shape[2] == 2:
+        return img[..., 0]
+    return img[..., :3] @ np.array([0.299, 0.587, 0.114])
+
+
+def _border(a: np.ndarray) -> np.ndarray:
+    """The border pixels of an (H, W, ...) array, stacked along the first axis."""
+    return np.concatenate([a[0], a[-1], a[1:-1, 0], a[1:-1, -1]], axis=0)
+
+
+def _feature(img: np.ndarray, threshold, invert) -> tuple[np.ndarray, str, bool]:
+    """The image in which the object is high, its name, and whether the object is lighter than background."""
+    if img.ndim == 3 and img.shape[2] in (2, 4):
+        alpha = img[..., -1]
+        if np.ptp(alpha) > 0:
+            return alpha, "alpha", False
+        img = img[..., :-1] if img.shape[2] == 4 else img[..., 0]
+    grey = _grey(img)
+    if threshold is not None or invert is not None:
+        if invert is None:  # manual threshold, polarity from the border
+            invert = bool(np.median(_border(grey)) <= threshold)
+        return (grey if invert else 1.0 - grey), "grey", invert
+    colour = img if img.ndim == 3 else img[..., None]
+    background = np.median(_border(colour), axis=0)
+    dist = np.linalg.norm(colour - background, axis=-1) / np.sqrt(colour.shape[-1])
+    if np.ptp(dist) == 0:
+        raise ContourError("no object found: the image has a single colour apart from its border")
+    feature = dist / dist.max()
+    otsu_fg = ndimage.gaussian_filter(feature, 1.0, mode="nearest") > _otsu(feature)
+    inverted = bool(otsu_fg.any() and grey[otsu_fg].mean() > np.median(_border(grey)))
+    return feature, "colour-distance", inverted
+
+
+def _otsu(a: np.ndarray) -> float:
+    if np.ptp(a) == 0:
+        raise ContourError("no object found: the image has no contrast")
+    return float(threshold_otsu(a, nbins=1024))
+
+
+def _trace(feature: np.ndarray, region: np.ndarray, level: float, smoothing: float) -> np.ndarray:
+    """Outer boundary of ``region`` traced on ``feature`` at ``level``, in pixel coordinates."""
+    keep = ndimage.binary_dilation(region, iterations=2 + int(np.ceil(2 * smoothing)))
+    background = 0.0  # every feature is >= 0 and 0 on pure background
+    f = np.where(keep, feature, background)
+    f = np.pad(f, _PAD, constant_values=background)
+    if smoothing > 0:
+        f = ndimage.gaussian_filter(f, smoothing, mode="nearest")
+    contours = find_contours(f, level)
+    areas = [_signed_area(c[:, ::-1]) for c in contours]
+    best = int(np.argmax(np.abs(areas)))
+    rc = contours[best]
+    if np.allclose(rc[0], rc[-1]):
+        rc = rc[:-1]
+    xy = rc[:, ::-1] - _PAD + 0.5
+    keep_pts = np.r_[True, np.any(np.abs(np.diff(xy, axis=0)) > 1e-9, axis=1)]
+    xy = xy[keep_pts]
+    if _signed_area(xy) < 0:
+        xy = xy[::-1]
+    return np.ascontiguousarray(xy)
+
+
+def _signed_area(xy: np.ndarray) -> float:
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+# --------------------------------------------------------------------------------------------------------------
+# Saving
+# --------------------------------------------------------------------------------------------------------------
+def save_contour(xy, out_path, image=None) -> Path:
+    """Write an outline as SVG, JSON or a PNG overlay, picked by the extension of ``out_path``.
+
+    Parameters
+    ----------
+    xy : array_like of shape (M, 2)
+        Outline in image pixel coordinates (as returned by :func:`extract_contour`), M >= 3.
+    out_path : str or os.PathLike
+        Destination; ``.svg`` (a path, viewBox = image size), ``.json``
+        (``{"format": "shapemorph-outline", "version": 1, "points": [[x, y], ...], "image_size": [w, h]}``),
+        or ``.png`` (the image with the outline drawn over it, antialiased).
+    image : str, os.PathLike or ndarray, optional
+        The image the outline came from: gives the size (SVG, JSON) and the picture (PNG). Without it the size
+        is the outline's bounding box rounded up (JSON: ``image_size`` is null) and the PNG background is
+        white.
+
+    Returns
+    -------
+    Path
+        ``out_path``.
+
+    Raises
+    ------
+    ContourError
+        Unsupported extension (the message lists the supported ones), bad ``xy``, unreadable ``image``.
+    ExportError
+        The file could not be written; no partial file is left behind.
+    """
+    out_path = Path(out_path)
+    ext = out_path.suffix.lower()
+    if ext not in SUPPORTED_OUTPUTS:
+        raise ContourError(
+            f"cannot save an outline as {ext or 'a file without extension'!r} ({out_path.name}); "
+            f"supported: {', '.join(SUPPORTED_OUTPUTS)}"
+        )
+    pts = np.asarray(xy, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 3:
+        raise ContourError(f"xy must have shape (M, 2) with M >= 3; got shape {pts.shape}")
+    if not np.all(np.isfinite(pts)):
+        raise ContourError("xy has NaN or infinite values")
+    img = None if image is None else load_image(image)
+    if img is not None:
+        size = (img.shape[1], img.shape[0])
+    else:
+        size = tuple(int(v) for v in np.ceil(np.maximum(pts.max(axis=0), 1.0)))
+    if ext == ".svg":
+        data = _svg(pts, size).encode("utf-8")
+    elif ext == ".json":
+        doc = {
+            "format": "shapemorph-outline",
+            "version": 1,
+            "points": pts.tolist(),
+            "image_size": list(size) if img is not None else None,
+        }
+        data = json.dumps(doc).encode("utf-8")
+    else:
+        data = _png_overlay(pts, img, size)
+    _atomic_write(out_path, data)
+    return out_path
+
+
+def _svg(pts: np.ndarray, size: tuple[int, int]) -> str:
+    w, h = size
+    coords = " L ".join(f"{x:.3f},{y:.3f}" for x, y in pts)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">\n'
+        f'  <path d="M {coords} Z" fill="none" stroke="#ff0080" stroke-width="{max(1.0, min(w, h) / 200):.2f}"/>\n'
+        "</svg>\n"
+    )
+
+
+def _png_overlay(pts: np.ndarray, img: np.ndarray | None, size: tuple[int, int]) -> bytes:
+    w, h = size
+    if img is None:
+        rgb = np.full((h, w, 3), 255, np.uint8)
+    else:
+        if img.ndim == 2:
+            base = np.repeat(img[..., None], 3, axis=2)
+        elif img.shape[2] == 2:
+            base = img[..., :1] * img[..., 1:] + (1 - img[..., 1:])
+            base = np.repeat(base, 3, axis=2)
+        elif img.shape[2] == 4:
+            base = img[..., :3] * img[..., 3:] + (1 - img[..., 3:])  # composite over white
+        else:
+            base = img
+        rgb = np.round(base * 255).astype(np.uint8)
+    rgb = np.ascontiguousarray(rgb)
+    shift = 4
+    poly = np.round((pts - 0.5) * (1 << shift)).astype(np.int32)  # cv2 puts pixel centres at integers
+    thickness = max(1, round(min(w, h) / 250))
+    cv2.polylines(rgb, [poly], True, _OUTLINE_COLOUR, thickness, cv2.LINE_AA, shift)
+    start = tuple(int(v) for v in poly[0])
+    cv2.circle(rgb, start, (thickness + 2) << shift, _OUTLINE_COLOUR, -1, cv2.LINE_AA, shift)
+    buf = io.BytesIO()
+    Image.fromarray(rgb, "RGB").save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def _atomic_write(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and ``os.replace``."""
+    tmp = None
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+        tmp = None
+    except OSError as exc:
+        raise ExportError(f"could not write {path}: {exc.strerror or exc}") from None
+    finally:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
