@@ -95,9 +95,9 @@ def _normalise(xy: np.ndarray, n_points: int) -> np.ndarray:
     """Make ``xy`` counter-clockwise, centred on its bounding box, half-extent 1, evenly resampled."""
     if signed_area(xy) < 0:
         xy = xy[::-1]
+    xy = resample_closed(xy, n_points)
     lo, hi = xy.min(axis=0), xy.max(axis=0)
-    xy = (xy - (lo + hi) / 2) / (np.max(hi - lo) / 2)
-    return resample_closed(xy, n_points)
+    return (xy - (lo + hi) / 2) / (np.max(hi - lo) / 2)
 
 
 def _check_n_points(n_points: int) -> int:
@@ -228,8 +228,8 @@ def _rabbit(p):
             _ellipse(p, (-0.38, -0.50), 0.40, 0.30, 0),  # hind leg
             _ellipse(p, (-0.18, -0.80), 0.38, 0.09, 0),  # hind foot
             _ellipse(p, (0.38, 0.12), 0.32, 0.26, -15),  # head
-            _ellipse(p, (0.15, 0.62), 0.44, 0.10, 64),  # back ear
-            _ellipse(p, (0.40, 0.72), 0.42, 0.095, 88),  # front ear
+            _ellipse(p, (0.20, 0.64), 0.44, 0.10, 100),  # back ear
+            _ellipse(p, (0.44, 0.68), 0.42, 0.095, 78),  # front ear
             _capsule(p, (0.30, -0.40), (0.36, -0.78), 0.075),  # front leg
             _ellipse(p, (0.44, -0.80), 0.13, 0.065, 0),  # front paw
             _ellipse(p, (-0.80, -0.18), 0.14, 0.13, 0),  # tail
@@ -243,8 +243,8 @@ def _turtle(p):
     legs = [
         _ellipse(p, (0.50, 0.40), 0.28, 0.12, 35),
         _ellipse(p, (-0.50, 0.40), 0.28, 0.12, 145),
-        _ellipse(p, (0.45, -0.45), 0.22, 0.11, -40),
-        _ellipse(p, (-0.45, -0.45), 0.22, 0.11, -140),
+        _ellipse(p, (0.45, -0.48), 0.26, 0.11, -35),
+        _ellipse(p, (-0.45, -0.48), 0.26, 0.11, -145),
     ]
     return _union(
         [
