@@ -76,7 +76,7 @@ class ContourInfo:
     n_specks : int
         Number of those pieces dropped as specks.
     n_holes : int
-        Number of holes in the kept piece (ignored: only the outer boundary is returned).
+        Number of holes of 4 pixels or more in the kept piece (ignored: only the outer boundary is returned).
     touches_border : bool
         True when the kept piece reaches the edge of the image (its outline is then closed along the edge).
     image_size : tuple of int
@@ -322,7 +322,7 @@ def extract_contour(
     piece = labels == largest + 1
 
     filled = ndimage.binary_fill_holes(piece)
-    hole_labels, n_hole_regions = ndimage.label(filled & ~piece)
+    hole_labels, _ = ndimage.label(filled & ~piece)
     hole_areas = np.bincount(hole_labels.ravel())[1:]
     n_holes = int(np.sum(hole_areas >= 4))
     touches = bool(piece[0].any() or piece[-1].any() or piece[:, 0].any() or piece[:, -1].any())

@@ -236,8 +236,12 @@ def test_jpeg_photo_of_a_shaded_coloured_object(tmp_path):
 # --------------------------------------------------------------------------------------------------------------
 # What the extraction finds and reports
 # --------------------------------------------------------------------------------------------------------------
-def test_shape_touching_the_border_is_closed_and_reported():
-    big = ellipse_xy(140, 60, 60, 45)  # crosses the right edge (x = 160)
+@pytest.mark.parametrize(
+    "big",
+    [ellipse_xy(140, 60, 60, 45), ellipse_xy(135, 95, 60, 45)],  # over the right edge; over a corner
+    ids=["edge", "corner"],
+)
+def test_shape_touching_the_border_is_closed_and_reported(big):
     xy, info = extract_contour(black_on_white(big), return_info=True)
     assert info.touches_border
     assert any("touches the image border" in w for w in info.warnings)
