@@ -58,7 +58,7 @@ _SUPPORTED = ".gif, .mp4, .svg, .json, .npz, or a folder (a path without extensi
 #: GIF delays are in 1/100 s and browsers slow down delays under 20 ms, so GIF cannot go faster than this.
 GIF_MAX_FPS = 50.0
 
-#: Where the MP4 codec probe settled, once per process: 'avc1' (H.264) when OpenCV's FFmpeg can encode it.
+#: MP4 codecs found not to open in this process (probed once: 'avc1' is tried first, then 'mp4v').
 _mp4_codec_failed: set[str] = set()
 
 ProgressFn = Callable[[float], None] | None

@@ -373,7 +373,7 @@ def test_failed_export_keeps_existing_target(tmp_path, outlines, monkeypatch, na
         path.write_bytes(b"previous export")
         existing = path
     before_listing = sorted(os.listdir(tmp_path))
-    if name in ("out.json",):
+    if name == "out.json":
         monkeypatch.setattr(export_module.json, "dump", _disk_full)
     elif name == "out.npz":
         monkeypatch.setattr(export_module.np, "savez_compressed", _disk_full)
@@ -385,8 +385,9 @@ def test_failed_export_keeps_existing_target(tmp_path, outlines, monkeypatch, na
         export(path, outlines, size=SIZE, **kwargs)
     assert str(tmp_path) in str(info.value)
     assert existing.read_bytes() in (b"previous export", b"old frame")
-    assert sorted(os.listdir(tmp_path)) == before_listing
-    assert os.listdir(existing.parent) == [existing.name] or existing.parent == tmp_path
+    assert sorted(os.listdir(tmp_path)) == before_listing  # no temporary file or folder left
+    if existing.parent != tmp_path:  # the existing sequence folder holds no temporary either
+        assert os.listdir(existing.parent) == [existing.name]
 
 
 def test_unwritable_folder_is_export_error(tmp_path, outlines):
