@@ -1,0 +1,322 @@
+"""The ``shapemorph`` command line: ``gui`` (default), ``batch``, ``contour``, ``figures``.
+
+``main(argv) -> int`` so tests call it directly. One error boundary: a :class:`ShapeMorphError` prints
+one line on stderr and exits 1, bad usage exits 2, Ctrl-C exits 130; a traceback appears only with
+``--verbose``. This module never imports Qt: the GUI is imported lazily by the ``gui`` subcommand.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+import traceback
+from pathlib import Path
+
+from shapes_core.errors import ShapeMorphError
+
+EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+SAMPLE_DIR = Path(__file__).resolve().parent.parent / "sample_contours"
+SAMPLE_KEYFRAMES = ("rabbit", "turtle", "bottle", "heart")
+
+
+def sample_keyframe_paths():
+    """The paper's four sample keyframe images (rabbit, turtle, bottle, heart) shipped in sample_contours/."""
+    return [SAMPLE_DIR / f"{name}.png" for name in SAMPLE_KEYFRAMES]
+
+
+class UsageError(Exception):
+    """Bad command-line usage (exit code 2)."""
+
+
+# ---------------------------------------------------------------------------------------------- parsing
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return value
+
+
+def _positive_float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _size(text):
+    parts = text.lower().split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT like 640x480, got {text!r}") from None
+    if not (1 <= w <= 16384 and 1 <= h <= 16384):
+        raise argparse.ArgumentTypeError(f"size must be between 1x1 and 16384x16384, got {text!r}")
+    return (w, h)
+
+
+def _times(text):
+    try:
+        values = [float(t) for t in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers like 0,1,2.5, got {text!r}") from None
+    return values
+
+
+def _fraction(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number between 0 and 1, got {text!r}") from None
+    if not 0 <= value <= 1:
+        raise argparse.ArgumentTypeError(f"expected a number between 0 and 1, got {text!r}")
+    return value
+
+
+def _add_extraction_options(p):
+    g = p.add_argument_group("contour extraction")
+    g.add_argument("--threshold", type=_fraction, default=None,
+                   help="manual threshold in 0..1 (default: Otsu)")
+    g.add_argument("--invert", action="store_true", default=None,
+                   help="the object is lighter than the background (default: decided automatically)")
+    g.add_argument("--smoothing", type=float, default=1.0, help="boundary smoothing in pixels (default 1)")
+
+
+def _add_morph_options(p):
+    g = p.add_argument_group("morph")
+    g.add_argument("--samples", dest="n_samples", type=_positive_int, default=None,
+                   help="points per outline (32..2000, default 200)")
+    g.add_argument("--no-elastic", dest="elastic", action="store_false", default=None,
+                   help="align by rotation and start point only (no elastic reparametrisation)")
+    g.add_argument("--pose", choices=("keep", "normalize"), default=None,
+                   help="keep each keyframe where it was (default) or centre and normalise every frame")
+    g.add_argument("--directions", choices=("bisector", "free"), default=None,
+                   help="velocity directions: the paper's bisector rule (default) or optimal")
+    g.add_argument("--timing", choices=("uniform", "distance"), default=None,
+                   help="keyframe times 0,1,2,... (default) or spaced by shape distance; see --times")
+    g.add_argument("--times", type=_times, default=None, help="explicit keyframe times T0,T1,... (increasing)")
+    g.add_argument("--loop", action="store_true", default=None,
+                   help="closed loop back to the first keyframe, smooth across the wrap")
+
+
+def _add_output_options(p):
+    g = p.add_argument_group("output")
+    g.add_argument("--frames", type=_positive_int, default=None, help="number of frames (default 120)")
+    g.add_argument("--fps", type=_positive_float, default=None, help="frames per second (default 24)")
+    g.add_argument("--size", type=_size, default=None, help="frame size WxH (default: first keyframe image)")
+    g.add_argument("--fill", default=None, help="fill colour, e.g. '#1f4e9c'")
+    g.add_argument("--outline", default=None, help="outline colour (default: none)")
+    g.add_argument("--background", default=None, help="background colour, or 'none' for transparent")
+    g.add_argument("--gif-loop", type=int, default=None, help="GIF loop count (0 = forever, the default)")
+    g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``shapemorph``."""
+    parser = argparse.ArgumentParser(
+        prog="shapemorph",
+        description="Smooth C1 morphs of 2D shapes through keyframe images (elastic shape space).")
+    parser.add_argument("--verbose", action="store_true", help="show tracebacks of errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    gui = sub.add_parser("gui", help="open the desktop app (the default command)")
+    gui.add_argument("images", nargs="*", type=Path, help="keyframe images to load")
+    gui.add_argument("--project", type=Path, help="project file to open")
+    gui.add_argument("--samples", action="store_true", help="load the sample keyframes")
+
+    batch = sub.add_parser("batch", help="render a morph headless",
+                           description="Render a morph of keyframe IMAGES (or a --project) to OUT. OUT's "
+                                       "extension picks the format: .gif .mp4 .svg .json .npz, or a folder "
+                                       "for numbered PNGs.")
+    batch.add_argument("images", nargs="*", type=Path, help="keyframe images, in morph order")
+    batch.add_argument("-o", "--output", type=Path, required=True, help="output file or folder")
+    batch.add_argument("--project", type=Path, help="render this project file (options below override it)")
+    batch.add_argument("--samples", dest="use_samples", action="store_true",
+                       help="use the sample keyframes (rabbit, turtle, bottle, heart)")
+    batch.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_morph_options(batch)
+    _add_output_options(batch)
+    _add_extraction_options(batch)
+
+    contour = sub.add_parser("contour", help="show what the outline extraction sees",
+                             description="Extract the outline of IMAGE and write it to OUT: .svg or .json "
+                                         "(the outline) or .png (the image with the outline drawn over it).")
+    contour.add_argument("image", type=Path)
+    contour.add_argument("-o", "--output", type=Path, required=True)
+    _add_extraction_options(contour)
+
+    figures = sub.add_parser("figures", help="reproduce the seed paper's figures as PNGs")
+    figures.add_argument("-o", "--output", type=Path, required=True, help="output folder")
+    figures.add_argument("--only", default=None, help="comma-separated subset, e.g. fig2,fig5")
+    return parser
+
+
+# ---------------------------------------------------------------------------------------------- progress
+class ProgressBar:
+    """A one-line progress bar on stderr (nothing when quiet or when stderr is not a terminal-like stream)."""
+
+    def __init__(self, quiet=False, stream=None, width=30):
+        self.quiet = quiet
+        self.stream = stream or sys.stderr
+        self.width = width
+        self.label = ""
+        self._last = -1.0
+
+    def stage(self, label):
+        """Start a new stage (its own bar)."""
+        if not self.quiet and self.label:
+            self.stream.write("\n")
+        self.label = label
+        self._last = -1.0
+        self(0.0)
+
+    def __call__(self, fraction):
+        if self.quiet:
+            return
+        fraction = min(max(float(fraction), 0.0), 1.0)
+        if fraction - self._last < 0.01 and fraction < 1.0:
+            return
+        self._last = fraction
+        filled = int(round(fraction * self.width))
+        self.stream.write(f"\r{self.label:<22} [{'#' * filled}{'.' * (self.width - filled)}] {fraction:4.0%}")
+        self.stream.flush()
+
+    def done(self):
+        if not self.quiet and self.label:
+            self.stream.write("\n")
+            self.stream.flush()
+        self.label = ""
+
+
+# ---------------------------------------------------------------------------------------------- commands
+def cmd_contour(args) -> int:
+    from shapes_core.contours import extract_contour, load_image, save_contour
+
+    xy, info = extract_contour(args.image, threshold=args.threshold, invert=args.invert,
+                               smoothing=args.smoothing, return_info=True)
+    image = load_image(args.image) if args.output.suffix.lower() == ".png" else None
+    save_contour(xy, args.output, image=image)
+    for warning in info.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    print(f"{args.output}: outline with {len(xy)} points")
+    return EXIT_OK
+
+
+def cmd_figures(args) -> int:
+    from shapes_core.figures import make_figures
+
+    which = None if args.only is None else [w.strip() for w in args.only.split(",") if w.strip()]
+    paths = make_figures(args.output, which=which)
+    for path in paths:
+        print(path)
+    return EXIT_OK
+
+
+def cmd_batch(args) -> int:
+    from shapes_core.pipeline import render_project
+    from shapes_core.project import ExtractionOptions, KeyframeEntry, Project, load_project
+
+    sources = [bool(args.images), args.project is not None, args.use_samples]
+    if sum(sources) != 1:
+        raise UsageError("give keyframe IMAGES, or --project FILE, or --samples (exactly one of them)")
+    if args.project is not None:
+        project = load_project(args.project)
+    else:
+        images = sample_keyframe_paths() if args.use_samples else list(args.images)
+        project = Project([KeyframeEntry(Path(p)) for p in images])
+    ex_overrides = {k: v for k, v in (("threshold", args.threshold), ("invert", args.invert)) if v is not None}
+    if args.smoothing != 1.0:
+        ex_overrides["smoothing"] = args.smoothing
+    if ex_overrides:
+        for k in project.keyframes:
+            k.extraction = ExtractionOptions(**{**k.extraction.__dict__, **ex_overrides})
+
+    settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop")
+                if getattr(args, k) is not None}
+    if args.times is not None:
+        if len(args.times) != len(project.keyframes):
+            raise UsageError(f"--times has {len(args.times)} values for {len(project.keyframes)} keyframes")
+        for k, t in zip(project.keyframes, args.times):
+            k.time = t
+        settings["timing"] = "explicit"
+    try:
+        project.settings = project.settings.with_(**settings)
+    except ShapeMorphError as exc:
+        raise UsageError(str(exc)) from None
+    out = project.output
+    for name in ("frames", "fps", "size", "fill", "outline", "gif_loop", "ping_pong"):
+        value = getattr(args, name)
+        if value is not None:
+            setattr(out, name, value)
+    if args.background is not None:
+        out.background = None if args.background.lower() in ("none", "transparent") else args.background
+    if out.gif_loop < 0:
+        raise UsageError(f"--gif-loop must be >= 0, got {out.gif_loop}")
+
+    bar = ProgressBar(quiet=args.quiet)
+    started = time.perf_counter()
+    try:
+        result = render_project(project, args.output, stage=bar.stage, progress=bar)
+    finally:
+        bar.done()
+    if not args.quiet:
+        print(f"wrote {result} ({out.frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_gui(args) -> int:
+    if not _display_available():
+        print("shapemorph: no display found (DISPLAY/WAYLAND_DISPLAY unset), so the GUI cannot open. "
+              "Run headless with `shapemorph batch IMAGES... -o out.gif` (or `make demo`).", file=sys.stderr)
+        return EXIT_ERROR
+    from app.gui.main_window import run_gui
+
+    images = list(args.images)
+    if args.samples:
+        images = sample_keyframe_paths() + images
+    return run_gui(images=images, project=args.project)
+
+
+def _display_available() -> bool:
+    if sys.platform in ("win32", "darwin"):
+        return True
+    if os.environ.get("QT_QPA_PLATFORM", "").split(":")[0] in ("offscreen", "minimal", "vnc", "eglfs", "linuxfb"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+COMMANDS = {"gui": cmd_gui, "batch": cmd_batch, "contour": cmd_contour, "figures": cmd_figures}
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit code (0 ok, 1 error, 2 usage, 130 interrupted)."""
+    parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        args = parser.parse_args(argv if argv and argv != ["--verbose"] else argv + ["gui"])
+    except SystemExit as exc:                # argparse already printed the usage message
+        return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
+    try:
+        return COMMANDS[args.command](args)
+    except UsageError as exc:
+        print(f"shapemorph {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except ShapeMorphError as exc:
+        if args.verbose:
+            traceback.print_exc()
+        print(f"shapemorph: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("\nshapemorph: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

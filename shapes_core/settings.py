@@ -1,0 +1,71 @@
+"""Morph settings: the knobs of a morph, validated once, shared by the engine, the CLI, the GUI and project files."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields, replace
+
+from .errors import InvalidInputError
+
+POSE_MODES = ("keep", "normalize")
+DIRECTIONS = ("bisector", "free")
+TIMINGS = ("uniform", "distance", "explicit")
+
+
+@dataclass(frozen=True)
+class MorphSettings:
+    """How a morph is computed.
+
+    Attributes
+    ----------
+    n_samples : int
+        Points per outline in shape space (32..2000, default 200).
+    elastic : bool
+        Elastic reparametrisation (dynamic programming) in the alignment, so that features correspond
+        (ears go to ears). Off: rotation and starting point only.
+    pose : {"keep", "normalize"}
+        ``"keep"``: each keyframe sits where it was in its image (centroid, size and orientation are
+        interpolated with the same C1 method). ``"normalize"``: every frame centred, same size, aligned.
+    directions : {"bisector", "free"}
+        Velocity directions of the C1 fit: the paper's bisector rule or the optimal free velocities.
+    timing : {"uniform", "distance", "explicit"}
+        Keyframe times: 0, 1, 2, ...; spaced by elastic shape distance (constant speed between keyframes
+        on average); or the times given with the keyframes.
+    loop : bool
+        Closed loop: the path returns to the first keyframe, C1 across the wrap.
+    """
+
+    n_samples: int = 200
+    elastic: bool = True
+    pose: str = "keep"
+    directions: str = "bisector"
+    timing: str = "uniform"
+    loop: bool = False
+
+    def __post_init__(self):
+        if isinstance(self.n_samples, bool) or not isinstance(self.n_samples, int) \
+                or not 32 <= self.n_samples <= 2000:
+            raise InvalidInputError(f"n_samples must be an integer in 32..2000, got {self.n_samples!r}")
+        for name in ("elastic", "loop"):
+            if not isinstance(getattr(self, name), bool):
+                raise InvalidInputError(f"{name} must be true or false, got {getattr(self, name)!r}")
+        for name, allowed in (("pose", POSE_MODES), ("directions", DIRECTIONS), ("timing", TIMINGS)):
+            if getattr(self, name) not in allowed:
+                raise InvalidInputError(
+                    f"{name} must be one of {', '.join(allowed)}; got {getattr(self, name)!r}")
+
+    def to_dict(self) -> dict:
+        """Plain dict (for JSON project files)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "MorphSettings":
+        """Build from a dict, rejecting unknown keys by name."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise InvalidInputError(f"unknown setting(s): {', '.join(unknown)} (known: {', '.join(sorted(known))})")
+        return cls(**data)
+
+    def with_(self, **changes) -> "MorphSettings":
+        """A copy with some fields changed (validated)."""
+        return replace(self, **changes)
