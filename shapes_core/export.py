@@ -12,8 +12,10 @@ frames last ``F / fps`` seconds in every format.
 Input
 -----
 ``outlines`` is a float array of shape ``(F, N, 2)``: F frames, each a closed polygon of N points (same
-count and order in every frame) in output-pixel coordinates (``x`` right, ``y`` down, pixel centres at
-integers, see :mod:`shapes_core.render`).
+count and order in every frame) in output-pixel coordinates (``x`` right, ``y`` down, pixel ``(row i, column
+j)`` covering ``[j, j + 1] x [i, i + 1]``, so the frame spans ``[0, W] x [0, H]``; see :mod:`shapes_core.render`).
+That is SVG's own convention, so the SVG exports use ``viewBox="0 0 W H"`` and overlay the raster exports
+exactly, and the JSON/NPZ coordinates are those of :mod:`shapes_core.contours`.
 """
 
 from __future__ import annotations
@@ -674,11 +676,11 @@ def _path_data(outlines: np.ndarray) -> list[str]:
 
 
 def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET.Element]:
-    """An ``<svg>`` element (viewBox with pixel centres at integers) with background and an empty path."""
+    """An ``<svg>`` element (``viewBox="0 0 W H"``, the render convention) with background and an empty path."""
     w, h = size
-    root = ET.Element("svg", xmlns=_SVG_NS, width=str(w), height=str(h), viewBox=f"-0.5 -0.5 {w} {h}")
+    root = ET.Element("svg", xmlns=_SVG_NS, width=str(w), height=str(h), viewBox=f"0 0 {w} {h}")
     if style.background is not None:
-        rect = ET.SubElement(root, "rect", x="-0.5", y="-0.5", width=str(w), height=str(h))
+        rect = ET.SubElement(root, "rect", x="0", y="0", width=str(w), height=str(h))
         _paint(rect, "fill", style.background)
     shape = ET.SubElement(root, "path", {"fill-rule": "nonzero"})
     _paint(shape, "fill", style.fill)
@@ -723,7 +725,7 @@ def write_svg(
     outlines : array_like of shape (F, N, 2)
         One closed polygon per frame.
     size : tuple of int
-        ``(W, H)``; the viewBox puts pixel centres at integer coordinates, like the raster formats.
+        ``(W, H)``; the viewBox is ``0 0 W H``, the coordinates of the raster formats.
     fps : float, optional
         Frame ``k`` is reached at ``k / fps``; the animation lasts ``F / fps`` s. Default 24.
     style : RenderStyle, optional

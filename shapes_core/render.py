@@ -2,9 +2,11 @@
 
 Conventions
 -----------
-* Coordinates are output pixels, ``x`` to the right and ``y`` down, with **pixel centres at integer
-  coordinates**: pixel ``(row i, column j)`` covers ``[j - 0.5, j + 0.5] x [i - 0.5, i + 0.5]``. This is the
-  convention of scikit-image and OpenCV contours, so an outline extracted from an image overlays it exactly.
+* Coordinates are output pixels, ``x`` to the right and ``y`` down, in the **SVG / Pillow ImageDraw
+  convention**: pixel ``(row i, column j)`` covers the unit square ``[j, j + 1] x [i, i + 1]`` (its centre is at
+  ``(j + 0.5, i + 0.5)``) and a ``W x H`` frame spans ``[0, W] x [0, H]``. This is the convention of
+  :mod:`shapes_core.contours` and of SVG itself, so an outline extracted from a keyframe image renders exactly
+  over it, and the SVG and JSON/NPZ exports line up with the raster ones.
 * Frames are ``uint8`` arrays of shape ``(H, W, 4)`` holding **straight** (not premultiplied) RGBA.
 * Shapes are filled with the **nonzero** winding rule (the SVG default), so a self-intersecting outline
   renders the same here and in the exported SVG.
@@ -212,7 +214,8 @@ def fit_outlines_to_size(outlines, size, margin: float = 0.05) -> np.ndarray:
     Returns
     -------
     ndarray of shape (F, N, 2)
-        The outlines in output-pixel coordinates (pixel centres at integers).
+        The outlines in output-pixel coordinates (the frame spans ``[0, W] x [0, H]``), centred on
+        ``(W / 2, H / 2)``.
 
     Raises
     ------
@@ -231,12 +234,12 @@ def fit_outlines_to_size(outlines, size, margin: float = 0.05) -> np.ndarray:
     if not np.any(extent > 0):
         raise DegenerateShapeError("cannot fit outlines whose points all coincide")
     pad = margin * min(w, h)
-    # the drawable area spans pixel edges -0.5 .. W-0.5 (pixel centres at integers)
+    # the drawable area is [0, W] x [0, H] (pixel (i, j) covers [j, j + 1] x [i, i + 1])
     avail = np.array([w - 2 * pad, h - 2 * pad])
     with np.errstate(divide="ignore"):
         scale = np.min(np.where(extent > 0, avail / extent, np.inf))
     centre_src = (lo + hi) / 2
-    centre_dst = np.array([w, h]) / 2 - 0.5
+    centre_dst = np.array([w, h]) / 2
     return (arr - centre_src) * scale + centre_dst
 
 
@@ -287,7 +290,8 @@ def area_coverage(start: np.ndarray, end: np.ndarray, size: tuple[int, int]) -> 
     Parameters
     ----------
     start, end : ndarray of shape (E, 2)
-        Edge end points in output-pixel coordinates (pixel centres at integers); the edges form closed rings.
+        Edge end points in output-pixel coordinates (pixel ``(i, j)`` covers ``[j, j + 1] x [i, i + 1]``); the
+        edges form closed rings.
     size : tuple of int
         Output ``(W, H)``.
 
@@ -297,8 +301,8 @@ def area_coverage(start: np.ndarray, end: np.ndarray, size: tuple[int, int]) -> 
         Fraction of each pixel covered, in [0, 1].
     """
     w, h = size
-    p0 = start + 0.5  # pixel-edge coordinates: pixel (i, j) covers [j, j+1) x [i, i+1)
-    p1 = end + 0.5
+    p0 = start  # pixel (i, j) covers [j, j + 1) x [i, i + 1)
+    p1 = end
     d = p1 - p0
     # parameters t where an edge crosses a grid line inside the frame; outside it needs no cuts
     ts = [np.zeros(len(d)), np.ones(len(d))]
@@ -345,8 +349,8 @@ def scanline_coverage(start: np.ndarray, end: np.ndarray, size: tuple[int, int],
     Parameters
     ----------
     start, end : ndarray of shape (E, 2)
-        Edge end points in output-pixel coordinates (pixel centres at integers); the edges must form closed
-        rings (every scanline then crosses them with total winding zero).
+        Edge end points in output-pixel coordinates (pixel ``(i, j)`` covers ``[j, j + 1] x [i, i + 1]``); the
+        edges must form closed rings (every scanline then crosses them with total winding zero).
     size : tuple of int
         Output ``(W, H)``.
     supersample : int
@@ -359,9 +363,9 @@ def scanline_coverage(start: np.ndarray, end: np.ndarray, size: tuple[int, int],
     """
     w, h = size
     s = supersample
-    # pixel-edge coordinates: pixel j covers [j, j+1) in X, and scanline r sits at Y = (r + 0.5) / s
-    x0, y0 = start[:, 0] + 0.5, start[:, 1] + 0.5
-    x1, y1 = end[:, 0] + 0.5, end[:, 1] + 0.5
+    # pixel j covers [j, j + 1) in x, and scanline r sits at y = (r + 0.5) / s
+    x0, y0 = start[:, 0], start[:, 1]
+    x1, y1 = end[:, 0], end[:, 1]
     direction = np.sign(y1 - y0)
     ylo, yhi = np.minimum(y0, y1), np.maximum(y0, y1)
     # scanlines r with ylo <= (r + 0.5) / s < yhi (half-open, so a vertex is crossed once)
@@ -431,8 +435,9 @@ def render_frame(outline, size, style: RenderStyle | None = None) -> np.ndarray:
     Parameters
     ----------
     outline : array_like of shape (N, 2)
-        Closed polygon (the last point joins the first), output-pixel coordinates, pixel centres at
-        integers, ``y`` down. It may extend beyond the frame (it is clipped).
+        Closed polygon (the last point joins the first), output-pixel coordinates (pixel ``(i, j)`` covers
+        ``[j, j + 1] x [i, i + 1]``, the frame spans ``[0, W] x [0, H]``), ``y`` down. It may extend beyond the
+        frame (it is clipped).
     size : tuple of int
         Output ``(W, H)`` in pixels.
     style : RenderStyle, optional

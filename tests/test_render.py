@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from shapes_core.contours import extract_contour
 from shapes_core.errors import Cancelled, DegenerateShapeError, InvalidInputError
 from shapes_core.render import (
     RenderStyle,
@@ -85,17 +86,17 @@ def test_curved_area_and_orientation_independent():
     assert a == pytest.approx(b, abs=1e-9)
 
 
-def test_pixel_centre_convention():
-    # pixel (i, j) covers [j - 0.5, j + 0.5] x [i - 0.5, i + 0.5]: this square covers exactly pixels 10..19
-    img = render_frame(rect(9.5, 9.5, 19.5, 19.5), SIZE, RenderStyle(background=None))
+def test_pixel_convention():
+    # SVG convention: pixel (i, j) covers [j, j + 1] x [i, i + 1]; this square covers exactly pixels 10..19
+    img = render_frame(rect(10.0, 10.0, 20.0, 20.0), SIZE, RenderStyle(background=None))
     alpha = img[..., 3]
     assert np.all(alpha[10:20, 10:20] == 255)
     assert alpha.sum() == 100 * 255
 
 
 def test_shape_is_clipped_to_the_frame():
-    img = render_frame(rect(-20.0, -9.5, 100.0, 20.5), SIZE, RenderStyle(background=None))
-    # visible part: x in [-0.5, 63.5], y in [-0.5, 20.5] (pixel rows 0..20)
+    img = render_frame(rect(-20.0, -9.5, 100.0, 21.0), SIZE, RenderStyle(background=None))
+    # visible part: x in [0, 64], y in [0, 21] (pixel rows 0..20)
     assert img[..., 3].sum() / 255 == pytest.approx(64 * 21, rel=1e-6)
 
 
@@ -111,10 +112,10 @@ def test_colours_inside_outside_and_background():
 
 def test_transparent_background_is_straight_alpha():
     style = RenderStyle(fill="#204060", background=None)
-    img = render_frame(rect(9.75, 10.0, 30.0, 30.0), SIZE, style)
+    img = render_frame(rect(10.25, 10.0, 30.0, 30.0), SIZE, style)
     assert img[0, 0, 3] == 0 and np.all(img[0, 0] == 0)
     np.testing.assert_array_equal(img[20, 20], [32, 64, 96, 255])
-    edge = img[20, 10]  # pixel 10 spans [9.5, 10.5]: three quarters covered
+    edge = img[20, 10]  # pixel 10 spans [10, 11]: three quarters covered
     assert edge[3] == round(0.75 * 255)
     np.testing.assert_array_equal(edge[:3], [32, 64, 96])  # straight alpha: colour unchanged at the edge
 
@@ -135,12 +136,12 @@ def test_antialiasing_gives_intermediate_edge_values():
 
 
 def test_outline_is_drawn_when_asked():
-    square = rect(9.5, 9.5, 39.5, 29.5)
+    square = rect(10.0, 10.0, 40.0, 30.0)
     plain = render_frame(square, SIZE, RenderStyle(fill="#ffffff", background="#ffffff"))
     assert np.all(plain == 255)
     style = RenderStyle(fill="#ffffff", outline="#000000", outline_width=2.0, background="#ffffff")
     img = render_frame(square, SIZE, style)
-    np.testing.assert_array_equal(img[20, 9:12, 0], [0, 0, 255])  # 2 px centred on x = 9.5 cover [8.5, 10.5]: pixels 9, 10
+    np.testing.assert_array_equal(img[20, 9:12, 0], [0, 0, 255])  # 2 px centred on x = 10 cover [9, 11]: pixels 9, 10
     np.testing.assert_array_equal(img[20, 20], [255, 255, 255, 255])  # inside stays the fill
     darkness = (255 - img[..., 0].astype(float)).sum() / 255
     assert darkness == pytest.approx(2.0 * 2 * (30 + 20), rel=0.02)  # stroke area = width * perimeter
@@ -189,11 +190,11 @@ def test_fit_outlines_keeps_aspect_and_uses_one_transform():
     a = rect(0.0, 0.0, 2.0, 1.0)
     b = a * 0.5 + 0.25  # smaller, inside a
     fitted = fit_outlines_to_size(np.stack([a, b]), (100, 60), margin=0.1)
-    # the union bbox (a's) fills the width less 2 * 6 px of margin: scale 44; centred on the frame
-    np.testing.assert_allclose(fitted[0].min(axis=0), [6 - 0.5, 30 - 22 - 0.5])
-    np.testing.assert_allclose(fitted[0].max(axis=0), [94 - 0.5, 30 + 22 - 0.5])
+    # the union bbox (a's) fills the width less 2 * 6 px of margin: scale 44; centred in [0, 100] x [0, 60]
+    np.testing.assert_allclose(fitted[0].min(axis=0), [6, 30 - 22])
+    np.testing.assert_allclose(fitted[0].max(axis=0), [94, 30 + 22])
     # b went through the same similarity transform
-    np.testing.assert_allclose(fitted[1], (b - [1.0, 0.5]) * 44 + [49.5, 29.5])
+    np.testing.assert_allclose(fitted[1], (b - [1.0, 0.5]) * 44 + [50, 30])
 
 
 def test_fit_outlines_errors():
@@ -201,3 +202,60 @@ def test_fit_outlines_errors():
         fit_outlines_to_size(np.ones((1, 4, 2)), SIZE)
     with pytest.raises(InvalidInputError, match="margin"):
         fit_outlines_to_size(rect(0, 0, 1, 1)[None], SIZE, margin=0.5)
+
+
+# ---------------------------------------------------------------------------------------------- round trip
+def _signed_area(xy: np.ndarray) -> float:
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _centroid(xy: np.ndarray) -> np.ndarray:
+    x, y = xy[:, 0], xy[:, 1]
+    cross = x * np.roll(y, -1) - np.roll(x, -1) * y
+    return np.array([np.sum((x + np.roll(x, -1)) * cross), np.sum((y + np.roll(y, -1)) * cross)]) / (
+        6 * _signed_area(xy)
+    )
+
+
+def _clip_by_convex(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:
+    """Sutherland-Hodgman: the part of polygon ``subject`` inside the convex polygon ``clip`` (positive area)."""
+    out = subject
+    for a, b in zip(clip, np.roll(clip, -1, axis=0)):
+        if len(out) == 0:
+            break
+        edge = b - a
+        side = edge[0] * (out[:, 1] - a[1]) - edge[1] * (out[:, 0] - a[0])  # >= 0: inside (positive orientation)
+        nxt, side_nxt = np.roll(out, -1, axis=0), np.roll(side, -1)
+        pts = []
+        for p, q, sp, sq in zip(out, nxt, side, side_nxt):
+            if sp >= 0:
+                pts.append(p)
+            if (sp >= 0) != (sq >= 0):
+                pts.append(p + sp / (sp - sq) * (q - p))
+        out = np.array(pts).reshape(-1, 2)
+    return out
+
+
+def _distance_to_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Distance of each point to the closed polygon's boundary."""
+    a = polygon[None, :, :]
+    d = np.roll(polygon, -1, axis=0)[None, :, :] - a
+    t = np.clip(np.sum((points[:, None, :] - a) * d, axis=2) / np.sum(d * d, axis=2), 0.0, 1.0)
+    nearest = a + t[..., None] * d
+    return np.min(np.hypot(*(points[:, None, :] - nearest).transpose(2, 0, 1)), axis=1)
+
+
+@pytest.mark.parametrize("smoothing", [0.0, 1.0])
+def test_extracted_outline_overlays_the_rendered_one(smoothing):
+    # Render and extraction share one pixel convention, so a rendered keyframe traced back gives the outline
+    # that was rendered: a half-pixel mismatch would move the centroid by 0.7 px.
+    t = np.linspace(0, 2 * np.pi, 256, endpoint=False)
+    ellipse = np.stack([97.3 + 70 * np.cos(t), 83.6 + 50 * np.sin(t)], axis=1)  # positive shoelace area
+    frame = render_frame(ellipse, (200, 160), RenderStyle(fill="#000000", background=None))
+    traced = extract_contour(frame, smoothing=smoothing)
+    assert np.mean(_distance_to_polygon(traced, ellipse)) < 0.1
+    np.testing.assert_allclose(_centroid(traced), _centroid(ellipse), atol=0.05)
+    inter = _signed_area(_clip_by_convex(traced, ellipse))
+    union = _signed_area(traced) + _signed_area(ellipse) - inter
+    assert inter / union > 0.995
