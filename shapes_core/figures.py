@@ -9,7 +9,7 @@
 Every figure is built on a :class:`matplotlib.figure.Figure` created directly (no ``pyplot``, so no global
 state: safe inside a GUI process) and saved with the Agg renderer. The data are fixed coordinates, so the
 pictures are deterministic. The example curves behind the figures are public (:func:`example_r2`,
-:func:`example_sphere`, :func:`example_so3`, ...) so tests can check the property a figure illustrates on
+:func:`example_sphere`, :func:`example_so3`, :func:`example_shapes`) so tests can check the property a figure illustrates on
 the very data it draws.
 """
 
@@ -40,6 +40,12 @@ __all__ = [
     "example_r2",
     "example_sphere",
     "example_so3",
+    "example_shapes",
+    "shape_speed",
+    "figure_shapes_keyframes",
+    "figure_shapes_tissue",
+    "KEYFRAME_SHAPES",
+    "TISSUE_SHAPES",
     "sample_times",
     "save_figure",
 ]
@@ -95,7 +101,7 @@ def _draw_speed(ax, curve: PiecewiseBezier, ylabel: str, per_segment: int = 150)
     ax.set_ylim(bottom=0)
     ax.set_xticks(curve.times)
     ax.grid(alpha=0.25)
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    ax.legend(loc="upper center", fontsize=8, framealpha=0.9)
 
 
 def _intermediate_controls(curve: PiecewiseBezier) -> np.ndarray:
@@ -228,13 +234,16 @@ def _split_visible(xyz_cam: np.ndarray):
     return front, back
 
 
-def _draw_sphere_view(ax, curve: PiecewiseBezier, view: np.ndarray, title: str, labels: bool) -> bool:
-    """Draw ``curve`` on a shaded sphere seen along ``view``; hidden parts dashed and faded.
+def _draw_sphere_view(ax, curve: PiecewiseBezier, view: np.ndarray, title: str) -> bool:
+    """Draw ``curve`` on a shaded sphere seen with the view matrix ``view`` (see :func:`_camera`).
 
-    Returns whether some part of the curve is on the hidden side.
+    Visible parts are solid, hidden ones dashed, faded or hollow. Returns whether some part of the curve is
+    on the hidden side.
     """
     sphere = curve.manifold
-    cam = lambda p: np.asarray(p) @ view.T                                   # noqa: E731
+
+    def cam(p):
+        return np.asarray(p) @ view.T
     ax.imshow(_shaded_disk(), extent=(-1, 1, -1, 1), interpolation="bilinear", zorder=0)
     ax.add_patch(Circle((0, 0), 1.0, fill=False, ec="0.35", lw=1.0, zorder=1))
 
@@ -278,12 +287,11 @@ def _draw_sphere_view(ax, curve: PiecewiseBezier, view: np.ndarray, title: str, 
 
     points(_intermediate_controls(curve), CONTROL_COLOUR, 30, 5)
     q = points(curve.data_points, DATA_COLOUR, 55, 7)
-    if labels:
-        for i, (x, y, z) in enumerate(q):
-            r = np.hypot(x, y)
-            dx, dy = (x / r, y / r) if r > 1e-6 else (1.0, 0.0)
-            ax.annotate(f"$p_{{{i}}}$", (x, y), xytext=(11 * dx, 11 * dy), textcoords="offset points",
-                        ha="center", va="center", fontsize=10, alpha=1.0 if z >= 0 else 0.5, zorder=9)
+    for i, (x, y, z) in enumerate(q):                     # labels pushed radially outwards
+        r = np.hypot(x, y)
+        dx, dy = (x / r, y / r) if r > 1e-6 else (1.0, 0.0)
+        ax.annotate(f"$p_{{{i}}}$", (x, y), xytext=(11 * dx, 11 * dy), textcoords="offset points",
+                    ha="center", va="center", fontsize=10, alpha=1.0 if z >= 0 else 0.5, zorder=9)
     ax.set_xlim(-1.12, 1.12)
     ax.set_ylim(-1.12, 1.12)
     ax.set_aspect("equal")
@@ -325,7 +333,7 @@ def figure_sphere(simple: bool = True) -> Figure:
         fig = _new_figure(5.4, 5.8)
         ax = fig.subplots()
         view = _camera(data.mean(axis=0) / np.linalg.norm(data.mean(axis=0)) + np.array([0.0, 0.0, 0.25]))
-        hidden = _draw_sphere_view(ax, curve, view, "", labels=True)
+        hidden = _draw_sphere_view(ax, curve, view, "")
         fig.suptitle(r"C$^1$ piecewise-Bézier interpolation on $S^2$ (simple configuration)", fontsize=11)
     else:
         fig = _new_figure(9.6, 5.4)
@@ -333,7 +341,7 @@ def figure_sphere(simple: bool = True) -> Figure:
         d = np.array([1.0, -0.35, 0.45])
         hidden = False
         for ax, sign, name in zip(axes, (1.0, -1.0), ("front view", "back view (opposite side)")):
-            hidden |= _draw_sphere_view(ax, curve, _camera(sign * d), name, labels=True)
+            hidden |= _draw_sphere_view(ax, curve, _camera(sign * d), name)
         fig.suptitle(r"C$^1$ piecewise-Bézier interpolation on $S^2$ (complicated configuration, "
                      f"{len(data)} points)", fontsize=11)
     _sphere_legend(fig, hidden)
@@ -488,6 +496,135 @@ def figure_so3() -> Figure:
     return fig
 
 
+# ---------------------------------------------------------------------------------------------- Figs. 6, 7: shapes
+#: keyframes of Fig. 6 and Fig. 7 (names in :data:`shapes_core.sample_shapes.SAMPLE_SHAPES`)
+KEYFRAME_SHAPES = ("rabbit", "turtle", "bottle", "heart")
+TISSUE_SHAPES = tuple(f"blob-{i}" for i in range(1, 7))
+#: samples per curve of the shape-space figures
+SHAPE_SAMPLES = 200
+
+
+def example_shapes(names=KEYFRAME_SHAPES, n_samples: int = SHAPE_SAMPLES) -> PiecewiseBezier:
+    """The C1 fit of Figs. 6 and 7 in the elastic shape space, through sample outlines at times 0, 1, ...
+
+    The outlines are aligned along the chain first (each to the previous one: rotation, starting point and
+    elastic reparametrisation, :func:`~shapes_core.shape_space.align_chain`), as the seed does before applying
+    the method; the fit is then :func:`~shapes_core.bezier.fit_c1` on :class:`~shapes_core.shape_space.ShapeSpace`.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Sample shape names (default the Fig. 6 keyframes; :data:`TISSUE_SHAPES` for Fig. 7).
+    n_samples : int
+        Samples per curve.
+
+    Returns
+    -------
+    PiecewiseBezier
+        On ``ShapeSpace(n_samples)``; ``curve.manifold.to_curve(curve.evaluate(ts))`` gives the outlines.
+    """
+    from .sample_shapes import SAMPLE_SHAPES
+    from .shape_space import ShapeSpace, align_chain
+
+    space = ShapeSpace(n_samples=n_samples, elastic=True)
+    chain = align_chain([SAMPLE_SHAPES[name]() for name in names], n_samples=n_samples, elastic=True)
+    return fit_c1(space, chain.q)
+
+
+def shape_speed(curve: PiecewiseBezier, per_segment: int = 12) -> tuple[np.ndarray, np.ndarray]:
+    """Speed of a shape-space curve, ``dist(beta(t), beta(t + dt)) / dt`` (design note, section 6).
+
+    Parameters
+    ----------
+    curve : PiecewiseBezier
+        A curve on a :class:`~shapes_core.shape_space.ShapeSpace`.
+    per_segment : int
+        Steps per segment; the knots are step ends, so no difference straddles a knot.
+
+    Returns
+    -------
+    t_mid : ndarray of shape (n * per_segment,)
+        Midpoints of the steps.
+    speed : ndarray of shape (n * per_segment,)
+    """
+    ts = sample_times(curve.times, per_segment)
+    q = curve.evaluate(ts)
+    d = curve.manifold.dist(q[:-1], q[1:])
+    return 0.5 * (ts[1:] + ts[:-1]), d / np.diff(ts)
+
+
+def _figure_shapes(curve: PiecewiseBezier, names, per_interval: int, title: str) -> Figure:
+    """A row of shapes along the curve (data black, in-between red) above the curve's speed, same time axis."""
+    space = curve.manifold
+    times = curve.times
+    n_int = len(times) - 1
+    ts = sample_times(times, per_interval + 1)
+    outlines = space.to_curve(curve.evaluate(ts))
+    slot = (times[-1] - times[0]) / (n_int * (per_interval + 1))            # time between drawn shapes
+    extent = np.max(np.ptp(outlines, axis=1))
+    scale = 0.85 * slot / extent
+    n = len(ts)
+    fig = _new_figure(max(8.0, 0.82 * n + 1.2), 4.3)
+    ax, ax_speed = fig.subplots(2, 1, height_ratios=[1.0, 2.0])
+    for t, xy in zip(ts, outlines):
+        is_data = bool(np.any(np.isclose(t, times)))
+        xy = (xy - 0.5 * (xy.max(axis=0) + xy.min(axis=0))) * scale + np.array([t, 0.0])
+        ax.fill(xy[:, 0], xy[:, 1], fc="0.85" if is_data else "#fbe1e1", ec="k" if is_data else DATA_COLOUR,
+                lw=1.5 if is_data else 1.1, zorder=3 if is_data else 2)
+    ax.set_xlim(times[0] - 0.5 * slot, times[-1] + 0.5 * slot)
+    ax.set_ylim(-0.52 * slot, 0.52 * slot)
+    ax.set_aspect("equal", adjustable="box")       # the row is wider than tall: it keeps the speed plot's width
+    ax.set_yticks([])
+    ax.set_xticks(times, [f"{name}\n$t={t:g}$" for name, t in zip(names, times)], fontsize=8)
+    ax.tick_params(axis="x", length=0)
+    for side in ("left", "right", "top"):
+        ax.spines[side].set_visible(False)
+    fig.suptitle(title + "\n(data shapes in black, shapes along the path in red, at equally spaced times)",
+                 fontsize=10)
+
+    t_mid, speed = shape_speed(curve)
+    ax_speed.plot(t_mid, speed, color=CURVE_COLOUR, lw=2, marker=".", ms=3,
+                  label=r"speed $d(\beta(t), \beta(t+\delta))/\delta$")
+    for t in times:
+        ax_speed.axvline(t, color=KNOT_COLOUR, lw=0.8, ls="--", zorder=0)
+    ax_speed.set_xlim(ax.get_xlim())
+    ax_speed.set_ylim(0, 1.15 * speed.max())
+    ax_speed.set_xticks(times)
+    ax_speed.set_xlabel("$t$")
+    ax_speed.set_ylabel("speed in shape space")
+    ax_speed.grid(alpha=0.25)
+    ax_speed.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    ax_speed.set_title("Speed of the path in the elastic shape space (continuous at the knots)", fontsize=10)
+    return fig
+
+
+def figure_shapes_keyframes() -> Figure:
+    """Seed Fig. 6: C1 interpolation in shape space through a rabbit, a turtle, a bottle and a heart.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the data shapes (black) and three in-between shapes per interval (red) along a time axis,
+        each outline in normalised pose (aligned along the chain); below, the speed of the path.
+    """
+    return _figure_shapes(example_shapes(KEYFRAME_SHAPES), KEYFRAME_SHAPES, 3,
+                          "C$^1$ piecewise-Bézier path in the elastic shape space: rabbit, turtle, bottle, heart")
+
+
+def figure_shapes_tissue() -> Figure:
+    """Seed Fig. 7: C1 interpolation in shape space through six observations of a tissue-like blob.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: the observed shapes (black) and two in-between shapes per interval (red) along a time axis;
+        below, the speed of the path.
+    """
+    names = [f"obs. {i}" for i in range(1, len(TISSUE_SHAPES) + 1)]
+    return _figure_shapes(example_shapes(TISSUE_SHAPES), names, 2,
+                          "C$^1$ piecewise-Bézier path in the elastic shape space through observed tissues")
+
+
 # ---------------------------------------------------------------------------------------------- writing
 def save_figure(fig: Figure, path, dpi: int = DPI) -> pathlib.Path:
     """Save ``fig`` as a PNG at ``path`` atomically.
@@ -527,6 +664,8 @@ FIGURES: dict[str, tuple[str, Callable[[], Figure]]] = {
     "fig3": ("fig3_sphere_simple.png", lambda: figure_sphere(simple=True)),
     "fig4": ("fig4_sphere_complicated.png", lambda: figure_sphere(simple=False)),
     "fig5": ("fig5_so3_satellite.png", figure_so3),
+    "fig6": ("fig6_shapes_keyframes.png", figure_shapes_keyframes),
+    "fig7": ("fig7_shapes_tissue.png", figure_shapes_tissue),
 }
 
 
@@ -540,6 +679,7 @@ def make_figures(out_dir, which: Iterable[str] | None = None,
         Folder for the PNGs (created if missing).
     which : iterable of str, optional
         Figure names among ``"fig2"`` .. ``"fig7"`` (see :data:`FIGURES`); default all, in order.
+        Figs. 2-5 take well under a second each; the shape-space Figs. 6 and 7 a few seconds each.
     progress : callable, optional
         Called as ``progress(fraction)`` with 0.0 before the first figure and after each figure with the
         fraction done (1.0 at the end).

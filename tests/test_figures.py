@@ -69,6 +69,11 @@ def test_progress_reports_fractions_up_to_one(written):
     assert calls == [0.0, 0.25, 0.5, 0.75, 1.0]
 
 
+def test_every_seed_figure_is_available_by_name():
+    assert list(figures.FIGURES) == ["fig2", "fig3", "fig4", "fig5", "fig6", "fig7"]
+    assert len({filename for filename, _ in figures.FIGURES.values()}) == 6
+
+
 def test_unknown_figure_name_is_rejected(tmp_path):
     with pytest.raises(InvalidInputError, match="fig9"):
         figures.make_figures(tmp_path, which=["fig2", "fig9"])
@@ -197,3 +202,63 @@ def test_sample_times_include_every_knot():
     assert ts.shape == (31,)
     assert np.all(np.diff(ts) > 0)
     assert all(np.any(ts == t) for t in times)
+
+
+# ------------------------------------------------------------------ shape-space figures (Figs. 6 and 7)
+@pytest.fixture(scope="module")
+def shape_figures(tmp_path_factory):
+    """make_figures for fig6 and fig7, keeping the Figure objects it drew (one build of each)."""
+    out = tmp_path_factory.mktemp("shape_figs")
+    built, original = {}, dict(figures.FIGURES)
+    try:
+        for name in ("fig6", "fig7"):
+            filename, build = original[name]
+            figures.FIGURES[name] = (filename, lambda build=build, name=name: built.setdefault(name, build()))
+        paths = figures.make_figures(out, which=["fig6", "fig7"])
+    finally:
+        figures.FIGURES.clear()
+        figures.FIGURES.update(original)
+    return dict(zip(("fig6", "fig7"), paths)), built
+
+
+@pytest.mark.slow
+def test_shape_figures_are_written_with_black_data_and_red_path(shape_figures):
+    paths, _ = shape_figures
+    assert paths["fig6"].name == "fig6_shapes_keyframes.png" and paths["fig7"].name == "fig7_shapes_tissue.png"
+    for p in paths.values():
+        assert p.read_bytes()[:8] == PNG_MAGIC
+        rgb = read_rgb(p)
+        assert 600 <= rgb.shape[1] <= 2500
+        assert count_colour(rgb, "#000000", tol=30) > 500                 # black data outlines
+        assert count_colour(rgb, figures.DATA_COLOUR) > 500               # red in-between outlines
+        assert count_colour(rgb, figures.CURVE_COLOUR) > 300              # blue speed
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, n_data, per_interval", [("fig6", 4, 3), ("fig7", 6, 2)])
+def test_shape_figures_draw_data_and_in_between_shapes(shape_figures, name, n_data, per_interval):
+    _, built = shape_figures
+    fig = built[name]
+    assert isinstance(fig, Figure) and len(fig.axes) == 2
+    patches = fig.axes[0].patches
+    assert len(patches) == n_data + (n_data - 1) * per_interval
+    edges = [tuple(np.round(p.get_edgecolor()[:3], 3)) for p in patches]
+    assert edges.count((0.0, 0.0, 0.0)) == n_data                          # data shapes in black
+    assert edges[::per_interval + 1] == [(0.0, 0.0, 0.0)] * n_data         # ... at the keyframe times
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, shapes", [("fig6", figures.KEYFRAME_SHAPES), ("fig7", figures.TISSUE_SHAPES)])
+def test_shape_path_speed_is_continuous_at_the_knots(shape_figures, name, shapes):
+    _, built = shape_figures
+    t, s = plotted_speed(built[name])
+    curve = figures.example_shapes(shapes)
+    steps = np.abs(np.diff(s))
+    for i, knot in enumerate(curve.times[1:-1], start=1):
+        j = int(np.searchsorted(t, knot))                                  # t[j-1] < knot < t[j]
+        assert abs(s[j] - s[j - 1]) < 3 * np.median(steps) + 1e-12         # no jump in the plotted speed
+        m, p = curve.manifold, curve.data_points[i]
+        v_left, v_right = curve.knot_velocity(i, "left"), curve.knot_velocity(i, "right")
+        assert m.norm(p, v_left) > 0.01
+        np.testing.assert_allclose(m.norm(p, v_left), m.norm(p, v_right), rtol=1e-6)
+        assert m.norm(p, v_left - v_right) < 1e-6 * m.norm(p, v_left)
