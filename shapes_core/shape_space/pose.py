@@ -1,0 +1,183 @@
+"""Pose of keyframe outlines: where a shape is, how big, which way it faces (design note, section 5).
+
+A pose is ``(c, s, phi)``: the area centroid ``c``, the log of the length ``s`` and a rotation angle ``phi``.
+Composing a unit-length shape curve ``beta`` (area centroid at the origin, e.g. ``ShapeSpace.to_curve(q)``)
+with a pose gives ``c + exp(s) R(phi) beta``.
+
+:func:`align_chain` aligns each keyframe to the previous aligned one and returns, per keyframe, the aligned
+SRV ``q_i`` and a pose such that ``compose_pose(to_curve(q_i), pose_i)`` is the keyframe's sampled outline
+in place (vertex ``k`` at arc-length fraction ``params[i, k]`` of the outline), with angles unwrapped so that
+consecutive ones differ by less than pi.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import TooFewPointsError
+from .align import align_outline, srv_of_outline
+from .srv import area_centroid, check_n_samples, polygon_length, prepare_outline, rotate, sample_closed
+
+
+@dataclass
+class Pose:
+    """Pose of one outline (or a batch: arrays with leading axes).
+
+    Attributes
+    ----------
+    centroid : ndarray of shape (..., 2)
+        Area centroid.
+    log_length : ndarray of shape (...) or float
+        ``log`` of the perimeter.
+    angle : ndarray of shape (...) or float
+        Counter-clockwise rotation from the shape frame to the outline, in radians.
+    """
+
+    centroid: np.ndarray
+    log_length: np.ndarray
+    angle: np.ndarray
+
+    def as_vector(self):
+        """``[c_x, c_y, s, phi]``: shape ``(..., 4)``, the R^4 point the morph interpolates."""
+        return np.concatenate([np.asarray(self.centroid, float),
+                               np.asarray(self.log_length, float)[..., None],
+                               np.asarray(self.angle, float)[..., None]], axis=-1)
+
+    @classmethod
+    def from_vector(cls, x):
+        """Inverse of :meth:`as_vector` for ``x`` of shape ``(..., 4)``."""
+        x = np.asarray(x, dtype=float)
+        return cls(x[..., :2], x[..., 2], x[..., 3])
+
+
+def outline_pose(xy, angle=0.0):
+    """Pose of an outline: its area centroid and log-length (the angle is given, 0 by default).
+
+    Parameters
+    ----------
+    xy : array_like of shape (M, 2)
+        Closed outline (validated; either orientation).
+    angle : float
+        Angle to record (only :func:`align_chain` knows a meaningful one).
+
+    Returns
+    -------
+    Pose
+    """
+    poly = prepare_outline(xy, "xy")
+    return Pose(area_centroid(poly), float(np.log(polygon_length(poly))), float(angle))
+
+
+def compose_pose(curve, pose):
+    """Place a unit-length shape curve: ``c + exp(s) R(phi) curve``.
+
+    Parameters
+    ----------
+    curve : ndarray of shape (..., N, 2)
+        Shape curves (unit length, area centroid at the origin, e.g. from ``ShapeSpace.to_curve``).
+    pose : Pose
+        With array attributes broadcasting against the batch axes of ``curve``.
+
+    Returns
+    -------
+    ndarray of shape (..., N, 2)
+    """
+    curve = np.asarray(curve, dtype=float)
+    scale = np.exp(np.asarray(pose.log_length, dtype=float))[..., None, None]
+    return np.asarray(pose.centroid, float)[..., None, :] + scale * rotate(curve, pose.angle)
+
+
+@dataclass
+class ChainAlignment:
+    """Keyframes aligned along the chain (output of :func:`align_chain`), n keyframes of N samples.
+
+    Attributes
+    ----------
+    q : ndarray of shape (n, N, 2)
+        Aligned SRV functions in C; ``q[i]`` is aligned to ``q[i - 1]``.
+    angles : ndarray of shape (n,)
+        Unwrapped pose angles ``phi_i`` (``phi_0 = 0``, ``|phi_i - phi_{i-1}| < pi``): the rotation from the
+        aligned frame back to keyframe i's own orientation.
+    centroids : ndarray of shape (n, 2)
+        Area centroids of the sampled outlines.
+    log_lengths : ndarray of shape (n,)
+        Log of the lengths of the sampled outlines.
+    params : ndarray of shape (n, N)
+        Arc-length fractions along each outline of the sampled vertices (start shift, reparametrisation).
+    curves : ndarray of shape (n, N, 2)
+        The sampled outlines in place: ``sample_closed(outline_i, params[i])``.
+    values : ndarray of shape (n,)
+        ``<q[i-1], q[i]>`` after alignment (1 for the first).
+    """
+
+    q: np.ndarray
+    angles: np.ndarray
+    centroids: np.ndarray
+    log_lengths: np.ndarray
+    params: np.ndarray
+    curves: np.ndarray
+    values: np.ndarray
+
+    def pose(self, i=None):
+        """Pose of keyframe ``i`` (all keyframes, batched, if ``i`` is None)."""
+        if i is None:
+            return Pose(self.centroids, self.log_lengths, self.angles)
+        return Pose(self.centroids[i], self.log_lengths[i], self.angles[i])
+
+
+def _unwrap_next(previous, angle):
+    return previous + (angle - previous + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def align_chain(outlines, n_samples=200, elastic=True, subsample=True):
+    """Align each keyframe outline to the previous aligned one and record its pose.
+
+    Parameters
+    ----------
+    outlines : sequence of array_like of shape (M_i, 2)
+        Keyframe outlines (any point counts), at least one.
+    n_samples : int
+        Number N of samples per curve.
+    elastic : bool
+        Also align by elastic reparametrisation (dynamic programming).
+    subsample : bool
+        Allow start shifts by a fraction of a sample. With ``subsample=False`` and ``elastic=False`` the
+        sampled vertices of keyframe i are exactly its uniform resampling, cyclically shifted.
+
+    Returns
+    -------
+    ChainAlignment
+        ``compose_pose(curve_from_srv(q[i]), pose(i))`` equals ``curves[i]`` to rounding error.
+
+    Raises
+    ------
+    TooFewPointsError
+        No outlines.
+    InvalidInputError, DegenerateShapeError
+        A bad outline (the message names its index).
+    """
+    n_samples = check_n_samples(n_samples)
+    if len(outlines) == 0:
+        raise TooFewPointsError("align_chain needs at least one keyframe outline, got none")
+    polys = [prepare_outline(xy, f"outline {i}") for i, xy in enumerate(outlines)]
+    n = len(polys)
+    q = np.empty((n, n_samples, 2))
+    params = np.empty((n, n_samples))
+    thetas = np.zeros(n)
+    values = np.ones(n)
+    params[0] = np.arange(n_samples) / n_samples
+    q[0] = srv_of_outline(polys[0], n_samples)
+    for i in range(1, n):
+        al = align_outline(q[i - 1], polys[i], elastic=elastic, subsample=subsample)
+        q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
+    curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
+    angles = np.zeros(n)
+    for i in range(1, n):
+        angles[i] = _unwrap_next(angles[i - 1], -thetas[i])
+    return ChainAlignment(q=q, angles=angles, centroids=area_centroid(curves),
+                          log_lengths=np.log(polygon_length(curves)), params=params, curves=curves, values=values)
+
+
+__all__ = ["ChainAlignment", "Pose", "align_chain", "compose_pose", "outline_pose"]

@@ -1,0 +1,412 @@
+"""``ShapeSpace``: the elastic shape space of closed plane curves as a :class:`Manifold` (design note, s. 1-4, 6).
+
+Points of the manifold are SRV functions in the pre-shape space C (shape ``(n_samples, 2)``, unit L2 norm,
+closed), tangent vectors are arrays of the same shape in ``T_q C``, and the inner product is the L2 one,
+``<u, v> = (1/N) sum_k u_k . v_k`` (``inner_scale = 1/N``).
+
+What ``exp``, ``log`` and ``geodesic`` mean
+-------------------------------------------
+They work on *representatives in C* and never reparametrise or shift the starting point: the morph engine
+aligns the keyframes along the chain first (:func:`~shapes_core.shape_space.pose.align_chain`), and the points
+de Casteljau produces from them are close, aligned representatives.
+
+* ``realign=False``: exactly the Riemannian geometry of C. ``geodesic(p, q, t)`` is the path-straightened
+  geodesic of C from ``p`` to ``q``; ``log`` is its initial velocity (scaled to its length); ``exp`` is the
+  discrete geodesic shooting that inverts ``log``.
+* ``realign=True`` (default): a cheap rotation re-alignment, undone so that the result stays consistent. With
+  ``theta`` the rotation of ``q`` that minimises the discrete geodesic energy from ``p`` (optimised jointly with
+  the path), ``alpha`` the geodesic of C from ``p`` to ``R(theta) q``:
+
+  - ``geodesic(p, q, t) = R(-t theta) alpha(t)``: the end points are exactly ``p`` and ``q``; the shape moves
+    along the shape-space geodesic while the representative turns uniformly by ``-theta``;
+  - ``log(p, q) = Log^C_p(R(theta) q) - theta J p``: a horizontal part (orthogonal to the rotation orbit
+    ``J p``, exactly, by the optimality of ``theta``) plus a vertical rotation part; ``J`` is the +90 degree
+    rotation of every 2-vector;
+  - ``exp(p, v) = R(w) Exp^C_p(v - w J p)`` with ``w = <v, J p>``, the inverse of ``log`` for ``|w| < pi``
+    and ``|v|`` inside the injectivity radius;
+  - ``dist(p, q) = |log(p, q)| = sqrt(L^2 + theta^2)`` with ``L`` the length of ``alpha``; for aligned
+    representatives (``theta = 0``) it is the shape distance. :meth:`ShapeSpace.distance` always gives the shape
+    distance of two outlines.
+
+Warm starts
+-----------
+Consecutive animation frames need geodesics between nearby end points. Two ways to reuse the previous frame:
+
+* explicit: ``res = S.geodesic_result(p, q)`` returns the full :class:`GeodesicResult`; pass
+  ``init_path=res.path`` (and ``init_theta=res.theta``) to the next ``geodesic``/``log``/``dist``/
+  ``geodesic_result`` call with arrays of the same batch shape;
+* transparent, for code that only calls ``M.geodesic(P, Q, t)`` (de Casteljau): ::
+
+      cache = GeodesicCache()
+      for t in frame_times:
+          with S.warm_start(cache):
+              frame = curve(t)
+
+  Inside the ``with`` block the k-th path-straightening call is warm-started from the k-th call of the
+  previous block when the batch shapes agree and the end points are within ``cache.max_jump`` (L2); the
+  cache then stores the new paths. A ``ShapeSpace`` with an active cache must not be shared between threads.
+"""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..manifolds.base import Manifold
+from . import closed as _closed
+from .align import Alignment, align_outline, srv_of_outline
+from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_straightening
+from .srv import check_n_samples, curve_from_srv, inner, prepare_outline, quarter_turn, rotate
+
+
+class GeodesicCache:
+    """Converged paths of the previous frame, for :meth:`ShapeSpace.warm_start`.
+
+    Attributes
+    ----------
+    max_jump : float
+        A stored path is used only if both end points moved by less than this L2 distance.
+    hits, misses : int
+        How many path-straightening calls were / were not warm-started (diagnostics).
+    """
+
+    def __init__(self, max_jump=0.5):
+        self.max_jump = float(max_jump)
+        self._previous = []
+        self._current = []
+        self.hits = 0
+        self.misses = 0
+
+    def _begin(self):
+        if self._current:
+            self._previous = self._current
+        self._current = []
+
+    def _lookup(self, q0, end_unrotated):
+        """Stored (path, theta) for the next call if it fits, else (None, None)."""
+        slot = len(self._current)
+        if slot < len(self._previous):
+            path, theta, q1_old = self._previous[slot]
+            if path.shape[:-3] == q0.shape[:-2] and path.shape[-2:] == q0.shape[-2:]:
+                jump0 = np.sqrt(np.max(inner(path[..., 0, :, :] - q0, path[..., 0, :, :] - q0), initial=0.0))
+                jump1 = np.sqrt(np.max(inner(q1_old - end_unrotated, q1_old - end_unrotated), initial=0.0))
+                if jump0 < self.max_jump and jump1 < self.max_jump:
+                    self.hits += 1
+                    return path, theta
+        self.misses += 1
+        return None, None
+
+    def _store(self, result, q1):
+        self._current.append((result.path, result.theta, q1))
+
+    def clear(self):
+        """Forget every stored path."""
+        self._previous, self._current = [], []
+
+
+class ShapeSpace(Manifold):
+    """The elastic shape space of closed curves; points are SRV arrays of shape ``(n_samples, 2)`` in C.
+
+    Parameters
+    ----------
+    n_samples : int
+        Number N of samples of every curve (8 or more; 200 by default).
+    elastic : bool
+        Use elastic reparametrisation (dynamic programming) when aligning outlines: :meth:`distance`,
+        :meth:`geodesic_curves`, :meth:`align` and the pose chain. ``exp``/``log``/``geodesic`` never
+        reparametrise (see the module docstring).
+    realign : bool
+        Cheap rotation re-alignment in ``geodesic``/``log``/``exp``/``dist``, undone in the result (module
+        docstring). False gives the plain Riemannian geometry of the pre-shape space C.
+    n_path : int
+        Number of segments K of the discrete geodesics.
+    gtol : float
+        Convergence tolerance of path-straightening (largest L2 norm of a Palais gradient step).
+
+    Notes
+    -----
+    ``dim = 2 N - 3`` is the dimension of C (the unit sphere of R^{2N} minus the two closure conditions).
+    ``injectivity_radius`` is a conservative ``pi / 2``: the geodesic between two points of C whose L2 angle is
+    below that is unique in practice, and ``exp``/``log`` are inverse there.
+    """
+
+    injectivity_radius = np.pi / 2
+    atol = 1e-8
+
+    def __init__(self, n_samples=200, elastic=True, realign=True, n_path=N_PATH, gtol=1e-9):
+        self.n_samples = check_n_samples(n_samples)
+        self.elastic = bool(elastic)
+        self.realign = bool(realign)
+        if int(n_path) != n_path or n_path < 2:
+            raise InvalidInputError(f"n_path must be an integer >= 2, got {n_path!r}")
+        self.n_path = int(n_path)
+        self.gtol = float(gtol)
+        self.point_shape = (self.n_samples, 2)
+        self.dim = 2 * self.n_samples - 3
+        self.inner_scale = 1.0 / self.n_samples
+        self._cache = None
+
+    def __repr__(self):
+        return f"ShapeSpace(n_samples={self.n_samples}, elastic={self.elastic}, realign={self.realign})"
+
+    # ------------------------------------------------------------------ manifold primitives
+    def check_point(self, p):
+        """Raise :class:`NotOnManifoldError` unless every ``p`` (shape ``(..., N, 2)``) is in C (unit, closed)."""
+        err = _closed.closure_error(np.asarray(p, dtype=float))
+        if np.any(err > self.atol):
+            self._fail("SRV function", err)
+
+    def project_tangent(self, p, v):
+        """L2-orthogonal projection of ``v`` onto ``T_p C`` (removes the components along p and the closure normals).
+
+        Parameters
+        ----------
+        p : ndarray of shape (..., N, 2)
+        v : ndarray of shape (..., N, 2)
+
+        Returns
+        -------
+        ndarray of shape broadcast(p, v).shape
+        """
+        return _closed.project_tangent(np.asarray(p, dtype=float), np.asarray(v, dtype=float))
+
+    def project(self, q):
+        """Closest point of C (Newton projection): shape ``(..., N, 2)``; raises ``ConvergenceError``."""
+        return _closed.project_to_closed(np.array(q, dtype=float))
+
+    def geodesic_result(self, p, q, init_path=None, init_theta=None):
+        """One batched path-straightening from ``p`` to ``q`` (base point first), with all its diagnostics.
+
+        Parameters
+        ----------
+        p, q : ndarray of shape (*B, N, 2)
+            Points of C; batch axes broadcast.
+        init_path : ndarray of shape (*B, K + 1, N, 2), optional
+            Warm start (``result.path`` of a previous call with nearby end points).
+        init_theta : ndarray of shape B, optional
+            Initial rotation of ``q`` (``result.theta`` of that call); only with ``realign``.
+
+        Returns
+        -------
+        GeodesicResult
+            ``path[..., K, :, :] = rotate(q, theta)``; ``theta = 0`` unless ``realign``.
+        """
+        p = self.as_points(p, "p")
+        q = self.as_points(q, "q")
+        p, q = np.broadcast_arrays(p, q)
+        warm_theta = init_theta
+        cache = self._cache
+        if init_path is None and cache is not None:
+            init_path, warm_theta = cache._lookup(p, q)
+        res = path_straightening(p, q, n_path=self.n_path, init_path=init_path, optimize_rotation=self.realign,
+                                 theta=warm_theta if self.realign else None, gtol=self.gtol)
+        if cache is not None:
+            cache._store(res, q)
+        return res
+
+    def log(self, p, q, init_path=None, init_theta=None):
+        """``Log_p(q)``: base point first; shapes ``(*B, N, 2)`` broadcast. See the module docstring.
+
+        Returns
+        -------
+        ndarray of shape (*B, N, 2)
+            With ``realign``: ``Log^C_p(R(theta) q) - theta J p`` (horizontal part plus rotation part);
+            otherwise the initial velocity of the C-geodesic, of norm equal to its length.
+        """
+        res = self.geodesic_result(p, q, init_path, init_theta)
+        v = res.log()
+        if self.realign:
+            p = np.broadcast_to(np.asarray(p, dtype=float), v.shape)
+            v = v - res.theta[..., None, None] * quarter_turn(p)
+        return v
+
+    def exp(self, p, v):
+        """``Exp_p(v)`` by discrete geodesic shooting: base point first; shapes ``(*B, N, 2)`` broadcast.
+
+        With ``realign``: ``R(w) Exp^C_p(v_h)`` with ``w = <v, J p>`` and ``v_h = v - w J p`` (module docstring).
+        ``v`` is projected onto ``T_p C`` first.
+        """
+        p = self.as_points(p, "p")
+        v = np.asarray(v, dtype=float)
+        p, v = np.broadcast_arrays(p, v)
+        v = _closed.project_tangent(p, v)
+        if self.realign:
+            jp = quarter_turn(p)
+            w = inner(v, jp)
+            end = exp_shoot(p, v - w[..., None, None] * jp, self.n_path)[..., -1, :, :]
+            return rotate(end, w)
+        return exp_shoot(p, v, self.n_path)[..., -1, :, :]
+
+    def dist(self, p, q, init_path=None, init_theta=None):
+        """``|Log_p(q)|``: the length of the C-geodesic, combined with the re-alignment angle (module docstring)."""
+        res = self.geodesic_result(p, q, init_path, init_theta)
+        return np.sqrt(res.length ** 2 + res.theta ** 2)
+
+    def geodesic(self, p, q, t, init_path=None, init_theta=None):
+        """Point at ``t`` on the geodesic from ``p`` (``t = 0``) to ``q`` (``t = 1``); one batched computation.
+
+        Parameters
+        ----------
+        p, q : ndarray of shape (*B, N, 2)
+            End points in C (batch axes broadcast).
+        t : float or ndarray broadcasting with B
+            E.g. ``p, q`` of shape ``(B, N, 2)`` and ``t`` of shape ``(B,)``: B geodesics in ONE
+            path-straightening, each evaluated at its own t; or ``p, q`` of shape ``(N, 2)`` and ``t`` of shape
+            ``(T,)``: one geodesic at T parameters. Values outside [0, 1] extrapolate with ``exp``.
+        init_path, init_theta : optional
+            Warm start, as in :meth:`geodesic_result`.
+
+        Returns
+        -------
+        ndarray of shape (*broadcast(B, t.shape), N, 2)
+        """
+        t = np.asarray(t, dtype=float)
+        if not np.all(np.isfinite(t)):
+            raise InvalidInputError("t contains NaN or infinite values")
+        p, q = np.broadcast_arrays(np.asarray(p, dtype=float), np.asarray(q, dtype=float))
+        # batch axes along which p and q are broadcast views (stride 0, e.g. np.broadcast_to over times in
+        # de Casteljau's first level) hold one pair: compute that geodesic once
+        keep = tuple(slice(0, 1) if p.strides[ax] == 0 and q.strides[ax] == 0 else slice(None)
+                     for ax in range(p.ndim - 2))
+        p, q = p[keep], q[keep]
+        res = self.geodesic_result(p, q, init_path, init_theta)
+        out = evaluate_path(res.path, t)
+        shape = out.shape[:-2]
+        tb = np.broadcast_to(t, shape)
+        if self.realign:
+            out = rotate(out, -tb * np.broadcast_to(res.theta, shape))
+        outside = (tb < 0.0) | (tb > 1.0)
+        if np.any(outside):
+            v = res.log()
+            if self.realign:
+                v = v - res.theta[..., None, None] * quarter_turn(p)
+            pb = np.broadcast_to(p, out.shape)[outside]
+            vb = np.broadcast_to(v, out.shape)[outside]
+            out[outside] = self.exp(pb, tb[outside][:, None, None] * vb)
+        return out
+
+    @contextmanager
+    def warm_start(self, cache):
+        """Warm-start every path-straightening inside the block from ``cache`` (see :class:`GeodesicCache`)."""
+        if not isinstance(cache, GeodesicCache):
+            raise InvalidInputError(f"cache must be a GeodesicCache, got {type(cache).__name__}")
+        previous = self._cache
+        cache._begin()
+        self._cache = cache
+        try:
+            yield cache
+        finally:
+            self._cache = previous
+
+    # ------------------------------------------------------------------ outlines
+    def from_curve(self, xy):
+        """SRV in C of an outline: resampled to N points by arc length, counter-clockwise, unit length.
+
+        Parameters
+        ----------
+        xy : array_like of shape (M, 2)
+            Closed outline, any point count (>= 8 distinct), position, size, orientation and start point.
+
+        Returns
+        -------
+        ndarray of shape (N, 2)
+        """
+        return srv_of_outline(prepare_outline(xy, "xy"), self.n_samples)
+
+    def to_curve(self, q):
+        """Unit-length closed polygon of SRV ``q`` (shape ``(..., N, 2)``), area centroid at the origin.
+
+        Exact inverse of :meth:`from_curve` up to translation and scale: ``beta_{k+1} = beta_k + q_k |q_k| / N``.
+        """
+        q = np.asarray(q, dtype=float)
+        if q.shape[-2:] != self.point_shape:
+            raise InvalidInputError(f"q must have shape (..., {self.n_samples}, 2), got shape {q.shape}")
+        if not np.all(np.isfinite(q)):
+            raise InvalidInputError("q contains NaN or infinite values")
+        return curve_from_srv(q)
+
+    def align(self, q_ref, xy, elastic=None):
+        """Align an outline to a reference SRV (rotation, start point, optional elastic reparametrisation).
+
+        Parameters
+        ----------
+        q_ref : ndarray of shape (N, 2)
+            Reference point of C.
+        xy : array_like of shape (M, 2)
+            The outline to align.
+        elastic : bool, optional
+            Override the space's ``elastic`` setting.
+
+        Returns
+        -------
+        Alignment
+            ``alignment.q`` is the aligned representative in C.
+        """
+        q_ref = self.as_points(q_ref, "q_ref")
+        if q_ref.ndim != 2:
+            raise InvalidInputError(f"q_ref must be one point of shape {self.point_shape}, got {q_ref.shape}")
+        return align_outline(q_ref, prepare_outline(xy, "xy"), self.elastic if elastic is None else elastic)
+
+    def shape_geodesic(self, xy_a, xy_b, elastic=None):
+        """Geodesic in shape space between two outlines: align ``xy_b`` to ``xy_a``, then path-straighten.
+
+        Returns
+        -------
+        result : GeodesicResult
+            The path in C from ``from_curve(xy_a)`` to the aligned representative of ``xy_b``, with the
+            rotation jointly refined on the discrete energy; ``result.length`` is the shape distance.
+        alignment : Alignment
+            How ``xy_b`` was aligned (before the refinement of the rotation by ``result.theta``).
+        """
+        q0 = self.from_curve(xy_a)
+        al = self.align(q0, xy_b, elastic)
+        res = path_straightening(q0, al.q, n_path=self.n_path, optimize_rotation=True, theta=0.0, gtol=self.gtol)
+        return res, al
+
+    def distance(self, xy_a, xy_b, elastic=None):
+        """Elastic shape distance between two outlines (any point counts, poses and start points).
+
+        The distance is invariant to translation, scale, rotation and start point (and, with ``elastic``, to
+        reparametrisation), and symmetric: it is the smaller of the geodesic lengths computed with either
+        outline as the reference (the alignment of the other one is a discrete search, so the two differ by a
+        discretisation error).
+
+        Parameters
+        ----------
+        xy_a, xy_b : array_like of shape (M, 2) and (M', 2)
+        elastic : bool, optional
+            Override the space's ``elastic`` setting.
+
+        Returns
+        -------
+        float
+            Geodesic length in C between optimally aligned representatives (at most pi).
+        """
+        d_ab = self.shape_geodesic(xy_a, xy_b, elastic)[0].length
+        d_ba = self.shape_geodesic(xy_b, xy_a, elastic)[0].length
+        return float(min(d_ab, d_ba))
+
+    def geodesic_curves(self, xy_a, xy_b, n_steps=10, elastic=None):
+        """Outlines along the shape-space geodesic from ``xy_a`` to ``xy_b``.
+
+        Parameters
+        ----------
+        xy_a, xy_b : array_like of shape (M, 2) and (M', 2)
+        n_steps : int
+            Number of outlines, at ``t = linspace(0, 1, n_steps)`` (2 or more).
+
+        Returns
+        -------
+        ndarray of shape (n_steps, N, 2)
+            Unit-length curves with their area centroid at the origin, in the frame of ``xy_a`` (the first is
+            ``xy_a`` resampled and normalised, the last is ``xy_b`` aligned to it).
+        """
+        if int(n_steps) != n_steps or n_steps < 2:
+            raise InvalidInputError(f"n_steps must be an integer >= 2, got {n_steps!r}")
+        res, _ = self.shape_geodesic(xy_a, xy_b, elastic)
+        return curve_from_srv(evaluate_path(res.path, np.linspace(0.0, 1.0, int(n_steps))))
+
+
+__all__ = ["Alignment", "GeodesicCache", "GeodesicResult", "ShapeSpace"]

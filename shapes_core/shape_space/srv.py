@@ -1,0 +1,229 @@
+"""Closed polygons and their square-root velocity (SRV) functions, edge form (design note, section 1).
+
+A closed polygon ``beta`` of shape ``(N, 2)`` has edges ``e_k = beta_{k+1} - beta_k`` (indices mod N). Its SRV is
+``q_k = N e_k / sqrt(|N e_k|)``, so that with the L2 inner product ``<u, v> = (1/N) sum_k u_k . v_k``
+
+* ``<q, q>`` is the length of the polygon,
+* ``(1/N) sum_k q_k |q_k| = sum_k e_k = 0`` for a closed polygon,
+* the inverse ``beta_{k+1} = beta_k + q_k |q_k| / N`` is exact.
+
+Orientation: "counter-clockwise" means a positive signed (shoelace) area in the coordinates given, i.e. with
+the y axis pointing up. Outlines in image coordinates (y down) that look counter-clockwise on screen therefore
+come out clockwise-on-screen; the choice only has to be the same for every keyframe.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DegenerateShapeError, InvalidInputError
+
+#: fewest distinct vertices an outline must have
+MIN_DISTINCT_POINTS = 8
+#: an outline whose area is below this fraction of its squared length is treated as having zero area
+MIN_AREA_RATIO = 1e-8
+#: fraction of vertices that may coincide with another, non-adjacent vertex (pinch points of traced contours)
+MAX_REVISITED_FRACTION = 0.25
+
+
+# ------------------------------------------------------------------ small geometric helpers (batched)
+def inner(u, v):
+    """L2 inner product ``(1/N) sum_k u_k . v_k`` of arrays of shape ``(..., N, 2)``; returns shape ``(...)``."""
+    return np.einsum("...ki,...ki->...", u, v) / u.shape[-2]
+
+
+def norm(u):
+    """L2 norm ``sqrt(<u, u>)`` of arrays of shape ``(..., N, 2)``; returns shape ``(...)``."""
+    return np.sqrt(np.maximum(inner(u, u), 0.0))
+
+
+def rotate(x, theta):
+    """Rotate the 2-vectors of ``x`` (shape ``(..., N, 2)``) counter-clockwise by ``theta`` (shape ``(...)``)."""
+    theta = np.asarray(theta, dtype=float)
+    c = np.cos(theta)[..., None]
+    s = np.sin(theta)[..., None]
+    out = np.empty(np.broadcast_shapes(x.shape, theta.shape + (1, 2)))
+    out[..., 0] = c * x[..., 0] - s * x[..., 1]
+    out[..., 1] = s * x[..., 0] + c * x[..., 1]
+    return out
+
+
+def quarter_turn(x):
+    """``J x``: rotate every 2-vector of ``x`` (shape ``(..., 2)``) by +90 degrees."""
+    return np.stack([-x[..., 1], x[..., 0]], axis=-1)
+
+
+def signed_area(beta):
+    """Signed (shoelace) area of closed polygons ``beta`` of shape ``(..., N, 2)``; positive when counter-clockwise."""
+    nxt = np.roll(beta, -1, axis=-2)
+    return 0.5 * np.sum(beta[..., 0] * nxt[..., 1] - nxt[..., 0] * beta[..., 1], axis=-1)
+
+
+def area_centroid(beta):
+    """Area centroid of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(..., 2)``.
+
+    Computed relative to the vertex mean, which keeps it accurate for outlines far from the origin.
+    """
+    mean = beta.mean(axis=-2, keepdims=True)
+    b = beta - mean
+    nxt = np.roll(b, -1, axis=-2)
+    cross = b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1]
+    area = 0.5 * cross.sum(axis=-1)
+    c = np.einsum("...k,...ki->...i", cross, b + nxt) / (6.0 * area[..., None])
+    return c + mean[..., 0, :]
+
+
+def polygon_length(beta):
+    """Perimeter of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(...)``."""
+    return np.linalg.norm(np.roll(beta, -1, axis=-2) - beta, axis=-1).sum(axis=-1)
+
+
+# ------------------------------------------------------------------ outlines
+def prepare_outline(xy, name="outline"):
+    """Validate an outline and return it as a counter-clockwise closed polygon.
+
+    Parameters
+    ----------
+    xy : array_like of shape (M, 2)
+        Vertices of a closed outline, in order, either orientation; the closing vertex may be repeated.
+    name : str
+        Name of the argument, for error messages.
+
+    Returns
+    -------
+    poly : ndarray of shape (M', 2)
+        The vertices with consecutive duplicates (and a repeated closing vertex) removed, counter-clockwise
+        (positive shoelace area), starting at the first vertex of ``xy``.
+
+    Raises
+    ------
+    InvalidInputError
+        ``xy`` is not an (M, 2) array of finite numbers.
+    DegenerateShapeError
+        Fewer than 8 distinct points, an outline that retraces itself (many repeated vertices), or zero area.
+    """
+    try:
+        xy = np.asarray(xy, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{name} must be an array of shape (M, 2) of numbers: {exc}") from None
+    if xy.ndim != 2 or xy.shape[1] != 2:
+        raise InvalidInputError(f"{name} must have shape (M, 2), got shape {xy.shape}")
+    if not np.all(np.isfinite(xy)):
+        raise InvalidInputError(f"{name} contains NaN or infinite coordinates")
+    n_distinct = len(np.unique(xy, axis=0))
+    if n_distinct < MIN_DISTINCT_POINTS:
+        raise DegenerateShapeError(
+            f"{name} has {n_distinct} distinct points; a shape needs at least {MIN_DISTINCT_POINTS}")
+    keep = np.any(xy != np.roll(xy, -1, axis=0), axis=1)        # drop a vertex equal to the next (cyclic)
+    poly = xy[keep]
+    revisited = len(poly) - n_distinct
+    if revisited > MAX_REVISITED_FRACTION * len(poly):
+        raise DegenerateShapeError(
+            f"{name} is self-overlapping: {revisited} of its {len(poly)} vertices repeat earlier ones "
+            "(an outline traced more than once?)")
+    length = polygon_length(poly)
+    area = signed_area(poly - poly.mean(axis=0))
+    if abs(area) < MIN_AREA_RATIO * length ** 2:
+        raise DegenerateShapeError(
+            f"{name} has zero area (area {area:.3g} for length {length:.3g}); it must enclose a region")
+    if area < 0:
+        poly = np.roll(poly[::-1], 1, axis=0)                    # reverse, keep the first vertex first
+    return poly
+
+
+def sample_closed(poly, u):
+    """Points of a closed polygon at arc-length fractions ``u``.
+
+    Parameters
+    ----------
+    poly : ndarray of shape (M, 2)
+        Closed polygon (the edge from the last vertex back to the first is implied), trusted.
+    u : ndarray of shape (...)
+        Arc-length fractions; ``u = 0`` is ``poly[0]``, ``u = 1`` is ``poly[0]`` again, taken modulo 1.
+
+    Returns
+    -------
+    ndarray of shape (..., 2)
+        The points, by linear interpolation along the edges.
+    """
+    closed = np.vstack([poly, poly[:1]])
+    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    target = np.mod(u, 1.0) * s[-1]
+    idx = np.clip(np.searchsorted(s, target, side="right") - 1, 0, len(seg) - 1)
+    # zero-length edges never get picked as idx by searchsorted(side="right"), except a trailing one
+    frac = np.where(seg[idx] > 0, (target - s[idx]) / np.where(seg[idx] > 0, seg[idx], 1.0), 0.0)
+    return closed[idx] + frac[..., None] * (closed[idx + 1] - closed[idx])
+
+
+def resample_closed(xy, n_samples=200, name="outline"):
+    """Resample a closed outline to ``n_samples`` points uniformly spaced by arc length, counter-clockwise.
+
+    Parameters
+    ----------
+    xy : array_like of shape (M, 2)
+        Vertices of a closed outline (validated by :func:`prepare_outline`).
+    n_samples : int
+        Number of output vertices N.
+    name : str
+        Name of the argument, for error messages.
+
+    Returns
+    -------
+    ndarray of shape (N, 2)
+        Vertex ``k`` lies at arc-length fraction ``k / N`` from the first vertex of ``xy``.
+    """
+    n_samples = check_n_samples(n_samples)
+    poly = prepare_outline(xy, name)
+    return sample_closed(poly, np.arange(n_samples) / n_samples)
+
+
+def check_n_samples(n_samples):
+    """Return ``n_samples`` as an int after checking ``8 <= n_samples``; raise :class:`InvalidInputError`."""
+    if isinstance(n_samples, bool) or int(n_samples) != n_samples or int(n_samples) < MIN_DISTINCT_POINTS:
+        raise InvalidInputError(f"n_samples must be an integer >= {MIN_DISTINCT_POINTS}, got {n_samples!r}")
+    return int(n_samples)
+
+
+# ------------------------------------------------------------------ SRV transform
+def srv_from_curve(beta):
+    """Edge-form SRV of closed polygons (design note, section 1).
+
+    Parameters
+    ----------
+    beta : ndarray of shape (..., N, 2)
+        Closed polygons (the edge from vertex N-1 back to vertex 0 is the last edge).
+
+    Returns
+    -------
+    q : ndarray of shape (..., N, 2)
+        ``q_k = beta'_k / sqrt(|beta'_k|)`` with ``beta'_k = N (beta_{k+1} - beta_k)``; zero for zero-length edges.
+    """
+    n = beta.shape[-2]
+    d = n * (np.roll(beta, -1, axis=-2) - beta)
+    speed = np.linalg.norm(d, axis=-1, keepdims=True)
+    return d / np.sqrt(np.where(speed > 0, speed, 1.0))
+
+
+def curve_from_srv(q, closed=True):
+    """Exact inverse of :func:`srv_from_curve`, up to translation.
+
+    Parameters
+    ----------
+    q : ndarray of shape (..., N, 2)
+        SRV functions.
+    closed : bool
+        If True, translate each polygon so that its area centroid is at the origin (needs a nonzero area);
+        if False, start it at the origin (vertex 0 = (0, 0)).
+
+    Returns
+    -------
+    beta : ndarray of shape (..., N, 2)
+        ``beta_0 = 0`` (before centring) and ``beta_{k+1} = beta_k + q_k |q_k| / N``.
+    """
+    n = q.shape[-2]
+    steps = q * np.linalg.norm(q, axis=-1, keepdims=True) / n
+    beta = np.concatenate([np.zeros_like(steps[..., :1, :]), np.cumsum(steps[..., :-1, :], axis=-2)], axis=-2)
+    if closed:
+        beta = beta - area_centroid(beta)[..., None, :]
+    return beta

@@ -1,0 +1,58 @@
+import numpy as np
+import pytest
+
+from shapes_core.errors import ConvergenceError
+from shapes_core.shape_space.closed import (
+    closure_error, closure_normals, closure_residual, project_tangent, project_to_closed,
+)
+from shapes_core.shape_space.srv import inner, norm, resample_closed, srv_from_curve
+from tests.shape_space.curves import blob, star
+
+
+@pytest.fixture
+def q():
+    return srv_from_curve(resample_closed(star(n=500), 100))
+
+
+def test_projection_closes_exactly_and_has_unit_length(q):
+    rng = np.random.default_rng(0)
+    noisy = q + 0.3 * rng.normal(size=(5,) + q.shape)        # far from closed
+    assert np.all(np.linalg.norm(closure_residual(noisy / norm(noisy)[:, None, None]), axis=-1) > 1e-3)
+    p = project_to_closed(noisy)
+    np.testing.assert_allclose(inner(p, p), 1.0, atol=1e-14)
+    assert np.all(np.linalg.norm(closure_residual(p), axis=-1) < 1e-11)
+    np.testing.assert_allclose(project_to_closed(p), p, atol=1e-15)
+
+
+def test_projection_with_zero_length_edges_has_no_nan(q):
+    q = q.copy()
+    q[10:20] = 0.0
+    p = project_to_closed(q)
+    assert np.all(np.isfinite(p))
+    assert closure_error(p) < 1e-11
+
+
+def test_unclosable_curve_raises_instead_of_returning_it():
+    straight = np.tile([1.0, 0.0], (50, 1))                  # every edge points the same way
+    with pytest.raises(ConvergenceError, match="did not converge.*closure residual"):
+        project_to_closed(straight)
+
+
+def test_too_few_iterations_raises(q):
+    rng = np.random.default_rng(1)
+    with pytest.raises(ConvergenceError, match="after 1 Newton iterations"):
+        project_to_closed(q + 0.5 * rng.normal(size=q.shape), max_iter=1)
+
+
+def test_tangent_projection_is_orthogonal_to_the_normal_space():
+    rng = np.random.default_rng(2)
+    p = project_to_closed(srv_from_curve(resample_closed(blob(3), 80)))
+    v = rng.normal(size=(4,) + p.shape)
+    vt = project_tangent(p, v)
+    np.testing.assert_allclose(inner(vt, p), 0.0, atol=1e-14)
+    np.testing.assert_allclose(inner(vt[:, None], closure_normals(p)), 0.0, atol=1e-13)
+    np.testing.assert_allclose(project_tangent(p, vt), vt, atol=1e-14)
+    # a tangent vector moves along C to second order
+    eps = 1e-5
+    moved = (p + eps * vt[0]) / norm(p + eps * vt[0])
+    assert np.linalg.norm(closure_residual(moved)) < 10 * eps ** 2
