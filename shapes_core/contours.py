@@ -31,7 +31,6 @@ from __future__ import annotations
 import io
 import json
 import os
-import tempfile
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,6 +42,7 @@ from scipy import ndimage
 from skimage.filters import threshold_otsu
 from skimage.measure import find_contours
 
+from shapes_core.atomic import write_bytes_atomic
 from shapes_core.errors import ContourError, ExportError
 
 __all__ = ["ContourInfo", "extract_contour", "load_image", "save_contour", "SUPPORTED_OUTPUTS"]
@@ -552,18 +552,8 @@ def _png_overlay(pts: np.ndarray, img: np.ndarray | None, size: tuple[int, int])
 
 
 def _atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and ``os.replace``."""
-    tmp = None
+    """Write ``data`` to ``path`` atomically (see :mod:`shapes_core.atomic`); OSError becomes ExportError."""
     try:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-        tmp = None
+        write_bytes_atomic(path, data)
     except OSError as exc:
         raise ExportError(f"could not write {path}: {exc.strerror or exc}") from None
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)

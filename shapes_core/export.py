@@ -1,10 +1,11 @@
 """Morph outlines -> files: PNG sequence, GIF, MP4, SVG, JSON / NPZ outlines.
 
-Every writer is **atomic**: it writes a temporary file (or folder) next to the target, named
-``.<target name>.<random>.part...``, and moves it into place with :func:`os.replace` only when everything
-succeeded. On any error, or when ``should_stop()`` asks to cancel (:class:`~shapes_core.errors.Cancelled`),
-the temporary is removed, nothing partial is left and an existing target is untouched. Operating-system and
-codec failures become :class:`~shapes_core.errors.ExportError` with a message naming the path.
+Every writer is **atomic** (through :mod:`shapes_core.atomic`): it writes a temporary file (or folder) next
+to the target, named ``.<target name>.<random>.part...``, and moves it into place with :func:`os.replace` only
+when everything succeeded. On any error, or when ``should_stop()`` asks to cancel
+(:class:`~shapes_core.errors.Cancelled`), the temporary is removed, nothing partial is left and an existing
+target is untouched. Operating-system and codec failures become :class:`~shapes_core.errors.ExportError` with a
+message naming the path.
 
 Frames play at a constant ``fps``; frame ``k`` is shown from ``k / fps`` to ``(k + 1) / fps``, so ``F``
 frames last ``F / fps`` seconds in every format.
@@ -23,10 +24,6 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import json
-import os
-import re
-import secrets
-import shutil
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -35,6 +32,7 @@ import cv2
 import numpy as np
 from PIL import Image
 
+from .atomic import atomic_dir, atomic_file
 from .errors import Cancelled, ExportError, InvalidInputError, ShapeMorphError
 from .render import RenderStyle, color_to_hex, iter_frames, validate_outlines, validate_size
 
@@ -85,107 +83,38 @@ def _scaled(progress: ProgressFn, lo: float, hi: float) -> ProgressFn:
     return lambda f: progress(lo + (hi - lo) * f)
 
 
-def _tmp_name(path: Path, suffix: str = "") -> Path:
-    return path.parent / f".{path.name}.{secrets.token_hex(4)}.part{suffix}"
-
-
 def _fail(path: Path, exc: BaseException) -> ExportError:
     reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
     return ExportError(f"cannot write {path}: {reason}")
 
 
-def _remove(p: Path) -> None:
-    with contextlib.suppress(OSError):
-        if p.is_dir() and not p.is_symlink():
-            shutil.rmtree(p)
-        else:
-            p.unlink()
-
-
 @contextlib.contextmanager
 def _atomic_file(path: Path, should_stop: StopFn = None) -> Iterator[Path]:
-    """Yield a temporary file path next to ``path``; move it onto ``path`` when the block succeeds.
+    """:func:`shapes_core.atomic.atomic_file`, with ``OSError`` and ``cv2.error`` as :class:`ExportError`.
 
-    The temporary keeps the target's suffix (OpenCV picks the container from it). ``should_stop`` is polled
-    once more before the commit. On any exception the temporary is removed; ``OSError`` and ``cv2.error``
-    become :class:`ExportError` naming ``path``.
+    The temporary keeps the target's suffix (OpenCV picks the container from it); ``should_stop`` is polled
+    once more before the commit.
     """
-    path = Path(path)
-    if path.is_dir():
-        raise ExportError(f"cannot write {path}: it is a folder")
-    tmp = _tmp_name(path, path.suffix)
     try:
-        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # the umask applies, as for any file
-        os.close(fd)
-    except OSError as exc:
-        raise _fail(path, exc) from exc
-    try:
-        yield tmp
-        _check_stop(should_stop)
-        os.replace(tmp, path)
-    except BaseException as exc:
-        _remove(tmp)
-        if isinstance(exc, (OSError, cv2.error)):
-            raise _fail(path, exc) from exc
-        raise
+        with atomic_file(path, should_stop=should_stop) as tmp:
+            yield tmp
+    except (OSError, cv2.error) as exc:
+        raise _fail(Path(path), exc) from exc
 
 
 @contextlib.contextmanager
 def _atomic_dir(path: Path, pattern: str, should_stop: StopFn = None) -> Iterator[Path]:
-    """Yield a temporary folder; its files become the contents of the folder ``path`` on success.
+    """:func:`shapes_core.atomic.atomic_dir` replacing the files matching ``pattern``, errors as ExportError.
 
     A new ``path`` is created by renaming the temporary folder. When ``path`` is an existing folder, its
     files whose names match ``pattern`` (frames of an earlier export) are swapped for the new ones; other
     files are left alone, and the old frames are restored if the swap fails.
     """
-    path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise ExportError(f"cannot write {path}: it exists and is not a folder")
-    existing = path.is_dir()
-    tmp = _tmp_name(path / "frames") if existing else _tmp_name(path)
     try:
-        os.mkdir(tmp)
-    except OSError as exc:
-        raise _fail(path, exc) from exc
-    try:
-        yield tmp
-        _check_stop(should_stop)
-        if existing:
-            _swap_files(tmp, path, re.compile(pattern))
-            os.rmdir(tmp)
-        else:
-            os.rename(tmp, path)
-    except BaseException as exc:
-        _remove(tmp)
-        if isinstance(exc, (OSError, cv2.error)):
-            raise _fail(path, exc) from exc
-        raise
-
-
-def _swap_files(src: Path, dst: Path, pattern: re.Pattern) -> None:
-    """Move every file of ``src`` into ``dst``, replacing ``dst``'s files that match ``pattern``."""
-    backup = _tmp_name(dst / "old")
-    os.mkdir(backup)
-    old = [p for p in dst.iterdir() if p.is_file() and pattern.fullmatch(p.name)]
-    moved_old: list[Path] = []
-    moved_new: list[Path] = []
-    try:
-        for p in old:
-            os.rename(p, backup / p.name)
-            moved_old.append(p)
-        for p in sorted(src.iterdir()):
-            os.rename(p, dst / p.name)
-            moved_new.append(dst / p.name)
-    except BaseException:
-        for p in moved_new:
-            with contextlib.suppress(OSError):
-                os.rename(p, src / p.name)
-        for p in moved_old:
-            with contextlib.suppress(OSError):
-                os.rename(backup / p.name, p)
-        _remove(backup)
-        raise
-    _remove(backup)
+        with atomic_dir(path, replace=pattern, should_stop=should_stop) as tmp:
+            yield tmp
+    except (OSError, cv2.error) as exc:
+        raise _fail(Path(path), exc) from exc
 
 
 def _frame_names(count: int, ext: str) -> list[str]:
