@@ -24,7 +24,7 @@ de Casteljau produces from them are close, aligned representatives.
     rotation of every 2-vector;
   - ``exp(p, v) = R(w) Exp^C_p(v - w J p)`` with ``w = <v, J p>``, the inverse of ``log`` for ``|w| < pi``
     and ``|v|`` inside the injectivity radius;
-  - ``dist(p, q) = |log(p, q)| = sqrt(L^2 + theta^2)`` with ``L`` the length of ``alpha``; for aligned
+  - ``dist(p, q) = |log(p, q)| (= sqrt(L^2 + theta^2))`` with ``L`` the length of ``alpha``; for aligned
     representatives (``theta = 0``) it is the shape distance. :meth:`ShapeSpace.distance` always gives the shape
     distance of two outlines.
 
@@ -240,9 +240,12 @@ class ShapeSpace(Manifold):
         return exp_shoot(p, v, self.n_path)[..., -1, :, :]
 
     def dist(self, p, q, init_path=None, init_theta=None):
-        """``|Log_p(q)|``: the length of the C-geodesic, combined with the re-alignment angle (module docstring)."""
-        res = self.geodesic_result(p, q, init_path, init_theta)
-        return np.sqrt(res.length ** 2 + res.theta ** 2)
+        """``|Log_p(q)|``: the length of the C-geodesic, combined with the re-alignment angle (module docstring).
+
+        With ``realign`` this is ``sqrt(L^2 + theta^2)`` up to the convergence tolerance (the two parts of the
+        Log are orthogonal at the optimal ``theta``).
+        """
+        return self.norm(p, self.log(p, q, init_path, init_theta))
 
     def geodesic(self, p, q, t, init_path=None, init_theta=None):
         """Point at ``t`` on the geodesic from ``p`` (``t = 0``) to ``q`` (``t = 1``); one batched computation.

@@ -1,0 +1,193 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from shapes_core.errors import DegenerateShapeError, InvalidInputError, NotOnManifoldError
+from shapes_core.manifolds import Manifold
+from shapes_core.shape_space import GeodesicCache, ShapeSpace
+from shapes_core.shape_space.closed import closure_residual
+from shapes_core.shape_space.srv import inner, polygon_length, quarter_turn, resample_closed
+from tests.shape_space.curves import blob, ellipse, smooth_warp, star
+
+N = 100
+
+
+@pytest.fixture(scope="module")
+def space():
+    return ShapeSpace(N, elastic=False)
+
+
+@pytest.fixture(scope="module")
+def elastic():
+    return ShapeSpace(N, elastic=True)
+
+
+@pytest.fixture(scope="module")
+def points(elastic):
+    """Five nearby aligned representatives (a short chain of blobs)."""
+    base = elastic.from_curve(blob(1))
+    out = [base]
+    for s in range(2, 6):
+        out.append(elastic.align(out[-1], blob(1, amp=0.15 + 0.02 * s) * 0.5 + blob(s) * 0.5).q)
+    return np.stack(out)
+
+
+def test_is_a_manifold_with_the_l2_inner_product(space):
+    assert isinstance(space, Manifold)
+    assert space.point_shape == (N, 2) and space.inner_scale == 1.0 / N and space.dim == 2 * N - 3
+    q = space.from_curve(star())
+    space.check_point(q)
+    u = np.random.default_rng(0).normal(size=q.shape)
+    np.testing.assert_allclose(space.inner(q, u, u), inner(u, u), rtol=1e-14)
+
+
+def test_from_curve_and_to_curve(space):
+    xy = ellipse(n=333, rot=0.3, scale=5.0, shift=(10.0, 4.0))
+    q = space.from_curve(xy)
+    np.testing.assert_allclose(space.inner(q, q, q), 1.0, atol=1e-14)
+    assert np.linalg.norm(closure_residual(q)) < 1e-11
+    beta = space.to_curve(q)
+    np.testing.assert_allclose(polygon_length(beta), 1.0, rtol=1e-12)
+    ref = resample_closed(xy, N)
+    ref = (ref - ref.mean(0)) / polygon_length(ref)
+    np.testing.assert_allclose(beta - beta.mean(0), ref, atol=1e-12)
+
+
+@pytest.mark.parametrize("make", [lambda **k: star(k=3, amp=0.3, **k), lambda **k: blob(4, **k)])
+def test_distance_is_invariant_to_pose_start_point_and_sampling(space, elastic, make):
+    xy = make(n=3000)
+    moved = make(n=2711, rot=2.2, start=0.9, scale=13.0, shift=(40.0, -7.0))
+    other = blob(99, n=3000)
+    for s in (space, elastic):
+        far = s.distance(xy, other)
+        assert far > 0.05
+        assert s.distance(xy, moved) < 1e-3 * far
+    warped = make(n=3000, warp=smooth_warp)                    # a smooth reparametrisation of the same outline
+    assert elastic.distance(xy, warped) < 1e-3 * elastic.distance(xy, other)
+
+
+def test_elastic_distance_is_smaller_than_rigid(space, elastic):
+    a, b = star(k=3, amp=0.3), blob(5)
+    assert elastic.distance(a, b) < space.distance(a, b)
+
+
+@settings(max_examples=4, deadline=None)
+@given(seeds=st.lists(st.integers(0, 10_000), min_size=3, max_size=3, unique=True))
+def test_distance_is_symmetric_and_satisfies_the_triangle_inequality(seeds):
+    s = ShapeSpace(64, elastic=True)
+    a, b, c = (blob(x, n=800) for x in seeds)
+    dab, dbc, dac = s.distance(a, b), s.distance(b, c), s.distance(a, c)
+    assert s.distance(b, a) == dab
+    assert dac <= dab + dbc + 1e-12
+    assert dab <= dac + dbc + 1e-12 and dbc <= dab + dac + 1e-12
+
+
+def test_geodesic_curves_are_closed_unit_length(elastic):
+    curves = elastic.geodesic_curves(star(), blob(3), n_steps=7)
+    assert curves.shape == (7, N, 2)
+    np.testing.assert_allclose(curves[0], elastic.to_curve(elastic.from_curve(star())), atol=1e-14)
+    # the closing edge (vertex N-1 back to vertex 0) closes the polygon: total length 1
+    np.testing.assert_allclose(polygon_length(curves), 1.0, rtol=1e-10)
+
+
+# ------------------------------------------------------------------ manifold semantics
+@pytest.mark.parametrize("realign", [True, False])
+def test_exp_log_inverse_and_dist(points, realign):
+    m = ShapeSpace(N, realign=realign)
+    p, q = points[:-1], points[1:]
+    q = np.stack([q[0], np.roll(q[1], 0, 0), q[2], q[3]])
+    if realign:
+        q = q.copy()
+        from shapes_core.shape_space.srv import rotate
+        q = rotate(q, np.array([0.2, -0.1, 0.0, 0.05]))           # representatives not aligned in rotation
+    v = m.log(p, q)
+    np.testing.assert_allclose(m.project_tangent(p, v), v, atol=1e-12)
+    np.testing.assert_allclose(m.exp(p, v), q, atol=1e-7)
+    np.testing.assert_allclose(m.dist(p, q), m.norm(p, v), rtol=1e-9)
+    np.testing.assert_allclose(m.dist(p, q), m.dist(q, p), rtol=1e-7)
+    w = 0.5 * v
+    np.testing.assert_allclose(m.log(p, m.exp(p, w)), w, atol=1e-8)
+    np.testing.assert_allclose(m.exp(p, np.zeros_like(p)), p, atol=1e-15)
+
+
+def test_log_horizontal_part_and_rotation_part(points):
+    m = ShapeSpace(N, realign=True)
+    from shapes_core.shape_space.srv import rotate
+    p, q = points[0], rotate(points[1], 0.4)
+    v = m.log(p, q)
+    jp = quarter_turn(p)
+    rot = m.inner(p, v, jp)
+    np.testing.assert_allclose(rot, -m.geodesic_result(p, q).theta, atol=1e-12)
+    assert abs(rot - 0.4) < 0.05                                    # log points to q: rotated by +0.4
+    horizontal = v - rot * jp
+    assert abs(m.inner(p, horizontal, jp)) < 1e-8 * m.norm(p, horizontal)
+    # for aligned representatives log itself is horizontal
+    v_al = m.log(points[0], points[1])
+    assert abs(m.inner(p, v_al, jp)) < 1e-3 * m.norm(p, v_al)
+
+
+def test_geodesic_endpoints_batched_equals_stacked_and_one_path_per_pair(points):
+    m = ShapeSpace(N)
+    p, q = points[:-1], points[1:]
+    t = np.array([0.0, 0.3, 0.7, 1.0])
+    g = m.geodesic(p, q, t)
+    assert g.shape == (4, N, 2)
+    np.testing.assert_allclose(g[0], p[0], atol=1e-15)
+    np.testing.assert_allclose(g[3], q[3], atol=1e-12)
+    for i in range(4):
+        np.testing.assert_allclose(m.geodesic(p[i], q[i], t[i]), g[i], atol=1e-12)
+    m.check_point(g)
+    # de Casteljau's first level: pairs broadcast over times -> the same values
+    ts = np.linspace(0, 1, 6)
+    pb = np.broadcast_to(p[:, None], (4, 6, N, 2))
+    qb = np.broadcast_to(q[:, None], (4, 6, N, 2))
+    full = m.geodesic(pb, qb, np.broadcast_to(ts, (4, 6)))
+    for i in range(4):
+        np.testing.assert_allclose(full[i], m.geodesic(p[i], q[i], ts), atol=1e-12)
+    # midpoint is equidistant (up to the discretisation of the path)
+    mid = m.geodesic(p[0], q[0], 0.5)
+    np.testing.assert_allclose(m.dist(p[0], mid), 0.5 * m.dist(p[0], q[0]), rtol=1e-4)
+
+
+def test_geodesic_extrapolates_slightly_outside(points):
+    m = ShapeSpace(N)
+    p, q = points[0], points[1]
+    g = m.geodesic(p, q, np.array([-1e-4, 0.0, 1e-4]))
+    np.testing.assert_allclose(g[1], p, atol=1e-15)
+    np.testing.assert_allclose(g[0] + g[2], 2 * p, atol=1e-6)
+
+
+def test_warm_start_cache_gives_the_same_geodesics(points):
+    m = ShapeSpace(N)
+    cache = GeodesicCache()
+    p, q = points[:-1], points[1:]
+    rng = np.random.default_rng(1)
+    frames = []
+    for f in range(3):
+        qf = m.exp(q, 0.003 * f * m.project_tangent(q, rng.normal(size=q.shape)))
+        with m.warm_start(cache):
+            frames.append((m.geodesic(p, qf, 0.5), m.geodesic(p, qf, 0.5, init_path=None)))
+        cold = ShapeSpace(N).geodesic(p, qf, 0.5)
+        np.testing.assert_allclose(frames[-1][0], cold, atol=1e-8)
+    assert cache.hits == 4 and cache.misses == 2
+
+
+# ------------------------------------------------------------------ bad input
+def test_bad_points_and_outlines_are_rejected(space):
+    q = space.from_curve(star())
+    with pytest.raises(NotOnManifoldError, match="not on"):
+        space.check_point(2 * q)
+    with pytest.raises(InvalidInputError, match="shape"):
+        space.log(q[:50], q[:50])
+    with pytest.raises(InvalidInputError, match="NaN"):
+        space.exp(np.full_like(q, np.nan), q)
+    with pytest.raises(DegenerateShapeError, match="distinct points"):
+        space.distance(star(n=7), star())
+    with pytest.raises(InvalidInputError, match="n_samples"):
+        ShapeSpace(3)
+    with pytest.raises(InvalidInputError, match="n_steps"):
+        space.geodesic_curves(star(), blob(1), n_steps=1)
+    with pytest.raises(InvalidInputError, match="GeodesicCache"):
+        with space.warm_start({}):
+            pass
