@@ -16,13 +16,13 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/shapemorph gui --samples
+	$(VENV)/bin/shapemorph gui --sample-keyframes
 
 test: $(STAMP)
 	QT_QPA_PLATFORM=offscreen $(PY) -m pytest
 
 demo: $(STAMP)
-	$(VENV)/bin/shapemorph batch --samples -o out/sample-morph.gif
+	$(VENV)/bin/shapemorph batch --sample-keyframes -o out/sample-morph.gif
 	@echo "wrote out/sample-morph.gif"
 
 figures: $(STAMP)

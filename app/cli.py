@@ -129,7 +129,8 @@ def build_parser() -> argparse.ArgumentParser:
     gui = sub.add_parser("gui", help="open the desktop app (the default command)")
     gui.add_argument("images", nargs="*", type=Path, help="keyframe images to load")
     gui.add_argument("--project", type=Path, help="project file to open")
-    gui.add_argument("--samples", action="store_true", help="load the sample keyframes")
+    gui.add_argument("--sample-keyframes", dest="samples", action="store_true",
+                     help="load the sample keyframes (rabbit, turtle, bottle, heart)")
 
     batch = sub.add_parser("batch", help="render a morph headless",
                            description="Render a morph of keyframe IMAGES (or a --project) to OUT. OUT's "
@@ -138,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     batch.add_argument("images", nargs="*", type=Path, help="keyframe images, in morph order")
     batch.add_argument("-o", "--output", type=Path, required=True, help="output file or folder")
     batch.add_argument("--project", type=Path, help="render this project file (options below override it)")
-    batch.add_argument("--samples", dest="use_samples", action="store_true",
+    batch.add_argument("--sample-keyframes", dest="use_samples", action="store_true",
                        help="use the sample keyframes (rabbit, turtle, bottle, heart)")
     batch.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_morph_options(batch)
@@ -225,7 +226,7 @@ def cmd_batch(args) -> int:
 
     sources = [bool(args.images), args.project is not None, args.use_samples]
     if sum(sources) != 1:
-        raise UsageError("give keyframe IMAGES, or --project FILE, or --samples (exactly one of them)")
+        raise UsageError("give keyframe IMAGES, or --project FILE, or --sample-keyframes (exactly one of them)")
     if args.project is not None:
         project = load_project(args.project)
     else:

@@ -15,9 +15,7 @@ the very data it draws.
 
 from __future__ import annotations
 
-import os
 import pathlib
-import tempfile
 from collections.abc import Callable, Iterable
 
 import numpy as np
@@ -26,6 +24,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyBboxPatch
 
+from .atomic import atomic_file
 from .bezier import PiecewiseBezier, fit_c1
 from .errors import InvalidInputError
 from .manifolds import SO3, Euclidean, Sphere
@@ -645,16 +644,8 @@ def save_figure(fig: Figure, path, dpi: int = DPI) -> pathlib.Path:
         ``path``.
     """
     path = pathlib.Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".png.tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=dpi, facecolor="white")
-        os.chmod(tmp, 0o644)                             # mkstemp makes it private; a figure is not
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=dpi, facecolor="white")
     return path
 
 

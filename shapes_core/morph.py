@@ -1,0 +1,276 @@
+"""The morph engine: keyframe outlines in, a C1 path in shape space (and pose) out, outlines at any time.
+
+Pipeline (``shared/design/architecture.md``):
+
+1. **Align the chain** (:func:`~shapes_core.shape_space.align_chain`): each keyframe is resampled to
+   ``n_samples`` points and aligned to the previous one (rotation and starting point by FFT, optionally
+   elastic reparametrisation), which gives SRV points ``q_i`` of the pre-shape space C and per-keyframe poses
+   (centroid, log length, rotation angle).
+2. **Times**: uniform ``0, 1, ...``, by elastic distance (segment durations proportional to the shape
+   distance between consecutive keyframes, rescaled to an average of 1), or explicit.
+3. **Fit**: :func:`~shapes_core.bezier.fit_c1` on :class:`~shapes_core.shape_space.ShapeSpace` through the
+   ``q_i``, and on the pose space at the same times. The pose is ``(c_x, c_y, s, phi)`` in R^4: centroid (in
+   units of the first keyframe's length, so that position, log size and angle have comparable scales in the
+   bisector rule), log length, and the unwrapped angle. A loop needs the angle to come back to its start
+   modulo 2 pi even when the keyframes wind around, so for loops the pose space is ``R^3 x S^1`` with the
+   angle as a point of the circle (the ambient inner product then couples neighbouring directions by the
+   cosine of their angle difference: a small, documented departure from R^4).
+4. **Frames**: outlines at any times: shape ``to_curve(q(t))`` placed by the pose at t. Frames are evaluated
+   segment by segment in interleaved batches: the first batch of a segment is computed cold, every later
+   batch is warm-started from the previous one, whose frames are one frame step away (a
+   :class:`~shapes_core.shape_space.GeodesicCache`).
+
+With pose "keep", the frame at a keyframe's time is that keyframe's outline, resampled, in place; with pose
+"normalize" every frame is centred in the frame, at one common size, in the aligned orientation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bezier import PiecewiseBezier, fit_c1
+from .errors import Cancelled, InvalidInputError, NonIncreasingTimesError, TooFewPointsError
+from .manifolds import Euclidean, Product, Sphere
+from .settings import MorphSettings
+from .shape_space import GeodesicCache, ShapeSpace, align_chain
+from .shape_space.pose import Pose, compose_pose
+
+#: frames evaluated together in one batched de Casteljau call
+BATCH = 16
+#: normalised frames: the largest keyframe fits in this fraction of the frame's smaller side
+NORMALIZED_FILL = 0.8
+
+
+@dataclass
+class Keyframe:
+    """One keyframe: an outline (pixel coordinates), an optional time, a name and its image size."""
+
+    outline: np.ndarray
+    time: float | None = None
+    name: str = ""
+    image_size: tuple[int, int] | None = None
+
+
+def _check(should_stop, what):
+    if should_stop is not None and should_stop():
+        raise Cancelled(f"cancelled while {what}")
+
+
+class Morph:
+    """A C1 morph through keyframes (see the module docstring).
+
+    Parameters
+    ----------
+    keyframes : sequence of Keyframe
+        Two or more, in morph order.
+    settings : MorphSettings, optional
+    progress : callable, optional
+        ``progress(fraction)`` during the fit.
+    should_stop : callable, optional
+        Polled between steps; when it returns True, :class:`~shapes_core.errors.Cancelled` is raised.
+
+    Attributes
+    ----------
+    times : ndarray of shape (n,) or (n + 1,)
+        Keyframe times; with ``settings.loop`` one more value, the end of the period (back at keyframe 0).
+    t_start, t_end : float
+    space : ShapeSpace
+    shape_curve : PiecewiseBezier
+        The path in shape space (points are SRV arrays).
+    pose_curve : PiecewiseBezier
+        The path of poses in R^4 (``R^3 x S^1`` for a loop).
+    frame_size : tuple of int
+        ``(w, h)``: the first keyframe's image size (or a box around the keyframes when unknown).
+    keyframe_outlines : list of ndarray of shape (N, 2)
+        The keyframe outlines as the morph reproduces them (frame coordinates).
+    distances : ndarray of shape (n - 1,) or (n,)
+        Shape-space distances between consecutive keyframes (and back to the first for a loop).
+    """
+
+    def __init__(self, keyframes, settings: MorphSettings | None = None, progress=None, should_stop=None):
+        settings = MorphSettings() if settings is None else settings
+        if not isinstance(settings, MorphSettings):
+            raise InvalidInputError(f"settings must be a MorphSettings, got {type(settings).__name__}")
+        keyframes = list(keyframes)
+        if len(keyframes) < 2:
+            raise TooFewPointsError(f"a morph needs at least 2 keyframes, got {len(keyframes)}")
+        self.settings = settings
+        self.keyframes = keyframes
+        progress = progress or (lambda f: None)
+
+        _check(should_stop, "aligning keyframes")
+        self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic)
+        self.chain = align_chain([k.outline for k in keyframes], n_samples=settings.n_samples,
+                                 elastic=settings.elastic)
+        progress(0.4)
+        _check(should_stop, "measuring shape distances")
+        q = self.chain.q
+        ends = np.roll(q, -1, axis=0) if settings.loop else q[1:]
+        starts = q if settings.loop else q[:-1]
+        self.distances = np.asarray(self.space.dist(starts, ends))
+        self.times = self._keyframe_times(self.distances)
+        progress(0.6)
+
+        _check(should_stop, "fitting the path")
+        self.shape_curve: PiecewiseBezier = fit_c1(self.space, q, self.times, settings.directions,
+                                                   periodic=settings.loop)
+        progress(0.9)
+        self._unit = float(np.exp(self.chain.log_lengths[0]))
+        self.pose_space = Product(Euclidean(3), Sphere(1)) if settings.loop else Euclidean(4)
+        self.pose_curve: PiecewiseBezier = fit_c1(self.pose_space, self._pose_points(self.chain.pose()),
+                                                  self.times, settings.directions, periodic=settings.loop)
+        self.frame_size = self._frame_size()
+        self._normal_scale, self._normal_centre = self._normalisation()
+        self.keyframe_outlines = list(self._place(self.space.to_curve(q), self.times[:len(q)]))
+        progress(1.0)
+
+    # ------------------------------------------------------------------ construction helpers
+    def _keyframe_times(self, distances):
+        n_seg = len(distances)
+        timing = self.settings.timing
+        if timing == "uniform":
+            return np.arange(n_seg + 1, dtype=float)
+        if timing == "distance":
+            d = np.maximum(distances, 1e-6 * max(float(np.max(distances)), 1e-12))
+            return np.concatenate([[0.0], np.cumsum(d) * n_seg / np.sum(d)])
+        given = [k.time for k in self.keyframes]
+        if any(t is None for t in given):
+            missing = [i + 1 for i, t in enumerate(given) if t is None]
+            raise InvalidInputError(f"timing is 'explicit' but keyframe(s) {missing} have no time")
+        times = np.asarray(given, dtype=float)
+        if self.settings.loop:
+            raise InvalidInputError("explicit times with loop need the end of the period: use uniform or "
+                                    "distance timing for a loop, or add the first keyframe again at the end")
+        if not np.all(np.isfinite(times)):
+            raise InvalidInputError("keyframe times must be finite numbers")
+        bad = np.flatnonzero(np.diff(times) <= 0)
+        if bad.size:
+            i = int(bad[0])
+            raise NonIncreasingTimesError(
+                f"keyframe times must increase: keyframe {i + 2} has time {times[i + 1]:g}, not after "
+                f"keyframe {i + 1} at {times[i]:g}")
+        return times
+
+    def _pose_points(self, pose: Pose):
+        """Pose points: ``[c / unit, s, phi]`` in R^4, or ``[c / unit, s, (cos phi, sin phi)]`` for a loop."""
+        flat = np.column_stack([np.asarray(pose.centroid) / self._unit, pose.log_length])
+        angle = np.asarray(pose.angle, dtype=float)
+        if isinstance(self.pose_space, Euclidean):
+            return np.column_stack([flat, angle])
+        return self.pose_space.join(flat, np.column_stack([np.cos(angle), np.sin(angle)]))
+
+    def _pose_at(self, ts) -> Pose:
+        x = self.pose_curve.evaluate(ts)
+        if isinstance(self.pose_space, Euclidean):
+            return Pose(x[:, :2] * self._unit, x[:, 2], x[:, 3])
+        flat, circle = self.pose_space.split(x)
+        return Pose(flat[:, :2] * self._unit, flat[:, 2], np.arctan2(circle[:, 1], circle[:, 0]))
+
+    def _frame_size(self):
+        size = self.keyframes[0].image_size
+        if size is not None:
+            return (int(size[0]), int(size[1]))
+        curves = self.chain.curves
+        hi = np.max(curves, axis=(0, 1))
+        return (int(np.ceil(hi[0] + np.min(curves[..., 0]))), int(np.ceil(hi[1] + np.min(curves[..., 1]))))
+
+    def _normalisation(self):
+        """Scale and centre of normalised frames: the largest keyframe shape fits in the frame."""
+        shapes = self.space.to_curve(self.chain.q)
+        extent = np.max(np.abs(shapes), axis=(0, 1))               # half-extents in x and y
+        w, h = self.frame_size
+        scale = NORMALIZED_FILL * 0.5 * min(w / max(extent[0], 1e-12), h / max(extent[1], 1e-12))
+        return scale, np.array([w / 2.0, h / 2.0])
+
+    def _place(self, shapes, ts):
+        """Place unit shapes at their poses (keep) or in the normalised frame."""
+        if self.settings.pose == "normalize":
+            return self._normal_centre + self._normal_scale * shapes
+        return compose_pose(shapes, self._pose_at(ts))
+
+    # ------------------------------------------------------------------ evaluation
+    @property
+    def t_start(self) -> float:
+        return float(self.times[0])
+
+    @property
+    def t_end(self) -> float:
+        return float(self.times[-1])
+
+    def frame_times(self, n_frames: int) -> np.ndarray:
+        """``n_frames`` evenly spaced times: both ends included, or, for a loop, one period without the wrap."""
+        if isinstance(n_frames, bool) or int(n_frames) != n_frames or n_frames < 1:
+            raise InvalidInputError(f"n_frames must be a positive integer, got {n_frames!r}")
+        n_frames = int(n_frames)
+        if self.settings.loop:
+            return self.t_start + (self.t_end - self.t_start) * np.arange(n_frames) / n_frames
+        if n_frames == 1:
+            return np.array([self.t_start])
+        return np.linspace(self.t_start, self.t_end, n_frames)
+
+    def shapes(self, ts, progress=None, should_stop=None) -> np.ndarray:
+        """SRV points ``q(t)`` of the shape path, shape ``(len(ts), N, 2)`` (batched and warm-started)."""
+        ts = np.atleast_1d(np.asarray(ts, dtype=float))
+        idx, s = self.shape_curve._local(ts)
+        out = np.empty((ts.shape[0],) + self.space.point_shape)
+        order = np.lexsort((s, idx))
+        segments = np.unique(idx)
+        done = 0
+        for seg in segments:
+            members = order[idx[order] == seg]                     # frames of this segment, by time
+            n_chunks = -(-members.size // BATCH)
+            cache = GeodesicCache()
+            for c in range(n_chunks):
+                _check(should_stop, "computing frames")
+                chunk = members[c::n_chunks]
+                padded = np.resize(chunk, -(-members.size // n_chunks))   # equal batch shapes -> warm starts
+                with self.space.warm_start(cache):
+                    q = self.shape_curve.evaluate_local(np.full(padded.size, seg), s[padded])
+                out[chunk] = q[:chunk.size]
+                done += chunk.size
+                if progress is not None:
+                    progress(done / ts.shape[0])
+        return out
+
+    def outlines(self, ts, progress=None, should_stop=None) -> np.ndarray:
+        """Frame outlines at times ``ts``: shape ``(len(ts), N, 2)``, frame pixel coordinates (x right, y down).
+
+        Every frame has the same number of points in corresponding order (index i follows one material point
+        of the outline through the morph).
+        """
+        ts = np.atleast_1d(np.asarray(ts, dtype=float))
+        q = self.shapes(ts, progress, should_stop)
+        return self._place(self.space.to_curve(q), ts)
+
+    def control_outlines(self) -> list:
+        """Outlines of the intermediate Bézier control points of the shape path, placed like the frames.
+
+        Each control shape is placed at the pose of the keyframe it belongs to (control points are not on
+        the path, so they have no time of their own).
+        """
+        out = []
+        times = self.shape_curve.times
+        for k, seg in enumerate(self.shape_curve.segments):
+            inner = seg[1:-1]
+            if inner.shape[0] == 0:
+                continue
+            anchor = np.where(np.arange(inner.shape[0]) < inner.shape[0] / 2, times[k], times[k + 1])
+            if inner.shape[0] == 1:                                  # quadratic: the keyframe it hangs off
+                anchor = np.array([times[k + 1] if k == 0 else times[k]])
+            out.extend(self._place(self.space.to_curve(inner), anchor))
+        return out
+
+    def speed(self, ts, step=1e-3) -> np.ndarray:
+        """Shape-space speed ``|q'(t)|`` at times ``ts`` (L2 central difference within each segment).
+
+        ``step`` is in local segment parameter; the difference never straddles a keyframe, so the one-sided
+        limits at a keyframe are the two segments' own, and their agreement shows the C1 property.
+        """
+        ts = np.atleast_1d(np.asarray(ts, dtype=float))
+        idx, s = self.shape_curve._local(ts)
+        h = self.shape_curve.times[idx + 1] - self.shape_curve.times[idx]
+        both = self.shape_curve.evaluate_local(np.concatenate([idx, idx]), np.concatenate([s + step, s - step]))
+        fwd, bwd = np.split(both, 2)
+        return np.sqrt(self.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2 * step * h)

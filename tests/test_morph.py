@@ -1,0 +1,191 @@
+"""The morph engine: keyframes reproduced in place, C1 at keyframes and across a loop's wrap, timing modes,
+pose modes, warm-started batched frames equal cold ones, cancellation and bad input."""
+
+import numpy as np
+import pytest
+
+from shapes_core.bezier import fit_c1
+from shapes_core.errors import (Cancelled, DegenerateShapeError, InvalidInputError, NonIncreasingTimesError,
+                                TooFewPointsError)
+from shapes_core.manifolds import Euclidean
+from shapes_core.morph import Keyframe, Morph
+from shapes_core.sample_shapes import SAMPLE_SHAPES
+from shapes_core.settings import MorphSettings
+
+N = 80
+
+
+def placed(name, centre, size, angle):
+    """A sample shape placed in image pixel coordinates (y down)."""
+    xy = SAMPLE_SHAPES[name](300) * size
+    c, s = np.cos(angle), np.sin(angle)
+    xy = xy @ np.array([[c, s], [-s, c]])
+    return xy * [1, -1] + centre
+
+
+@pytest.fixture(scope="module")
+def keyframes():
+    return [Keyframe(placed("rabbit", (120, 110), 70, 0.2), name="rabbit", image_size=(300, 240)),
+            Keyframe(placed("turtle", (170, 120), 60, -0.4), name="turtle", image_size=(300, 240)),
+            Keyframe(placed("bottle", (150, 130), 80, 2.5), name="bottle", image_size=(300, 240)),
+            Keyframe(placed("heart", (140, 100), 50, 0.0), name="heart", image_size=(300, 240))]
+
+
+@pytest.fixture(scope="module")
+def morph(keyframes):
+    return Morph(keyframes, MorphSettings(n_samples=N, elastic=True))
+
+
+def test_keyframes_are_reproduced_in_place(morph):
+    frames = morph.outlines(morph.times)
+    for i, frame in enumerate(frames):
+        scale = np.ptp(morph.chain.curves[i])
+        np.testing.assert_allclose(frame, morph.chain.curves[i], atol=1e-9 * scale)
+        np.testing.assert_allclose(frame, morph.keyframe_outlines[i], atol=1e-9 * scale)
+
+
+def test_keyframe_outline_lies_on_the_input_outline(morph, keyframes):
+    """The reproduced keyframe is a resampling of the user's outline: every vertex is on it."""
+    from matplotlib.path import Path as MplPath
+    for frame, kf in zip(morph.keyframe_outlines, keyframes):
+        poly = np.vstack([kf.outline, kf.outline[:1]])
+        seg_a, seg_b = poly[:-1], poly[1:]
+        d = seg_b - seg_a
+        t = np.clip(np.einsum("pkj,kj->pk", frame[:, None] - seg_a, d) / np.sum(d * d, 1), 0, 1)
+        dist = np.linalg.norm(frame[:, None] - (seg_a + t[..., None] * d), axis=-1).min(axis=1)
+        assert dist.max() < 1e-6 * np.ptp(poly)
+        assert MplPath(poly).contains_points(frame.mean(0, keepdims=True))[0]
+
+
+def test_shape_path_is_c1_at_the_keyframes(morph):
+    eps = 1e-3
+    for tk in morph.times[1:-1]:
+        before, after = morph.speed([tk - eps, tk + eps], step=1e-4)
+        assert abs(before - after) < 0.02 * max(before, after)
+        v_left = morph.shape_curve.knot_velocity(int(tk), "left")
+        v_right = morph.shape_curve.knot_velocity(int(tk), "right")
+        assert np.sqrt(morph.space.inner(None, v_left - v_right, v_left - v_right)) < 1e-8
+
+
+def test_frames_change_smoothly_and_keep_point_order(morph):
+    frames = morph.outlines(morph.frame_times(31))
+    step = np.linalg.norm(np.diff(frames, axis=0), axis=-1).max(axis=1)
+    assert frames.shape == (31, N, 2)
+    assert step.max() < 0.25 * np.ptp(frames)       # no jump of a point between consecutive frames
+
+
+def test_warm_started_batches_equal_cold_evaluation(morph):
+    ts = morph.frame_times(40)
+    warm = morph.shapes(ts)
+    cold = morph.shape_curve.evaluate(ts)
+    assert np.max(np.abs(warm - cold)) < 1e-6
+
+
+def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
+    pose = morph.chain.pose()
+    flat = np.column_stack([pose.centroid / morph._unit, pose.log_length, pose.angle])
+    r4 = fit_c1(Euclidean(4), flat, morph.times)
+    ts = np.linspace(morph.t_start, morph.t_end, 23)
+    ours = morph._pose_at(ts)
+    ref = r4.evaluate(ts)
+    np.testing.assert_allclose(ours.centroid / morph._unit, ref[:, :2], atol=1e-12)
+    np.testing.assert_allclose(ours.log_length, ref[:, 2], atol=1e-12)
+    np.testing.assert_allclose(ours.angle, ref[:, 3], atol=1e-12)
+
+
+def test_loop_pose_closes_even_when_the_angles_wind_around(keyframes):
+    """Four keyframes each turned a further 100 degrees: the angle winds past 2 pi around the loop."""
+    base = keyframes[3].outline
+    centre = base.mean(0)
+    kfs = []
+    for i in range(4):
+        a = np.radians(100 * i)
+        rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+        kfs.append(Keyframe((base - centre) @ rot.T * (1 + 0.1 * i) + centre, image_size=(300, 240)))
+    m = Morph(kfs, MorphSettings(n_samples=N, loop=True, elastic=False))
+    ts = np.array([m.t_end - 1e-4, m.t_start, m.t_start + 1e-4])
+    frames = m.outlines(ts)
+    np.testing.assert_allclose(m.outlines([m.t_end])[0], frames[1], atol=1e-8 * 300)
+    assert np.abs(frames[0] - frames[1]).max() < 0.05 and np.abs(frames[2] - frames[1]).max() < 0.05
+    for i, kf in enumerate(m.keyframe_outlines):
+        np.testing.assert_allclose(m.outlines([m.times[i]])[0], kf, atol=1e-8 * 300)
+
+
+def test_loop_is_periodic_and_c1_across_the_wrap(keyframes):
+    m = Morph(keyframes[:3], MorphSettings(n_samples=N, loop=True))
+    assert m.times.tolist() == [0.0, 1.0, 2.0, 3.0]
+    start, end = m.outlines([m.t_start, m.t_end])
+    np.testing.assert_allclose(end, start, atol=1e-9 * np.ptp(start))
+    np.testing.assert_allclose(end, m.keyframe_outlines[0], atol=1e-9 * np.ptp(start))
+    before, after = m.speed([m.t_end - 1e-3, m.t_start + 1e-3], step=1e-4)
+    assert abs(before - after) < 0.02 * max(before, after)
+    vl, vr = m.shape_curve.knot_velocity(0, "left"), m.shape_curve.knot_velocity(0, "right")
+    assert np.sqrt(m.space.inner(None, vl - vr, vl - vr)) < 1e-8
+    times = m.frame_times(12)
+    assert times[-1] < m.t_end and np.allclose(np.diff(times), m.t_end / 12)
+
+
+def test_normalized_pose_centres_every_frame(keyframes):
+    m = Morph(keyframes, MorphSettings(n_samples=N, pose="normalize", elastic=False))
+    frames = m.outlines(m.frame_times(9))
+    from shapes_core.shape_space.srv import area_centroid
+    np.testing.assert_allclose(area_centroid(frames), np.tile([150.0, 120.0], (9, 1)), atol=1e-8)
+    lengths = np.sum(np.linalg.norm(np.roll(frames, -1, 1) - frames, axis=-1), axis=1)
+    np.testing.assert_allclose(lengths, lengths[0], rtol=1e-9)
+    assert np.all(frames.min(axis=(0, 1)) > 0) and np.all(frames.max(axis=(0, 1)) < [300, 240])
+
+
+def test_timing_by_distance(keyframes):
+    m = Morph(keyframes, MorphSettings(n_samples=N, timing="distance", elastic=False))
+    durations = np.diff(m.times)
+    np.testing.assert_allclose(durations / durations.sum(), m.distances / m.distances.sum(), rtol=1e-12)
+    assert m.times[0] == 0 and m.times[-1] == pytest.approx(3.0)
+
+
+def test_explicit_times(keyframes):
+    kfs = [Keyframe(k.outline, t, k.name, k.image_size) for k, t in zip(keyframes, [0.0, 0.5, 2.0, 2.2])]
+    m = Morph(kfs, MorphSettings(n_samples=N, timing="explicit", elastic=False))
+    assert m.times.tolist() == [0.0, 0.5, 2.0, 2.2]
+    np.testing.assert_allclose(m.outlines([2.0])[0], m.chain.curves[2], atol=1e-9 * 300)
+    bad = [Keyframe(k.outline, t) for k, t in zip(keyframes, [0.0, 1.0, 1.0, 2.0])]
+    with pytest.raises(NonIncreasingTimesError, match="keyframe 3 has time 1"):
+        Morph(bad, MorphSettings(n_samples=N, timing="explicit"))
+    with pytest.raises(InvalidInputError, match="no time"):
+        Morph([Keyframe(k.outline) for k in keyframes], MorphSettings(n_samples=N, timing="explicit"))
+
+
+def test_free_directions_have_no_more_energy_in_the_flat_pose_path(keyframes):
+    a = Morph(keyframes, MorphSettings(n_samples=N, elastic=False))
+    b = Morph(keyframes, MorphSettings(n_samples=N, elastic=False, directions="free"))
+    np.testing.assert_allclose(b.outlines(b.times), a.outlines(a.times), atol=1e-9 * 300)
+
+
+def test_bad_keyframes(keyframes):
+    with pytest.raises(TooFewPointsError, match="at least 2 keyframes"):
+        Morph(keyframes[:1])
+    flat = np.column_stack([np.linspace(0, 10, 50), np.zeros(50)])
+    with pytest.raises(DegenerateShapeError, match="outline 1"):
+        Morph([keyframes[0], Keyframe(np.vstack([flat, flat[::-1]]))], MorphSettings(n_samples=N))
+    with pytest.raises(InvalidInputError):
+        Morph(keyframes, settings={"n_samples": 10})
+
+
+def test_cancel_and_progress(keyframes):
+    with pytest.raises(Cancelled):
+        Morph(keyframes, MorphSettings(n_samples=N), should_stop=lambda: True)
+    seen = []
+    m = Morph(keyframes, MorphSettings(n_samples=N, elastic=False), progress=seen.append)
+    assert seen == sorted(seen) and seen[-1] == 1.0
+    calls = []
+
+    def stop_after_two():
+        calls.append(1)
+        return len(calls) > 2
+
+    with pytest.raises(Cancelled, match="computing frames"):
+        m.outlines(m.frame_times(200), should_stop=stop_after_two)
+    seen = []
+    m.outlines(m.frame_times(50), progress=seen.append)
+    assert seen == sorted(seen) and seen[-1] == pytest.approx(1.0)
+
+
