@@ -1,0 +1,225 @@
+"""The canvas: the current frame of the morph, antialiased and fitted to the widget, with overlays.
+
+Overlays (each can be switched on and off): onion skin (ghosts of past frames in one colour and future
+frames in another, fading with distance), the keyframe outlines, the Bézier control shapes, and the point
+correspondence (the outline drawn as a band coloured by point index around the hue wheel, so one sees
+which point of one shape goes to which point of the next).
+
+Coordinates: outlines are in the morph's frame pixel coordinates (x right, y down) over a frame of
+``frame_size``; :meth:`MorphCanvas.frame_transform` maps them into the widget.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QBrush, QColor, QPainter, QPen, QTransform
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from .qt_draw import hue_colours, outline_path
+
+PAST_COLOUR = QColor(220, 60, 40)     # onion skin: frames before the playhead
+FUTURE_COLOUR = QColor(30, 150, 70)   # onion skin: frames after the playhead
+KEYFRAME_COLOUR = QColor(90, 90, 90)
+CONTROL_COLOUR = QColor(240, 140, 0)
+
+
+class MorphCanvas(QWidget):
+    """Draws one frame of the morph and its overlays.
+
+    The window feeds it with :meth:`set_frame`, :meth:`set_ghosts`, :meth:`set_keyframe_outlines` and
+    :meth:`set_control_outlines`; the canvas draws exactly what it was given (tests read it back with
+    :meth:`drawn_outline`).
+    """
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setMinimumSize(240, 200)
+        self.frame_size: tuple[int, int] = (400, 400)
+        self._outline: np.ndarray | None = None
+        self._past: list[np.ndarray] = []
+        self._future: list[np.ndarray] = []
+        self._keyframes: list[np.ndarray] = []
+        self._controls: list[np.ndarray] = []
+        self.message = ""
+        self.stale = False
+        self.show_onion = False
+        self.show_keyframes = False
+        self.show_controls = False
+        self.show_correspondence = False
+        self.fill = QColor("#1f4e9c")
+        self.outline_colour: QColor | None = None
+        self.background: QColor | None = QColor("#ffffff")
+
+    # ------------------------------------------------------------------------------------------ input
+    def set_frame_size(self, size) -> None:
+        """Size ``(w, h)`` of the morph's frame (the rectangle that is fitted into the widget)."""
+        self.frame_size = (max(1, int(size[0])), max(1, int(size[1])))
+        self.update()
+
+    def set_frame(self, outline, stale: bool = False) -> None:
+        """Show ``outline`` (N, 2), or nothing (None). ``stale`` dims it (frames of an outdated morph)."""
+        self._outline = None if outline is None else np.asarray(outline, float)
+        self.stale = stale
+        self.update()
+
+    def set_ghosts(self, past, future) -> None:
+        """Onion-skin outlines: ``past`` and ``future`` lists, nearest to the current frame first."""
+        self._past = [np.asarray(o, float) for o in past]
+        self._future = [np.asarray(o, float) for o in future]
+        self.update()
+
+    def set_keyframe_outlines(self, outlines) -> None:
+        """The keyframes' outlines (drawn dashed when :attr:`show_keyframes`)."""
+        self._keyframes = [np.asarray(o, float) for o in outlines or []]
+        self.update()
+
+    def set_control_outlines(self, outlines) -> None:
+        """The Bézier control shapes (drawn dotted when :attr:`show_controls`)."""
+        self._controls = [np.asarray(o, float) for o in outlines or []]
+        self.update()
+
+    def set_message(self, text: str) -> None:
+        """A line of text drawn over the canvas (empty for none)."""
+        self.message = text
+        self.update()
+
+    def set_style(self, fill: str, outline: str | None, background: str | None) -> None:
+        """Colours of the frame (those of the output options)."""
+        self.fill = QColor(fill)
+        self.outline_colour = QColor(outline) if outline else None
+        self.background = QColor(background) if background else None
+        self.update()
+
+    def set_overlays(self, **flags) -> None:
+        """Switch overlays: ``onion``, ``keyframes``, ``controls``, ``correspondence`` (booleans)."""
+        for name, value in flags.items():
+            attr = "show_" + name
+            if not hasattr(self, attr):
+                raise ValueError(f"unknown overlay {name!r}")
+            setattr(self, attr, bool(value))
+        self.update()
+
+    # ------------------------------------------------------------------------------------------ read back
+    def drawn_outline(self) -> np.ndarray | None:
+        """The outline of the current frame as drawn (frame coordinates), or None when nothing is."""
+        return None if self._outline is None else self._outline.copy()
+
+    def frame_transform(self) -> QTransform:
+        """Frame pixel coordinates -> widget coordinates (uniform scale, centred, small margin)."""
+        w, h = self.frame_size
+        margin = 12
+        avail_w, avail_h = max(1, self.width() - 2 * margin), max(1, self.height() - 2 * margin)
+        s = min(avail_w / w, avail_h / h)
+        ox = (self.width() - w * s) / 2
+        oy = (self.height() - h * s) / 2
+        return QTransform(s, 0, 0, s, ox, oy)
+
+    # ------------------------------------------------------------------------------------------ painting
+    def paintEvent(self, event):  # noqa: D102 - Qt API
+        p = QPainter(self)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.fillRect(self.rect(), QColor(58, 60, 64))
+        tr = self.frame_transform()
+        frame_rect = tr.mapRect(QRectF(0, 0, *self.frame_size))
+        self._paint_background(p, frame_rect)
+        p.save()
+        p.setClipRect(frame_rect)
+        if self.show_keyframes:
+            self._paint_outlines(p, tr, self._keyframes, KEYFRAME_COLOUR, Qt.PenStyle.DashLine, 1.3)
+        if self.show_controls:
+            self._paint_outlines(p, tr, self._controls, CONTROL_COLOUR, Qt.PenStyle.DotLine, 1.5)
+        if self.show_onion:
+            self._paint_ghosts(p, tr)
+        if self._outline is not None:
+            self._paint_frame(p, tr)
+        p.restore()
+        if self.message:
+            self._paint_message(p)
+        p.end()
+
+    def _paint_background(self, p: QPainter, rect: QRectF) -> None:
+        if self.background is None:   # transparent: a checkerboard
+            p.save()
+            p.setClipRect(rect)
+            step = 12
+            p.fillRect(rect, QColor(235, 235, 235))
+            for j, y in enumerate(np.arange(rect.top(), rect.bottom(), step)):
+                for i, x in enumerate(np.arange(rect.left(), rect.right(), step)):
+                    if (i + j) % 2:
+                        p.fillRect(QRectF(x, y, step, step), QColor(205, 205, 205))
+            p.restore()
+        else:
+            p.fillRect(rect, self.background)
+
+    @staticmethod
+    def _paint_outlines(p, tr, outlines, colour, style, width):
+        pen = QPen(colour, width, style)
+        pen.setCosmetic(True)
+        p.setPen(pen)
+        p.setBrush(Qt.BrushStyle.NoBrush)
+        for o in outlines:
+            p.drawPath(outline_path(o, tr))
+
+    def _paint_ghosts(self, p, tr):
+        for ghosts, colour in ((self._past, PAST_COLOUR), (self._future, FUTURE_COLOUR)):
+            n = len(ghosts)
+            for k, o in reversed(list(enumerate(ghosts))):
+                alpha = int(150 * (1 - k / (n + 1)))
+                c = QColor(colour)
+                c.setAlpha(alpha)
+                fill = QColor(colour)
+                fill.setAlpha(alpha // 5)
+                pen = QPen(c, 1.5)
+                pen.setCosmetic(True)
+                p.setPen(pen)
+                p.setBrush(QBrush(fill))
+                p.drawPath(outline_path(o, tr))
+
+    def _paint_frame(self, p, tr):
+        fill = QColor(self.fill)
+        if self.stale:
+            fill.setAlpha(110)
+        if self.show_correspondence:
+            fill.setAlpha(min(fill.alpha(), 90))
+        p.setPen(Qt.PenStyle.NoPen)
+        p.setBrush(fill)
+        path = outline_path(self._outline, tr)
+        path.setFillRule(Qt.FillRule.WindingFill)
+        p.drawPath(path)
+        if self.outline_colour is not None and not self.show_correspondence:
+            pen = QPen(self.outline_colour, 2.0)
+            pen.setCosmetic(True)
+            pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
+            p.setPen(pen)
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawPath(path)
+        if self.show_correspondence:
+            self._paint_band(p, tr)
+
+    def _paint_band(self, p, tr):
+        pts = [tr.map(QPointF(x, y)) for x, y in self._outline]
+        n = len(pts)
+        for i, colour in enumerate(hue_colours(n)):
+            pen = QPen(colour, 5.0)
+            pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+            p.setPen(pen)
+            p.drawLine(pts[i], pts[(i + 1) % n])
+        p.setPen(QPen(QColor("black"), 1))
+        p.setBrush(QColor("white"))
+        p.drawEllipse(pts[0], 4.5, 4.5)   # point 0: where the hue wheel starts
+
+    def _paint_message(self, p):
+        font = p.font()
+        font.setPointSizeF(font.pointSizeF() * 1.1)
+        p.setFont(font)
+        metrics = p.fontMetrics()
+        w = metrics.horizontalAdvance(self.message) + 24
+        h = metrics.height() + 12
+        box = QRectF((self.width() - w) / 2, self.height() - h - 16, w, h)
+        p.setPen(Qt.PenStyle.NoPen)
+        p.setBrush(QColor(0, 0, 0, 160))
+        p.drawRoundedRect(box, 6, 6)
+        p.setPen(QColor("white"))
+        p.drawText(box, Qt.AlignmentFlag.AlignCenter, self.message)

@@ -1,0 +1,292 @@
+"""The GUI's long operations as plain functions (no Qt): extraction, morph fit, frames, export.
+
+Each takes ``progress(fraction)`` and ``should_stop()`` callbacks and raises
+:class:`~shapes_core.errors.Cancelled` when asked to stop (Orange3's pattern), so :mod:`app.gui.workers`
+can run them on a thread pool and tests can call them directly. None of them holds mathematics: they
+call :mod:`shapes_core`.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from shapes_core.errors import Cancelled
+from shapes_core.project import ExtractionOptions
+
+ProgressFn = Callable[[float], None] | None
+StopFn = Callable[[], bool] | None
+
+#: Frames evaluated per call of ``Morph.outlines`` by :func:`compute_frames`.
+CHUNK = 8
+#: Time samples of the speed plot (``Morph.speed`` costs about 15-50 ms per sample).
+SPEED_SAMPLES = 96
+
+
+def _stop(should_stop: StopFn) -> None:
+    if should_stop is not None and should_stop():
+        raise Cancelled("cancelled")
+
+
+# ---------------------------------------------------------------------------------------------- extraction
+@dataclass
+class Extraction:
+    """Result of :func:`extract_keyframe`."""
+
+    outline: np.ndarray
+    info: object
+    image: np.ndarray  # (H, W, 4) uint8 straight RGBA
+
+
+def image_to_rgba8(img: np.ndarray) -> np.ndarray:
+    """Convert :func:`shapes_core.contours.load_image`'s float array (grey, grey+alpha, RGB, RGBA) to RGBA uint8."""
+    a = np.asarray(img, dtype=float)
+    if a.ndim == 2:
+        a = a[..., None]
+    c = a.shape[2]
+    if c == 1:
+        rgb, alpha = np.repeat(a, 3, axis=2), np.ones(a.shape[:2] + (1,))
+    elif c == 2:
+        rgb, alpha = np.repeat(a[..., :1], 3, axis=2), a[..., 1:2]
+    elif c == 3:
+        rgb, alpha = a, np.ones(a.shape[:2] + (1,))
+    else:
+        rgb, alpha = a[..., :3], a[..., 3:4]
+    out = np.concatenate([rgb, alpha], axis=2)
+    return np.ascontiguousarray(np.clip(np.round(out * 255), 0, 255).astype(np.uint8))
+
+
+def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None = None,
+                     should_stop: StopFn = None) -> Extraction:
+    """Read a keyframe image (unless ``image`` is given) and extract its outline.
+
+    Parameters
+    ----------
+    path : path-like
+        The image file.
+    options : ExtractionOptions
+        Threshold (None = automatic), invert (None = automatic), smoothing.
+    image : ndarray, optional
+        The RGBA uint8 image already read (re-extraction with new options skips reading the file).
+    should_stop : callable, optional
+        Polled between reading and tracing.
+
+    Returns
+    -------
+    Extraction
+
+    Raises
+    ------
+    ContourError
+        With a user-readable reason (unreadable file, no object, ...).
+    """
+    from shapes_core.contours import extract_contour, load_image
+
+    if image is None:
+        image = image_to_rgba8(load_image(Path(path)))
+    _stop(should_stop)
+    xy, info = extract_contour(image, threshold=options.threshold, invert=options.invert,
+                               smoothing=options.smoothing, return_info=True)
+    return Extraction(np.asarray(xy, float), info, image)
+
+
+# ---------------------------------------------------------------------------------------------- morph
+class MorphHandle:
+    """A fitted morph shared by several workers: evaluation goes through one lock.
+
+    The frame worker, the export worker and the speed plot may ask a :class:`~shapes_core.morph.Morph` for
+    outlines at the same time; the lock makes sure it is used by one thread at a time.
+    """
+
+    def __init__(self, morph):
+        self.morph = morph
+        self._lock = threading.Lock()
+
+    def outlines(self, ts, should_stop: StopFn = None) -> np.ndarray:
+        """``morph.outlines(ts)`` under the lock."""
+        with self._lock:
+            return np.asarray(self.morph.outlines(np.asarray(ts, float), should_stop=should_stop), float)
+
+    def speed(self, ts) -> np.ndarray:
+        """``morph.speed(ts)`` under the lock."""
+        with self._lock:
+            return np.asarray(self.morph.speed(np.asarray(ts, float)), float)
+
+
+@dataclass
+class FitResult:
+    """Result of :func:`fit_morph`: the morph and its overlays."""
+
+    handle: MorphHandle
+    keyframe_outlines: list
+    control_outlines: list
+
+    @property
+    def morph(self):
+        """The :class:`~shapes_core.morph.Morph`."""
+        return self.handle.morph
+
+
+def fit_morph(keyframes: list[dict], settings, progress: ProgressFn = None, should_stop: StopFn = None,
+              morph_factory=None) -> FitResult:
+    """Fit the morph through the keyframes.
+
+    Parameters
+    ----------
+    keyframes : list of dict
+        ``outline``, ``time`` (None unless timing is explicit), ``name``, ``image_size`` per keyframe.
+    settings : MorphSettings
+    progress, should_stop : callable, optional
+    morph_factory : callable, optional
+        ``(keyframes, settings, progress, should_stop) -> Morph``; default builds a
+        :class:`shapes_core.morph.Morph` from :class:`shapes_core.morph.Keyframe` objects.
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    ShapeMorphError
+        From the engine (too few keyframes, non-increasing times, ...); Cancelled when stopped.
+    """
+    if morph_factory is None:
+        morph_factory = _default_morph_factory
+    morph = morph_factory(keyframes, settings, progress, should_stop)
+    _stop(should_stop)
+    result = FitResult(MorphHandle(morph), [np.asarray(o, float) for o in morph.keyframe_outlines],
+                       [np.asarray(o, float) for o in morph.control_outlines()])
+    if progress is not None:
+        progress(1.0)
+    return result
+
+
+def compute_speed(handle: MorphHandle, times, partial: Callable[[np.ndarray, np.ndarray], None],
+                  chunk: int = 8, should_stop: StopFn = None) -> np.ndarray:
+    """Sample the shape-space speed at ``times`` in chunks; ``partial(ts_so_far, speed_so_far)`` after each.
+
+    Returns
+    -------
+    ndarray of shape (len(times),)
+    """
+    times = np.asarray(times, float)
+    out = np.empty(len(times))
+    for lo in range(0, len(times), chunk):
+        _stop(should_stop)
+        out[lo:lo + chunk] = handle.speed(times[lo:lo + chunk])
+        partial(times[:lo + chunk].copy(), out[:lo + chunk].copy())
+    return out
+
+
+def _default_morph_factory(keyframes, settings, progress, should_stop):
+    from shapes_core.morph import Keyframe, Morph
+
+    kfs = [Keyframe(outline=k["outline"], time=k["time"], name=k["name"], image_size=k["image_size"])
+           for k in keyframes]
+    return Morph(kfs, settings, progress=progress, should_stop=should_stop)
+
+
+def compute_frames(handle: MorphHandle, times, order, partial: Callable[[np.ndarray, np.ndarray], None],
+                   chunk: int = CHUNK, progress: ProgressFn = None, should_stop: StopFn = None) -> int:
+    """Evaluate frames in chunks and hand each chunk to ``partial(indices, outlines)``.
+
+    Parameters
+    ----------
+    handle : MorphHandle
+    times : array_like of shape (F,)
+        Morph time of every frame.
+    order : array_like of int
+        Which frames to compute, in this order (e.g. from the playhead on).
+    partial : callable
+        Receives each chunk as it is done (called on the worker thread).
+    chunk : int, optional
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    int
+        Number of frames computed.
+    """
+    times = np.asarray(times, float)
+    order = np.asarray(order, int)
+    for start in range(0, len(order), chunk):
+        _stop(should_stop)
+        idx = order[start:start + chunk]
+        partial(idx, handle.outlines(times[idx], should_stop=should_stop))
+        if progress is not None:
+            progress(min(1.0, (start + len(idx)) / max(1, len(order))))
+    return len(order)
+
+
+# ---------------------------------------------------------------------------------------------- export
+@dataclass
+class ExportJob:
+    """Everything an export needs, decided on the GUI thread."""
+
+    path: Path
+    times: np.ndarray          # (F,) frame times of the whole timeline
+    size: tuple                # (w, h) output size
+    fps: float
+    style: object              # RenderStyle
+    loop: int
+    ping_pong: bool
+    frames: tuple              # (start, stop), Python slice convention
+    svg_mode: str = "animated"
+
+
+def run_export(job: ExportJob, handle: MorphHandle, cached: np.ndarray | None, ready: np.ndarray | None,
+               progress: ProgressFn = None, should_stop: StopFn = None) -> Path:
+    """Compute the missing frames of the range, map them to the output size and export.
+
+    The mapping to output pixels is :func:`shapes_core.pipeline.to_output_pixels`, the one
+    ``shapemorph batch`` uses, so the GUI and the batch command write the same frames.
+
+    Parameters
+    ----------
+    job : ExportJob
+    handle : MorphHandle
+    cached, ready : ndarray, optional
+        Copies of the frame cache's outlines (F, N, 2) and ready mask (F,); frames not ready are computed.
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    pathlib.Path
+        What was written.
+
+    Raises
+    ------
+    ExportError, InvalidInputError, Cancelled
+    """
+    from shapes_core.export import export
+    from shapes_core.pipeline import to_output_pixels
+
+    start, stop = job.frames
+    times = np.asarray(job.times, float)
+    want = np.arange(start, stop)
+    if cached is not None and ready is not None:
+        outlines = np.array(cached[start:stop], float)
+        todo = want[~ready[start:stop]]
+    else:
+        outlines, todo = None, want
+    done = 0
+    for lo in range(0, len(todo), CHUNK):
+        _stop(should_stop)
+        idx = todo[lo:lo + CHUNK]
+        outs = handle.outlines(times[idx], should_stop=should_stop)
+        if outlines is None:
+            outlines = np.zeros((len(want),) + outs.shape[1:], float)
+        outlines[idx - start] = outs
+        done += len(idx)
+        if progress is not None:
+            progress(0.5 * done / len(todo))
+    base = 0.5 if len(todo) else 0.0
+    scaled = to_output_pixels(handle.morph, outlines, tuple(job.size))
+    export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
+    return export(job.path, scaled, times=times[start:stop], size=tuple(job.size), fps=job.fps,
+                  style=job.style, loop=job.loop, ping_pong=job.ping_pong, svg_mode=job.svg_mode,
+                  progress=export_progress, should_stop=should_stop)

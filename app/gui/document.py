@@ -1,0 +1,305 @@
+"""The GUI's document: keyframes, morph settings, output options, file path and dirty flag.
+
+Plain Python, no Qt (as napari keeps its model free of Qt): widgets *observe* a :class:`Document` through
+:meth:`Document.subscribe` and change it only through its methods, which validate, set the dirty flag and
+notify observers. The same object converts to and from a :class:`shapes_core.project.Project`, so what the
+GUI saves is exactly what ``shapemorph batch --project`` renders.
+
+Events sent to observers, as ``callback(event, **data)``:
+
+``"keyframes"``
+    keyframes were added, removed or reordered.
+``"keyframe"`` (``uid``)
+    one keyframe's extraction options changed; its outline must be extracted again.
+``"time"`` (``uid``)
+    a keyframe's explicit time changed.
+``"extracted"`` (``uid``)
+    an extraction result (outline or error) arrived for one keyframe; nothing the user edited changed.
+``"settings"``
+    the morph settings changed.
+``"output"`` (``fields``)
+    output options changed (frame count, fps, colours ...); ``fields`` is the set of changed names.
+``"dirty"``, ``"path"``
+    the dirty flag or the project file path changed.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import itertools
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from shapes_core.project import KeyframeEntry, OutputOptions, Project
+from shapes_core.settings import MorphSettings
+
+Observer = Callable[..., None]
+_uids = itertools.count(1)
+
+
+@dataclass
+class KeyframeItem:
+    """One keyframe in the document: its project entry and, once extracted, its outline.
+
+    Attributes
+    ----------
+    uid : int
+        Identity that survives reordering (indices do not).
+    entry : KeyframeEntry
+        Image path, optional explicit time and extraction options (what is saved).
+    outline : ndarray of shape (M, 2) or None
+        Extracted outline in image pixel coordinates, None until extracted or after an error.
+    info : ContourInfo or None
+        What the extraction found (threshold used, warnings ...).
+    image : ndarray of shape (H, W, 4), uint8, or None
+        The image as straight RGBA, for thumbnails and previews.
+    error : str or None
+        Why the last extraction failed (a user-readable message), None when it did not.
+    """
+
+    uid: int
+    entry: KeyframeEntry
+    outline: np.ndarray | None = None
+    info: object | None = None
+    image: np.ndarray | None = None
+    error: str | None = None
+
+    @property
+    def name(self) -> str:
+        """The image file's name without extension (``rabbit`` for ``rabbit.png``)."""
+        return Path(self.entry.image).stem
+
+    @property
+    def status(self) -> str:
+        """``"pending"`` (being extracted), ``"ok"`` or ``"error"``."""
+        if self.error is not None:
+            return "error"
+        return "ok" if self.outline is not None else "pending"
+
+    @property
+    def warnings(self) -> list[str]:
+        """The extraction's warnings (several pieces, holes, touching the border ...), possibly empty."""
+        return list(getattr(self.info, "warnings", []) or [])
+
+    @property
+    def image_size(self) -> tuple[int, int] | None:
+        """``(width, height)`` of the image, once read."""
+        if self.image is None:
+            return None
+        return (int(self.image.shape[1]), int(self.image.shape[0]))
+
+
+@dataclass
+class Document:
+    """The project being edited, observable.
+
+    Parameters
+    ----------
+    settings : MorphSettings, optional
+    output : OutputOptions, optional
+    """
+
+    settings: MorphSettings = field(default_factory=MorphSettings)
+    output: OutputOptions = field(default_factory=OutputOptions)
+    keyframes: list[KeyframeItem] = field(default_factory=list)
+    path: Path | None = None
+    dirty: bool = False
+    _observers: list[Observer] = field(default_factory=list, repr=False)
+
+    # ------------------------------------------------------------------------------------------ observers
+    def subscribe(self, callback: Observer) -> Callable[[], None]:
+        """Call ``callback(event, **data)`` on every change; returns a function that unsubscribes."""
+        self._observers.append(callback)
+
+        def unsubscribe():
+            if callback in self._observers:
+                self._observers.remove(callback)
+        return unsubscribe
+
+    def _emit(self, event: str, **data) -> None:
+        for callback in list(self._observers):
+            callback(event, **data)
+
+    def _touch(self) -> None:
+        if not self.dirty:
+            self.dirty = True
+            self._emit("dirty")
+
+    # ------------------------------------------------------------------------------------------ keyframes
+    def item(self, uid: int) -> KeyframeItem:
+        """The keyframe with identity ``uid``; KeyError when it was removed."""
+        for item in self.keyframes:
+            if item.uid == uid:
+                return item
+        raise KeyError(uid)
+
+    def index_of(self, uid: int) -> int:
+        """Position of keyframe ``uid`` in morph order."""
+        return self.keyframes.index(self.item(uid))
+
+    def add_images(self, paths: Iterable, index: int | None = None) -> list[KeyframeItem]:
+        """Append (or insert at ``index``) one keyframe per image path; returns the new items.
+
+        The images are not read here: the GUI extracts them in the background and reports a bad one with
+        :meth:`set_extraction_error` (or removes it with :meth:`remove`).
+        """
+        new = [KeyframeItem(next(_uids), KeyframeEntry(Path(p))) for p in paths]
+        if not new:
+            return []
+        at = len(self.keyframes) if index is None else max(0, min(index, len(self.keyframes)))
+        self.keyframes[at:at] = new
+        self._touch()
+        self._emit("keyframes")
+        return new
+
+    def remove(self, uid: int) -> None:
+        """Remove keyframe ``uid``."""
+        self.keyframes.remove(self.item(uid))
+        self._touch()
+        self._emit("keyframes")
+
+    def move(self, uid: int, new_index: int) -> None:
+        """Move keyframe ``uid`` to position ``new_index`` in morph order."""
+        item = self.item(uid)
+        old = self.keyframes.index(item)
+        new_index = max(0, min(new_index, len(self.keyframes) - 1))
+        if old == new_index:
+            return
+        self.keyframes.pop(old)
+        self.keyframes.insert(new_index, item)
+        self._touch()
+        self._emit("keyframes")
+
+    def reorder(self, uids: list[int]) -> None:
+        """Put the keyframes in the order of ``uids`` (a permutation of the current identities)."""
+        if sorted(uids) != sorted(k.uid for k in self.keyframes):
+            raise ValueError("reorder needs a permutation of the keyframes")
+        if uids == [k.uid for k in self.keyframes]:
+            return
+        by_uid = {k.uid: k for k in self.keyframes}
+        self.keyframes = [by_uid[u] for u in uids]
+        self._touch()
+        self._emit("keyframes")
+
+    def set_extraction(self, uid: int, **changes) -> None:
+        """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``)."""
+        item = self.item(uid)
+        new = dataclasses.replace(item.entry.extraction, **changes)
+        if new == item.entry.extraction:
+            return
+        item.entry.extraction = new
+        self._touch()
+        self._emit("keyframe", uid=uid)
+
+    def set_time(self, uid: int, time: float, fill_times: Iterable[float] | None = None) -> None:
+        """Give keyframe ``uid`` an explicit time; switches the timing to ``"explicit"``.
+
+        Parameters
+        ----------
+        uid : int
+        time : float
+        fill_times : iterable of float, optional
+            Times for the keyframes that have none yet, in morph order (for example the times the current
+            morph uses), so that switching to explicit timing keeps the others where they were. Keyframes
+            still without a time get their index.
+        """
+        fills = list(fill_times) if fill_times is not None else []
+        for i, item in enumerate(self.keyframes):
+            if item.entry.time is None or (self.settings.timing != "explicit" and item.uid != uid):
+                item.entry.time = float(fills[i]) if i < len(fills) else float(i)
+        self.item(uid).entry.time = float(time)
+        if self.settings.timing != "explicit":
+            self.settings = self.settings.with_(timing="explicit")
+            self._emit("settings")
+        self._touch()
+        self._emit("time", uid=uid)
+
+    def set_extraction_result(self, uid: int, outline, info, image) -> None:
+        """Store a successful extraction (does not make the document dirty)."""
+        item = self.item(uid)
+        item.outline, item.info, item.image, item.error = np.asarray(outline, float), info, image, None
+        self._emit("extracted", uid=uid)
+
+    def set_extraction_error(self, uid: int, message: str, image=None) -> None:
+        """Record why a keyframe's extraction failed (the keyframe stays, marked as failing)."""
+        item = self.item(uid)
+        item.outline, item.info, item.error = None, None, str(message)
+        if image is not None:
+            item.image = image
+        self._emit("extracted", uid=uid)
+
+    # ------------------------------------------------------------------------------------------ settings
+    def set_settings(self, **changes) -> None:
+        """Change morph settings (validated by :class:`MorphSettings`; raises its error when invalid)."""
+        new = self.settings.with_(**changes)
+        if new == self.settings:
+            return
+        if new.timing == "explicit" and self.settings.timing != "explicit":
+            for i, item in enumerate(self.keyframes):
+                if item.entry.time is None:
+                    item.entry.time = float(i)
+        self.settings = new
+        self._touch()
+        self._emit("settings")
+
+    def set_output(self, **changes) -> None:
+        """Change output options (frame count, fps, size, colours, GIF loop, ping-pong)."""
+        unknown = set(changes) - {f.name for f in dataclasses.fields(OutputOptions)}
+        if unknown:
+            raise ValueError(f"unknown output option(s): {', '.join(sorted(unknown))}")
+        changed = {k for k, v in changes.items() if getattr(self.output, k) != v}
+        if not changed:
+            return
+        for k in changed:
+            setattr(self.output, k, changes[k])
+        self._touch()
+        self._emit("output", fields=changed)
+
+    # ------------------------------------------------------------------------------------------ morph input
+    def morph_items(self) -> list[KeyframeItem]:
+        """The keyframes that take part in the morph: those extracted successfully, in order."""
+        return [k for k in self.keyframes if k.status == "ok"]
+
+    def pending(self) -> bool:
+        """True while some keyframe is still being extracted."""
+        return any(k.status == "pending" for k in self.keyframes)
+
+    # ------------------------------------------------------------------------------------------ files
+    def to_project(self) -> Project:
+        """A :class:`Project` with copies of the keyframe entries, settings and output options."""
+        return Project([copy.deepcopy(k.entry) for k in self.keyframes], self.settings,
+                       copy.deepcopy(self.output))
+
+    def load_project(self, project: Project, path=None) -> list[KeyframeItem]:
+        """Replace everything by ``project`` (read from ``path``); the document is then clean."""
+        self.keyframes = [KeyframeItem(next(_uids), copy.deepcopy(e)) for e in project.keyframes]
+        self.settings = project.settings
+        self.output = copy.deepcopy(project.output)
+        self.path = None if path is None else Path(path)
+        self.dirty = False
+        for event in ("keyframes", "settings"):
+            self._emit(event)
+        self._emit("output", fields={f.name for f in dataclasses.fields(OutputOptions)})
+        self._emit("path")
+        self._emit("dirty")
+        return list(self.keyframes)
+
+    def mark_saved(self, path) -> None:
+        """Record that the document was written to ``path``."""
+        path = Path(path)
+        if path != self.path:
+            self.path = path
+            self._emit("path")
+        if self.dirty:
+            self.dirty = False
+            self._emit("dirty")
+
+    def title(self) -> str:
+        """Window title: the project name with ``*`` when there are unsaved changes."""
+        name = self.path.name if self.path else "Untitled"
+        return f"{name}{' *' if self.dirty else ''} — shapemorph"
+

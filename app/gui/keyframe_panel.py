@@ -1,0 +1,284 @@
+"""The keyframe panel: thumbnails in morph order (drag to reorder), add/remove, per-keyframe time and
+extraction controls with a live preview and the extraction's warnings."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSignalBlocker, QSize, Qt, Signal
+from PySide6.QtGui import QColor, QPixmap
+from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout,
+                               QGroupBox, QHBoxLayout, QLabel, QListWidget, QListWidgetItem, QPushButton,
+                               QSlider, QVBoxLayout, QWidget)
+
+from .document import Document
+from .qt_draw import thumbnail
+
+THUMB = 72
+PREVIEW = 220
+INVERT_CHOICES = (("Automatic", None), ("Dark object on light", False), ("Light object on dark", True))
+
+
+class KeyframeList(QListWidget):
+    """Thumbnails of the keyframes; internal drag and drop reorders them."""
+
+    orderChanged = Signal(list)   # list of uids in the new order
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setIconSize(QSize(THUMB, THUMB))
+        self.setDragDropMode(QAbstractItemView.DragDropMode.InternalMove)
+        self.setDefaultDropAction(Qt.DropAction.MoveAction)
+        self.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        self.setSpacing(2)
+        self.model().rowsMoved.connect(self._emit_order)
+
+    def uids(self) -> list[int]:
+        """Keyframe identities in the list's order."""
+        return [self.item(i).data(Qt.ItemDataRole.UserRole) for i in range(self.count())]
+
+    def _emit_order(self, *args):
+        self.orderChanged.emit(self.uids())
+
+
+class KeyframePanel(QWidget):
+    """Left panel of the main window, bound to a :class:`Document`.
+
+    Parameters
+    ----------
+    document : Document
+
+    Signals
+    -------
+    addRequested()
+        The user asked for the file dialog (the window owns it).
+    selectionChanged(int)
+        The selected keyframe's uid (0 when none).
+    """
+
+    addRequested = Signal()
+    selectionChanged = Signal(int)
+
+    def __init__(self, document: Document, parent=None):
+        super().__init__(parent)
+        self.doc = document
+        self.morph_times: list[float] | None = None   # times the current morph uses, set by the window
+        self._build()
+        self.doc.subscribe(self._on_doc)
+        self.refresh()
+
+    # ------------------------------------------------------------------------------------------ layout
+    def _build(self):
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        title = QLabel("<b>Keyframes</b>")
+        layout.addWidget(title)
+        self.list = KeyframeList()
+        self.list.orderChanged.connect(self._reordered)
+        self.list.currentRowChanged.connect(self._selected)
+        self.list.setToolTip("Drag to reorder; Delete removes the selected keyframe")
+        layout.addWidget(self.list, 1)
+
+        buttons = QHBoxLayout()
+        self.add_button = QPushButton("Add…")
+        self.add_button.setToolTip("Add keyframe images (Ctrl+O); you can also drop files on the window")
+        self.add_button.clicked.connect(self.addRequested)
+        self.remove_button = QPushButton("Remove")
+        self.remove_button.clicked.connect(self.remove_selected)
+        self.up_button = QPushButton("▲")
+        self.up_button.setToolTip("Move earlier")
+        self.up_button.clicked.connect(lambda: self._shift(-1))
+        self.down_button = QPushButton("▼")
+        self.down_button.setToolTip("Move later")
+        self.down_button.clicked.connect(lambda: self._shift(1))
+        for b in (self.add_button, self.remove_button, self.up_button, self.down_button):
+            buttons.addWidget(b)
+        for b in (self.up_button, self.down_button):
+            b.setMaximumWidth(32)
+        layout.addLayout(buttons)
+
+        self.editor = QGroupBox("Selected keyframe")
+        form = QFormLayout(self.editor)
+        self.preview = QLabel()
+        self.preview.setFixedSize(PREVIEW, PREVIEW)
+        self.preview.setAlignment(Qt.AlignmentFlag.AlignCenter)
+        form.addRow(self.preview)
+        self.message = QLabel()
+        self.message.setWordWrap(True)
+        form.addRow(self.message)
+
+        self.time_spin = QDoubleSpinBox()
+        self.time_spin.setRange(-1e6, 1e6)
+        self.time_spin.setDecimals(3)
+        self.time_spin.setSingleStep(0.1)
+        self.time_spin.setKeyboardTracking(False)
+        self.time_spin.setToolTip("Keyframe time; editing it switches the timing to explicit")
+        self.time_spin.valueChanged.connect(self._time_edited)
+        form.addRow("Time", self.time_spin)
+
+        thr_row = QHBoxLayout()
+        self.auto_threshold = QCheckBox("Auto")
+        self.auto_threshold.setToolTip("Otsu's threshold, decided from the image")
+        self.auto_threshold.toggled.connect(self._threshold_edited)
+        self.threshold_slider = QSlider(Qt.Orientation.Horizontal)
+        self.threshold_slider.setRange(1, 99)
+        self.threshold_slider.valueChanged.connect(self._threshold_edited)
+        self.threshold_label = QLabel("0.50")
+        self.threshold_label.setMinimumWidth(32)
+        thr_row.addWidget(self.auto_threshold)
+        thr_row.addWidget(self.threshold_slider, 1)
+        thr_row.addWidget(self.threshold_label)
+        form.addRow("Threshold", thr_row)
+
+        self.invert_combo = QComboBox()
+        for label, _ in INVERT_CHOICES:
+            self.invert_combo.addItem(label)
+        self.invert_combo.currentIndexChanged.connect(self._invert_edited)
+        form.addRow("Object", self.invert_combo)
+
+        self.smoothing_spin = QDoubleSpinBox()
+        self.smoothing_spin.setRange(0.0, 20.0)
+        self.smoothing_spin.setSingleStep(0.5)
+        self.smoothing_spin.setSuffix(" px")
+        self.smoothing_spin.valueChanged.connect(self._smoothing_edited)
+        form.addRow("Smoothing", self.smoothing_spin)
+        layout.addWidget(self.editor)
+
+    # ------------------------------------------------------------------------------------------ model -> view
+    def _on_doc(self, event, **data):
+        if event in ("keyframes", "extracted", "keyframe", "time", "settings"):
+            self.refresh()
+
+    def set_morph_times(self, times) -> None:
+        """Show the times the current morph gives the keyframes (None while there is no morph)."""
+        self.morph_times = None if times is None else [float(t) for t in times]
+        self.refresh()
+
+    def selected_uid(self) -> int:
+        """The selected keyframe's uid, 0 when none."""
+        item = self.list.currentItem()
+        return item.data(Qt.ItemDataRole.UserRole) if item is not None else 0
+
+    def select(self, uid: int) -> None:
+        """Select keyframe ``uid``."""
+        for i in range(self.list.count()):
+            if self.list.item(i).data(Qt.ItemDataRole.UserRole) == uid:
+                self.list.setCurrentRow(i)
+                return
+
+    def _time_of(self, index: int, item) -> float | None:
+        if self.doc.settings.timing == "explicit" and item.entry.time is not None:
+            return item.entry.time
+        if self.morph_times is not None:
+            ok = [k.uid for k in self.doc.morph_items()]
+            if item.uid in ok and ok.index(item.uid) < len(self.morph_times):
+                return self.morph_times[ok.index(item.uid)]
+        return None
+
+    def refresh(self) -> None:
+        """Rebuild the thumbnails and the editor from the document."""
+        selected = self.selected_uid()
+        with QSignalBlocker(self.list):
+            self.list.clear()
+            for i, k in enumerate(self.doc.keyframes):
+                t = self._time_of(i, k)
+                label = f"{i + 1}. {k.name}" + (f"\nt = {t:.3g}" if t is not None else "")
+                if k.status == "error":
+                    label += "\n✖ not used"
+                elif k.warnings:
+                    label += "\n⚠ check outline"
+                item = QListWidgetItem(thumbnail(k.image, k.outline, THUMB, k.status, bool(k.warnings)), label)
+                item.setData(Qt.ItemDataRole.UserRole, k.uid)
+                tip = [str(k.entry.image)] + ([k.error] if k.error else []) + k.warnings
+                item.setToolTip("\n".join(tip))
+                if k.status == "error":
+                    item.setForeground(QColor(200, 30, 30))
+                self.list.addItem(item)
+            uids = self.list.uids()
+            if uids:
+                self.list.setCurrentRow(uids.index(selected) if selected in uids else 0)
+        self._fill_editor()
+        has = bool(self.doc.keyframes)
+        for w in (self.remove_button, self.up_button, self.down_button):
+            w.setEnabled(has)
+
+    def _fill_editor(self):
+        uid = self.selected_uid()
+        self.editor.setEnabled(bool(uid))
+        if not uid:
+            self.preview.setPixmap(QPixmap())
+            self.message.setText("Add images with <b>Add…</b> (Ctrl+O) or drop them on the window.")
+            return
+        k = self.doc.item(uid)
+        ex = k.entry.extraction
+        blockers = [QSignalBlocker(w) for w in (self.time_spin, self.auto_threshold, self.threshold_slider,
+                                                 self.invert_combo, self.smoothing_spin)]
+        t = self._time_of(self.doc.index_of(uid), k)
+        self.time_spin.setValue(t if t is not None else float(self.doc.index_of(uid)))
+        self.auto_threshold.setChecked(ex.threshold is None)
+        shown = ex.threshold if ex.threshold is not None else getattr(k.info, "threshold", 0.5)
+        self.threshold_slider.setValue(int(round(100 * min(max(shown, 0.01), 0.99))))
+        self.threshold_slider.setEnabled(ex.threshold is not None)
+        self.threshold_label.setText(f"{shown:.2f}")
+        self.invert_combo.setCurrentIndex([v for _, v in INVERT_CHOICES].index(ex.invert))
+        self.smoothing_spin.setValue(ex.smoothing)
+        del blockers
+        self.preview.setPixmap(thumbnail(k.image, k.outline, PREVIEW, k.status, bool(k.warnings)))
+        if k.status == "error":
+            self.message.setText(f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe is left "
+                                 "out of the morph until its outline can be extracted.")
+        elif k.warnings:
+            self.message.setText("<span style='color:#b07000'>⚠ " + "<br>⚠ ".join(k.warnings) + "</span>")
+        elif k.status == "pending":
+            self.message.setText("Extracting the outline…")
+        else:
+            self.message.setText(f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px")
+
+    # ------------------------------------------------------------------------------------------ view -> model
+    def _selected(self, row):
+        self._fill_editor()
+        self.selectionChanged.emit(self.selected_uid())
+
+    def _reordered(self, uids):
+        self.doc.reorder(uids)
+
+    def _shift(self, delta):
+        uid = self.selected_uid()
+        if uid:
+            self.doc.move(uid, self.doc.index_of(uid) + delta)
+            self.select(uid)
+
+    def remove_selected(self) -> None:
+        """Remove the selected keyframe from the document."""
+        uid = self.selected_uid()
+        if uid:
+            row = self.list.currentRow()
+            self.doc.remove(uid)
+            if self.list.count():
+                self.list.setCurrentRow(min(row, self.list.count() - 1))
+
+    def _time_edited(self, value):
+        uid = self.selected_uid()
+        if uid:
+            fills = self.morph_times if self.morph_times is not None and \
+                len(self.morph_times) >= len(self.doc.keyframes) else None
+            self.doc.set_time(uid, value, fill_times=fills)
+
+    def _threshold_edited(self, *args):
+        uid = self.selected_uid()
+        if not uid:
+            return
+        if self.auto_threshold.isChecked():
+            self.doc.set_extraction(uid, threshold=None)
+        else:
+            value = self.threshold_slider.value() / 100
+            self.threshold_label.setText(f"{value:.2f}")
+            self.doc.set_extraction(uid, threshold=value)
+
+    def _invert_edited(self, index):
+        uid = self.selected_uid()
+        if uid:
+            self.doc.set_extraction(uid, invert=INVERT_CHOICES[index][1])
+
+    def _smoothing_edited(self, value):
+        uid = self.selected_uid()
+        if uid:
+            self.doc.set_extraction(uid, smoothing=float(value))

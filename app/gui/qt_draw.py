@@ -1,0 +1,90 @@
+"""Small Qt drawing helpers shared by the widgets: numpy -> QImage/QPainterPath, thumbnails."""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QImage, QPainter, QPainterPath, QPen, QPixmap
+
+OUTLINE_COLOUR = QColor(236, 0, 140)   # magenta: visible over black, white and photos
+WARNING_COLOUR = QColor(230, 150, 0)
+ERROR_COLOUR = QColor(200, 30, 30)
+
+
+def rgba_to_qimage(rgba: np.ndarray) -> QImage:
+    """A QImage (own copy) of an (H, W, 4) uint8 straight-RGBA array."""
+    a = np.ascontiguousarray(rgba, dtype=np.uint8)
+    h, w = a.shape[:2]
+    return QImage(a.data, w, h, 4 * w, QImage.Format.Format_RGBA8888).copy()
+
+
+def outline_path(xy, transform=None) -> QPainterPath:
+    """A closed QPainterPath through the points ``xy`` (N, 2), optionally mapped by a QTransform."""
+    path = QPainterPath()
+    pts = np.asarray(xy, float)
+    if len(pts) < 2:
+        return path
+    path.moveTo(QPointF(pts[0, 0], pts[0, 1]))
+    for x, y in pts[1:]:
+        path.lineTo(QPointF(x, y))
+    path.closeSubpath()
+    return path if transform is None else transform.map(path)
+
+
+def thumbnail(image: np.ndarray | None, outline, size: int, status: str = "ok",
+              warnings: bool = False) -> QPixmap:
+    """A square thumbnail of a keyframe: the image, its outline over it, a warning or error badge.
+
+    Parameters
+    ----------
+    image : ndarray (H, W, 4) uint8 or None
+    outline : ndarray (M, 2) or None
+        In image pixel coordinates.
+    size : int
+        Side of the thumbnail in pixels.
+    status : {"ok", "pending", "error"}
+    warnings : bool
+        Draw the warning badge.
+    """
+    pix = QPixmap(size, size)
+    pix.fill(QColor(250, 250, 250))
+    p = QPainter(pix)
+    p.setRenderHint(QPainter.RenderHint.Antialiasing)
+    p.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform)
+    if image is not None:
+        h, w = image.shape[:2]
+        scale = min(size / w, size / h)
+        ox, oy = (size - w * scale) / 2, (size - h * scale) / 2
+        p.drawImage(QRectF(ox, oy, w * scale, h * scale), rgba_to_qimage(image))
+        if outline is not None:
+            p.save()
+            p.translate(ox, oy)
+            p.scale(scale, scale)
+            pen = QPen(OUTLINE_COLOUR, 2.0)
+            pen.setCosmetic(True)
+            p.setPen(pen)
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawPath(outline_path(outline))
+            p.restore()
+    if status == "pending":
+        p.setPen(QColor(90, 90, 90))
+        p.drawText(QRectF(0, 0, size, size), Qt.AlignmentFlag.AlignCenter, "…")
+    badge = ERROR_COLOUR if status == "error" else WARNING_COLOUR if warnings else None
+    if badge is not None:
+        r = max(8, size // 6)
+        p.setPen(Qt.PenStyle.NoPen)
+        p.setBrush(badge)
+        p.drawEllipse(QRectF(size - r - 3, 3, r, r))
+        p.setPen(QColor("white"))
+        font = p.font()
+        font.setBold(True)
+        font.setPixelSize(int(r * 0.8))
+        p.setFont(font)
+        p.drawText(QRectF(size - r - 3, 3, r, r), Qt.AlignmentFlag.AlignCenter, "×" if status == "error" else "!")
+    p.end()
+    return pix
+
+
+def hue_colours(n: int, saturation: int = 220, value: int = 235) -> list[QColor]:
+    """``n`` colours around the hue wheel (index i gets hue i / n), for the correspondence band."""
+    return [QColor.fromHsv(int(360 * i / max(1, n)) % 360, saturation, value) for i in range(n)]

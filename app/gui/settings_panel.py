@@ -1,0 +1,87 @@
+"""The morph settings panel: samples, elastic matching, pose, velocity directions, timing, closed loop.
+
+Bound to a :class:`~app.gui.document.Document`: user input writes to the document, document changes
+update the widgets (under signal blockers, so there is no feedback loop).
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSignalBlocker
+from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QSpinBox, QVBoxLayout, QWidget
+
+from .document import Document
+
+POSE_CHOICES = (("Keep (frames overlay the images)", "keep"), ("Normalise (centre, scale)", "normalize"))
+DIRECTION_CHOICES = (("Bisector (paper)", "bisector"), ("Optimal (free)", "free"))
+TIMING_CHOICES = (("Uniform (0, 1, 2, …)", "uniform"), ("By elastic distance", "distance"),
+                  ("Explicit (keyframe times)", "explicit"))
+
+
+class SettingsPanel(QWidget):
+    """Form for :class:`shapes_core.settings.MorphSettings`; every change recomputes the morph."""
+
+    def __init__(self, document: Document, parent=None):
+        super().__init__(parent)
+        self.doc = document
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        box = QGroupBox("Morph")
+        form = QFormLayout(box)
+        self.samples = QSpinBox()
+        self.samples.setRange(32, 2000)
+        self.samples.setSingleStep(10)
+        self.samples.setKeyboardTracking(False)
+        self.samples.setToolTip("Points per outline in shape space")
+        self.samples.valueChanged.connect(lambda v: self._set(n_samples=int(v)))
+        form.addRow("Samples", self.samples)
+        self.elastic = QCheckBox("Elastic matching")
+        self.elastic.setToolTip("Re-parametrise so that features correspond (slower); off: rotation and start "
+                                "point only")
+        self.elastic.toggled.connect(lambda v: self._set(elastic=bool(v)))
+        form.addRow(self.elastic)
+        self.pose = self._combo(POSE_CHOICES, "pose")
+        form.addRow("Pose", self.pose)
+        self.directions = self._combo(DIRECTION_CHOICES, "directions")
+        form.addRow("Directions", self.directions)
+        self.timing = self._combo(TIMING_CHOICES, "timing")
+        form.addRow("Timing", self.timing)
+        self.loop = QCheckBox("Closed loop (back to the first keyframe)")
+        self.loop.setToolTip("The path returns to the first keyframe, smooth across the wrap")
+        self.loop.toggled.connect(lambda v: self._set(loop=bool(v)))
+        form.addRow(self.loop)
+        layout.addWidget(box)
+        layout.addStretch(1)
+        self.error_handler = None   # callable(str) for invalid values; set by the window
+        self.doc.subscribe(self._on_doc)
+        self.refresh()
+
+    def _combo(self, choices, name):
+        combo = QComboBox()
+        for label, value in choices:
+            combo.addItem(label, value)
+        combo.currentIndexChanged.connect(lambda i: self._set(**{name: combo.itemData(i)}))
+        return combo
+
+    def _set(self, **changes):
+        try:
+            self.doc.set_settings(**changes)
+        except ValueError as exc:
+            if self.error_handler is not None:
+                self.error_handler(str(exc))
+            self.refresh()
+
+    def _on_doc(self, event, **data):
+        if event == "settings":
+            self.refresh()
+
+    def refresh(self) -> None:
+        """Show the document's settings."""
+        s = self.doc.settings
+        widgets = (self.samples, self.elastic, self.pose, self.directions, self.timing, self.loop)
+        blockers = [QSignalBlocker(w) for w in widgets]
+        self.samples.setValue(s.n_samples)
+        self.elastic.setChecked(s.elastic)
+        self.loop.setChecked(s.loop)
+        for combo, value in ((self.pose, s.pose), (self.directions, s.directions), (self.timing, s.timing)):
+            combo.setCurrentIndex(max(0, combo.findData(value)))
+        del blockers

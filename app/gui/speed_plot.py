@@ -1,0 +1,69 @@
+"""The speed plot: shape-space speed of the morph's path against time, with the playhead and keyframe ticks.
+
+A C1 path has no jumps in speed at the keyframes (the seed paper's Figs. 2 and 5), which this plot shows at a
+glance. matplotlib is embedded with ``FigureCanvasQTAgg``; moving the playhead only moves one line.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
+from matplotlib.figure import Figure
+from PySide6.QtWidgets import QSizePolicy, QVBoxLayout, QWidget
+
+
+class SpeedPlot(QWidget):
+    """Speed against time with a playhead line; :meth:`set_data` once per morph, :meth:`set_time` per frame."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.figure = Figure(figsize=(4, 1.6), dpi=90, layout="constrained")
+        self.canvas = FigureCanvasQTAgg(self.figure)
+        self.canvas.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.canvas.setMinimumHeight(110)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.canvas)
+        self.axes = self.figure.add_subplot(1, 1, 1)
+        self._curve = None
+        self._playhead = None
+        self.times = np.zeros(0)
+        self.speed = np.zeros(0)
+        self.set_data(None, None, [], [])
+
+    def set_data(self, times, speed, key_times, key_names) -> None:
+        """Plot ``speed`` (F,) at ``times`` (F,), with vertical ticks at ``key_times``; None clears."""
+        ax = self.axes
+        ax.clear()
+        ax.set_xlabel("time", fontsize=8)
+        ax.set_ylabel("speed", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, alpha=0.3)
+        if times is None or speed is None or len(times) == 0:
+            self.times, self.speed = np.zeros(0), np.zeros(0)
+            ax.text(0.5, 0.5, "shape-space speed appears here", ha="center", va="center",
+                    transform=ax.transAxes, fontsize=8, color="0.5")
+            self._curve = self._playhead = None
+            self.canvas.draw_idle()
+            return
+        self.times, self.speed = np.asarray(times, float), np.asarray(speed, float)
+        (self._curve,) = ax.plot(self.times, self.speed, color="#1f4e9c", lw=1.6)
+        for t, name in zip(key_times, list(key_names) + [""] * len(key_times)):
+            ax.axvline(t, color="#e0a000", lw=1, ls="--")
+            ax.annotate(name, (t, 1), xycoords=("data", "axes fraction"), fontsize=7, color="#806000",
+                        xytext=(2, -2), textcoords="offset points", va="top")
+        top = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else 1.0
+        ax.set_ylim(0, top * 1.15 if top > 0 else 1)
+        ax.set_xlim(self.times[0], self.times[-1])
+        self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5)
+        self.canvas.draw_idle()
+
+    def set_time(self, t: float | None) -> None:
+        """Move the playhead to time ``t``."""
+        if self._playhead is not None and t is not None:
+            self._playhead.set_xdata([t, t])
+            self.canvas.draw_idle()
+
+    def playhead_time(self) -> float | None:
+        """Where the playhead line is (for tests)."""
+        return None if self._playhead is None else float(self._playhead.get_xdata()[0])

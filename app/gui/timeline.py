@@ -1,0 +1,224 @@
+"""The timeline: a ruler with keyframe ticks, a strip showing which frames are computed, a scrubbable
+playhead, and the transport controls (play/pause, loop, ping-pong, fps, frame count)."""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, QSignalBlocker, Qt, Signal
+from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
+from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSizePolicy, QSpinBox,
+                               QStyle, QToolButton, QVBoxLayout, QWidget)
+
+READY_COLOUR = QColor(70, 170, 90)
+PENDING_COLOUR = QColor(205, 205, 205)
+PLAYHEAD_COLOUR = QColor(220, 40, 40)
+KEY_COLOUR = QColor(240, 170, 0)
+
+
+class TimelineRuler(QWidget):
+    """Frame ruler; click or drag to scrub. Emits ``frameRequested(int)``."""
+
+    frameRequested = Signal(int)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.n_frames = 1
+        self.current = 0
+        self.ready = np.zeros(1, bool)
+        self.key_frames: list[float] = []   # keyframe positions in (fractional) frame units
+        self.key_names: list[str] = []
+        self.setMinimumHeight(54)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        self.setMouseTracking(False)
+        self.setToolTip("Click or drag to scrub; green: frames computed")
+
+    def set_frames(self, n_frames: int, ready=None) -> None:
+        """Frame count and (optionally) which frames are ready."""
+        self.n_frames = max(1, int(n_frames))
+        self.ready = np.zeros(self.n_frames, bool) if ready is None else np.asarray(ready, bool).copy()
+        self.update()
+
+    def set_ready(self, ready) -> None:
+        """Which frames are computed, (F,) bool."""
+        self.ready = np.asarray(ready, bool).copy()
+        self.update()
+
+    def set_current(self, frame: int) -> None:
+        """Move the playhead."""
+        self.current = int(frame)
+        self.update()
+
+    def set_keyframes(self, positions, names) -> None:
+        """Keyframe ticks at fractional frame ``positions`` labelled with ``names``."""
+        self.key_frames = [float(p) for p in positions]
+        self.key_names = list(names)
+        self.update()
+
+    # ------------------------------------------------------------------------------------------ geometry
+    def _x(self, frame: float) -> float:
+        left, right = 10, self.width() - 10
+        return left + (right - left) * (frame / max(1, self.n_frames - 1))
+
+    def frame_at(self, x: float) -> int:
+        """The frame under the widget x coordinate ``x``."""
+        left, right = 10, self.width() - 10
+        f = (x - left) / max(1, right - left) * (self.n_frames - 1)
+        return int(max(0, min(self.n_frames - 1, round(f))))
+
+    def mousePressEvent(self, event):  # noqa: D102
+        if event.button() == Qt.MouseButton.LeftButton:
+            self.frameRequested.emit(self.frame_at(event.position().x()))
+
+    def mouseMoveEvent(self, event):  # noqa: D102
+        if event.buttons() & Qt.MouseButton.LeftButton:
+            self.frameRequested.emit(self.frame_at(event.position().x()))
+
+    def paintEvent(self, event):  # noqa: D102
+        p = QPainter(self)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        w, h = self.width(), self.height()
+        p.fillRect(self.rect(), QColor(248, 248, 248))
+        strip_top, strip_h = h - 14, 8
+        # the readiness strip
+        n = self.n_frames
+        if len(self.ready) == n:
+            step = (self._x(1) - self._x(0)) if n > 1 else w - 20
+            for k in range(n):
+                x0 = self._x(k) - step / 2
+                p.fillRect(QRectF(x0, strip_top, step + 0.6, strip_h),
+                           READY_COLOUR if self.ready[k] else PENDING_COLOUR)
+        # frame ticks
+        p.setPen(QPen(QColor(150, 150, 150), 1))
+        major = max(1, int(10 ** np.floor(np.log10(max(1, n / 4)))))
+        minor = max(1, major // 5) if n / major < 12 else major
+        for k in range(0, n, minor):
+            x = self._x(k)
+            tall = k % major == 0
+            p.drawLine(QPointF(x, strip_top - (10 if tall else 5)), QPointF(x, strip_top - 1))
+            if tall:
+                p.drawText(QRectF(x - 20, strip_top - 26, 40, 14), Qt.AlignmentFlag.AlignCenter, str(k + 1))
+        # keyframe ticks (diamonds) with names
+        p.setPen(QPen(QColor(120, 80, 0), 1))
+        for pos, name in zip(self.key_frames, self.key_names + [""] * len(self.key_frames)):
+            x = self._x(pos)
+            diamond = QPolygonF([QPointF(x, 2), QPointF(x + 5, 7), QPointF(x, 12), QPointF(x - 5, 7)])
+            p.setBrush(KEY_COLOUR)
+            p.drawPolygon(diamond)
+            p.drawLine(QPointF(x, 12), QPointF(x, strip_top + strip_h))
+            if x + 6 + p.fontMetrics().horizontalAdvance(name) > w:   # no room on the right: label on the left
+                p.drawText(QRectF(x - 96, 0, 90, 14), Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter,
+                           name)
+            else:
+                p.drawText(QRectF(x + 6, 0, 90, 14), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter,
+                           name)
+        # playhead
+        x = self._x(self.current)
+        p.setPen(QPen(PLAYHEAD_COLOUR, 2))
+        p.drawLine(QPointF(x, 0), QPointF(x, h))
+        p.setBrush(PLAYHEAD_COLOUR)
+        p.drawPolygon(QPolygonF([QPointF(x - 6, 0), QPointF(x + 6, 0), QPointF(x, 8)]))
+        p.end()
+
+
+class TimelinePanel(QWidget):
+    """The ruler plus the transport bar.
+
+    Signals
+    -------
+    frameRequested(int)
+        Scrub or a transport button asked for a frame.
+    playToggled()
+    stepRequested(int)
+        One frame back (-1) or forward (+1).
+    keyframeStepRequested(int)
+        Previous (-1) or next (+1) keyframe.
+    loopChanged(bool), pingPongChanged(bool), fpsChanged(float), framesChanged(int)
+    """
+
+    frameRequested = Signal(int)
+    playToggled = Signal()
+    stepRequested = Signal(int)
+    keyframeStepRequested = Signal(int)
+    loopChanged = Signal(bool)
+    pingPongChanged = Signal(bool)
+    fpsChanged = Signal(float)
+    framesChanged = Signal(int)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 2, 4, 2)
+        layout.setSpacing(2)
+        self.ruler = TimelineRuler()
+        self.ruler.frameRequested.connect(self.frameRequested)
+        layout.addWidget(self.ruler)
+
+        bar = QHBoxLayout()
+        self.buttons = {}
+        sp = QStyle.StandardPixmap
+        for key, icon, text, tip, slot in (
+                ("first", sp.SP_MediaSkipBackward, "", "First frame (Home)", lambda: self.frameRequested.emit(0)),
+                ("prev_key", None, "◆◀", "Previous keyframe (Shift+Left)",
+                 lambda: self.keyframeStepRequested.emit(-1)),
+                ("prev", sp.SP_MediaSeekBackward, "", "Previous frame (Left)", lambda: self.stepRequested.emit(-1)),
+                ("play", sp.SP_MediaPlay, "", "Play/pause (Space)", self.playToggled.emit),
+                ("next", sp.SP_MediaSeekForward, "", "Next frame (Right)", lambda: self.stepRequested.emit(1)),
+                ("next_key", None, "▶◆", "Next keyframe (Shift+Right)", lambda: self.keyframeStepRequested.emit(1)),
+                ("last", sp.SP_MediaSkipForward, "", "Last frame (End)",
+                 lambda: self.frameRequested.emit(self.ruler.n_frames - 1))):
+            b = QToolButton()
+            if icon is not None:
+                b.setIcon(self.style().standardIcon(icon))
+            b.setText(text)
+            b.setToolTip(tip)
+            b.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+            b.clicked.connect(slot)
+            bar.addWidget(b)
+            self.buttons[key] = b
+        self.position = QLabel("frame 1 / 1   t = 0.000")
+        self.position.setMinimumWidth(200)
+        bar.addSpacing(8)
+        bar.addWidget(self.position)
+        bar.addStretch(1)
+        self.loop_check = QCheckBox("Loop")
+        self.loop_check.setToolTip("Playback starts again at the end")
+        self.loop_check.setChecked(True)
+        self.loop_check.toggled.connect(self.loopChanged)
+        self.ping_pong_check = QCheckBox("Ping-pong")
+        self.ping_pong_check.setToolTip("Play forward then backward (also baked into exports)")
+        self.ping_pong_check.toggled.connect(self.pingPongChanged)
+        self.fps_spin = QDoubleSpinBox()
+        self.fps_spin.setRange(1, 240)
+        self.fps_spin.setDecimals(1)
+        self.fps_spin.setSuffix(" fps")
+        self.fps_spin.setKeyboardTracking(False)
+        self.fps_spin.valueChanged.connect(self.fpsChanged)
+        self.frames_spin = QSpinBox()
+        self.frames_spin.setRange(2, 100000)
+        self.frames_spin.setSuffix(" frames")
+        self.frames_spin.setKeyboardTracking(False)
+        self.frames_spin.valueChanged.connect(self.framesChanged)
+        for w in (self.loop_check, self.ping_pong_check, self.fps_spin, self.frames_spin):
+            w.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
+            bar.addWidget(w)
+        layout.addLayout(bar)
+
+    def set_values(self, *, fps=None, frames=None, ping_pong=None, loop=None) -> None:
+        """Show values from the document without emitting change signals."""
+        for widget, value, setter in ((self.fps_spin, fps, "setValue"), (self.frames_spin, frames, "setValue"),
+                                      (self.ping_pong_check, ping_pong, "setChecked"),
+                                      (self.loop_check, loop, "setChecked")):
+            if value is not None:
+                with QSignalBlocker(widget):
+                    getattr(widget, setter)(value)
+
+    def set_position(self, frame: int, n_frames: int, t: float | None) -> None:
+        """Update the playhead and the frame/time label."""
+        self.ruler.set_current(frame)
+        time = f"t = {t:.3f}" if t is not None else "t = –"
+        self.position.setText(f"frame {frame + 1} / {n_frames}   {time}")
+
+    def set_playing(self, playing: bool) -> None:
+        """Show the play or the pause icon on the play button."""
+        icon = QStyle.StandardPixmap.SP_MediaPause if playing else QStyle.StandardPixmap.SP_MediaPlay
+        self.buttons["play"].setIcon(self.style().standardIcon(icon))

@@ -1,0 +1,95 @@
+"""Fixtures of the GUI tests: a temporary QSettings file, scripted dialogs, a window that leaves no thread."""
+
+from __future__ import annotations
+
+import pytest
+
+from app.cli import sample_keyframe_paths
+
+pytest.importorskip("PySide6")
+
+from PySide6.QtCore import QSettings, QThreadPool  # noqa: E402
+
+
+class ScriptedDialogs:
+    """Stands in for :class:`app.gui.main_window.Dialogs`: answers from attributes, records messages."""
+
+    def __init__(self):
+        self.errors: list[tuple[str, str]] = []
+        self.images: list[str] = []
+        self.project: str | None = None
+        self.save_path: str | None = None
+        self.unsaved_answer = "discard"
+        self.unsaved_asked = 0
+        self.export_hook = None   # callable(settings, n_frames, frame_size) -> ExportSettings | None
+
+    def open_images(self, parent, folder):
+        return list(self.images)
+
+    def open_project(self, parent, folder):
+        return self.project
+
+    def save_project(self, parent, start):
+        return self.save_path
+
+    def ask_unsaved(self, parent):
+        self.unsaved_asked += 1
+        return self.unsaved_answer
+
+    def error(self, parent, title, text):
+        self.errors.append((title, text))
+
+    def export(self, parent, settings, n_frames, frame_size):
+        return None if self.export_hook is None else self.export_hook(settings, n_frames, frame_size)
+
+
+@pytest.fixture
+def qsettings(tmp_path):
+    """A QSettings in a temporary INI file, so tests never touch the user's settings."""
+    return QSettings(str(tmp_path / "shapemorph-test.ini"), QSettings.Format.IniFormat)
+
+
+@pytest.fixture
+def dialogs():
+    return ScriptedDialogs()
+
+
+@pytest.fixture
+def no_threads_left():
+    """Fails a test that leaves threads of the global pool running."""
+    yield
+    pool = QThreadPool.globalInstance()
+    pool.waitForDone(5000)
+    assert pool.activeThreadCount() == 0
+
+
+@pytest.fixture
+def make_window(qtbot, qsettings, dialogs, no_threads_left):
+    """Factory of main windows with small, fast settings; each is shut down and checked for threads."""
+    from app.gui.main_window import MainWindow
+
+    windows = []
+
+    def make(samples=False, frames=13, n_samples=64, settings=None):
+        w = MainWindow(settings=settings or qsettings, dialogs=dialogs)
+        qtbot.addWidget(w)
+        w.speed_samples = 16
+        w.doc.set_settings(n_samples=n_samples)
+        w.doc.set_output(frames=frames)
+        if samples:
+            w.add_images(sample_keyframe_paths())
+        windows.append(w)
+        return w
+
+    yield make
+    for w in windows:
+        w._closing = True
+        assert w.shutdown(10000)
+        assert w.pool.activeThreadCount() == 0
+        w.close()
+
+
+def wait_for_frames(qtbot, window, timeout=20000):
+    """Wait until the window's morph is fitted and every frame is computed."""
+    qtbot.waitUntil(lambda: window.cache is not None and window.cache.complete and not window.fit_slot.busy
+                    and not window.morph_timer.isActive() and not window.frames_slot.busy, timeout=timeout)
