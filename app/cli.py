@@ -161,39 +161,51 @@ def build_parser() -> argparse.ArgumentParser:
 
 # ---------------------------------------------------------------------------------------------- progress
 class ProgressBar:
-    """A one-line progress bar on stderr (nothing when quiet or when stderr is not a terminal-like stream)."""
+    """Progress on stderr: a redrawn bar on a terminal, one line per finished stage otherwise (logs).
+
+    ``quiet`` silences it. :meth:`stage` starts a named stage; calling the object reports a fraction.
+    """
 
     def __init__(self, quiet=False, stream=None, width=30):
         self.quiet = quiet
         self.stream = stream or sys.stderr
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.width = width
         self.label = ""
         self._last = -1.0
 
     def stage(self, label):
-        """Start a new stage (its own bar)."""
-        if not self.quiet and self.label:
-            self.stream.write("\n")
+        """Finish the current stage and start a new one."""
+        self._finish()
         self.label = label
         self._last = -1.0
         self(0.0)
 
     def __call__(self, fraction):
-        if self.quiet:
+        if self.quiet or not self.label:
             return
         fraction = min(max(float(fraction), 0.0), 1.0)
         if fraction - self._last < 0.01 and fraction < 1.0:
             return
         self._last = fraction
-        filled = int(round(fraction * self.width))
-        self.stream.write(f"\r{self.label:<22} [{'#' * filled}{'.' * (self.width - filled)}] {fraction:4.0%}")
+        if self.tty:
+            filled = int(round(fraction * self.width))
+            self.stream.write(f"\r{self.label:<22} [{'#' * filled}{'.' * (self.width - filled)}] {fraction:4.0%}")
+            self.stream.flush()
+
+    def _finish(self):
+        if self.quiet or not self.label:
+            return
+        if self.tty:
+            self.stream.write("\n")
+        elif self._last >= 1.0:
+            self.stream.write(f"{self.label}: 100%\n")
         self.stream.flush()
+        self.label = ""
 
     def done(self):
-        if not self.quiet and self.label:
-            self.stream.write("\n")
-            self.stream.flush()
-        self.label = ""
+        """End the last stage (also after an error, so the error message starts on its own line)."""
+        self._finish()
 
 
 # ---------------------------------------------------------------------------------------------- commands
@@ -261,6 +273,7 @@ def cmd_batch(args) -> int:
     if out.gif_loop < 0:
         raise UsageError(f"--gif-loop must be >= 0, got {out.gif_loop}")
 
+    _check_output_early(args.output, out)
     bar = ProgressBar(quiet=args.quiet)
     started = time.perf_counter()
     try:
@@ -270,6 +283,15 @@ def cmd_batch(args) -> int:
     if not args.quiet:
         print(f"wrote {result} ({out.frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     return EXIT_OK
+
+
+def _check_output_early(path, out):
+    """Reject a bad output format or colour before any work is done."""
+    from shapes_core.export import format_for_path
+    from shapes_core.render import RenderStyle
+
+    format_for_path(path)
+    RenderStyle(fill=out.fill, outline=out.outline, background=out.background)
 
 
 def cmd_gui(args) -> int:

@@ -1,0 +1,208 @@
+"""The command line end to end: every output format, keyframes overlaid in place, GIF timing, exit codes
+and one-line errors for bad input."""
+
+import json
+import xml.etree.ElementTree as ET
+
+import cv2
+import numpy as np
+import pytest
+from PIL import Image
+
+from app.cli import main, sample_keyframe_paths
+from shapes_core.contours import load_image
+from shapes_core.project import KeyframeEntry, Project, save_project
+
+SAMPLES = [str(p) for p in sample_keyframe_paths()]
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def silhouette(path):
+    """Object mask of a sample image (black object on white)."""
+    return load_image(path).reshape(400, 400, -1)[..., 0] < 0.5
+
+
+def iou(a, b):
+    return np.logical_and(a, b).sum() / np.logical_or(a, b).sum()
+
+
+@pytest.fixture(scope="module")
+def png_frames(tmp_path_factory):
+    out = tmp_path_factory.mktemp("frames") / "seq"
+    assert main(["batch", *SAMPLES, "-o", str(out), "--frames", "7", "--quiet", "--fill", "#000000"]) == 0
+    return sorted(out.glob("frame-*.png"))
+
+
+def test_png_sequence_overlays_every_keyframe(png_frames):
+    assert len(png_frames) == 7                       # t = 0, 0.5, ..., 3: keyframes at frames 0, 2, 4, 6
+    for frame_index, image in zip([0, 2, 4, 6], SAMPLES):
+        with Image.open(png_frames[frame_index]) as im:
+            frame = np.asarray(im.convert("L")) < 128
+        assert frame.shape == (400, 400)
+        assert iou(frame, silhouette(image)) > 0.97
+    # an in-between frame is not any of the keyframes
+    with Image.open(png_frames[1]) as im:
+        mid = np.asarray(im.convert("L")) < 128
+    assert max(iou(mid, silhouette(p)) for p in SAMPLES) < 0.9
+
+
+@pytest.mark.parametrize("ext", [".gif", ".mp4", ".svg", ".json", ".npz"])
+def test_each_format_has_the_requested_frames(tmp_path, capsys, ext):
+    out = tmp_path / f"morph{ext}"
+    code, _, err = run(capsys, "batch", *SAMPLES[:3], "-o", str(out), "--frames", "9", "--samples", "64",
+                       "--no-elastic", "--fps", "12", "--gif-loop", "3", "--size", "160x120")
+    assert code == 0, err
+    assert "wrote" in err
+    if ext == ".gif":
+        with Image.open(out) as im:
+            assert im.n_frames == 9 and im.size == (160, 120)
+            durations = []
+            for k in range(im.n_frames):
+                im.seek(k)
+                durations.append(im.info["duration"])
+            assert abs(sum(durations) - 9 / 12 * 1000) <= 10
+            assert im.info["loop"] == 2                # plays 3 times: GIF stores the repeats after the first
+    elif ext == ".mp4":
+        cap = cv2.VideoCapture(str(out))
+        assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == 9
+        ok, frame = cap.read()
+        assert ok and frame.shape[:2] == (120, 160)
+        cap.release()
+    elif ext == ".svg":
+        root = ET.parse(out).getroot()
+        values = [el.get("values") for el in root.iter() if el.tag.endswith("animate")]
+        frames = values[0].split(";") if len(values) == 1 else []
+        # linear SMIL interpolation: the 9 frames at k / 9, then the last held until the end of the cycle
+        assert len(frames) == 10 and frames[-1] == frames[-2]
+    elif ext == ".json":
+        data = json.loads(out.read_text())
+        frames = np.asarray(data["frames"])
+        assert frames.shape == (9, 64, 2) and data["size"] == [160, 120]
+    else:
+        with np.load(out) as data:
+            assert data["outlines"].shape == (9, 64, 2)
+            assert data["times"].tolist() == pytest.approx(np.linspace(0, 2, 9).tolist())
+
+
+def test_project_file_renders_like_the_images(tmp_path, capsys):
+    project = Project([KeyframeEntry(p) for p in sample_keyframe_paths()[:2]])
+    project.settings = project.settings.with_(n_samples=64, elastic=False)
+    project.output.frames = 5
+    save_project(project, tmp_path / "p.json")
+    code, _, err = run(capsys, "batch", "--project", str(tmp_path / "p.json"), "-o", str(tmp_path / "a.npz"),
+                       "--quiet")
+    assert code == 0, err
+    code, _, err = run(capsys, "batch", *SAMPLES[:2], "-o", str(tmp_path / "b.npz"), "--frames", "5",
+                       "--samples", "64", "--no-elastic", "--quiet")
+    assert code == 0, err
+    with np.load(tmp_path / "a.npz") as a, np.load(tmp_path / "b.npz") as b:
+        np.testing.assert_array_equal(a["outlines"], b["outlines"])
+
+
+def test_loop_option_makes_a_periodic_animation(tmp_path, capsys):
+    out = tmp_path / "loop.npz"
+    code, _, err = run(capsys, "batch", *SAMPLES[:3], "-o", str(out), "--frames", "12", "--loop", "--samples",
+                       "64", "--no-elastic", "--quiet")
+    assert code == 0, err
+    with np.load(out) as data:
+        frames = data["outlines"]
+        times = data["times"]
+    assert times[-1] < 3.0 and len(frames) == 12
+    steps = np.abs(np.diff(np.concatenate([frames, frames[:1]]), axis=0)).max(axis=(1, 2))
+    assert steps[-1] < 2.0 * np.median(steps)        # the wrap is no bigger a step than the others
+
+
+@pytest.mark.parametrize("argv, code, message", [
+    (["batch", "missing.png", SAMPLES[0], "-o", "x.gif"], 1, "keyframe 1 .*missing.png"),
+    (["batch", SAMPLES[0], "-o", "x.gif"], 1, "at least 2 keyframes"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--size", "big"], 2, "WIDTHxHEIGHT"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--frames", "0"], 2, "positive integer"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "-3"], 2, "positive number"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--samples", "5"], 2, "n_samples"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--times", "0,1,2"], 2, "3 values for 2 keyframes"),
+    (["batch", *SAMPLES[:3], "-o", "x.gif", "--times", "0,2,1"], 1, "must increase"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fill", "blueish"], 1, "fill"),
+    (["batch", *SAMPLES[:2], "-o", "x.docx"], 1, "docx|supported"),
+    (["batch", "-o", "x.gif"], 2, "exactly one"),
+    (["batch", *SAMPLES[:2]], 2, "required"),
+    (["contour", "missing.png", "-o", "x.svg"], 1, "missing.png"),
+    (["figures", "-o", "figs", "--only", "fig99"], 1, "fig99"),
+])
+def test_bad_input_gives_one_line_and_the_exit_code(tmp_path, monkeypatch, capsys, argv, code, message):
+    monkeypatch.chdir(tmp_path)
+    got, _, err = run(capsys, *argv)
+    assert got == code
+    assert "Traceback" not in err
+    assert __import__("re").search(message, err), err
+    if code == 1:
+        lines = err.strip().splitlines()
+        assert lines[-1].startswith("shapemorph: error:")
+        assert sum("error" in line for line in lines) == 1
+    assert not list(tmp_path.glob("x.*"))           # nothing half-written
+
+
+def test_corrupt_image_and_project_are_refused(tmp_path, capsys):
+    bad = tmp_path / "bad.png"
+    bad.write_bytes(b"\x89PNG\r\n\x1a\n garbage")
+    code, _, err = run(capsys, "batch", str(bad), SAMPLES[0], "-o", str(tmp_path / "x.gif"))
+    assert code == 1 and "keyframe 1" in err and "bad.png" in err
+    proj = tmp_path / "p.json"
+    proj.write_text('{"format": "shapemorph-project", "version": 1, "keyframes": [{"image": 5}]}')
+    code, _, err = run(capsys, "batch", "--project", str(proj), "-o", str(tmp_path / "x.gif"))
+    assert code == 1 and "keyframes[0].image" in err
+
+
+def test_verbose_shows_the_traceback(tmp_path, capsys):
+    code, _, err = run(capsys, "--verbose", "contour", str(tmp_path / "none.png"), "-o", str(tmp_path / "x.svg"))
+    assert code == 1 and "Traceback" in err
+
+
+def test_interrupt_exits_130(monkeypatch, tmp_path, capsys):
+    import shapes_core.pipeline as pipeline
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pipeline, "render_project", interrupted)
+    code, _, err = run(capsys, "batch", *SAMPLES[:2], "-o", str(tmp_path / "x.gif"), "--quiet")
+    assert code == 130 and "interrupted" in err
+
+
+def test_progress_bar_goes_to_stderr_and_quiet_silences_it(tmp_path, capsys):
+    argv = ["batch", *SAMPLES[:2], "-o", str(tmp_path / "x.json"), "--frames", "3", "--samples", "40",
+            "--no-elastic"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0 and "computing frames" in err and "100%" in err and out == ""
+    code, out, err = run(capsys, *argv, "--quiet")
+    assert code == 0 and err == "" and out == ""
+
+
+@pytest.mark.parametrize("ext", [".svg", ".json", ".png"])
+def test_contour_command(tmp_path, capsys, ext):
+    out = tmp_path / f"rabbit{ext}"
+    code, stdout, err = run(capsys, "contour", SAMPLES[0], "-o", str(out))
+    assert code == 0, err
+    assert out.exists() and "points" in stdout
+    if ext == ".png":
+        with Image.open(out) as im:
+            assert im.size == (400, 400)
+
+
+def test_figures_command(tmp_path, capsys):
+    code, out, _ = run(capsys, "figures", "-o", str(tmp_path), "--only", "fig2")
+    assert code == 0
+    assert (tmp_path / "fig2_r2.png").exists() and "fig2_r2.png" in out
+
+
+def test_gui_without_a_display_says_how_to_run_headless(monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setenv("QT_QPA_PLATFORM", "xcb")
+    code, _, err = run(capsys, "gui")
+    assert code == 1
+    assert len(err.strip().splitlines()) == 1 and "no display" in err and "batch" in err
