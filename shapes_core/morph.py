@@ -26,6 +26,7 @@ With pose "keep", the frame at a keyframe's time is that keyframe's outline, res
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -87,6 +88,8 @@ class Morph:
         The keyframe outlines as the morph reproduces them (frame coordinates).
     distances : ndarray of shape (n - 1,) or (n,)
         Shape-space distances between consecutive keyframes (and back to the first for a loop).
+    timings : dict
+        Seconds spent in ``alignment``, ``distances`` and ``fit`` (for benchmarks and the GUI's status).
     """
 
     def __init__(self, keyframes, settings: MorphSettings | None = None, progress=None, should_stop=None):
@@ -100,10 +103,14 @@ class Morph:
         self.keyframes = keyframes
         progress = progress or (lambda f: None)
 
+        clock = time.perf_counter
+        started = clock()
+        self.timings = {}
         _check(should_stop, "aligning keyframes")
         self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic)
         self.chain = align_chain([k.outline for k in keyframes], n_samples=settings.n_samples,
                                  elastic=settings.elastic)
+        self.timings["alignment"] = clock() - started
         progress(0.4)
         _check(should_stop, "measuring shape distances")
         q = self.chain.q
@@ -111,6 +118,7 @@ class Morph:
         starts = q if settings.loop else q[:-1]
         self.distances = np.asarray(self.space.dist(starts, ends))
         self.times = self._keyframe_times(self.distances)
+        self.timings["distances"] = clock() - started - self.timings["alignment"]
         progress(0.6)
 
         _check(should_stop, "fitting the path")
@@ -124,6 +132,7 @@ class Morph:
         self.frame_size = self._frame_size()
         self._normal_scale, self._normal_centre = self._normalisation()
         self.keyframe_outlines = list(self._place(self.space.to_curve(q), self.times[:len(q)]))
+        self.timings["fit"] = clock() - started - self.timings["alignment"] - self.timings["distances"]
         progress(1.0)
 
     # ------------------------------------------------------------------ construction helpers
