@@ -761,6 +761,7 @@ class MainWindow(QMainWindow):
             self.export_slot.cancel()
             self._export_ended()
             self._status("Export cancelled")
+            self.statusBar().showMessage("Export cancelled; nothing was written", 8000)
             self.exportFinished.emit("")
 
     # ------------------------------------------------------------------------------------------ drag & drop

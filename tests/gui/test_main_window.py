@@ -1,0 +1,236 @@
+"""End to end: the main window with the sample keyframes and the real morph engine (small and fast settings)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtGui import QColor, QDropEvent
+
+from app.cli import sample_keyframe_paths
+from app.gui.export_dialog import ExportDialog
+from shapes_core.project import load_project
+
+from conftest import wait_for_frames
+
+pytestmark = pytest.mark.gui
+
+
+def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window):
+    w = make_window(samples=True)
+    wait_for_frames(qtbot, w)
+    assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
+    assert w.timeline.ruler.ready.all()
+    # Shift+Right: the next keyframe (turtle at t = 1 is frame 4 of 13)
+    w.actions["next_key"].trigger()
+    assert w.player.frame == 4 and w.current_time() == pytest.approx(1.0)
+    np.testing.assert_allclose(w.canvas.drawn_outline(), w.morph.keyframe_outlines[1], atol=1e-6)
+    # and what is painted is that silhouette: compare with the turtle image's mask (IoU)
+    w.canvas.resize(400 + 24, 400 + 24)
+    w.canvas.set_style("#000000", None, "#ffffff")
+    painted = np.asarray(Image.fromarray(_grab_rgb(w.canvas)).convert("L")) < 128
+    tr = w.canvas.frame_transform()
+    ox, oy = int(round(tr.dx())), int(round(tr.dy()))
+    mask = np.asarray(Image.open(sample_keyframe_paths()[1]).convert("L").resize(
+        (int(round(400 * tr.m11())),) * 2)) < 128
+    crop = painted[oy:oy + mask.shape[0], ox:ox + mask.shape[1]]
+    iou = (crop & mask).sum() / (crop | mask).sum()
+    assert iou > 0.9
+    # Shift+Left goes back to the first keyframe, End to the last frame
+    w.actions["prev_key"].trigger()
+    assert w.player.frame == 0
+    w.actions["last"].trigger()
+    assert w.player.frame == 12
+    np.testing.assert_allclose(w.canvas.drawn_outline(), w.morph.keyframe_outlines[3], atol=1e-6)
+
+
+def _grab_rgb(widget):
+    image = widget.grab().toImage().convertToFormat(widget.grab().toImage().Format.Format_RGB888)
+    ptr = image.constBits()
+    arr = np.frombuffer(ptr, np.uint8, count=image.sizeInBytes()).reshape(image.height(), image.bytesPerLine())
+    return arr[:, : image.width() * 3].reshape(image.height(), image.width(), 3).copy()
+
+
+def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window):
+    w = make_window(samples=True)
+    wait_for_frames(qtbot, w)
+    w.seek(0)
+    w.doc.set_output(fps=60.0)
+    w.actions["play"].trigger()
+    assert w.player.playing
+    qtbot.waitUntil(lambda: w.player.frame >= 3, timeout=5000)
+    w.actions["play"].trigger()
+    assert not w.player.playing
+    frame = w.player.frame
+    assert f"frame {frame + 1} / 13" in w.timeline.position.text()
+    np.testing.assert_allclose(w.canvas.drawn_outline(), w.cache.get(frame))
+    qtbot.waitUntil(lambda: w.speed_plot.playhead_time() is not None and len(w.speed_plot.times) == 16,
+                    timeout=20000)
+    w.seek(6)
+    assert w.speed_plot.playhead_time() == pytest.approx(w.current_time())
+    assert np.all(np.isfinite(w.speed_plot.speed)) and w.speed_plot.speed.max() > 0
+
+
+def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, make_window):
+    w = make_window(samples=True)
+    wait_for_frames(qtbot, w)
+    applied = []
+    w.morphApplied.connect(applied.append)
+    w.settings_panel.elastic.setChecked(False)     # user input: a recompute is scheduled
+    w.start_morph()
+    old = w.fit_slot.worker
+    w.settings_panel.samples.setValue(100)          # a second change before the first fit is done
+    w.start_morph()
+    assert old.is_cancelled
+    wait_for_frames(qtbot, w)
+    qtbot.waitUntil(old.done.is_set, timeout=10000)
+    qtbot.wait(50)
+    assert len(applied) == 1
+    assert applied[0].morph.settings.n_samples == 100 and not applied[0].morph.settings.elastic
+    assert w.morph.settings.n_samples == 100
+    assert w.cache.outlines.shape[1] == 100
+
+
+def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dialogs, tmp_path, qsettings):
+    w = make_window(samples=True)
+    wait_for_frames(qtbot, w)
+    target = tmp_path / "morph.gif"
+
+    def fill_dialog(settings, n_frames, frame_size):
+        dialog = ExportDialog(settings, n_frames, frame_size)
+        qtbot.addWidget(dialog)
+        dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("gif"))
+        dialog.path_edit.setText(str(target))
+        dialog.scale_spin.setValue(50)
+        dialog.ping_pong.setChecked(False)
+        assert dialog.export_button.isEnabled()
+        return dialog.export_settings()
+
+    dialogs.export_hook = fill_dialog
+    with qtbot.waitSignal(w.exportFinished, timeout=20000) as finished:
+        w.actions["export"].trigger()
+    assert finished.args == [str(target)], dialogs.errors
+    with Image.open(target) as gif:
+        assert gif.n_frames == 13 and gif.size == (200, 200)
+    assert w.last_export.path == str(target)
+    assert "morph.gif" in str(qsettings.value("export/last"))       # remembered in the (temporary) QSettings
+
+    target.unlink()
+    dialogs.export_hook = None                                        # Ctrl+Shift+E must not open the dialog
+    with qtbot.waitSignal(w.exportFinished, timeout=20000) as again:
+        w.actions["export_again"].trigger()
+    assert again.args == [str(target)] and target.exists()
+
+
+def test_cancelled_export_leaves_no_file(qtbot, make_window, tmp_path):
+    w = make_window(samples=True, frames=40)
+    w.start_morph()
+    qtbot.waitUntil(lambda: w.cache is not None, timeout=20000)
+    from app.gui.export_settings import ExportSettings
+
+    target = tmp_path / "cancelled.mp4"
+    w.start_export(ExportSettings(format="mp4", path=str(target), start=0, stop=40, width=400, height=400))
+    assert w.cancel_button.isVisible() or w.export_slot.busy
+    worker = w.export_slot.worker
+    w.cancel_export()
+    qtbot.waitUntil(worker.done.is_set, timeout=20000)
+    assert not target.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".cancelled")]
+    assert "cancelled" in w.statusBar().currentMessage().lower()
+
+
+def test_save_and_reopen_gives_the_same_frames(qtbot, make_window, tmp_path, dialogs):
+    w = make_window(samples=True)
+    wait_for_frames(qtbot, w)
+    path = tmp_path / "project.smproj"
+    dialogs.save_path = str(path)
+    assert w.doc.dirty
+    w.actions["save"].trigger()
+    assert path.exists() and not w.doc.dirty and "project.smproj" in w.windowTitle()
+    assert load_project(path).settings.n_samples == 64
+
+    other = make_window()
+    dialogs.project = str(path)
+    other.actions["open_project"].trigger()
+    wait_for_frames(qtbot, other)
+    assert [k.name for k in other.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
+    assert not other.doc.dirty
+    np.testing.assert_allclose(other.cache.outlines, w.cache.outlines, atol=1e-9)
+
+
+def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs, tmp_path):
+    w = make_window(samples=True)
+    wait_for_frames(qtbot, w)
+    bad = tmp_path / "broken.png"
+    bad.write_bytes(b"\x89PNG\r\n\x1a\nthis is not a png")
+    dialogs.images = [str(bad)]
+    w.actions["open_images"].trigger()
+    qtbot.waitUntil(lambda: bool(dialogs.errors), timeout=10000)
+    title, text = dialogs.errors[0]
+    assert "broken.png" in text
+    assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
+    wait_for_frames(qtbot, w)
+    assert w.morph is not None and len(w.morph.keyframe_outlines) == 4
+
+
+def test_dropping_images_adds_keyframes(qtbot, make_window):
+    w = make_window()
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(p)) for p in sample_keyframe_paths()[:2]])
+    event = QDropEvent(QPointF(20, 20), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                       Qt.KeyboardModifier.NoModifier)
+    w.dropEvent(event)
+    assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle"]
+    wait_for_frames(qtbot, w)
+    assert len(w.morph.keyframe_outlines) == 2
+
+
+def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window, tmp_path):
+    yy, xx = np.mgrid[:200, :200]
+    faint = np.where((xx - 100) ** 2 + (yy - 100) ** 2 < 60 ** 2, 200, 255).astype(np.uint8)  # light grey disk
+    Image.fromarray(faint).save(tmp_path / "faint.png")
+    w = make_window()
+    w.add_images(sample_keyframe_paths()[:3] + [tmp_path / "faint.png"])
+    wait_for_frames(qtbot, w)
+    disk = w.doc.keyframes[3]
+    assert disk.status == "ok"
+    w.keyframe_panel.select(disk.uid)
+    w.keyframe_panel.auto_threshold.setChecked(False)      # the user moves to a manual threshold of 0.5:
+    w.keyframe_panel.threshold_slider.setValue(50)           # nothing is that dark
+    w.keyframe_panel.invert_combo.setCurrentIndex(1)
+    qtbot.waitUntil(lambda: disk.status == "error", timeout=10000)
+    assert disk in w.doc.keyframes and disk.error
+    assert "not used" in w.keyframe_panel.list.item(3).text()
+    wait_for_frames(qtbot, w)
+    assert len(w.morph.keyframe_outlines) == 3                       # the morph goes on without it
+    w.keyframe_panel.select(disk.uid)
+    w.keyframe_panel.auto_threshold.setChecked(True)
+    w.keyframe_panel.invert_combo.setCurrentIndex(0)
+    qtbot.waitUntil(lambda: disk.status == "ok", timeout=10000)
+    wait_for_frames(qtbot, w)
+    assert len(w.morph.keyframe_outlines) == 4
+
+
+def test_close_asks_about_unsaved_changes(qtbot, make_window, dialogs, tmp_path):
+    w = make_window(samples=True)
+    w.show()
+    dialogs.unsaved_answer = "cancel"
+    assert not w.close()
+    assert dialogs.unsaved_asked == 1 and w.isVisible()
+    dialogs.unsaved_answer = "save"
+    dialogs.save_path = str(tmp_path / "closing.smproj")
+    assert w.close()
+    assert (tmp_path / "closing.smproj").exists()
+    assert w.pool.activeThreadCount() == 0
+
+
+def test_window_state_and_overlays_persist(qtbot, make_window, qsettings):
+    w = make_window()
+    w.overlay_actions["onion"].setChecked(True)
+    assert w.canvas.show_onion
+    w.doc.dirty = False
+    w.close()
+    assert qsettings.value("window/geometry") is not None
+    again = make_window()
+    assert again.overlay_actions["onion"].isChecked() and again.canvas.show_onion

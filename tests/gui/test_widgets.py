@@ -1,0 +1,164 @@
+"""The widgets on their own: canvas, timeline, settings panel, keyframe panel, export dialog."""
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QColor
+
+from app.gui.canvas import MorphCanvas
+from app.gui.document import Document
+from app.gui.export_dialog import ExportDialog
+from app.gui.export_settings import ExportSettings, path_for_format
+from app.gui.keyframe_panel import KeyframePanel
+from app.gui.settings_panel import SettingsPanel
+from app.gui.timeline import TimelinePanel
+
+pytestmark = pytest.mark.gui
+
+SQUARE = np.array([[100.0, 100.0], [300.0, 100.0], [300.0, 300.0], [100.0, 300.0]])
+DIAMOND = np.array([[200.0, 50.0], [350.0, 200.0], [200.0, 350.0], [50.0, 200.0]])
+
+
+def test_canvas_draws_the_frame_fitted_and_antialiased(qtbot):
+    canvas = MorphCanvas()
+    qtbot.addWidget(canvas)
+    canvas.resize(420, 420)
+    canvas.set_frame_size((400, 400))
+    canvas.set_style("#ff0000", None, "#ffffff")
+    canvas.set_frame(SQUARE)
+    assert np.array_equal(canvas.drawn_outline(), SQUARE)
+    image = canvas.grab().toImage()
+    tr = canvas.frame_transform()
+    inside = tr.map(QPointF(200, 200)).toPoint()
+    outside = tr.map(QPointF(50, 50)).toPoint()
+    assert QColor(image.pixel(inside)).name() == "#ff0000"
+    assert QColor(image.pixel(outside)).name() == "#ffffff"
+    # antialiasing: along a row crossing a slanted edge some pixels are blends of the two colours
+    canvas.set_frame(DIAMOND)
+    image = canvas.grab().toImage()
+    y = int(tr.map(QPointF(200, 130)).y())
+    row = {QColor(image.pixel(QPoint(x, y))).name() for x in range(canvas.width())}
+    assert row - {"#ff0000", "#ffffff", QColor(58, 60, 64).name()}
+
+
+def test_canvas_overlays_paint_without_errors(qtbot):
+    canvas = MorphCanvas()
+    qtbot.addWidget(canvas)
+    canvas.resize(300, 300)
+    canvas.set_frame(SQUARE)
+    canvas.set_ghosts([SQUARE + 10], [SQUARE - 10])
+    canvas.set_keyframe_outlines([SQUARE * 0.5])
+    canvas.set_control_outlines([SQUARE * 0.8])
+    canvas.set_overlays(onion=True, keyframes=True, controls=True, correspondence=True)
+    canvas.set_style("#1f4e9c", "#000000", None)
+    canvas.set_message("Computing…")
+    plain = MorphCanvas()
+    qtbot.addWidget(plain)
+    plain.resize(300, 300)
+    plain.set_frame(SQUARE)
+    assert canvas.grab().toImage() != plain.grab().toImage()
+    with pytest.raises(ValueError, match="overlay"):
+        canvas.set_overlays(sparkles=True)
+
+
+def test_timeline_click_and_drag_scrub(qtbot):
+    panel = TimelinePanel()
+    qtbot.addWidget(panel)
+    panel.resize(600, 100)
+    panel.show()
+    panel.ruler.set_frames(11)
+    requested = []
+    panel.frameRequested.connect(requested.append)
+    ruler = panel.ruler
+    x_mid = int(ruler._x(5))
+    qtbot.mouseClick(ruler, Qt.MouseButton.LeftButton, pos=QPoint(x_mid, 20))
+    assert requested[-1] == 5
+    assert ruler.frame_at(ruler._x(10) + 30) == 10 and ruler.frame_at(-5) == 0
+    panel.set_position(5, 11, 0.5)
+    assert "frame 6 / 11" in panel.position.text()
+
+
+def test_settings_panel_binds_both_ways(qtbot):
+    doc = Document()
+    panel = SettingsPanel(doc)
+    qtbot.addWidget(panel)
+    panel.samples.setValue(120)
+    assert doc.settings.n_samples == 120
+    panel.pose.setCurrentIndex(panel.pose.findData("normalize"))
+    assert doc.settings.pose == "normalize"
+    panel.loop.setChecked(True)
+    assert doc.settings.loop
+    doc.set_settings(elastic=False, timing="distance")
+    assert not panel.elastic.isChecked()
+    assert panel.timing.currentData() == "distance"
+
+
+def test_keyframe_panel_shows_keyframes_and_edits_extraction(qtbot, tmp_path):
+    doc = Document()
+    panel = KeyframePanel(doc)
+    qtbot.addWidget(panel)
+    a, b = doc.add_images([tmp_path / "a.png", tmp_path / "b.png"])
+    assert panel.list.count() == 2 and panel.list.item(0).text().startswith("1. a")
+    image = np.full((40, 40, 4), 255, np.uint8)
+    doc.set_extraction_result(a.uid, SQUARE / 10, type("Info", (), {"warnings": ["2 pieces"], "threshold": 0.3})(),
+                              image)
+    assert "⚠" in panel.list.item(0).text()
+    panel.select(a.uid)
+    assert "2 pieces" in panel.message.text()
+    panel.auto_threshold.setChecked(False)
+    panel.threshold_slider.setValue(70)
+    assert doc.item(a.uid).entry.extraction.threshold == pytest.approx(0.7)
+    panel.invert_combo.setCurrentIndex(2)
+    assert doc.item(a.uid).entry.extraction.invert is True
+    panel.smoothing_spin.setValue(3.0)
+    assert doc.item(a.uid).entry.extraction.smoothing == 3.0
+    doc.set_extraction_error(b.uid, "no object found")
+    assert "not used" in panel.list.item(1).text()
+    # reorder as a drag and drop does: the list emits the new order, the document follows
+    panel.list.orderChanged.emit([b.uid, a.uid])
+    assert [k.uid for k in doc.keyframes] == [b.uid, a.uid]
+    assert panel.list.item(0).data(Qt.ItemDataRole.UserRole) == b.uid
+    panel.select(a.uid)
+    panel.remove_selected()
+    assert [k.uid for k in doc.keyframes] == [b.uid]
+
+
+def test_keyframe_list_drag_reorders_the_document(qtbot, tmp_path):
+    doc = Document()
+    panel = KeyframePanel(doc)
+    qtbot.addWidget(panel)
+    a, b, c = doc.add_images([tmp_path / "a.png", tmp_path / "b.png", tmp_path / "c.png"])
+    model = panel.list.model()
+    # what QListWidget's internal move does on a drop: move row 0 below row 2
+    assert model.moveRow(model.index(0, 0).parent(), 0, model.index(0, 0).parent(), 3)
+    assert [k.uid for k in doc.keyframes] == [b.uid, c.uid, a.uid]
+
+
+def test_export_dialog_round_trip_and_duration(qtbot, tmp_path):
+    s = ExportSettings(format="gif", path=str(tmp_path / "out.gif"), start=2, stop=10, width=200, height=200,
+                       fps=10, gif_loop=3, background=None, fill="#112233", outline="#445566", ping_pong=True)
+    dialog = ExportDialog(s, n_frames=12, frame_size=(400, 400))
+    qtbot.addWidget(dialog)
+    assert dialog.export_settings() == s
+    assert dialog.scale_spin.value() == 50
+    assert "14 frames → 1.40 s" in dialog.duration_label.text()
+    dialog.scale_spin.setValue(25)
+    assert (dialog.width_spin.value(), dialog.height_spin.value()) == (100, 100)
+    dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("mp4"))
+    out = dialog.export_settings()
+    assert out.path.endswith("out.mp4")
+    assert out.background is not None                    # MP4 cannot be transparent
+    assert not dialog.loop_spin.isEnabled()
+    dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("png"))
+    assert dialog.export_settings().path == str(tmp_path / "out")
+    dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("gif"))
+    dialog.fps_spin.setValue(60)
+    assert not dialog.export_button.isEnabled() and "50 fps" in dialog.note.text()
+
+
+def test_export_settings_survive_storage():
+    s = ExportSettings(format="svg", path="/x/y.svg", background=None, outline="#000000", ping_pong=True)
+    assert ExportSettings.from_dict(s.to_dict()) == s
+    assert ExportSettings.from_dict({"format": "nope", "fps": "bad"}) == ExportSettings()
+    assert path_for_format("/a/b.gif", "npz") == "/a/b.npz"
+    assert path_for_format("/a/b", "json") == "/a/b.json"
