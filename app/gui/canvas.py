@@ -182,7 +182,7 @@ class MorphCanvas(QWidget):
         if self.stale:
             fill.setAlpha(110)
         if self.show_correspondence:
-            fill.setAlpha(min(fill.alpha(), 90))
+            fill.setAlpha(min(fill.alpha(), 150))
         p.setPen(Qt.PenStyle.NoPen)
         p.setBrush(fill)
         path = outline_path(self._outline, tr)

@@ -23,7 +23,7 @@ class ColourButton(QPushButton):
 
     def __init__(self, colour: str, parent=None):
         super().__init__(parent)
-        self.setMinimumWidth(90)
+        self.setFixedWidth(110)
         self.pick = lambda current: QColorDialog.getColor(QColor(current), self, "Choose a colour")
         self.clicked.connect(self._choose)
         self.set_colour(colour)
@@ -37,7 +37,11 @@ class ColourButton(QPushButton):
         self._colour = QColor(colour).name()
         text = "black" if QColor(self._colour).lightness() > 140 else "white"
         self.setText(self._colour)
-        self.setStyleSheet(f"background-color: {self._colour}; color: {text};")
+        faded = QColor(self._colour)
+        faded.setAlpha(70)
+        self.setStyleSheet(f"QPushButton {{ background-color: {self._colour}; color: {text}; }} "
+                           f"QPushButton:disabled {{ background-color: {faded.name(QColor.NameFormat.HexArgb)}; "
+                           "color: #888888; }")
 
     def _choose(self):
         chosen = self.pick(self._colour)
@@ -144,6 +148,7 @@ class ExportDialog(QDialog):
         self.loop_spin.setRange(0, 65535)
         self.loop_spin.setSpecialValueText("0 (forever)")
         self.loop_spin.setToolTip("How many times the animation plays; 0 = forever")
+        self.loop_spin.setMaximumWidth(160)
         form.addRow("Plays", self.loop_spin)
         self.ping_pong = QCheckBox("Ping-pong (forward, then backward) baked in")
         self.ping_pong.toggled.connect(self._update_state)
@@ -158,7 +163,10 @@ class ExportDialog(QDialog):
         bg_row.addStretch(1)
         form.addRow("Background", bg_row)
         self.fill_button = ColourButton("#1f4e9c")
-        form.addRow("Fill", self.fill_button)
+        fill_row = QHBoxLayout()
+        fill_row.addWidget(self.fill_button)
+        fill_row.addStretch(1)
+        form.addRow("Fill", fill_row)
         outline_row = QHBoxLayout()
         self.outline_check = QCheckBox("Outline")
         self.outline_check.toggled.connect(self._update_state)

@@ -69,8 +69,6 @@ class KeyframePanel(QWidget):
     def _build(self):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 4, 4, 4)
-        title = QLabel("<b>Keyframes</b>")
-        layout.addWidget(title)
         self.list = KeyframeList()
         self.list.orderChanged.connect(self._reordered)
         self.list.currentRowChanged.connect(self._selected)

@@ -91,12 +91,12 @@ class TimelineRuler(QWidget):
         p.setPen(QPen(QColor(150, 150, 150), 1))
         major = max(1, int(10 ** np.floor(np.log10(max(1, n / 4)))))
         minor = max(1, major // 5) if n / major < 12 else major
-        for k in range(0, n, minor):
-            x = self._x(k)
-            tall = k % major == 0
+        for number in range(minor, n + 1, minor):     # frames are numbered from 1 in the interface
+            x = self._x(number - 1)
+            tall = number % major == 0
             p.drawLine(QPointF(x, strip_top - (10 if tall else 5)), QPointF(x, strip_top - 1))
             if tall:
-                p.drawText(QRectF(x - 20, strip_top - 26, 40, 14), Qt.AlignmentFlag.AlignCenter, str(k + 1))
+                p.drawText(QRectF(x - 20, strip_top - 26, 40, 14), Qt.AlignmentFlag.AlignCenter, str(number))
         # keyframe ticks (diamonds) with names
         p.setPen(QPen(QColor(120, 80, 0), 1))
         for pos, name in zip(self.key_frames, self.key_names + [""] * len(self.key_frames)):

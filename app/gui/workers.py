@@ -140,8 +140,11 @@ class JobSlot:
 
     @property
     def busy(self) -> bool:
-        """True while the current job runs."""
-        return self.worker is not None and not self.worker.done.is_set()
+        """True from :meth:`start` until the current job's callbacks have all run on the GUI thread.
+
+        (The worker thread may be done earlier; its queued ``result`` is then still to be delivered.)
+        """
+        return self.worker is not None
 
     def start(self, fn: Callable[[JobContext], object], *, on_result=None, on_error=None, on_progress=None,
               on_partial=None, on_aborted=None, on_finished=None) -> Worker:

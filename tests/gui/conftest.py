@@ -89,7 +89,10 @@ def make_window(qtbot, qsettings, dialogs, no_threads_left):
         w.close()
 
 
-def wait_for_frames(qtbot, window, timeout=20000):
-    """Wait until the window's morph is fitted and every frame is computed."""
-    qtbot.waitUntil(lambda: window.cache is not None and window.cache.complete and not window.fit_slot.busy
-                    and not window.morph_timer.isActive() and not window.frames_slot.busy, timeout=timeout)
+@pytest.fixture
+def wait_for_frames(qtbot):
+    """``wait_for_frames(window)``: wait until the morph is fitted and every frame is computed."""
+    def wait(window, timeout=20000):
+        qtbot.waitUntil(lambda: window.cache is not None and window.cache.complete and not window.fit_slot.busy
+                        and not window.morph_timer.isActive() and not window.frames_slot.busy, timeout=timeout)
+    return wait

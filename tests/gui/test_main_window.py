@@ -12,14 +12,12 @@ from app.cli import sample_keyframe_paths
 from app.gui.export_dialog import ExportDialog
 from shapes_core.project import load_project
 
-from conftest import wait_for_frames
-
 pytestmark = pytest.mark.gui
 
 
-def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window):
+def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window, wait_for_frames):
     w = make_window(samples=True)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
     assert w.timeline.ruler.ready.all()
     # Shift+Right: the next keyframe (turtle at t = 1 is frame 4 of 13)
@@ -52,9 +50,9 @@ def _grab_rgb(widget):
     return arr[:, : image.width() * 3].reshape(image.height(), image.width(), 3).copy()
 
 
-def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window):
+def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window, wait_for_frames):
     w = make_window(samples=True)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     w.seek(0)
     w.doc.set_output(fps=60.0)
     w.actions["play"].trigger()
@@ -72,9 +70,9 @@ def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window):
     assert np.all(np.isfinite(w.speed_plot.speed)) and w.speed_plot.speed.max() > 0
 
 
-def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, make_window):
+def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, make_window, wait_for_frames):
     w = make_window(samples=True)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     applied = []
     w.morphApplied.connect(applied.append)
     w.settings_panel.elastic.setChecked(False)     # user input: a recompute is scheduled
@@ -83,7 +81,7 @@ def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, ma
     w.settings_panel.samples.setValue(100)          # a second change before the first fit is done
     w.start_morph()
     assert old.is_cancelled
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     qtbot.waitUntil(old.done.is_set, timeout=10000)
     qtbot.wait(50)
     assert len(applied) == 1
@@ -92,9 +90,10 @@ def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, ma
     assert w.cache.outlines.shape[1] == 100
 
 
-def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dialogs, tmp_path, qsettings):
+def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dialogs, tmp_path, qsettings,
+                                                       wait_for_frames):
     w = make_window(samples=True)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     target = tmp_path / "morph.gif"
 
     def fill_dialog(settings, n_frames, frame_size):
@@ -140,9 +139,9 @@ def test_cancelled_export_leaves_no_file(qtbot, make_window, tmp_path):
     assert "cancelled" in w.statusBar().currentMessage().lower()
 
 
-def test_save_and_reopen_gives_the_same_frames(qtbot, make_window, tmp_path, dialogs):
+def test_save_and_reopen_gives_the_same_frames(qtbot, make_window, tmp_path, dialogs, wait_for_frames):
     w = make_window(samples=True)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     path = tmp_path / "project.smproj"
     dialogs.save_path = str(path)
     assert w.doc.dirty
@@ -153,15 +152,15 @@ def test_save_and_reopen_gives_the_same_frames(qtbot, make_window, tmp_path, dia
     other = make_window()
     dialogs.project = str(path)
     other.actions["open_project"].trigger()
-    wait_for_frames(qtbot, other)
+    wait_for_frames(other)
     assert [k.name for k in other.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
     assert not other.doc.dirty
     np.testing.assert_allclose(other.cache.outlines, w.cache.outlines, atol=1e-9)
 
 
-def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs, tmp_path):
+def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs, tmp_path, wait_for_frames):
     w = make_window(samples=True)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     bad = tmp_path / "broken.png"
     bad.write_bytes(b"\x89PNG\r\n\x1a\nthis is not a png")
     dialogs.images = [str(bad)]
@@ -170,11 +169,11 @@ def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs
     title, text = dialogs.errors[0]
     assert "broken.png" in text
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     assert w.morph is not None and len(w.morph.keyframe_outlines) == 4
 
 
-def test_dropping_images_adds_keyframes(qtbot, make_window):
+def test_dropping_images_adds_keyframes(qtbot, make_window, wait_for_frames):
     w = make_window()
     mime = QMimeData()
     mime.setUrls([QUrl.fromLocalFile(str(p)) for p in sample_keyframe_paths()[:2]])
@@ -182,17 +181,17 @@ def test_dropping_images_adds_keyframes(qtbot, make_window):
                        Qt.KeyboardModifier.NoModifier)
     w.dropEvent(event)
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle"]
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     assert len(w.morph.keyframe_outlines) == 2
 
 
-def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window, tmp_path):
+def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window, tmp_path, wait_for_frames):
     yy, xx = np.mgrid[:200, :200]
     faint = np.where((xx - 100) ** 2 + (yy - 100) ** 2 < 60 ** 2, 200, 255).astype(np.uint8)  # light grey disk
     Image.fromarray(faint).save(tmp_path / "faint.png")
     w = make_window()
     w.add_images(sample_keyframe_paths()[:3] + [tmp_path / "faint.png"])
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     disk = w.doc.keyframes[3]
     assert disk.status == "ok"
     w.keyframe_panel.select(disk.uid)
@@ -202,13 +201,13 @@ def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window
     qtbot.waitUntil(lambda: disk.status == "error", timeout=10000)
     assert disk in w.doc.keyframes and disk.error
     assert "not used" in w.keyframe_panel.list.item(3).text()
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     assert len(w.morph.keyframe_outlines) == 3                       # the morph goes on without it
     w.keyframe_panel.select(disk.uid)
     w.keyframe_panel.auto_threshold.setChecked(True)
     w.keyframe_panel.invert_combo.setCurrentIndex(0)
     qtbot.waitUntil(lambda: disk.status == "ok", timeout=10000)
-    wait_for_frames(qtbot, w)
+    wait_for_frames(w)
     assert len(w.morph.keyframe_outlines) == 4
 
 

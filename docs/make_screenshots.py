@@ -1,0 +1,72 @@
+"""Take the README screenshots of the GUI: ``python docs/make_screenshots.py [OUT_DIR]``.
+
+Opens the main window with the sample keyframes (settings in a temporary file, not the user's), waits for
+the morph, its frames and the speed curve, moves the playhead between two keyframes and saves
+``screenshot-main.png``; then opens the export dialog and saves ``screenshot-export.png``. Works on a real
+display, under Xvfb, or with ``QT_QPA_PLATFORM=offscreen``.
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QApplication
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from app.cli import sample_keyframe_paths  # noqa: E402
+from app.gui.export_dialog import ExportDialog  # noqa: E402
+from app.gui.main_window import MainWindow  # noqa: E402
+
+
+def wait(app, condition, timeout=120.0):
+    end = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > end:
+            raise TimeoutError("the GUI did not get there in time")
+        app.processEvents()
+        time.sleep(0.01)
+
+
+def main(out_dir) -> int:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    with tempfile.TemporaryDirectory() as tmp:
+        settings = QSettings(str(Path(tmp) / "screenshots.ini"), QSettings.Format.IniFormat)
+        window = MainWindow(settings=settings)
+        window.resize(1400, 900)
+        window.show()
+        window.add_images(sample_keyframe_paths())
+        wait(app, lambda: window.cache is not None and window.cache.complete)
+        wait(app, lambda: len(window.speed_plot.times) == window.speed_samples)
+        window.set_overlay("onion", True)
+        window.set_overlay("correspondence", True)
+        window.keyframe_panel.select(window.doc.keyframes[1].uid)
+        window.seek(int(window.n_frames * 0.45))
+        for _ in range(20):
+            app.processEvents()
+            time.sleep(0.02)
+        window.grab().save(str(out / "screenshot-main.png"))
+
+        dialog = ExportDialog(window.default_export_settings(), window.n_frames, window.morph.frame_size, window)
+        dialog.path_edit.setText(str(Path.home() / "morph.gif"))
+        dialog.show()
+        for _ in range(20):
+            app.processEvents()
+            time.sleep(0.02)
+        dialog.grab().save(str(out / "screenshot-export.png"))
+        dialog.close()
+        window.doc.dirty = False
+        window.close()
+    print(f"wrote {out / 'screenshot-main.png'} and {out / 'screenshot-export.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parent))
