@@ -233,3 +233,53 @@ def test_window_state_and_overlays_persist(qtbot, make_window, qsettings):
     assert qsettings.value("window/geometry") is not None
     again = make_window()
     assert again.overlay_actions["onion"].isChecked() and again.canvas.show_onion
+
+
+def test_menus_list_the_shortcuts_of_the_design(make_window):
+    w = make_window()
+    expected = {"play": "Space", "prev": "Left", "next": "Right", "prev_key": "Shift+Left",
+                "next_key": "Shift+Right", "first": "Home", "last": "End", "open_images": "Ctrl+O",
+                "save": "Ctrl+S", "export": "Ctrl+E", "export_again": "Ctrl+Shift+E"}
+    for key, shortcut in expected.items():
+        assert w.actions[key].shortcut().toString() == shortcut, key
+    menu_actions = {a for m in w.menuBar().findChildren(type(w.menuBar().actions()[0].menu())) for a in m.actions()}
+    assert set(w.actions.values()) <= menu_actions
+
+
+def test_keyboard_steps_frames(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    w.show()
+    qtbot.waitExposed(w)
+    wait_for_frames(w)
+    w.canvas.setFocus()
+    qtbot.keyClick(w.canvas, Qt.Key.Key_Right)
+    assert w.player.frame == 1
+    qtbot.keyClick(w.canvas, Qt.Key.Key_Right, Qt.KeyboardModifier.ShiftModifier)
+    assert w.player.frame == 4
+    qtbot.keyClick(w.canvas, Qt.Key.Key_End)
+    assert w.player.frame == 12
+    qtbot.keyClick(w.canvas, Qt.Key.Key_Home)
+    assert w.player.frame == 0
+
+
+def test_loop_and_explicit_times_from_the_panels(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True, frames=12)
+    wait_for_frames(w)
+    w.settings_panel.loop.setChecked(True)
+    wait_for_frames(w)
+    assert w.morph.settings.loop and len(w.morph.times) == 5
+    assert w.key_frame_positions() == pytest.approx([0, 3, 6, 9])
+    w.settings_panel.loop.setChecked(False)
+    wait_for_frames(w)
+    # the user types a time for the turtle: timing becomes explicit and the morph follows
+    w.keyframe_panel.select(w.doc.keyframes[1].uid)
+    w.keyframe_panel.time_spin.setValue(1.5)
+    assert w.doc.settings.timing == "explicit"
+    assert w.settings_panel.timing.currentData() == "explicit"
+    wait_for_frames(w)
+    assert w.morph.times == pytest.approx([0, 1.5, 2, 3])
+    # an impossible combination is explained, and the last good morph stays on screen
+    w.settings_panel.loop.setChecked(True)
+    qtbot.waitUntil(lambda: w.morph_error is not None, timeout=10000)
+    assert "loop" in w.status_label.text() and "Morph" in w.status_label.text()
+    assert w.morph.times == pytest.approx([0, 1.5, 2, 3]) and w.canvas.drawn_outline() is not None
