@@ -186,8 +186,9 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
     optimize_rotation : bool
         Optimise the rotation ``theta`` of the end point ``R(theta) q1`` jointly with the path.
     theta : ndarray of shape B, optional
-        Initial rotation when ``optimize_rotation`` (default: the closed-form L2-optimal one), or the fixed
-        rotation otherwise (default 0).
+        Initial rotation when ``optimize_rotation`` (default: the closed-form L2-optimal one, corrected by the
+        warm path's own offset from it when ``init_path`` is given), or the fixed rotation otherwise
+        (default 0).
     gtol : float
         Stop a path when the largest L2 norm of its Palais gradient step (and, with rotation, ``|d theta|``)
         falls below ``gtol``.
@@ -214,15 +215,21 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
     q0f = q0.reshape((-1, n, 2))
     q1f = q1.reshape((-1, n, 2))
     nb = q0f.shape[0]
-    if theta is None:
+    if init_path is not None:
+        init = np.broadcast_to(np.asarray(init_path, float), batch + np.shape(init_path)[-3:])
+        init = init.reshape((nb,) + init.shape[-3:])
+    if theta is None and optimize_rotation and init_path is not None:
+        # the warm path ends at the discretely optimal rotation of the old pair; carry over its offset from
+        # the closed-form L2 rotation (rotation equivariance: that offset is -theta_L2(old ends))
+        th = optimal_rotation(q0f, q1f) - optimal_rotation(init[:, 0], init[:, -1])
+    elif theta is None:
         th = optimal_rotation(q0f, q1f) if optimize_rotation else np.zeros(nb)
     else:
         th = np.broadcast_to(np.asarray(theta, float), batch).reshape(nb).copy()
     end = rotate(q1f, th)
     if init_path is not None:
-        init = np.broadcast_to(np.asarray(init_path, float), batch + np.shape(init_path)[-3:])
         k = init.shape[-3] - 1
-        path = _warm_path(init.reshape((nb, k + 1, n, 2)), q0f, end)
+        path = _warm_path(init, q0f, end)
     else:
         k = int(n_path)
         path = great_circle_path(q0f, end, k)

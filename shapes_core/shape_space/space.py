@@ -186,7 +186,9 @@ class ShapeSpace(Manifold):
         init_path : ndarray of shape (*B, K + 1, N, 2), optional
             Warm start (``result.path`` of a previous call with nearby end points).
         init_theta : ndarray of shape B, optional
-            Initial rotation of ``q`` (``result.theta`` of that call); only with ``realign``.
+            Initial rotation of ``q``; only with ``realign``. By default it is derived from ``init_path``
+            (the closed-form rotation of the new pair plus the warm path's offset from it), which is better
+            than the previous ``theta`` when ``q`` has moved.
 
         Returns
         -------
@@ -196,12 +198,12 @@ class ShapeSpace(Manifold):
         p = self.as_points(p, "p")
         q = self.as_points(q, "q")
         p, q = np.broadcast_arrays(p, q)
-        warm_theta = init_theta
         cache = self._cache
         if init_path is None and cache is not None:
-            init_path, warm_theta = cache._lookup(p, q)
+            init_path, _ = cache._lookup(p, q)
         res = path_straightening(p, q, n_path=self.n_path, init_path=init_path, optimize_rotation=self.realign,
-                                 theta=warm_theta if self.realign else None, gtol=self.gtol)
+                                 theta=init_theta if self.realign else None,
+                                 gtol=self.gtol)
         if cache is not None:
             cache._store(res, q)
         return res

@@ -1,0 +1,131 @@
+"""Speed of the shape space: distances, geodesics, warm starts; fdasrsf for comparison if it is installed.
+
+Run by hand: ``.venv/bin/python benchmarks/bench_shape_space.py``. Prints tables; asserts nothing.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from shapes_core.shape_space import ShapeSpace  # noqa: E402
+from shapes_core.shape_space.closed import project_tangent  # noqa: E402
+from shapes_core.shape_space.geodesic import exp_shoot, path_straightening  # noqa: E402
+
+
+def radial(radius, n=1000, rot=0.0):
+    t = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+    r = radius(t)
+    return np.stack([r * np.cos(t + rot), r * np.sin(t + rot)], axis=1)
+
+
+def blob(seed, n=1000, rot=0.0):
+    rng = np.random.default_rng(seed)
+    k = np.arange(1, 5)
+    a, b = rng.normal(size=(2, 4)) * 0.15 / k
+    return radial(lambda t: 1.0 + np.sum(a * np.cos(k * t[:, None]) + b * np.sin(k * t[:, None]), axis=1), n, rot)
+
+
+PAIRS = {
+    "star3 / blob": (radial(lambda t: 1 + 0.3 * np.cos(3 * t)), blob(7, rot=0.4)),
+    "ellipse / star5": (radial(lambda t: 2.0 / np.sqrt(np.cos(t) ** 2 + 4 * np.sin(t) ** 2)),
+                        radial(lambda t: 1 + 0.2 * np.cos(5 * t), rot=1.0)),
+    "blob / blob": (blob(1), blob(2, rot=2.0)),
+}
+
+
+def best_time(fn, repeat=5):
+    best = np.inf
+    out = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def table_ours():
+    print("shapemorph: one aligned geodesic (xy_b aligned to xy_a, then path-straightening, K = 16), and")
+    print("distance() = the smaller of both directions (symmetric); best of 5, milliseconds")
+    head = (f"{'N':>4} {'pair':<16} {'geo rigid':>9} {'it':>3} {'length':>8} {'geo elastic':>11} {'it':>3} "
+            f"{'length':>8} {'dist rigid':>10} {'dist elastic':>12}")
+    print(head)
+    print("-" * len(head))
+    for n in (100, 200, 400):
+        for name, (a, b) in PAIRS.items():
+            s = ShapeSpace(n)
+            tr, (rr, _) = best_time(lambda: s.shape_geodesic(a, b, elastic=False))
+            te, (re, _) = best_time(lambda: s.shape_geodesic(a, b, elastic=True))
+            tdr, _ = best_time(lambda: s.distance(a, b, elastic=False), 3)
+            tde, _ = best_time(lambda: s.distance(a, b, elastic=True), 3)
+            print(f"{n:>4} {name:<16} {1e3 * tr:>9.1f} {int(rr.iterations):>3} {float(rr.length):>8.4f} "
+                  f"{1e3 * te:>11.1f} {int(re.iterations):>3} {float(re.length):>8.4f} {1e3 * tdr:>10.1f} "
+                  f"{1e3 * tde:>12.1f}")
+
+
+def table_warm(n=200, batch=100, jump=0.01):
+    """100 geodesics between nearby pairs (the next animation frame): warm vs cold, batched vs one by one."""
+    s = ShapeSpace(n, elastic=False)
+    q0 = np.stack([s.from_curve(blob(i)) for i in range(batch)])
+    q1 = np.stack([s.align(q0[i], blob(i + 1000)).q for i in range(batch)])
+    prev = path_straightening(q0, q1, optimize_rotation=True)
+    rng = np.random.default_rng(0)
+
+    def nudge(q):
+        v = project_tangent(q, rng.normal(size=q.shape))
+        if jump == 0.0:
+            return q
+        v *= jump / np.sqrt(np.mean(np.sum(v * v, axis=-1), axis=-1))[:, None, None]
+        return exp_shoot(q, v)[:, -1]
+
+    p0, p1 = nudge(q0), nudge(q1)
+    t_cold, cold = best_time(lambda: path_straightening(p0, p1, optimize_rotation=True), 3)
+    t_warm, warm = best_time(lambda: path_straightening(p0, p1, optimize_rotation=True, init_path=prev.path), 3)
+    t_seq, _ = best_time(lambda: [path_straightening(p0[i], p1[i], optimize_rotation=True)
+                                  for i in range(batch)], 1)
+    err = np.max(np.abs(warm.path - cold.path))
+    print(f"\n{batch} geodesics at N = {n}, end points moved by {jump} (L2) from the previous frame's:")
+    print(f"  cold, one by one      {1e3 * t_seq:8.1f} ms")
+    print(f"  cold, one batch       {1e3 * t_cold:8.1f} ms   mean iterations {cold.iterations.mean():.2f}")
+    print(f"  warm, one batch       {1e3 * t_warm:8.1f} ms   mean iterations {warm.iterations.mean():.2f}"
+          f"   (max |warm - cold| = {err:.1e})")
+    print(f"  ratios: cold one-by-one / warm batch = {t_seq / t_warm:.1f}x, "
+          f"cold batch / warm batch = {t_cold / t_warm:.2f}x")
+
+
+def table_fdasrsf():
+    try:
+        import fdasrsf.curve_functions as cf
+        import fdasrsf.geodesic as fg
+    except ImportError:
+        print("\nfdasrsf is not installed: no comparison (pip install fdasrsf)")
+        return
+    print("\nfdasrsf (closed curves, rotation, DP; its path-straightening with its default k = 5 path points),")
+    print("same pairs resampled to N points; ours elastic with K = 16; milliseconds, best of 3")
+    head = (f"{'N':>4} {'pair':<16} {'fda ps':>8} {'fda len':>8} {'ours':>7} {'len':>8} {'ratio':>6} "
+            f"{'fda dist':>9} {'fda d':>7} {'ours':>7} {'d':>7} {'ratio':>6}")
+    print(head)
+    print("-" * len(head))
+    for n in (100, 200, 400):
+        for name, (a, b) in PAIRS.items():
+            s = ShapeSpace(n)
+            ba, bb = s.to_curve(s.from_curve(a)).T.copy(), s.to_curve(s.from_curve(b)).T.copy()
+            tf, out = best_time(lambda: fg.path_straightening(ba, bb, init="rand", T=n, k=5), 3)
+            tfd, dd = best_time(lambda: cf.elastic_distance_curve(ba, bb, closed=1), 3)
+            to, (res, _) = best_time(lambda: s.shape_geodesic(a, b, elastic=True), 3)
+            tod, d = best_time(lambda: s.distance(a, b, elastic=True), 3)
+            print(f"{n:>4} {name:<16} {1e3 * tf:>8.0f} {float(out[0]):>8.4f} {1e3 * to:>7.1f} "
+                  f"{float(res.length):>8.4f} {tf / to:>6.0f} {1e3 * tfd:>9.0f} {float(dd[0]):>7.4f} "
+                  f"{1e3 * tod:>7.1f} {d:>7.4f} {tfd / tod:>6.1f}")
+
+
+if __name__ == "__main__":
+    table_ours()
+    for jump in (0.0, 0.001, 0.01):
+        table_warm(jump=jump)
+    table_fdasrsf()
