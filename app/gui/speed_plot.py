@@ -1,7 +1,8 @@
 """The speed plot: shape-space speed of the morph's path against time, with the playhead and keyframe ticks.
 
 A C1 path has no jumps in speed at the keyframes (the seed paper's Figs. 2 and 5), which this plot shows at a
-glance. matplotlib is embedded with ``FigureCanvasQTAgg``; moving the playhead only moves one line.
+glance. matplotlib is embedded with ``FigureCanvasQTAgg``. Moving the playhead blits one animated line over a
+saved background (a full redraw costs ~35 ms, too much at 24 fps during playback).
 """
 
 from __future__ import annotations
@@ -29,6 +30,8 @@ class SpeedPlot(QWidget):
         self._playhead = None
         self.times = np.zeros(0)
         self.speed = np.zeros(0)
+        self._background = None
+        self.canvas.mpl_connect("draw_event", self._on_draw)
         self.set_data(None, None, [], [])
 
     def set_data(self, times, speed, key_times, key_names) -> None:
@@ -44,6 +47,7 @@ class SpeedPlot(QWidget):
             ax.text(0.5, 0.5, "shape-space speed appears here", ha="center", va="center",
                     transform=ax.transAxes, fontsize=8, color="0.5")
             self._curve = self._playhead = None
+            self._background = None
             self.canvas.draw_idle()
             return
         self.times, self.speed = np.asarray(times, float), np.asarray(speed, float)
@@ -55,14 +59,27 @@ class SpeedPlot(QWidget):
         top = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else 1.0
         ax.set_ylim(0, top * 1.15 if top > 0 else 1)
         ax.set_xlim(self.times[0], self.times[-1])
-        self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5)
+        self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5, animated=True)
+        self._background = None
         self.canvas.draw_idle()
 
+    def _on_draw(self, event):
+        """After a full draw: keep the background without the playhead, then draw the playhead on it."""
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+        if self._playhead is not None:
+            self.axes.draw_artist(self._playhead)
+
     def set_time(self, t: float | None) -> None:
-        """Move the playhead to time ``t``."""
-        if self._playhead is not None and t is not None:
-            self._playhead.set_xdata([t, t])
+        """Move the playhead to time ``t`` (blitted when the background is known)."""
+        if self._playhead is None or t is None:
+            return
+        self._playhead.set_xdata([t, t])
+        if self._background is None:
             self.canvas.draw_idle()
+            return
+        self.canvas.restore_region(self._background)
+        self.axes.draw_artist(self._playhead)
+        self.canvas.blit(self.figure.bbox)
 
     def playhead_time(self) -> float | None:
         """Where the playhead line is (for tests)."""
