@@ -82,16 +82,16 @@ def _fraction(text):
 
 def _add_extraction_options(p):
     g = p.add_argument_group("contour extraction")
-    g.add_argument("--threshold", type=_fraction, default=None,
+    g.add_argument("--threshold", type=_fraction, default=None, metavar="T",
                    help="manual threshold in 0..1 (default: Otsu)")
     g.add_argument("--invert", action="store_true", default=None,
                    help="the object is lighter than the background (default: decided automatically)")
-    g.add_argument("--smoothing", type=float, default=1.0, help="boundary smoothing in pixels (default 1)")
+    g.add_argument("--smoothing", type=float, default=1.0, metavar="PX", help="boundary smoothing in pixels (default 1)")
 
 
 def _add_morph_options(p):
     g = p.add_argument_group("morph")
-    g.add_argument("--samples", dest="n_samples", type=_positive_int, default=None,
+    g.add_argument("--samples", dest="n_samples", type=_positive_int, default=None, metavar="N",
                    help="points per outline (32..2000, default 200)")
     g.add_argument("--no-elastic", dest="elastic", action="store_false", default=None,
                    help="align by rotation and start point only (no elastic reparametrisation)")
@@ -101,20 +101,20 @@ def _add_morph_options(p):
                    help="velocity directions: the paper's bisector rule (default) or optimal")
     g.add_argument("--timing", choices=("uniform", "distance"), default=None,
                    help="keyframe times 0,1,2,... (default) or spaced by shape distance; see --times")
-    g.add_argument("--times", type=_times, default=None, help="explicit keyframe times T0,T1,... (increasing)")
+    g.add_argument("--times", type=_times, default=None, metavar="T0,T1,...", help="explicit keyframe times T0,T1,... (increasing)")
     g.add_argument("--loop", action="store_true", default=None,
                    help="closed loop back to the first keyframe, smooth across the wrap")
 
 
 def _add_output_options(p):
     g = p.add_argument_group("output")
-    g.add_argument("--frames", type=_positive_int, default=None, help="number of frames (default 120)")
-    g.add_argument("--fps", type=_positive_float, default=None, help="frames per second (default 24)")
-    g.add_argument("--size", type=_size, default=None, help="frame size WxH (default: first keyframe image)")
-    g.add_argument("--fill", default=None, help="fill colour, e.g. '#1f4e9c'")
-    g.add_argument("--outline", default=None, help="outline colour (default: none)")
-    g.add_argument("--background", default=None, help="background colour, or 'none' for transparent")
-    g.add_argument("--gif-loop", type=int, default=None, help="GIF loop count (0 = forever, the default)")
+    g.add_argument("--frames", type=_positive_int, default=None, metavar="N", help="number of frames (default 120)")
+    g.add_argument("--fps", type=_positive_float, default=None, metavar="F", help="frames per second (default 24)")
+    g.add_argument("--size", type=_size, default=None, metavar="WxH", help="frame size WxH (default: first keyframe image)")
+    g.add_argument("--fill", default=None, metavar="COLOUR", help="fill colour, e.g. '#1f4e9c'")
+    g.add_argument("--outline", default=None, metavar="COLOUR", help="outline colour (default: none)")
+    g.add_argument("--background", default=None, metavar="COLOUR", help="background colour, or 'none' for transparent")
+    g.add_argument("--gif-loop", type=int, default=None, metavar="N", help="GIF loop count (0 = forever, the default)")
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
 
 
@@ -128,7 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     gui = sub.add_parser("gui", help="open the desktop app (the default command)")
     gui.add_argument("images", nargs="*", type=Path, help="keyframe images to load")
-    gui.add_argument("--project", type=Path, help="project file to open")
+    gui.add_argument("--project", type=Path, metavar="FILE", help="project file to open")
     gui.add_argument("--sample-keyframes", dest="samples", action="store_true",
                      help="load the sample keyframes (rabbit, turtle, bottle, heart)")
 
@@ -137,8 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
                                        "extension picks the format: .gif .mp4 .svg .json .npz, or a folder "
                                        "for numbered PNGs.")
     batch.add_argument("images", nargs="*", type=Path, help="keyframe images, in morph order")
-    batch.add_argument("-o", "--output", type=Path, required=True, help="output file or folder")
-    batch.add_argument("--project", type=Path, help="render this project file (options below override it)")
+    batch.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help="output file or folder")
+    batch.add_argument("--project", type=Path, metavar="FILE", help="render this project file (options below override it)")
     batch.add_argument("--sample-keyframes", dest="use_samples", action="store_true",
                        help="use the sample keyframes (rabbit, turtle, bottle, heart)")
     batch.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -150,11 +150,11 @@ def build_parser() -> argparse.ArgumentParser:
                              description="Extract the outline of IMAGE and write it to OUT: .svg or .json "
                                          "(the outline) or .png (the image with the outline drawn over it).")
     contour.add_argument("image", type=Path)
-    contour.add_argument("-o", "--output", type=Path, required=True)
+    contour.add_argument("-o", "--output", type=Path, required=True, metavar="OUT")
     _add_extraction_options(contour)
 
     figures = sub.add_parser("figures", help="reproduce the seed paper's figures as PNGs")
-    figures.add_argument("-o", "--output", type=Path, required=True, help="output folder")
+    figures.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="output folder")
     figures.add_argument("--only", default=None, help="comma-separated subset, e.g. fig2,fig5")
     return parser
 
