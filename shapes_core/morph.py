@@ -90,6 +90,13 @@ class Morph:
         Shape-space distances between consecutive keyframes (and back to the first for a loop).
     timings : dict
         Seconds spent in ``alignment``, ``distances`` and ``fit`` (for benchmarks and the GUI's status).
+
+    Notes
+    -----
+    A ``Morph`` is not thread-safe: frame evaluation installs a warm-start cache on its ``ShapeSpace``.
+    Use one thread at a time (the GUI serialises calls with a lock).
+    With ``timing="explicit"`` and ``loop``, the loop returns to the first keyframe after the mean spacing
+    of the given times.
     """
 
     def __init__(self, keyframes, settings: MorphSettings | None = None, progress=None, should_stop=None):
@@ -149,9 +156,6 @@ class Morph:
             missing = [i + 1 for i, t in enumerate(given) if t is None]
             raise InvalidInputError(f"timing is 'explicit' but keyframe(s) {missing} have no time")
         times = np.asarray(given, dtype=float)
-        if self.settings.loop:
-            raise InvalidInputError("explicit times with loop need the end of the period: use uniform or "
-                                    "distance timing for a loop, or add the first keyframe again at the end")
         if not np.all(np.isfinite(times)):
             raise InvalidInputError("keyframe times must be finite numbers")
         bad = np.flatnonzero(np.diff(times) <= 0)
@@ -160,6 +164,9 @@ class Morph:
             raise NonIncreasingTimesError(
                 f"keyframe times must increase: keyframe {i + 2} has time {times[i + 1]:g}, not after "
                 f"keyframe {i + 1} at {times[i]:g}")
+        if self.settings.loop:
+            # the loop returns to the first keyframe after the mean keyframe spacing
+            times = np.append(times, times[-1] + np.mean(np.diff(times)))
         return times
 
     def _pose_points(self, pose: Pose):
@@ -223,24 +230,34 @@ class Morph:
         """SRV points ``q(t)`` of the shape path, shape ``(len(ts), N, 2)`` (batched and warm-started)."""
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self.shape_curve._local(ts)
-        out = np.empty((ts.shape[0],) + self.space.point_shape)
+        return self._evaluate_segments(idx, s, progress, should_stop)
+
+    def _evaluate_segments(self, idx, s, progress=None, should_stop=None) -> np.ndarray:
+        """Shape path at segment ``idx``, local parameter ``s``: per segment, interleaved warm-started batches.
+
+        The frames of a segment, sorted by ``s``, are split into interleaved batches (batch c holds frames
+        c, c + m, c + 2m, ...), so every frame of batch c + 1 is one frame step from a frame of batch c, from
+        whose converged geodesics it is warm-started. Batches are padded to one size so that the batched
+        geodesic calls of consecutive batches line up in the cache.
+        """
+        out = np.empty((idx.shape[0],) + self.space.point_shape)
         order = np.lexsort((s, idx))
-        segments = np.unique(idx)
         done = 0
-        for seg in segments:
+        for seg in np.unique(idx):
             members = order[idx[order] == seg]                     # frames of this segment, by time
             n_chunks = -(-members.size // BATCH)
+            size = -(-members.size // n_chunks)
             cache = GeodesicCache()
             for c in range(n_chunks):
                 _check(should_stop, "computing frames")
                 chunk = members[c::n_chunks]
-                padded = np.resize(chunk, -(-members.size // n_chunks))   # equal batch shapes -> warm starts
+                padded = np.resize(chunk, size)
                 with self.space.warm_start(cache):
-                    q = self.shape_curve.evaluate_local(np.full(padded.size, seg), s[padded])
+                    q = self.shape_curve.evaluate_local(np.full(size, seg), s[padded])
                 out[chunk] = q[:chunk.size]
                 done += chunk.size
                 if progress is not None:
-                    progress(done / ts.shape[0])
+                    progress(done / idx.shape[0])
         return out
 
     def outlines(self, ts, progress=None, should_stop=None) -> np.ndarray:
@@ -271,15 +288,17 @@ class Morph:
             out.extend(self._place(self.space.to_curve(inner), anchor))
         return out
 
-    def speed(self, ts, step=1e-3) -> np.ndarray:
+    def speed(self, ts, step=1e-3, progress=None, should_stop=None) -> np.ndarray:
         """Shape-space speed ``|q'(t)|`` at times ``ts`` (L2 central difference within each segment).
 
         ``step`` is in local segment parameter; the difference never straddles a keyframe, so the one-sided
-        limits at a keyframe are the two segments' own, and their agreement shows the C1 property.
+        limits at a keyframe are the two segments' own, and their agreement shows the C1 property. The
+        evaluations are batched and warm-started like :meth:`shapes`.
         """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self.shape_curve._local(ts)
         h = self.shape_curve.times[idx + 1] - self.shape_curve.times[idx]
-        both = self.shape_curve.evaluate_local(np.concatenate([idx, idx]), np.concatenate([s + step, s - step]))
+        both = self._evaluate_segments(np.concatenate([idx, idx]), np.concatenate([s + step, s - step]),
+                                       progress, should_stop)
         fwd, bwd = np.split(both, 2)
         return np.sqrt(self.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2 * step * h)

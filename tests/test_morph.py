@@ -189,3 +189,20 @@ def test_cancel_and_progress(keyframes):
     assert seen == sorted(seen) and seen[-1] == pytest.approx(1.0)
 
 
+
+
+def test_explicit_times_with_a_loop_close_after_the_mean_spacing(keyframes):
+    kfs = [Keyframe(k.outline, t, k.name, k.image_size) for k, t in zip(keyframes[:3], [0.0, 1.0, 3.0])]
+    m = Morph(kfs, MorphSettings(n_samples=N, timing="explicit", loop=True, elastic=False))
+    assert m.times.tolist() == [0.0, 1.0, 3.0, 4.5]
+    np.testing.assert_allclose(m.outlines([4.5])[0], m.keyframe_outlines[0], atol=1e-8 * 300)
+
+
+def test_speed_matches_a_cold_central_difference(morph):
+    ts = np.array([0.3, 1.0, 1.7, 2.9])
+    idx, s = morph.shape_curve._local(ts)
+    h = np.diff(morph.shape_curve.times)[idx]
+    fwd = morph.shape_curve.evaluate_local(idx, s + 1e-3)
+    bwd = morph.shape_curve.evaluate_local(idx, s - 1e-3)
+    cold = np.sqrt(morph.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2e-3 * h)
+    np.testing.assert_allclose(morph.speed(ts), cold, rtol=1e-5)
