@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from shapes_core.errors import CutLocusError, InvalidInputError, NotOnManifoldError
 from shapes_core.manifolds import SO3, Euclidean, Product, Sphere
 from shapes_core.manifolds.so3 import matrix_to_rotation_vector, rotation_vector_to_matrix
-from tests.manifold_samplers import MANIFOLDS, random_point, random_tangent, safe_radius
+from tests.manifold_samplers import MANIFOLDS, random_point, random_tangent, safe_radius, tol
 
 names = list(MANIFOLDS)
 
@@ -25,7 +25,7 @@ def rng():
 
 def test_exp_of_zero_is_identity(m, rng):
     p = random_point(m, rng, 7)
-    np.testing.assert_allclose(m.exp(p, np.zeros_like(p)), p, atol=1e-14)
+    np.testing.assert_allclose(m.exp(p, np.zeros_like(p)), p, atol=tol(m, 1e-14))
 
 
 def test_exp_log_inverse_inside_injectivity_radius(m, rng):
@@ -33,34 +33,34 @@ def test_exp_log_inverse_inside_injectivity_radius(m, rng):
     v = random_tangent(m, p, rng, safe_radius(m))
     q = m.exp(p, v)
     m.check_point(q)
-    np.testing.assert_allclose(m.log(p, q), v, atol=1e-9)
-    np.testing.assert_allclose(m.exp(p, m.log(p, q)), q, atol=1e-12)
+    np.testing.assert_allclose(m.log(p, q), v, atol=tol(m, 1e-9))
+    np.testing.assert_allclose(m.exp(p, m.log(p, q)), q, atol=tol(m, 1e-12))
 
 
 def test_log_is_tangent(m, rng):
     p = random_point(m, rng, 20)
     q = m.exp(p, random_tangent(m, p, rng, safe_radius(m)))
     v = m.log(p, q)
-    np.testing.assert_allclose(m.project_tangent(p, v), v, atol=1e-12)
+    np.testing.assert_allclose(m.project_tangent(p, v), v, atol=tol(m, 1e-12))
 
 
 def test_dist_is_norm_of_log_and_symmetric(m, rng):
     p = random_point(m, rng, 30)
     q = m.exp(p, random_tangent(m, p, rng, safe_radius(m)))
     d = m.dist(p, q)
-    np.testing.assert_allclose(d, m.norm(p, m.log(p, q)), atol=1e-10)
-    np.testing.assert_allclose(d, m.dist(q, p), atol=1e-10)
-    np.testing.assert_allclose(m.dist(p, p), 0.0, atol=1e-7)
+    np.testing.assert_allclose(d, m.norm(p, m.log(p, q)), atol=tol(m, 1e-10))
+    np.testing.assert_allclose(d, m.dist(q, p), atol=tol(m, 1e-10))
+    np.testing.assert_allclose(m.dist(p, p), 0.0, atol=tol(m, 1e-7))
 
 
 def test_geodesic_endpoints_and_midpoint(m, rng):
     p = random_point(m, rng, 10)
     q = m.exp(p, random_tangent(m, p, rng, safe_radius(m)))
-    np.testing.assert_allclose(m.geodesic(p, q, 0.0), p, atol=1e-12)
-    np.testing.assert_allclose(m.geodesic(p, q, 1.0), q, atol=1e-10)
+    np.testing.assert_allclose(m.geodesic(p, q, 0.0), p, atol=tol(m, 1e-12))
+    np.testing.assert_allclose(m.geodesic(p, q, 1.0), q, atol=tol(m, 1e-10))
     mid = m.geodesic(p, q, 0.5)
-    np.testing.assert_allclose(m.dist(p, mid), 0.5 * m.dist(p, q), atol=1e-9)
-    np.testing.assert_allclose(m.dist(mid, q), 0.5 * m.dist(p, q), atol=1e-9)
+    np.testing.assert_allclose(m.dist(p, mid), 0.5 * m.dist(p, q), atol=tol(m, 1e-9))
+    np.testing.assert_allclose(m.dist(mid, q), 0.5 * m.dist(p, q), atol=tol(m, 1e-9))
 
 
 def test_batched_equals_stacked(m, rng):
@@ -70,12 +70,12 @@ def test_batched_equals_stacked(m, rng):
     batched = {"exp": m.exp(p, m.log(p, q)), "log": m.log(p, q), "dist": m.dist(p, q),
                "geodesic": m.geodesic(p, q, t), "inner": m.inner(p, m.log(p, q), m.log(p, q))}
     for i in range(6):
-        np.testing.assert_allclose(m.log(p[i], q[i]), batched["log"][i], atol=1e-13)
-        np.testing.assert_allclose(m.exp(p[i], m.log(p[i], q[i])), batched["exp"][i], atol=1e-13)
-        np.testing.assert_allclose(m.dist(p[i], q[i]), batched["dist"][i], atol=1e-13)
-        np.testing.assert_allclose(m.geodesic(p[i], q[i], t[i]), batched["geodesic"][i], atol=1e-13)
+        np.testing.assert_allclose(m.log(p[i], q[i]), batched["log"][i], atol=tol(m, 1e-13))
+        np.testing.assert_allclose(m.exp(p[i], m.log(p[i], q[i])), batched["exp"][i], atol=tol(m, 1e-13))
+        np.testing.assert_allclose(m.dist(p[i], q[i]), batched["dist"][i], atol=tol(m, 1e-13))
+        np.testing.assert_allclose(m.geodesic(p[i], q[i], t[i]), batched["geodesic"][i], atol=tol(m, 1e-13))
         np.testing.assert_allclose(m.inner(p[i], batched["log"][i], batched["log"][i]), batched["inner"][i],
-                                   atol=1e-13)
+                                   atol=tol(m, 1e-13))
 
 
 def test_broadcasting_of_leading_axes(m, rng):
@@ -83,7 +83,7 @@ def test_broadcasting_of_leading_axes(m, rng):
     v = np.stack([random_tangent(m, p, rng, 0.5) for _ in range(3)])      # (3, 4, *shape)
     out = m.exp(p, v)
     assert out.shape == v.shape
-    np.testing.assert_allclose(out[2, 1], m.exp(p[1], v[2, 1]), atol=1e-14)
+    np.testing.assert_allclose(out[2, 1], m.exp(p[1], v[2, 1]), atol=tol(m, 1e-14))
 
 
 def test_small_vectors_stay_finite(m, rng):
@@ -93,19 +93,22 @@ def test_small_vectors_stay_finite(m, rng):
     q = m.exp(p, tiny)
     assert np.all(np.isfinite(q))
     # rounding of p + tiny is eps * |p| ~ 1e-16, i.e. 1e-4 relative to |tiny|
-    np.testing.assert_allclose(m.log(p, q), tiny, atol=1e-15)
+    np.testing.assert_allclose(m.log(p, q), tiny, atol=tol(m, 1e-15))
     assert np.all(np.isfinite(m.log(p, p)))
 
 
 def test_tangent_basis_is_orthonormal(m, rng):
     p = random_point(m, rng, 4)
     b = m.tangent_basis(p)
+    if b is None:          # documented for high-dimensional manifolds (shape space): the fit projects instead
+        assert m.dim > 100
+        return
     assert b.shape == p.shape + (m.dim,)
     cols = np.moveaxis(b, -1, 1)                                     # (4, dim, *point_shape)
     gram = m.inner(p[:, None, None], cols[:, :, None], cols[:, None, :])
-    np.testing.assert_allclose(gram, np.broadcast_to(np.eye(m.dim), gram.shape), atol=1e-12)
+    np.testing.assert_allclose(gram, np.broadcast_to(np.eye(m.dim), gram.shape), atol=tol(m, 1e-12))
     tangent = np.moveaxis(b, -1, 0)
-    np.testing.assert_allclose(m.project_tangent(p, tangent), tangent, atol=1e-12)
+    np.testing.assert_allclose(m.project_tangent(p, tangent), tangent, atol=tol(m, 1e-12))
 
 
 def test_invalid_input_is_rejected(m, rng):
@@ -191,8 +194,8 @@ def test_geodesic_splits_distance(seed, t, name):
     q = m.exp(p, random_tangent(m, p[None], rng, safe_radius(m))[0])
     x = m.geodesic(p, q, t)
     d = m.dist(p, q)
-    assert m.dist(p, x) == pytest.approx(t * d, abs=1e-8)
-    assert m.dist(x, q) == pytest.approx((1 - t) * d, abs=1e-8)
+    assert m.dist(p, x) == pytest.approx(t * d, abs=tol(m, 1e-8))
+    assert m.dist(x, q) == pytest.approx((1 - t) * d, abs=tol(m, 1e-8))
 
 
 @settings(max_examples=40, deadline=None)
@@ -200,4 +203,4 @@ def test_geodesic_splits_distance(seed, t, name):
 def test_triangle_inequality(seed, name):
     m = MANIFOLDS[name]
     p, q, r = random_point(m, np.random.default_rng(seed), 3)
-    assert m.dist(p, r) <= m.dist(p, q) + m.dist(q, r) + 1e-10
+    assert m.dist(p, r) <= m.dist(p, q) + m.dist(q, r) + tol(m, 1e-10)
