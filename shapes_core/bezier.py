@@ -253,15 +253,33 @@ def _validate(manifold, points, times, periodic):
         if times.shape != (n_times,):
             extra = " (a periodic fit takes one more time than points: the end of the period)" if periodic else ""
             raise InvalidInputError(f"times must have shape ({n_times},){extra}, got shape {times.shape}")
-        if not np.all(np.isfinite(times)):
-            raise InvalidInputError("times contain NaN or infinite values")
-        bad = np.flatnonzero(np.diff(times) <= 0)
-        if bad.size:
-            i = int(bad[0])
-            raise NonIncreasingTimesError(
-                f"times must be strictly increasing, but times[{i + 1}] = {times[i + 1]:g} <= "
-                f"times[{i}] = {times[i]:g}")
+        check_increasing_times(times)
     return points, times
+
+
+def check_increasing_times(times, describe=None):
+    """Raise unless ``times`` are finite and strictly increasing.
+
+    ``describe(i, times)`` words the complaint about ``times[i + 1] <= times[i]`` (default: by index).
+
+    Raises
+    ------
+    InvalidInputError
+        NaN or infinite times.
+    NonIncreasingTimesError
+        The first pair that does not increase, described.
+    """
+    if not np.all(np.isfinite(times)):
+        raise InvalidInputError("times contain NaN or infinite values")
+    bad = np.flatnonzero(np.diff(times) <= 0)
+    if bad.size:
+        i = int(bad[0])
+        if describe is None:
+            message = (f"times must be strictly increasing, but times[{i + 1}] = {times[i + 1]:g} <= "
+                       f"times[{i}] = {times[i]:g}")
+        else:
+            message = describe(i, times)
+        raise NonIncreasingTimesError(message)
 
 
 def _unit(manifold, base, x):

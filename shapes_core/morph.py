@@ -31,8 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bezier import PiecewiseBezier, fit_c1
-from .errors import Cancelled, InvalidInputError, NonIncreasingTimesError, TooFewPointsError
+from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
+from .errors import Cancelled, InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean, Product, Sphere
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, align_chain
@@ -156,14 +156,8 @@ class Morph:
             missing = [i + 1 for i, t in enumerate(given) if t is None]
             raise InvalidInputError(f"timing is 'explicit' but keyframe(s) {missing} have no time")
         times = np.asarray(given, dtype=float)
-        if not np.all(np.isfinite(times)):
-            raise InvalidInputError("keyframe times must be finite numbers")
-        bad = np.flatnonzero(np.diff(times) <= 0)
-        if bad.size:
-            i = int(bad[0])
-            raise NonIncreasingTimesError(
-                f"keyframe times must increase: keyframe {i + 2} has time {times[i + 1]:g}, not after "
-                f"keyframe {i + 1} at {times[i]:g}")
+        check_increasing_times(times, lambda i, t: f"keyframe times must increase: keyframe {i + 2} has time "
+                                                   f"{t[i + 1]:g}, not after keyframe {i + 1} at {t[i]:g}")
         if self.settings.loop:
             # the loop returns to the first keyframe after the mean keyframe spacing
             times = np.append(times, times[-1] + np.mean(np.diff(times)))
