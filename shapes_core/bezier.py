@@ -307,7 +307,8 @@ def bisector_directions(manifold, base, log_prev, log_next):
     return np.where(manifold._scale(cusp, np.ones_like(v)) > 0, vp, v)
 
 
-def fit_c1(manifold: Manifold, points, times=None, directions="bisector", periodic=False) -> PiecewiseBezier:
+def fit_c1(manifold: Manifold, points, times=None, directions="bisector", periodic=False,
+           period_shift=None) -> PiecewiseBezier:
     """C1 piecewise-Bézier interpolation of data points on a manifold (seed paper, section II, corrected).
 
     Parameters
@@ -358,11 +359,21 @@ def fit_c1(manifold: Manifold, points, times=None, directions="bisector", period
     h = np.diff(times)
     n_pts = points.shape[0]
 
+    shift = None
+    if period_shift is not None:
+        if not (periodic and isinstance(m, Euclidean)):
+            raise InvalidInputError("period_shift needs periodic=True on a Euclidean space")
+        shift = np.asarray(period_shift, dtype=float)
+        if shift.shape != tuple(m.point_shape) or not np.all(np.isfinite(shift)):
+            raise InvalidInputError(f"period_shift must be a finite array of shape {m.point_shape}, got {shift!r}")
     if periodic:
         if n_pts < 2:
             raise TooFewPointsError("a periodic fit needs at least 2 points")
         knots = np.arange(n_pts)                             # every point has a velocity
         prev_pts, next_pts = np.roll(points, 1, axis=0), np.roll(points, -1, axis=0)
+        if shift is not None:                                # neighbours across the wrap, lifted
+            prev_pts[0] -= shift
+            next_pts[-1] += shift
         h_left, h_right = np.roll(h, 1), h                   # h_left[j] = h of the segment ending at knot j
         w_left = w_right = np.ones(n_pts)
     else:
@@ -399,6 +410,9 @@ def fit_c1(manifold: Manifold, points, times=None, directions="bisector", period
         u = _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off)
 
     segments = _control_points(m, points, h, knots, u, periodic)
+    if shift is not None:                                    # the last segment ends at the lifted first point
+        segments[-1] = segments[-1].copy()
+        segments[-1][2:] += shift
     return PiecewiseBezier(m, times, segments, alphas=alphas, directions=v, knot_velocities=3.0 * u,
                            periodic=periodic)
 
@@ -458,31 +472,29 @@ def _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off):
 def _control_points(m, points, h, knots, u, periodic):
     """Control points of every segment from the knot velocities ``u`` (``c1-bezier.md`` section 3)."""
     n_seg = h.shape[0]
-    limit = m.injectivity_radius
     if periodic:
         n_pts = points.shape[0]
-        plus = m.exp(points, m._scale(h, u))                          # b_j^+ starts segment j (p_j -> p_j+1)
-        minus = m.exp(points, m._scale(-np.roll(h, 1), u))            # b_j^- ends the segment arriving at p_j
-        handles = np.concatenate([m.norm(points, u) * h, m.norm(points, u) * np.roll(h, 1)])
-        segs = [np.stack([points[k], plus[k], minus[(k + 1) % n_pts], points[(k + 1) % n_pts]])
-                for k in range(n_seg)]
+        steps_plus, steps_minus = h, np.roll(h, 1)          # b_j^+ starts segment j, b_j^- ends the one before
+        base = points
     else:
         n = n_seg
         # knot i (1..n-1) <-> row i-1 of u; factor 3/2 next to the quadratic end segments
-        fac_plus = np.where(knots == n - 1, 1.5, 1.0)
-        fac_minus = np.where(knots == 1, 1.5, 1.0)
-        step_plus = fac_plus * h[knots]           # h_{i+1}
-        step_minus = fac_minus * h[knots - 1]     # h_i
+        steps_plus = np.where(knots == n - 1, 1.5, 1.0) * h[knots]          # h_{i+1}
+        steps_minus = np.where(knots == 1, 1.5, 1.0) * h[knots - 1]        # h_i
         base = points[knots]
-        plus = m.exp(base, m._scale(step_plus, u))
-        minus = m.exp(base, m._scale(-step_minus, u))
-        nrm = m.norm(base, u)
-        handles = np.concatenate([nrm * step_plus, nrm * step_minus])
+    handle_plus, handle_minus = m._scale(steps_plus, u), m._scale(-steps_minus, u)
+    ok = m.within_injectivity_radius(base, handle_plus) & m.within_injectivity_radius(base, handle_minus)
+    if not np.all(ok):
+        longest = float(np.max(np.maximum(m.norm(base, handle_plus), m.norm(base, handle_minus))))
+        raise CutLocusError(
+            f"a control-point handle (length up to {longest:.3g}) reaches the injectivity radius "
+            f"{m.injectivity_radius:.3g} of {m!r}: the data points are too far apart for a C1 Bézier fit")
+    plus, minus = m.exp(base, handle_plus), m.exp(base, handle_minus)
+    if periodic:
+        segs = [np.stack([points[k], plus[k], minus[(k + 1) % n_pts], points[(k + 1) % n_pts]])
+                for k in range(n_seg)]
+    else:
         segs = [np.stack([points[0], minus[0], points[1]])]
         segs += [np.stack([points[k - 1], plus[k - 2], minus[k - 1], points[k]]) for k in range(2, n)]
         segs.append(np.stack([points[n - 1], plus[-1], points[n]]))
-    if np.any(handles >= limit):
-        raise CutLocusError(
-            f"a control-point handle of length {float(np.max(handles)):.3g} reaches the injectivity radius "
-            f"{limit:.3g} of {m!r}: the data points are too far apart for a C1 Bézier fit")
     return segs

@@ -9,12 +9,11 @@ Pipeline (``shared/design/architecture.md``):
 2. **Times**: uniform ``0, 1, ...``, by elastic distance (segment durations proportional to the shape
    distance between consecutive keyframes, rescaled to an average of 1), or explicit.
 3. **Fit**: :func:`~shapes_core.bezier.fit_c1` on :class:`~shapes_core.shape_space.ShapeSpace` through the
-   ``q_i``, and on the pose space at the same times. The pose is ``(c_x, c_y, s, phi)`` in R^4: centroid (in
+   ``q_i``, and on the pose space R^4 at the same times. The pose is ``(c_x, c_y, s, phi)``: centroid (in
    units of the first keyframe's length, so that position, log size and angle have comparable scales in the
-   bisector rule), log length, and the unwrapped angle. A loop needs the angle to come back to its start
-   modulo 2 pi even when the keyframes wind around, so for loops the pose space is ``R^3 x S^1`` with the
-   angle as a point of the circle (the ambient inner product then couples neighbouring directions by the
-   cosine of their angle difference: a small, documented departure from R^4).
+   bisector rule), log length, and the unwrapped angle. A loop returns to the first keyframe's angle plus
+   ``2 pi k`` (the nearest one): the pose path is then quasi-periodic, ``pose(t + T) = pose(t) + (0, 0, 0,
+   2 pi k)``, which is periodic as a placement.
 4. **Frames**: outlines at any times: shape ``to_curve(q(t))`` placed by the pose at t. Frames are evaluated
    segment by segment in interleaved batches: the first batch of a segment is computed cold, every later
    batch is warm-started from the previous one, whose frames are one frame step away (a
@@ -33,7 +32,7 @@ import numpy as np
 
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
 from .errors import Cancelled, InvalidInputError, TooFewPointsError
-from .manifolds import Euclidean, Product, Sphere
+from .manifolds import Euclidean
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, align_chain
 from .shape_space.pose import Pose, compose_pose
@@ -81,7 +80,7 @@ class Morph:
     shape_curve : PiecewiseBezier
         The path in shape space (points are SRV arrays).
     pose_curve : PiecewiseBezier
-        The path of poses in R^4 (``R^3 x S^1`` for a loop).
+        The path of poses in R^4.
     frame_size : tuple of int
         ``(w, h)``: the first keyframe's image size (or a box around the keyframes when unknown).
     keyframe_outlines : list of ndarray of shape (N, 2)
@@ -133,9 +132,14 @@ class Morph:
                                                    periodic=settings.loop)
         progress(0.9)
         self._unit = float(np.exp(self.chain.log_lengths[0]))
-        self.pose_space = Product(Euclidean(3), Sphere(1)) if settings.loop else Euclidean(4)
-        self.pose_curve: PiecewiseBezier = fit_c1(self.pose_space, self._pose_points(self.chain.pose()),
-                                                  self.times, settings.directions, periodic=settings.loop)
+        self.pose_space = Euclidean(4)
+        pose_points = self._pose_points(self.chain.pose())
+        shift = None
+        if settings.loop:                 # back to the first angle + 2 pi k, the one nearest the last angle
+            turns = np.round((pose_points[-1, 3] - pose_points[0, 3]) / (2 * np.pi))
+            shift = np.array([0.0, 0.0, 0.0, 2 * np.pi * turns])
+        self.pose_curve: PiecewiseBezier = fit_c1(self.pose_space, pose_points, self.times, settings.directions,
+                                                  periodic=settings.loop, period_shift=shift)
         self.frame_size = self._frame_size()
         self._normal_scale, self._normal_centre = self._normalisation()
         self.keyframe_outlines = list(self._place(self.space.to_curve(q), self.times[:len(q)]))
@@ -164,19 +168,12 @@ class Morph:
         return times
 
     def _pose_points(self, pose: Pose):
-        """Pose points: ``[c / unit, s, phi]`` in R^4, or ``[c / unit, s, (cos phi, sin phi)]`` for a loop."""
-        flat = np.column_stack([np.asarray(pose.centroid) / self._unit, pose.log_length])
-        angle = np.asarray(pose.angle, dtype=float)
-        if isinstance(self.pose_space, Euclidean):
-            return np.column_stack([flat, angle])
-        return self.pose_space.join(flat, np.column_stack([np.cos(angle), np.sin(angle)]))
+        """Pose points ``[c / unit, s, phi]`` in R^4."""
+        return np.column_stack([np.asarray(pose.centroid) / self._unit, pose.log_length, pose.angle])
 
     def _pose_at(self, ts) -> Pose:
         x = self.pose_curve.evaluate(ts)
-        if isinstance(self.pose_space, Euclidean):
-            return Pose(x[:, :2] * self._unit, x[:, 2], x[:, 3])
-        flat, circle = self.pose_space.split(x)
-        return Pose(flat[:, :2] * self._unit, flat[:, 2], np.arctan2(circle[:, 1], circle[:, 0]))
+        return Pose(x[:, :2] * self._unit, x[:, 2], x[:, 3])
 
     def _frame_size(self):
         size = self.keyframes[0].image_size

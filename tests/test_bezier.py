@@ -314,3 +314,29 @@ def test_bad_inputs_raise_clear_errors():
         fit_c1(R2, np.eye(2))(3.0)
     with pytest.raises(CutLocusError):
         fit_c1(Sphere(2), np.array([[1.0, 0, 0], [-1.0, 0, 0]]))
+
+
+def test_quasi_periodic_fit_lifts_a_winding_loop():
+    """A loop of angles that winds once: beta(t + T) = beta(t) + shift, C1 across the wrap, optimal."""
+    rng = np.random.default_rng(8)
+    points = np.column_stack([rng.normal(size=4), [0.0, 1.9, 3.8, 5.0]])     # 2nd coordinate winds by 2 pi
+    shift = np.array([0.0, 2 * np.pi])
+    times = random_times(rng, 4, False)
+    curve = fit_c1(R2, points, times, periodic=True, period_shift=shift)
+    np.testing.assert_allclose(curve.segments[-1][-1], points[0] + shift, atol=1e-15)
+    np.testing.assert_allclose(curve.knot_velocity(0, "left"), curve.knot_velocity(0, "right"), atol=1e-12)
+    lifted = np.vstack([points, points[:1] + shift])
+    v = bisector(np.vstack([points[-1:] - shift, points, points[:1] + shift]))   # lifted neighbours
+
+    def energy(alpha):
+        u = alpha[:, None] * v
+        segs = [np.stack([lifted[k], lifted[k] + (times[k + 1] - times[k]) * u[k],
+                          lifted[k + 1] - (times[k + 1] - times[k]) * u[(k + 1) % 4], lifted[k + 1]])
+                for k in range(4)]
+        segs[-1][2] = lifted[4] - (times[4] - times[3]) * u[0]
+        return exact_energy(segs, times)
+
+    best = minimize(energy, np.zeros(4), method="BFGS", options={"gtol": 1e-11})
+    np.testing.assert_allclose(curve.alphas, best.x, atol=2e-6 * max(1.0, np.abs(best.x).max()))
+    with pytest.raises(InvalidInputError, match="period_shift"):
+        fit_c1(Sphere(2), np.eye(3), periodic=True, period_shift=np.zeros(3))

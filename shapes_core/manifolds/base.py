@@ -97,6 +97,13 @@ class Manifold:
         v = self.log(p, q)
         return self.exp(p, self._scale(t, v))
 
+    def within_injectivity_radius(self, p, v):
+        """True where ``|v| < injectivity_radius``: ``exp(p, v)`` is then inverted by ``log``.
+
+        Products check each factor on its own (a long step in a flat factor is harmless).
+        """
+        return self.norm(p, v) < self.injectivity_radius
+
     def _scale(self, t, v):
         """Multiply tangent vectors ``v`` by scalars ``t`` that broadcast against the batch axes."""
         t = np.asarray(t, dtype=float)

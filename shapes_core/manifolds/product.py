@@ -68,6 +68,10 @@ class Product(Manifold):
         """``sqrt(sum_i dist_i^2)``."""
         return np.sqrt(sum(d ** 2 for d in self._each("dist", p, q)))
 
+    def within_injectivity_radius(self, p, v):
+        """True where every factor's component of ``v`` is within that factor's injectivity radius."""
+        return np.logical_and.reduce(self._each("within_injectivity_radius", p, v))
+
     def check_point(self, p):
         """Check every factor."""
         for f, part in zip(self.factors, self.split(p)):

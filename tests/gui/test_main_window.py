@@ -278,8 +278,16 @@ def test_loop_and_explicit_times_from_the_panels(qtbot, make_window, wait_for_fr
     assert w.settings_panel.timing.currentData() == "explicit"
     wait_for_frames(w)
     assert w.morph.times == pytest.approx([0, 1.5, 2, 3])
-    # an impossible combination is explained, and the last good morph stays on screen
+    # explicit times with a loop close after the mean spacing
     w.settings_panel.loop.setChecked(True)
+    qtbot.waitUntil(lambda: w.morph_error is not None or (w.morph is not None and w.morph.settings.loop), timeout=10000)
+    assert w.morph_error is None, w.morph_error
+    wait_for_frames(w)
+    assert w.morph.times == pytest.approx([0, 1.5, 2, 3, 4])
+    w.settings_panel.loop.setChecked(False)
+    wait_for_frames(w)
+    # an impossible time is explained, and the last good morph stays on screen
+    w.keyframe_panel.time_spin.setValue(2.5)
     qtbot.waitUntil(lambda: w.morph_error is not None, timeout=10000)
-    assert "loop" in w.status_label.text() and "Morph" in w.status_label.text()
+    assert "increase" in w.status_label.text() and "Morph" in w.status_label.text()
     assert w.morph.times == pytest.approx([0, 1.5, 2, 3]) and w.canvas.drawn_outline() is not None
