@@ -16,6 +16,7 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 run: $(STAMP)
+	@bash tools/ensure-qt-display-libs.sh
 	$(VENV)/bin/shapemorph gui --sample-keyframes
 
 test: $(STAMP)
