@@ -149,8 +149,17 @@ class MainWindow(QMainWindow):
         self._show_frame(0)
 
     # ------------------------------------------------------------------------------------------ layout
+    @staticmethod
+    def _default_size():
+        """1400 x 900, or less so that the whole window (timeline included) fits on a small screen."""
+        screen = QApplication.primaryScreen()
+        if screen is None:
+            return 1400, 900
+        avail = screen.availableGeometry()
+        return min(1400, int(avail.width() * 0.95)), min(900, int(avail.height() * 0.92))
+
     def _build(self):
-        self.resize(1400, 900)
+        self.resize(*self._default_size())
         self.keyframe_panel = KeyframePanel(self.doc)
         self.keyframe_panel.addRequested.connect(self.open_images)
         left = QDockWidget("Keyframes", self)

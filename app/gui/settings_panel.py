@@ -11,10 +11,16 @@ from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QSpi
 
 from .document import Document
 
-POSE_CHOICES = (("Keep (frames overlay the images)", "keep"), ("Normalise (centre, scale)", "normalize"))
-DIRECTION_CHOICES = (("Bisector (paper)", "bisector"), ("Optimal (free)", "free"))
-TIMING_CHOICES = (("Uniform (0, 1, 2, …)", "uniform"), ("By elastic distance", "distance"),
-                  ("Explicit (keyframe times)", "explicit"))
+POSE_CHOICES = (("Keep in place", "keep"), ("Normalise", "normalize"))
+DIRECTION_CHOICES = (("Bisector (paper)", "bisector"), ("Optimal", "free"))
+TIMING_CHOICES = (("Uniform", "uniform"), ("By shape distance", "distance"), ("Explicit", "explicit"))
+TOOLTIPS = {
+    "pose": "Keep in place: frames overlay the keyframe images (position, size and angle are interpolated).\n"
+            "Normalise: every frame centred, one size, aligned (as in the paper's figures).",
+    "directions": "Velocity directions at the keyframes: the paper's bisector rule, or the optimal velocities.",
+    "timing": "Keyframe times: uniform (0, 1, 2, ...), spaced by elastic shape distance, or each keyframe's own "
+              "time (set in the keyframe panel).",
+}
 
 
 class SettingsPanel(QWidget):
@@ -45,7 +51,7 @@ class SettingsPanel(QWidget):
         form.addRow("Directions", self.directions)
         self.timing = self._combo(TIMING_CHOICES, "timing")
         form.addRow("Timing", self.timing)
-        self.loop = QCheckBox("Closed loop (back to the first keyframe)")
+        self.loop = QCheckBox("Closed loop")
         self.loop.setToolTip("The path returns to the first keyframe, smooth across the wrap")
         self.loop.toggled.connect(lambda v: self._set(loop=bool(v)))
         form.addRow(self.loop)
@@ -57,6 +63,9 @@ class SettingsPanel(QWidget):
 
     def _combo(self, choices, name):
         combo = QComboBox()
+        combo.setToolTip(TOOLTIPS[name])
+        combo.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+        combo.setMinimumContentsLength(12)
         for label, value in choices:
             combo.addItem(label, value)
         combo.currentIndexChanged.connect(lambda i: self._set(**{name: combo.itemData(i)}))
