@@ -102,6 +102,9 @@ def _add_morph_options(p):
     g.add_argument("--timing", choices=("uniform", "distance"), default=None,
                    help="keyframe times 0,1,2,... (default) or spaced by shape distance; see --times")
     g.add_argument("--times", type=_times, default=None, metavar="T0,T1,...", help="explicit keyframe times T0,T1,... (increasing)")
+    g.add_argument("--max-rotation", dest="max_rotation", type=_positive_float, default=None, metavar="DEG",
+                   help="largest turn between consecutive keyframes, 1..180 degrees (default 45; 180: any, "
+                        "the best shape match)")
     g.add_argument("--loop", action="store_true", default=None,
                    help="closed loop back to the first keyframe, smooth across the wrap")
 
@@ -251,7 +254,8 @@ def cmd_batch(args) -> int:
         for k in project.keyframes:
             k.extraction = ExtractionOptions(**{**k.extraction.__dict__, **ex_overrides})
 
-    settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop")
+    settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop",
+                                                    "max_rotation")
                 if getattr(args, k) is not None}
     if args.times is not None:
         if len(args.times) != len(project.keyframes):

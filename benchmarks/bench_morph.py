@@ -22,7 +22,7 @@ from shapes_core.render import RenderStyle, render_frames  # noqa: E402
 from shapes_core.settings import MorphSettings  # noqa: E402
 
 
-def run(n_samples=200, n_frames=120, elastic=True):
+def run(n_samples=200, n_frames=120, elastic=True, max_rotation=45.0):
     rows = {}
     t0 = time.perf_counter()
     keyframes = []
@@ -30,7 +30,7 @@ def run(n_samples=200, n_frames=120, elastic=True):
         image = load_image(path)
         keyframes.append(Keyframe(extract_contour(image), name=path.stem, image_size=image.shape[1::-1]))
     rows["extraction"] = time.perf_counter() - t0
-    morph = Morph(keyframes, MorphSettings(n_samples=n_samples, elastic=elastic))
+    morph = Morph(keyframes, MorphSettings(n_samples=n_samples, elastic=elastic, max_rotation=max_rotation))
     rows["alignment"] = morph.timings["alignment"]
     rows["fit (distances + C1 fit)"] = morph.timings["distances"] + morph.timings["fit"]
     t = time.perf_counter()
@@ -59,10 +59,10 @@ def run(n_samples=200, n_frames=120, elastic=True):
 
 
 def main():
-    print(f"{'setting':<28} {'step':<30} {'seconds':>8}")
-    for elastic in (True, False):
-        rows, total = run(elastic=elastic)
-        label = f"N=200, 120 frames, elastic={'on' if elastic else 'off'}"
+    print(f"{'setting (N=200, 120 frames)':<28} {'step':<30} {'seconds':>8}")
+    for elastic, max_rotation in ((True, 45.0), (False, 45.0), (True, 180.0)):
+        rows, total = run(elastic=elastic, max_rotation=max_rotation)
+        label = f"elastic {'on' if elastic else 'off'}, turn <= {max_rotation:g}"
         for step, seconds in rows.items():
             print(f"{label:<28} {step:<30} {seconds:8.3f}")
             label = ""

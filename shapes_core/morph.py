@@ -113,9 +113,12 @@ class Morph:
         started = clock()
         self.timings = {}
         _check(should_stop, "aligning keyframes")
-        self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic)
+        limited = settings.max_rotation < 180.0
+        # with a rotation limit the geodesics must not re-optimise the rotation either (realign=False)
+        self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=not limited)
         self.chain = align_chain([k.outline for k in keyframes], n_samples=settings.n_samples,
-                                 elastic=settings.elastic)
+                                 elastic=settings.elastic,
+                                 max_rotation=np.radians(settings.max_rotation) if limited else None)
         self.timings["alignment"] = clock() - started
         progress(0.4)
         _check(should_stop, "measuring shape distances")

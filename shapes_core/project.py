@@ -11,7 +11,7 @@ Format (version 1)::
         ...
       ],
       "settings": {"n_samples": 200, "elastic": true, "pose": "keep", "directions": "bisector",
-                   "timing": "uniform", "loop": false},
+                   "timing": "uniform", "loop": false, "max_rotation": 45.0},
       "output": {"frames": 120, "fps": 24.0, "size": null, "fill": "#1f4e9c", "outline": null,
                  "background": "#ffffff", "gif_loop": 0, "ping_pong": false}
     }

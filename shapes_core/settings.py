@@ -32,6 +32,12 @@ class MorphSettings:
         on average); or the times given with the keyframes.
     loop : bool
         Closed loop: the path returns to the first keyframe, C1 across the wrap.
+    max_rotation : float
+        Largest turn, in degrees, of the shape's orientation between consecutive keyframes (1..180, default
+        45). The alignment picks the best-matching rotation within that range of the keyframes' own
+        orientations, so upright keyframes stay roughly upright instead of spinning round when two dissimilar
+        shapes happen to match best turned over. 180: any rotation, the best match, as in the paper (use it
+        for keyframes that are deliberately turned a lot from one to the next).
     """
 
     n_samples: int = 200
@@ -40,11 +46,16 @@ class MorphSettings:
     directions: str = "bisector"
     timing: str = "uniform"
     loop: bool = False
+    max_rotation: float = 45.0
 
     def __post_init__(self):
         if isinstance(self.n_samples, bool) or not isinstance(self.n_samples, int) \
                 or not 32 <= self.n_samples <= 2000:
             raise InvalidInputError(f"n_samples must be an integer in 32..2000, got {self.n_samples!r}")
+        mr = self.max_rotation
+        if isinstance(mr, bool) or not isinstance(mr, (int, float)) or not 1 <= mr <= 180:
+            raise InvalidInputError(f"max_rotation must be a number of degrees in 1..180, got {mr!r}")
+        object.__setattr__(self, "max_rotation", float(mr))
         for name in ("elastic", "loop"):
             if not isinstance(getattr(self, name), bool):
                 raise InvalidInputError(f"{name} must be true or false, got {getattr(self, name)!r}")

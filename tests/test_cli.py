@@ -124,6 +124,7 @@ def test_loop_option_makes_a_periodic_animation(tmp_path, capsys):
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--frames", "0"], 2, "positive integer"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "-3"], 2, "positive number"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--samples", "5"], 2, "n_samples"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--max-rotation", "200"], 2, "max_rotation"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--times", "0,1,2"], 2, "3 values for 2 keyframes"),
     (["batch", *SAMPLES[:3], "-o", "x.gif", "--times", "0,2,1"], 1, "must increase"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--fill", "blueish"], 1, "fill"),

@@ -206,3 +206,27 @@ def test_speed_matches_a_cold_central_difference(morph):
     bwd = morph.shape_curve.evaluate_local(idx, s - 1e-3)
     cold = np.sqrt(morph.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2e-3 * h)
     np.testing.assert_allclose(morph.speed(ts), cold, rtol=1e-5)
+
+
+def test_default_rotation_limit_keeps_upright_keyframes_from_spinning(keyframes):
+    """The sample rabbit and turtle match best turned over (about 170 degrees); by default the displayed
+    orientation turns at most 45 degrees per keyframe, and max_rotation=180 restores the paper's free match."""
+    upright = [Keyframe(placed(name, (150, 120), 60, 0.0), image_size=(300, 240))
+               for name in ("rabbit", "turtle", "bottle", "heart")]
+    limited = Morph(upright, MorphSettings(n_samples=N))
+    free = Morph(upright, MorphSettings(n_samples=N, max_rotation=180))
+    assert np.max(np.abs(np.diff(limited.chain.angles))) <= np.radians(45) + 1e-12
+    assert np.max(np.abs(np.diff(free.chain.angles))) > np.radians(90)
+    ts = limited.frame_times(31)
+    angle_path = limited._pose_at(ts).angle
+    assert np.ptp(angle_path) < np.radians(60)
+    for m in (limited, free):                         # both reproduce the keyframes in place
+        np.testing.assert_allclose(m.outlines(m.times), np.stack(m.keyframe_outlines), atol=1e-8 * 300)
+
+
+def test_max_rotation_setting_is_validated():
+    with pytest.raises(InvalidInputError, match="max_rotation"):
+        MorphSettings(max_rotation=0)
+    with pytest.raises(InvalidInputError, match="max_rotation"):
+        MorphSettings(max_rotation=270)
+    assert MorphSettings(max_rotation=90).max_rotation == 90.0

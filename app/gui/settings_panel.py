@@ -51,6 +51,15 @@ class SettingsPanel(QWidget):
         form.addRow("Directions", self.directions)
         self.timing = self._combo(TIMING_CHOICES, "timing")
         form.addRow("Timing", self.timing)
+        self.max_rotation = QSpinBox()
+        self.max_rotation.setRange(1, 180)
+        self.max_rotation.setSuffix("°")
+        self.max_rotation.setKeyboardTracking(False)
+        self.max_rotation.setToolTip("Largest turn of the shape between consecutive keyframes. Small values keep "
+                                     "upright keyframes upright;\n180° allows any rotation (the best shape "
+                                     "match, as in the paper).")
+        self.max_rotation.valueChanged.connect(lambda v: self._set(max_rotation=float(v)))
+        form.addRow("Max turn", self.max_rotation)
         self.loop = QCheckBox("Closed loop")
         self.loop.setToolTip("The path returns to the first keyframe, smooth across the wrap")
         self.loop.toggled.connect(lambda v: self._set(loop=bool(v)))
@@ -86,11 +95,13 @@ class SettingsPanel(QWidget):
     def refresh(self) -> None:
         """Show the document's settings."""
         s = self.doc.settings
-        widgets = (self.samples, self.elastic, self.pose, self.directions, self.timing, self.loop)
+        widgets = (self.samples, self.elastic, self.pose, self.directions, self.timing, self.loop,
+                   self.max_rotation)
         blockers = [QSignalBlocker(w) for w in widgets]
         self.samples.setValue(s.n_samples)
         self.elastic.setChecked(s.elastic)
         self.loop.setChecked(s.loop)
+        self.max_rotation.setValue(int(round(s.max_rotation)))
         for combo, value in ((self.pose, s.pose), (self.directions, s.directions), (self.timing, s.timing)):
             combo.setCurrentIndex(max(0, combo.findData(value)))
         del blockers

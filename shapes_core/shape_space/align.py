@@ -68,14 +68,40 @@ def optimal_rotation(q0, q1):
     return -np.angle(c)
 
 
-def _subsample_peak(c, tau):
-    """Fractional shift near the integer peak ``tau``: vertex of the parabola through ``|c|`` at ``tau - 1, tau, tau + 1``.
+def _wrap(angle):
+    """Angle(s) wrapped into ``[-pi, pi)``."""
+    return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def limited_rotation(c, rotation_range=None):
+    """Best rotation and its value for correlations ``c`` (complex), optionally with the angle limited.
+
+    ``<q0, R(theta) q1> = Re(e^{i theta} c)`` is maximised over ``theta`` in ``[centre - half, centre + half]``
+    (``rotation_range = (centre, half)``; ``None``: every angle, value ``|c|``). The objective
+    ``|c| cos(theta + arg c)`` is unimodal on the circle, so the limited optimum is the free one clipped to
+    the range.
+
+    Returns
+    -------
+    theta, value : ndarray of the shape of ``c``
+    """
+    free = -np.angle(c)
+    if rotation_range is None:
+        return free, np.abs(c)
+    centre, half = rotation_range
+    theta = centre + np.clip(_wrap(free - centre), -half, half)
+    return theta, np.real(np.exp(1j * theta) * c)
+
+
+def _subsample_peak(values, tau):
+    """Fractional shift near the integer peak ``tau``: vertex of the parabola through ``values`` at ``tau - 1, tau,
+    tau + 1`` (``values``: the best inner product for each shift, ``|c|`` without a rotation limit).
 
     (A Brent search on the resampled curve itself was tried: it changes the aligned distance by less than the
     O(h^2) resampling floor, at several times the cost.)
     """
-    n = c.shape[-1]
-    a = np.abs(c)
+    n = values.shape[-1]
+    a = values
     ym, y0, yp = a[(tau - 1) % n], a[tau], a[(tau + 1) % n]
     den = ym - 2.0 * y0 + yp
     return tau + (float(np.clip(0.5 * (ym - yp) / den, -0.5, 0.5)) if den < 0 else 0.0)
@@ -194,7 +220,7 @@ def _reparametrize_params(u, gamma):
     return np.interp(gamma[:n] - whole, grid, np.append(u, u[0] + 1.0)) + whole
 
 
-def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourhood=4):
+def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourhood=4, rotation_range=None):
     """Align an outline to a reference SRV: rotation and start point, optionally elastic reparametrisation.
 
     Parameters
@@ -214,6 +240,9 @@ def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourho
         Most DP / rotation rounds when ``elastic``.
     neighbourhood : int
         DP step neighbourhood (slopes from 1/neighbourhood to neighbourhood).
+    rotation_range : tuple of float, optional
+        ``(centre, half_width)`` in radians: only rotations within ``half_width`` of ``centre`` are considered
+        (:func:`limited_rotation`), and the start point is the best one for such a rotation. Default: any.
 
     Returns
     -------
@@ -224,15 +253,15 @@ def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourho
     q1, length = _unit_srv(poly, u)
 
     def rotation_and_start(u, q1, length):
-        c = rotation_shift_correlation(q0, q1)
-        tau = int(np.argmax(np.abs(c)))
-        shift = _subsample_peak(c, tau) if subsample else float(tau)
+        _, value = limited_rotation(rotation_shift_correlation(q0, q1), rotation_range)
+        tau = int(np.argmax(value))
+        shift = _subsample_peak(value, tau) if subsample else float(tau)
         if shift > n / 2:
             shift -= n
         if shift != 0.0:
             u = _reparametrize_params(u, (np.arange(n) + shift) / n)
             q1, length = _unit_srv(poly, u)
-        theta = float(optimal_rotation(q0, q1))
+        theta = float(limited_rotation(np.sum(np.conj(_complex(q0)) * _complex(q1)), rotation_range)[0])
         q = rotate(q1, theta)
         return u, q1, length, theta, q
 
@@ -257,5 +286,5 @@ def srv_of_outline(poly, n_samples):
     return _unit_srv(poly, np.arange(n_samples) / n_samples)[0]
 
 
-__all__ = ["Alignment", "align_outline", "best_rotation_shift", "optimal_rotation", "reparametrize_dp",
-           "rotation_shift_correlation", "srv_of_outline"]
+__all__ = ["Alignment", "align_outline", "best_rotation_shift", "limited_rotation", "optimal_rotation",
+           "reparametrize_dp", "rotation_shift_correlation", "srv_of_outline"]

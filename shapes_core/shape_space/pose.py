@@ -131,7 +131,7 @@ def _unwrap_next(previous, angle):
     return previous + (angle - previous + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def align_chain(outlines, n_samples=200, elastic=True, subsample=True):
+def align_chain(outlines, n_samples=200, elastic=True, subsample=True, max_rotation=None):
     """Align each keyframe outline to the previous aligned one and record its pose.
 
     Parameters
@@ -145,6 +145,12 @@ def align_chain(outlines, n_samples=200, elastic=True, subsample=True):
     subsample : bool
         Allow start shifts by a fraction of a sample. With ``subsample=False`` and ``elastic=False`` the
         sampled vertices of keyframe i are exactly its uniform resampling, cyclically shifted.
+    max_rotation : float, optional
+        Largest turn (radians) of the *displayed* orientation between consecutive keyframes:
+        ``|angles[i] - angles[i-1]| <= max_rotation``. The alignment of keyframe i is then the best one among
+        rotations within that range of keeping its image orientation (the start point and the elastic
+        matching adapt). Default: any rotation, the best match (the keyframes may then appear to spin when
+        dissimilar shapes match best turned around).
 
     Returns
     -------
@@ -169,13 +175,14 @@ def align_chain(outlines, n_samples=200, elastic=True, subsample=True):
     values = np.ones(n)
     params[0] = np.arange(n_samples) / n_samples
     q[0] = srv_of_outline(polys[0], n_samples)
-    for i in range(1, n):
-        al = align_outline(q[i - 1], polys[i], elastic=elastic, subsample=subsample)
-        q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
-    curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
     angles = np.zeros(n)
     for i in range(1, n):
+        # pose angle phi_i = -theta_i; limiting |phi_i - phi_{i-1}| means theta_i near -phi_{i-1}
+        limit = None if max_rotation is None else (-angles[i - 1], float(max_rotation))
+        al = align_outline(q[i - 1], polys[i], elastic=elastic, subsample=subsample, rotation_range=limit)
+        q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
         angles[i] = _unwrap_next(angles[i - 1], -thetas[i])
+    curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
     return ChainAlignment(q=q, angles=angles, centroids=area_centroid(curves),
                           log_lengths=np.log(polygon_length(curves)), params=params, curves=curves, values=values)
 

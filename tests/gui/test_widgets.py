@@ -91,6 +91,11 @@ def test_settings_panel_binds_both_ways(qtbot):
     doc.set_settings(elastic=False, timing="distance")
     assert not panel.elastic.isChecked()
     assert panel.timing.currentData() == "distance"
+    assert panel.max_rotation.value() == 45
+    panel.max_rotation.setValue(180)
+    assert doc.settings.max_rotation == 180.0
+    doc.set_settings(max_rotation=30.0)
+    assert panel.max_rotation.value() == 30
 
 
 def test_keyframe_panel_shows_keyframes_and_edits_extraction(qtbot, tmp_path):
