@@ -58,7 +58,7 @@ from ..manifolds.base import Manifold
 from . import closed as _closed
 from .align import Alignment, align_outline, srv_of_outline
 from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_straightening
-from .srv import check_n_samples, curve_from_srv, inner, prepare_outline, quarter_turn, rotate
+from .srv import check_int, check_n_samples, curve_from_srv, inner, prepare_outline, quarter_turn, rotate
 
 
 class GeodesicCache:
@@ -139,9 +139,7 @@ class ShapeSpace(Manifold):
         self.n_samples = check_n_samples(n_samples)
         self.elastic = bool(elastic)
         self.realign = bool(realign)
-        if int(n_path) != n_path or n_path < 2:
-            raise InvalidInputError(f"n_path must be an integer >= 2, got {n_path!r}")
-        self.n_path = int(n_path)
+        self.n_path = check_int(n_path, "n_path", 2)
         self.gtol = float(gtol)
         self.point_shape = (self.n_samples, 2)
         self.dim = 2 * self.n_samples - 3
@@ -408,10 +406,9 @@ class ShapeSpace(Manifold):
             Unit-length curves with their area centroid at the origin, in the frame of ``xy_a`` (the first is
             ``xy_a`` resampled and normalised, the last is ``xy_b`` aligned to it).
         """
-        if int(n_steps) != n_steps or n_steps < 2:
-            raise InvalidInputError(f"n_steps must be an integer >= 2, got {n_steps!r}")
+        n_steps = check_int(n_steps, "n_steps", 2)
         res, _ = self.shape_geodesic(xy_a, xy_b, elastic)
-        return curve_from_srv(evaluate_path(res.path, np.linspace(0.0, 1.0, int(n_steps))))
+        return curve_from_srv(evaluate_path(res.path, np.linspace(0.0, 1.0, n_steps)))
 
 
 __all__ = ["Alignment", "GeodesicCache", "GeodesicResult", "ShapeSpace"]

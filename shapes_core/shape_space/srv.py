@@ -178,11 +178,23 @@ def resample_closed(xy, n_samples=200, name="outline"):
     return sample_closed(poly, np.arange(n_samples) / n_samples)
 
 
+def check_int(value, name, minimum):
+    """Return ``value`` as an int after checking that it is an integer ``>= minimum``.
+
+    Raises :class:`InvalidInputError` naming ``name`` for anything else (bools, fractions, NaN, strings, None).
+    """
+    try:
+        ok = not isinstance(value, bool) and int(value) == value and int(value) >= minimum
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
+        raise InvalidInputError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
 def check_n_samples(n_samples):
     """Return ``n_samples`` as an int after checking ``8 <= n_samples``; raise :class:`InvalidInputError`."""
-    if isinstance(n_samples, bool) or int(n_samples) != n_samples or int(n_samples) < MIN_DISTINCT_POINTS:
-        raise InvalidInputError(f"n_samples must be an integer >= {MIN_DISTINCT_POINTS}, got {n_samples!r}")
-    return int(n_samples)
+    return check_int(n_samples, "n_samples", MIN_DISTINCT_POINTS)
 
 
 # ------------------------------------------------------------------ SRV transform

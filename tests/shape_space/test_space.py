@@ -191,3 +191,13 @@ def test_bad_points_and_outlines_are_rejected(space):
     with pytest.raises(InvalidInputError, match="GeodesicCache"):
         with space.warm_start({}):
             pass
+
+
+@pytest.mark.parametrize("bad", ["abc", None, float("nan"), float("inf"), 2.5, True])
+def test_integer_settings_reject_non_integers_with_a_named_error(space, bad):
+    with pytest.raises(InvalidInputError, match="n_samples must be an integer >= 8"):
+        ShapeSpace(bad)
+    with pytest.raises(InvalidInputError, match="n_path must be an integer >= 2"):
+        ShapeSpace(N, n_path=bad)
+    with pytest.raises(InvalidInputError, match="n_steps must be an integer >= 2"):
+        space.geodesic_curves(star(), blob(1), n_steps=bad)
