@@ -193,9 +193,21 @@ class ShapeSpace(Manifold):
         GeodesicResult
             ``path[..., K, :, :] = rotate(q, theta)``; ``theta = 0`` unless ``realign``.
         """
-        p = self.as_points(p, "p")
-        q = self.as_points(q, "q")
-        p, q = np.broadcast_arrays(p, q)
+        p, q = self._as_pair(p, q)
+        return self._path_straighten(p, q, init_path, init_theta)
+
+    def _as_pair(self, p, q, names=("p", "q")):
+        """Validated points ``p`` and ``q``, broadcast against each other (a clear error if they cannot be)."""
+        p = self.as_points(p, names[0])
+        q = self.as_points(q, names[1])
+        try:
+            return np.broadcast_arrays(p, q)
+        except ValueError:
+            raise InvalidInputError(f"{names[0]} and {names[1]} have batch shapes that do not broadcast: "
+                                    f"{p.shape} and {q.shape}") from None
+
+    def _path_straighten(self, p, q, init_path, init_theta):
+        """:meth:`geodesic_result` on validated, broadcast ``p`` and ``q``, warm-started from the cache if any."""
         cache = self._cache
         if init_path is None and cache is not None:
             init_path, _ = cache._lookup(p, q)
@@ -215,11 +227,13 @@ class ShapeSpace(Manifold):
             With ``realign``: ``Log^C_p(R(theta) q) - theta J p`` (horizontal part plus rotation part);
             otherwise the initial velocity of the C-geodesic, of norm equal to its length.
         """
-        res = self.geodesic_result(p, q, init_path, init_theta)
+        return self._log_of(self.geodesic_result(p, q, init_path, init_theta), p)
+
+    def _log_of(self, res, p):
+        """``Log_p`` of the end of ``res`` (a path-straightening from ``p``), with the rotation part if ``realign``."""
         v = res.log()
         if self.realign:
-            p = np.broadcast_to(np.asarray(p, dtype=float), v.shape)
-            v = v - res.theta[..., None, None] * quarter_turn(p)
+            v = v - res.theta[..., None, None] * quarter_turn(np.broadcast_to(np.asarray(p, dtype=float), v.shape))
         return v
 
     def exp(self, p, v):
@@ -230,7 +244,15 @@ class ShapeSpace(Manifold):
         """
         p = self.as_points(p, "p")
         v = np.asarray(v, dtype=float)
-        p, v = np.broadcast_arrays(p, v)
+        if v.shape[-2:] != self.point_shape:
+            raise InvalidInputError(f"v must have shape (..., {self.n_samples}, 2), got shape {v.shape}")
+        if not np.all(np.isfinite(v)):
+            raise InvalidInputError("v contains NaN or infinite values")
+        try:
+            p, v = np.broadcast_arrays(p, v)
+        except ValueError:
+            raise InvalidInputError(f"p and v have batch shapes that do not broadcast: {p.shape} and {v.shape}") \
+                from None
         v = _closed.project_tangent(p, v)
         if self.realign:
             jp = quarter_turn(p)
@@ -268,13 +290,14 @@ class ShapeSpace(Manifold):
         t = np.asarray(t, dtype=float)
         if not np.all(np.isfinite(t)):
             raise InvalidInputError("t contains NaN or infinite values")
-        p, q = np.broadcast_arrays(np.asarray(p, dtype=float), np.asarray(q, dtype=float))
+        p, q = self._as_pair(p, q)
+        full_shape = np.broadcast_shapes(p.shape[:-2], t.shape) + self.point_shape
         # batch axes along which p and q are broadcast views (stride 0, e.g. np.broadcast_to over times in
         # de Casteljau's first level) hold one pair: compute that geodesic once
         keep = tuple(slice(0, 1) if p.strides[ax] == 0 and q.strides[ax] == 0 else slice(None)
                      for ax in range(p.ndim - 2))
         p, q = p[keep], q[keep]
-        res = self.geodesic_result(p, q, init_path, init_theta)
+        res = self._path_straighten(p, q, init_path, init_theta)
         out = evaluate_path(res.path, t)
         shape = out.shape[:-2]
         tb = np.broadcast_to(t, shape)
@@ -282,12 +305,12 @@ class ShapeSpace(Manifold):
             out = rotate(out, -tb * np.broadcast_to(res.theta, shape))
         outside = (tb < 0.0) | (tb > 1.0)
         if np.any(outside):
-            v = res.log()
-            if self.realign:
-                v = v - res.theta[..., None, None] * quarter_turn(p)
+            v = self._log_of(res, p)
             pb = np.broadcast_to(p, out.shape)[outside]
             vb = np.broadcast_to(v, out.shape)[outside]
             out[outside] = self.exp(pb, tb[outside][:, None, None] * vb)
+        if out.shape != full_shape:                 # an axis computed once above and not spanned by t
+            out = np.broadcast_to(out, full_shape).copy()
         return out
 
     @contextmanager

@@ -201,3 +201,24 @@ def test_integer_settings_reject_non_integers_with_a_named_error(space, bad):
         ShapeSpace(N, n_path=bad)
     with pytest.raises(InvalidInputError, match="n_steps must be an integer >= 2"):
         space.geodesic_curves(star(), blob(1), n_steps=bad)
+
+
+def test_exp_and_geodesic_reject_bad_vectors_and_shapes(space):
+    q = space.from_curve(star())
+    with pytest.raises(InvalidInputError, match="v contains NaN"):
+        space.exp(q, np.full_like(q, np.nan))
+    with pytest.raises(InvalidInputError, match=r"v must have shape \(\.\.\., 100, 2\)"):
+        space.exp(q, np.zeros((N, 3)))
+    with pytest.raises(InvalidInputError, match="q must have shape"):
+        space.geodesic(q, q[:50], 0.5)
+    with pytest.raises(InvalidInputError, match="do not broadcast"):
+        space.log(np.stack([q, q]), np.stack([q, q, q]))
+
+
+def test_geodesic_of_a_broadcast_pair_at_one_time_keeps_the_batch_shape(space):
+    p = space.from_curve(star())
+    q = space.align(p, blob(1)).q
+    pb, qb = np.broadcast_to(p, (3, N, 2)), np.broadcast_to(q, (3, N, 2))
+    out = space.geodesic(pb, qb, 0.5)
+    assert out.shape == (3, N, 2)
+    np.testing.assert_allclose(out, np.broadcast_to(space.geodesic(p, q, 0.5), (3, N, 2)), atol=1e-12)
