@@ -402,16 +402,37 @@ def _gif_palette(sample: np.ndarray, max_colours: int) -> np.ndarray:
     return _unpack(packed[np.sort(first)])
 
 
-def _nearest_index(rgb: np.ndarray, palette: np.ndarray) -> np.ndarray:
-    """Index of the nearest palette colour (Euclidean RGB) for every pixel of ``rgb`` (..., 3); no dither."""
-    uniq, inverse = np.unique(_pack(rgb).ravel(), return_inverse=True)
-    colours = _unpack(uniq).astype(np.int32)
+def _nearest_colours(colours: np.ndarray, palette: np.ndarray) -> np.ndarray:
+    """Index of the nearest palette colour (Euclidean RGB) for each of ``colours`` (M, 3); no dither."""
+    colours = colours.astype(np.int32)
     pal = palette.astype(np.int32)
-    best = np.empty(len(uniq), np.int64)
-    for lo in range(0, len(uniq), 4096):  # bounded memory: chunks of distinct colours
+    best = np.empty(len(colours), np.int64)
+    for lo in range(0, len(colours), 4096):  # bounded memory: chunks of colours
         d = np.sum((colours[lo : lo + 4096, None, :] - pal[None, :, :]) ** 2, axis=-1)
         best[lo : lo + 4096] = np.argmin(d, axis=1)
-    return best[inverse].reshape(rgb.shape[:-1])
+    return best
+
+
+class _PaletteIndex:
+    """Maps packed RGB pixels to ``offset +`` the index of their nearest palette colour.
+
+    Each distinct colour is matched once, the first time it appears, and remembered in a table over all
+    2**24 colours (32 MiB), so later frames cost one table look-up per pixel.
+    """
+
+    def __init__(self, palette: np.ndarray, offset: int = 0):
+        self._palette = palette
+        self._offset = offset
+        self._table = np.full(1 << 24, -1, np.int16)
+
+    def __call__(self, packed: np.ndarray) -> np.ndarray:
+        index = self._table[packed]
+        missing = index < 0
+        if missing.any():
+            new = np.unique(packed[missing])
+            self._table[new] = _nearest_colours(_unpack(new), self._palette) + self._offset
+            index = self._table[packed]
+        return index
 
 
 def write_gif(
@@ -467,14 +488,16 @@ def write_gif(
     if not transparent:
         style = _opaque_style(style)  # GIF has no partial transparency: a translucent background is made opaque
     with _atomic_file(path, should_stop) as tmp:
-        rendered = []
+        stack = np.empty((arr.shape[0], size[1], size[0], 4), np.uint8)
         for k, frame in enumerate(iter_frames(arr, size, style, should_stop)):
-            rendered.append(frame)
+            stack[k] = frame
             _report(progress, 0.8 * (k + 1) / len(durations))
-        stack = np.stack(rendered)
-        opaque = stack[..., 3] >= 128
         step = max(1, int(np.ceil(stack[..., 0].size / 2_000_000)))  # palette from <= ~2 Mpixel of frames
-        sample = stack[::step][..., :3][opaque[::step]]
+        sampled = stack[::step]
+        if transparent:
+            sample = sampled[..., :3][sampled[..., 3] >= 128]
+        else:  # every pixel is opaque
+            sample = sampled[..., :3].reshape(-1, 3)
         if sample.size == 0:
             sample = np.zeros((1, 3), np.uint8)
         palette = _gif_palette(sample, 255 if transparent else 256)
@@ -482,12 +505,13 @@ def write_gif(
             palette = np.concatenate([np.zeros((1, 3), np.uint8), palette])  # index 0 is transparent
         flat_palette = np.zeros((256, 3), np.uint8)
         flat_palette[: len(palette)] = palette
+        nearest = _PaletteIndex(palette[1:], offset=1) if transparent else _PaletteIndex(palette)
         images = []
-        for frame, mask in zip(stack, opaque):
+        for frame in stack:
             _check_stop(should_stop)
-            index = _nearest_index(frame[..., :3], palette[1:] if transparent else palette)
+            index = nearest(_pack(frame[..., :3]))
             if transparent:
-                index = np.where(mask, index + 1, 0)
+                index = np.where(frame[..., 3] >= 128, index, 0)
             im = Image.frombytes("P", size, index.astype(np.uint8).tobytes())
             im.putpalette(flat_palette.ravel().tolist())
             images.append(im)
