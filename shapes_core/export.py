@@ -34,7 +34,7 @@ from PIL import Image
 
 from .atomic import atomic_dir, atomic_file
 from .errors import Cancelled, ExportError, InvalidInputError, ShapeMorphError
-from .render import RenderStyle, color_to_hex, iter_frames, validate_outlines, validate_size
+from .render import RenderStyle, color_to_hex, iter_frames, validate_outlines, validate_size, validate_style
 
 __all__ = [
     "FORMATS",
@@ -133,14 +133,6 @@ def _validate_loop(loop) -> int:
     if isinstance(loop, bool) or not isinstance(loop, (int, np.integer)) or loop < 0:
         raise InvalidInputError(f"loop must be an integer >= 0 (0 = forever); got {loop!r}")
     return int(loop)
-
-
-def _validate_style(style) -> RenderStyle:
-    if style is None:
-        return RenderStyle()
-    if not isinstance(style, RenderStyle):
-        raise InvalidInputError(f"style must be a RenderStyle; got {type(style).__name__}")
-    return style
 
 
 def _validate_times(times, n_frames: int, fps: float) -> np.ndarray:
@@ -263,7 +255,7 @@ def export(
     arr = validate_outlines(outlines)
     fps = _validate_fps(fps)
     size = validate_size(size)
-    style = _validate_style(style)
+    style = validate_style(style)
     loop = _validate_loop(loop)
     all_times = _validate_times(times, arr.shape[0], fps)
     if frames is not None:
@@ -328,7 +320,7 @@ def write_png_sequence(
     folder = Path(folder)
     arr = validate_outlines(outlines)
     size = validate_size(size)
-    style = _validate_style(style)
+    style = validate_style(style)
     names = _frame_names(arr.shape[0], "png")
     opaque = style.background is not None and style.background[3] == 255
     with _atomic_dir(folder, r"frame-\d+\.png", should_stop) as tmp:
@@ -481,7 +473,7 @@ def write_gif(
     path = Path(path)
     arr = validate_outlines(outlines)
     size = validate_size(size)
-    style = _validate_style(style)
+    style = validate_style(style)
     loop = _validate_loop(loop)
     durations = gif_durations(arr.shape[0], fps)
     transparent = style.background is None
@@ -585,7 +577,7 @@ def write_mp4(
     arr = validate_outlines(outlines)
     w, h = validate_size(size)
     fps = _validate_fps(fps)
-    style = _opaque_style(_validate_style(style))
+    style = _opaque_style(validate_style(style))
     even = (w + w % 2, h + h % 2)
     background = np.asarray(style.background[:3], np.uint8)[::-1]  # BGR
     with _atomic_file(path, should_stop) as tmp:
@@ -700,7 +692,7 @@ def write_svg(
     arr = validate_outlines(outlines)
     size = validate_size(size)
     fps = _validate_fps(fps)
-    style = _validate_style(style)
+    style = validate_style(style)
     loop = _validate_loop(loop)
     if calc_mode not in ("linear", "discrete"):
         raise InvalidInputError(f"calc_mode must be 'linear' or 'discrete'; got {calc_mode!r}")
@@ -758,7 +750,7 @@ def write_svg_frames(
     folder = Path(folder)
     arr = validate_outlines(outlines)
     size = validate_size(size)
-    style = _validate_style(style)
+    style = validate_style(style)
     names = _frame_names(arr.shape[0], "svg")
     with _atomic_dir(folder, r"frame-\d+\.svg", should_stop) as tmp:
         for k in range(arr.shape[0]):

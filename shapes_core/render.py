@@ -90,7 +90,7 @@ def parse_color(value, *, name: str = "colour") -> RGBA:
 
 
 def color_to_hex(color: RGBA) -> str:
-    """Format an RGBA tuple as ``'#rrggbb'`` (the alpha channel is dropped; see ``color_opacity``)."""
+    """Format an RGBA tuple as ``'#rrggbb'`` (the alpha channel is dropped)."""
     return "#{:02x}{:02x}{:02x}".format(*color[:3])
 
 
@@ -161,6 +161,21 @@ def validate_size(size) -> tuple[int, int]:
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
             raise InvalidInputError(f"size must be two positive integers (width, height); got {size!r}")
     return int(w), int(h)
+
+
+def validate_style(style) -> RenderStyle:
+    """Check a render style: ``None`` gives the default ``RenderStyle()``; anything else must be a RenderStyle.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``style`` is neither None nor a :class:`RenderStyle`.
+    """
+    if style is None:
+        return RenderStyle()
+    if not isinstance(style, RenderStyle):
+        raise InvalidInputError(f"style must be a RenderStyle; got {type(style).__name__}")
+    return style
 
 
 def validate_outlines(outlines, *, name: str = "outlines") -> np.ndarray:
@@ -453,7 +468,7 @@ def render_frame(outline, size, style: RenderStyle | None = None) -> np.ndarray:
     InvalidInputError
         On a bad outline, size or style.
     """
-    style = _validate_style(style)
+    style = validate_style(style)
     return _render(_validate_outline(outline), validate_size(size), style)
 
 
@@ -485,7 +500,7 @@ def iter_frames(outlines, size, style: RenderStyle | None = None, should_stop=No
     """
     arr = validate_outlines(outlines)
     size = validate_size(size)
-    style = _validate_style(style)
+    style = validate_style(style)
     for outline in arr:
         if should_stop is not None and should_stop():
             raise Cancelled("rendering cancelled")
@@ -535,10 +550,3 @@ def render_frames(
             progress((k + 1) / arr.shape[0])
     return out
 
-
-def _validate_style(style) -> RenderStyle:
-    if style is None:
-        return RenderStyle()
-    if not isinstance(style, RenderStyle):
-        raise InvalidInputError(f"style must be a RenderStyle; got {type(style).__name__}")
-    return style
