@@ -68,7 +68,7 @@ def optimal_rotation(q0, q1):
     return -np.angle(c)
 
 
-def _wrap(angle):
+def wrap_angle(angle):
     """Angle(s) wrapped into ``[-pi, pi)``."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
@@ -89,7 +89,7 @@ def limited_rotation(c, rotation_range=None):
     if rotation_range is None:
         return free, np.abs(c)
     centre, half = rotation_range
-    theta = centre + np.clip(_wrap(free - centre), -half, half)
+    theta = centre + np.clip(wrap_angle(free - centre), -half, half)
     return theta, np.real(np.exp(1j * theta) * c)
 
 

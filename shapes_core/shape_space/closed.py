@@ -85,7 +85,7 @@ def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
     Raises
     ------
     ConvergenceError
-        Some curve of the batch did not close within ``max_iter`` iterations; the message gives the residual.
+        Some curve of the batch is zero or not finite, or did not close within ``max_iter`` iterations; the message gives the residual.
         An open curve is never returned.
 
     Notes
@@ -96,7 +96,10 @@ def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
     """
     shape = q.shape
     q = q.reshape((-1,) + shape[-2:])
-    q = q / norm(q)[:, None, None]
+    size = norm(q)
+    if not np.all((size > 0) & np.isfinite(size)):
+        raise ConvergenceError(f"cannot project the {what} onto closed curves: it is zero or not finite")
+    q = q / size[:, None, None]
     res = _speed(closure_residual(q))
     for _ in range(max_iter):
         active = np.flatnonzero(res > tol)

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import TooFewPointsError
-from .align import align_outline, srv_of_outline
+from ..errors import InvalidInputError, TooFewPointsError
+from .align import align_outline, srv_of_outline, wrap_angle
 from .srv import area_centroid, check_n_samples, polygon_length, prepare_outline, rotate, sample_closed
 
 
@@ -127,10 +127,6 @@ class ChainAlignment:
         return Pose(self.centroids[i], self.log_lengths[i], self.angles[i])
 
 
-def _unwrap_next(previous, angle):
-    return previous + (angle - previous + np.pi) % (2.0 * np.pi) - np.pi
-
-
 def align_chain(outlines, n_samples=200, elastic=True, subsample=True, max_rotation=None):
     """Align each keyframe outline to the previous aligned one and record its pose.
 
@@ -162,9 +158,16 @@ def align_chain(outlines, n_samples=200, elastic=True, subsample=True, max_rotat
     TooFewPointsError
         No outlines.
     InvalidInputError, DegenerateShapeError
-        A bad outline (the message names its index).
+        A bad outline (the message names its index), or a negative or NaN ``max_rotation``.
     """
     n_samples = check_n_samples(n_samples)
+    if max_rotation is not None:
+        try:
+            ok = float(max_rotation) >= 0.0                     # False for NaN
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise InvalidInputError(f"max_rotation must be None or an angle >= 0 in radians, got {max_rotation!r}")
     if len(outlines) == 0:
         raise TooFewPointsError("align_chain needs at least one keyframe outline, got none")
     polys = [prepare_outline(xy, f"outline {i}") for i, xy in enumerate(outlines)]
@@ -181,7 +184,7 @@ def align_chain(outlines, n_samples=200, elastic=True, subsample=True, max_rotat
         limit = None if max_rotation is None else (-angles[i - 1], float(max_rotation))
         al = align_outline(q[i - 1], polys[i], elastic=elastic, subsample=subsample, rotation_range=limit)
         q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
-        angles[i] = _unwrap_next(angles[i - 1], -thetas[i])
+        angles[i] = angles[i - 1] + wrap_angle(-thetas[i] - angles[i - 1])
     curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
     return ChainAlignment(q=q, angles=angles, centroids=area_centroid(curves),
                           log_lengths=np.log(polygon_length(curves)), params=params, curves=curves, values=values)

@@ -56,3 +56,12 @@ def test_tangent_projection_is_orthogonal_to_the_normal_space():
     eps = 1e-5
     moved = (p + eps * vt[0]) / norm(p + eps * vt[0])
     assert np.linalg.norm(closure_residual(moved)) < 10 * eps ** 2
+
+
+def test_zero_or_nan_curve_raises_instead_of_returning_nan():
+    with pytest.raises(ConvergenceError, match="zero or not finite"):
+        project_to_closed(np.zeros((3, 16, 2)))
+    q = np.ones((16, 2))
+    q[3, 0] = np.nan
+    with pytest.raises(ConvergenceError, match="zero or not finite"):
+        project_to_closed(q)

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from shapes_core.errors import DegenerateShapeError, TooFewPointsError
+from shapes_core.errors import DegenerateShapeError, InvalidInputError, TooFewPointsError
 from shapes_core.shape_space import ShapeSpace, align_chain, compose_pose, outline_pose, resample_closed
 from shapes_core.shape_space.pose import Pose
 from shapes_core.shape_space.srv import area_centroid, curve_from_srv, inner, polygon_length, sample_closed
@@ -77,3 +77,9 @@ def test_bad_chains_are_rejected():
         align_chain([])
     with pytest.raises(DegenerateShapeError, match="outline 1 has 5 distinct"):
         align_chain([star(), star(n=5)])
+
+
+@pytest.mark.parametrize("bad", [float("nan"), -0.1, "wide"])
+def test_bad_max_rotation_is_rejected(bad):
+    with pytest.raises(InvalidInputError, match="max_rotation must be None or an angle >= 0"):
+        align_chain([star(), blob(1)], 32, elastic=False, max_rotation=bad)
