@@ -873,10 +873,12 @@ def load_outlines(path) -> dict:
             if doc.get("format") != "shapemorph-outlines" or doc.get("version") != 1:
                 raise ExportError(f"{path} is not a shapemorph-outlines file (version 1)")
             out = {"outlines": doc["frames"], "times": doc["times"], "fps": doc["fps"], "size": doc["size"]}
+        arr = validate_outlines(out["outlines"])
+        fps = _validate_fps(float(out["fps"]))
         result = {
-            "outlines": validate_outlines(out["outlines"]),
-            "times": np.asarray(out["times"], dtype=float),
-            "fps": float(out["fps"]),
+            "outlines": arr,
+            "times": _validate_times(out["times"], arr.shape[0], fps),
+            "fps": fps,
             "size": validate_size(tuple(int(v) for v in np.asarray(out["size"]).tolist())),
         }
     except ShapeMorphError as exc:

@@ -290,6 +290,19 @@ def test_load_outlines_rejects_other_json(tmp_path):
         load_outlines(tmp_path / "x.json")
 
 
+@pytest.mark.parametrize(
+    "change, match",
+    [({"times": [0.0, 1.0]}, "times must be"), ({"fps": -1}, "fps must be"), ({"fps": 0}, "fps must be")],
+)
+def test_load_outlines_rejects_inconsistent_times_and_fps(tmp_path, outlines, change, match):
+    path = export(tmp_path / "out.json", outlines, size=SIZE)
+    doc = json.loads(path.read_text())
+    doc.update(change)
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ExportError, match=match):
+        load_outlines(path)
+
+
 def test_ping_pong_and_frame_range(tmp_path, outlines):
     times = np.arange(F, dtype=float)
     export(tmp_path / "pp.npz", outlines, size=SIZE, times=times, ping_pong=True)
