@@ -119,11 +119,12 @@ class MorphHandle:
 
 @dataclass
 class FitResult:
-    """Result of :func:`fit_morph`: the morph and its overlays."""
+    """Result of :func:`fit_morph`: the morph, its overlays and the names of the keyframes it went through."""
 
     handle: MorphHandle
     keyframe_outlines: list
     control_outlines: list
+    names: list
 
     @property
     def morph(self):
@@ -159,7 +160,7 @@ def fit_morph(keyframes: list[dict], settings, progress: ProgressFn = None, shou
     morph = morph_factory(keyframes, settings, progress, should_stop)
     _stop(should_stop)
     result = FitResult(MorphHandle(morph), [np.asarray(o, float) for o in morph.keyframe_outlines],
-                       [np.asarray(o, float) for o in morph.control_outlines()])
+                       [np.asarray(o, float) for o in morph.control_outlines()], [k["name"] for k in keyframes])
     if progress is not None:
         progress(1.0)
     return result

@@ -390,7 +390,11 @@ class MainWindow(QMainWindow):
 
     # ------------------------------------------------------------------------------------------ morph
     def schedule_morph(self) -> None:
-        """Recompute the morph shortly (changes in quick succession start one fit)."""
+        """Recompute the morph shortly (changes in quick succession start one fit).
+
+        A fit in progress is cancelled now: its input is outdated, so its result must not be applied.
+        """
+        self.fit_slot.cancel()
         self.morph_timer.start()
 
     def start_morph(self) -> None:
@@ -448,10 +452,8 @@ class MainWindow(QMainWindow):
         self.canvas.set_frame_size(morph.frame_size)
         self.canvas.set_keyframe_outlines(result.keyframe_outlines)
         self.canvas.set_control_outlines(result.control_outlines)
-        names = [k.name for k in self.doc.morph_items()]
         self.keyframe_panel.set_morph_times(morph.times)
         self.speed_plot.set_data(None, None, [], [])
-        self._key_names = names
         self.morphApplied.emit(result)
         self._start_frames()
 
@@ -473,7 +475,7 @@ class MainWindow(QMainWindow):
         self.cache = FrameCache(morph.frame_times(self.n_frames), self.fit_slot.generation)
         self.player.set_frame_count(self.n_frames)
         self.timeline.ruler.set_frames(self.n_frames, self.cache.ready)
-        self.timeline.ruler.set_keyframes(self.key_frame_positions(), getattr(self, "_key_names", []))
+        self.timeline.ruler.set_keyframes(self.key_frame_positions(), self.fit.names)
         cache, handle = self.cache, self.fit.handle
         order = cache.missing(self.player.frame)
         self._status(f"Computing {len(order)} frames…")
@@ -510,7 +512,7 @@ class MainWindow(QMainWindow):
         morph, handle = self.fit.morph, self.fit.handle
         ts = np.linspace(morph.t_start, morph.t_end, self.speed_samples)
         key_times = list(np.asarray(morph.times, float))
-        names = list(getattr(self, "_key_names", []))
+        names = list(self.fit.names)
         if morph.settings.loop and names:
             names = names + [names[0]]
         self.speed_slot.start(

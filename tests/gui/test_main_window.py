@@ -90,6 +90,21 @@ def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, ma
     assert w.cache.outlines.shape[1] == 100
 
 
+def test_an_edit_during_a_fit_cancels_it_at_once(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    applied = []
+    w.morphApplied.connect(applied.append)
+    w.settings_panel.elastic.setChecked(False)
+    w.start_morph()
+    old = w.fit_slot.worker
+    w.settings_panel.samples.setValue(100)          # only scheduled: the running fit is already outdated
+    assert old.is_cancelled and w.morph_timer.isActive()
+    wait_for_frames(w)
+    assert [r.morph.settings.n_samples for r in applied] == [100]
+    assert w.fit.names == ["rabbit", "turtle", "bottle", "heart"]
+
+
 def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dialogs, tmp_path, qsettings,
                                                        wait_for_frames):
     w = make_window(samples=True)
