@@ -386,8 +386,12 @@ class ShapeSpace(Manifold):
         alignment : Alignment
             How ``xy_b`` was aligned (before the refinement of the rotation by ``result.theta``).
         """
-        q0 = self.from_curve(xy_a)
-        al = self.align(q0, xy_b, elastic)
+        return self._shape_geodesic(prepare_outline(xy_a, "xy_a"), prepare_outline(xy_b, "xy_b"), elastic)
+
+    def _shape_geodesic(self, poly_a, poly_b, elastic):
+        """:meth:`shape_geodesic` between outlines already checked by :func:`prepare_outline`."""
+        q0 = srv_of_outline(poly_a, self.n_samples)
+        al = align_outline(q0, poly_b, self.elastic if elastic is None else elastic)
         res = path_straightening(q0, al.q, n_path=self.n_path, optimize_rotation=True, theta=0.0, gtol=self.gtol)
         return res, al
 
@@ -409,9 +413,15 @@ class ShapeSpace(Manifold):
         -------
         float
             Geodesic length in C between optimally aligned representatives (at most pi).
+
+        Raises
+        ------
+        InvalidInputError, DegenerateShapeError
+            A bad outline; the message names ``xy_a`` or ``xy_b`` (:func:`~.srv.prepare_outline`).
         """
-        d_ab = self.shape_geodesic(xy_a, xy_b, elastic)[0].length
-        d_ba = self.shape_geodesic(xy_b, xy_a, elastic)[0].length
+        poly_a, poly_b = prepare_outline(xy_a, "xy_a"), prepare_outline(xy_b, "xy_b")
+        d_ab = self._shape_geodesic(poly_a, poly_b, elastic)[0].length
+        d_ba = self._shape_geodesic(poly_b, poly_a, elastic)[0].length
         return float(min(d_ab, d_ba))
 
     def geodesic_curves(self, xy_a, xy_b, n_steps=10, elastic=None):

@@ -222,3 +222,12 @@ def test_geodesic_of_a_broadcast_pair_at_one_time_keeps_the_batch_shape(space):
     out = space.geodesic(pb, qb, 0.5)
     assert out.shape == (3, N, 2)
     np.testing.assert_allclose(out, np.broadcast_to(space.geodesic(p, q, 0.5), (3, N, 2)), atol=1e-12)
+
+
+def test_bad_outline_errors_name_the_outline(space):
+    with pytest.raises(DegenerateShapeError, match="xy_b has 7 distinct points"):
+        space.distance(star(), star(n=7))
+    with pytest.raises(InvalidInputError, match="xy_a contains NaN"):
+        space.geodesic_curves(np.full((20, 2), np.nan), star())
+    with pytest.raises(DegenerateShapeError, match="xy_b has zero area"):
+        space.shape_geodesic(star(), np.stack([np.arange(20.0), np.zeros(20)], axis=1))
