@@ -111,17 +111,30 @@ def _palais_inverse(k):
     return inv
 
 
+def _slerp_weights(phi, t):
+    """Great-circle weights ``sin((1 - t) phi) / sin(phi)`` and ``sin(t phi) / sin(phi)`` (broadcast shapes),
+    stable as ``phi -> 0`` (where they tend to ``1 - t`` and ``t``)."""
+    sphi = np.sin(phi)
+    small = sphi < 1e-8
+    safe = np.where(small, 1.0, sphi)
+    w0 = np.where(small, 1.0 - t, np.sin((1.0 - t) * phi) / safe)
+    w1 = np.where(small, t, np.sin(t * phi) / safe)
+    return w0, w1
+
+
 def _sphere_arc(q0, q1, k):
     """Points ``j / K`` of the great circle of the L2 sphere from ``q0`` to ``q1``: shape (..., K + 1, N, 2)."""
     phi = np.arccos(np.clip(inner(q0, q1), -1.0, 1.0))
-    t = np.arange(k + 1) / k
-    # sin(t phi) / sin(phi), stable as phi -> 0 (where it tends to t)
-    sphi = np.sin(phi)[..., None]
-    small = sphi < 1e-8
-    safe = np.where(small, 1.0, sphi)
-    w0 = np.where(small, 1.0 - t, np.sin((1.0 - t) * phi[..., None]) / safe)
-    w1 = np.where(small, t, np.sin(t * phi[..., None]) / safe)
+    w0, w1 = _slerp_weights(phi[..., None], np.arange(k + 1) / k)
     return w0[..., None, None] * q0[..., None, :, :] + w1[..., None, None] * q1[..., None, :, :]
+
+
+def _close_interior(path, q0, q1, what):
+    """Project the interior points of ``path`` onto C and set its ends to ``q0`` and ``q1`` exactly (in place)."""
+    path[..., 1:-1, :, :] = project_to_closed(path[..., 1:-1, :, :], what=what)
+    path[..., 0, :, :] = q0
+    path[..., -1, :, :] = q1
+    return path
 
 
 def great_circle_path(q0, q1, n_path=N_PATH):
@@ -146,11 +159,7 @@ def great_circle_path(q0, q1, n_path=N_PATH):
     q0, q1 = np.broadcast_arrays(q0, q1)
     if np.any(inner(q0, q1) < np.cos(np.pi - 1e-6)):
         raise CutLocusError("the two curves are antipodal in C (q1 = -q0); the geodesic is not unique")
-    path = _sphere_arc(q0, q1, n_path)
-    path[..., 1:-1, :, :] = project_to_closed(path[..., 1:-1, :, :], what="great-circle path")
-    path[..., 0, :, :] = q0
-    path[..., -1, :, :] = q1
-    return path
+    return _close_interior(_sphere_arc(q0, q1, n_path), q0, q1, "great-circle path")
 
 
 def _warm_path(init, q0, q1):
@@ -161,11 +170,7 @@ def _warm_path(init, q0, q1):
     """
     k = init.shape[-3] - 1
     old_gc = _sphere_arc(init[..., 0, :, :], init[..., -1, :, :], k)
-    path = _sphere_arc(q0, q1, k) + (init - old_gc)
-    path[..., 1:-1, :, :] = project_to_closed(path[..., 1:-1, :, :], what="warm-start path")
-    path[..., 0, :, :] = q0
-    path[..., -1, :, :] = q1
-    return path
+    return _close_interior(_sphere_arc(q0, q1, k) + (init - old_gc), q0, q1, "warm-start path")
 
 
 # ------------------------------------------------------------------ path-straightening
@@ -234,6 +239,7 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
         k = int(n_path)
         path = great_circle_path(q0f, end, k)
     ainv = _palais_inverse(k)
+    frac = np.arange(1, k + 1) / k                  # share of a rotation step taken by alpha_1 .. alpha_K
     energy = path_energy(path)
     history = [energy.copy()]
     iterations = np.zeros(nb, dtype=int)
@@ -272,7 +278,6 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
             cand = a[idx].copy()
             cand[:, 1:-1] = inner_pts[idx] - eps[idx, None, None, None] * w[idx]
             if optimize_rotation:
-                frac = np.arange(1, k + 1) / k
                 ang = eps[idx, None] * dth[idx, None] * frac
                 cand[:, 1:] = rotate(cand[:, 1:], ang)
             cand[:, 1:-1] = project_to_closed(cand[:, 1:-1], what="path-straightening iterate")
@@ -363,12 +368,7 @@ def evaluate_path(path, t):
     mid = np.flatnonzero((f > 0.0) & (f < 1.0))
     if mid.size:
         a, b, fm = a[mid], b[mid], f[mid]
-        phi = np.arccos(np.clip(inner(a, b), -1.0, 1.0))
-        sphi = np.sin(phi)
-        small = sphi < 1e-8
-        safe = np.where(small, 1.0, sphi)
-        w0 = np.where(small, 1.0 - fm, np.sin((1.0 - fm) * phi) / safe)
-        w1 = np.where(small, fm, np.sin(fm * phi) / safe)
+        w0, w1 = _slerp_weights(np.arccos(np.clip(inner(a, b), -1.0, 1.0)), fm)
         out[mid] = project_to_closed(w0[:, None, None] * a + w1[:, None, None] * b, what="geodesic point")
     return out.reshape(out_shape + path.shape[-2:])
 
