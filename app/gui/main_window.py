@@ -200,6 +200,7 @@ class MainWindow(QMainWindow):
 
         self.speed_plot = SpeedPlot()
         self.timeline = TimelinePanel()
+        self.speed_plot.set_axis_margins(*self.timeline.axis_margins())   # times line up with the ruler
         self.timeline.frameRequested.connect(self.seek)
         self.timeline.stepRequested.connect(self.step)
         self.timeline.keyframeStepRequested.connect(self.step_keyframe)
@@ -509,21 +510,20 @@ class MainWindow(QMainWindow):
         self._start_speed()
 
     def _start_speed(self):
+        """Sample the speed over the timeline's time span (for a loop: one period less the wrap, as the ruler)."""
         morph, handle = self.fit.morph, self.fit.handle
-        ts = np.linspace(morph.t_start, morph.t_end, self.speed_samples)
-        key_times = list(np.asarray(morph.times, float))
+        span = (float(self.cache.times[0]), float(self.cache.times[-1]))
+        ts = np.linspace(*span, self.speed_samples)
+        key_times = list(np.asarray(morph.times, float)[:len(self.fit.names)])   # a loop's wrap time is left out
         names = list(self.fit.names)
-        if morph.settings.loop and names:
-            names = names + [names[0]]
         self.speed_slot.start(
             lambda ctx: compute.compute_speed(handle, ts, lambda t, v: ctx.partial((t, v)),
                                               should_stop=ctx.should_stop),
-            on_partial=lambda tv: self._speed_arrived(tv, key_times, names, ts))
+            on_partial=lambda tv: self._speed_arrived(tv, key_times, names, span))
 
-    def _speed_arrived(self, tv, key_times, names, all_ts):
+    def _speed_arrived(self, tv, key_times, names, span):
         t, v = tv
-        self.speed_plot.set_data(t, v, key_times, names)
-        self.speed_plot.axes.set_xlim(all_ts[0], all_ts[-1])
+        self.speed_plot.set_data(t, v, key_times, names, span)
         self.speed_plot.set_time(self.current_time())
 
     # ------------------------------------------------------------------------------------------ playback

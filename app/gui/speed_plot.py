@@ -3,6 +3,9 @@
 A C1 path has no jumps in speed at the keyframes (the seed paper's Figs. 2 and 5), which this plot shows at a
 glance. matplotlib is embedded with ``FigureCanvasQTAgg``. Moving the playhead blits one animated line over a
 saved background (a full redraw costs ~35 ms, too much at 24 fps during playback).
+
+The axes keep fixed pixel margins (:meth:`SpeedPlot.set_axis_margins`): the window gives it the timeline
+ruler's, so that a time sits at the same x in the plot and on the ruler below it.
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ class SpeedPlot(QWidget):
 
     def __init__(self, parent=None):
         super().__init__(parent)
-        self.figure = Figure(figsize=(4, 1.6), dpi=90, layout="constrained")
+        self.figure = Figure(figsize=(4, 1.6), dpi=90)
         self.canvas = FigureCanvasQTAgg(self.figure)
         self.canvas.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.canvas.setMinimumHeight(110)
@@ -31,11 +34,28 @@ class SpeedPlot(QWidget):
         self.times = np.zeros(0)
         self.speed = np.zeros(0)
         self._background = None
+        self.margins = (44, 16)          # left, right in pixels; bottom and top are fixed below
         self.canvas.mpl_connect("draw_event", self._on_draw)
+        self.canvas.mpl_connect("resize_event", lambda event: self._apply_margins())
         self.set_data(None, None, [], [])
 
-    def set_data(self, times, speed, key_times, key_names) -> None:
-        """Plot ``speed`` (F,) at ``times`` (F,), with vertical ticks at ``key_times``; None clears."""
+    def set_axis_margins(self, left: int, right: int) -> None:
+        """Pixels between the widget's edges and the ends of the time axis."""
+        self.margins = (int(left), int(right))
+        self._apply_margins()
+        self.canvas.draw_idle()
+
+    def _apply_margins(self):
+        w, h = max(1, self.canvas.width()), max(1, self.canvas.height())
+        left, right = self.margins
+        self.figure.subplots_adjust(left=min(0.45, left / w), right=max(0.55, 1 - right / w),
+                                    bottom=min(0.45, 34 / h), top=max(0.55, 1 - 6 / h))
+
+    def set_data(self, times, speed, key_times, key_names, span=None) -> None:
+        """Plot ``speed`` (F,) at ``times`` (F,), with vertical ticks at ``key_times``; None clears.
+
+        ``span`` is the time axis's range (default the first and last of ``times``).
+        """
         ax = self.axes
         ax.clear()
         ax.set_xlabel("time", fontsize=8)
@@ -51,14 +71,17 @@ class SpeedPlot(QWidget):
             self.canvas.draw_idle()
             return
         self.times, self.speed = np.asarray(times, float), np.asarray(speed, float)
+        t0, t1 = (self.times[0], self.times[-1]) if span is None else span
         (self._curve,) = ax.plot(self.times, self.speed, color="#1f4e9c", lw=1.6)
         for t, name in zip(key_times, list(key_names) + [""] * len(key_times)):
             ax.axvline(t, color="#e0a000", lw=1, ls="--")
+            at_end = t >= t1 - 1e-9 * max(1.0, abs(t1 - t0))    # no room on the right: label on the left
             ax.annotate(name, (t, 1), xycoords=("data", "axes fraction"), fontsize=7, color="#806000",
-                        xytext=(2, -2), textcoords="offset points", va="top")
+                        xytext=(-2 if at_end else 2, -2), textcoords="offset points", va="top",
+                        ha="right" if at_end else "left")
         top = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else 1.0
         ax.set_ylim(0, top * 1.15 if top > 0 else 1)
-        ax.set_xlim(self.times[0], self.times[-1])
+        ax.set_xlim(t0, t1)
         self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5, animated=True)
         self._background = None
         self.canvas.draw_idle()

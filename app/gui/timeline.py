@@ -13,6 +13,8 @@ READY_COLOUR = QColor(70, 170, 90)
 PENDING_COLOUR = QColor(205, 205, 205)
 PLAYHEAD_COLOUR = QColor(220, 40, 40)
 KEY_COLOUR = QColor(240, 170, 0)
+#: Pixels between the ruler's edges and its first and last frame (room for the speed plot's y axis on the left).
+MARGIN_LEFT, MARGIN_RIGHT = 40, 12
 
 
 class TimelineRuler(QWidget):
@@ -56,12 +58,12 @@ class TimelineRuler(QWidget):
 
     # ------------------------------------------------------------------------------------------ geometry
     def _x(self, frame: float) -> float:
-        left, right = 10, self.width() - 10
+        left, right = MARGIN_LEFT, self.width() - MARGIN_RIGHT
         return left + (right - left) * (frame / max(1, self.n_frames - 1))
 
     def frame_at(self, x: float) -> int:
         """The frame under the widget x coordinate ``x``."""
-        left, right = 10, self.width() - 10
+        left, right = MARGIN_LEFT, self.width() - MARGIN_RIGHT
         f = (x - left) / max(1, right - left) * (self.n_frames - 1)
         return int(max(0, min(self.n_frames - 1, round(f))))
 
@@ -82,7 +84,7 @@ class TimelineRuler(QWidget):
         # the readiness strip
         n = self.n_frames
         if len(self.ready) == n:
-            step = (self._x(1) - self._x(0)) if n > 1 else w - 20
+            step = (self._x(1) - self._x(0)) if n > 1 else w - MARGIN_LEFT - MARGIN_RIGHT
             for k in range(n):
                 x0 = self._x(k) - step / 2
                 p.fillRect(QRectF(x0, strip_top, step + 0.6, strip_h),
@@ -202,6 +204,14 @@ class TimelinePanel(QWidget):
             w.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
             bar.addWidget(w)
         layout.addLayout(bar)
+
+    def axis_margins(self) -> tuple[int, int]:
+        """Pixels from this panel's left and right edges to the ruler's first and last frame.
+
+        The speed plot above uses them for its time axis, so that a time sits at the same x in both.
+        """
+        m = self.layout().contentsMargins()
+        return m.left() + MARGIN_LEFT, m.right() + MARGIN_RIGHT
 
     def set_values(self, *, fps=None, frames=None, ping_pong=None, loop=None) -> None:
         """Show values from the document without emitting change signals."""

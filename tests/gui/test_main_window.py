@@ -306,3 +306,26 @@ def test_loop_and_explicit_times_from_the_panels(qtbot, make_window, wait_for_fr
     qtbot.waitUntil(lambda: w.morph_error is not None, timeout=10000)
     assert "increase" in w.status_label.text() and "Morph" in w.status_label.text()
     assert w.morph.times == pytest.approx([0, 1.5, 2, 3]) and w.canvas.drawn_outline() is not None
+
+
+@pytest.mark.parametrize("loop", [False, True])
+def test_speed_plot_times_line_up_with_the_timeline_ruler(qtbot, make_window, wait_for_frames, loop):
+    from PySide6.QtCore import QPoint
+
+    w = make_window(samples=True)
+    w.doc.set_settings(loop=loop)
+    w.resize(1100, 800)
+    w.show()
+    qtbot.waitExposed(w)
+    wait_for_frames(w)
+    qtbot.waitUntil(lambda: len(w.speed_plot.times) == 16, timeout=20000)
+    plot, ruler = w.speed_plot, w.timeline.ruler
+    plot.canvas.draw()
+    ratio = plot.canvas.device_pixel_ratio
+    plot_left = plot.canvas.mapTo(w, QPoint(0, 0)).x()
+    ruler_left = ruler.mapTo(w, QPoint(0, 0)).x()
+    assert plot.axes.get_xlim() == pytest.approx((w.cache.times[0], w.cache.times[-1]))
+    for t, frame in zip(w.morph.times, w.key_frame_positions()):
+        x_plot = plot_left + plot.axes.transData.transform((t, 0))[0] / ratio
+        x_ruler = ruler_left + ruler._x(frame)
+        assert x_plot == pytest.approx(x_ruler, abs=1.5)
