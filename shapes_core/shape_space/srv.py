@@ -62,15 +62,19 @@ def signed_area(beta):
 def area_centroid(beta):
     """Area centroid of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(..., 2)``.
 
-    Computed relative to the vertex mean, which keeps it accurate for outlines far from the origin.
+    Computed relative to the vertex mean, which keeps it accurate for outlines far from the origin. A polygon
+    whose net signed area (nearly) vanishes, such as a figure-eight that an extreme morph may pass through,
+    has no area centroid: the vertex mean is returned for it instead of dividing by zero.
     """
     mean = beta.mean(axis=-2, keepdims=True)
     b = beta - mean
     nxt = np.roll(b, -1, axis=-2)
     cross = b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1]
     area = 0.5 * cross.sum(axis=-1)
-    c = np.einsum("...k,...ki->...i", cross, b + nxt) / (6.0 * area[..., None])
-    return c + mean[..., 0, :]
+    scale = np.sum(np.linalg.norm(nxt - b, axis=-1), axis=-1) ** 2          # squared perimeter
+    ok = np.abs(area) > MIN_AREA_RATIO * scale
+    c = np.einsum("...k,...ki->...i", cross, b + nxt) / (6.0 * np.where(ok, area, 1.0)[..., None])
+    return np.where(ok[..., None], c, 0.0) + mean[..., 0, :]
 
 
 def polygon_length(beta):

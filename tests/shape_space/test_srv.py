@@ -98,3 +98,12 @@ def test_outline_traced_twice_is_rejected():
     xy = star(n=60)
     with pytest.raises(DegenerateShapeError, match="self-overlapping"):
         prepare_outline(np.vstack([xy, xy]))
+
+
+def test_area_centroid_of_a_zero_area_figure_eight_is_finite():
+    from shapes_core.shape_space.srv import area_centroid
+    t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
+    eight = np.column_stack([np.sin(t), np.sin(t) * np.cos(t)]) + [3.0, -1.0]   # lobes of opposite sign
+    np.testing.assert_allclose(area_centroid(eight), eight.mean(axis=0), atol=1e-12)
+    square = np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]])
+    np.testing.assert_allclose(area_centroid(square), [1.0, 1.0], atol=1e-15)
