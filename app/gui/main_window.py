@@ -495,9 +495,7 @@ class MainWindow(QMainWindow):
         self.timeline.ruler.set_ready(cache.ready)
         self._status(f"Computing frames… {int(100 * cache.fraction)} %")
         current = self.player.frame
-        if self.canvas.stale or current in idx or self.canvas.drawn_outline() is None:
-            self._show_frame(current)
-        elif self.canvas.show_onion:
+        if self.canvas.stale or current in idx or self.canvas.drawn_outline() is None or self.canvas.show_onion:
             self._show_frame(current)
 
     def _frames_done(self, cache):
@@ -722,6 +720,11 @@ class MainWindow(QMainWindow):
         if self.fit is None or self.cache is None:
             self.dialogs.error(self, "Nothing to export", "Add at least two keyframes and wait for the morph.")
             return
+        try:
+            style = RenderStyle(fill=s.fill, outline=s.outline, background=s.background)
+        except ShapeMorphError as exc:     # before anything is remembered: bad colours change nothing
+            self.dialogs.error(self, "Cannot export", str(exc))
+            return
         self.last_export = s
         self.qsettings.setValue("export/last", json.dumps(s.to_dict()))
         self.qsettings.setValue("folders/export", str(Path(s.path).parent))
@@ -729,11 +732,6 @@ class MainWindow(QMainWindow):
         self.doc.set_output(fps=float(s.fps), gif_loop=int(s.gif_loop), background=s.background, fill=s.fill,
                             outline=s.outline, ping_pong=bool(s.ping_pong),
                             size=None if (s.width, s.height) == frame_size else (s.width, s.height))
-        try:
-            style = RenderStyle(fill=s.fill, outline=s.outline, background=s.background)
-        except ShapeMorphError as exc:
-            self.dialogs.error(self, "Cannot export", str(exc))
-            return
         job = compute.ExportJob(path=Path(s.path), times=self.cache.times.copy(), size=(s.width, s.height),
                                 fps=float(s.fps), style=style, loop=int(s.gif_loop), ping_pong=bool(s.ping_pong),
                                 frames=(s.start, s.stop))
