@@ -44,6 +44,7 @@ from skimage.measure import find_contours
 
 from shapes_core.atomic import write_bytes_atomic
 from shapes_core.errors import ContourError, ExportError
+from shapes_core.shape_space.srv import signed_area
 
 __all__ = ["ContourInfo", "extract_contour", "load_image", "save_contour", "SUPPORTED_OUTPUTS"]
 
@@ -445,8 +446,7 @@ def _trace(feature: np.ndarray, region: np.ndarray, level: float, smoothing: flo
 
 
 def _signed_area(xy: np.ndarray) -> float:
-    x, y = xy[:, 0], xy[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return float(signed_area(xy))
 
 
 # --------------------------------------------------------------------------------------------------------------

@@ -26,6 +26,7 @@ import numpy as np
 from skimage.measure import find_contours
 
 from shapes_core.errors import InvalidInputError
+from shapes_core.shape_space import srv as _srv
 
 __all__ = [
     "SAMPLE_SHAPES",
@@ -65,8 +66,7 @@ def signed_area(xy: np.ndarray) -> float:
     float
         Positive when the vertices run counter-clockwise in the coordinates as given (x right, y up).
     """
-    x, y = xy[:, 0], xy[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return float(_srv.signed_area(np.asarray(xy, dtype=float)))
 
 
 def resample_closed(xy: np.ndarray, n_points: int) -> np.ndarray:
@@ -84,11 +84,7 @@ def resample_closed(xy: np.ndarray, n_points: int) -> np.ndarray:
     ndarray of shape (n_points, 2)
         The resampled polygon; its first vertex is the first vertex of ``xy``.
     """
-    closed = np.vstack([xy, xy[:1]])
-    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    t = np.linspace(0.0, s[-1], n_points, endpoint=False)
-    return np.column_stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])])
+    return _srv.sample_closed(np.asarray(xy, dtype=float), np.arange(n_points) / n_points)
 
 
 def _normalise(xy: np.ndarray, n_points: int) -> np.ndarray:
