@@ -61,6 +61,7 @@ class KeyframePanel(QWidget):
         super().__init__(parent)
         self.doc = document
         self.morph_times: list[float] | None = None   # times the current morph uses, set by the window
+        self._thumbs = {}                              # (uid, size) -> ((image, outline, status, warn), pixmap)
         self._build()
         self.doc.subscribe(self._on_doc)
         self.refresh()
@@ -171,8 +172,26 @@ class KeyframePanel(QWidget):
                 return self.morph_times[ok.index(item.uid)]
         return None
 
+    def _thumbnail(self, k, size) -> QPixmap:
+        """The thumbnail of keyframe ``k``, drawn again only when its image, outline or status changed.
+
+        The panel refreshes on every document change (each step of the threshold slider, every reorder);
+        redrawing a full-size photo into a pixmap each time would block the GUI thread.
+        """
+        key = (k.uid, size)
+        state = (k.image, k.outline, k.status, bool(k.warnings))
+        cached = self._thumbs.get(key)
+        if cached is not None and all(a is b for a, b in zip(cached[0][:2], state[:2])) \
+                and cached[0][2:] == state[2:]:
+            return cached[1]
+        pix = thumbnail(k.image, k.outline, size, k.status, bool(k.warnings))
+        self._thumbs[key] = (state, pix)
+        return pix
+
     def refresh(self) -> None:
         """Rebuild the thumbnails and the editor from the document."""
+        live = {k.uid for k in self.doc.keyframes}
+        self._thumbs = {key: v for key, v in self._thumbs.items() if key[0] in live}
         selected = self.selected_uid()
         with QSignalBlocker(self.list):
             self.list.clear()
@@ -183,7 +202,7 @@ class KeyframePanel(QWidget):
                     label += "\n✖ not used"
                 elif k.warnings:
                     label += "\n⚠ check outline"
-                item = QListWidgetItem(thumbnail(k.image, k.outline, THUMB, k.status, bool(k.warnings)), label)
+                item = QListWidgetItem(self._thumbnail(k, THUMB), label)
                 item.setData(Qt.ItemDataRole.UserRole, k.uid)
                 tip = [str(k.entry.image)] + ([k.error] if k.error else []) + k.warnings
                 item.setToolTip("\n".join(tip))
@@ -219,7 +238,7 @@ class KeyframePanel(QWidget):
         self.invert_combo.setCurrentIndex([v for _, v in INVERT_CHOICES].index(ex.invert))
         self.smoothing_spin.setValue(ex.smoothing)
         del blockers
-        self.preview.setPixmap(thumbnail(k.image, k.outline, PREVIEW, k.status, bool(k.warnings)))
+        self.preview.setPixmap(self._thumbnail(k, PREVIEW))
         if k.status == "error":
             self.message.setText(f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe is left "
                                  "out of the morph until its outline can be extracted.")

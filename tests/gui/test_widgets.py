@@ -167,3 +167,24 @@ def test_export_settings_survive_storage():
     assert ExportSettings.from_dict({"format": "nope", "fps": "bad"}) == ExportSettings()
     assert path_for_format("/a/b.gif", "npz") == "/a/b.npz"
     assert path_for_format("/a/b", "json") == "/a/b.json"
+
+
+def test_keyframe_thumbnails_are_drawn_again_only_when_the_keyframe_changes(qtbot, tmp_path, monkeypatch):
+    import app.gui.keyframe_panel as kp
+
+    doc = Document()
+    panel = KeyframePanel(doc)
+    qtbot.addWidget(panel)
+    (a,) = doc.add_images([tmp_path / "a.png"])
+    image = np.full((40, 40, 4), 255, np.uint8)
+    info = type("Info", (), {"warnings": [], "threshold": 0.3})()
+    doc.set_extraction_result(a.uid, SQUARE / 10, info, image)
+    drawn = []
+    real = kp.thumbnail
+    monkeypatch.setattr(kp, "thumbnail", lambda *args, **kw: drawn.append(args[2]) or real(*args, **kw))
+    panel.select(a.uid)
+    panel.smoothing_spin.setValue(2.0)             # a document change that leaves image and outline alone
+    panel.refresh()
+    assert drawn == []
+    doc.set_extraction_result(a.uid, SQUARE / 5, info, image)     # a new outline: drawn again
+    assert sorted(set(drawn)) == sorted({kp.THUMB, kp.PREVIEW})
