@@ -113,7 +113,9 @@ class Morph:
         started = clock()
         self.timings = {}
         _check(should_stop, "aligning keyframes")
-        limited = settings.max_rotation < 180.0
+        # the turn limit keeps keyframes in their own orientation; normalised frames show the aligned shapes,
+        # where the free (best) alignment already removes every turn between consecutive keyframes
+        limited = settings.max_rotation < 180.0 and settings.pose == "keep"
         # with a rotation limit the geodesics must not re-optimise the rotation either (realign=False)
         self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=not limited)
         self.chain = align_chain([k.outline for k in keyframes], n_samples=settings.n_samples,

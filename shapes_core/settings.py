@@ -37,7 +37,8 @@ class MorphSettings:
         45). The alignment picks the best-matching rotation within that range of the keyframes' own
         orientations, so upright keyframes stay roughly upright instead of spinning round when two dissimilar
         shapes happen to match best turned over. 180: any rotation, the best match, as in the paper (use it
-        for keyframes that are deliberately turned a lot from one to the next).
+        for keyframes that are deliberately turned a lot from one to the next). Used with pose "keep" only:
+        normalised frames show the aligned shapes, where the best alignment leaves no turn to limit.
     """
 
     n_samples: int = 200

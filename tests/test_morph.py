@@ -230,3 +230,11 @@ def test_max_rotation_setting_is_validated():
     with pytest.raises(InvalidInputError, match="max_rotation"):
         MorphSettings(max_rotation=270)
     assert MorphSettings(max_rotation=90).max_rotation == 90.0
+
+
+def test_rotation_limit_applies_to_kept_poses_only():
+    upright = [Keyframe(placed(name, (150, 120), 60, 0.0), image_size=(300, 240)) for name in ("rabbit", "turtle")]
+    normal = Morph(upright, MorphSettings(n_samples=N, pose="normalize", max_rotation=30))
+    free = Morph(upright, MorphSettings(n_samples=N, pose="normalize", max_rotation=180))
+    np.testing.assert_allclose(normal.chain.angles, free.chain.angles, atol=1e-12)
+    assert normal.space.realign
