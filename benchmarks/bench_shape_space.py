@@ -1,10 +1,12 @@
 """Speed of the shape space: distances, geodesics, warm starts; fdasrsf for comparison if it is installed.
 
 Run by hand: ``.venv/bin/python benchmarks/bench_shape_space.py``. Prints tables; asserts nothing.
+``--no-fdasrsf`` (or ``SHAPEMORPH_BENCH_NO_FDASRSF=1``) skips the fdasrsf comparison, which takes minutes.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -128,4 +130,7 @@ if __name__ == "__main__":
     table_ours()
     for jump in (0.0, 0.001, 0.01):
         table_warm(jump=jump)
-    table_fdasrsf()
+    if "--no-fdasrsf" in sys.argv[1:] or os.environ.get("SHAPEMORPH_BENCH_NO_FDASRSF"):
+        print("\nfdasrsf comparison skipped (--no-fdasrsf)")
+    else:
+        table_fdasrsf()
