@@ -133,6 +133,65 @@ def normal_basis(q):
     return np.concatenate([q[..., None, :, :], closure_normals(q)], axis=-3)
 
 
+class TangentFrame:
+    """The part of the tangent projection onto ``T_q C`` that depends on the points ``q`` alone, computed once.
+
+    Path-straightening projects two vectors per iteration at the same points (the L2 gradient and the Palais
+    step); building this once and calling :meth:`project` for each does the point-only work (``|q_k|``,
+    ``1/|q_k|``, the normal basis, its Gram matrix) once.
+
+    Parameters
+    ----------
+    q : ndarray of shape (..., N, 2)
+        Points of C (trusted).
+
+    Notes
+    -----
+    Stores the normal basis ``B = (q, n_1, n_2)`` with each direction flattened to ``2 N`` numbers (shape
+    ``(..., 3, 2 N)``) and ``G^{-1} / N``, the inverse of its 3x3 Gram matrix (closed form: ``<q, q>``,
+    ``<q, n_j> = 2 G_j``, ``<n_i, n_j> = (1/N) sum (|q|^2 delta_ij + 3 q^i q^j)``) over N. Then
+    ``P v = v - B^T (G^{-1} / N) (B v)``: two small matrix products per vector.
+    """
+
+    __slots__ = ("basis", "gram_inv", "point_shape")
+
+    def __init__(self, q):
+        q = np.asarray(q, dtype=float)
+        n = q.shape[-2]
+        self.point_shape = q.shape[-2:]
+        x = np.ascontiguousarray(q[..., 0])
+        y = np.ascontiguousarray(q[..., 1])
+        xx, yy, xy = x * x, y * y, x * y
+        speed = np.sqrt(xx + yy)
+        inv = 1.0 / np.where(speed > 0, speed, 1.0)
+        basis = np.empty(q.shape[:-2] + (3, n, 2))
+        basis[..., 0, :, :] = q
+        xy_hat = xy * inv                                              # q^(1) q^(2) / |q|
+        basis[..., 1, :, 0] = speed + xx * inv                         # n_1 = |q| e_1 + q^(1) q / |q|
+        basis[..., 1, :, 1] = xy_hat
+        basis[..., 2, :, 0] = xy_hat                                   # n_2 = |q| e_2 + q^(2) q / |q|
+        basis[..., 2, :, 1] = speed + yy * inv
+        self.basis = basis.reshape(q.shape[:-2] + (3, 2 * n))
+        mxx, myy, mxy = xx.mean(-1), yy.mean(-1), xy.mean(-1)
+        gram = np.empty(q.shape[:-2] + (3, 3))
+        gram[..., 0, 0] = mxx + myy
+        gram[..., 0, 1] = gram[..., 1, 0] = 2.0 * np.einsum("...k,...k->...", x, speed) / n
+        gram[..., 0, 2] = gram[..., 2, 0] = 2.0 * np.einsum("...k,...k->...", y, speed) / n
+        gram[..., 1, 1] = 4.0 * mxx + myy
+        gram[..., 2, 2] = mxx + 4.0 * myy
+        gram[..., 1, 2] = gram[..., 2, 1] = 3.0 * mxy
+        self.gram_inv = np.linalg.inv(gram) / n
+
+    def project(self, v):
+        """L2-orthogonal projection of ``v`` (shape ``(..., N, 2)``, batch axes broadcasting with the points')
+        onto the tangent spaces: shape ``broadcast(...) + (N, 2)``."""
+        v = np.asarray(v, dtype=float)
+        vf = v.reshape(v.shape[:-2] + (-1, 1))
+        c = self.gram_inv @ (self.basis @ vf)
+        out = vf - np.swapaxes(self.basis, -1, -2) @ c
+        return out.reshape(out.shape[:-2] + self.point_shape)
+
+
 def project_tangent(q, v):
     """Orthogonal (L2) projection of ``v`` onto the tangent space ``T_q C``.
 
@@ -148,31 +207,9 @@ def project_tangent(q, v):
     ndarray of shape (..., N, 2)
         ``v`` minus its components along ``q``, ``n_1``, ``n_2``, solved with their 3x3 Gram matrix, which has
         the closed form ``<q, q>``, ``<q, n_j> = 2 G_j``, ``<n_i, n_j> = (1/N) sum (|q|^2 delta_ij + 3 q^i q^j)``.
+        To project several vectors at the same points, build one :class:`TangentFrame` and reuse it.
     """
-    q, v = np.broadcast_arrays(q, v)
-    x, y = q[..., 0], q[..., 1]
-    vx, vy = v[..., 0], v[..., 1]
-    speed = np.sqrt(x * x + y * y)
-    inv = 1.0 / np.where(speed > 0, speed, 1.0)
-    qv_hat = (x * vx + y * vy) * inv                                 # q_k . v_k / |q_k|
-    xx, yy, xy = (x * x).mean(-1), (y * y).mean(-1), (x * y).mean(-1)
-    gram = np.empty(q.shape[:-2] + (3, 3))
-    gram[..., 0, 0] = xx + yy
-    gram[..., 0, 1] = gram[..., 1, 0] = 2.0 * (x * speed).mean(-1)
-    gram[..., 0, 2] = gram[..., 2, 0] = 2.0 * (y * speed).mean(-1)
-    gram[..., 1, 1] = 4.0 * xx + yy
-    gram[..., 2, 2] = xx + 4.0 * yy
-    gram[..., 1, 2] = gram[..., 2, 1] = 3.0 * xy
-    rhs = np.stack([(x * vx + y * vy).mean(-1),
-                    (speed * vx + x * qv_hat).mean(-1),
-                    (speed * vy + y * qv_hat).mean(-1)], axis=-1)
-    c = np.linalg.solve(gram, rhs[..., None])[..., 0]
-    c0, c1, c2 = c[..., 0, None], c[..., 1, None], c[..., 2, None]
-    qc_hat = (x * c1 + y * c2) * inv
-    out = np.empty(q.shape)
-    out[..., 0] = vx - c0 * x - speed * c1 - qc_hat * x
-    out[..., 1] = vy - c0 * y - speed * c2 - qc_hat * y
-    return out
+    return TangentFrame(q).project(v)
 
 
 def closure_error(q):

@@ -33,8 +33,7 @@ import numpy as np
 from ..errors import ConvergenceError, CutLocusError
 from .align import optimal_rotation
 from .closed import (
-    closure_normals, closure_residual, normal_basis, project_tangent,
-    project_to_closed,
+    TangentFrame, closure_normals, closure_residual, normal_basis, project_tangent, project_to_closed,
 )
 from .srv import inner, norm, quarter_turn, rotate
 
@@ -252,9 +251,9 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
             break
         a = path[active]
         inner_pts = a[:, 1:-1]
-        grad = -k * (a[:, 2:] - 2.0 * inner_pts + a[:, :-2])
-        grad = project_tangent(inner_pts, grad)
-        w = project_tangent(inner_pts, np.einsum("ij,bjkl->bikl", ainv, grad) / k)
+        frame = TangentFrame(inner_pts)             # the point-only part of both projections, once
+        grad = frame.project(-k * (a[:, 2:] - 2.0 * inner_pts + a[:, :-2]))
+        w = frame.project((ainv @ grad.reshape(grad.shape[:2] + (-1,))).reshape(grad.shape) / k)
         g_act = np.sqrt(np.max(inner(w, w), axis=-1))
         if optimize_rotation:
             # dE/dtheta = K <alpha_K - alpha_{K-1}, J alpha_K>; its curvature along the orbit is ~1 once the
