@@ -131,6 +131,7 @@ class MainWindow(QMainWindow):
         self.cache: FrameCache | None = None
         self.speed_samples = compute.SPEED_SAMPLES
         self.last_export: ExportSettings | None = self._stored_export()
+        self._export_path: Path | None = None      # the running export's target, None when none runs
         self.morph_error: str | None = None
         self._last_outline = None
         self._closing = False
@@ -725,6 +726,7 @@ class MainWindow(QMainWindow):
         except ShapeMorphError as exc:     # before anything is remembered: bad colours change nothing
             self.dialogs.error(self, "Cannot export", str(exc))
             return
+        self._end_cancelled_export()         # a new export cancels the running one: say so, as Cancel does
         self.last_export = s
         self.qsettings.setValue("export/last", json.dumps(s.to_dict()))
         self.qsettings.setValue("folders/export", str(Path(s.path).parent))
@@ -743,12 +745,15 @@ class MainWindow(QMainWindow):
         self.progress_bar.show()
         self.cancel_button.show()
         self._status(f"Exporting {Path(s.path).name}…")
+        self._export_path = Path(s.path)
         self.export_slot.start(
             lambda ctx: compute.run_export(job, handle, cached, ready, ctx.progress, ctx.should_stop),
             on_progress=lambda f: self.progress_bar.setValue(int(1000 * f)),
             on_result=self._export_done, on_error=self._export_failed)
 
     def _export_ended(self):
+        self._export_path = None
+        self.progress_bar.setValue(0)
         self.progress_bar.hide()
         self.cancel_button.hide()
 
@@ -766,12 +771,23 @@ class MainWindow(QMainWindow):
 
     def cancel_export(self) -> None:
         """Stop the running export; nothing partial is left behind."""
-        if self.export_slot.busy:
-            self.export_slot.cancel()
-            self._export_ended()
-            self._status("Export cancelled")
-            self.statusBar().showMessage("Export cancelled; nothing was written", 8000)
-            self.exportFinished.emit("")
+        self._end_cancelled_export()
+
+    def _end_cancelled_export(self) -> None:
+        """Cancel the running export (if any) and end it visibly: progress hidden, message, ``exportFinished("")``.
+
+        The slot drops the cancelled job's callbacks, so this is where its end is reported, whether the user
+        pressed Cancel or started another export. ``shapes_core.export`` writes atomically: a cancelled export
+        leaves no partial file.
+        """
+        if self._export_path is None:     # not ``export_slot.busy``: that stays on until ``finished`` arrives
+            return
+        name = self._export_path.name
+        self.export_slot.cancel()
+        self._export_ended()
+        self._status(f"Export cancelled: {name}")
+        self.statusBar().showMessage(f"Export cancelled: nothing was written to {name}", 8000)
+        self.exportFinished.emit("")
 
     # ------------------------------------------------------------------------------------------ drag & drop
     def dragEnterEvent(self, event):  # noqa: D102

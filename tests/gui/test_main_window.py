@@ -329,3 +329,30 @@ def test_speed_plot_times_line_up_with_the_timeline_ruler(qtbot, make_window, wa
         x_plot = plot_left + plot.axes.transData.transform((t, 0))[0] / ratio
         x_ruler = ruler_left + ruler._x(frame)
         assert x_plot == pytest.approx(x_ruler, abs=1.5)
+
+
+def test_a_new_export_ends_the_running_one_visibly(qtbot, make_window, tmp_path):
+    """Starting a second export cancels the first: it is reported as cancelled and leaves no file."""
+    from app.gui.export_settings import ExportSettings
+
+    w = make_window(samples=True, frames=40)
+    w.start_morph()
+    qtbot.waitUntil(lambda: w.cache is not None, timeout=20000)
+    ended = []
+    w.exportFinished.connect(ended.append)
+    first, second = tmp_path / "first.mp4", tmp_path / "second.gif"
+    w.start_export(ExportSettings(format="mp4", path=str(first), start=0, stop=40, width=400, height=400))
+    old = w.export_slot.worker
+    w.progress_bar.setValue(700)                  # as if the first export had got this far
+    w.start_export(ExportSettings(format="gif", path=str(second), start=0, stop=5, width=100, height=100))
+    assert old.is_cancelled
+    assert ended == [""]                          # the first export ended, as cancelled
+    assert "export cancelled" in w.statusBar().currentMessage().lower()
+    assert "first.mp4" in w.statusBar().currentMessage()
+    assert w.progress_bar.value() == 0            # the progress shown is the new export's
+    qtbot.waitUntil(lambda: len(ended) == 2, timeout=20000)
+    assert ended[1] == str(second) and second.exists()
+    qtbot.waitUntil(old.done.is_set, timeout=20000)
+    assert not first.exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".first")]
+    assert not w.progress_bar.isVisible() and not w.cancel_button.isVisible()
