@@ -144,6 +144,7 @@ class MainWindow(QMainWindow):
         self.morph_timer.timeout.connect(self.start_morph)
         self.extract_timers: dict[int, QTimer] = {}
         self._sync_output()
+        self.timeline.ruler.set_frames(self.n_frames)
         self._update_title()
         self._restore_state()
         self.setAcceptDrops(True)
@@ -336,7 +337,9 @@ class MainWindow(QMainWindow):
             self._sync_output()
             if "frames" in fields and self.fit is not None:
                 self._start_frames()
-            elif self.cache is not None:
+            else:
+                if "frames" in fields:          # no morph yet: the ruler still shows the frame count
+                    self.timeline.ruler.set_frames(self.n_frames)
                 self._show_frame(self.player.frame)
 
     def add_images(self, paths) -> None:

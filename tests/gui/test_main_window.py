@@ -356,3 +356,16 @@ def test_a_new_export_ends_the_running_one_visibly(qtbot, make_window, tmp_path)
     assert not first.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".first")]
     assert not w.progress_bar.isVisible() and not w.cancel_button.isVisible()
+
+
+def test_frame_count_updates_the_ruler_before_any_morph(qtbot, make_window):
+    w = make_window(frames=13)
+    assert w.fit is None and w.timeline.ruler.n_frames == 13
+    w.timeline.frames_spin.setValue(30)            # user input
+    assert w.doc.output.frames == 30
+    assert w.timeline.ruler.n_frames == 30 and len(w.timeline.ruler.ready) == 30
+    assert "/ 30" in w.timeline.position.text()
+    w.doc.set_output(frames=7)                     # model change
+    assert w.timeline.ruler.n_frames == 7 and "/ 7" in w.timeline.position.text()
+    w.actions["last"].trigger()
+    assert w.player.frame == 6 and w.timeline.ruler.current == 6
