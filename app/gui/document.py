@@ -28,7 +28,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import itertools
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -195,28 +195,52 @@ class Document:
         self._touch()
         self._emit("keyframe", uid=uid)
 
-    def set_time(self, uid: int, time: float, fill_times: Iterable[float] | None = None) -> None:
+    def set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None = None) -> None:
         """Give keyframe ``uid`` an explicit time; switches the timing to ``"explicit"``.
 
         Parameters
         ----------
         uid : int
         time : float
-        fill_times : iterable of float, optional
-            Times for the keyframes that have none yet, in morph order (for example the times the current
-            morph uses), so that switching to explicit timing keeps the others where they were. Keyframes
-            still without a time get their index.
+        fill_times : mapping of uid to float, optional
+            Times for the keyframes that have none yet, by keyframe (for example the times the current morph
+            gives the keyframes it went through), so that switching to explicit timing keeps the others where
+            they were. A keyframe still without a time (one the morph left out) gets a time between its
+            neighbours', by its position, so that the times stay in order.
         """
-        fills = list(fill_times) if fill_times is not None else []
+        fills = dict(fill_times) if fill_times is not None else {}
+        explicit = self.settings.timing == "explicit"
+        missing = []
         for i, item in enumerate(self.keyframes):
-            if item.entry.time is None or (self.settings.timing != "explicit" and item.uid != uid):
-                item.entry.time = float(fills[i]) if i < len(fills) else float(i)
+            if item.entry.time is None or (not explicit and item.uid != uid):
+                item.entry.time = float(fills[item.uid]) if item.uid in fills else None
+                if item.entry.time is None and item.uid != uid:
+                    missing.append(i)
         self.item(uid).entry.time = float(time)
-        if self.settings.timing != "explicit":
+        self._interpolate_times(missing)
+        if not explicit:
             self.settings = self.settings.with_(timing="explicit")
             self._emit("settings")
         self._touch()
         self._emit("time", uid=uid)
+
+    def _interpolate_times(self, missing: list[int]) -> None:
+        """Times for the keyframes at positions ``missing``: linear by position between the nearest keyframes
+        with a time, one unit per keyframe beyond the ends, the position itself when no keyframe has one."""
+        known = [(i, k.entry.time) for i, k in enumerate(self.keyframes) if k.entry.time is not None]
+        for i in missing:
+            below = [(j, t) for j, t in known if j < i]
+            above = [(j, t) for j, t in known if j > i]
+            if below and above:
+                (j0, t0), (j1, t1) = below[-1], above[0]
+                t = t0 + (t1 - t0) * (i - j0) / (j1 - j0)
+            elif below:
+                t = below[-1][1] + (i - below[-1][0])
+            elif above:
+                t = above[0][1] - (above[0][0] - i)
+            else:
+                t = i
+            self.keyframes[i].entry.time = float(t)
 
     def set_extraction_result(self, uid: int, outline, info, image) -> None:
         """Store a successful extraction (does not make the document dirty)."""

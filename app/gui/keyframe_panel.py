@@ -60,7 +60,7 @@ class KeyframePanel(QWidget):
     def __init__(self, document: Document, parent=None):
         super().__init__(parent)
         self.doc = document
-        self.morph_times: list[float] | None = None   # times the current morph uses, set by the window
+        self.morph_times: dict[int, float] | None = None   # uid -> time in the current morph, set by the window
         self._thumbs = {}                              # (uid, size) -> ((image, outline, status, warn), pixmap)
         self._build()
         self.doc.subscribe(self._on_doc)
@@ -146,9 +146,18 @@ class KeyframePanel(QWidget):
         if event in ("keyframes", "extracted", "keyframe", "time", "settings"):
             self.refresh()
 
-    def set_morph_times(self, times) -> None:
-        """Show the times the current morph gives the keyframes (None while there is no morph)."""
-        self.morph_times = None if times is None else [float(t) for t in times]
+    def set_morph_times(self, times, uids=None) -> None:
+        """Show the times the current morph gives the keyframes (None while there is no morph).
+
+        ``uids`` are the keyframes the morph went through, in its order (default: the document's
+        :meth:`~app.gui.document.Document.morph_items` now). A keyframe that failed extraction is not among
+        them, so times are matched by keyframe, never by position; a loop's wrap time is left over.
+        """
+        if times is None:
+            self.morph_times = None
+        else:
+            uids = [k.uid for k in self.doc.morph_items()] if uids is None else list(uids)
+            self.morph_times = {uid: float(t) for uid, t in zip(uids, times)}
         self.refresh()
 
     def selected_uid(self) -> int:
@@ -167,9 +176,7 @@ class KeyframePanel(QWidget):
         if self.doc.settings.timing == "explicit" and item.entry.time is not None:
             return item.entry.time
         if self.morph_times is not None:
-            ok = [k.uid for k in self.doc.morph_items()]
-            if item.uid in ok and ok.index(item.uid) < len(self.morph_times):
-                return self.morph_times[ok.index(item.uid)]
+            return self.morph_times.get(item.uid)
         return None
 
     def _thumbnail(self, k, size) -> QPixmap:
@@ -275,9 +282,7 @@ class KeyframePanel(QWidget):
     def _time_edited(self, value):
         uid = self.selected_uid()
         if uid:
-            fills = self.morph_times if self.morph_times is not None and \
-                len(self.morph_times) >= len(self.doc.keyframes) else None
-            self.doc.set_time(uid, value, fill_times=fills)
+            self.doc.set_time(uid, value, fill_times=self.morph_times)
 
     def _threshold_edited(self, *args):
         uid = self.selected_uid()

@@ -428,7 +428,8 @@ class MainWindow(QMainWindow):
         self._status(f"Fitting the morph through {len(items)} keyframes…")
         self.fit_slot.start(lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop,
                                                           factory),
-                            on_result=self._morph_ready, on_error=self._morph_failed)
+                            on_result=lambda r, uids=[k.uid for k in items]: self._morph_ready(r, uids),
+                            on_error=self._morph_failed)
 
     def _clear_morph(self):
         self.fit = None
@@ -450,14 +451,15 @@ class MainWindow(QMainWindow):
         self._status(f"Morph: {message}")
         self.statusBar().showMessage(f"Morph: {message}", 15000)
 
-    def _morph_ready(self, result: compute.FitResult):
+    def _morph_ready(self, result: compute.FitResult, uids=None):
+        """Install a fitted morph; ``uids`` are the keyframes it went through, in its order."""
         self.fit = result
         self.morph_error = None
         morph = result.morph
         self.canvas.set_frame_size(morph.frame_size)
         self.canvas.set_keyframe_outlines(result.keyframe_outlines)
         self.canvas.set_control_outlines(result.control_outlines)
-        self.keyframe_panel.set_morph_times(morph.times)
+        self.keyframe_panel.set_morph_times(morph.times, uids)
         self.speed_plot.set_data(None, None, [], [])
         self.morphApplied.emit(result)
         self._start_frames()

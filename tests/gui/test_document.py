@@ -56,7 +56,7 @@ def test_extraction_change_emits_keyframe_event_only_when_changed():
 def test_set_time_switches_to_explicit_timing_and_fills_the_others():
     doc = Document()
     a, b, c = doc.add_images(["a.png", "b.png", "c.png"])
-    doc.set_time(b.uid, 1.5, fill_times=[0.0, 1.0, 2.0])
+    doc.set_time(b.uid, 1.5, fill_times={a.uid: 0.0, b.uid: 1.0, c.uid: 2.0})
     assert doc.settings.timing == "explicit"
     assert [k.entry.time for k in doc.keyframes] == [0.0, 1.5, 2.0]
 
@@ -104,3 +104,10 @@ def test_title_marks_unsaved_changes():
     assert doc.title() == "Untitled — shapemorph"
     doc.add_images(["a.png"])
     assert doc.title() == "Untitled * — shapemorph"
+
+
+def test_set_time_fills_by_keyframe_and_keeps_a_left_out_one_in_order():
+    doc = Document()
+    a, b, c, d = doc.add_images(["a.png", "b.png", "c.png", "d.png"])
+    doc.set_time(d.uid, 5.0, fill_times={a.uid: 0.0, c.uid: 2.0, d.uid: 3.0})   # b has no morph time
+    assert [k.entry.time for k in doc.keyframes] == [0.0, 1.0, 2.0, 5.0]

@@ -369,3 +369,24 @@ def test_frame_count_updates_the_ruler_before_any_morph(qtbot, make_window):
     assert w.timeline.ruler.n_frames == 7 and "/ 7" in w.timeline.position.text()
     w.actions["last"].trigger()
     assert w.player.frame == 6 and w.timeline.ruler.current == 6
+
+
+@pytest.mark.parametrize("loop", [False, True])
+def test_editing_a_time_keeps_the_others_when_a_keyframe_failed(qtbot, make_window, wait_for_frames, loop):
+    """The other keyframes keep their morph times, matched by keyframe and not by position."""
+    w = make_window(samples=True)
+    w.doc.set_settings(loop=loop)
+    wait_for_frames(w)
+    rabbit, turtle, bottle, heart = w.doc.keyframes
+    w.doc.set_extraction_error(turtle.uid, "no shape found")      # left out of the morph
+    wait_for_frames(w)
+    assert w.fit.names == ["rabbit", "bottle", "heart"]
+    before = dict(zip(w.fit.names, w.morph.times))
+    w.keyframe_panel.select(bottle.uid)
+    new = (before["bottle"] + before["heart"]) / 2
+    w.keyframe_panel.time_spin.setValue(new)                      # user input
+    assert w.doc.settings.timing == "explicit"
+    assert rabbit.entry.time == pytest.approx(before["rabbit"])
+    assert bottle.entry.time == pytest.approx(new)
+    assert heart.entry.time == pytest.approx(before["heart"])
+    assert before["rabbit"] < turtle.entry.time < before["bottle"]   # in order, should it be extracted again
