@@ -172,6 +172,20 @@ def _warm_path(init, q0, q1):
     return _close_interior(_sphere_arc(q0, q1, k) + (init - old_gc), q0, q1, "warm-start path")
 
 
+def _best_proportional_rotation(path):
+    """The angle ``delta`` minimising the energy of ``path`` with ``alpha_j`` turned by ``(j / K) delta``.
+
+    Every segment then turns by ``delta / K`` relative to its start, so (unit-norm points)
+    ``E(delta) = K sum_j (1 - <R(delta / K) alpha_{j+1}, alpha_j>)``, whose minimum is closed form:
+    ``delta = K atan2(sum_j <J alpha_{j+1}, alpha_j>, sum_j <alpha_{j+1}, alpha_j>)``.
+    """
+    k = path.shape[-3] - 1
+    nxt, cur = path[..., 1:, :, :], path[..., :-1, :, :]
+    a = inner(nxt, cur).sum(axis=-1)
+    b = inner(quarter_turn(nxt), cur).sum(axis=-1)
+    return k * np.arctan2(b, a)
+
+
 # ------------------------------------------------------------------ path-straightening
 def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=False, theta=None,
                        gtol=1e-9, rtol=0.0, max_iter=300):
@@ -256,12 +270,10 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
         w = frame.project((ainv @ grad.reshape(grad.shape[:2] + (-1,))).reshape(grad.shape) / k)
         g_act = np.sqrt(np.max(inner(w, w), axis=-1))
         if optimize_rotation:
-            # dE/dtheta = K <alpha_K - alpha_{K-1}, J alpha_K>; its curvature along the orbit is ~1 once the
-            # interior follows, which the proportional rotation of the interior below provides
+            # dE/dtheta = K <alpha_K - alpha_{K-1}, J alpha_K> (zero at the optimum); each candidate below is
+            # turned by the exactly optimal proportional rotation, so this is ~0 after the first step
             dth = -k * inner(a[:, -1] - a[:, -2], quarter_turn(a[:, -1]))
             g_act = np.maximum(g_act, np.abs(dth))
-        else:
-            dth = np.zeros(len(active))
         done = g_act < gtol
         gnorm[active] = g_act
         e_old = energy[active]
@@ -270,16 +282,17 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
         new = a.copy()
         e_new = e_old.copy()
         todo = ~done
+        rot = np.zeros(len(active))
         for _ in range(30):
             if not np.any(todo):
                 break
             idx = np.flatnonzero(todo)
             cand = a[idx].copy()
-            cand[:, 1:-1] = inner_pts[idx] - eps[idx, None, None, None] * w[idx]
+            cand[:, 1:-1] = project_to_closed(inner_pts[idx] - eps[idx, None, None, None] * w[idx],
+                                              what="path-straightening iterate")
             if optimize_rotation:
-                ang = eps[idx, None] * dth[idx, None] * frac
-                cand[:, 1:] = rotate(cand[:, 1:], ang)
-            cand[:, 1:-1] = project_to_closed(cand[:, 1:-1], what="path-straightening iterate")
+                rot[idx] = _best_proportional_rotation(cand)
+                cand[:, 1:] = rotate(cand[:, 1:], rot[idx, None] * frac)
             ec = path_energy(cand)
             ok = ec <= e_old[idx]
             new[idx[ok]] = cand[ok]
@@ -291,7 +304,7 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
                 break
         moved = accepted & ~done
         path[active[moved]] = new[moved]
-        th[active[moved]] += (eps * dth)[moved]
+        th[active[moved]] += rot[moved]
         energy[active] = e_new
         iterations[active[moved]] += 1
         stalled = ~accepted
