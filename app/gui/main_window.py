@@ -523,7 +523,8 @@ class MainWindow(QMainWindow):
         self.speed_slot.start(
             lambda ctx: compute.compute_speed(handle, ts, lambda t, v: ctx.partial((t, v)),
                                               should_stop=ctx.should_stop),
-            on_partial=lambda tv: self._speed_arrived(tv, key_times, names, span))
+            on_partial=lambda tv: self._speed_arrived(tv, key_times, names, span),
+            on_result=lambda v: self.speed_plot.flush())
 
     def _speed_arrived(self, tv, key_times, names, span):
         t, v = tv

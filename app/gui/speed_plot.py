@@ -4,16 +4,26 @@ A C1 path has no jumps in speed at the keyframes (the seed paper's Figs. 2 and 5
 glance. matplotlib is embedded with ``FigureCanvasQTAgg``. Moving the playhead blits one animated line over a
 saved background (a full redraw costs ~35 ms, too much at 24 fps during playback).
 
+While the curve fills in, chunk by chunk, the axes are built once per morph: each chunk only replaces the
+line's data (and the y limits when they change), and full redraws are throttled to one per
+:data:`REDRAW_INTERVAL_MS`, the last one always coming, so the GUI thread is never held for a redraw per chunk.
+
 The axes keep fixed pixel margins (:meth:`SpeedPlot.set_axis_margins`): the window gives it the timeline
 ruler's, so that a time sits at the same x in the plot and on the ruler below it.
 """
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
 from matplotlib.figure import Figure
+from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QSizePolicy, QVBoxLayout, QWidget
+
+#: At most one full redraw of the figure per this many milliseconds while data arrives.
+REDRAW_INTERVAL_MS = 200
 
 
 class SpeedPlot(QWidget):
@@ -34,6 +44,10 @@ class SpeedPlot(QWidget):
         self.times = np.zeros(0)
         self.speed = np.zeros(0)
         self._background = None
+        self._shown = None               # (key times, names, span) the axes were built for; "empty" when cleared
+        self._last_draw = -float("inf")  # time.monotonic() of the last full draw
+        self._redraw_timer = QTimer(self, singleShot=True)
+        self._redraw_timer.timeout.connect(self.canvas.draw_idle)
         self.margins = (44, 16)          # left, right in pixels; bottom and top are fixed below
         self.canvas.mpl_connect("draw_event", self._on_draw)
         self.canvas.mpl_connect("resize_event", lambda event: self._apply_margins())
@@ -54,24 +68,27 @@ class SpeedPlot(QWidget):
     def set_data(self, times, speed, key_times, key_names, span=None) -> None:
         """Plot ``speed`` (F,) at ``times`` (F,), with vertical ticks at ``key_times``; None clears.
 
-        ``span`` is the time axis's range (default the first and last of ``times``).
+        ``span`` is the time axis's range (default the first and last of ``times``). Called again with the same
+        keyframes and span (the next chunk of samples), it only replaces the curve's data.
         """
-        ax = self.axes
-        ax.clear()
-        ax.set_xlabel("time", fontsize=8)
-        ax.set_ylabel("speed", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(True, alpha=0.3)
         if times is None or speed is None or len(times) == 0:
             self.times, self.speed = np.zeros(0), np.zeros(0)
-            ax.text(0.5, 0.5, "shape-space speed appears here", ha="center", va="center",
-                    transform=ax.transAxes, fontsize=8, color="0.5")
-            self._curve = self._playhead = None
-            self._background = None
-            self.canvas.draw_idle()
+            if self._shown != "empty":
+                self._build_empty()
             return
         self.times, self.speed = np.asarray(times, float), np.asarray(speed, float)
         t0, t1 = (self.times[0], self.times[-1]) if span is None else span
+        shown = (tuple(float(t) for t in key_times), tuple(key_names), None if span is None else tuple(span))
+        if self._curve is not None and shown == self._shown:
+            self._curve.set_data(self.times, self.speed)
+            if span is None:
+                self.axes.set_xlim(t0, t1)
+            ylim = self._ylim()
+            if ylim != tuple(self.axes.get_ylim()):
+                self.axes.set_ylim(*ylim)
+            self._request_draw()
+            return
+        ax = self._clear_axes()
         (self._curve,) = ax.plot(self.times, self.speed, color="#1f4e9c", lw=1.6)
         for t, name in zip(key_times, list(key_names) + [""] * len(key_times)):
             ax.axvline(t, color="#e0a000", lw=1, ls="--")
@@ -79,15 +96,52 @@ class SpeedPlot(QWidget):
             ax.annotate(name, (t, 1), xycoords=("data", "axes fraction"), fontsize=7, color="#806000",
                         xytext=(-2 if at_end else 2, -2), textcoords="offset points", va="top",
                         ha="right" if at_end else "left")
-        top = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else 1.0
-        ax.set_ylim(0, top * 1.15 if top > 0 else 1)
+        ax.set_ylim(*self._ylim())
         ax.set_xlim(t0, t1)
         self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5, animated=True)
+        self._shown = shown
+        self._request_draw()
+
+    def _ylim(self) -> tuple[float, float]:
+        top = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else 1.0
+        return 0.0, (top * 1.15 if top > 0 else 1.0)
+
+    def _clear_axes(self):
+        ax = self.axes
+        ax.clear()
+        ax.set_xlabel("time", fontsize=8)
+        ax.set_ylabel("speed", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, alpha=0.3)
+        self._curve = self._playhead = None
         self._background = None
+        return ax
+
+    def _build_empty(self):
+        ax = self._clear_axes()
+        ax.text(0.5, 0.5, "shape-space speed appears here", ha="center", va="center",
+                transform=ax.transAxes, fontsize=8, color="0.5")
+        self._shown = "empty"
+        self._request_draw()
+
+    def _request_draw(self) -> None:
+        """A full redraw soon: now if the last one is :data:`REDRAW_INTERVAL_MS` old, else when it will be."""
+        if self._redraw_timer.isActive():
+            return                        # the pending redraw will show this change too
+        wait_ms = REDRAW_INTERVAL_MS - 1000 * (time.monotonic() - self._last_draw)
+        if wait_ms <= 0:
+            self.canvas.draw_idle()
+        else:
+            self._redraw_timer.start(int(wait_ms) + 1)
+
+    def flush(self) -> None:
+        """Redraw now what the data says (when the last chunk has arrived)."""
+        self._redraw_timer.stop()
         self.canvas.draw_idle()
 
     def _on_draw(self, event):
         """After a full draw: keep the background without the playhead, then draw the playhead on it."""
+        self._last_draw = time.monotonic()
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
         if self._playhead is not None:
             self.axes.draw_artist(self._playhead)
@@ -98,7 +152,7 @@ class SpeedPlot(QWidget):
             return
         self._playhead.set_xdata([t, t])
         if self._background is None:
-            self.canvas.draw_idle()
+            self._request_draw()
             return
         self.canvas.restore_region(self._background)
         self.axes.draw_artist(self._playhead)

@@ -188,3 +188,39 @@ def test_keyframe_thumbnails_are_drawn_again_only_when_the_keyframe_changes(qtbo
     assert drawn == []
     doc.set_extraction_result(a.uid, SQUARE / 5, info, image)     # a new outline: drawn again
     assert sorted(set(drawn)) == sorted({kp.THUMB, kp.PREVIEW})
+
+
+def test_speed_plot_fills_in_without_rebuilding_or_redrawing_every_chunk(qtbot):
+    """Chunks of speed samples update the curve in place; full redraws are throttled, the last one comes."""
+    from app.gui.speed_plot import SpeedPlot
+
+    plot = SpeedPlot()
+    qtbot.addWidget(plot)
+    plot.resize(600, 170)
+    plot.show()
+    qtbot.waitExposed(plot)
+    qtbot.wait(300)
+    t = np.linspace(0.0, 3.0, 96)
+    v = 1.0 + np.sin(2 * t) ** 2
+    keys, names = [0.0, 1.0, 2.0, 3.0], ["a", "b", "c", "d"]
+    draws = []
+    plot.canvas.mpl_connect("draw_event", lambda event: draws.append(len(plot._curve.get_xdata())
+                                                                     if plot._curve is not None else 0))
+    plot.set_data(t[:8], v[:8], keys, names, span=(0.0, 3.0))
+    curve = plot._curve
+    for k in range(16, 97, 8):                   # 11 more chunks, one every 20 ms, as compute_speed sends them
+        qtbot.wait(20)
+        plot.set_data(t[:k], v[:k], keys, names, span=(0.0, 3.0))
+        plot.set_time(float(t[k // 2]))
+    assert plot._curve is curve                 # the line's data changed; the axes were not rebuilt
+    assert len(draws) <= 4                      # ~240 ms of chunks: not one full redraw per chunk
+    qtbot.waitUntil(lambda: draws and draws[-1] == 96, timeout=2000)   # the final redraw shows the whole curve
+    np.testing.assert_allclose(curve.get_ydata(), v)
+    assert plot.axes.get_ylim() == pytest.approx((0.0, v.max() * 1.15))
+    assert plot.axes.get_xlim() == pytest.approx((0.0, 3.0))
+    n = len(draws)
+    plot.set_time(1.25)                          # the playhead is blitted: no full redraw
+    qtbot.wait(50)
+    assert plot.playhead_time() == pytest.approx(1.25) and len(draws) == n
+    plot.set_data(t, v, [0.0, 1.5, 3.0], ["a", "b", "c"], span=(0.0, 3.0))   # another morph: new ticks
+    assert plot._curve is not curve
