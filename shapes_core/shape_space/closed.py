@@ -20,7 +20,12 @@ CLOSURE_TOL = 1e-11
 
 def closure_residual(q):
     """Closure vector ``G(q) = (1/N) sum_k q_k |q_k|``: shape ``(..., 2)``; the polygon's end-to-start gap."""
-    return np.einsum("...ki,...k->...i", q, _speed(q)) / q.shape[-2]
+    return _gap(q, _speed(q))
+
+
+def _gap(q, speed):
+    """``G(q)`` from ``q`` and its ``|q_k|`` (a matrix product per curve: faster than ``einsum`` here)."""
+    return (np.swapaxes(q, -1, -2) @ speed[..., None])[..., 0] / q.shape[-2]
 
 
 def _speed(q):
@@ -45,7 +50,7 @@ def closure_normals(q):
 
 def _closure_gram(q):
     """``A_ij = <n_i, n_j> = (1/N) sum_k (|q_k|^2 delta_ij + 3 q_k^(i) q_k^(j))``: shape ``(..., 2, 2)``."""
-    qq = np.einsum("...ki,...kj->...ij", q, q) / q.shape[-2]
+    qq = (np.swapaxes(q, -1, -2) @ q) / q.shape[-2]
     return 3.0 * qq + np.trace(qq, axis1=-2, axis2=-1)[..., None, None] * np.eye(2)
 
 
@@ -100,25 +105,34 @@ def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
     if not np.all((size > 0) & np.isfinite(size)):
         raise ConvergenceError(f"cannot project the {what} onto closed curves: it is zero or not finite")
     q = q / size[:, None, None]
-    res = _speed(closure_residual(q))
+    # |q_k| and the closure vector of the current iterates, kept so that each is computed once per iterate
+    speed = _speed(q)
+    gap = _gap(q, speed)
+    res = _speed(gap)
     for _ in range(max_iter):
         active = np.flatnonzero(res > tol)
         if active.size == 0:
             return q.reshape(shape)
-        qa, ra = q[active], res[active]
-        c = _solve2(_closure_gram(qa), closure_residual(qa))
+        qa, ra, sa = q[active], res[active], speed[active]
+        c = _solve2(_closure_gram(qa), gap[active])
+        qhat = qa / np.where(sa > 0, sa, 1.0)[..., None]
+        qc = (qa @ c[..., None])[..., 0]                               # q_k . c
         step = np.ones(len(active))
         for _ in range(20):
-            cand = qa - _normal_combination(qa, step[:, None] * c)
+            st = step[:, None]
+            # qa - sum_j (step c)_j n_j(qa), without forming the normals
+            cand = qa - ((sa[..., None] * (st * c)[..., None, :]) + (st * qc)[..., None] * qhat)
             cand /= norm(cand)[:, None, None]
-            cand_r = _speed(closure_residual(cand))
+            cand_s = _speed(cand)
+            cand_g = _gap(cand, cand_s)
+            cand_r = _speed(cand_g)
             worse = cand_r >= ra
             if not np.any(worse):
                 break
             step = np.where(worse, 0.5 * step, step)
         better = cand_r < ra
-        q[active[better]] = cand[better]
-        res[active[better]] = cand_r[better]
+        keep = active[better]
+        q[keep], speed[keep], gap[keep], res[keep] = cand[better], cand_s[better], cand_g[better], cand_r[better]
         if not np.all(better):
             break  # no descent even with a tiny step: this curve cannot be closed from here
     if np.all(res <= tol):
