@@ -168,8 +168,13 @@ def _warm_path(init, q0, q1):
     so this is closer to the new geodesic than either the old path or the new great circle.
     """
     k = init.shape[-3] - 1
-    old_gc = _sphere_arc(init[..., 0, :, :], init[..., -1, :, :], k)
-    return _close_interior(_sphere_arc(q0, q1, k) + (init - old_gc), q0, q1, "warm-start path")
+    path = init.copy()
+    # paths whose ends did not move (beyond rounding) are kept as they are: the shift would be below 1e-12
+    moved = np.maximum(norm(q0 - init[..., 0, :, :]), norm(q1 - init[..., -1, :, :])) > 1e-12
+    if np.any(moved):
+        old_gc = _sphere_arc(init[moved][..., 0, :, :], init[moved][..., -1, :, :], k)
+        path[moved] += _sphere_arc(q0[moved], q1[moved], k) - old_gc
+    return _close_interior(path, q0, q1, "warm-start path")
 
 
 def _best_proportional_rotation(path):
@@ -279,7 +284,6 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
         e_old = energy[active]
         eps = step[active].copy()
         accepted = done.copy()
-        new = a.copy()
         e_new = e_old.copy()
         todo = ~done
         rot = np.zeros(len(active))
@@ -287,15 +291,18 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
             if not np.any(todo):
                 break
             idx = np.flatnonzero(todo)
-            cand = a[idx].copy()
-            cand[:, 1:-1] = project_to_closed(inner_pts[idx] - eps[idx, None, None, None] * w[idx],
+            sel = slice(None) if idx.size == len(active) else idx
+            cand = np.empty((idx.size,) + a.shape[1:])
+            cand[:, 0] = a[sel, 0]
+            cand[:, -1] = a[sel, -1]
+            cand[:, 1:-1] = project_to_closed(inner_pts[sel] - eps[sel, None, None, None] * w[sel],
                                               what="path-straightening iterate")
             if optimize_rotation:
                 rot[idx] = _best_proportional_rotation(cand)
                 cand[:, 1:] = rotate(cand[:, 1:], rot[idx, None] * frac)
             ec = path_energy(cand)
             ok = ec <= e_old[idx]
-            new[idx[ok]] = cand[ok]
+            path[active[idx[ok]]] = cand[ok]        # ``a`` is a copy: the path can take the step at once
             e_new[idx[ok]] = ec[ok]
             accepted[idx[ok]] = True
             todo[idx[ok]] = False
@@ -303,7 +310,6 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
             if np.all(eps[todo] < 1e-10):
                 break
         moved = accepted & ~done
-        path[active[moved]] = new[moved]
         th[active[moved]] += rot[moved]
         energy[active] = e_new
         iterations[active[moved]] += 1
