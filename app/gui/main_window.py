@@ -113,6 +113,10 @@ class MainWindow(QMainWindow):
     framesComplete = Signal()
     exportFinished = Signal(str)
 
+    #: On close, how long the GUI thread waits for the cancelled jobs; jobs still running then are waited
+    #: for without blocking (the window closes when they have ended, so no thread outlives it).
+    CLOSE_WAIT_MS = 2000
+
     def __init__(self, settings: QSettings | None = None, dialogs: Dialogs | None = None, morph_factory=None):
         super().__init__()
         self.qsettings = settings if settings is not None else QSettings("shapemorph", "shapemorph")
@@ -135,6 +139,9 @@ class MainWindow(QMainWindow):
         self.morph_error: str | None = None
         self._last_outline = None
         self._closing = False
+        self.close_wait_ms = self.CLOSE_WAIT_MS
+        self.close_timer = QTimer(self, interval=50)       # polls the pool while a close waits for jobs
+        self.close_timer.timeout.connect(self._close_when_done)
 
         self.player = Player(is_ready=lambda k: self.cache is not None and self.cache.get(k) is not None,
                              parent=self)
@@ -829,17 +836,27 @@ class MainWindow(QMainWindow):
             action.setChecked(value in (True, "true"))
 
     def shutdown(self, timeout_ms: int = 10000) -> bool:
-        """Cancel every job and wait for the pool (called on close). True when every thread ended."""
+        """Cancel every job and wait up to ``timeout_ms`` (-1: no limit) for the pool. True when every thread ended."""
         self.player.pause()
         self.morph_timer.stop()
         for timer in self.extract_timers.values():
             timer.stop()
-        for slot in [self.fit_slot, self.frames_slot, self.speed_slot, self.export_slot,
-                     *self.extract_slots.values()]:
+        self._end_cancelled_export()
+        for slot in self._slots():
             slot.cancel()
         return self.pool.waitForDone(timeout_ms)
 
+    def _slots(self) -> list[JobSlot]:
+        return [self.fit_slot, self.frames_slot, self.speed_slot, self.export_slot, *self.extract_slots.values()]
+
+    def running_jobs(self) -> list[str]:
+        """Names of the jobs whose threads still run (cancelled ones included)."""
+        return [slot.name for slot in self._slots() if slot.running]
+
     def closeEvent(self, event):  # noqa: D102
+        if self.close_timer.isActive():           # already closing, waiting for jobs to end
+            event.ignore()
+            return
         if not self._closing and not self.maybe_save():
             event.ignore()
             return
@@ -847,8 +864,26 @@ class MainWindow(QMainWindow):
         self.qsettings.setValue("window/geometry", self.saveGeometry())
         self.qsettings.setValue("window/state", self.saveState())
         self.qsettings.sync()
-        self.shutdown()
+        if not self.shutdown(self.close_wait_ms):
+            # Jobs are cooperative and stop at their next check; one still running is waited for here,
+            # without holding the GUI thread, and the window closes when it has ended.
+            event.ignore()
+            for widget in (self.menuBar(), self.centralWidget(), *self.findChildren(QDockWidget)):
+                widget.setEnabled(False)
+            for action in self.findChildren(QAction):
+                action.setEnabled(False)
+            names = ", ".join(self.running_jobs()) or "background jobs"
+            text = f"Closing: waiting for {names} to finish…"
+            self._status(text)
+            self.statusBar().showMessage(text)
+            self.close_timer.start()
+            return
         event.accept()
+
+    def _close_when_done(self):
+        if self.pool.waitForDone(0):
+            self.close_timer.stop()
+            self.close()
 
 
 def run_gui(images=(), project=None) -> int:
@@ -875,4 +910,6 @@ def run_gui(images=(), project=None) -> int:
     if images:
         window.add_images(images)
     window.show()
-    return app.exec()
+    code = app.exec()
+    window.shutdown(-1)          # should the loop end another way: no job thread runs into interpreter shutdown
+    return code

@@ -146,6 +146,11 @@ class JobSlot:
         """
         return self.worker is not None
 
+    @property
+    def running(self) -> bool:
+        """True while a thread still runs a job of this slot (cancelled ones included)."""
+        return any(not w.done.is_set() for w in list(self._live))
+
     def start(self, fn: Callable[[JobContext], object], *, on_result=None, on_error=None, on_progress=None,
               on_partial=None, on_aborted=None, on_finished=None) -> Worker:
         """Cancel the current job and start ``fn``; callbacks run on the GUI thread, only while current.

@@ -390,3 +390,32 @@ def test_editing_a_time_keeps_the_others_when_a_keyframe_failed(qtbot, make_wind
     assert bottle.entry.time == pytest.approx(new)
     assert heart.entry.time == pytest.approx(before["heart"])
     assert before["rabbit"] < turtle.entry.time < before["bottle"]   # in order, should it be extracted again
+
+
+def test_closing_waits_briefly_then_closes_when_the_jobs_have_ended(qtbot, make_window):
+    """Closing never holds the GUI thread long, and the window only goes once no job thread runs."""
+    import threading
+    import time
+
+    from app.gui.main_window import MainWindow
+
+    assert MainWindow.CLOSE_WAIT_MS <= 2000
+    w = make_window()
+    w.show()
+    qtbot.waitExposed(w)
+    w.close_wait_ms = 300
+    release = threading.Event()
+    worker = w.speed_slot.start(lambda ctx: release.wait(30))     # slow to notice the cancel
+    try:
+        qtbot.waitUntil(lambda: w.pool.activeThreadCount() == 1, timeout=5000)
+        start = time.monotonic()
+        w.close()
+        held = time.monotonic() - start
+        assert held < 2.0
+        assert w.isVisible()                                          # not gone while a job thread runs
+        message = w.statusBar().currentMessage()
+        assert "speed" in message and "finish" in message
+    finally:
+        release.set()
+    qtbot.waitUntil(lambda: not w.isVisible(), timeout=5000)         # closes by itself once the job ended
+    assert worker.done.is_set() and w.pool.activeThreadCount() == 0
