@@ -102,6 +102,7 @@ class SettingsPanel(QWidget):
         self.elastic.setChecked(s.elastic)
         self.loop.setChecked(s.loop)
         self.max_rotation.setValue(int(round(s.max_rotation)))
+        self.max_rotation.setEnabled(s.pose == "keep")        # normalised frames use the best alignment
         for combo, value in ((self.pose, s.pose), (self.directions, s.directions), (self.timing, s.timing)):
             combo.setCurrentIndex(max(0, combo.findData(value)))
         del blockers

@@ -96,6 +96,9 @@ def test_settings_panel_binds_both_ways(qtbot):
     assert doc.settings.max_rotation == 180.0
     doc.set_settings(max_rotation=30.0)
     assert panel.max_rotation.value() == 30
+    assert not panel.max_rotation.isEnabled()        # the pose was set to "normalize" above
+    doc.set_settings(pose="keep")
+    assert panel.max_rotation.isEnabled()
 
 
 def test_keyframe_panel_shows_keyframes_and_edits_extraction(qtbot, tmp_path):
