@@ -3,7 +3,8 @@ import pytest
 
 from shapes_core.errors import ConvergenceError
 from shapes_core.shape_space.closed import (
-    closure_error, closure_normals, closure_residual, project_tangent, project_to_closed,
+    TangentFrame, closure_error, closure_normals, closure_residual, normal_basis, project_tangent,
+    project_to_closed,
 )
 from shapes_core.shape_space.srv import inner, norm, resample_closed, srv_from_curve
 from tests.shape_space.curves import blob, star
@@ -65,3 +66,21 @@ def test_zero_or_nan_curve_raises_instead_of_returning_nan():
     q[3, 0] = np.nan
     with pytest.raises(ConvergenceError, match="zero or not finite"):
         project_to_closed(q)
+
+
+def test_tangent_frame_reused_for_several_vectors_matches_the_normal_space_solve():
+    rng = np.random.default_rng(3)
+    p = project_to_closed(srv_from_curve(resample_closed(blob(4), 60)) + 0.05 * rng.normal(size=(3, 60, 2)))
+    frame = TangentFrame(p)
+    nu = normal_basis(p)                                            # (3, 3, N, 2): q, n_1, n_2
+    gram = inner(nu[:, :, None], nu[:, None, :])
+    for _ in range(2):                                              # one frame, two vectors
+        v = rng.normal(size=p.shape)
+        c = np.linalg.solve(gram, inner(nu, v[:, None])[..., None])[..., 0]
+        expected = v - np.einsum("bj,bjki->bki", c, nu)
+        np.testing.assert_allclose(frame.project(v), expected, atol=1e-13)
+    # batch axes broadcast both ways: one point, many vectors; many points, one vector
+    v = rng.normal(size=(5, 1) + p.shape[-2:])
+    np.testing.assert_allclose(TangentFrame(p[0]).project(v), project_tangent(np.broadcast_to(p[0], v.shape), v),
+                               atol=1e-13)
+    assert frame.project(v[0, 0]).shape == p.shape

@@ -111,6 +111,15 @@ def test_warm_start_converges_faster_to_the_same_path(pair, result):
     np.testing.assert_allclose(warm.path, cold.path, atol=1e-8)
 
 
+def test_warm_start_with_unchanged_ends_is_one_gradient_check(pair):
+    q0, q1 = pair
+    first = path_straightening(q0, q1, optimize_rotation=True)
+    again = path_straightening(q0, q1, optimize_rotation=True, init_path=first.path)
+    assert again.iterations == 0 and again.converged
+    np.testing.assert_allclose(again.path, first.path, atol=1e-14)
+    np.testing.assert_allclose(again.theta, first.theta, atol=1e-14)
+
+
 def test_evaluate_path_interpolates_nodes_and_ends(result):
     k = result.path.shape[0] - 1
     pts = evaluate_path(result.path, np.arange(k + 1) / k)
