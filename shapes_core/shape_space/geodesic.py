@@ -203,9 +203,10 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
     n_path : int
         Number of path segments K (ignored when ``init_path`` is given: its K is used).
     init_path : ndarray of shape (*B, K + 1, N, 2), optional
-        Warm start, e.g. the converged path of a nearby pair (previous animation frame). Its ends are moved to
-        the new end points and its interior shifted by the linear blend of the end changes before iterating.
-        Without it, the great circle of the L2 sphere, projected onto C.
+        Warm start, e.g. the converged path of a nearby pair (previous animation frame): the start is the
+        great circle between the new end points plus the old path's deviation from its own great circle,
+        projected onto C (kept as it is when the end points did not move). Without it, the great circle of
+        the L2 sphere, projected onto C.
     optimize_rotation : bool
         Optimise the rotation ``theta`` of the end point ``R(theta) q1`` jointly with the path.
     theta : ndarray of shape B, optional
