@@ -16,7 +16,7 @@ from .errors import Cancelled, ContourError, ExportError, TooFewPointsError
 from .export import export
 from .morph import Keyframe, Morph
 from .project import Project
-from .render import RenderStyle, fit_outlines_to_size
+from .render import RenderStyle
 
 
 def _noop(*_args):
@@ -60,13 +60,12 @@ def output_size(morph: Morph, size=None) -> tuple[int, int]:
 def to_output_pixels(morph: Morph, outlines, size) -> np.ndarray:
     """Map morph outlines into a frame of ``size``.
 
-    With pose "keep" the morph's coordinates are the first keyframe image's pixels: they are scaled
-    uniformly (and centred) into ``size``, so at the image's own size they are unchanged. With pose
-    "normalize" the shapes are fitted into the frame with one transform for all frames.
+    The morph's coordinates are the pixels of a frame of ``morph.frame_size`` (the first keyframe image's
+    size), with the keyframes in place (pose "keep") or centred at one size (pose "normalize"). They are
+    scaled uniformly and centred into ``size``, so at the morph's own frame size they are unchanged and an
+    export shows what the GUI's canvas shows.
     """
     outlines = np.asarray(outlines, dtype=float)
-    if morph.settings.pose == "normalize":
-        return fit_outlines_to_size(outlines, size)
     w0, h0 = morph.frame_size
     w, h = size
     scale = min(w / w0, h / h0)

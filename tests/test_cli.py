@@ -207,3 +207,18 @@ def test_gui_without_a_display_says_how_to_run_headless(monkeypatch, capsys):
     code, _, err = run(capsys, "gui")
     assert code == 1
     assert len(err.strip().splitlines()) == 1 and "no display" in err and "batch" in err
+
+
+def test_normalized_pose_centres_every_exported_frame(tmp_path, capsys):
+    from shapes_core.shape_space.srv import area_centroid
+
+    out = tmp_path / "n.npz"
+    code, _, err = run(capsys, "batch", *SAMPLES, "-o", str(out), "--frames", "7", "--pose", "normalize",
+                       "--samples", "64", "--quiet", "--size", "300x200")
+    assert code == 0, err
+    with np.load(out) as data:
+        frames = data["outlines"]
+    np.testing.assert_allclose(area_centroid(frames), np.tile([150.0, 100.0], (7, 1)), atol=1e-6)
+    lengths = np.sum(np.linalg.norm(np.roll(frames, -1, axis=1) - frames, axis=-1), axis=1)
+    np.testing.assert_allclose(lengths, lengths[0], rtol=1e-9)       # one size for every frame
+    assert frames.min() > 0 and frames[..., 0].max() < 300 and frames[..., 1].max() < 200
