@@ -279,10 +279,12 @@ def cmd_batch(args) -> int:
 
 def _check_output_early(path, out):
     """Reject a bad output format or colour before any work is done."""
-    from shapes_core.export import format_for_path
+    from shapes_core.export import GIF_MAX_FPS, format_for_path
     from shapes_core.render import RenderStyle
 
-    format_for_path(path)
+    if format_for_path(path) == "gif" and out.fps > GIF_MAX_FPS:
+        raise UsageError(f"GIF cannot play at {out.fps:g} fps (at most {GIF_MAX_FPS:g}); use a lower --fps, "
+                         "or MP4")
     RenderStyle(fill=out.fill, outline=out.outline, background=out.background)
 
 

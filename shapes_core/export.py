@@ -22,6 +22,7 @@ exactly, and the JSON/NPZ coordinates are those of :mod:`shapes_core.contours`.
 from __future__ import annotations
 
 import contextlib
+import os
 import dataclasses
 import json
 import xml.etree.ElementTree as ET
@@ -520,12 +521,36 @@ def write_gif(
 
 
 # ---------------------------------------------------------------------------------------------- MP4
+@contextlib.contextmanager
+def _quiet_native_stderr():
+    """Silence what native code (FFmpeg, OpenCV) writes to file descriptor 2 inside the block.
+
+    Probing for an H.264 encoder makes OpenCV's FFmpeg print several lines of errors when none exists,
+    which is the normal case for the PyPI wheel; the outcome is reported by ``isOpened()`` instead.
+    Falls back to doing nothing where fd 2 cannot be duplicated.
+    """
+    try:
+        saved = os.dup(2)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+    except OSError:
+        yield
+        return
+    try:
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
 def _open_video(tmp: Path, fps: float, size: tuple[int, int]) -> tuple[cv2.VideoWriter, str]:
     """Open a VideoWriter, H.264 ('avc1') when OpenCV's FFmpeg can encode it, else MPEG-4 ('mp4v')."""
     for codec in ("avc1", "mp4v"):
         if codec in _mp4_codec_failed:
             continue
-        writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*codec), fps, size)
+        with _quiet_native_stderr():        # FFmpeg prints its failed H.264 probes straight to fd 2
+            writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*codec), fps, size)
         if writer.isOpened():
             if codec == "mp4v":
                 _mp4_codec_failed.add("avc1")  # the path works, so it was the codec: do not probe it again

@@ -123,6 +123,7 @@ def test_loop_option_makes_a_periodic_animation(tmp_path, capsys):
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--size", "big"], 2, "WIDTHxHEIGHT"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--frames", "0"], 2, "positive integer"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "-3"], 2, "positive number"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "100"], 2, "at most 50"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--samples", "5"], 2, "n_samples"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--max-rotation", "200"], 2, "max_rotation"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--times", "0,1,2"], 2, "3 values for 2 keyframes"),
@@ -222,3 +223,14 @@ def test_normalized_pose_centres_every_exported_frame(tmp_path, capsys):
     lengths = np.sum(np.linalg.norm(np.roll(frames, -1, axis=1) - frames, axis=-1), axis=1)
     np.testing.assert_allclose(lengths, lengths[0], rtol=1e-9)       # one size for every frame
     assert frames.min() > 0 and frames[..., 0].max() < 300 and frames[..., 1].max() < 200
+
+
+def test_mp4_export_does_not_spill_codec_probe_noise(tmp_path, capfd):
+    """OpenCV's FFmpeg prints its failed H.264 probe to the process's stderr; the user sees none of it."""
+    import shapes_core.export as export
+
+    export._mp4_codec_failed.clear()                 # probe again, as a fresh process would
+    assert main(["batch", *SAMPLES[:2], "-o", str(tmp_path / "m.mp4"), "--frames", "4", "--samples", "40",
+                 "--no-elastic", "--quiet"]) == 0
+    out, err = capfd.readouterr()
+    assert err == "" and out == ""
