@@ -47,6 +47,7 @@ def _number(kind, accept, expected):
 _positive_int = _number(int, lambda v: v >= 1, "a positive integer")
 _positive_float = _number(float, lambda v: 0 < v < float("inf"), "a positive number")
 _fraction = _number(float, lambda v: 0 <= v <= 1, "a number between 0 and 1")
+_count = _number(int, lambda v: v >= 0, "a whole number >= 0")
 
 
 def _size(text):
@@ -74,7 +75,7 @@ def _add_extraction_options(p):
                    help="manual threshold in 0..1 (default: Otsu)")
     g.add_argument("--invert", action="store_true", default=None,
                    help="the object is lighter than the background (default: decided automatically)")
-    g.add_argument("--smoothing", type=float, default=1.0, metavar="PX", help="boundary smoothing in pixels (default 1)")
+    g.add_argument("--smoothing", type=float, default=None, metavar="PX", help="boundary smoothing in pixels (default 1)")
 
 
 def _add_morph_options(p):
@@ -105,7 +106,7 @@ def _add_output_options(p):
     g.add_argument("--fill", default=None, metavar="COLOUR", help="fill colour, e.g. '#1f4e9c'")
     g.add_argument("--outline", default=None, metavar="COLOUR", help="outline colour (default: none)")
     g.add_argument("--background", default=None, metavar="COLOUR", help="background colour, or 'none' for transparent")
-    g.add_argument("--gif-loop", type=int, default=None, metavar="N", help="GIF loop count (0 = forever, the default)")
+    g.add_argument("--gif-loop", type=_count, default=None, metavar="N", help="GIF loop count (0 = forever, the default)")
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
 
 
@@ -203,10 +204,10 @@ class ProgressBar:
 def cmd_contour(args) -> int:
     from shapes_core.contours import extract_contour, load_image, save_contour
 
-    xy, info = extract_contour(args.image, threshold=args.threshold, invert=args.invert,
-                               smoothing=args.smoothing, return_info=True)
-    image = load_image(args.image) if args.output.suffix.lower() == ".png" else None
-    save_contour(xy, args.output, image=image)
+    image = load_image(args.image)
+    xy, info = extract_contour(image, threshold=args.threshold, invert=args.invert,
+                               smoothing=1.0 if args.smoothing is None else args.smoothing, return_info=True)
+    save_contour(xy, args.output, image=image if args.output.suffix.lower() == ".png" else None)
     for warning in info.warnings:
         print(f"warning: {warning}", file=sys.stderr)
     print(f"{args.output}: outline with {len(xy)} points")
@@ -235,9 +236,7 @@ def cmd_batch(args) -> int:
     else:
         images = sample_keyframe_paths() if args.use_samples else list(args.images)
         project = Project([KeyframeEntry(Path(p)) for p in images])
-    ex_overrides = {k: v for k, v in (("threshold", args.threshold), ("invert", args.invert)) if v is not None}
-    if args.smoothing != 1.0:
-        ex_overrides["smoothing"] = args.smoothing
+    ex_overrides = {k: getattr(args, k) for k in ("threshold", "invert", "smoothing") if getattr(args, k) is not None}
     if ex_overrides:
         for k in project.keyframes:
             k.extraction = ExtractionOptions(**{**k.extraction.__dict__, **ex_overrides})
@@ -262,8 +261,6 @@ def cmd_batch(args) -> int:
             setattr(out, name, value)
     if args.background is not None:
         out.background = None if args.background.lower() in ("none", "transparent") else args.background
-    if out.gif_loop < 0:
-        raise UsageError(f"--gif-loop must be >= 0, got {out.gif_loop}")
 
     _check_output_early(args.output, out)
     bar = ProgressBar(quiet=args.quiet)

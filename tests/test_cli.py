@@ -124,6 +124,7 @@ def test_loop_option_makes_a_periodic_animation(tmp_path, capsys):
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--frames", "0"], 2, "positive integer"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "-3"], 2, "positive number"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "100"], 2, "at most 50"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--gif-loop", "-1"], 2, "whole number"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--samples", "5"], 2, "n_samples"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--max-rotation", "200"], 2, "max_rotation"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--times", "0,1,2"], 2, "3 values for 2 keyframes"),
@@ -234,3 +235,20 @@ def test_mp4_export_does_not_spill_codec_probe_noise(tmp_path, capfd):
                  "--no-elastic", "--quiet"]) == 0
     out, err = capfd.readouterr()
     assert err == "" and out == ""
+
+
+def test_command_line_extraction_options_override_the_project_even_at_their_defaults(tmp_path, monkeypatch):
+    import shapes_core.pipeline as pipeline
+    from shapes_core.project import ExtractionOptions
+
+    project = Project([KeyframeEntry(p, extraction=ExtractionOptions(smoothing=3.0))
+                       for p in sample_keyframe_paths()[:2]])
+    save_project(project, tmp_path / "p.json")
+    seen = []
+    monkeypatch.setattr(pipeline, "render_project",
+                        lambda proj, out, **kw: seen.append([k.extraction for k in proj.keyframes]) or out)
+    assert main(["batch", "--project", str(tmp_path / "p.json"), "-o", str(tmp_path / "x.gif"), "--quiet"]) == 0
+    assert main(["batch", "--project", str(tmp_path / "p.json"), "-o", str(tmp_path / "x.gif"), "--quiet",
+                 "--smoothing", "1.0"]) == 0
+    assert [e.smoothing for e in seen[0]] == [3.0, 3.0]
+    assert [e.smoothing for e in seen[1]] == [1.0, 1.0]
