@@ -1,8 +1,7 @@
 """Images to files: the end-to-end pipeline shared by ``shapemorph batch`` and the GUI's project export.
 
-``keyframes_from_project`` extracts each keyframe's outline; ``frames_for_output`` evaluates a morph at the
-output's frame times and maps the outlines into output pixels; ``render_project`` does everything and
-writes the file. Long steps take ``progress(fraction)`` / ``should_stop()`` and raise ``Cancelled``.
+``keyframes_from_project`` extracts each keyframe's outline; ``to_output_pixels`` maps a morph's outlines
+into a frame of the output size; ``render_project`` does everything and writes the file. Long steps take ``progress(fraction)`` / ``should_stop()`` and raise ``Cancelled``.
 """
 
 from __future__ import annotations
@@ -12,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .contours import extract_contour, load_image
-from .errors import Cancelled, ContourError, ExportError, TooFewPointsError
+from .errors import Cancelled, ContourError, ExportError
 from .export import export
 from .morph import Keyframe, Morph
 from .project import Project
@@ -30,12 +29,8 @@ def keyframes_from_project(project: Project, progress=None, should_stop=None) ->
     ------
     ContourError
         Naming the keyframe (number and file) whose image could not be used.
-    TooFewPointsError
-        With fewer than two keyframes.
     """
     progress = progress or _noop
-    if len(project.keyframes) < 2:
-        raise TooFewPointsError(f"a morph needs at least 2 keyframes, got {len(project.keyframes)}")
     keyframes = []
     for i, entry in enumerate(project.keyframes):
         if should_stop is not None and should_stop():
@@ -93,7 +88,7 @@ def render_project(project: Project, out, stage=None, progress=None, should_stop
     stage("rendering and writing")
     out = Path(out)
     try:
-        (out.parent if out.suffix else out.parent).mkdir(parents=True, exist_ok=True)
+        out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ExportError(f"cannot create the folder {out.parent}: {exc.strerror or exc}") from None
     style = RenderStyle(fill=opts.fill, outline=opts.outline, background=opts.background)
