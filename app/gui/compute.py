@@ -62,16 +62,20 @@ def image_to_rgba8(img: np.ndarray) -> np.ndarray:
 
 def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None = None,
                      should_stop: StopFn = None) -> Extraction:
-    """Read a keyframe image (unless ``image`` is given) and extract its outline.
+    """Read a keyframe image and extract its outline, exactly as ``shapemorph batch`` does.
+
+    The outline is traced on the image as :func:`shapes_core.contours.load_image` reads it (full bit
+    depth), so a project renders to the same frames in the GUI and in batch mode; the 8-bit RGBA copy is
+    for display only.
 
     Parameters
     ----------
     path : path-like
-        The image file.
+        The image file (read again on every extraction: the GUI keeps only the display copy).
     options : ExtractionOptions
         Threshold (None = automatic), invert (None = automatic), smoothing.
     image : ndarray, optional
-        The RGBA uint8 image already read (re-extraction with new options skips reading the file).
+        The RGBA uint8 display copy already made (re-extraction with new options reuses it).
     should_stop : callable, optional
         Polled between reading and tracing.
 
@@ -86,10 +90,11 @@ def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None 
     """
     from shapes_core.contours import extract_contour, load_image
 
+    source = load_image(Path(path))
     if image is None:
-        image = image_to_rgba8(load_image(Path(path)))
+        image = image_to_rgba8(source)
     _stop(should_stop)
-    xy, info = extract_contour(image, threshold=options.threshold, invert=options.invert,
+    xy, info = extract_contour(source, threshold=options.threshold, invert=options.invert,
                                smoothing=options.smoothing, return_info=True)
     return Extraction(np.asarray(xy, float), info, image)
 

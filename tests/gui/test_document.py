@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from app.gui.document import Document
@@ -111,3 +112,22 @@ def test_set_time_fills_by_keyframe_and_keeps_a_left_out_one_in_order():
     a, b, c, d = doc.add_images(["a.png", "b.png", "c.png", "d.png"])
     doc.set_time(d.uid, 5.0, fill_times={a.uid: 0.0, c.uid: 2.0, d.uid: 3.0})   # b has no morph time
     assert [k.entry.time for k in doc.keyframes] == [0.0, 1.0, 2.0, 5.0]
+
+
+def test_gui_extraction_equals_batch_extraction_on_a_16_bit_image(tmp_path):
+    """The GUI traces the file at full bit depth, as the batch pipeline does (not its 8-bit display copy)."""
+    from PIL import Image
+
+    from app.gui.compute import extract_keyframe
+    from shapes_core.contours import extract_contour, load_image
+    from shapes_core.project import ExtractionOptions
+
+    yy, xx = np.mgrid[0:120, 0:160]
+    grey = np.where((xx - 80) ** 2 / 50 ** 2 + (yy - 60) ** 2 / 30 ** 2 < 1, 9000, 52000)
+    grey = grey + (xx * 7 % 13)                   # 16-bit detail an 8-bit copy would round away
+    path = tmp_path / "deep.png"
+    Image.fromarray(grey.astype(np.uint16)).save(path)
+    gui = extract_keyframe(path, ExtractionOptions())
+    batch = extract_contour(load_image(path))
+    np.testing.assert_array_equal(gui.outline, batch)
+    assert gui.image.dtype == np.uint8 and gui.image.shape == (120, 160, 4)
