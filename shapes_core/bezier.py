@@ -163,6 +163,10 @@ class PiecewiseBezier:
         (exact up to rounding in R^m). At a knot the segment that starts there is used; for the exact
         one-sided knot velocities see :meth:`knot_velocity`.
         """
+        return self._point_and_velocity(ts, step)[1]
+
+    def _point_and_velocity(self, ts, step):
+        """``beta(t)`` and the central-difference velocity of :meth:`velocity`, from one evaluation."""
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self._local(ts)
         h = self.times[idx + 1] - self.times[idx]
@@ -170,14 +174,11 @@ class PiecewiseBezier:
         base, fwd, bwd = np.split(pts, 3)
         m = self.manifold
         diff = m.log(base, fwd) - m.log(base, bwd)
-        return m._scale(1.0 / (2 * step * h), diff)
+        return base, m._scale(1.0 / (2 * step * h), diff)
 
     def speed(self, ts, step=1e-5):
         """Speed ``|beta'(t)|`` at the times ``ts`` (see :meth:`velocity`)."""
-        ts = np.atleast_1d(np.asarray(ts, dtype=float))
-        idx, _ = self._local(ts)
-        pts = self.evaluate(ts)
-        return self.manifold.norm(pts, self.velocity(ts, step))
+        return self.manifold.norm(*self._point_and_velocity(ts, step))
 
     def knot_velocity(self, knot, side):
         """Exact one-sided velocity at knot ``knot`` (0-based index into ``times``), in real time.
@@ -457,7 +458,6 @@ def _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off):
         u = _solve_cyclic_tridiagonal(diag, 1.0 / off_h, flat, periodic).reshape((n_k,) + shape)
         return m.project_tangent(base, u)
     d = basis.shape[-1]
-    k = len(shape)
     cols = np.moveaxis(basis, -1, 1)                                  # (n_k, d, *point_shape)
     b_here = cols[:n_off, :, None]                                     # (n_off, d, 1, *point_shape)
     b_next = np.roll(cols, -1, axis=0)[:n_off, None, :]                # (n_off, 1, d, *point_shape)
