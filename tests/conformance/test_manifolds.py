@@ -154,7 +154,6 @@ def test_so3_tangent_convention_and_known_rotation():
 
 
 def test_so3_rotation_by_pi_is_deterministic_and_consistent():
-    r = SO3()
     for axis in (np.array([0, 0, 1.0]), np.array([1, -2, 2.0]) / 3, np.array([0, -1.0, 0])):
         rot = rotation_vector_to_matrix(np.pi * axis)
         w = matrix_to_rotation_vector(rot)

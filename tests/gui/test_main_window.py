@@ -1,12 +1,11 @@
 """End to end: the main window with the sample keyframes and the real morph engine (small and fast settings)."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
-from PySide6.QtGui import QColor, QDropEvent
+from PySide6.QtGui import QDropEvent
 
 from app.cli import sample_keyframe_paths
 from app.gui.export_dialog import ExportDialog
