@@ -69,8 +69,26 @@ def _times(text):
     return values
 
 
-def _add_extraction_options(p):
+def _keyframe_numbers(text):
+    """``--mirror`` values: 1-based keyframe numbers, one or a comma list (``2`` or ``2,4``)."""
+    parts = [t.strip() for t in text.split(",")]
+    try:
+        numbers = [int(t) for t in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected keyframe numbers like 2 or 2,4 (counted from 1), got "
+                                         f"{text!r}") from None
+    if any(n < 1 for n in numbers):
+        raise argparse.ArgumentTypeError(f"keyframes are numbered from 1, got {text!r}")
+    return numbers
+
+
+def _add_extraction_options(p, keyframes=False):
     g = p.add_argument_group("contour extraction")
+    if keyframes:
+        g.add_argument("--mirror", action="append", type=_keyframe_numbers, default=None, metavar="K[,K...]",
+                       help="flip keyframe K (numbered from 1) left-right before extraction: for a keyframe "
+                            "that faces the other way; repeatable, or a comma list like 2,4; adds to a "
+                            "--project's mirrored keyframes")
     g.add_argument("--threshold", type=_fraction, default=None, metavar="T",
                    help="manual threshold in 0..1 (default: Otsu)")
     g.add_argument("--invert", action="store_true", default=None,
@@ -82,6 +100,8 @@ def _add_morph_options(p):
     g = p.add_argument_group("morph")
     g.add_argument("--samples", dest="n_samples", type=_positive_int, default=None, metavar="N",
                    help="points per outline (32..2000, default 200)")
+    g.add_argument("--no-detail", dest="detail", action="store_false", default=None,
+                   help="frames of exactly --samples points (default: every keyframe's outline at full detail)")
     g.add_argument("--no-elastic", dest="elastic", action="store_false", default=None,
                    help="align by rotation and start point only (no elastic reparametrisation)")
     g.add_argument("--pose", choices=("keep", "normalize"), default=None,
@@ -136,7 +156,7 @@ def build_parser() -> argparse.ArgumentParser:
     batch.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_morph_options(batch)
     _add_output_options(batch)
-    _add_extraction_options(batch)
+    _add_extraction_options(batch, keyframes=True)
 
     contour = sub.add_parser("contour", help="show what the outline extraction sees",
                              description="Extract the outline of IMAGE and write it to OUT: .svg or .json "
@@ -225,7 +245,7 @@ def cmd_figures(args) -> int:
 
 
 def cmd_batch(args) -> int:
-    from shapes_core.pipeline import render_project
+    from shapes_core import pipeline
     from shapes_core.project import ExtractionOptions, KeyframeEntry, Project, load_project
 
     sources = [bool(args.images), args.project is not None, args.use_samples]
@@ -240,9 +260,19 @@ def cmd_batch(args) -> int:
     if ex_overrides:
         for k in project.keyframes:
             k.extraction = ExtractionOptions(**{**k.extraction.__dict__, **ex_overrides})
+    if args.mirror:
+        count = len(project.keyframes)
+        numbers = sorted({n for group in args.mirror for n in group})
+        outside = [n for n in numbers if n > count]
+        if outside:
+            raise UsageError(f"--mirror {outside[0]}: there is no keyframe {outside[0]}, the {count} keyframes "
+                             f"are numbered 1..{count}")
+        for n in numbers:
+            k = project.keyframes[n - 1]
+            k.extraction = ExtractionOptions(**{**k.extraction.__dict__, "mirror": True})
 
     settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop",
-                                                    "max_rotation")
+                                                    "max_rotation", "detail")
                 if getattr(args, k) is not None}
     if args.times is not None:
         if len(args.times) != len(project.keyframes):
@@ -264,11 +294,24 @@ def cmd_batch(args) -> int:
 
     _check_output_early(args.output, out)
     bar = ProgressBar(quiet=args.quiet)
+    report = pipeline.RenderReport()
+
+    def warn(message):             # a mirror hint, right after extraction: on its own line, also with --quiet
+        bar.done()
+        print(f"warning: {message}", file=sys.stderr)
+
     started = time.perf_counter()
     try:
-        result = render_project(project, args.output, stage=bar.stage, progress=bar)
+        result = pipeline.render_project(project, args.output, stage=bar.stage, progress=bar, report=report,
+                                         warn=warn)
     finally:
         bar.done()
+    if report.crossing is not None:
+        # the tangle report: a defect (frames crossing themselves) is a warning, shown also with --quiet
+        if report.crossing.any():
+            print(f"warning: {report.crossing_summary}", file=sys.stderr)
+        elif not args.quiet:
+            print(report.crossing_summary, file=sys.stderr)
     if not args.quiet:
         print(f"wrote {result} ({out.frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     return EXIT_OK

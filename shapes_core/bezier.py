@@ -309,7 +309,7 @@ def bisector_directions(manifold, base, log_prev, log_next):
 
 
 def fit_c1(manifold: Manifold, points, times=None, directions="bisector", periodic=False,
-           period_shift=None) -> PiecewiseBezier:
+           period_shift=None, velocity_scale=None) -> PiecewiseBezier:
     """C1 piecewise-Bézier interpolation of data points on a manifold (seed paper, section II, corrected).
 
     Parameters
@@ -330,6 +330,14 @@ def fit_c1(manifold: Manifold, points, times=None, directions="bisector", period
     periodic : bool
         Closed loop: every segment is cubic, including the one from ``p_n`` back to ``p_0``; the system is
         cyclic tridiagonal and the curve is C1 across the wrap.
+    period_shift : ndarray of shape point_shape, optional
+        Quasi-periodic loop in R^m: the path returns to ``points[0] + period_shift``.
+    velocity_scale : array_like of shape (n + 1,) (or (n,) for ``periodic``), optional
+        Factor in ``[0, 1]`` applied to each data point's optimal velocity after the solve (the values at the
+        two end points of an open curve, which have no velocity, are ignored). 1 is the fit above; 0 puts the
+        point's control points on it (zero velocity: the curve stops there, still C1), and with 0 at both ends
+        of a segment that segment is the geodesic between its data points. Used to take the tension out of a
+        fit that overshoots (``shapes_core.morph`` does, where the fit would tangle a shape).
 
     Returns
     -------
@@ -409,6 +417,15 @@ def fit_c1(manifold: Manifold, points, times=None, directions="bisector", period
     else:
         alphas, v = None, None
         u = _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off)
+
+    if velocity_scale is not None:
+        scale = np.asarray(velocity_scale, dtype=float)
+        if scale.shape != (n_pts,) or not np.all((scale >= 0.0) & (scale <= 1.0)):
+            raise InvalidInputError(f"velocity_scale must have shape ({n_pts},) with values in [0, 1], "
+                                    f"got {velocity_scale!r}")
+        u = m._scale(scale[knots], u)
+        if alphas is not None:
+            alphas = alphas * scale[knots]
 
     segments = _control_points(m, points, h, knots, u, periodic)
     if shift is not None:                                    # the last segment ends at the lifted first point

@@ -11,19 +11,35 @@ is closed (the first vertex is not repeated at the end) and its shoelace signed 
 
 Pipeline of :func:`extract_contour`
 -----------------------------------
+Everything up to the tracing works at the image's own resolution on unblurred pixels, so the outline keeps
+the gaps the image has: a 1 px slit that opens a cup's handle, or the gap between a tail and a leg, is never
+bridged (a blur before thresholding or tracing would close it and fill what it encloses).
+
 1. Read the image with Pillow (any format Pillow reads: PNG, JPEG, BMP, TIFF, GIF incl. palette mode; 8/16-bit,
    grey, RGB, RGBA; unicode paths; EXIF orientation applied; first frame of animations), refusing images over
-   ``max_pixels`` before decoding them.
+   ``max_pixels`` before decoding them; with ``mirror``, flip it left-right.
 2. Build a *feature* image where the object is high: the alpha channel when it is present and not constant;
    otherwise, by default, the colour distance to the background colour (the median of the border pixels),
    so black-on-white, white-on-black and coloured objects on a plain background all work; with a manual
    ``threshold`` or ``invert``, the grey level (``1 - grey`` for a dark object).
-3. Threshold it (Otsu on a lightly blurred copy by default), label the connected pieces, drop specks (pieces
-   under ``min_area`` pixels or under 0.5 % of the largest), keep the largest piece.
-4. Trace the outer boundary at sub-pixel level with :func:`skimage.measure.find_contours` on the feature image
-   restricted to that piece, Gaussian-blurred by ``smoothing`` pixels and padded with background so that a
-   shape touching the border closes along the edge. The level is the mid-point between the typical background
-   and object values, which is where an antialiased edge lies. Holes are ignored (only counted).
+3. Choose the level that separates object from background: the manual threshold, 0.5 for alpha, or by default
+   the mid-point between the typical (median) background and object values, which is where an antialiased
+   edge lies. Which pixels are typical of which is decided by Otsu's threshold on a lightly blurred copy
+   (robust to the noise of photos), which also tells a light object from a dark one; the blurred copy
+   decides nothing else.
+4. Threshold the unblurred feature at that level, label the 8-connected pieces, drop specks (pieces under
+   ``min_area`` pixels or under 0.5 % of the largest), keep the largest piece and count its holes (4-connected
+   background of 4 pixels or more enclosed by it; holes are ignored, only counted).
+5. Trace the outer boundary of that piece at sub-pixel level with :func:`skimage.measure.find_contours` on the
+   unblurred feature at the same level, seeing only the piece and the pixels next to it (whose antialiased
+   values place the edge between pixels; other pieces and specks are background), with saddles split as the
+   8-connected labelling does, padded with background so that a shape touching the border closes along the
+   edge. The traced outline has exactly the pieces, gaps and holes of the thresholded mask.
+6. Smooth the traced polyline itself (``smoothing`` > 0): resample it evenly by arc length, filter it with a
+   circular Gaussian of ``smoothing`` pixels of arc length, and keep vertices about one pixel apart. This
+   removes the pixel staircase of binary images and the noise of photos and rounds corners at about that
+   scale but, as it averages each point with its neighbours along the curve only, it does not bridge a gap
+   between two parts of the outline, however narrow.
 """
 
 from __future__ import annotations
@@ -56,6 +72,7 @@ SUPPORTED_OUTPUTS = (".svg", ".json", ".png")
 
 _SPECK_FRACTION = 0.005  # pieces smaller than this fraction of the largest are specks
 _PAD = 3  # background pixels added on every side before tracing
+_MIN_SMOOTHED_AREA = 0.1  # smoothing that leaves less than this fraction of the traced area is refused
 _OUTLINE_COLOUR = (255, 0, 128)  # magenta-pink: visible on black, white and most photos
 
 
@@ -66,7 +83,7 @@ class ContourInfo:
     Attributes
     ----------
     threshold : float
-        Level at which the outline was traced, on the ``feature`` scale (0 to 1).
+        Level at which the feature was thresholded and the outline traced, on the ``feature`` scale (0 to 1).
     inverted : bool
         True when the object is lighter than the background (e.g. white on black; for an alpha mask: False).
     feature : str
@@ -77,7 +94,8 @@ class ContourInfo:
     n_specks : int
         Number of those pieces dropped as specks.
     n_holes : int
-        Number of holes of 4 pixels or more in the kept piece (ignored: only the outer boundary is returned).
+        Number of holes of 4 pixels or more in the kept piece, counted on the thresholded (unblurred) mask
+        (ignored: only the outer boundary is returned).
     touches_border : bool
         True when the kept piece reaches the edge of the image (its outline is then closed along the edge).
     image_size : tuple of int
@@ -238,10 +256,15 @@ def extract_contour(
     invert: bool | None = None,
     smoothing: float = 1.0,
     min_area: int = 64,
+    mirror: bool = False,
     max_pixels: int = DEFAULT_MAX_PIXELS,
     return_info: bool = False,
 ):
-    """Outer boundary of the main object of an image, at sub-pixel accuracy.
+    """Outer boundary of the main object of an image, at sub-pixel accuracy, keeping the gaps the image has.
+
+    The object is segmented and traced at the image's own resolution, without blurring (a blur would bridge
+    1-2 px gaps, e.g. a slit that opens a cup's handle or the gap between a tail and a leg); the traced
+    outline is then smoothed along its own length. See the module docstring for the pipeline.
 
     Parameters
     ----------
@@ -250,16 +273,22 @@ def extract_contour(
         see :func:`load_image`.
     threshold : float in (0, 1), optional
         Manual threshold on the grey level, as a fraction of the full range (0.5 is 128 of 255). With an alpha
-        mask, the threshold on alpha. Default: automatic (Otsu).
+        mask, the threshold on alpha. Default: automatic, halfway between the typical background and object
+        values (told apart by Otsu's method).
     invert : bool, optional
         False: the object is darker than the background (black on white); True: the object is lighter (white
         on black). Default: decided from the border, which is taken to be background. Ignored with an alpha
         mask (opaque is the object).
     smoothing : float, default 1.0
-        Standard deviation in pixels of the Gaussian blur applied before tracing (0 for none). Removes the
-        pixel staircase of binary images and noise of photos; rounds corners at about this scale.
+        Standard deviation, in pixels of arc length, of the Gaussian with which the traced outline is smoothed
+        along itself (0 for none: the raw sub-pixel trace). Removes the pixel staircase of binary images and
+        the noise of photos and rounds corners at about this scale, but never closes a gap: the outline is
+        smoothed after tracing, not the image before it.
     min_area : int, default 64
         Smallest object accepted, in pixels; smaller pieces of foreground are dropped as specks.
+    mirror : bool, default False
+        Flip the image left-right before anything else: the result is the outline of the mirrored image, the
+        same curve as the plain outline with ``x -> W - x`` (W the image width), still with positive area.
     max_pixels : int, default 50_000_000
         Largest accepted width x height.
     return_info : bool, default False
@@ -270,7 +299,7 @@ def extract_contour(
     xy : ndarray of shape (M, 2)
         The outline, float64 ``(x, y)`` in image pixel coordinates (x right, y down, pixel centres at
         half-integers), positive shoelace area on ``(x, y)`` as given (clockwise as seen on screen), the first
-        vertex not repeated. Vertices are about one pixel apart.
+        vertex not repeated. Vertices are about one pixel apart (evenly spaced when ``smoothing > 0``).
     info : ContourInfo
         Only with ``return_info=True``.
 
@@ -287,60 +316,33 @@ def extract_contour(
     >>> xy = extract_contour(img, smoothing=0)
     >>> xy.min(axis=0).round(1), xy.max(axis=0).round(1)
     (array([10., 20.]), array([50., 40.]))
+    >>> flipped = extract_contour(img, smoothing=0, mirror=True)   # columns 30..69 once mirrored
+    >>> flipped.min(axis=0).round(1), flipped.max(axis=0).round(1)
+    (array([30., 20.]), array([70., 40.]))
     """
-    threshold, invert, smoothing, min_area = _check_params(threshold, invert, smoothing, min_area)
+    threshold, invert, smoothing, min_area, mirror = _check_params(threshold, invert, smoothing, min_area, mirror)
     img = load_image(path_or_array, max_pixels=max_pixels)
+    if mirror:
+        img = img[:, ::-1]
     h, w = img.shape[:2]
     if np.ptp(img) == 0:
         raise ContourError(f"the image is constant (every pixel has the value {img.flat[0]:.4g}): no object")
-    feature, name, inverted = _feature(img, threshold, invert)
-
-    seg = ndimage.gaussian_filter(feature, 1.0, mode="nearest") if threshold is None else feature
-    if threshold is not None:
-        cut = threshold if name == "alpha" or inverted else 1.0 - threshold
-    elif name == "alpha":
-        cut = 0.5
-    else:
-        cut = _otsu(seg)
-    fg = seg > cut
-    if not fg.any():
-        raise ContourError("no object found: nothing stands out from the background")
-    if fg.all():
-        raise ContourError("no object found: the whole image is foreground (try invert or threshold)")
-
-    labels, n_components = ndimage.label(fg, structure=np.ones((3, 3), bool))
-    # Areas count the pixels over the cut before the denoising blur, which spreads small objects.
-    areas = np.bincount(labels.ravel(), weights=(feature > cut).ravel(), minlength=n_components + 1)[1:]
-    areas = areas.astype(np.int64)
-    largest = int(np.argmax(areas))
-    if areas[largest] < min_area:
-        raise ContourError(
-            f"the object is too small: {areas[largest]} pixels, at least {min_area} needed (min_area)"
-        )
-    speck_limit = max(min_area, _SPECK_FRACTION * areas[largest])
-    n_specks = int(np.sum(areas < speck_limit))
-    n_pieces = n_components - n_specks
-    piece = labels == largest + 1
-
-    filled = ndimage.binary_fill_holes(piece)
-    hole_labels, _ = ndimage.label(filled & ~piece)
-    hole_areas = np.bincount(hole_labels.ravel())[1:]
-    n_holes = int(np.sum(hole_areas >= 4))
-    touches = bool(piece[0].any() or piece[-1].any() or piece[:, 0].any() or piece[:, -1].any())
-
-    # The level at which an antialiased edge lies: halfway between typical background and object values.
-    if threshold is None and name != "alpha":
-        level = 0.5 * (np.median(feature[~fg]) + np.median(feature[filled]))
-    else:
-        level = cut
-    xy = _trace(feature, filled, level, smoothing)
+    feature, name, inverted, rough = _feature(img, threshold, invert)
+    level = _level(feature, name, threshold, inverted, rough)
+    piece = _largest_piece(feature > level, min_area)
+    n_holes = _count_holes(piece.mask)
+    xy = _trace(feature[piece.rows, piece.cols], piece.mask, level, piece.origin)
+    if smoothing > 0:
+        xy = _smooth_closed(xy, smoothing)
 
     notes = []
+    n_pieces = piece.n_components - piece.n_specks
     if n_pieces > 1:
-        notes.append(f"{n_pieces} separate pieces found; kept the largest ({areas[largest]} pixels)")
-    if n_specks:
-        notes.append(f"{n_specks} speck{'s' if n_specks > 1 else ''} under {int(np.ceil(speck_limit))} pixels dropped")
-    if touches:
+        notes.append(f"{n_pieces} separate pieces found; kept the largest ({piece.area} pixels)")
+    if piece.n_specks:
+        s = "s" if piece.n_specks > 1 else ""
+        notes.append(f"{piece.n_specks} speck{s} under {int(np.ceil(piece.speck_limit))} pixels dropped")
+    if piece.touches_border:
         notes.append("the object touches the image border; its outline was closed along the edge")
     if n_holes:
         notes.append(f"{n_holes} hole{'s' if n_holes > 1 else ''} ignored (only the outer boundary is kept)")
@@ -350,17 +352,17 @@ def extract_contour(
         threshold=float(level),
         inverted=inverted,
         feature=name,
-        n_components=int(n_components),
-        n_specks=n_specks,
+        n_components=piece.n_components,
+        n_specks=piece.n_specks,
         n_holes=n_holes,
-        touches_border=touches,
+        touches_border=piece.touches_border,
         image_size=(w, h),
         warnings=notes,
     )
     return xy, info
 
 
-def _check_params(threshold, invert, smoothing, min_area):
+def _check_params(threshold, invert, smoothing, min_area, mirror):
     if threshold is not None:
         if isinstance(threshold, bool) or not isinstance(threshold, (int, float, np.floating, np.integer)):
             raise ContourError(f"threshold must be a number in (0, 1) or None; got {threshold!r}")
@@ -378,7 +380,9 @@ def _check_params(threshold, invert, smoothing, min_area):
         raise ContourError(f"smoothing must be between 0 and 50 pixels; got {smoothing!r}")
     if isinstance(min_area, bool) or not isinstance(min_area, (int, np.integer)) or min_area < 1:
         raise ContourError(f"min_area must be a positive integer (pixels); got {min_area!r}")
-    return threshold, None if invert is None else bool(invert), float(smoothing), int(min_area)
+    if not isinstance(mirror, (bool, np.bool_)):
+        raise ContourError(f"mirror must be True or False; got {mirror!r}")
+    return threshold, None if invert is None else bool(invert), float(smoothing), int(min_area), bool(mirror)
 
 
 def _grey(img: np.ndarray) -> np.ndarray:
@@ -394,27 +398,35 @@ def _border(a: np.ndarray) -> np.ndarray:
     return np.concatenate([a[0], a[-1], a[1:-1, 0], a[1:-1, -1]], axis=0)
 
 
-def _feature(img: np.ndarray, threshold, invert) -> tuple[np.ndarray, str, bool]:
-    """The image in which the object is high, its name, and whether the object is lighter than background."""
+def _feature(img: np.ndarray, threshold, invert) -> tuple[np.ndarray, str, bool, np.ndarray | None]:
+    """The image in which the object is high, its name, whether the object is lighter than the background,
+    and the rough foreground (see :func:`_rough_foreground`) when it was needed to decide that, else None."""
     if img.ndim == 3 and img.shape[2] in (2, 4):
         alpha = img[..., -1]
         if np.ptp(alpha) > 0:
-            return alpha, "alpha", False
+            return alpha, "alpha", False, None
         img = img[..., :-1] if img.shape[2] == 4 else img[..., 0]
     grey = _grey(img)
     if threshold is not None or invert is not None:
         if invert is None:  # manual threshold, polarity from the border
             invert = bool(np.median(_border(grey)) <= threshold)
-        return (grey if invert else 1.0 - grey), "grey", invert
+        return (grey if invert else 1.0 - grey), "grey", invert, None
     colour = img if img.ndim == 3 else img[..., None]
     background = np.median(_border(colour), axis=0)
     dist = np.linalg.norm(colour - background, axis=-1) / np.sqrt(colour.shape[-1])
     if np.ptp(dist) == 0:
         raise ContourError("no object found: the image has a single colour apart from its border")
     feature = dist / dist.max()
-    otsu_fg = ndimage.gaussian_filter(feature, 1.0, mode="nearest") > _otsu(feature)
-    inverted = bool(otsu_fg.any() and grey[otsu_fg].mean() > np.median(_border(grey)))
-    return feature, "colour-distance", inverted
+    rough = _rough_foreground(feature)
+    inverted = bool(rough.any() and grey[rough].mean() > np.median(_border(grey)))
+    return feature, "colour-distance", inverted, rough
+
+
+def _rough_foreground(feature: np.ndarray) -> np.ndarray:
+    """Pixels over Otsu's threshold on a lightly blurred copy of ``feature``: robust to noise, but it bridges
+    narrow gaps, so it only decides which pixels are typical of object and background, never the outline."""
+    blurred = ndimage.gaussian_filter(feature, 1.0, mode="nearest")
+    return blurred > _otsu(blurred)
 
 
 def _otsu(a: np.ndarray) -> float:
@@ -423,26 +435,146 @@ def _otsu(a: np.ndarray) -> float:
     return float(threshold_otsu(a, nbins=1024))
 
 
-def _trace(feature: np.ndarray, region: np.ndarray, level: float, smoothing: float) -> np.ndarray:
-    """Outer boundary of ``region`` traced on ``feature`` at ``level``, in pixel coordinates."""
-    keep = ndimage.binary_dilation(region, iterations=2 + int(np.ceil(2 * smoothing)))
+@dataclass(frozen=True)
+class _Piece:
+    """The kept piece of foreground, in a window of the image around it.
+
+    ``mask`` covers ``image[rows, cols]``: the piece's bounding box grown by one pixel on each side (clipped to
+    the image), so that the window also holds the background pixels next to the piece.
+    """
+
+    mask: np.ndarray
+    rows: slice
+    cols: slice
+    area: int
+    n_components: int
+    n_specks: int
+    speck_limit: float
+    touches_border: bool
+
+    @property
+    def origin(self) -> tuple[int, int]:
+        """``(x, y)`` of the window's top-left corner in the image."""
+        return self.cols.start, self.rows.start
+
+
+def _level(feature: np.ndarray, name: str, threshold: float | None, inverted: bool,
+           rough: np.ndarray | None = None) -> float:
+    """The level that separates object from background on the ``feature`` scale.
+
+    It is both the threshold of the object mask and the level at which the outline is traced, so the traced
+    outline has exactly the pieces, gaps and holes of the mask. A manual ``threshold`` is used as given; an
+    alpha mask is cut at 0.5. Otherwise the level lies halfway between the typical (median) background and
+    object values, which is where an antialiased edge lies; which pixels are typical of which is decided by
+    the ``rough`` foreground (computed when not given), Otsu's threshold on a lightly blurred copy, which is
+    robust to the noise of photos. Only that decision sees the blur: the mask is thresholded unblurred.
+    """
+    if threshold is not None:
+        return threshold if name == "alpha" or inverted else 1.0 - threshold
+    if name == "alpha":
+        return 0.5
+    if rough is None:
+        rough = _rough_foreground(feature)
+    _check_foreground(rough)
+    return float(0.5 * (np.median(feature[~rough]) + np.median(feature[rough])))
+
+
+def _check_foreground(fg: np.ndarray) -> None:
+    if not fg.any():
+        raise ContourError("no object found: nothing stands out from the background")
+    if fg.all():
+        raise ContourError("no object found: the whole image is foreground (try invert or threshold)")
+
+
+def _largest_piece(fg: np.ndarray, min_area: int) -> _Piece:
+    """Label the 8-connected pieces of the mask ``fg``, count the specks and keep the largest piece."""
+    _check_foreground(fg)
+    labels, n_components = ndimage.label(fg, structure=np.ones((3, 3), bool))
+    areas = np.bincount(labels.ravel(), minlength=n_components + 1)[1:]
+    largest = int(np.argmax(areas))
+    area = int(areas[largest])
+    if area < min_area:
+        raise ContourError(f"the object is too small: {area} pixels, at least {min_area} needed (min_area)")
+    speck_limit = max(min_area, _SPECK_FRACTION * area)
+    box_rows, box_cols = ndimage.find_objects(labels, max_label=largest + 1)[largest]
+    h, w = fg.shape
+    rows = slice(max(box_rows.start - 1, 0), min(box_rows.stop + 1, h))
+    cols = slice(max(box_cols.start - 1, 0), min(box_cols.stop + 1, w))
+    return _Piece(
+        mask=labels[rows, cols] == largest + 1,
+        rows=rows,
+        cols=cols,
+        area=area,
+        n_components=int(n_components),
+        n_specks=int(np.sum(areas < speck_limit)),
+        speck_limit=float(speck_limit),
+        touches_border=box_rows.start == 0 or box_rows.stop == h or box_cols.start == 0 or box_cols.stop == w,
+    )
+
+
+def _count_holes(mask: np.ndarray) -> int:
+    """Number of holes of 4 pixels or more in ``mask`` (background 4-connected, as the foreground is 8-)."""
+    filled = ndimage.binary_fill_holes(mask)
+    hole_labels, _ = ndimage.label(filled & ~mask)
+    return int(np.sum(np.bincount(hole_labels.ravel())[1:] >= 4))
+
+
+def _trace(feature: np.ndarray, mask: np.ndarray, level: float, origin: tuple[int, int]) -> np.ndarray:
+    """Outer boundary of ``mask`` traced on ``feature`` at ``level``, unsmoothed, in image pixel coordinates.
+
+    ``feature`` and ``mask`` cover the same window of the image, whose top-left pixel is at ``origin``
+    ``(x, y)``, and ``mask`` is one 8-connected piece of ``feature > level``. The trace sees the feature on the
+    piece and on the pixels next to it (whose antialiased values place the edge between pixels) and
+    background elsewhere, so no other piece or speck can join it; it is padded with background so that a
+    piece touching the image border closes along the edge. Marching squares with the object
+    ``fully_connected`` splits saddles as 8-connected labelling does, so the outline has the gaps of the mask.
+    """
+    near = ndimage.binary_dilation(mask, structure=np.ones((3, 3), bool))
     background = 0.0  # every feature is >= 0 and 0 on pure background
-    f = np.where(keep, feature, background)
-    f = np.pad(f, _PAD, constant_values=background)
-    if smoothing > 0:
-        f = ndimage.gaussian_filter(f, smoothing, mode="nearest")
-    contours = find_contours(f, level)
+    f = np.pad(np.where(near, feature, background), _PAD, constant_values=background)
+    contours = find_contours(f, level, fully_connected="high")
+    if not contours:
+        raise ContourError(f"could not trace the object at level {level:.4g}: the image has no contrast there")
     areas = [_signed_area(c[:, ::-1]) for c in contours]
-    best = int(np.argmax(np.abs(areas)))
-    rc = contours[best]
+    rc = contours[int(np.argmax(np.abs(areas)))]
     if np.allclose(rc[0], rc[-1]):
         rc = rc[:-1]
-    xy = rc[:, ::-1] - _PAD + 0.5
-    keep_pts = np.r_[True, np.any(np.abs(np.diff(xy, axis=0)) > 1e-9, axis=1)]
-    xy = xy[keep_pts]
+    xy = rc[:, ::-1] - _PAD + 0.5 + np.asarray(origin, dtype=float)
+    moved = np.r_[True, np.any(np.abs(np.diff(xy, axis=0)) > 1e-9, axis=1)]
+    xy = xy[moved]
     if _signed_area(xy) < 0:
         xy = xy[::-1]
     return np.ascontiguousarray(xy)
+
+
+def _smooth_closed(xy: np.ndarray, sigma: float) -> np.ndarray:
+    """Smooth a closed polyline along itself by a Gaussian of ``sigma`` pixels of arc length.
+
+    The polyline is resampled evenly by arc length at about half a pixel, filtered with wrap-around (the curve
+    is closed) and every other vertex kept, so the result has evenly spaced vertices about one pixel apart.
+    Smoothing along the curve removes the staircase of binary images and the noise of photos and rounds corners
+    at about ``sigma`` pixels, but cannot bridge a gap between two parts of the outline, however narrow.
+
+    Raises
+    ------
+    ContourError
+        When ``sigma`` is so large for the object that smoothing would shrink it to (almost) nothing.
+    """
+    closed = np.vstack([xy, xy[:1]])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+    length = float(s[-1])
+    n_out = max(int(round(length)), 8)
+    step = length / (2 * n_out)
+    t = np.arange(2 * n_out) * step
+    fine = np.column_stack([np.interp(t, s, closed[:, 0]), np.interp(t, s, closed[:, 1])])
+    fine = ndimage.gaussian_filter1d(fine, sigma / step, axis=0, mode="wrap")
+    out = np.ascontiguousarray(fine[::2])
+    if _signed_area(out) < _MIN_SMOOTHED_AREA * _signed_area(xy):
+        raise ContourError(
+            f"smoothing of {sigma:g} px is too strong for an object whose outline is {length:.0f} px long: it "
+            f"would shrink it to almost nothing; use less smoothing"
+        )
+    return out
 
 
 def _signed_area(xy: np.ndarray) -> float:

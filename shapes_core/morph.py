@@ -31,16 +31,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
+from .detail import DetailLayer, blend_weights
+from .polygon import crossing_frames
 from .errors import Cancelled, InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, align_chain
 from .shape_space.pose import Pose, compose_pose
+from .shape_space.srv import area_centroid, polygon_length
 
 #: frames evaluated together in one batched de Casteljau call
 BATCH = 16
 #: normalised frames: the largest keyframe fits in this fraction of the frame's smaller side
 NORMALIZED_FILL = 0.8
+#: local parameters at which each segment of the shape path is checked for outlines that cross themselves
+TANGLE_CHECKS = np.linspace(0.0, 1.0, 12)[1:-1]
+#: rounds of halving the velocities of a tangled segment before they are set to zero
+TENSION_ROUNDS = 3
 
 
 @dataclass
@@ -133,8 +140,9 @@ class Morph:
         progress(0.6)
 
         _check(should_stop, "fitting the path")
-        self.shape_curve: PiecewiseBezier = fit_c1(self.space, q, self.times, settings.directions,
-                                                   periodic=settings.loop)
+        self.detail = (DetailLayer.build(self.chain.outlines, self.chain.params, self.chain.curves)
+                       if settings.detail else None)
+        self.shape_curve: PiecewiseBezier = self._untangled_fit(q, should_stop)
         progress(0.9)
         self._unit = float(np.exp(self.chain.log_lengths[0]))
         self.pose_space = Euclidean(4)
@@ -147,11 +155,61 @@ class Morph:
                                                   periodic=settings.loop, period_shift=shift)
         self.frame_size = self._frame_size()
         self._normal_scale, self._normal_centre = self._normalisation()
-        self.keyframe_outlines = list(self._place(self.space.to_curve(q), self.times[:len(q)]))
+        kf_times = self.times[:len(q)]
+        self.keyframe_outlines = list(self._dense(self._place(self.space.to_curve(q), kf_times), kf_times))
         self.timings["fit"] = clock() - started - self.timings["alignment"] - self.timings["distances"]
         progress(1.0)
 
     # ------------------------------------------------------------------ construction helpers
+    def _untangled_fit(self, q, should_stop=None):
+        """The C1 fit of the shape path, with the velocity taken out where it would tangle an outline.
+
+        The Bézier segments overshoot the geodesic between their keyframes, and in shape space an overshoot
+        easily makes an outline cross itself (hooves that loop) where the geodesic through the same
+        keyframes does not. Each segment is checked at :data:`TANGLE_CHECKS` local parameters, against the
+        geodesic at the same parameters; while some segment crosses where its geodesic does not, the
+        velocities at both of its keyframes are halved (zeroed in the last round) and the path refitted.
+        A zero velocity keeps the path C1 (it stops at the keyframe), and with zero velocity at both ends a
+        segment is exactly that geodesic, so the loop always ends with no tangle the geodesics lack.
+        ``self.velocity_scale`` records the factors (1 where nothing was changed).
+        """
+        settings = self.settings
+        n_pts = q.shape[0]
+        scale = np.ones(n_pts)
+        curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop)
+        self.velocity_scale = scale
+        if n_pts + settings.loop < 3:                        # a single geodesic: nothing to overshoot
+            return curve
+        n_seg = curve.n_segments
+        idx = np.repeat(np.arange(n_seg), TANGLE_CHECKS.size)
+        s = np.tile(TANGLE_CHECKS, n_seg)
+        ts = self.times[idx] + s * (self.times[idx + 1] - self.times[idx])
+        geodesic = self.space.geodesic(q[idx], q[(idx + 1) % n_pts], s)
+        geodesic_tangled = self._tangled(geodesic, ts)
+        for round_ in range(TENSION_ROUNDS + 1):
+            _check(should_stop, "fitting the path")
+            added = self._tangled(curve.evaluate_local(idx, s), ts) & ~geodesic_tangled
+            bad = np.unique(idx[added])
+            if bad.size == 0:
+                break
+            factor = 0.0 if round_ >= TENSION_ROUNDS - 1 else 0.5
+            for k in bad:
+                scale[k] *= factor
+                scale[(k + 1) % n_pts] *= factor
+            curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop,
+                           velocity_scale=scale)
+        self.velocity_scale = scale
+        return curve
+
+    def _tangled(self, shapes, ts):
+        """Which shape-path points ``shapes`` (SRV, (F, N, 2)) give an outline that crosses itself at ``ts``.
+
+        With the detail layer, the dense outline (what the frames show) is checked; crossings do not depend
+        on where the frame is placed, so the unit-size shapes are used.
+        """
+        curves = self.space.to_curve(shapes)
+        return crossing_frames(self._dense(curves, ts, normalise=False))
+
     def _keyframe_times(self, distances):
         n_seg = len(distances)
         timing = self.settings.timing
@@ -181,12 +239,20 @@ class Morph:
         return Pose(x[:, :2] * self._unit, x[:, 2], x[:, 3])
 
     def _frame_size(self):
-        size = self.keyframes[0].image_size
-        if size is not None:
-            return (int(size[0]), int(size[1]))
-        curves = self.chain.curves
-        hi = np.max(curves, axis=(0, 1))
-        return (int(np.ceil(hi[0] + np.min(curves[..., 0]))), int(np.ceil(hi[1] + np.min(curves[..., 1]))))
+        """The union of the keyframe images' rectangles, each image at its own pixel position (0, 0).
+
+        Keyframes without an image size count with a box around their outline (as far from the origin on
+        the far side as on the near side).
+        """
+        w = h = 0
+        for k, poly in zip(self.keyframes, self.chain.outlines):
+            if k.image_size is not None:
+                kw, kh = int(k.image_size[0]), int(k.image_size[1])
+            else:
+                lo, hi = np.min(poly, axis=0), np.max(poly, axis=0)
+                kw, kh = int(np.ceil(hi[0] + max(lo[0], 0.0))), int(np.ceil(hi[1] + max(lo[1], 0.0)))
+            w, h = max(w, kw), max(h, kh)
+        return (max(w, 1), max(h, 1))
 
     def _normalisation(self):
         """Scale and centre of normalised frames: the largest keyframe shape fits in the frame."""
@@ -195,6 +261,18 @@ class Morph:
         w, h = self.frame_size
         scale = NORMALIZED_FILL * 0.5 * min(w / max(extent[0], 1e-12), h / max(extent[1], 1e-12))
         return scale, np.array([w / 2.0, h / 2.0])
+
+    def _dense(self, coarse, ts, normalise=True):
+        """Dense outlines: the N-sample frames ``coarse`` (F, N, 2) with the keyframes' detail blended at ``ts``."""
+        if self.detail is None:
+            return coarse
+        weights = blend_weights(self.times, ts, len(self.keyframes), self.settings.loop)
+        dense = self.detail.apply(coarse, weights)
+        if normalise and self.settings.pose == "normalize":    # centred, one size: as the N-sample frames are
+            centre = area_centroid(dense)[..., None, :]
+            size = polygon_length(dense)[..., None, None]
+            dense = self._normal_centre + (dense - centre) * (self._normal_scale / size)
+        return dense
 
     def _place(self, shapes, ts):
         """Place unit shapes at their poses (keep) or in the normalised frame."""
@@ -264,7 +342,7 @@ class Morph:
         """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         q = self.shapes(ts, progress, should_stop)
-        return self._place(self.space.to_curve(q), ts)
+        return self._dense(self._place(self.space.to_curve(q), ts), ts)
 
     def control_outlines(self) -> list:
         """Outlines of the intermediate Bézier control points of the shape path, placed like the frames.

@@ -1,25 +1,47 @@
 """Images to files: the end-to-end pipeline shared by ``shapemorph batch`` and the GUI's project export.
 
-``keyframes_from_project`` extracts each keyframe's outline; ``to_output_pixels`` maps a morph's outlines
-into a frame of the output size; ``render_project`` does everything and writes the file. Long steps take ``progress(fraction)`` / ``should_stop()`` and raise ``Cancelled``.
+``extract_outline`` extracts one keyframe image's outline with its options (the GUI uses it too, so both
+trace the same outlines); ``keyframes_from_project`` extracts each keyframe's outline; ``to_output_pixels``
+maps a morph's outlines into a frame of the output size; ``render_project`` does everything and writes the
+file, and fills in a :class:`RenderReport`: the keyframes that face the other way
+(:func:`shapes_core.mirror.mirror_hints`) and the frames whose outline crosses itself
+(:func:`shapes_core.polygon.crossing_frames`), which ``crossing_summary`` puts in one line. Long steps take
+``progress(fraction)`` / ``should_stop()`` and raise ``Cancelled``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from .contours import extract_contour, load_image
-from .errors import Cancelled, ContourError, ExportError
+from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import export
+from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
-from .project import Project
+from .project import ExtractionOptions, Project
 from .render import RenderStyle
 
 
 def _noop(*_args):
     return None
+
+
+def extract_outline(image, options: ExtractionOptions, return_info: bool = False):
+    """The outline of a keyframe image (an array from :func:`~shapes_core.contours.load_image`) with its options.
+
+    With ``options.mirror`` the image is flipped left-right first, so the outline is in the mirrored image's
+    pixel coordinates: with pose "keep" the keyframe's frame overlays the mirrored image.
+
+    Returns
+    -------
+    ndarray (M, 2), or (ndarray, ContourInfo) with ``return_info``
+    """
+    return extract_contour(image, threshold=options.threshold, invert=options.invert,
+                           smoothing=options.smoothing, mirror=bool(options.mirror), return_info=return_info)
 
 
 def keyframes_from_project(project: Project, progress=None, should_stop=None) -> list[Keyframe]:
@@ -38,7 +60,7 @@ def keyframes_from_project(project: Project, progress=None, should_stop=None) ->
         ex = entry.extraction
         try:
             image = load_image(entry.image)
-            xy = extract_contour(image, threshold=ex.threshold, invert=ex.invert, smoothing=ex.smoothing)
+            xy = extract_outline(image, ex)
         except ContourError as exc:
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
         keyframes.append(Keyframe(outline=xy, time=entry.time, name=Path(entry.image).stem,
@@ -68,21 +90,134 @@ def to_output_pixels(morph: Morph, outlines, size) -> np.ndarray:
     return outlines * scale + offset
 
 
-def render_project(project: Project, out, stage=None, progress=None, should_stop=None) -> Path:
+@dataclass
+class RenderReport:
+    """What :func:`render_project` found besides the frames (filled in as it goes).
+
+    Attributes
+    ----------
+    mirror_hints : list of MirrorHint
+        Keyframes that match their predecessor clearly better mirrored (indices are keyframe positions).
+    mirror_messages : list of str
+        The user-facing sentence of each hint.
+    crossing : ndarray of shape (F,), bool, or None
+        Which computed frames have an outline that crosses itself (None until the frames are computed).
+    path : Path or None
+        What was written.
+    """
+
+    mirror_hints: list[MirrorHint] = field(default_factory=list)
+    mirror_messages: list[str] = field(default_factory=list)
+    crossing: np.ndarray | None = None
+    path: Path | None = None
+
+    @property
+    def crossing_summary(self) -> str | None:
+        """:func:`crossing_summary` of :attr:`crossing` (None before the frames were computed)."""
+        return None if self.crossing is None else crossing_summary(self.crossing)
+
+
+def project_mirror_hints(project: Project, keyframes: Sequence[Keyframe], should_stop=None,
+                         progress=None) -> tuple[list[MirrorHint], list[str]]:
+    """:func:`~shapes_core.mirror.mirror_hints` of a project's extracted keyframes, with their messages.
+
+    Uses the project's ``n_samples`` and ``elastic`` settings; the messages say when the keyframe is mirrored
+    already. An outline the comparison cannot use gives no hint (the fit reports it).
+    """
+    try:
+        hints = mirror_hints([k.outline for k in keyframes], [k.name for k in keyframes],
+                             n_samples=project.settings.n_samples, elastic=project.settings.elastic,
+                             should_stop=should_stop, progress=progress)
+    except Cancelled:
+        raise
+    except ShapeMorphError:
+        return [], []
+    messages = [h.message(mirrored=project.keyframes[h.index].extraction.mirror) for h in hints]
+    return hints, messages
+
+
+def frame_ranges(frames, limit: int = 10) -> str:
+    """1-based frame numbers as compressed ranges: ``[17, 18, 19, 20, 25]`` -> ``"17-20, 25"``.
+
+    At most ``limit`` items (a range counts as one) are listed, then ``", ..."``.
+    """
+    numbers = sorted({int(f) for f in frames})
+    items = []
+    i = 0
+    while i < len(numbers):
+        j = i
+        while j + 1 < len(numbers) and numbers[j + 1] == numbers[j] + 1:
+            j += 1
+        items.append(str(numbers[i]) if i == j else f"{numbers[i]}-{numbers[j]}")
+        i = j + 1
+    if len(items) > limit:
+        items = items[:limit] + ["..."]
+    return ", ".join(items)
+
+
+def crossing_summary(crossing, limit: int = 10) -> str:
+    """One line about the frames whose outline crosses itself.
+
+    ``crossing`` is the (F,) bool array of :func:`shapes_core.polygon.crossing_frames`; frames are numbered
+    from 1 in the line, as in the interface: ``"2 of 61 frames have an outline that crosses itself: 17, 18"``,
+    or ``"no frame's outline crosses itself"``.
+    """
+    flags = np.asarray(crossing, bool).reshape(-1)
+    bad = np.flatnonzero(flags) + 1
+    if not len(bad):
+        return "no frame's outline crosses itself"
+    verb = "has" if len(bad) == 1 else "have"
+    return (f"{len(bad)} of {len(flags)} frame{'s' if len(flags) != 1 else ''} {verb} an outline that crosses "
+            f"itself: {frame_ranges(bad, limit)}")
+
+
+def frame_crossings(outlines) -> np.ndarray:
+    """Which frames (F, N, 2) have an outline that crosses itself: (F,) bool (:mod:`shapes_core.polygon`)."""
+    from .polygon import crossing_frames
+
+    outlines = np.asarray(outlines, float)
+    if outlines.ndim != 3 or not len(outlines):
+        return np.zeros(len(outlines), bool)
+    return np.asarray(crossing_frames(outlines), bool).reshape(len(outlines))
+
+
+def render_project(project: Project, out, stage=None, progress=None, should_stop=None, *,
+                   report: RenderReport | None = None, warn=None) -> Path:
     """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
 
     ``stage(label)`` is called at the start of each step, ``progress(fraction)`` within it.
+
+    Parameters
+    ----------
+    report : RenderReport, optional
+        Filled in as the steps run: the mirror hints after extraction, the crossing frames after the frames
+        are computed, the path at the end (so what was found survives a later failure).
+    warn : callable, optional
+        ``warn(message)`` once per mirror hint, right after extraction (before the long steps).
+
+    Returns
+    -------
+    Path
+        What was written.
     """
     stage = stage or _noop
     progress = progress or _noop
+    report = RenderReport() if report is None else report
     opts = project.output
     stage("reading keyframes")
     keyframes = keyframes_from_project(project, progress, should_stop)
+    if len(keyframes) >= 2:
+        stage("comparing keyframes")
+        report.mirror_hints, report.mirror_messages = project_mirror_hints(project, keyframes, should_stop,
+                                                                           progress)
+        for message in report.mirror_messages:
+            (warn or _noop)(message)
     stage("fitting the path")
     morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
     stage("computing frames")
     times = morph.frame_times(opts.frames)
     outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
+    report.crossing = frame_crossings(outlines)
     size = output_size(morph, opts.size)
     pixels = to_output_pixels(morph, outlines, size)
     stage("rendering and writing")
@@ -92,5 +227,6 @@ def render_project(project: Project, out, stage=None, progress=None, should_stop
     except OSError as exc:
         raise ExportError(f"cannot create the folder {out.parent}: {exc.strerror or exc}") from None
     style = RenderStyle(fill=opts.fill, outline=opts.outline, background=opts.background)
-    return export(out, pixels, times=times, size=size, fps=opts.fps, style=style, loop=opts.gif_loop,
-                  ping_pong=opts.ping_pong, progress=progress, should_stop=should_stop)
+    report.path = export(out, pixels, times=times, size=size, fps=opts.fps, style=style, loop=opts.gif_loop,
+                         ping_pong=opts.ping_pong, progress=progress, should_stop=should_stop)
+    return report.path

@@ -7,7 +7,7 @@ Format (version 1)::
       "version": 1,
       "keyframes": [
         {"image": "rabbit.png", "time": 0.0,
-         "extraction": {"threshold": null, "invert": null, "smoothing": 1.0}},
+         "extraction": {"threshold": null, "invert": null, "smoothing": 1.0, "mirror": false}},
         ...
       ],
       "settings": {"n_samples": 200, "elastic": true, "pose": "keep", "directions": "bisector",
@@ -18,6 +18,8 @@ Format (version 1)::
 
 Image paths are stored relative to the project file's folder when possible, so a project folder can be
 moved. ``time`` is used when ``settings.timing`` is ``"explicit"`` (null otherwise allowed).
+``extraction.mirror`` (default false, so files written before it existed load unchanged) flips the keyframe
+image left-right before its outline is extracted (see :mod:`shapes_core.mirror`).
 """
 
 from __future__ import annotations
@@ -43,6 +45,8 @@ class ExtractionOptions:
     threshold: float | None = None
     invert: bool | None = None
     smoothing: float = 1.0
+    #: Flip the image left-right before extraction (a keyframe that faces the other way).
+    mirror: bool = False
 
 
 @dataclass
@@ -187,7 +191,7 @@ def load_project(path) -> Project:
         ex = entry.get("extraction", {}) or {}
         if not isinstance(ex, dict):
             raise _bad(path, pre + ".extraction", f"must be an object, got {json.dumps(ex)}")
-        _check_keys(path, ex, pre + ".extraction.", ["threshold", "invert", "smoothing"])
+        _check_keys(path, ex, pre + ".extraction.", ["threshold", "invert", "smoothing", "mirror"])
         thr = _expect(path, ex, pre + ".extraction.threshold", (int, float), allow_none=True)
         if thr is not None and not 0 <= thr <= 1:
             raise _bad(path, pre + ".extraction.threshold", f"must be between 0 and 1, got {thr}")
@@ -195,11 +199,15 @@ def load_project(path) -> Project:
         smooth = ex.get("smoothing", 1.0)
         if isinstance(smooth, bool) or not isinstance(smooth, (int, float)) or not 0 <= smooth <= 20:
             raise _bad(path, pre + ".extraction.smoothing", f"must be a number in 0..20, got {json.dumps(smooth)}")
+        mirror = ex.get("mirror", False)
+        if not isinstance(mirror, bool):
+            raise _bad(path, pre + ".extraction.mirror", f"must be true or false, got {json.dumps(mirror)}")
         img = Path(image)
         if not img.is_absolute():
             img = path.parent / img
         keyframes.append(KeyframeEntry(img, None if time is None else float(time),
-                                       ExtractionOptions(None if thr is None else float(thr), inv, float(smooth))))
+                                       ExtractionOptions(None if thr is None else float(thr), inv, float(smooth),
+                                                         mirror)))
 
     settings_data = data.get("settings", {}) or {}
     if not isinstance(settings_data, dict):

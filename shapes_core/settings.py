@@ -39,6 +39,10 @@ class MorphSettings:
         shapes happen to match best turned over. 180: any rotation, the best match, as in the paper (use it
         for keyframes that are deliberately turned a lot from one to the next). Used with pose "keep" only:
         normalised frames show the aligned shapes, where the best alignment leaves no turn to limit.
+    detail : bool
+        Carry every keyframe's own outline at full detail (:mod:`shapes_core.detail`): the frame at a
+        keyframe's time is that keyframe's outline, thin parts included, and in-between frames blend the
+        keyframes' detail over the ``n_samples``-point path. Off: frames have exactly ``n_samples`` points.
     """
 
     n_samples: int = 200
@@ -48,6 +52,7 @@ class MorphSettings:
     timing: str = "uniform"
     loop: bool = False
     max_rotation: float = 45.0
+    detail: bool = True
 
     def __post_init__(self):
         if isinstance(self.n_samples, bool) or not isinstance(self.n_samples, int) \
@@ -57,7 +62,7 @@ class MorphSettings:
         if isinstance(mr, bool) or not isinstance(mr, (int, float)) or not 1 <= mr <= 180:
             raise InvalidInputError(f"max_rotation must be a number of degrees in 1..180, got {mr!r}")
         object.__setattr__(self, "max_rotation", float(mr))
-        for name in ("elastic", "loop"):
+        for name in ("elastic", "loop", "detail"):
             if not isinstance(getattr(self, name), bool):
                 raise InvalidInputError(f"{name} must be true or false, got {getattr(self, name)!r}")
         for name, allowed in (("pose", POSE_MODES), ("directions", DIRECTIONS), ("timing", TIMINGS)):

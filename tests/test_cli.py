@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app.cli import main, sample_keyframe_paths
+from app.cli import SAMPLE_DIR, main, sample_keyframe_paths
 from shapes_core.contours import load_image
 from shapes_core.project import KeyframeEntry, Project, save_project
 
@@ -55,7 +55,7 @@ def test_png_sequence_overlays_every_keyframe(png_frames):
 def test_each_format_has_the_requested_frames(tmp_path, capsys, ext):
     out = tmp_path / f"morph{ext}"
     code, _, err = run(capsys, "batch", *SAMPLES[:3], "-o", str(out), "--frames", "9", "--samples", "64",
-                       "--no-elastic", "--fps", "12", "--gif-loop", "3", "--size", "160x120")
+                       "--no-elastic", "--no-detail", "--fps", "12", "--gif-loop", "3", "--size", "160x120")
     assert code == 0, err
     assert "wrote" in err
     if ext == ".gif":
@@ -211,6 +211,27 @@ def test_gui_without_a_display_says_how_to_run_headless(monkeypatch, capsys):
     assert len(err.strip().splitlines()) == 1 and "no display" in err and "batch" in err
 
 
+def test_keyframe_detail_is_on_by_default_and_no_detail_gives_samples_points(tmp_path, capsys):
+    from shapes_core.contours import extract_contour
+
+    dense, coarse = tmp_path / "d.npz", tmp_path / "c.npz"
+    for out, extra in ((dense, []), (coarse, ["--no-detail"])):
+        code, _, err = run(capsys, "batch", *SAMPLES[:2], "-o", str(out), "--frames", "3", "--samples", "64",
+                           "--quiet", *extra)
+        assert code == 0, err
+    with np.load(dense) as d, np.load(coarse) as c:
+        assert c["outlines"].shape == (3, 64, 2)
+        frames = d["outlines"]
+    assert frames.shape[1] > 4 * 64
+    # the first frame is the first keyframe's own outline: every point on it, within a small fraction of a pixel
+    outline = extract_contour(SAMPLES[0])
+    seg_a, seg_b = outline, np.roll(outline, -1, axis=0)
+    ab = seg_b - seg_a
+    t = np.clip(np.einsum("pkc,kc->pk", frames[0][:, None] - seg_a, ab) / np.sum(ab * ab, axis=1), 0, 1)
+    gap = np.linalg.norm(frames[0][:, None] - (seg_a + t[..., None] * ab), axis=-1).min(axis=1)
+    assert gap.max() < 1e-6
+
+
 def test_normalized_pose_centres_every_exported_frame(tmp_path, capsys):
     from shapes_core.shape_space.srv import area_centroid
 
@@ -252,3 +273,145 @@ def test_command_line_extraction_options_override_the_project_even_at_their_defa
                  "--smoothing", "1.0"]) == 0
     assert [e.smoothing for e in seen[0]] == [3.0, 3.0]
     assert [e.smoothing for e in seen[1]] == [1.0, 1.0]
+
+
+# ---------------------------------------------------------------------------------------------- mirrored keyframes
+def _letter_p_image(path, flip=False, offset=(0, 0), size=(240, 200)):
+    """A black "P" (no hole: a stem with a bowl on the upper right) on white; no axis of symmetry."""
+    from PIL import ImageDraw
+
+    im = Image.new("L", size, 255)
+    draw = ImageDraw.Draw(im)
+    ox, oy = 40 + offset[0], 30 + offset[1]
+    draw.rectangle([ox, oy, ox + 30, oy + 140], fill=0)
+    draw.ellipse([ox, oy, ox + 90, oy + 75], fill=0)
+    if flip:
+        im = im.transpose(Image.Transpose.FLIP_LEFT_RIGHT)
+    im.save(path)
+    return path
+
+
+@pytest.fixture
+def facing_pair(tmp_path):
+    """Two keyframes, the second facing the other way (and somewhere else in its image)."""
+    return (str(_letter_p_image(tmp_path / "p-left.png")),
+            str(_letter_p_image(tmp_path / "p-right.png", flip=True, offset=(25, 10))))
+
+
+def test_a_keyframe_facing_the_other_way_is_named_on_stderr_even_with_quiet(tmp_path, capsys, facing_pair):
+    out = tmp_path / "m.json"
+    code, stdout, err = run(capsys, "batch", *facing_pair, "-o", str(out), "--frames", "5", "--samples", "64",
+                            "--quiet")
+    assert code == 0 and stdout == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("warning: keyframe 2 (p-right) faces the other way from keyframe 1: mirrored it "
+                               "matches ")
+    assert "--mirror 2" in lines[0] and "Mirror box" in lines[0]
+    assert out.exists()                                       # the morph is still written, exit code unchanged
+
+
+def test_mirror_option_flips_the_keyframe_and_its_frame_overlays_the_flipped_image(tmp_path, capsys,
+                                                                                   facing_pair):
+    out = tmp_path / "seq"
+    code, _, err = run(capsys, "batch", *facing_pair, "-o", str(out), "--frames", "3", "--samples", "64",
+                       "--fill", "#000000", "--mirror", "2")
+    assert code == 0, err
+    assert "faces the other way" not in err
+    frames = sorted(out.glob("frame-*.png"))
+    with Image.open(frames[-1]) as im:
+        last = np.asarray(im.convert("L")) < 128
+    mask = np.asarray(Image.open(facing_pair[1]).convert("L")) < 128
+    assert iou(last, mask[:, ::-1]) > 0.97                    # pose keep: the mirrored image's outline, in place
+    assert iou(last, mask) < 0.5
+    with Image.open(frames[0]) as im:
+        first = np.asarray(im.convert("L")) < 128
+    assert iou(first, np.asarray(Image.open(facing_pair[0]).convert("L")) < 128) > 0.97   # the other one is not
+
+
+def test_mirror_numbers_are_repeatable_comma_lists_and_add_to_the_project(tmp_path, monkeypatch, capsys):
+    import shapes_core.pipeline as pipeline
+    from shapes_core.project import ExtractionOptions
+
+    seen = []
+    monkeypatch.setattr(pipeline, "render_project",
+                        lambda proj, out, **kw: seen.append([k.extraction.mirror for k in proj.keyframes]) or out)
+    assert main(["batch", *SAMPLES, "-o", str(tmp_path / "x.gif"), "--mirror", "2,4", "--quiet"]) == 0
+    assert main(["batch", *SAMPLES, "-o", str(tmp_path / "x.gif"), "--mirror", "1", "--mirror", "3,1",
+                 "--quiet"]) == 0
+    project = Project([KeyframeEntry(p, extraction=ExtractionOptions(mirror=(i == 0)))
+                       for i, p in enumerate(sample_keyframe_paths()[:3])])
+    save_project(project, tmp_path / "p.json")
+    assert main(["batch", "--project", str(tmp_path / "p.json"), "-o", str(tmp_path / "x.gif"), "--quiet"]) == 0
+    assert main(["batch", "--project", str(tmp_path / "p.json"), "-o", str(tmp_path / "x.gif"), "--quiet",
+                 "--mirror", "3", "--smoothing", "2"]) == 0
+    assert seen == [[False, True, False, True], [True, False, True, False], [True, False, False],
+                    [True, False, True]]
+
+
+@pytest.mark.parametrize("value, message", [
+    ("5", "--mirror 5: there is no keyframe 5, the 4 keyframes are numbered 1..4"),
+    ("2,7", "--mirror 7: there is no keyframe 7"),
+    ("0", "keyframes are numbered from 1"),
+    ("two", "expected keyframe numbers like 2 or 2,4"),
+    ("2,", "expected keyframe numbers"),
+])
+def test_bad_mirror_numbers_are_a_usage_error(tmp_path, capsys, value, message):
+    code, _, err = run(capsys, "batch", *SAMPLES, "-o", str(tmp_path / "x.gif"), "--mirror", value)
+    assert code == 2 and message in err
+    assert "Traceback" not in err and not (tmp_path / "x.gif").exists()
+
+
+# ---------------------------------------------------------------------------------------------- tangle report
+def test_frames_that_cross_themselves_are_reported_in_one_line(tmp_path, monkeypatch, capsys):
+    import shapes_core.polygon as polygon
+
+    flagged = np.zeros(12, bool)
+    flagged[[1, 2, 3, 7]] = True
+    calls = []
+
+    def fake(outlines):
+        calls.append(np.shape(outlines))
+        return flagged[:len(outlines)]
+
+    monkeypatch.setattr(polygon, "crossing_frames", fake)
+    argv = ["batch", *SAMPLES[:2], "-o", str(tmp_path / "x.json"), "--frames", "12", "--samples", "40",
+            "--no-elastic"]
+    code, out, err = run(capsys, *argv, "--quiet")
+    assert code == 0 and out == ""
+    assert err == "warning: 4 of 12 frames have an outline that crosses itself: 2-4, 8\n"
+    assert calls and calls[0][0] == 12                         # all the computed frames, in one call
+    code, out, err = run(capsys, *argv)
+    assert code == 0
+    lines = err.strip().splitlines()
+    assert "warning: 4 of 12 frames have an outline that crosses itself: 2-4, 8" in lines
+    assert lines.index("warning: 4 of 12 frames have an outline that crosses itself: 2-4, 8") == len(lines) - 2
+    assert lines[-1].startswith("wrote ")
+
+
+def test_the_tangle_report_matches_the_written_frames(tmp_path, capsys):
+    """Real plumbing: a morph that (with rotation-only matching, few samples) tangles between hand and star."""
+    from shapes_core.pipeline import crossing_summary
+    from shapes_core.polygon import crossing_frames
+
+    out = tmp_path / "t.json"
+    code, _, err = run(capsys, "batch", str(SAMPLE_DIR / "hand.png"), str(SAMPLE_DIR / "star.png"), "-o",
+                       str(out), "--frames", "21", "--samples", "64", "--no-elastic")
+    assert code == 0, err
+    frames = np.asarray(json.loads(out.read_text())["frames"])
+    expected = crossing_summary(crossing_frames(frames))
+    assert expected in err
+    if crossing_frames(frames).any():
+        assert f"warning: {expected}" in err
+
+
+def test_no_crossing_says_so_without_quiet_and_nothing_with_it(tmp_path, monkeypatch, capsys):
+    import shapes_core.polygon as polygon
+
+    monkeypatch.setattr(polygon, "crossing_frames", lambda outlines: np.zeros(len(outlines), bool))
+    argv = ["batch", *SAMPLES[:2], "-o", str(tmp_path / "x.json"), "--frames", "3", "--samples", "40",
+            "--no-elastic"]
+    code, _, err = run(capsys, *argv)
+    assert code == 0 and "no frame's outline crosses itself" in err
+    code, _, err = run(capsys, *argv, "--quiet")
+    assert code == 0 and err == ""

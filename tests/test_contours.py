@@ -285,6 +285,173 @@ def test_info_fields():
 
 
 # --------------------------------------------------------------------------------------------------------------
+# Gaps, smoothing along the outline, mirroring
+# --------------------------------------------------------------------------------------------------------------
+def render(inside, size, s=1):
+    """Dark object on white of the point set ``inside(x, y)``: binary (s=1) or antialiased (s x s samples)."""
+    w, h = size
+    yy, xx = (np.mgrid[0 : h * s, 0 : w * s] + 0.5) / s
+    cover = inside(xx, yy).reshape(h, s, w, s).mean(axis=(1, 3))
+    return np.round(255 * (1 - cover)).astype(np.uint8)
+
+
+def inside_polygon(xy: np.ndarray, point) -> bool:
+    return cv2.pointPolygonTest(np.asarray(xy, np.float32).reshape(-1, 1, 2), point, False) > 0
+
+
+def curve_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest distance from a vertex of either closed polyline to the other polyline (symmetric Hausdorff)."""
+
+    def one_way(p, q):
+        q32 = np.asarray(q, np.float32).reshape(-1, 1, 2)
+        return max(abs(cv2.pointPolygonTest(q32, (float(x), float(y)), True)) for x, y in p)
+
+    return max(one_way(a, b), one_way(b, a))
+
+
+CUP_SIZE = (200, 160)
+HANDLE_HOLE = (130.0, 70.0)  # inside the loop of the handle, away from the slit
+
+
+def across_slit(x, y, diagonal: bool):
+    """Coordinate across the slit that cuts the cup's handle: the slit is where it lies in [0, width)."""
+    return (x - y) - 60 if diagonal else y - 80
+
+
+def in_handle(x, y):
+    r = np.hypot(x - 130, y - 80)
+    return (r > 14) & (r < 26) & (x > 100)
+
+
+def cup(slit: float, diagonal: bool = False):
+    """A cup seen from the side: a round body and a ring-shaped handle, whose loop a slit ``slit`` px wide cuts
+    open on the lower right, level (rows 80 to 80 + slit) or at 45 degrees (``slit`` px across each row, so
+    ``slit / sqrt(2)`` px wide). No slit: a closed loop, a true hole."""
+
+    def inside(x, y):
+        body = np.hypot(x - 80, y - 80) < 40
+        u = across_slit(x, y, diagonal)
+        return (body | in_handle(x, y)) & ~((u >= 0) & (u < slit) & (x > 135) & (y > 75))
+
+    return inside
+
+
+@pytest.mark.parametrize("s", [1, 8], ids=["binary", "antialiased"])
+@pytest.mark.parametrize(("slit", "diagonal"), [(1, False), (2, False), (2, True)], ids=["1px", "2px", "2px-diagonal"])
+def test_slit_that_opens_the_handle_is_kept(slit, diagonal, s):
+    img = render(cup(slit, diagonal), CUP_SIZE, s)
+    xy, info = extract_contour(img, return_info=True)
+    object_area = (255 - img.astype(float)).sum() / 255  # covered pixels
+    assert signed_area(xy) == pytest.approx(object_area, rel=0.003)  # the loop (9 % more) is not filled in
+    assert not inside_polygon(xy, HANDLE_HOLE)
+    # the outline runs down both walls of the slit, through the middle of the ring
+    x, y = xy.T
+    u = across_slit(x, y, diagonal)
+    mid_ring = in_handle(x, y) & (np.abs(np.hypot(x - 130, y - 80) - 20) < 4)
+    assert np.sum(mid_ring & (u > -1) & (u < slit / 2)) >= 6  # walls 8 px long, vertices 1 px apart
+    assert np.sum(mid_ring & (u > slit / 2) & (u < slit + 1)) >= 6
+    assert info.n_holes == 0
+    assert not any("hole" in w for w in info.warnings)
+
+
+def test_handle_closed_by_a_true_loop_is_a_hole():
+    xy, info = extract_contour(render(cup(0), CUP_SIZE, 8), return_info=True)
+    assert info.n_holes == 1
+    assert "1 hole ignored (only the outer boundary is kept)" in info.warnings
+    assert inside_polygon(xy, HANDLE_HOLE)  # only the outer boundary: the hole is inside it
+
+
+@pytest.mark.parametrize("gap", [1, 2])
+def test_legs_a_pixel_or_two_apart_stay_separate(gap):
+    """Two 4 px legs below a body, ``gap`` px apart (antialiased, the gap centred on a pixel boundary)."""
+
+    def inside(x, y):
+        body = (y > 20) & (y < 50) & (x > 20) & (x < 80)
+        left = (x > 50 - gap / 2 - 4) & (x < 50 - gap / 2) & (y < 100)
+        right = (x > 50 + gap / 2) & (x < 50 + gap / 2 + 4) & (y < 100)
+        return body | left | right
+
+    img = render(inside, (100, 120), 8)
+    xy = extract_contour(img)
+    assert not inside_polygon(xy, (50.0, 80.0))
+    assert not inside_polygon(xy, (50.0, 52.0))  # the gap stays open up to the body (2 px from it)
+    object_area = (255 - img.astype(float)).sum() / 255
+    assert signed_area(xy) == pytest.approx(object_area, rel=0.005)
+
+
+def test_a_piece_one_pixel_away_is_not_merged():
+    img = np.full((100, 120), 255, np.uint8)
+    img[20:80, 20:60] = 0  # the object, 2400 pixels
+    img[30:70, 61:64] = 0  # a bar one background column to its right: a separate piece
+    xy, info = extract_contour(img, smoothing=0, return_info=True)
+    assert xy[:, 0].max() == pytest.approx(60, abs=1e-9)
+    assert signed_area(xy) == pytest.approx(2400, abs=1)  # only the chamfered corners differ
+    assert any("2 separate pieces found; kept the largest (2400 pixels)" in w for w in info.warnings)
+
+
+def disc_radial_error(smoothing: float) -> np.ndarray:
+    """Distance to the circle of the outline of a binary disc of radius 40 (the centre off the pixel grid)."""
+    cx, cy = 100.3, 99.8
+    img = render(lambda x, y: np.hypot(x - cx, y - cy) < 40, (200, 200))
+    xy = extract_contour(img, smoothing=smoothing)
+    return np.hypot(xy[:, 0] - cx, xy[:, 1] - cy) - 40
+
+
+def test_smoothing_removes_the_pixel_staircase():
+    raw, smooth = disc_radial_error(0), disc_radial_error(1.0)
+    rms = lambda e: float(np.sqrt(np.mean(e**2)))  # noqa: E731
+    assert np.abs(raw).max() > 0.45  # the staircase of the pixel grid
+    # what is left is the binary disc's own departure from the circle, over runs of several pixels
+    assert np.abs(smooth).max() < 0.4 and rms(smooth) < 0.16
+    assert rms(smooth) < 0.7 * rms(raw)
+
+
+def test_smoothed_outline_has_evenly_spaced_vertices_about_a_pixel_apart():
+    xy = extract_contour(black_on_white())
+    step = np.linalg.norm(np.diff(xy, axis=0, append=xy[:1]), axis=1)
+    assert 0.85 < step.min() and step.max() < 1.05
+    assert signed_area(xy) > 0 and iou(xy, BLOB, SIZE) > 0.98
+
+
+def test_no_smoothing_is_the_raw_trace():
+    img = np.ones((60, 80))
+    img[20:40, 10:50] = 0
+    xy = extract_contour(img, smoothing=0)
+    assert len(xy) == 2 * (40 + 20)  # a vertex at every pixel edge crossed; corners cut by half a pixel
+    assert signed_area(xy) == pytest.approx(800 - 4 * 0.125)
+
+
+def test_too_much_smoothing_for_a_small_object_is_refused():
+    img = np.ones((60, 60))
+    img[25:35, 25:35] = 0
+    with pytest.raises(ContourError, match="smoothing of 30 px is too strong .* use less smoothing"):
+        extract_contour(img, smoothing=30)
+
+
+@pytest.mark.parametrize("smoothing", [0, 1.0])
+def test_mirror_flips_the_image_left_right(smoothing):
+    img = black_on_white(BLOB + [12.0, 0.0])  # off centre, so the flip moves it
+    plain = extract_contour(img, smoothing=smoothing)
+    mirrored, info = extract_contour(img, smoothing=smoothing, mirror=True, return_info=True)
+    assert signed_area(mirrored) > 0
+    assert info.image_size == SIZE
+    flipped = np.column_stack([SIZE[0] - plain[:, 0], plain[:, 1]])[::-1]
+    assert curve_distance(mirrored, flipped) < 0.02  # the same curve (vertices may be placed differently)
+    assert signed_area(mirrored) == pytest.approx(signed_area(flipped), rel=1e-4)
+    assert iou(mirrored, flipped, SIZE) > 0.995  # not 1: raster() fills right and bottom edges, not left and top
+    assert iou(mirrored, plain, SIZE) < 0.9
+    if smoothing == 0:  # the raw traces are mirror images vertex for vertex
+        assert {tuple(p) for p in np.round(mirrored, 9)} == {tuple(p) for p in np.round(flipped, 9)}
+
+
+def test_mirror_of_a_file(tmp_path):
+    path = tmp_path / "blob.png"
+    Image.fromarray(black_on_white(), "L").save(path)
+    expected = np.column_stack([SIZE[0] - BLOB[:, 0], BLOB[:, 1]])[::-1]
+    assert iou(extract_contour(path, mirror=True), expected, SIZE) > 0.98
+
+
+# --------------------------------------------------------------------------------------------------------------
 # Errors
 # --------------------------------------------------------------------------------------------------------------
 def test_missing_file(tmp_path):
@@ -388,6 +555,9 @@ def test_pillow_decompression_bomb_warning_does_not_escape(tmp_path, monkeypatch
         ({"invert": "yes"}, "invert must be True, False or None; got 'yes'"),
         ({"smoothing": -1}, "smoothing must be between 0 and 50 pixels; got -1"),
         ({"min_area": 0}, "min_area must be a positive integer"),
+        ({"mirror": "yes"}, "mirror must be True or False; got 'yes'"),
+        ({"mirror": 1}, "mirror must be True or False; got 1"),
+        ({"mirror": None}, "mirror must be True or False; got None"),
         ({"max_pixels": 0}, "max_pixels must be a positive integer"),
     ],
 )
@@ -426,9 +596,12 @@ def test_save_png_overlay(tmp_path):
         rgb = np.asarray(im.convert("RGB")).astype(int)
     assert rgb.shape == (SIZE[1], SIZE[0], 3)
     pink = (rgb[..., 0] > 200) & (rgb[..., 1] < 80) & (rgb[..., 2] > 60)
-    on_outline = pink[np.clip(np.round(xy[:, 1] - 0.5).astype(int), 0, SIZE[1] - 1),
+    # The pixel under each vertex is drawn over. A 1 px antialiased line is fully pink only where it passes
+    # near a pixel centre, so "drawn over" is a large change from the image, not pure pink.
+    tint = np.abs(rgb - img[..., None].astype(int)).sum(axis=-1)
+    on_outline = tint[np.clip(np.round(xy[:, 1] - 0.5).astype(int), 0, SIZE[1] - 1),
                       np.clip(np.round(xy[:, 0] - 0.5).astype(int), 0, SIZE[0] - 1)]  # fmt: skip
-    assert on_outline.mean() > 0.9
+    assert (on_outline > 150).mean() > 0.9
     assert 0.01 < pink.mean() < 0.2
 
 

@@ -8,7 +8,9 @@ from shapes_core.bezier import fit_c1
 from shapes_core.errors import (Cancelled, DegenerateShapeError, InvalidInputError, NonIncreasingTimesError,
                                 TooFewPointsError)
 from shapes_core.manifolds import Euclidean
+from shapes_core.detail import morph_parameter_to_outline
 from shapes_core.morph import Keyframe, Morph
+from shapes_core.shape_space.srv import sample_closed
 from shapes_core.sample_shapes import SAMPLE_SHAPES
 from shapes_core.settings import MorphSettings
 
@@ -38,9 +40,16 @@ def morph(keyframes):
 
 def test_keyframes_are_reproduced_in_place(morph):
     frames = morph.outlines(morph.times)
+    tau = morph.detail.tau
+    on_sample = tau == np.round(tau)
+    assert on_sample.sum() == N
     for i, frame in enumerate(frames):
         scale = np.ptp(morph.chain.curves[i])
-        np.testing.assert_allclose(frame, morph.chain.curves[i], atol=1e-9 * scale)
+        # the N samples are where the alignment put them, and every dense point is on the keyframe's own
+        # outline where the warp puts it: the frame is the keyframe's outline, not a resampling of it
+        np.testing.assert_allclose(frame[on_sample], morph.chain.curves[i], atol=1e-9 * scale)
+        own = sample_closed(morph.chain.outlines[i], morph_parameter_to_outline(tau, morph.chain.params[i]))
+        np.testing.assert_allclose(frame, own, atol=1e-9 * scale)
         np.testing.assert_allclose(frame, morph.keyframe_outlines[i], atol=1e-9 * scale)
 
 
@@ -70,7 +79,7 @@ def test_shape_path_is_c1_at_the_keyframes(morph):
 def test_frames_change_smoothly_and_keep_point_order(morph):
     frames = morph.outlines(morph.frame_times(31))
     step = np.linalg.norm(np.diff(frames, axis=0), axis=-1).max(axis=1)
-    assert frames.shape == (31, N, 2)
+    assert frames.shape == (31, morph.detail.n_points, 2) and morph.detail.n_points > N
     assert step.max() < 0.25 * np.ptp(frames)       # no jump of a point between consecutive frames
 
 
@@ -146,7 +155,9 @@ def test_explicit_times(keyframes):
     kfs = [Keyframe(k.outline, t, k.name, k.image_size) for k, t in zip(keyframes, [0.0, 0.5, 2.0, 2.2])]
     m = Morph(kfs, MorphSettings(n_samples=N, timing="explicit", elastic=False))
     assert m.times.tolist() == [0.0, 0.5, 2.0, 2.2]
-    np.testing.assert_allclose(m.outlines([2.0])[0], m.chain.curves[2], atol=1e-9 * 300)
+    np.testing.assert_allclose(m.outlines([2.0])[0], m.keyframe_outlines[2], atol=1e-9 * 300)
+    on_sample = m.detail.tau == np.round(m.detail.tau)
+    np.testing.assert_allclose(m.outlines([2.0])[0][on_sample], m.chain.curves[2], atol=1e-9 * 300)
     bad = [Keyframe(k.outline, t) for k, t in zip(keyframes, [0.0, 1.0, 1.0, 2.0])]
     with pytest.raises(NonIncreasingTimesError, match="keyframe 3 has time 1"):
         Morph(bad, MorphSettings(n_samples=N, timing="explicit"))
@@ -219,7 +230,10 @@ def test_default_rotation_limit_keeps_upright_keyframes_from_spinning(keyframes)
     assert np.max(np.abs(np.diff(free.chain.angles))) > np.radians(90)
     ts = limited.frame_times(31)
     angle_path = limited._pose_at(ts).angle
-    assert np.ptp(angle_path) < np.radians(60)
+    # the displayed orientation follows the keyframes' own (each within 45 degrees of the last) without
+    # spinning round in between
+    assert np.ptp(angle_path) <= np.ptp(limited.chain.angles) + np.radians(5)
+    assert np.max(np.abs(limited.chain.angles)) < np.radians(90)
     for m in (limited, free):                         # both reproduce the keyframes in place
         np.testing.assert_allclose(m.outlines(m.times), np.stack(m.keyframe_outlines), atol=1e-8 * 300)
 

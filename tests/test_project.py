@@ -62,6 +62,9 @@ def good():
     (lambda d: d["keyframes"][0].update(colour="red"), r"keyframes\[0\].colour"),
     (lambda d: d["keyframes"][0]["extraction"].update(threshold=128), r"keyframes\[0\].extraction.threshold"),
     (lambda d: d["keyframes"][0]["extraction"].update(invert="yes"), r"keyframes\[0\].extraction.invert"),
+    (lambda d: d["keyframes"][1]["extraction"].update(mirror="yes"), r"keyframes\[1\].extraction.mirror"),
+    (lambda d: d["keyframes"][0]["extraction"].update(mirror=1), r"keyframes\[0\].extraction.mirror"),
+    (lambda d: d["keyframes"][0]["extraction"].update(mirror=None), r"keyframes\[0\].extraction.mirror"),
     (lambda d: d["settings"].update(n_samples=5), "settings.*n_samples"),
     (lambda d: d["settings"].update(pose="sideways"), "settings.*pose"),
     (lambda d: d["settings"].update(speed=2), "settings.*speed"),
@@ -117,3 +120,26 @@ def test_settings_validation_names_the_setting():
     with pytest.raises(InvalidInputError, match="loop"):
         MorphSettings(loop="yes")
     assert MorphSettings().with_(elastic=False).elastic is False
+
+
+def test_mirror_option_round_trips_and_old_files_load_without_it(tmp_path):
+    project = sample_project(tmp_path)
+    project.keyframes[1].extraction.mirror = True
+    path = tmp_path / "m.json"
+    save_project(project, path)
+    data = json.loads(path.read_text())
+    assert [k["extraction"]["mirror"] for k in data["keyframes"]] == [False, True]
+    assert [k.extraction.mirror for k in load_project(path).keyframes] == [False, True]
+    for k in data["keyframes"]:                     # a file written before the option existed
+        del k["extraction"]["mirror"]
+    loaded = load_project(write(tmp_path, data))
+    assert [k.extraction.mirror for k in loaded.keyframes] == [False, False]
+    assert loaded.keyframes[1].extraction == ExtractionOptions(0.4, True, 2.0)
+
+
+def test_a_non_boolean_mirror_says_what_it_must_be(tmp_path):
+    data = good()
+    data["keyframes"][0]["extraction"]["mirror"] = "true"
+    with pytest.raises(ProjectFileError) as info:
+        load_project(write(tmp_path, data))
+    assert "'keyframes[0].extraction.mirror' must be true or false, got \"true\"" in str(info.value)

@@ -39,7 +39,8 @@ class Extraction:
 
     outline: np.ndarray
     info: object
-    image: np.ndarray  # (H, W, 4) uint8 straight RGBA
+    image: np.ndarray  # (H, W, 4) uint8 straight RGBA, as displayed: flipped when ``mirrored``
+    mirrored: bool = False
 
 
 def image_to_rgba8(img: np.ndarray) -> np.ndarray:
@@ -61,7 +62,7 @@ def image_to_rgba8(img: np.ndarray) -> np.ndarray:
 
 
 def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None = None,
-                     should_stop: StopFn = None) -> Extraction:
+                     should_stop: StopFn = None, image_mirrored: bool = False) -> Extraction:
     """Read a keyframe image and extract its outline, exactly as ``shapemorph batch`` does.
 
     The outline is traced on the image as :func:`shapes_core.contours.load_image` reads it (full bit
@@ -73,11 +74,16 @@ def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None 
     path : path-like
         The image file (read again on every extraction: the GUI keeps only the display copy).
     options : ExtractionOptions
-        Threshold (None = automatic), invert (None = automatic), smoothing.
+        Threshold (None = automatic), invert (None = automatic), smoothing, mirror (flip the image
+        left-right first: the outline is then in the mirrored image's pixels, and so is the display copy,
+        so that the outline still overlays it).
     image : ndarray, optional
         The RGBA uint8 display copy already made (re-extraction with new options reuses it).
     should_stop : callable, optional
         Polled between reading and tracing.
+    image_mirrored : bool
+        ``image`` is flipped already (it was made for a mirrored extraction); it is flipped back here, on
+        the worker thread, when ``options.mirror`` changed.
 
     Returns
     -------
@@ -88,15 +94,45 @@ def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None 
     ContourError
         With a user-readable reason (unreadable file, no object, ...).
     """
-    from shapes_core.contours import extract_contour, load_image
+    from shapes_core.contours import load_image
+    from shapes_core.mirror import mirror_image
+    from shapes_core.pipeline import extract_outline
 
+    mirror = bool(options.mirror)
     source = load_image(Path(path))
     if image is None:
         image = image_to_rgba8(source)
+        image_mirrored = False
+    if bool(image_mirrored) != mirror:
+        image = mirror_image(image)
     _stop(should_stop)
-    xy, info = extract_contour(source, threshold=options.threshold, invert=options.invert,
-                               smoothing=options.smoothing, return_info=True)
-    return Extraction(np.asarray(xy, float), info, image)
+    xy, info = extract_outline(source, options, return_info=True)
+    return Extraction(np.asarray(xy, float), info, image, mirror)
+
+
+# ---------------------------------------------------------------------------------------------- mirror hints
+def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None,
+                         should_stop: StopFn = None) -> list:
+    """:func:`shapes_core.mirror.mirror_hints` of the keyframe outlines, with the morph's samples and matching.
+
+    Parameters
+    ----------
+    outlines : list of ndarray (M, 2)
+        The outlines of the keyframes that take part in the morph, in its order (as extracted: mirrored
+        keyframes mirrored).
+    names : list of str
+    settings : MorphSettings
+        ``n_samples`` and ``elastic`` are used.
+
+    Returns
+    -------
+    list of MirrorHint
+        ``index`` is the position in ``outlines``.
+    """
+    from shapes_core.mirror import mirror_hints
+
+    return mirror_hints(outlines, names, n_samples=settings.n_samples, elastic=settings.elastic,
+                        should_stop=should_stop, progress=progress)
 
 
 # ---------------------------------------------------------------------------------------------- morph
@@ -196,9 +232,14 @@ def _default_morph_factory(keyframes, settings, progress, should_stop):
     return Morph(kfs, settings, progress=progress, should_stop=should_stop)
 
 
-def compute_frames(handle: MorphHandle, times, order, partial: Callable[[np.ndarray, np.ndarray], None],
-                   chunk: int = CHUNK, progress: ProgressFn = None, should_stop: StopFn = None) -> int:
+def compute_frames(handle: MorphHandle, times, order, partial: Callable[..., None],
+                   chunk: int = CHUNK, progress: ProgressFn = None, should_stop: StopFn = None,
+                   crossing: bool = False) -> int:
     """Evaluate frames in chunks and hand each chunk to ``partial(indices, outlines)``.
+
+    With ``crossing`` each chunk is also checked for outlines that cross themselves
+    (:func:`shapes_core.polygon.crossing_frames`, here on the worker thread) and handed over as
+    ``partial(indices, outlines, crossing)`` with ``crossing`` a (K,) bool array.
 
     Parameters
     ----------
@@ -211,6 +252,8 @@ def compute_frames(handle: MorphHandle, times, order, partial: Callable[[np.ndar
         Receives each chunk as it is done (called on the worker thread).
     chunk : int, optional
     progress, should_stop : callable, optional
+    crossing : bool, optional
+        Also report which frames' outlines cross themselves.
 
     Returns
     -------
@@ -219,10 +262,16 @@ def compute_frames(handle: MorphHandle, times, order, partial: Callable[[np.ndar
     """
     times = np.asarray(times, float)
     order = np.asarray(order, int)
+    if crossing:
+        from shapes_core.pipeline import frame_crossings
     for start in range(0, len(order), chunk):
         _stop(should_stop)
         idx = order[start:start + chunk]
-        partial(idx, handle.outlines(times[idx], should_stop=should_stop))
+        outlines = handle.outlines(times[idx], should_stop=should_stop)
+        if crossing:
+            partial(idx, outlines, frame_crossings(outlines))
+        else:
+            partial(idx, outlines)
         if progress is not None:
             progress(min(1.0, (start + len(idx)) / max(1, len(order))))
     return len(order)

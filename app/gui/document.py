@@ -15,6 +15,9 @@ Events sent to observers, as ``callback(event, **data)``:
     a keyframe's explicit time changed.
 ``"extracted"`` (``uid``)
     an extraction result (outline or error) arrived for one keyframe; nothing the user edited changed.
+``"hints"``
+    the mirror hints changed (:meth:`Document.set_mirror_hints`; they are dropped, with this event, whenever
+    the keyframes, their order, their extraction options or their outlines change).
 ``"settings"``
     the morph settings changed.
 ``"output"`` (``fields``)
@@ -59,6 +62,12 @@ class KeyframeItem:
         The image as straight RGBA, for thumbnails and previews.
     error : str or None
         Why the last extraction failed (a user-readable message), None when it did not.
+    image_mirrored : bool
+        ``image`` is shown flipped left-right (it was extracted with the ``mirror`` option), so that the
+        outline overlays it.
+    mirror_hint : MirrorHint or None
+        Set when this keyframe matches the one before it clearly better mirrored
+        (:func:`shapes_core.mirror.mirror_hints`); ``mirror_message`` is the sentence shown to the user.
     """
 
     uid: int
@@ -67,6 +76,9 @@ class KeyframeItem:
     info: object | None = None
     image: np.ndarray | None = None
     error: str | None = None
+    image_mirrored: bool = False
+    mirror_hint: object | None = None
+    mirror_message: str | None = None
 
     @property
     def name(self) -> str:
@@ -124,6 +136,24 @@ class Document:
         for callback in list(self._observers):
             callback(event, **data)
 
+    def _clear_hints(self) -> None:
+        """Drop the mirror hints (their keyframes changed); observers hear ``"hints"`` when there were any."""
+        had = False
+        for item in self.keyframes:
+            had = had or item.mirror_hint is not None
+            item.mirror_hint = item.mirror_message = None
+        if had:
+            self._emit("hints")
+
+    def set_mirror_hints(self, hints: Mapping[int, tuple]) -> None:
+        """Show the mirror hints: ``{uid: (MirrorHint, message)}``; every other keyframe has none.
+
+        Derived state, like the outlines: it does not make the document dirty and is not saved.
+        """
+        for item in self.keyframes:
+            item.mirror_hint, item.mirror_message = hints.get(item.uid, (None, None))
+        self._emit("hints")
+
     def _touch(self) -> None:
         if not self.dirty:
             self.dirty = True
@@ -152,6 +182,7 @@ class Document:
             return []
         at = len(self.keyframes) if index is None else max(0, min(index, len(self.keyframes)))
         self.keyframes[at:at] = new
+        self._clear_hints()
         self._touch()
         self._emit("keyframes")
         return new
@@ -159,6 +190,7 @@ class Document:
     def remove(self, uid: int) -> None:
         """Remove keyframe ``uid``."""
         self.keyframes.remove(self.item(uid))
+        self._clear_hints()
         self._touch()
         self._emit("keyframes")
 
@@ -171,6 +203,7 @@ class Document:
             return
         self.keyframes.pop(old)
         self.keyframes.insert(new_index, item)
+        self._clear_hints()
         self._touch()
         self._emit("keyframes")
 
@@ -182,16 +215,18 @@ class Document:
             return
         by_uid = {k.uid: k for k in self.keyframes}
         self.keyframes = [by_uid[u] for u in uids]
+        self._clear_hints()
         self._touch()
         self._emit("keyframes")
 
     def set_extraction(self, uid: int, **changes) -> None:
-        """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``)."""
+        """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``, ``mirror``)."""
         item = self.item(uid)
         new = dataclasses.replace(item.entry.extraction, **changes)
         if new == item.entry.extraction:
             return
         item.entry.extraction = new
+        self._clear_hints()
         self._touch()
         self._emit("keyframe", uid=uid)
 
@@ -242,10 +277,15 @@ class Document:
                 t = i
             self.keyframes[i].entry.time = float(t)
 
-    def set_extraction_result(self, uid: int, outline, info, image) -> None:
-        """Store a successful extraction (does not make the document dirty)."""
+    def set_extraction_result(self, uid: int, outline, info, image, mirrored: bool = False) -> None:
+        """Store a successful extraction (does not make the document dirty).
+
+        ``mirrored``: ``image`` is the display copy flipped left-right (the ``mirror`` option was on).
+        """
         item = self.item(uid)
         item.outline, item.info, item.image, item.error = np.asarray(outline, float), info, image, None
+        item.image_mirrored = bool(mirrored)
+        self._clear_hints()
         self._emit("extracted", uid=uid)
 
     def set_extraction_error(self, uid: int, message: str, image=None) -> None:
@@ -253,7 +293,8 @@ class Document:
         item = self.item(uid)
         item.outline, item.info, item.error = None, None, str(message)
         if image is not None:
-            item.image = image
+            item.image, item.image_mirrored = image, False
+        self._clear_hints()
         self._emit("extracted", uid=uid)
 
     # ------------------------------------------------------------------------------------------ settings

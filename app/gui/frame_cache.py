@@ -22,27 +22,36 @@ class FrameCache:
         Which frames are computed.
     outlines : ndarray of shape (F, N, 2) or None
         The frames; allocated when the first chunk arrives (N is known then).
+    crossing : ndarray of shape (F,), bool
+        Which computed frames have an outline that crosses itself (False for frames not computed or not
+        checked).
     """
 
     def __init__(self, times, generation: int = 0):
         self.times = np.asarray(times, dtype=float)
         self.ready = np.zeros(len(self.times), dtype=bool)
         self.outlines: np.ndarray | None = None
+        self.crossing = np.zeros(len(self.times), dtype=bool)
         self.generation = generation
 
     def __len__(self) -> int:
         return len(self.times)
 
-    def put(self, indices, outlines) -> None:
-        """Store ``outlines`` (K, N, 2) for frame ``indices`` (K,)."""
+    def put(self, indices, outlines, crossing=None) -> None:
+        """Store ``outlines`` (K, N, 2) for frame ``indices`` (K,), and which of them cross themselves (K,)."""
         indices = np.asarray(indices, dtype=int)
         outlines = np.asarray(outlines, dtype=float)
         if outlines.shape[0] != len(indices):
             raise ValueError(f"{len(indices)} frame indices but {outlines.shape[0]} outlines")
+        if crossing is not None:
+            crossing = np.asarray(crossing, dtype=bool).reshape(-1)
+            if len(crossing) != len(indices):
+                raise ValueError(f"{len(indices)} frame indices but {len(crossing)} crossing flags")
         if self.outlines is None:
             self.outlines = np.zeros((len(self.times),) + outlines.shape[1:], dtype=float)
         self.outlines[indices] = outlines
         self.ready[indices] = True
+        self.crossing[indices] = False if crossing is None else crossing
 
     def get(self, index: int) -> np.ndarray | None:
         """The outline of frame ``index``, or None while it is not computed."""
@@ -54,6 +63,11 @@ class FrameCache:
     def complete(self) -> bool:
         """True when every frame is computed."""
         return bool(self.ready.all())
+
+    @property
+    def crossing_frames(self) -> np.ndarray:
+        """Indices of the computed frames whose outline crosses itself."""
+        return np.flatnonzero(self.crossing & self.ready)
 
     @property
     def fraction(self) -> float:

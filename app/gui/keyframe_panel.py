@@ -1,7 +1,10 @@
 """The keyframe panel: thumbnails in morph order (drag to reorder), add/remove, per-keyframe time and
-extraction controls with a live preview and the extraction's warnings."""
+extraction controls (Mirror included) with a live preview, the extraction's warnings, and the mirror hint
+(a blue badge: the keyframe seems to face the other way from the one before)."""
 
 from __future__ import annotations
+
+import html
 
 from PySide6.QtCore import QSignalBlocker, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QPixmap
@@ -15,6 +18,8 @@ from .qt_draw import thumbnail
 THUMB = 72
 PREVIEW = 220
 INVERT_CHOICES = (("Automatic", None), ("Dark object on light", False), ("Light object on dark", True))
+MIRROR_TIP = ("Flip the image left-right before extracting the outline: for a keyframe that faces the other "
+              "way from its neighbours (a blue ↔ badge suggests it)")
 
 
 class KeyframeList(QListWidget):
@@ -139,11 +144,16 @@ class KeyframePanel(QWidget):
         self.smoothing_spin.setSuffix(" px")
         self.smoothing_spin.valueChanged.connect(self._smoothing_edited)
         form.addRow("Smoothing", self.smoothing_spin)
+
+        self.mirror_check = QCheckBox("Mirror")
+        self.mirror_check.setToolTip(MIRROR_TIP)
+        self.mirror_check.toggled.connect(self._mirror_edited)
+        form.addRow("Orientation", self.mirror_check)
         layout.addWidget(self.editor)
 
     # ------------------------------------------------------------------------------------------ model -> view
     def _on_doc(self, event, **data):
-        if event in ("keyframes", "extracted", "keyframe", "time", "settings"):
+        if event in ("keyframes", "extracted", "keyframe", "time", "settings", "hints"):
             self.refresh()
 
     def set_morph_times(self, times, uids=None) -> None:
@@ -186,12 +196,12 @@ class KeyframePanel(QWidget):
         redrawing a full-size photo into a pixmap each time would block the GUI thread.
         """
         key = (k.uid, size)
-        state = (k.image, k.outline, k.status, bool(k.warnings))
+        state = (k.image, k.outline, k.status, bool(k.warnings), k.mirror_hint is not None)
         cached = self._thumbs.get(key)
         if cached is not None and all(a is b for a, b in zip(cached[0][:2], state[:2])) \
                 and cached[0][2:] == state[2:]:
             return cached[1]
-        pix = thumbnail(k.image, k.outline, size, k.status, bool(k.warnings))
+        pix = thumbnail(k.image, k.outline, size, k.status, bool(k.warnings), k.mirror_hint is not None)
         self._thumbs[key] = (state, pix)
         return pix
 
@@ -209,9 +219,13 @@ class KeyframePanel(QWidget):
                     label += "\n✖ not used"
                 elif k.warnings:
                     label += "\n⚠ check outline"
+                if k.mirror_message:
+                    label += "\n↔ faces the other way?"
                 item = QListWidgetItem(self._thumbnail(k, THUMB), label)
                 item.setData(Qt.ItemDataRole.UserRole, k.uid)
-                tip = [str(k.entry.image)] + ([k.error] if k.error else []) + k.warnings
+                tip = [str(k.entry.image) + (" (mirrored)" if k.entry.extraction.mirror else "")] \
+                    + ([k.error] if k.error else []) + k.warnings \
+                    + ([f"↔ {k.mirror_message}"] if k.mirror_message else [])
                 item.setToolTip("\n".join(tip))
                 if k.status == "error":
                     item.setForeground(QColor(200, 30, 30))
@@ -234,7 +248,7 @@ class KeyframePanel(QWidget):
         k = self.doc.item(uid)
         ex = k.entry.extraction
         blockers = [QSignalBlocker(w) for w in (self.time_spin, self.auto_threshold, self.threshold_slider,
-                                                 self.invert_combo, self.smoothing_spin)]
+                                                 self.invert_combo, self.smoothing_spin, self.mirror_check)]
         t = self._time_of(self.doc.index_of(uid), k)
         self.time_spin.setValue(t if t is not None else float(self.doc.index_of(uid)))
         self.auto_threshold.setChecked(ex.threshold is None)
@@ -244,17 +258,22 @@ class KeyframePanel(QWidget):
         self.threshold_label.setText(f"{shown:.2f}")
         self.invert_combo.setCurrentIndex([v for _, v in INVERT_CHOICES].index(ex.invert))
         self.smoothing_spin.setValue(ex.smoothing)
+        self.mirror_check.setChecked(bool(ex.mirror))
         del blockers
         self.preview.setPixmap(self._thumbnail(k, PREVIEW))
+        hint = (f"<br><span style='color:#1e6edc'>↔ {html.escape(k.mirror_message, quote=False)}</span>"
+                if k.mirror_message else "")
         if k.status == "error":
-            self.message.setText(f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe is left "
-                                 "out of the morph until its outline can be extracted.")
+            self.message.setText(f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe "
+                                 "is left out of the morph until its outline can be extracted.")
         elif k.warnings:
-            self.message.setText("<span style='color:#b07000'>⚠ " + "<br>⚠ ".join(k.warnings) + "</span>")
+            self.message.setText("<span style='color:#b07000'>⚠ " + "<br>⚠ ".join(k.warnings)
+                                 + "</span>" + hint)
         elif k.status == "pending":
             self.message.setText("Extracting the outline…")
         else:
-            self.message.setText(f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px")
+            self.message.setText(f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px"
+                                 + (", mirrored" if ex.mirror else "") + hint)
 
     # ------------------------------------------------------------------------------------------ view -> model
     def _selected(self, row):
@@ -304,3 +323,8 @@ class KeyframePanel(QWidget):
         uid = self.selected_uid()
         if uid:
             self.doc.set_extraction(uid, smoothing=float(value))
+
+    def _mirror_edited(self, on):
+        uid = self.selected_uid()
+        if uid:
+            self.doc.set_extraction(uid, mirror=bool(on))

@@ -2,9 +2,11 @@
 
 The window wires a plain :class:`~app.gui.document.Document` to the widgets and runs every computation in
 :class:`~app.gui.workers.JobSlot` workers on its own thread pool: outline extraction (one slot per
-keyframe), the morph fit, frame evaluation in chunks (into a :class:`~app.gui.frame_cache.FrameCache`),
-the speed curve, and the export. A new request cancels the previous one of its kind; results of a
-cancelled request are never applied.
+keyframe), the mirror check of the keyframes (:func:`shapes_core.mirror.mirror_hints`, shown as badges in
+the keyframe panel), the morph fit, frame evaluation in chunks (into a
+:class:`~app.gui.frame_cache.FrameCache`, with the frames whose outline crosses itself marked red on the
+timeline), the speed curve, and the export. A new request cancels the previous one of its kind; results of
+a cancelled request are never applied.
 
 Modal questions go through :class:`Dialogs`, which tests replace so that nothing blocks.
 """
@@ -129,6 +131,8 @@ class MainWindow(QMainWindow):
         self.frames_slot = JobSlot(self.pool, "frames")
         self.speed_slot = JobSlot(self.pool, "speed")
         self.export_slot = JobSlot(self.pool, "export")
+        self.hints_slot = JobSlot(self.pool, "mirror check")
+        self._hints_key = None        # what the current mirror hints were computed from
         self.extract_slots: dict[int, JobSlot] = {}
         self.refuse_on_error: set[int] = set()
         self.fit: compute.FitResult | None = None
@@ -333,9 +337,12 @@ class MainWindow(QMainWindow):
                 if k.status == "pending" and not (k.uid in self.extract_slots and self.extract_slots[k.uid].busy):
                     self._start_extraction(k.uid)
             self.schedule_morph()
+            self._drop_hints()
         elif event == "keyframe":
+            self._drop_hints()
             self._schedule_extraction(data["uid"])
         elif event == "extracted":
+            self._drop_hints()
             self.schedule_morph()
         elif event in ("settings", "time"):
             self.schedule_morph()
@@ -372,8 +379,8 @@ class MainWindow(QMainWindow):
         except KeyError:
             return
         slot = self.extract_slots.setdefault(uid, JobSlot(self.pool, f"extract {item.name}"))
-        path, options, image = item.entry.image, item.entry.extraction, item.image
-        slot.start(lambda ctx: compute.extract_keyframe(path, options, image, ctx.should_stop),
+        path, options, image, flipped = item.entry.image, item.entry.extraction, item.image, item.image_mirrored
+        slot.start(lambda ctx: compute.extract_keyframe(path, options, image, ctx.should_stop, flipped),
                    on_result=lambda r, uid=uid: self._extracted(uid, r),
                    on_error=lambda msg, uid=uid: self._extraction_failed(uid, msg))
         self._status(f"Extracting the outline of {item.name}…")
@@ -382,7 +389,7 @@ class MainWindow(QMainWindow):
         if uid not in {k.uid for k in self.doc.keyframes}:
             return
         self.refuse_on_error.discard(uid)
-        self.doc.set_extraction_result(uid, result.outline, result.info, result.image)
+        self.doc.set_extraction_result(uid, result.outline, result.info, result.image, result.mirrored)
 
     def _extraction_failed(self, uid, message):
         try:
@@ -425,6 +432,7 @@ class MainWindow(QMainWindow):
             self._status("Add at least two keyframe images (Ctrl+O, or drop them on the window)"
                          + (f"; {bad} keyframe(s) could not be used" if bad else ""))
             return
+        self._start_hints(items)
         explicit = self.doc.settings.timing == "explicit"
         keyframes = [dict(outline=k.outline, time=k.entry.time if explicit else None, name=k.name,
                           image_size=k.image_size) for k in items]
@@ -437,6 +445,47 @@ class MainWindow(QMainWindow):
                                                           factory),
                             on_result=lambda r, uids=[k.uid for k in items]: self._morph_ready(r, uids),
                             on_error=self._morph_failed)
+
+    # ------------------------------------------------------------------------------------------ mirror hints
+    def _drop_hints(self) -> None:
+        """The keyframes changed: the running mirror check is outdated (the document dropped the hints)."""
+        self.hints_slot.cancel()
+        self._hints_key = None
+
+    def _start_hints(self, items) -> None:
+        """Check in the background whether a keyframe matches the one before it clearly better mirrored.
+
+        Runs again only when the outlines or the samples/elastic settings changed; the result is shown as
+        badges in the keyframe panel (the document drops them whenever the keyframes change).
+        """
+        settings = self.doc.settings
+        key = (tuple((k.uid, id(k.outline)) for k in items), settings.n_samples, settings.elastic)
+        if key == self._hints_key:
+            return
+        self._hints_key = key
+        outlines, names, uids = [k.outline for k in items], [k.name for k in items], [k.uid for k in items]
+        self.hints_slot.start(
+            lambda ctx: compute.compute_mirror_hints(outlines, names, settings, ctx.progress, ctx.should_stop),
+            on_result=lambda hints: self._hints_ready(hints, uids),
+            on_error=lambda message: self._status(f"Mirror check: {message}"))
+
+    def _hints_ready(self, hints, uids) -> None:
+        shown = {}
+        for h in hints:
+            try:
+                item, before = self.doc.item(uids[h.index]), self.doc.item(uids[h.index - 1])
+                number, previous = self.doc.index_of(item.uid) + 1, self.doc.index_of(before.uid) + 1
+            except (KeyError, IndexError):
+                return                     # the keyframes changed meanwhile (then this result is stale)
+            shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror))
+        self.doc.set_mirror_hints(shown)
+        for _, message in shown.values():
+            self.statusBar().showMessage(message, 12000)
+            break
+
+    def mirror_hint_messages(self) -> list[str]:
+        """The mirror hints shown now, in keyframe order."""
+        return [k.mirror_message for k in self.doc.keyframes if k.mirror_message]
 
     def _clear_morph(self):
         self.fit = None
@@ -488,14 +537,15 @@ class MainWindow(QMainWindow):
         morph = self.fit.morph
         self.cache = FrameCache(morph.frame_times(self.n_frames), self.fit_slot.generation)
         self.player.set_frame_count(self.n_frames)
-        self.timeline.ruler.set_frames(self.n_frames, self.cache.ready)
+        self.timeline.ruler.set_frames(self.n_frames, self.cache.ready, self.cache.crossing)
         self.timeline.ruler.set_keyframes(self.key_frame_positions(), self.fit.names)
         cache, handle = self.cache, self.fit.handle
         order = cache.missing(self.player.frame)
         self._status(f"Computing {len(order)} frames…")
         self.frames_slot.start(
-            lambda ctx: compute.compute_frames(handle, cache.times, order, lambda i, o: ctx.partial((i, o)),
-                                               should_stop=ctx.should_stop),
+            lambda ctx: compute.compute_frames(handle, cache.times, order,
+                                               lambda i, o, c: ctx.partial((i, o, c)),
+                                               should_stop=ctx.should_stop, crossing=True),
             on_partial=lambda chunk: self._frames_arrived(cache, chunk),
             on_result=lambda n: self._frames_done(cache))
         self._show_frame(self.player.frame)
@@ -503,9 +553,11 @@ class MainWindow(QMainWindow):
     def _frames_arrived(self, cache, chunk):
         if cache is not self.cache:
             return
-        idx, outlines = chunk
-        cache.put(idx, outlines)
+        idx, outlines, crossing = chunk
+        cache.put(idx, outlines, crossing)
         self.timeline.ruler.set_ready(cache.ready)
+        if np.any(crossing) or self.timeline.ruler.crossing_count:
+            self.timeline.ruler.set_crossing(cache.crossing)
         self._status(f"Computing frames… {int(100 * cache.fraction)} %")
         current = self.player.frame
         if self.canvas.stale or current in idx or self.canvas.drawn_outline() is None or self.canvas.show_onion:
@@ -515,8 +567,13 @@ class MainWindow(QMainWindow):
         if cache is not self.cache:
             return
         self.canvas.set_message("")
-        self._status(f"Ready: {len(cache)} frames, keyframes at t = "
-                     + ", ".join(f"{t:.3g}" for t in self.fit.morph.times))
+        self.timeline.ruler.set_crossing(cache.crossing)
+        text = f"Ready: {len(cache)} frames, keyframes at t = " + ", ".join(f"{t:.3g}" for t in self.fit.morph.times)
+        if cache.crossing.any():
+            from shapes_core.pipeline import crossing_summary
+
+            text += f"; {crossing_summary(cache.crossing)} (red on the timeline)"
+        self._status(text)
         self.framesComplete.emit()
         self._start_speed()
 
@@ -847,7 +904,8 @@ class MainWindow(QMainWindow):
         return self.pool.waitForDone(timeout_ms)
 
     def _slots(self) -> list[JobSlot]:
-        return [self.fit_slot, self.frames_slot, self.speed_slot, self.export_slot, *self.extract_slots.values()]
+        return [self.fit_slot, self.frames_slot, self.speed_slot, self.export_slot, self.hints_slot,
+                *self.extract_slots.values()]
 
     def running_jobs(self) -> list[str]:
         """Names of the jobs whose threads still run (cancelled ones included)."""

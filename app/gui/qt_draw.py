@@ -8,6 +8,7 @@ from PySide6.QtGui import QColor, QImage, QPainter, QPainterPath, QPen, QPixmap
 
 OUTLINE_COLOUR = QColor(236, 0, 140)   # magenta: visible over black, white and photos
 WARNING_COLOUR = QColor(230, 150, 0)
+MIRROR_HINT_COLOUR = QColor(30, 110, 220)   # the "faces the other way" badge
 ERROR_COLOUR = QColor(200, 30, 30)
 
 
@@ -32,8 +33,9 @@ def outline_path(xy, transform=None) -> QPainterPath:
 
 
 def thumbnail(image: np.ndarray | None, outline, size: int, status: str = "ok",
-              warnings: bool = False) -> QPixmap:
-    """A square thumbnail of a keyframe: the image, its outline over it, a warning or error badge.
+              warnings: bool = False, mirror_hint: bool = False) -> QPixmap:
+    """A square thumbnail of a keyframe: the image, its outline over it, a warning or error badge, and the
+    blue mirror badge (a left-right arrow, top left) when the keyframe seems to face the other way.
 
     Parameters
     ----------
@@ -45,6 +47,8 @@ def thumbnail(image: np.ndarray | None, outline, size: int, status: str = "ok",
     status : {"ok", "pending", "error"}
     warnings : bool
         Draw the warning badge.
+    mirror_hint : bool
+        Draw the mirror badge.
     """
     pix = QPixmap(size, size)
     pix.fill(QColor(250, 250, 250))
@@ -81,8 +85,28 @@ def thumbnail(image: np.ndarray | None, outline, size: int, status: str = "ok",
         font.setPixelSize(int(r * 0.8))
         p.setFont(font)
         p.drawText(QRectF(size - r - 3, 3, r, r), Qt.AlignmentFlag.AlignCenter, "×" if status == "error" else "!")
+    if mirror_hint:
+        _mirror_badge(p, QRectF(3, 3, max(10, size // 5), max(10, size // 5)))
     p.end()
     return pix
+
+
+def _mirror_badge(p: QPainter, rect: QRectF) -> None:
+    """A blue disc with a white double-headed horizontal arrow (drawn, so it needs no font glyph)."""
+    p.save()
+    p.setPen(Qt.PenStyle.NoPen)
+    p.setBrush(MIRROR_HINT_COLOUR)
+    p.drawEllipse(rect)
+    pen = QPen(QColor("white"), max(1.2, rect.width() / 9))
+    pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+    p.setPen(pen)
+    c, w = rect.center(), rect.width()
+    left, right, head = c.x() - 0.3 * w, c.x() + 0.3 * w, 0.14 * w
+    p.drawLine(QPointF(left, c.y()), QPointF(right, c.y()))
+    for x, sign in ((left, 1), (right, -1)):
+        p.drawLine(QPointF(x, c.y()), QPointF(x + sign * head, c.y() - head))
+        p.drawLine(QPointF(x, c.y()), QPointF(x + sign * head, c.y() + head))
+    p.restore()
 
 
 def hue_colours(n: int, saturation: int = 220, value: int = 235) -> list[QColor]:

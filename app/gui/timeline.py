@@ -1,5 +1,6 @@
-"""The timeline: a ruler with keyframe ticks, a strip showing which frames are computed, a scrubbable
-playhead, and the transport controls (play/pause, loop, ping-pong, fps, frame count)."""
+"""The timeline: a ruler with keyframe ticks, a strip showing which frames are computed (with red ticks at
+the frames whose outline crosses itself), a scrubbable playhead, and the transport controls (play/pause,
+loop, ping-pong, fps, frame count)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ READY_COLOUR = QColor(70, 170, 90)
 PENDING_COLOUR = QColor(205, 205, 205)
 PLAYHEAD_COLOUR = QColor(220, 40, 40)
 KEY_COLOUR = QColor(240, 170, 0)
+CROSSING_COLOUR = QColor(200, 0, 0)
+RULER_TIP = "Click or drag to scrub; green: frames computed"
 #: Pixels between the ruler's edges and its first and last frame (room for the speed plot's y axis on the left).
 MARGIN_LEFT, MARGIN_RIGHT = 40, 12
 
@@ -27,18 +30,37 @@ class TimelineRuler(QWidget):
         self.n_frames = 1
         self.current = 0
         self.ready = np.zeros(1, bool)
+        self.crossing = np.zeros(1, bool)   # frames whose outline crosses itself (red ticks on the strip)
         self.key_frames: list[float] = []   # keyframe positions in (fractional) frame units
         self.key_names: list[str] = []
         self.setMinimumHeight(54)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         self.setMouseTracking(False)
-        self.setToolTip("Click or drag to scrub; green: frames computed")
+        self.setToolTip(RULER_TIP)
 
-    def set_frames(self, n_frames: int, ready=None) -> None:
-        """Frame count and (optionally) which frames are ready."""
+    def set_frames(self, n_frames: int, ready=None, crossing=None) -> None:
+        """Frame count and (optionally) which frames are ready and which cross themselves (else none)."""
         self.n_frames = max(1, int(n_frames))
         self.ready = np.zeros(self.n_frames, bool) if ready is None else np.asarray(ready, bool).copy()
+        self.set_crossing(crossing)
+
+    def set_crossing(self, crossing) -> None:
+        """Which frames have an outline that crosses itself, (F,) bool (None: none); drawn as red ticks."""
+        flags = np.zeros(self.n_frames, bool) if crossing is None else np.asarray(crossing, bool).reshape(-1)
+        self.crossing = flags.copy()
+        count = int(flags.sum())
+        if count:
+            from shapes_core.pipeline import crossing_summary
+
+            self.setToolTip(f"{RULER_TIP}; red: {crossing_summary(flags)}")
+        else:
+            self.setToolTip(RULER_TIP)
         self.update()
+
+    @property
+    def crossing_count(self) -> int:
+        """How many frames are marked as crossing themselves."""
+        return int(np.count_nonzero(self.crossing))
 
     def set_ready(self, ready) -> None:
         """Which frames are computed, (F,) bool."""
@@ -89,6 +111,12 @@ class TimelineRuler(QWidget):
                 x0 = self._x(k) - step / 2
                 p.fillRect(QRectF(x0, strip_top, step + 0.6, strip_h),
                            READY_COLOUR if self.ready[k] else PENDING_COLOUR)
+        # red ticks where the outline crosses itself, over the strip and a little above it
+        if len(self.crossing) == n and self.crossing.any():
+            step = (self._x(1) - self._x(0)) if n > 1 else w - MARGIN_LEFT - MARGIN_RIGHT
+            width = max(2.0, 0.8 * step)
+            for k in np.flatnonzero(self.crossing):
+                p.fillRect(QRectF(self._x(k) - width / 2, strip_top - 4, width, strip_h + 6), CROSSING_COLOUR)
         # frame ticks
         p.setPen(QPen(QColor(150, 150, 150), 1))
         major = max(1, int(10 ** np.floor(np.log10(max(1, n / 4)))))

@@ -122,61 +122,79 @@ def reparametrize_dp(q0, q1, neighbourhood=4):
 
     Parameters
     ----------
-    q0, q1 : ndarray of shape (N, 2)
-        SRV functions, piecewise constant on the edges ``[k / N, (k + 1) / N)``; trusted.
+    q0 : ndarray of shape (N, 2)
+        Reference SRV function, piecewise constant on the edges ``[k / N, (k + 1) / N)``; trusted.
+    q1 : ndarray of shape (N, 2) or (B, N, 2)
+        The SRV function(s) to reparametrise; a batch is solved in one pass (one row loop for all).
     neighbourhood : int
         Largest step ``di`` or ``dj`` on the grid.
 
     Returns
     -------
-    gamma : ndarray of shape (N + 1,)
+    gamma : ndarray of shape (N + 1,) or (B, N + 1)
         ``gamma(k / N)`` for ``k = 0 .. N``; increasing from 0 to 1.
 
     Notes
     -----
     The cost of every grid edge is computed up front, one matrix product per step and sub-sample; the DP then
-    loops over the N rows with a vectorised update of each whole row (no loop over the N x N cells).
+    loops over the N rows with a vectorised update of each whole row (and of the batch), never over cells.
     ``q1`` between edge midpoints is interpolated linearly (periodically).
     """
-    n = q0.shape[0]
+    single = q1.ndim == 2
+    q1b = q1[None] if single else q1
+    batch, n = q1b.shape[0], q0.shape[0]
     steps = _dp_steps(neighbourhood)
     mid = np.arange(-1, n + 2) + 0.5                              # midpoints of q1's edges, one extra each side
-    q1ext = q1[np.arange(-1, n + 2) % n]
+    q1ext = q1b[:, np.arange(-1, n + 2) % n]                      # (B, N + 3, 2)
     costs = []
     for di, dj in steps:
         m = dj / di
         j0 = np.arange(n + 1 - dj)
-        cost = np.zeros((n + 1 - di, n + 1 - dj))
+        cost = np.zeros((batch, n + 1 - di, n + 1 - dj))
         for r in range(di):
             s = j0 + m * (r + 0.5)
-            q1s = np.stack([np.interp(s, mid, q1ext[:, 0]), np.interp(s, mid, q1ext[:, 1])], axis=1)
-            cost += q0[r:r + n + 1 - di] @ q1s.T
+            pos = np.interp(s, mid, np.arange(mid.size, dtype=float))   # fractional index into q1ext
+            lo = np.minimum(pos.astype(np.intp), mid.size - 2)
+            w = (pos - lo)[None, :, None]
+            q1s = (1.0 - w) * q1ext[:, lo] + w * q1ext[:, lo + 1]      # (B, n + 1 - dj, 2)
+            cost += (q0[r:r + n + 1 - di] @ q1s.reshape(-1, 2).T).reshape(n + 1 - di, batch, -1).transpose(1, 0, 2)
         costs.append(cost * (np.sqrt(m) / n))
-    energy = np.full((n + 1, n + 1), -np.inf)
-    energy[0, 0] = 0.0
-    choice = np.zeros((n + 1, n + 1), dtype=np.intp)
-    cand = np.full((len(steps), n + 1), -np.inf)
-    cols = np.arange(n + 1)
+    energy = np.full((n + 1, batch, n + 1), -np.inf)
+    energy[0, :, 0] = 0.0
+    choice = np.zeros((n + 1, batch, n + 1), dtype=np.intp)
+    cand = np.full((len(steps), batch, n + 1), -np.inf)
+    rows, cols = np.meshgrid(np.arange(batch), np.arange(n + 1), indexing="ij")
     for i in range(1, n + 1):
         for s, (di, dj) in enumerate(steps):
             i0 = i - di
             if i0 >= 0:
-                np.add(energy[i0, :n + 1 - dj], costs[s][i0], out=cand[s, dj:])
+                np.add(energy[i0, :, :n + 1 - dj], costs[s][:, i0], out=cand[s, :, dj:])
         arg = np.argmax(cand, axis=0)
         choice[i] = arg
-        energy[i] = cand[arg, cols]
-    # backtrack from (N, N): O(N) steps
-    path_i, path_j = [n], [n]
-    i = j = n
-    while i > 0:
-        di, dj = steps[choice[i, j]]
-        i, j = i - di, j - dj
-        path_i.append(i)
-        path_j.append(j)
-    return np.interp(np.arange(n + 1), path_i[::-1], path_j[::-1]) / n
+        energy[i] = cand[arg, rows, cols]
+    di_of = np.array([d for d, _ in steps])
+    dj_of = np.array([d for _, d in steps])
+    gammas = np.empty((batch, n + 1))
+    for b in range(batch):                                        # backtrack from (N, N): O(N) steps each
+        path_i, path_j = [n], [n]
+        i = j = n
+        while i > 0:
+            c = choice[i, b, j]
+            i, j = i - di_of[c], j - dj_of[c]
+            path_i.append(i)
+            path_j.append(j)
+        gammas[b] = np.interp(np.arange(n + 1), path_i[::-1], path_j[::-1]) / n
+    return gammas[0] if single else gammas
 
 
 # ------------------------------------------------------------------ aligning an outline to a reference
+#: largest ratio between the arc length an elastic alignment gives one sample and the uniform spacing (and the
+#: inverse smallest ratio): the warp never lets N samples bunch so that a part of the outline gets too few
+MAX_SLOPE = 8.0
+#: rotation / start-point seeds (peaks of the FFT correlation) an elastic alignment starts from
+N_SEEDS = 3
+
+
 @dataclass
 class Alignment:
     """A representative of an outline's shape aligned to a reference SRV.
@@ -220,7 +238,106 @@ def _reparametrize_params(u, gamma):
     return np.interp(gamma[:n] - whole, grid, np.append(u, u[0] + 1.0)) + whole
 
 
-def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourhood=4, rotation_range=None):
+def limit_slope(u, max_slope=MAX_SLOPE):
+    """Arc-length parameters ``u`` (shape (N,), increasing, span < 1) with every spacing within a factor
+    ``max_slope`` of the uniform one ``1 / N``.
+
+    Spacings outside ``[1 / (N max_slope), max_slope / N]`` are clipped and the others rescaled so that they
+    still add up to one turn; the start point ``u[0]`` is kept. A few passes reach a fixed point.
+    """
+    n = len(u)
+    gaps = np.diff(np.append(u, u[0] + 1.0)) * n
+    lo, hi = 1.0 / max_slope, max_slope
+    if gaps.min() >= lo and gaps.max() <= hi:
+        return u
+    for _ in range(50):
+        gaps = np.clip(gaps, lo, hi)
+        free = (gaps > lo) & (gaps < hi)
+        excess = gaps.sum() - n
+        if abs(excess) < 1e-12 * n or not free.any():
+            break
+        gaps[free] -= excess * gaps[free] / gaps[free].sum()
+    gaps *= n / gaps.sum()
+    return u[0] + np.concatenate([[0.0], np.cumsum(gaps[:-1])]) / n
+
+
+def _correlation_peaks(value, count):
+    """Indices of the ``count`` highest circular local maxima of ``value`` (shape (N,)), best first."""
+    peaks = np.flatnonzero((value >= np.roll(value, 1)) & (value > np.roll(value, -1)))
+    if peaks.size == 0:
+        peaks = np.array([int(np.argmax(value))])
+    return peaks[np.argsort(value[peaks])[::-1][:count]]
+
+
+class _Aligner:
+    """Rotation, start point and elastic matching of one outline onto a reference SRV ``q0``."""
+
+    def __init__(self, q0, poly, subsample, rotation_range, neighbourhood, max_slope):
+        self.q0, self.poly, self.n = q0, poly, q0.shape[0]
+        self.subsample, self.rotation_range = subsample, rotation_range
+        self.neighbourhood, self.max_slope = neighbourhood, max_slope
+
+    def rotate_to(self, u, q1, length):
+        """The best rotation of the unit SRV ``q1`` (sampled at ``u``) onto ``q0``: an :class:`Alignment`."""
+        theta = float(limited_rotation(np.sum(np.conj(_complex(self.q0)) * _complex(q1)), self.rotation_range)[0])
+        q = rotate(q1, theta)
+        return Alignment(q, theta, u, length, float(inner(self.q0, q)))
+
+    def shifted(self, u, shift):
+        """Start point moved by ``shift`` samples, then the best rotation."""
+        if shift > self.n / 2:
+            shift -= self.n
+        if shift != 0.0:
+            u = _reparametrize_params(u, (np.arange(self.n) + shift) / self.n)
+        return self.rotate_to(u, *_unit_srv(self.poly, u))
+
+    def seeds(self, count):
+        """Rigid alignments (rotation and start point) at the ``count`` best peaks of the FFT correlation."""
+        u = np.arange(self.n) / self.n
+        q1, _ = _unit_srv(self.poly, u)
+        _, value = limited_rotation(rotation_shift_correlation(self.q0, q1), self.rotation_range)
+        out = []
+        for tau in _correlation_peaks(value, count):
+            shift = _subsample_peak(value, int(tau)) if self.subsample else float(tau)
+            out.append(self.shifted(u, shift))
+        return out
+
+    def restart(self, al):
+        """Rotation and start point re-optimised for an elastic alignment ``al`` (a fractional start shift)."""
+        q1 = rotate(al.q, -al.theta)
+        _, value = limited_rotation(rotation_shift_correlation(self.q0, q1), self.rotation_range)
+        tau = int(np.argmax(value))
+        shift = _subsample_peak(value, tau) if self.subsample else float(tau)
+        if shift > self.n / 2:
+            shift -= self.n
+        if abs(shift) < 1e-9:
+            return al
+        u = limit_slope(_reparametrize_params(al.u, (np.arange(self.n) + shift) / self.n), self.max_slope)
+        return self.rotate_to(u, *_unit_srv(self.poly, u))
+
+    def elastic(self, starts, rounds):
+        """Alternate DP reparametrisation and rotation / start point from every start; the best result."""
+        active = list(starts)
+        best = max(starts, key=lambda a: a.value)
+        for _ in range(rounds):
+            if not active:
+                break
+            gammas = reparametrize_dp(self.q0, np.stack([a.q for a in active]), self.neighbourhood)
+            improved = []
+            for al, gamma in zip(active, gammas):
+                u = limit_slope(_reparametrize_params(al.u, gamma), self.max_slope)
+                cand = self.rotate_to(u, *_unit_srv(self.poly, u))
+                cand = max(cand, self.restart(cand), key=lambda a: a.value)
+                if cand.value > al.value + 1e-9:
+                    improved.append(cand)
+                    if cand.value > best.value:
+                        best = cand
+            active = improved
+        return best
+
+
+def align_outline(q0, poly, elastic=False, subsample=True, rounds=4, neighbourhood=4, rotation_range=None,
+                  seeds=N_SEEDS, max_slope=MAX_SLOPE):
     """Align an outline to a reference SRV: rotation and start point, optionally elastic reparametrisation.
 
     Parameters
@@ -231,7 +348,9 @@ def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourho
         The outline to align, as returned by :func:`~shapes_core.shape_space.srv.prepare_outline` (trusted).
     elastic : bool
         Also optimise the reparametrisation by dynamic programming, alternated with the rotation and start point
-        step, at most ``rounds`` times or until ``<q0, q>`` stops increasing.
+        step, at most ``rounds`` times or until ``<q0, q>`` stops increasing. The search starts from the
+        ``seeds`` best peaks of the rotation / start-point correlation (one peak can lock the DP onto the
+        wrong branch) and keeps the best result.
     subsample : bool
         Refine the start point to a fraction of a sample (parabolic peak of the FFT correlation), so that a
         copy of an outline resampled from another start point aligns to rounding error rather than O(1/N).
@@ -239,44 +358,93 @@ def align_outline(q0, poly, elastic=False, subsample=True, rounds=3, neighbourho
     rounds : int
         Most DP / rotation rounds when ``elastic``.
     neighbourhood : int
-        DP step neighbourhood (slopes from 1/neighbourhood to neighbourhood).
+        DP step neighbourhood (slopes from 1/neighbourhood to neighbourhood in one round).
     rotation_range : tuple of float, optional
         ``(centre, half_width)`` in radians: only rotations within ``half_width`` of ``centre`` are considered
         (:func:`limited_rotation`), and the start point is the best one for such a rotation. Default: any.
+    seeds : int
+        Number of correlation peaks the elastic search starts from.
+    max_slope : float
+        Bound on the composed warp (:func:`limit_slope`): each sample covers between ``1 / max_slope`` and
+        ``max_slope`` times the uniform arc length.
 
     Returns
     -------
     Alignment
     """
+    aligner = _Aligner(q0, poly, subsample, rotation_range, neighbourhood, max_slope)
+    starts = aligner.seeds(seeds if elastic else 1)
+    best = aligner.elastic(starts, rounds) if elastic else starts[0]
+    best.q = project_to_closed(best.q)
+    return best
+
+
+def _arc_fractions(curve):
+    """Arc-length fraction of each vertex of a closed polygon ``curve`` (shape (N, 2)) from vertex 0."""
+    seg = np.linalg.norm(np.roll(curve, -1, axis=0) - curve, axis=1)
+    return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
+
+
+def _invert_params(u_back, ref_fractions):
+    """Parameters on an outline that match a reference's vertices, from the reverse alignment.
+
+    ``u_back`` (shape (N,)) puts the reference's arc-length fraction ``u_back[k]`` against the outline's
+    uniform sample ``k / N``; the result puts the outline's fraction against each reference vertex (at arc
+    fractions ``ref_fractions``), i.e. the inverse map, increasing, spanning less than one turn.
+    """
+    n = len(u_back)
+    grid = np.arange(n + 1) / n
+    ext = np.append(u_back, u_back[0] + 1.0)
+    x = ref_fractions + np.where(ref_fractions < u_back[0] - np.floor(u_back[0]), 1.0, 0.0) \
+        + np.floor(u_back[0])
+    t = np.interp(x, ext, grid)
+    wrap = np.flatnonzero(np.diff(t) < 0)
+    if wrap.size:                                  # vertices before the start point of the reverse match
+        t[:wrap[0] + 1] -= 1.0
+    return t
+
+
+def align_to_reference(q0, ref_curve, poly, elastic=False, subsample=True, rotation_range=None,
+                       ref_theta=0.0, both_sides=True, **options):
+    """Align an outline to a reference from both sides and keep the better match.
+
+    The elastic matching is a discrete search that depends on which curve is reparametrised: aligning the
+    outline to the reference and aligning the reference to the outline (then inverting the correspondence)
+    can differ by several percent. Both are tried and the one with the higher ``<q0, q>`` is returned, in
+    the reference's parametrisation (vertex ``k`` of the result matches vertex ``k`` of ``ref_curve``).
+
+    Parameters
+    ----------
+    q0 : ndarray of shape (N, 2)
+        Reference SRV: the unit SRV of ``ref_curve`` rotated by ``ref_theta``.
+    ref_curve : ndarray of shape (N, 2)
+        The reference's sampled polygon (in its own, unrotated frame).
+    poly : ndarray of shape (M, 2)
+        The outline to align (trusted, :func:`~shapes_core.shape_space.srv.prepare_outline`).
+    elastic, subsample, rotation_range, **options
+        As in :func:`align_outline`.
+    ref_theta : float
+        The rotation that takes ``ref_curve`` to ``q0``'s frame.
+    both_sides : bool
+        With False, only the direct alignment (:func:`align_outline`). Rigid alignments are symmetric and
+        always use only the direct one.
+
+    Returns
+    -------
+    Alignment
+    """
+    forward = align_outline(q0, poly, elastic, subsample, rotation_range=rotation_range, **options)
+    if not (elastic and both_sides):
+        return forward
     n = q0.shape[0]
-    u = np.arange(n) / n
-    q1, length = _unit_srv(poly, u)
-
-    def rotation_and_start(u, q1, length):
-        _, value = limited_rotation(rotation_shift_correlation(q0, q1), rotation_range)
-        tau = int(np.argmax(value))
-        shift = _subsample_peak(value, tau) if subsample else float(tau)
-        if shift > n / 2:
-            shift -= n
-        if shift != 0.0:
-            u = _reparametrize_params(u, (np.arange(n) + shift) / n)
-            q1, length = _unit_srv(poly, u)
-        theta = float(limited_rotation(np.sum(np.conj(_complex(q0)) * _complex(q1)), rotation_range)[0])
-        q = rotate(q1, theta)
-        return u, q1, length, theta, q
-
-    u, q1, length, theta, q = rotation_and_start(u, q1, length)
-    best = Alignment(q, theta, u, length, float(inner(q0, q)))
-    if elastic:
-        for _ in range(rounds):
-            gamma = reparametrize_dp(q0, best.q, neighbourhood)
-            u2 = _reparametrize_params(best.u, gamma)
-            q1, length = _unit_srv(poly, u2)
-            u2, q1, length, theta, q = rotation_and_start(u2, q1, length)
-            value = float(inner(q0, q))
-            if value <= best.value + 1e-12:
-                break
-            best = Alignment(q, theta, u2, length, value)
+    q_poly = srv_of_outline(poly, n)
+    back_range = None if rotation_range is None else (ref_theta - rotation_range[0], rotation_range[1])
+    back = align_outline(q_poly, ref_curve, elastic, subsample, rotation_range=back_range, **options)
+    u = _invert_params(back.u, _arc_fractions(ref_curve))
+    u = limit_slope(u, options.get("max_slope", MAX_SLOPE))
+    aligner = _Aligner(q0, poly, subsample, rotation_range, 4, MAX_SLOPE)
+    reverse = aligner.rotate_to(u, *_unit_srv(poly, u))
+    best = reverse if reverse.value > forward.value else forward
     best.q = project_to_closed(best.q)
     return best
 
@@ -286,5 +454,6 @@ def srv_of_outline(poly, n_samples):
     return _unit_srv(poly, np.arange(n_samples) / n_samples)[0]
 
 
-__all__ = ["Alignment", "align_outline", "best_rotation_shift", "limited_rotation", "optimal_rotation",
-           "reparametrize_dp", "rotation_shift_correlation", "srv_of_outline"]
+__all__ = ["Alignment", "MAX_SLOPE", "align_outline", "align_to_reference", "best_rotation_shift",
+           "limit_slope", "limited_rotation", "optimal_rotation", "reparametrize_dp", "rotation_shift_correlation",
+           "srv_of_outline"]

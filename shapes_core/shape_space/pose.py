@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidInputError, TooFewPointsError
-from .align import align_outline, srv_of_outline, wrap_angle
+from .align import align_to_reference, srv_of_outline, wrap_angle
 from .srv import area_centroid, check_n_samples, polygon_length, prepare_outline, rotate, sample_closed
 
 
@@ -110,6 +110,9 @@ class ChainAlignment:
         The sampled outlines in place: ``sample_closed(outline_i, params[i])``.
     values : ndarray of shape (n,)
         ``<q[i-1], q[i]>`` after alignment (1 for the first).
+    outlines : list of ndarray of shape (M_i, 2)
+        The keyframe outlines as validated (counter-clockwise, no repeated vertex): ``params`` are arc-length
+        fractions along these.
     """
 
     q: np.ndarray
@@ -119,6 +122,7 @@ class ChainAlignment:
     params: np.ndarray
     curves: np.ndarray
     values: np.ndarray
+    outlines: list
 
     def pose(self, i=None):
         """Pose of keyframe ``i`` (all keyframes, batched, if ``i`` is None)."""
@@ -182,12 +186,15 @@ def align_chain(outlines, n_samples=200, elastic=True, subsample=True, max_rotat
     for i in range(1, n):
         # pose angle phi_i = -theta_i; limiting |phi_i - phi_{i-1}| means theta_i near -phi_{i-1}
         limit = None if max_rotation is None else (-angles[i - 1], float(max_rotation))
-        al = align_outline(q[i - 1], polys[i], elastic=elastic, subsample=subsample, rotation_range=limit)
+        reference = sample_closed(polys[i - 1], params[i - 1])
+        al = align_to_reference(q[i - 1], reference, polys[i], elastic=elastic, subsample=subsample,
+                                rotation_range=limit, ref_theta=thetas[i - 1])
         q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
         angles[i] = angles[i - 1] + wrap_angle(-thetas[i] - angles[i - 1])
     curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
     return ChainAlignment(q=q, angles=angles, centroids=area_centroid(curves),
-                          log_lengths=np.log(polygon_length(curves)), params=params, curves=curves, values=values)
+                          log_lengths=np.log(polygon_length(curves)), params=params, curves=curves, values=values,
+                          outlines=polys)
 
 
 __all__ = ["ChainAlignment", "Pose", "align_chain", "compose_pose", "outline_pose"]

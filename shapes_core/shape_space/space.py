@@ -56,9 +56,9 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..manifolds.base import Manifold
 from . import closed as _closed
-from .align import Alignment, align_outline, srv_of_outline
+from .align import Alignment, align_outline, align_to_reference, srv_of_outline
 from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_straightening
-from .srv import check_int, check_n_samples, curve_from_srv, inner, prepare_outline, quarter_turn, rotate
+from .srv import check_int, check_n_samples, curve_from_srv, inner, prepare_outline, quarter_turn, rotate, sample_closed
 
 
 class GeodesicCache:
@@ -390,8 +390,9 @@ class ShapeSpace(Manifold):
 
     def _shape_geodesic(self, poly_a, poly_b, elastic):
         """:meth:`shape_geodesic` between outlines already checked by :func:`prepare_outline`."""
+        reference = sample_closed(poly_a, np.arange(self.n_samples) / self.n_samples)
         q0 = srv_of_outline(poly_a, self.n_samples)
-        al = align_outline(q0, poly_b, self.elastic if elastic is None else elastic)
+        al = align_to_reference(q0, reference, poly_b, self.elastic if elastic is None else elastic)
         res = path_straightening(q0, al.q, n_path=self.n_path, optimize_rotation=True, theta=0.0, gtol=self.gtol)
         return res, al
 

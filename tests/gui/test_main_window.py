@@ -86,7 +86,9 @@ def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, ma
     assert len(applied) == 1
     assert applied[0].morph.settings.n_samples == 100 and not applied[0].morph.settings.elastic
     assert w.morph.settings.n_samples == 100
-    assert w.cache.outlines.shape[1] == 100
+    # the frames are the new morph's: its N = 100 samples plus the keyframes' detail
+    assert w.cache.outlines.shape[1] == applied[0].morph.outlines([0.0]).shape[1]
+    assert w.morph.detail.tau[w.morph.detail.tau == np.round(w.morph.detail.tau)].size == 100
 
 
 def test_an_edit_during_a_fit_cancels_it_at_once(qtbot, make_window, wait_for_frames):

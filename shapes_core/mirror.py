@@ -1,0 +1,202 @@
+"""Keyframes that face the other way: detect them, so the user can mirror them.
+
+Elastic shape distance is invariant to translation, scale, rotation, start point and reparametrisation,
+but not to reflection: a horse galloping left and one rearing right are matched head to tail, and the morph
+turns one inside out into the other. :func:`mirror_hints` compares each consecutive pair of keyframe
+outlines as they are with the pair where the later one is mirrored (x -> -x); where the mirror matches
+clearly better it returns a :class:`MirrorHint`, which the command line prints as a warning and the GUI
+shows on the keyframe. Nothing is ever flipped here: the fix is the keyframe's ``mirror`` extraction option
+(:attr:`shapes_core.project.ExtractionOptions.mirror`), which the user sets.
+
+:func:`mirror_image` flips an image array left-right (what the ``mirror`` option does before extraction).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import Cancelled, InvalidInputError
+
+#: Default relative improvement of the shape distance above which a mirrored keyframe is suggested.
+DEFAULT_THRESHOLD = 0.15
+#: Default absolute improvement (radians of shape distance) a hint needs as well: a nearly symmetric shape
+#: differs from its mirror image by less than the discretisation noise of the distance (up to about 0.04 at
+#: 64 samples without elastic matching), and mirroring it changes nothing visible.
+DEFAULT_MIN_DIFFERENCE = 0.05
+
+
+@dataclass(frozen=True)
+class MirrorHint:
+    """Keyframe ``index`` matches its predecessor clearly better mirrored.
+
+    Attributes
+    ----------
+    index : int
+        0-based position of the keyframe in the outlines given to :func:`mirror_hints` (>= 1; the keyframe
+        compared with ``index - 1``).
+    name : str or None
+        Its name (the image file's stem), when names were given.
+    distance : float
+        Shape distance to the previous keyframe as it is.
+    mirrored_distance : float
+        Shape distance to the previous keyframe with this one mirrored.
+    gain : float
+        ``1 - mirrored_distance / distance``: 0.27 means the mirrored keyframe is 27 % closer.
+    """
+
+    index: int
+    name: str | None
+    distance: float
+    mirrored_distance: float
+    gain: float
+
+    def message(self, number: int | None = None, previous: int | None = None, mirrored: bool = False) -> str:
+        """The user-facing sentence.
+
+        Parameters
+        ----------
+        number, previous : int, optional
+            1-based numbers of this keyframe and of the one it was compared with, as the user sees them
+            (default ``index + 1`` and ``index``; the GUI passes the panel's numbers, which differ when a
+            keyframe that failed extraction lies between).
+        mirrored : bool
+            The keyframe is mirrored already (then the fix is to take the mirror off).
+
+        Examples
+        --------
+        ``keyframe 3 (horse-7) faces the other way from keyframe 2: mirrored it matches 27 % better; mirror
+        it with --mirror 3 or the keyframe's Mirror box``
+        """
+        number = self.index + 1 if number is None else int(number)
+        previous = self.index if previous is None else int(previous)
+        who = f"keyframe {number}" + (f" ({self.name})" if self.name else "")
+        percent = int(math.floor(100 * self.gain))
+        if mirrored:
+            fix = (f"it is mirrored now: take the mirror off (drop {number} from --mirror, or clear the "
+                   "keyframe's Mirror box)")
+        else:
+            fix = f"mirror it with --mirror {number} or the keyframe's Mirror box"
+        return (f"{who} faces the other way from keyframe {previous}: mirrored it matches {percent} % better; "
+                f"{fix}")
+
+
+def mirror_image(image: np.ndarray) -> np.ndarray:
+    """The image flipped left-right (columns reversed), as a contiguous copy; any channel layout."""
+    a = np.asarray(image)
+    if a.ndim < 2:
+        raise InvalidInputError(f"an image must have at least 2 dimensions, got shape {a.shape}")
+    return np.ascontiguousarray(a[:, ::-1])
+
+
+def mirror_outline(xy) -> np.ndarray:
+    """The outline mirrored about the vertical axis x = 0 (x -> -x); shape distances ignore the offset."""
+    xy = np.array(xy, dtype=float)
+    xy[:, 0] = -xy[:, 0]
+    return xy
+
+
+def _check_outline(xy, i, name):
+    label = f"outlines[{i}]" + (f" ({name})" if name else "")
+    try:
+        a = np.asarray(xy, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{label} must be an array of shape (M, 2) of numbers") from None
+    if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] < 3:
+        raise InvalidInputError(f"{label} must have shape (M, 2) with M >= 3, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise InvalidInputError(f"{label} contains NaN or infinite coordinates")
+    return a
+
+
+def mirror_hints(outlines: Sequence, names: Sequence[str | None] | None = None, n_samples: int = 200,
+                 elastic: bool = True, threshold: float = DEFAULT_THRESHOLD, *,
+                 min_difference: float = DEFAULT_MIN_DIFFERENCE, should_stop: Callable[[], bool] | None = None,
+                 progress: Callable[[float], None] | None = None) -> list[MirrorHint]:
+    """Keyframes that match their predecessor clearly better mirrored.
+
+    For each ``i >= 1`` the shape distance ``d = ShapeSpace(n_samples, elastic).distance(outlines[i-1],
+    outlines[i])`` is compared with ``d_m``, the distance to ``outlines[i]`` mirrored (x -> -x; the distance
+    ignores translation, so any vertical axis gives the same). Where ``1 - d_m / d >= threshold`` and
+    ``d - d_m >= min_difference`` a hint names keyframe ``i``. The outlines are used as given, so a keyframe
+    the user mirrored already is compared mirrored.
+
+    Parameters
+    ----------
+    outlines : sequence of array_like (M_i, 2)
+        Keyframe outlines in morph order (any point counts, any pose).
+    names : sequence of str, optional
+        A name per outline (for the messages).
+    n_samples : int
+        Points per outline of the shape space (as the morph's setting).
+    elastic : bool
+        Elastic matching (as the morph's setting).
+    threshold : float in [0, 1)
+        Smallest relative improvement reported (default 0.15: the mirror is at least 15 % closer).
+    min_difference : float >= 0
+        Smallest absolute improvement ``d - d_m`` reported (default 0.05): a (nearly) left-right symmetric
+        shape is as close to its mirror image as the distance can tell, and never gets a hint.
+    should_stop : callable, optional
+        Polled before each distance; raises :class:`~shapes_core.errors.Cancelled`.
+    progress : callable, optional
+        ``progress(fraction)`` after each pair.
+
+    Returns
+    -------
+    list of MirrorHint
+        In keyframe order; empty with fewer than two outlines.
+
+    Raises
+    ------
+    InvalidInputError
+        A bad outline (naming it), names of the wrong length, a bad ``threshold`` or ``n_samples``;
+        :class:`~shapes_core.errors.DegenerateShapeError` for an outline that is no shape.
+    """
+    from .shape_space import ShapeSpace
+
+    if isinstance(outlines, np.ndarray) and outlines.ndim == 3:
+        outlines = list(outlines)
+    if isinstance(outlines, (str, bytes)) or not isinstance(outlines, (Sequence, np.ndarray)):
+        raise InvalidInputError(f"outlines must be a sequence of (M, 2) arrays, got {type(outlines).__name__}")
+    outlines = list(outlines)
+    if names is None:
+        names = [None] * len(outlines)
+    else:
+        if isinstance(names, str):
+            raise InvalidInputError("names must be a sequence of names, one per outline, not one string")
+        names = [None if n is None else str(n) for n in names]
+        if len(names) != len(outlines):
+            raise InvalidInputError(f"names has {len(names)} entries for {len(outlines)} outlines")
+    if isinstance(threshold, bool) or not isinstance(threshold, (int, float)) or not 0 <= threshold < 1:
+        raise InvalidInputError(f"threshold must be a number in [0, 1), got {threshold!r}")
+    if isinstance(min_difference, bool) or not isinstance(min_difference, (int, float)) \
+            or not 0 <= min_difference < math.inf:
+        raise InvalidInputError(f"min_difference must be a finite number >= 0, got {min_difference!r}")
+    if not isinstance(elastic, (bool, np.bool_)):
+        raise InvalidInputError(f"elastic must be true or false, got {elastic!r}")
+    arrays = [_check_outline(xy, i, n) for i, (xy, n) in enumerate(zip(outlines, names))]
+    space = ShapeSpace(n_samples=n_samples, elastic=bool(elastic))
+
+    def distance(i, a, b):
+        if should_stop is not None and should_stop():
+            raise Cancelled("cancelled while comparing keyframes")
+        try:
+            return space.distance(a, b)
+        except InvalidInputError as exc:   # DegenerateShapeError included: say which keyframes
+            label = lambda j: f"outlines[{j}]" + (f" ({names[j]})" if names[j] else "")  # noqa: E731
+            raise type(exc)(f"comparing {label(i - 1)} with {label(i)}: {exc}") from None
+
+    hints = []
+    pairs = len(arrays) - 1
+    for i in range(1, len(arrays)):
+        d = distance(i, arrays[i - 1], arrays[i])
+        d_m = distance(i, arrays[i - 1], mirror_outline(arrays[i]))
+        gain = 1.0 - d_m / d if d > 0 else 0.0
+        if d > 0 and gain >= threshold and d - d_m >= min_difference:
+            hints.append(MirrorHint(i, names[i], float(d), float(d_m), float(gain)))
+        if progress is not None:
+            progress(i / pairs)
+    return hints
