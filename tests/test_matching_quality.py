@@ -250,6 +250,18 @@ PAIRS = [(("bird",), ("fish",)), (("horse",), ("deer",)), (("cup",), ("octopus",
 PAIR_IDS = [f"{a[0]}-{b[0]}" for a, b in PAIRS]
 
 
+def _open_issue(reason, failing):
+    """PAIRS as pytest params, the ``failing`` ids marked as strict expected failures (still open in issue 8)."""
+    return [pytest.param(a, b, id=i, marks=[pytest.mark.xfail(strict=True, reason=reason)] if i in failing else [])
+            for (a, b), i in zip(PAIRS, PAIR_IDS)]
+
+
+MIDPOINT_PAIRS = _open_issue("issue 8, open: the alignment of a geodesic's midpoint misses the correspondence the "
+                             "path itself has", {"bird-fish", "horse-deer", "camel-elephant"})
+ONE_SIDED_PAIRS = _open_issue("issue 8, open: one-sided alignments still differ by up to 5 %",
+                              {"bird-fish", "horse-deer"})
+
+
 @functools.lru_cache(maxsize=None)
 def space():
     return ShapeSpace(200, elastic=True)
@@ -271,9 +283,8 @@ def _unit_srv(curve):
     return q / np.sqrt(np.sum(q * q) / q.shape[0])
 
 
-@pytest.mark.xfail(strict=False, reason="issue 8: the elastic matching does not yet find the midpoint's own correspondence")
 @pytest.mark.slow
-@pytest.mark.parametrize(("a", "b"), PAIRS, ids=PAIR_IDS)
+@pytest.mark.parametrize(("a", "b"), MIDPOINT_PAIRS)
 def test_geodesic_midpoint_is_halfway(a, b):
     """mid = geodesic_curves(a, b, 9)[4]: d(a, mid) + d(mid, b) is d(a, b), within 2 % (above: the path is not
     the shortest; below: d(a, b) was not the best alignment, the triangle inequality fails)."""
@@ -310,8 +321,7 @@ def test_distance_is_symmetric(a, b):
     assert abs(d_ab - d_ba) <= SYMMETRY_RTOL * min(d_ab, d_ba), (d_ab, d_ba)
 
 
-@pytest.mark.xfail(strict=False, reason="issue 8: one-sided alignments still differ by up to 5 %")
-@pytest.mark.parametrize(("a", "b"), PAIRS, ids=PAIR_IDS)
+@pytest.mark.parametrize(("a", "b"), ONE_SIDED_PAIRS)
 def test_one_sided_alignment_finds_the_same_geodesic_both_ways(a, b):
     """Aligning b to a and aligning a to b find geodesics of the same length, within 2 %."""
     ab, ba = one_sided(a, b), one_sided(b, a)

@@ -269,6 +269,21 @@ def _correlation_peaks(value, count):
     return peaks[np.argsort(value[peaks])[::-1][:count]]
 
 
+def _roll_params(u, anchor):
+    """Parameters ``u`` (increasing, less than a turn) renumbered to start at sample ``anchor``."""
+    if anchor == 0:
+        return u
+    return np.concatenate([u[anchor:], u[:anchor] + 1.0])
+
+
+def _unroll(u, anchor):
+    """Inverse of :func:`_roll_params`."""
+    if anchor == 0:
+        return u
+    n = len(u)
+    return np.concatenate([u[n - anchor:] - 1.0, u[:n - anchor]])
+
+
 class _Aligner:
     """Rotation, start point and elastic matching of one outline onto a reference SRV ``q0``."""
 
@@ -316,16 +331,25 @@ class _Aligner:
         return self.rotate_to(u, *_unit_srv(self.poly, u))
 
     def elastic(self, starts, rounds):
-        """Alternate DP reparametrisation and rotation / start point from every start; the best result."""
+        """Alternate DP reparametrisation and rotation / start point from every start; the best result.
+
+        The DP keeps the correspondence of the anchor sample fixed (``gamma(0) = 0``), so a start point that
+        the rigid seed got slightly wrong would stay wrong: the rounds alternate the anchor between sample 0
+        and sample N/2, so each round frees the point the previous one held.
+        """
         active = list(starts)
         best = max(starts, key=lambda a: a.value)
-        for _ in range(rounds):
+        for round_ in range(rounds):
             if not active:
                 break
-            gammas = reparametrize_dp(self.q0, np.stack([a.q for a in active]), self.neighbourhood)
+            anchor = (round_ % 2) * (self.n // 2)
+            q_ref = np.roll(self.q0, -anchor, axis=0)
+            gammas = reparametrize_dp(q_ref, np.stack([np.roll(a.q, -anchor, axis=0) for a in active]),
+                                      self.neighbourhood)
             improved = []
             for al, gamma in zip(active, gammas):
-                u = limit_slope(_reparametrize_params(al.u, gamma), self.max_slope)
+                u = limit_slope(_unroll(_reparametrize_params(_roll_params(al.u, anchor), gamma), anchor),
+                                self.max_slope)
                 cand = self.rotate_to(u, *_unit_srv(self.poly, u))
                 cand = max(cand, self.restart(cand), key=lambda a: a.value)
                 if cand.value > al.value + 1e-9:

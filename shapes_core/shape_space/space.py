@@ -421,9 +421,19 @@ class ShapeSpace(Manifold):
             A bad outline; the message names ``xy_a`` or ``xy_b`` (:func:`~.srv.prepare_outline`).
         """
         poly_a, poly_b = prepare_outline(xy_a, "xy_a"), prepare_outline(xy_b, "xy_b")
-        d_ab = self._shape_geodesic(poly_a, poly_b, elastic)[0].length
-        d_ba = self._shape_geodesic(poly_b, poly_a, elastic)[0].length
-        return float(min(d_ab, d_ba))
+        return float(self._shorter_geodesic(poly_a, poly_b, elastic)[0].length)
+
+    def _shorter_geodesic(self, poly_a, poly_b, elastic):
+        """The shorter of the geodesics computed with either outline as the reference.
+
+        Returns ``(result, alignment, reversed)``; with ``reversed`` the path runs from ``poly_b`` to the
+        aligned ``poly_a`` (``alignment`` is then that of ``poly_a``).
+        """
+        res_ab, al_ab = self._shape_geodesic(poly_a, poly_b, elastic)
+        res_ba, al_ba = self._shape_geodesic(poly_b, poly_a, elastic)
+        if res_ba.length < res_ab.length:
+            return res_ba, al_ba, True
+        return res_ab, al_ab, False
 
     def geodesic_curves(self, xy_a, xy_b, n_steps=10, elastic=None):
         """Outlines along the shape-space geodesic from ``xy_a`` to ``xy_b``.
@@ -438,11 +448,18 @@ class ShapeSpace(Manifold):
         -------
         ndarray of shape (n_steps, N, 2)
             Unit-length curves with their area centroid at the origin, in the frame of ``xy_a`` (the first is
-            ``xy_a`` resampled and normalised, the last is ``xy_b`` aligned to it).
+            ``xy_a`` resampled and normalised, the last is ``xy_b`` aligned to it). The path is the shorter of
+            the two computed with either outline as the reference, as :meth:`distance` uses, so its length
+            is the distance.
         """
         n_steps = check_int(n_steps, "n_steps", 2)
-        res, _ = self.shape_geodesic(xy_a, xy_b, elastic)
-        return curve_from_srv(evaluate_path(res.path, np.linspace(0.0, 1.0, n_steps)))
+        poly_a, poly_b = prepare_outline(xy_a, "xy_a"), prepare_outline(xy_b, "xy_b")
+        res, al, reverse = self._shorter_geodesic(poly_a, poly_b, elastic)
+        t = np.linspace(0.0, 1.0, n_steps)
+        if not reverse:
+            return curve_from_srv(evaluate_path(res.path, t))
+        # the path from xy_b to the aligned xy_a, walked backwards and turned back into xy_a's orientation
+        return curve_from_srv(rotate(evaluate_path(res.path, 1.0 - t), -(al.theta + float(res.theta))))
 
 
 __all__ = ["Alignment", "GeodesicCache", "GeodesicResult", "ShapeSpace"]

@@ -7,7 +7,7 @@ from shapes_core.errors import DegenerateShapeError, InvalidInputError, NotOnMan
 from shapes_core.manifolds import Manifold
 from shapes_core.shape_space import GeodesicCache, ShapeSpace
 from shapes_core.shape_space.closed import closure_residual
-from shapes_core.shape_space.srv import inner, polygon_length, quarter_turn, resample_closed
+from shapes_core.shape_space.srv import inner, polygon_length, quarter_turn, resample_closed, sample_closed
 from tests.shape_space.curves import blob, ellipse, smooth_warp, star
 
 N = 100
@@ -86,7 +86,12 @@ def test_distance_is_symmetric_and_satisfies_the_triangle_inequality(seeds):
 def test_geodesic_curves_are_closed_unit_length(elastic):
     curves = elastic.geodesic_curves(star(), blob(3), n_steps=7)
     assert curves.shape == (7, N, 2)
-    np.testing.assert_allclose(curves[0], elastic.to_curve(elastic.from_curve(star())), atol=1e-14)
+    # the first curve is star(), normalised, in its own orientation: every vertex lies on that outline (where
+    # the correspondence puts it: the path may have been found from blob's side and walked back)
+    own = elastic.to_curve(elastic.from_curve(star()))
+    dense = sample_closed(own, np.linspace(0.0, 1.0, 20000, endpoint=False))
+    gap = np.min(np.linalg.norm(curves[0][:, None] - dense[None], axis=-1), axis=1)
+    assert gap.max() < 1e-3 * polygon_length(own)
     # the closing edge (vertex N-1 back to vertex 0) closes the polygon: total length 1
     np.testing.assert_allclose(polygon_length(curves), 1.0, rtol=1e-10)
 
