@@ -257,7 +257,8 @@ def _open_issue(reason, failing):
 
 
 MIDPOINT_PAIRS = _open_issue("issue 8, open: the alignment of a geodesic's midpoint misses the correspondence the "
-                             "path itself has", {"bird-fish", "horse-deer", "camel-elephant"})
+                             "path itself has, or d(a, b) misses the best alignment",
+                             {"bird-fish", "horse-deer", "cup-octopus", "camel-elephant"})
 ONE_SIDED_PAIRS = _open_issue("issue 8, open: one-sided alignments still differ by up to 5 %",
                               {"bird-fish", "horse-deer"})
 

@@ -356,7 +356,8 @@ class _Aligner:
                     improved.append(cand)
                     if cand.value > best.value:
                         best = cand
-            active = improved
+            # after the first round the seeds have shown which branch they are on: follow the best only
+            active = [max(improved, key=lambda a: a.value)] if improved else []
         return best
 
 
