@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .shape_space.srv import polygon_length, sample_closed
+from .shape_space.srv import arc_fractions, polygon_length, sample_closed
 
 #: vertices of a keyframe outline within this fraction of its perimeter of the chord between their neighbours
 #: are dropped before the dense parameters are collected (0.2 px for a 2,000 px outline)
@@ -61,12 +61,6 @@ def simplified_vertices(poly, tolerance=SIMPLIFY_TOLERANCE):
     key = pts.view(np.complex64).ravel()
     idx = np.flatnonzero(np.isin(key, kept.view(np.complex64).ravel()))
     return idx if idx.size >= 3 else np.arange(len(poly))
-
-
-def _arc_fractions(poly):
-    """Arc-length fraction of each vertex of a closed polygon from vertex 0: shape (M,)."""
-    seg = np.linalg.norm(np.roll(poly, -1, axis=0) - poly, axis=1)
-    return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
 
 
 def _extended(params):
@@ -166,7 +160,7 @@ class DetailLayer:
         taus = [np.arange(n, dtype=float)]
         for poly, u in zip(outlines, params):
             keep = simplified_vertices(poly, tolerance)
-            taus.append(outline_to_morph_parameter(_arc_fractions(poly)[keep], u))
+            taus.append(outline_to_morph_parameter(arc_fractions(poly)[keep], u))
         tau = np.sort(np.concatenate(taus))
         tau = tau[np.r_[True, np.diff(tau) > MERGE_TOLERANCE]]
         edge = np.minimum(np.floor(tau).astype(np.intp), n - 1)

@@ -32,9 +32,9 @@ import numpy as np
 
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
 from .detail import DetailLayer, blend_weights
-from .polygon import crossing_frames
 from .errors import Cancelled, InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean
+from .polygon import crossing_frames
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, align_chain
 from .shape_space.pose import Pose, compose_pose
@@ -177,7 +177,7 @@ class Morph:
         n_pts = q.shape[0]
         scale = np.ones(n_pts)
         curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop)
-        self.velocity_scale = scale
+        self.velocity_scale = scale                          # updated in place below
         if n_pts + settings.loop < 3:                        # a single geodesic: nothing to overshoot
             return curve
         n_seg = curve.n_segments
@@ -198,7 +198,6 @@ class Morph:
                 scale[(k + 1) % n_pts] *= factor
             curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop,
                            velocity_scale=scale)
-        self.velocity_scale = scale
         return curve
 
     def _tangled(self, shapes, ts):

@@ -23,7 +23,7 @@ from math import gcd
 import numpy as np
 
 from .closed import project_to_closed
-from .srv import inner, rotate, sample_closed, srv_from_curve
+from .srv import arc_fractions, inner, rotate, sample_closed, srv_from_curve
 
 
 # ------------------------------------------------------------------ rotation and starting point
@@ -284,6 +284,13 @@ def _unroll(u, anchor):
     return np.concatenate([u[n - anchor:] - 1.0, u[:n - anchor]])
 
 
+def _rotated_onto(q0, rotation_range, u, q1, length):
+    """The best rotation (within ``rotation_range``) of the unit SRV ``q1``, sampled at ``u``, onto ``q0``."""
+    theta = float(limited_rotation(np.sum(np.conj(_complex(q0)) * _complex(q1)), rotation_range)[0])
+    q = rotate(q1, theta)
+    return Alignment(q, theta, u, length, float(inner(q0, q)))
+
+
 class _Aligner:
     """Rotation, start point and elastic matching of one outline onto a reference SRV ``q0``."""
 
@@ -294,14 +301,20 @@ class _Aligner:
 
     def rotate_to(self, u, q1, length):
         """The best rotation of the unit SRV ``q1`` (sampled at ``u``) onto ``q0``: an :class:`Alignment`."""
-        theta = float(limited_rotation(np.sum(np.conj(_complex(self.q0)) * _complex(q1)), self.rotation_range)[0])
-        q = rotate(q1, theta)
-        return Alignment(q, theta, u, length, float(inner(self.q0, q)))
+        return _rotated_onto(self.q0, self.rotation_range, u, q1, length)
+
+    def peak_shift(self, value, tau):
+        """Start shift in samples at the correlation peak ``tau`` (fractional with ``subsample``), in
+        ``(-N/2, N/2]``."""
+        shift = _subsample_peak(value, int(tau)) if self.subsample else float(tau)
+        return shift - self.n if shift > self.n / 2 else shift
 
     def shifted(self, u, shift):
-        """Start point moved by ``shift`` samples, then the best rotation."""
-        if shift > self.n / 2:
-            shift -= self.n
+        """Start point moved by ``shift`` samples, then the best rotation.
+
+        A shift of a piecewise-linear warp interpolates it, so every new spacing lies between two old ones
+        and the warp's slope bound still holds.
+        """
         if shift != 0.0:
             u = _reparametrize_params(u, (np.arange(self.n) + shift) / self.n)
         return self.rotate_to(u, *_unit_srv(self.poly, u))
@@ -311,24 +324,14 @@ class _Aligner:
         u = np.arange(self.n) / self.n
         q1, _ = _unit_srv(self.poly, u)
         _, value = limited_rotation(rotation_shift_correlation(self.q0, q1), self.rotation_range)
-        out = []
-        for tau in _correlation_peaks(value, count):
-            shift = _subsample_peak(value, int(tau)) if self.subsample else float(tau)
-            out.append(self.shifted(u, shift))
-        return out
+        return [self.shifted(u, self.peak_shift(value, tau)) for tau in _correlation_peaks(value, count)]
 
     def restart(self, al):
         """Rotation and start point re-optimised for an elastic alignment ``al`` (a fractional start shift)."""
         q1 = rotate(al.q, -al.theta)
         _, value = limited_rotation(rotation_shift_correlation(self.q0, q1), self.rotation_range)
-        tau = int(np.argmax(value))
-        shift = _subsample_peak(value, tau) if self.subsample else float(tau)
-        if shift > self.n / 2:
-            shift -= self.n
-        if abs(shift) < 1e-9:
-            return al
-        u = limit_slope(_reparametrize_params(al.u, (np.arange(self.n) + shift) / self.n), self.max_slope)
-        return self.rotate_to(u, *_unit_srv(self.poly, u))
+        shift = self.peak_shift(value, np.argmax(value))
+        return al if abs(shift) < 1e-9 else self.shifted(al.u, shift)
 
     def elastic(self, starts, rounds):
         """Alternate DP reparametrisation and rotation / start point from every start; the best result.
@@ -404,12 +407,6 @@ def align_outline(q0, poly, elastic=False, subsample=True, rounds=4, neighbourho
     return best
 
 
-def _arc_fractions(curve):
-    """Arc-length fraction of each vertex of a closed polygon ``curve`` (shape (N, 2)) from vertex 0."""
-    seg = np.linalg.norm(np.roll(curve, -1, axis=0) - curve, axis=1)
-    return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
-
-
 def _invert_params(u_back, ref_fractions):
     """Parameters on an outline that match a reference's vertices, from the reverse alignment.
 
@@ -465,13 +462,13 @@ def align_to_reference(q0, ref_curve, poly, elastic=False, subsample=True, rotat
     q_poly = srv_of_outline(poly, n)
     back_range = None if rotation_range is None else (ref_theta - rotation_range[0], rotation_range[1])
     back = align_outline(q_poly, ref_curve, elastic, subsample, rotation_range=back_range, **options)
-    u = _invert_params(back.u, _arc_fractions(ref_curve))
+    u = _invert_params(back.u, arc_fractions(ref_curve))
     u = limit_slope(u, options.get("max_slope", MAX_SLOPE))
-    aligner = _Aligner(q0, poly, subsample, rotation_range, 4, MAX_SLOPE)
-    reverse = aligner.rotate_to(u, *_unit_srv(poly, u))
-    best = reverse if reverse.value > forward.value else forward
-    best.q = project_to_closed(best.q)
-    return best
+    reverse = _rotated_onto(q0, rotation_range, u, *_unit_srv(poly, u))
+    if reverse.value <= forward.value:
+        return forward                                     # align_outline has projected it onto C already
+    reverse.q = project_to_closed(reverse.q)
+    return reverse
 
 
 def srv_of_outline(poly, n_samples):

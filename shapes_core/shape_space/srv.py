@@ -82,6 +82,15 @@ def polygon_length(beta):
     return np.linalg.norm(np.roll(beta, -1, axis=-2) - beta, axis=-1).sum(axis=-1)
 
 
+def arc_fractions(beta):
+    """Arc-length fraction of each vertex of a closed polygon ``beta`` (shape (M, 2)) from vertex 0: shape (M,).
+
+    The inverse of :func:`sample_closed`: ``sample_closed(beta, arc_fractions(beta))`` is ``beta``.
+    """
+    seg = np.linalg.norm(np.roll(beta, -1, axis=0) - beta, axis=1)
+    return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
+
+
 # ------------------------------------------------------------------ outlines
 def prepare_outline(xy, name="outline"):
     """Validate an outline and return it as a counter-clockwise closed polygon.
