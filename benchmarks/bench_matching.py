@@ -38,6 +38,7 @@ from shapes_core.morph import Keyframe, Morph  # noqa: E402
 from shapes_core.settings import MorphSettings  # noqa: E402
 from shapes_core.shape_space import ShapeSpace  # noqa: E402
 from shapes_core.shape_space.srv import srv_from_curve  # noqa: E402
+from tests.hard_shapes import fill_outline  # noqa: E402
 
 DEFAULT_DATA = Path(__file__).resolve().parents[2] / "shared/real-shapes/mpeg7"
 
@@ -56,29 +57,6 @@ PAIRS = [("bird-1", "butterfly-1"), ("horse-1", "deer-1"), ("cup-1", "octopus-1"
 
 
 # ------------------------------------------------------------------ helpers
-def fill_centres(xy, shape):
-    """Pixels of an (H, W) image whose centres lie inside the closed polygon ``xy`` (even-odd scanline fill)."""
-    h, w = shape
-    p = np.asarray(xy, dtype=float)
-    q = np.roll(p, -1, axis=0)
-    lo, hi = np.minimum(p[:, 1], q[:, 1]), np.maximum(p[:, 1], q[:, 1])
-    r0 = np.clip(np.ceil(lo - 0.5), 0, h).astype(np.intp)
-    r1 = np.clip(np.ceil(hi - 0.5), 0, h).astype(np.intp)
-    n = np.maximum(r1 - r0, 0)
-    edge = np.repeat(np.arange(len(p)), n)
-    row = r0[edge] + (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n))
-    t = (row + 0.5 - p[edge, 1]) / (q[edge, 1] - p[edge, 1])
-    x = p[edge, 0] + t * (q[edge, 0] - p[edge, 0])
-    order = np.lexsort((x, row))
-    row, x = row[order], x[order]
-    start = np.clip(np.ceil(x[0::2] - 0.5), 0, w).astype(np.intp)
-    stop = np.clip(np.ceil(x[1::2] - 0.5), 0, w).astype(np.intp)
-    diff = np.zeros((h, w + 1), np.int32)
-    np.add.at(diff, (row[0::2], start), 1)
-    np.add.at(diff, (row[0::2], stop), -1)
-    return np.cumsum(diff[:, :w], axis=1) > 0
-
-
 def fill_cv(xy, shape):
     m = np.zeros(shape, np.uint8)
     cv2.fillPoly(m, [np.round((np.asarray(xy) - 0.5) * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
@@ -139,7 +117,7 @@ def run_chain(data, names, n_frames):
     elapsed = time.perf_counter() - t1
     times = np.asarray(morph.times)[:len(names)]
     key = [int(np.argmin(np.abs(ts - t))) for t in times]
-    ious = [iou(fill_centres(frames[f], mask.shape), mask) for f, (_, mask, _) in zip(key, items)]
+    ious = [iou(fill_outline(frames[f], mask.shape), mask) for f, (_, mask, _) in zip(key, items)]
     ious_cv = [iou(fill_cv(frames[f], mask.shape), mask) for f, (_, mask, _) in zip(key, items)]
     inner = np.ones(len(ts), bool)
     inner[key] = False

@@ -20,6 +20,9 @@ the bird), :func:`cup` (handle loop), :func:`octopus` (8 wavy tentacles). :data:
 four clearly different horses; :func:`four_horses` draws them. :data:`SHAPES` maps names to the functions.
 
 Run ``python tests/hard_shapes.py [out.png]`` to write a contact sheet of all of them.
+
+Also here, for the tests that compare outlines with these images: :func:`fill_outline` (the pixels whose
+centres lie inside an outline) and :func:`letter_p_image` (an image file of a shape with no axis of symmetry).
 """
 
 from __future__ import annotations
@@ -27,8 +30,8 @@ from __future__ import annotations
 import numpy as np
 import cv2
 
-__all__ = ["HORSE_POSES", "SHAPES", "bat", "bird", "camel", "contact_sheet", "cup", "deer", "elephant", "fish",
-           "four_horses", "horse", "mask", "octopus"]
+__all__ = ["HORSE_POSES", "SHAPES", "bat", "bird", "camel", "contact_sheet", "cup", "deer", "elephant", "fill_outline",
+           "fish", "four_horses", "horse", "letter_p_image", "mask", "octopus"]
 
 FG = 255
 #: gallop phases of four clearly different horses (see :func:`horse`)
@@ -371,6 +374,51 @@ def mask(img):
     from scipy import ndimage
 
     return ndimage.binary_fill_holes(np.asarray(img) > 127)
+
+
+def fill_outline(xy, shape):
+    """Boolean mask of shape ``(H, W)`` of the pixels whose centres lie inside the closed polygon ``xy`` (even-odd).
+
+    ``xy`` in pixel coordinates (x right, y down, pixel centres at half-integers); an exact scanline fill.
+    """
+    h, w = shape
+    p = np.asarray(xy, dtype=float)
+    q = np.roll(p, -1, axis=0)
+    lo, hi = np.minimum(p[:, 1], q[:, 1]), np.maximum(p[:, 1], q[:, 1])
+    # rows whose centre r + 0.5 lies in [lo, hi): the half-open rule counts each vertex once
+    r0 = np.clip(np.ceil(lo - 0.5), 0, h).astype(np.intp)
+    r1 = np.clip(np.ceil(hi - 0.5), 0, h).astype(np.intp)
+    n = np.maximum(r1 - r0, 0)
+    edge = np.repeat(np.arange(len(p)), n)
+    row = r0[edge] + (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n))
+    t = (row + 0.5 - p[edge, 1]) / (q[edge, 1] - p[edge, 1])
+    x = p[edge, 0] + t * (q[edge, 0] - p[edge, 0])
+    order = np.lexsort((x, row))
+    row, x = row[order], x[order]
+    start = np.clip(np.ceil(x[0::2] - 0.5), 0, w).astype(np.intp)      # spans [x_in, x_out) of each row
+    stop = np.clip(np.ceil(x[1::2] - 0.5), 0, w).astype(np.intp)
+    diff = np.zeros((h, w + 1), np.int32)
+    np.add.at(diff, (row[0::2], start), 1)
+    np.add.at(diff, (row[0::2], stop), -1)
+    return np.cumsum(diff[:, :w], axis=1) > 0
+
+
+def letter_p_image(path, flip=False, offset=(0, 0), size=(240, 200)):
+    """Write a black "P" (no hole: a stem with a bowl on the upper right) on white to ``path`` and return ``path``.
+
+    It has no axis of symmetry, so its mirror image (``flip=True``) faces the other way.
+    """
+    from PIL import Image, ImageDraw
+
+    im = Image.new("L", size, 255)
+    draw = ImageDraw.Draw(im)
+    ox, oy = 40 + offset[0], 30 + offset[1]
+    draw.rectangle([ox, oy, ox + 30, oy + 140], fill=0)
+    draw.ellipse([ox, oy, ox + 90, oy + 75], fill=0)
+    if flip:
+        im = im.transpose(Image.Transpose.FLIP_LEFT_RIGHT)
+    im.save(path)
+    return path
 
 
 def contact_sheet(path, tile=240):

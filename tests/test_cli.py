@@ -12,6 +12,7 @@ from PIL import Image
 from app.cli import SAMPLE_DIR, main, sample_keyframe_paths
 from shapes_core.contours import load_image
 from shapes_core.project import KeyframeEntry, Project, save_project
+from tests.hard_shapes import letter_p_image
 
 SAMPLES = [str(p) for p in sample_keyframe_paths()]
 
@@ -276,26 +277,11 @@ def test_command_line_extraction_options_override_the_project_even_at_their_defa
 
 
 # ---------------------------------------------------------------------------------------------- mirrored keyframes
-def _letter_p_image(path, flip=False, offset=(0, 0), size=(240, 200)):
-    """A black "P" (no hole: a stem with a bowl on the upper right) on white; no axis of symmetry."""
-    from PIL import ImageDraw
-
-    im = Image.new("L", size, 255)
-    draw = ImageDraw.Draw(im)
-    ox, oy = 40 + offset[0], 30 + offset[1]
-    draw.rectangle([ox, oy, ox + 30, oy + 140], fill=0)
-    draw.ellipse([ox, oy, ox + 90, oy + 75], fill=0)
-    if flip:
-        im = im.transpose(Image.Transpose.FLIP_LEFT_RIGHT)
-    im.save(path)
-    return path
-
-
 @pytest.fixture
 def facing_pair(tmp_path):
     """Two keyframes, the second facing the other way (and somewhere else in its image)."""
-    return (str(_letter_p_image(tmp_path / "p-left.png")),
-            str(_letter_p_image(tmp_path / "p-right.png", flip=True, offset=(25, 10))))
+    return (str(letter_p_image(tmp_path / "p-left.png")),
+            str(letter_p_image(tmp_path / "p-right.png", flip=True, offset=(25, 10))))
 
 
 def test_a_keyframe_facing_the_other_way_is_named_on_stderr_even_with_quiet(tmp_path, capsys, facing_pair):

@@ -29,6 +29,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import hard_shapes as hs  # noqa: E402
+from hard_shapes import fill_outline  # noqa: E402
 
 from shapes_core.contours import extract_contour  # noqa: E402
 from shapes_core.morph import Keyframe, Morph  # noqa: E402
@@ -51,33 +52,6 @@ ONE_SIDED_RTOL = 0.02
 
 
 # ------------------------------------------------------------------ measuring helpers
-def fill_outline(xy, shape):
-    """Boolean mask of shape ``(H, W)`` of the pixels whose centres lie inside the closed polygon ``xy`` (even-odd).
-
-    ``xy`` in pixel coordinates (x right, y down, pixel centres at half-integers); an exact scanline fill.
-    """
-    h, w = shape
-    p = np.asarray(xy, dtype=float)
-    q = np.roll(p, -1, axis=0)
-    lo, hi = np.minimum(p[:, 1], q[:, 1]), np.maximum(p[:, 1], q[:, 1])
-    # rows whose centre r + 0.5 lies in [lo, hi): the half-open rule counts each vertex once
-    r0 = np.clip(np.ceil(lo - 0.5), 0, h).astype(np.intp)
-    r1 = np.clip(np.ceil(hi - 0.5), 0, h).astype(np.intp)
-    n = np.maximum(r1 - r0, 0)
-    edge = np.repeat(np.arange(len(p)), n)
-    row = r0[edge] + (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n))
-    t = (row + 0.5 - p[edge, 1]) / (q[edge, 1] - p[edge, 1])
-    x = p[edge, 0] + t * (q[edge, 0] - p[edge, 0])
-    order = np.lexsort((x, row))
-    row, x = row[order], x[order]
-    start = np.clip(np.ceil(x[0::2] - 0.5), 0, w).astype(np.intp)      # spans [x_in, x_out) of each row
-    stop = np.clip(np.ceil(x[1::2] - 0.5), 0, w).astype(np.intp)
-    diff = np.zeros((h, w + 1), np.int32)
-    np.add.at(diff, (row[0::2], start), 1)
-    np.add.at(diff, (row[0::2], stop), -1)
-    return np.cumsum(diff[:, :w], axis=1) > 0
-
-
 def iou(xy, mask):
     filled = fill_outline(xy, mask.shape)
     return float((filled & mask).sum() / (filled | mask).sum())

@@ -5,7 +5,7 @@ import threading
 
 import numpy as np
 import pytest
-from PIL import Image, ImageDraw
+from PIL import Image
 from PySide6.QtCore import QPoint
 from PySide6.QtGui import QColor
 
@@ -20,24 +20,12 @@ from shapes_core.mirror import MirrorHint
 from shapes_core.pipeline import extract_outline
 from shapes_core.polygon import crossing_frames
 from shapes_core.project import ExtractionOptions
+from tests.hard_shapes import letter_p_image
 
 pytestmark = pytest.mark.gui
 
 SQUARE = np.array([[100.0, 100.0], [300.0, 100.0], [300.0, 300.0], [100.0, 300.0]])
 BOW_TIE = np.array([[100.0, 100.0], [300.0, 300.0], [300.0, 100.0], [100.0, 300.0]])
-
-
-def letter_p(path, flip=False, offset=(0, 0)):
-    """A black "P" without its hole on white: no axis of symmetry, so its mirror image faces the other way."""
-    im = Image.new("L", (240, 200), 255)
-    draw = ImageDraw.Draw(im)
-    ox, oy = 40 + offset[0], 30 + offset[1]
-    draw.rectangle([ox, oy, ox + 30, oy + 140], fill=0)
-    draw.ellipse([ox, oy, ox + 90, oy + 75], fill=0)
-    if flip:
-        im = im.transpose(Image.Transpose.FLIP_LEFT_RIGHT)
-    im.save(path)
-    return path
 
 
 def info(**kw):
@@ -126,7 +114,7 @@ def test_hints_are_dropped_when_the_keyframes_change(change):
 
 # ---------------------------------------------------------------------------------------------- compute (no Qt)
 def test_extraction_with_mirror_flips_the_displayed_image_too(tmp_path):
-    path = letter_p(tmp_path / "p.png")
+    path = letter_p_image(tmp_path / "p.png")
     plain = compute.extract_keyframe(path, ExtractionOptions())
     mirrored = compute.extract_keyframe(path, ExtractionOptions(mirror=True), plain.image)
     assert not plain.mirrored and mirrored.mirrored
@@ -186,8 +174,8 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
         return real(*args, **kwargs)
 
     monkeypatch.setattr(compute, "compute_mirror_hints", recording)
-    left = letter_p(tmp_path / "p-left.png")
-    right = letter_p(tmp_path / "p-right.png", flip=True, offset=(25, 10))
+    left = letter_p_image(tmp_path / "p-left.png")
+    right = letter_p_image(tmp_path / "p-right.png", flip=True, offset=(25, 10))
     w = make_window(frames=5)
     w.add_images([left, right])
     wait_for_frames(w)
