@@ -99,19 +99,6 @@ def mirror_outline(xy) -> np.ndarray:
     return xy
 
 
-def _check_outline(xy, i, name):
-    label = f"outlines[{i}]" + (f" ({name})" if name else "")
-    try:
-        a = np.asarray(xy, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{label} must be an array of shape (M, 2) of numbers") from None
-    if a.ndim != 2 or a.shape[1] != 2 or a.shape[0] < 3:
-        raise InvalidInputError(f"{label} must have shape (M, 2) with M >= 3, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise InvalidInputError(f"{label} contains NaN or infinite coordinates")
-    return a
-
-
 def mirror_hints(outlines: Sequence, names: Sequence[str | None] | None = None, n_samples: int = 200,
                  elastic: bool = True, threshold: float = DEFAULT_THRESHOLD, *,
                  min_difference: float = DEFAULT_MIN_DIFFERENCE, should_stop: Callable[[], bool] | None = None,
@@ -155,7 +142,7 @@ def mirror_hints(outlines: Sequence, names: Sequence[str | None] | None = None, 
         A bad outline (naming it), names of the wrong length, a bad ``threshold`` or ``n_samples``;
         :class:`~shapes_core.errors.DegenerateShapeError` for an outline that is no shape.
     """
-    from .shape_space import ShapeSpace
+    from .shape_space import ShapeSpace, prepare_outline
 
     if isinstance(outlines, np.ndarray) and outlines.ndim == 3:
         outlines = list(outlines)
@@ -177,23 +164,21 @@ def mirror_hints(outlines: Sequence, names: Sequence[str | None] | None = None, 
         raise InvalidInputError(f"min_difference must be a finite number >= 0, got {min_difference!r}")
     if not isinstance(elastic, (bool, np.bool_)):
         raise InvalidInputError(f"elastic must be true or false, got {elastic!r}")
-    arrays = [_check_outline(xy, i, n) for i, (xy, n) in enumerate(zip(outlines, names))]
     space = ShapeSpace(n_samples=n_samples, elastic=bool(elastic))
+    # validated once, naming the outline; the distances below then only meet valid shapes
+    arrays = [prepare_outline(xy, f"outlines[{i}]" + (f" ({n})" if n else ""))
+              for i, (xy, n) in enumerate(zip(outlines, names))]
 
-    def distance(i, a, b):
+    def distance(a, b):
         if should_stop is not None and should_stop():
             raise Cancelled("cancelled while comparing keyframes")
-        try:
-            return space.distance(a, b)
-        except InvalidInputError as exc:   # DegenerateShapeError included: say which keyframes
-            label = lambda j: f"outlines[{j}]" + (f" ({names[j]})" if names[j] else "")  # noqa: E731
-            raise type(exc)(f"comparing {label(i - 1)} with {label(i)}: {exc}") from None
+        return space.distance(a, b)
 
     hints = []
     pairs = len(arrays) - 1
     for i in range(1, len(arrays)):
-        d = distance(i, arrays[i - 1], arrays[i])
-        d_m = distance(i, arrays[i - 1], mirror_outline(arrays[i]))
+        d = distance(arrays[i - 1], arrays[i])
+        d_m = distance(arrays[i - 1], mirror_outline(arrays[i]))
         gain = 1.0 - d_m / d if d > 0 else 0.0
         if d > 0 and gain >= threshold and d - d_m >= min_difference:
             hints.append(MirrorHint(i, names[i], float(d), float(d_m), float(gain)))

@@ -22,6 +22,7 @@ from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import export
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
+from .polygon import crossing_frames
 from .project import ExtractionOptions, Project
 from .render import RenderStyle
 
@@ -171,16 +172,6 @@ def crossing_summary(crossing, limit: int = 10) -> str:
             f"itself: {frame_ranges(bad, limit)}")
 
 
-def frame_crossings(outlines) -> np.ndarray:
-    """Which frames (F, N, 2) have an outline that crosses itself: (F,) bool (:mod:`shapes_core.polygon`)."""
-    from .polygon import crossing_frames
-
-    outlines = np.asarray(outlines, float)
-    if outlines.ndim != 3 or not len(outlines):
-        return np.zeros(len(outlines), bool)
-    return np.asarray(crossing_frames(outlines), bool).reshape(len(outlines))
-
-
 def render_project(project: Project, out, stage=None, progress=None, should_stop=None, *,
                    report: RenderReport | None = None, warn=None) -> Path:
     """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
@@ -217,7 +208,7 @@ def render_project(project: Project, out, stage=None, progress=None, should_stop
     stage("computing frames")
     times = morph.frame_times(opts.frames)
     outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
-    report.crossing = frame_crossings(outlines)
+    report.crossing = crossing_frames(outlines)
     size = output_size(morph, opts.size)
     pixels = to_output_pixels(morph, outlines, size)
     stage("rendering and writing")

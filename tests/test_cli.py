@@ -350,7 +350,7 @@ def test_bad_mirror_numbers_are_a_usage_error(tmp_path, capsys, value, message):
 
 # ---------------------------------------------------------------------------------------------- tangle report
 def test_frames_that_cross_themselves_are_reported_in_one_line(tmp_path, monkeypatch, capsys):
-    import shapes_core.polygon as polygon
+    import shapes_core.pipeline as pipeline
 
     flagged = np.zeros(12, bool)
     flagged[[1, 2, 3, 7]] = True
@@ -360,7 +360,7 @@ def test_frames_that_cross_themselves_are_reported_in_one_line(tmp_path, monkeyp
         calls.append(np.shape(outlines))
         return flagged[:len(outlines)]
 
-    monkeypatch.setattr(polygon, "crossing_frames", fake)
+    monkeypatch.setattr(pipeline, "crossing_frames", fake)          # the report's check, not the fit's
     argv = ["batch", *SAMPLES[:2], "-o", str(tmp_path / "x.json"), "--frames", "12", "--samples", "40",
             "--no-elastic"]
     code, out, err = run(capsys, *argv, "--quiet")

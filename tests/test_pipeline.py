@@ -5,8 +5,9 @@ import pytest
 
 from app.cli import SAMPLE_DIR
 from shapes_core.contours import extract_contour, load_image
-from shapes_core.pipeline import (RenderReport, crossing_summary, extract_outline, frame_crossings, frame_ranges,
+from shapes_core.pipeline import (RenderReport, crossing_summary, extract_outline, frame_ranges,
                                   render_project)
+from shapes_core.polygon import crossing_frames
 from shapes_core.project import ExtractionOptions, KeyframeEntry, Project
 from shapes_core.settings import MorphSettings
 
@@ -41,10 +42,10 @@ def test_crossing_summary_wording():
     assert crossing_summary(many).endswith(", ...") and crossing_summary(many).startswith("34 of 100 frames")
 
 
-def test_frame_crossings_flags_a_bow_tie():
+def test_crossing_frames_of_morph_outlines_flag_a_bow_tie():
     square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
     bow_tie = np.array([[0, 0], [1, 1], [1, 0], [0, 1]], float)
-    np.testing.assert_array_equal(frame_crossings(np.stack([square, bow_tie, square])), [False, True, False])
+    np.testing.assert_array_equal(crossing_frames(np.stack([square, bow_tie, square])), [False, True, False])
 
 
 def test_extract_outline_with_mirror_is_the_outline_of_the_flipped_image():

@@ -263,13 +263,13 @@ def compute_frames(handle: MorphHandle, times, order, partial: Callable[..., Non
     times = np.asarray(times, float)
     order = np.asarray(order, int)
     if crossing:
-        from shapes_core.pipeline import frame_crossings
+        from shapes_core.polygon import crossing_frames
     for start in range(0, len(order), chunk):
         _stop(should_stop)
         idx = order[start:start + chunk]
         outlines = handle.outlines(times[idx], should_stop=should_stop)
         if crossing:
-            partial(idx, outlines, frame_crossings(outlines))
+            partial(idx, outlines, crossing_frames(outlines))
         else:
             partial(idx, outlines)
         if progress is not None:
