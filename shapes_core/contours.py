@@ -60,7 +60,7 @@ from skimage.measure import find_contours
 
 from shapes_core.atomic import write_bytes_atomic
 from shapes_core.errors import ContourError, ExportError
-from shapes_core.shape_space.srv import signed_area
+from shapes_core.polygon import signed_area
 
 __all__ = ["ContourInfo", "extract_contour", "load_image", "save_contour", "SUPPORTED_OUTPUTS"]
 

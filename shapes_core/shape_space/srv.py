@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import DegenerateShapeError, InvalidInputError
+from ..polygon import signed_area
 
 #: fewest distinct vertices an outline must have
 MIN_DISTINCT_POINTS = 8
@@ -51,12 +52,6 @@ def rotate(x, theta):
 def quarter_turn(x):
     """``J x``: rotate every 2-vector of ``x`` (shape ``(..., 2)``) by +90 degrees."""
     return np.stack([-x[..., 1], x[..., 0]], axis=-1)
-
-
-def signed_area(beta):
-    """Signed (shoelace) area of closed polygons ``beta`` of shape ``(..., N, 2)``; positive when counter-clockwise."""
-    nxt = np.roll(beta, -1, axis=-2)
-    return 0.5 * np.sum(beta[..., 0] * nxt[..., 1] - nxt[..., 0] * beta[..., 1], axis=-1)
 
 
 def area_centroid(beta):
