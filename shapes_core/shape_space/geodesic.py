@@ -60,7 +60,8 @@ class GeodesicResult:
     converged : ndarray of bool, shape B
         The step fell below ``gtol`` (or the energy stopped changing by more than ``rtol`` relative).
     gradient_norm : ndarray of shape B
-        Largest L2 norm, over the interior points, of the last Palais gradient step.
+        Largest L2 norm, over the interior points, of the Palais gradient step at the returned path (for a
+        path that stopped because its energy no longer changed, evaluated after that last step).
     closure : ndarray of shape B
         Largest closure residual ``|G(alpha_j)|`` (gap / length) over the path.
     energy_history : ndarray of shape (n_iter + 1, *B)
@@ -192,6 +193,26 @@ def _best_proportional_rotation(path):
 
 
 # ------------------------------------------------------------------ path-straightening
+def _palais_step(a, ainv, optimize_rotation):
+    """Palais-metric gradient step ``w`` of paths ``a`` (shape (B, K + 1, N, 2)) and its norm (shape (B,)).
+
+    The norm is the largest L2 norm over the interior points, and with ``optimize_rotation`` at least
+    ``|dE/dtheta|``.
+    """
+    k = a.shape[1] - 1
+    inner_pts = a[:, 1:-1]
+    frame = TangentFrame(inner_pts)             # the point-only part of both projections, once
+    grad = frame.project(-k * (a[:, 2:] - 2.0 * inner_pts + a[:, :-2]))
+    w = frame.project((ainv @ grad.reshape(grad.shape[:2] + (-1,))).reshape(grad.shape) / k)
+    g = np.sqrt(np.max(inner(w, w), axis=-1))
+    if optimize_rotation:
+        # dE/dtheta = K <alpha_K - alpha_{K-1}, J alpha_K> (zero at the optimum); each candidate step is
+        # turned by the exactly optimal proportional rotation, so this is ~0 after the first step
+        dth = -k * inner(a[:, -1] - a[:, -2], quarter_turn(a[:, -1]))
+        g = np.maximum(g, np.abs(dth))
+    return w, g
+
+
 def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=False, theta=None,
                        gtol=1e-9, rtol=0.0, max_iter=300):
     """Geodesics in C between ``q0`` and ``q1`` by path-straightening, many at once.
@@ -271,15 +292,7 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
             break
         a = path[active]
         inner_pts = a[:, 1:-1]
-        frame = TangentFrame(inner_pts)             # the point-only part of both projections, once
-        grad = frame.project(-k * (a[:, 2:] - 2.0 * inner_pts + a[:, :-2]))
-        w = frame.project((ainv @ grad.reshape(grad.shape[:2] + (-1,))).reshape(grad.shape) / k)
-        g_act = np.sqrt(np.max(inner(w, w), axis=-1))
-        if optimize_rotation:
-            # dE/dtheta = K <alpha_K - alpha_{K-1}, J alpha_K> (zero at the optimum); each candidate below is
-            # turned by the exactly optimal proportional rotation, so this is ~0 after the first step
-            dth = -k * inner(a[:, -1] - a[:, -2], quarter_turn(a[:, -1]))
-            g_act = np.maximum(g_act, np.abs(dth))
+        w, g_act = _palais_step(a, ainv, optimize_rotation)
         done = g_act < gtol
         gnorm[active] = g_act
         e_old = energy[active]
@@ -323,6 +336,10 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
         row = np.full(nb, np.nan)
         row[active[moved]] = e_new[moved]
         history.append(row)
+        # a path that stops after a step (energy no longer changing) reports the gradient where it ends
+        ended = active[stop & moved]
+        if ended.size:
+            gnorm[ended] = _palais_step(path[ended], ainv, optimize_rotation)[1]
         active = active[~stop]
     closure = np.max(np.linalg.norm(closure_residual(path), axis=-1), axis=-1)
     length = path_length(path)
