@@ -233,8 +233,7 @@ def _open_issue(reason, failing):
 MIDPOINT_PAIRS = _open_issue("issue 8, open: the alignment of a geodesic's midpoint misses the correspondence the "
                              "path itself has, or d(a, b) misses the best alignment",
                              {"bird-fish", "horse-deer", "cup-octopus", "camel-elephant"})
-ONE_SIDED_PAIRS = _open_issue("issue 8, open: one-sided alignments still differ by up to 5 %",
-                              {"bird-fish", "horse-deer"})
+ONE_SIDED_PAIRS = _open_issue("issue 8, open: one-sided alignments still differ by up to 5 %", {"bird-fish"})
 
 
 @functools.lru_cache(maxsize=None)

@@ -23,6 +23,7 @@ from math import gcd
 import numpy as np
 
 from .closed import project_to_closed
+from .refine import refine_warp
 from .srv import arc_fractions, inner, rotate, sample_closed, srv_from_curve
 
 
@@ -361,7 +362,16 @@ class _Aligner:
                         best = cand
             # after the first round the seeds have shown which branch they are on: follow the best only
             active = [max(improved, key=lambda a: a.value)] if improved else []
-        return best
+        return self.refined(best)
+
+    def refined(self, al):
+        """``al`` with its warp refined by gradient ascent on the exact value (:func:`.refine.refine_warp`),
+        the slope bound applied again; ``al`` itself if that is no better."""
+        theta = None if self.rotation_range is None else al.theta
+        u, _ = refine_warp(self.q0, self.poly, al.u, theta)
+        u = limit_slope(u, self.max_slope)
+        cand = self.rotate_to(u, *_unit_srv(self.poly, u))
+        return cand if cand.value > al.value else al
 
 
 def align_outline(q0, poly, elastic=False, subsample=True, rounds=4, neighbourhood=4, rotation_range=None,
@@ -376,9 +386,10 @@ def align_outline(q0, poly, elastic=False, subsample=True, rounds=4, neighbourho
         The outline to align, as returned by :func:`~shapes_core.shape_space.srv.prepare_outline` (trusted).
     elastic : bool
         Also optimise the reparametrisation by dynamic programming, alternated with the rotation and start point
-        step, at most ``rounds`` times or until ``<q0, q>`` stops increasing. The search starts from the
-        ``seeds`` best peaks of the rotation / start-point correlation (one peak can lock the DP onto the
-        wrong branch) and keeps the best result.
+        step, at most ``rounds`` times or until ``<q0, q>`` stops increasing, then refine the warp by
+        gradient ascent on the exact value (:func:`~shapes_core.shape_space.refine.refine_warp`). The search
+        starts from the ``seeds`` best peaks of the rotation / start-point correlation (one peak can lock the
+        DP onto the wrong branch) and keeps the best result.
     subsample : bool
         Refine the start point to a fraction of a sample (parabolic peak of the FFT correlation), so that a
         copy of an outline resampled from another start point aligns to rounding error rather than O(1/N).
