@@ -31,42 +31,60 @@ class UsageError(Exception):
 
 
 # ---------------------------------------------------------------------------------------------- parsing
-def _number(kind, accept, expected):
-    """An argparse type: ``kind(text)`` that ``accept(value)``, else an error saying it ``expected`` ..."""
+def _bounded(name):
+    """An argparse type for the option ``name`` of :data:`shapes_core.options.BOUNDS` (the project file's bounds)."""
+    from shapes_core.options import BOUNDS
+
+    bound = BOUNDS[name]
+
     def parse(text):
         try:
-            value = kind(text)
-        except ValueError:
-            value = None
-        if value is None or not accept(value):
-            raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
-        return value
+            return bound.parse(text)
+        except ShapeMorphError:
+            raise argparse.ArgumentTypeError(f"expected {bound.describe()}, got {text!r}") from None
+    parse.__name__ = name                    # argparse names the type in its messages
     return parse
 
 
-_positive_int = _number(int, lambda v: v >= 1, "a positive integer")
-_positive_float = _number(float, lambda v: 0 < v < float("inf"), "a positive number")
-_fraction = _number(float, lambda v: 0 <= v <= 1, "a number between 0 and 1")
-_count = _number(int, lambda v: v >= 0, "a whole number >= 0")
+def _colour(allow_none):
+    """An argparse type for a colour (``none``/``transparent`` too with ``allow_none``: no colour)."""
+    from shapes_core.options import check_colour
+
+    def parse(text):
+        if allow_none and text.lower() in ("none", "transparent"):
+            return "none"
+        try:
+            return check_colour(text, "colour")
+        except ShapeMorphError:
+            raise argparse.ArgumentTypeError(f"expected a colour like '#ff8800' or '#ff880080', got {text!r}") \
+                from None
+    parse.__name__ = "colour"
+    return parse
 
 
 def _size(text):
+    from shapes_core.options import BOUNDS
+
     parts = text.lower().split("x")
     try:
         w, h = (int(p) for p in parts)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT like 640x480, got {text!r}") from None
-    if not (1 <= w <= 16384 and 1 <= h <= 16384):
-        raise argparse.ArgumentTypeError(f"size must be between 1x1 and 16384x16384, got {text!r}")
+    width, height = BOUNDS["width"], BOUNDS["height"]
+    if not (width.accepts(w) and height.accepts(h)):
+        raise argparse.ArgumentTypeError(f"size must be between {width.low:g}x{height.low:g} and "
+                                         f"{width.high:g}x{height.high:g}, got {text!r}")
     return (w, h)
 
 
 def _times(text):
+    from shapes_core.options import BOUNDS
+
     try:
-        values = [float(t) for t in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers like 0,1,2.5, got {text!r}") from None
-    return values
+        return [BOUNDS["time"].parse(t) for t in text.split(",")]
+    except ShapeMorphError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated times like 0,1,2.5, each "
+                                         f"{BOUNDS['time'].describe()}, got {text!r}") from None
 
 
 def _keyframe_numbers(text):
@@ -89,16 +107,17 @@ def _add_extraction_options(p, keyframes=False):
                        help="flip keyframe K (numbered from 1) left-right before extraction: for a keyframe "
                             "that faces the other way; repeatable, or a comma list like 2,4; adds to a "
                             "--project's mirrored keyframes")
-    g.add_argument("--threshold", type=_fraction, default=None, metavar="T",
-                   help="manual threshold in 0..1 (default: Otsu)")
+    g.add_argument("--threshold", type=_bounded("threshold"), default=None, metavar="T",
+                   help="manual threshold strictly between 0 and 1 (default: Otsu)")
     g.add_argument("--invert", action="store_true", default=None,
                    help="the object is lighter than the background (default: decided automatically)")
-    g.add_argument("--smoothing", type=float, default=None, metavar="PX", help="boundary smoothing in pixels (default 1)")
+    g.add_argument("--smoothing", type=_bounded("smoothing"), default=None, metavar="PX",
+                   help="boundary smoothing in pixels, 0..50 (default 1)")
 
 
 def _add_morph_options(p):
     g = p.add_argument_group("morph")
-    g.add_argument("--samples", dest="n_samples", type=_positive_int, default=None, metavar="N",
+    g.add_argument("--samples", dest="n_samples", type=_bounded("n_samples"), default=None, metavar="N",
                    help="points per outline (32..2000, default 200)")
     g.add_argument("--no-detail", dest="detail", action="store_false", default=None,
                    help="frames of exactly --samples points (default: every keyframe's outline at full detail)")
@@ -111,7 +130,7 @@ def _add_morph_options(p):
     g.add_argument("--timing", choices=("uniform", "distance"), default=None,
                    help="keyframe times 0,1,2,... (default) or spaced by shape distance; see --times")
     g.add_argument("--times", type=_times, default=None, metavar="T0,T1,...", help="explicit keyframe times T0,T1,... (increasing)")
-    g.add_argument("--max-rotation", dest="max_rotation", type=_positive_float, default=None, metavar="DEG",
+    g.add_argument("--max-rotation", dest="max_rotation", type=_bounded("max_rotation"), default=None, metavar="DEG",
                    help="largest turn between consecutive keyframes, 1..180 degrees (default 45; 180: any, "
                         "the best shape match)")
     g.add_argument("--loop", action="store_true", default=None,
@@ -120,13 +139,19 @@ def _add_morph_options(p):
 
 def _add_output_options(p):
     g = p.add_argument_group("output")
-    g.add_argument("--frames", type=_positive_int, default=None, metavar="N", help="number of frames (default 120)")
-    g.add_argument("--fps", type=_positive_float, default=None, metavar="F", help="frames per second (default 24)")
+    g.add_argument("--frames", type=_bounded("frames"), default=None, metavar="N",
+                   help="number of frames, 1..100000 (default 120)")
+    g.add_argument("--fps", type=_bounded("fps"), default=None, metavar="F",
+                   help="frames per second, 0.5..240 (default 24; a GIF plays at most 50)")
     g.add_argument("--size", type=_size, default=None, metavar="WxH", help="frame size WxH (default: first keyframe image)")
-    g.add_argument("--fill", default=None, metavar="COLOUR", help="fill colour, e.g. '#1f4e9c'")
-    g.add_argument("--outline", default=None, metavar="COLOUR", help="outline colour (default: none)")
-    g.add_argument("--background", default=None, metavar="COLOUR", help="background colour, or 'none' for transparent")
-    g.add_argument("--gif-loop", type=_count, default=None, metavar="N", help="GIF loop count (0 = forever, the default)")
+    g.add_argument("--fill", type=_colour(False), default=None, metavar="COLOUR",
+                   help="fill colour, e.g. '#1f4e9c' (the default)")
+    g.add_argument("--outline", type=_colour(True), default=None, metavar="COLOUR",
+                   help="outline colour (default: none)")
+    g.add_argument("--background", type=_colour(True), default=None, metavar="COLOUR",
+                   help="background colour, or 'none' for transparent")
+    g.add_argument("--gif-loop", type=_bounded("gif_loop"), default=None, metavar="N",
+                   help="GIF loop count, 0..65535 (0 = forever, the default)")
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
 
 
@@ -246,7 +271,7 @@ def cmd_figures(args) -> int:
 
 def cmd_batch(args) -> int:
     from shapes_core import pipeline
-    from shapes_core.project import ExtractionOptions, KeyframeEntry, Project, load_project
+    from shapes_core.project import KeyframeEntry, Project, load_project
 
     sources = [bool(args.images), args.project is not None, args.use_samples]
     if sum(sources) != 1:
@@ -259,7 +284,7 @@ def cmd_batch(args) -> int:
     ex_overrides = {k: getattr(args, k) for k in ("threshold", "invert", "smoothing") if getattr(args, k) is not None}
     if ex_overrides:
         for k in project.keyframes:
-            k.extraction = ExtractionOptions(**{**k.extraction.__dict__, **ex_overrides})
+            k.extraction = k.extraction.with_(**ex_overrides)
     if args.mirror:
         count = len(project.keyframes)
         numbers = sorted({n for group in args.mirror for n in group})
@@ -269,7 +294,7 @@ def cmd_batch(args) -> int:
                              f"are numbered 1..{count}")
         for n in numbers:
             k = project.keyframes[n - 1]
-            k.extraction = ExtractionOptions(**{**k.extraction.__dict__, "mirror": True})
+            k.extraction = k.extraction.with_(mirror=True)
 
     settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop",
                                                     "max_rotation", "detail")
@@ -284,13 +309,15 @@ def cmd_batch(args) -> int:
         project.settings = project.settings.with_(**settings)
     except ShapeMorphError as exc:
         raise UsageError(str(exc)) from None
-    out = project.output
-    for name in ("frames", "fps", "size", "fill", "outline", "gif_loop", "ping_pong"):
-        value = getattr(args, name)
-        if value is not None:
-            setattr(out, name, value)
-    if args.background is not None:
-        out.background = None if args.background.lower() in ("none", "transparent") else args.background
+    changes = {name: getattr(args, name) for name in ("frames", "fps", "size", "fill", "outline", "background",
+                                                       "gif_loop", "ping_pong") if getattr(args, name) is not None}
+    for name in ("outline", "background"):
+        if changes.get(name) == "none":
+            changes[name] = None
+    try:
+        project.output = out = project.output.with_(**changes)
+    except ShapeMorphError as exc:
+        raise UsageError(str(exc)) from None
 
     _check_output_early(args.output, out)
     bar = ProgressBar(quiet=args.quiet)
@@ -318,14 +345,12 @@ def cmd_batch(args) -> int:
 
 
 def _check_output_early(path, out):
-    """Reject a bad output format or colour before any work is done."""
+    """Reject a bad output format before any work is done (the option values were checked when parsed)."""
     from shapes_core.export import GIF_MAX_FPS, format_for_path
-    from shapes_core.render import RenderStyle
 
     if format_for_path(path) == "gif" and out.fps > GIF_MAX_FPS:
         raise UsageError(f"GIF cannot play at {out.fps:g} fps (at most {GIF_MAX_FPS:g}); use a lower --fps, "
                          "or MP4")
-    RenderStyle(fill=out.fill, outline=out.outline, background=out.background)
 
 
 def cmd_gui(args) -> int:

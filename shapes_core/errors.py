@@ -15,6 +15,36 @@ class InvalidInputError(ShapeMorphError, ValueError):
     """An argument has the wrong shape, type or value (NaN, too few points, ...)."""
 
 
+class InvalidOptionError(InvalidInputError):
+    """An option value outside its range (:mod:`shapes_core.options`), or an unknown option.
+
+    Attributes
+    ----------
+    field : str
+        The option's name (a project file loader puts the field's path in front of it).
+    expected : str or None
+        What the value must be, e.g. ``"an integer in 1..100000"`` (None for an unknown option).
+    value : object
+        The refused value.
+    problem : str
+        The message after the name, e.g. ``"must be an integer in 1..100000, got 0"``.
+    """
+
+    def __init__(self, field: str, expected: str | None = None, value=None, problem: str | None = None):
+        self.field, self.expected, self.value = field, expected, value
+        self.problem = problem if problem is not None else f"must be {expected}, got {shown(value)}"
+        super().__init__(f"{field} {self.problem}")
+
+
+def shown(value, limit: int = 40) -> str:
+    """``repr(value)`` for a message, cut to ``limit`` characters (a huge number or string stays one line)."""
+    try:
+        text = repr(value)
+    except ValueError:                                  # an int beyond Python's digit limit for str()
+        text = "<an integer with thousands of digits>"
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 class NotOnManifoldError(InvalidInputError):
     """A point (or tangent vector) does not lie on the manifold (or in the tangent space) it is used with."""
 

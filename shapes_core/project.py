@@ -25,28 +25,60 @@ image left-right before its outline is extracted (see :mod:`shapes_core.mirror`)
 from __future__ import annotations
 
 import json
-import math
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
 from .atomic import write_text_atomic
-from .errors import InvalidInputError, ProjectFileError
+from .errors import InvalidOptionError, ProjectFileError, shown
+from .options import BOUNDS, check_bool, check_colour
+from .render import DEFAULT_FILL
 from .settings import MorphSettings
 
 FORMAT = "shapemorph-project"
 VERSION = 1
 
 
-@dataclass
+@dataclass(frozen=True)
 class ExtractionOptions:
-    """Per-keyframe contour extraction options (see :func:`shapes_core.contours.extract_contour`)."""
+    """Per-keyframe contour extraction options (see :func:`shapes_core.contours.extract_contour`), validated.
+
+    Attributes
+    ----------
+    threshold : float or None
+        Manual threshold strictly between 0 and 1 (None: Otsu).
+    invert : bool or None
+        The object is lighter than the background (None: decided automatically).
+    smoothing : float
+        Boundary smoothing in pixels (``BOUNDS["smoothing"]``).
+    mirror : bool
+        Flip the image left-right before extraction (a keyframe that faces the other way).
+    """
 
     threshold: float | None = None
     invert: bool | None = None
     smoothing: float = 1.0
-    #: Flip the image left-right before extraction (a keyframe that faces the other way).
     mirror: bool = False
+
+    def __post_init__(self):
+        if self.threshold is not None:
+            object.__setattr__(self, "threshold", BOUNDS["threshold"].check(self.threshold))
+        check_bool(self.invert, "invert", allow_none=True)
+        object.__setattr__(self, "smoothing", BOUNDS["smoothing"].check(self.smoothing))
+        check_bool(self.mirror, "mirror")
+
+    def to_dict(self) -> dict:
+        """Plain dict (for JSON project files)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "ExtractionOptions":
+        """Build from a dict (missing keys take their defaults), rejecting unknown keys by name."""
+        return cls(**_known_fields(cls, data))
+
+    def with_(self, **changes) -> "ExtractionOptions":
+        """A copy with some fields changed (validated)."""
+        return replace(self, **changes)
 
 
 @dataclass
@@ -58,18 +90,72 @@ class KeyframeEntry:
     extraction: ExtractionOptions = field(default_factory=ExtractionOptions)
 
 
-@dataclass
+@dataclass(frozen=True)
 class OutputOptions:
-    """How a project renders: frame count, fps, size (None = first keyframe image's size), colours."""
+    """How a project renders, validated: frame count, fps, size, colours, GIF loop count, ping-pong.
+
+    Attributes
+    ----------
+    frames : int
+        Number of frames (``BOUNDS["frames"]``).
+    fps : float
+        Frames per second (``BOUNDS["fps"]``; a GIF plays at most 50).
+    size : tuple of int or None
+        ``(width, height)`` in pixels; None: the union of the keyframe images' rectangles.
+    fill, outline, background : str or None
+        Colours ``"#rrggbb"`` / ``"#rrggbbaa"``; no outline, and a transparent background, are None.
+    gif_loop : int
+        GIF loop count, 0 = forever.
+    ping_pong : bool
+        Play forward then backward.
+    """
 
     frames: int = 120
     fps: float = 24.0
     size: tuple[int, int] | None = None
-    fill: str = "#1f4e9c"
+    fill: str = DEFAULT_FILL
     outline: str | None = None
     background: str | None = "#ffffff"
     gif_loop: int = 0
     ping_pong: bool = False
+
+    def __post_init__(self):
+        object.__setattr__(self, "frames", BOUNDS["frames"].check(self.frames))
+        object.__setattr__(self, "fps", BOUNDS["fps"].check(self.fps))
+        if self.size is not None:
+            if isinstance(self.size, (str, bytes)) or not hasattr(self.size, "__len__") or len(self.size) != 2:
+                raise InvalidOptionError("size", "[width, height] in pixels or null", self.size)
+            object.__setattr__(self, "size", (BOUNDS["width"].check(self.size[0], "size width"),
+                                              BOUNDS["height"].check(self.size[1], "size height")))
+        check_colour(self.fill, "fill")
+        check_colour(self.outline, "outline", allow_none=True)
+        check_colour(self.background, "background", allow_none=True)
+        object.__setattr__(self, "gif_loop", BOUNDS["gif_loop"].check(self.gif_loop))
+        check_bool(self.ping_pong, "ping_pong")
+
+    def to_dict(self) -> dict:
+        """Plain dict (for JSON project files; the size as a list)."""
+        out = asdict(self)
+        out["size"] = list(self.size) if self.size else None
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "OutputOptions":
+        """Build from a dict (missing keys take their defaults), rejecting unknown keys by name."""
+        return cls(**_known_fields(cls, data))
+
+    def with_(self, **changes) -> "OutputOptions":
+        """A copy with some fields changed (validated)."""
+        return replace(self, **changes)
+
+
+def _known_fields(cls, data: dict) -> dict:
+    """``data`` if every key is a field of dataclass ``cls``; else :class:`InvalidOptionError` on the first other."""
+    known = [f.name for f in fields(cls)]
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise InvalidOptionError(unknown[0], problem=f"is not a known field (known: {', '.join(known)})")
+    return dict(data)
 
 
 @dataclass
@@ -91,15 +177,13 @@ class Project:
                     pass
             return p.as_posix()
 
-        out = asdict(self.output)
-        out["size"] = list(self.output.size) if self.output.size else None
         data = {
             "format": FORMAT,
             "version": VERSION,
-            "keyframes": [{"image": rel(k.image), "time": k.time, "extraction": asdict(k.extraction)}
+            "keyframes": [{"image": rel(k.image), "time": k.time, "extraction": k.extraction.to_dict()}
                           for k in self.keyframes],
             "settings": self.settings.to_dict(),
-            "output": out,
+            "output": self.output.to_dict(),
         }
         return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
 
@@ -118,37 +202,7 @@ def _bad(path, field_name, msg):
     return ProjectFileError(f"{path}: field '{field_name}' {msg}")
 
 
-def _expect(path, obj, name, types, allow_none=False):
-    value = obj.get(name.rsplit(".", 1)[-1])
-    if value is None and allow_none:
-        return None
-    if isinstance(value, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
-        raise _bad(path, name, f"must be {_type_name(types)}, got {json.dumps(value)}")
-    if not isinstance(value, types):
-        raise _bad(path, name, f"must be {_type_name(types)}, got {json.dumps(value)}")
-    return value
-
-
-def _type_name(types):
-    names = {int: "an integer", float: "a number", str: "a string", bool: "true or false", list: "a list",
-             dict: "an object"}
-    types = types if isinstance(types, tuple) else (types,)
-    return " or ".join(dict.fromkeys(names.get(t, t.__name__) for t in types))
-
-
-def _check_keys(path, obj, prefix, allowed):
-    unknown = sorted(set(obj) - set(allowed))
-    if unknown:
-        raise _bad(path, f"{prefix}{unknown[0]}", f"is not a known field (known: {', '.join(allowed)})")
-
-
-def load_project(path) -> Project:
-    """Read and validate a project file; every problem is a :class:`ProjectFileError` naming the field.
-
-    Relative image paths are resolved against the project file's folder. The images themselves are not
-    read here (a missing image is reported when the morph is built).
-    """
-    path = Path(path)
+def _read_json(path: Path):
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -156,107 +210,96 @@ def load_project(path) -> Project:
     except (OSError, UnicodeDecodeError) as exc:
         raise ProjectFileError(f"cannot read project file {path}: {exc}") from None
     try:
-        data = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise ProjectFileError(f"{path} is not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") \
             from None
+
+
+def _check_header(path: Path, data) -> None:
     if not isinstance(data, dict):
         raise ProjectFileError(f"{path}: a project file must hold a JSON object")
     if data.get("format") != FORMAT:
         raise _bad(path, "format", f"must be \"{FORMAT}\" (is this a shapemorph project?), got "
-                                   f"{json.dumps(data.get('format'))}")
+                                   f"{_json(data.get('format'))}")
     version = data.get("version")
     if isinstance(version, bool) or not isinstance(version, int):
-        raise _bad(path, "version", f"must be an integer, got {json.dumps(version)}")
+        raise _bad(path, "version", f"must be an integer, got {_json(version)}")
     if version > VERSION:
         raise _bad(path, "version", f"is {version}, newer than this shapemorph understands ({VERSION}); "
                                     "update shapemorph")
     if version < 1:
         raise _bad(path, "version", f"must be >= 1, got {version}")
-    _check_keys(path, data, "", ["format", "version", "keyframes", "settings", "output"])
+    _object(path, data, "", ["format", "version", "keyframes", "settings", "output"])
 
-    entries = _expect(path, data, "keyframes", list)
-    keyframes = []
-    for i, entry in enumerate(entries):
-        pre = f"keyframes[{i}]"
-        if not isinstance(entry, dict):
-            raise _bad(path, pre, f"must be an object, got {json.dumps(entry)}")
-        _check_keys(path, entry, pre + ".", ["image", "time", "extraction"])
-        image = _expect(path, entry, pre + ".image", str)
-        if not image.strip():
-            raise _bad(path, pre + ".image", "must not be empty")
-        time = _expect(path, entry, pre + ".time", (int, float), allow_none=True)
-        if time is not None and not math.isfinite(time):
-            raise _bad(path, pre + ".time", f"must be a finite number, got {time}")
-        ex = entry.get("extraction", {}) or {}
-        if not isinstance(ex, dict):
-            raise _bad(path, pre + ".extraction", f"must be an object, got {json.dumps(ex)}")
-        _check_keys(path, ex, pre + ".extraction.", ["threshold", "invert", "smoothing", "mirror"])
-        thr = _expect(path, ex, pre + ".extraction.threshold", (int, float), allow_none=True)
-        if thr is not None and not 0 <= thr <= 1:
-            raise _bad(path, pre + ".extraction.threshold", f"must be between 0 and 1, got {thr}")
-        inv = _expect(path, ex, pre + ".extraction.invert", bool, allow_none=True)
-        smooth = ex.get("smoothing", 1.0)
-        if isinstance(smooth, bool) or not isinstance(smooth, (int, float)) or not 0 <= smooth <= 20:
-            raise _bad(path, pre + ".extraction.smoothing", f"must be a number in 0..20, got {json.dumps(smooth)}")
-        mirror = ex.get("mirror", False)
-        if not isinstance(mirror, bool):
-            raise _bad(path, pre + ".extraction.mirror", f"must be true or false, got {json.dumps(mirror)}")
-        img = Path(image)
-        if not img.is_absolute():
-            img = path.parent / img
-        keyframes.append(KeyframeEntry(img, None if time is None else float(time),
-                                       ExtractionOptions(None if thr is None else float(thr), inv, float(smooth),
-                                                         mirror)))
 
-    settings_data = data.get("settings", {}) or {}
-    if not isinstance(settings_data, dict):
-        raise _bad(path, "settings", "must be an object")
+def _object(path, value, where: str, known=None) -> dict:
+    """``value`` if it is a JSON object (None reads as empty) whose keys are all ``known``."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise _bad(path, where.rstrip("."), f"must be an object, got {_json(value)}")
+    unknown = sorted(set(value) - set(known or value))
+    if unknown:
+        raise _bad(path, f"{where}{unknown[0]}", f"is not a known field (known: {', '.join(known)})")
+    return value
+
+
+def _build(path, where: str, make):
+    """``make()``, with an option error re-raised as a :class:`ProjectFileError` naming the field."""
     try:
-        settings = MorphSettings.from_dict(settings_data)
-    except InvalidInputError as exc:
-        raise ProjectFileError(f"{path}: field 'settings': {exc}") from None
+        return make()
+    except InvalidOptionError as exc:
+        problem = exc.problem if exc.expected is None else f"must be {exc.expected}, got {_json(exc.value)}"
+        raise _bad(path, f"{where}{exc.field}", problem) from None
 
-    out = data.get("output", {}) or {}
-    if not isinstance(out, dict):
-        raise _bad(path, "output", "must be an object")
-    names = list(OutputOptions.__dataclass_fields__)
-    _check_keys(path, out, "output.", names)
-    defaults = OutputOptions()
-    frames = out.get("frames", defaults.frames)
-    if isinstance(frames, bool) or not isinstance(frames, int) or not 1 <= frames <= 100000:
-        raise _bad(path, "output.frames", f"must be an integer in 1..100000, got {json.dumps(frames)}")
-    fps = out.get("fps", defaults.fps)
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0 < fps <= 240:
-        raise _bad(path, "output.fps", f"must be a number in (0, 240], got {json.dumps(fps)}")
-    size = out.get("size", None)
-    if size is not None:
-        if (not isinstance(size, list) or len(size) != 2
-                or not all(isinstance(s, int) and not isinstance(s, bool) and 1 <= s <= 16384 for s in size)):
-            raise _bad(path, "output.size", f"must be [width, height] in pixels (1..16384) or null, got "
-                                            f"{json.dumps(size)}")
-        size = (size[0], size[1])
-    colours = {}
-    for name in ("fill", "outline", "background"):
-        value = out.get(name, getattr(defaults, name))
-        if value is not None and not isinstance(value, str):
-            raise _bad(path, f"output.{name}", f"must be a colour string like \"#ff8800\" or null, got "
-                                               f"{json.dumps(value)}")
-        colours[name] = value
-    if colours["fill"] is None:
-        raise _bad(path, "output.fill", "must be a colour string, not null")
-    gif_loop = out.get("gif_loop", defaults.gif_loop)
-    if isinstance(gif_loop, bool) or not isinstance(gif_loop, int) or not 0 <= gif_loop <= 65535:
-        raise _bad(path, "output.gif_loop", f"must be an integer in 0..65535 (0 = forever), got "
-                                            f"{json.dumps(gif_loop)}")
-    ping_pong = out.get("ping_pong", defaults.ping_pong)
-    if not isinstance(ping_pong, bool):
-        raise _bad(path, "output.ping_pong", f"must be true or false, got {json.dumps(ping_pong)}")
-    output = OutputOptions(frames, float(fps), size, colours["fill"], colours["outline"], colours["background"],
-                           gif_loop, ping_pong)
-    project = Project(keyframes, settings, output)
+
+def _json(value) -> str:
+    """A value as it reads in the file (``"true"`` for a string, ``true`` for a bool), cut to one short line."""
+    try:
+        text = json.dumps(value)
+    except (TypeError, ValueError):
+        return shown(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
+    pre = f"keyframes[{i}]."
+    entry = _object(path, entry, pre, ["image", "time", "extraction"])
+    image = entry.get("image")
+    if not isinstance(image, str) or not image.strip():
+        raise _bad(path, pre + "image", f"must be a file name, got {_json(image)}")
+    time = entry.get("time")
+    if time is not None:
+        time = _build(path, pre, lambda: BOUNDS["time"].check(time))
+    extraction = _object(path, entry.get("extraction"), pre + "extraction.")
+    options = _build(path, pre + "extraction.", lambda: ExtractionOptions.from_dict(extraction))
+    img = Path(image)
+    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options)
+
+
+def load_project(path) -> Project:
+    """Read and validate a project file; every problem is a :class:`ProjectFileError` naming the field.
+
+    The values are checked by the option objects themselves (:class:`ExtractionOptions`,
+    :class:`~shapes_core.settings.MorphSettings`, :class:`OutputOptions`, with the bounds of
+    :data:`shapes_core.options.BOUNDS`), so a project file accepts and refuses what the command line does.
+    Relative image paths are resolved against the project file's folder. The images themselves are not
+    read here (a missing image is reported when the morph is built).
+    """
+    path = Path(path)
+    data = _read_json(path)
+    _check_header(path, data)
+    entries = data.get("keyframes")
+    if not isinstance(entries, list):
+        raise _bad(path, "keyframes", f"must be a list, got {_json(entries)}")
+    keyframes = [_keyframe(path, i, entry) for i, entry in enumerate(entries)]
+    settings_data = _object(path, data.get("settings"), "settings.")
+    settings = _build(path, "settings.", lambda: MorphSettings.from_dict(settings_data))
+    output_data = _object(path, data.get("output"), "output.")
+    output = _build(path, "output.", lambda: OutputOptions.from_dict(output_data))
     if settings.timing == "explicit":
         missing = [i for i, k in enumerate(keyframes) if k.time is None]
         if missing:
             raise _bad(path, f"keyframes[{missing[0]}].time", "is needed when settings.timing is \"explicit\"")
-    return project
+    return Project(keyframes, settings, output)

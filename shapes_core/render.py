@@ -38,6 +38,9 @@ from .errors import Cancelled, DegenerateShapeError, InvalidInputError
 #: An RGBA colour, each channel an int in 0..255.
 RGBA = tuple[int, int, int, int]
 
+#: the one default fill colour of a morph (render style, project files, the command line, the GUI)
+DEFAULT_FILL = "#1f4e9c"
+
 _HEX_COLOUR = re.compile(r"#([0-9a-fA-F]{6}|[0-9a-fA-F]{8})")
 
 
@@ -104,7 +107,7 @@ class RenderStyle:
     Attributes
     ----------
     fill : RGBA
-        Fill colour of the shape. Default ``'#3465a4'``.
+        Fill colour of the shape. Default :data:`DEFAULT_FILL` (``'#1f4e9c'``).
     outline : RGBA or None
         Outline (stroke) colour, or None for no outline. Default None.
     outline_width : float
@@ -115,7 +118,7 @@ class RenderStyle:
         Scanlines per pixel row used to antialias the outline (1..32); the fill is always exact. Default 5.
     """
 
-    fill: RGBA | str | Sequence[int] = "#3465a4"
+    fill: RGBA | str | Sequence[int] = DEFAULT_FILL
     outline: RGBA | str | Sequence[int] | None = None
     outline_width: float = 2.0
     background: RGBA | str | Sequence[int] | None = "#ffffff"

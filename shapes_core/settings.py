@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields, replace
 
-from .errors import InvalidInputError
+from .errors import InvalidOptionError
+from .options import BOUNDS, check_bool, check_choice
 
 POSE_MODES = ("keep", "normalize")
 DIRECTIONS = ("bisector", "free")
@@ -55,20 +56,12 @@ class MorphSettings:
     detail: bool = True
 
     def __post_init__(self):
-        if isinstance(self.n_samples, bool) or not isinstance(self.n_samples, int) \
-                or not 32 <= self.n_samples <= 2000:
-            raise InvalidInputError(f"n_samples must be an integer in 32..2000, got {self.n_samples!r}")
-        mr = self.max_rotation
-        if isinstance(mr, bool) or not isinstance(mr, (int, float)) or not 1 <= mr <= 180:
-            raise InvalidInputError(f"max_rotation must be a number of degrees in 1..180, got {mr!r}")
-        object.__setattr__(self, "max_rotation", float(mr))
+        object.__setattr__(self, "n_samples", BOUNDS["n_samples"].check(self.n_samples))
+        object.__setattr__(self, "max_rotation", BOUNDS["max_rotation"].check(self.max_rotation))
         for name in ("elastic", "loop", "detail"):
-            if not isinstance(getattr(self, name), bool):
-                raise InvalidInputError(f"{name} must be true or false, got {getattr(self, name)!r}")
+            check_bool(getattr(self, name), name)
         for name, allowed in (("pose", POSE_MODES), ("directions", DIRECTIONS), ("timing", TIMINGS)):
-            if getattr(self, name) not in allowed:
-                raise InvalidInputError(
-                    f"{name} must be one of {', '.join(allowed)}; got {getattr(self, name)!r}")
+            check_choice(getattr(self, name), name, allowed)
 
     def to_dict(self) -> dict:
         """Plain dict (for JSON project files)."""
@@ -77,10 +70,10 @@ class MorphSettings:
     @classmethod
     def from_dict(cls, data: dict) -> "MorphSettings":
         """Build from a dict, rejecting unknown keys by name."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - known)
+        known = [f.name for f in fields(cls)]
+        unknown = sorted(set(data) - set(known))
         if unknown:
-            raise InvalidInputError(f"unknown setting(s): {', '.join(unknown)} (known: {', '.join(sorted(known))})")
+            raise InvalidOptionError(unknown[0], problem=f"is not a known setting (known: {', '.join(known)})")
         return cls(**data)
 
     def with_(self, **changes) -> "MorphSettings":

@@ -93,7 +93,7 @@ def test_each_format_has_the_requested_frames(tmp_path, capsys, ext):
 def test_project_file_renders_like_the_images(tmp_path, capsys):
     project = Project([KeyframeEntry(p) for p in sample_keyframe_paths()[:2]])
     project.settings = project.settings.with_(n_samples=64, elastic=False)
-    project.output.frames = 5
+    project.output = project.output.with_(frames=5)
     save_project(project, tmp_path / "p.json")
     code, _, err = run(capsys, "batch", "--project", str(tmp_path / "p.json"), "-o", str(tmp_path / "a.npz"),
                        "--quiet")
@@ -122,15 +122,15 @@ def test_loop_option_makes_a_periodic_animation(tmp_path, capsys):
     (["batch", "missing.png", SAMPLES[0], "-o", "x.gif"], 1, "keyframe 1 .*missing.png"),
     (["batch", SAMPLES[0], "-o", "x.gif"], 1, "at least 2 keyframes"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--size", "big"], 2, "WIDTHxHEIGHT"),
-    (["batch", *SAMPLES[:2], "-o", "x.gif", "--frames", "0"], 2, "positive integer"),
-    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "-3"], 2, "positive number"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--frames", "0"], 2, "an integer in 1..100000"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "-3"], 2, "a number in 0.5..240"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--fps", "100"], 2, "at most 50"),
-    (["batch", *SAMPLES[:2], "-o", "x.gif", "--gif-loop", "-1"], 2, "whole number"),
-    (["batch", *SAMPLES[:2], "-o", "x.gif", "--samples", "5"], 2, "n_samples"),
-    (["batch", *SAMPLES[:2], "-o", "x.gif", "--max-rotation", "200"], 2, "max_rotation"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--gif-loop", "-1"], 2, "an integer in 0..65535"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--samples", "5"], 2, "--samples: expected an integer in 32..2000"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--max-rotation", "200"], 2, "--max-rotation: expected a number in 1..180 degrees"),
     (["batch", *SAMPLES[:2], "-o", "x.gif", "--times", "0,1,2"], 2, "3 values for 2 keyframes"),
     (["batch", *SAMPLES[:3], "-o", "x.gif", "--times", "0,2,1"], 1, "must increase"),
-    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fill", "blueish"], 1, "fill"),
+    (["batch", *SAMPLES[:2], "-o", "x.gif", "--fill", "blueish"], 2, "--fill: expected a colour"),
     (["batch", *SAMPLES[:2], "-o", "x.docx"], 1, "docx|supported"),
     (["batch", "-o", "x.gif"], 2, "exactly one"),
     (["batch", *SAMPLES[:2]], 2, "required"),

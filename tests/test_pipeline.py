@@ -67,7 +67,7 @@ def test_render_project_fills_the_report_and_returns_the_path(tmp_path):
         im.transpose(Image.Transpose.FLIP_LEFT_RIGHT).save(flipped)
     project = Project([KeyframeEntry(hand), KeyframeEntry(flipped), KeyframeEntry(SAMPLE_DIR / "star.png")],
                       MorphSettings(n_samples=64))
-    project.output.frames = 9
+    project.output = project.output.with_(frames=9)
     report, warned, stages = RenderReport(), [], []
     path = render_project(project, tmp_path / "m.json", stage=stages.append, report=report, warn=warned.append)
     assert path == tmp_path / "m.json" and path.exists() and report.path == path
@@ -84,7 +84,7 @@ def test_render_project_fills_the_report_and_returns_the_path(tmp_path):
     # the hand mirrored after the hand: the hint says to take the mirror off
     project = Project([KeyframeEntry(hand), KeyframeEntry(hand, extraction=ExtractionOptions(mirror=True))],
                       MorphSettings(n_samples=64))
-    project.output.frames = 3
+    project.output = project.output.with_(frames=3)
     report = RenderReport()
     render_project(project, tmp_path / "m3.json", report=report)
     assert [h.index for h in report.mirror_hints] == [1]

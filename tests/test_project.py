@@ -104,7 +104,7 @@ def test_failed_save_keeps_the_old_file(tmp_path, monkeypatch):
 
     monkeypatch.setattr("os.replace", boom)
     project = sample_project(tmp_path)
-    project.output.frames = 99
+    project.output = project.output.with_(frames=99)
     with pytest.raises(ProjectFileError, match="No space left"):
         save_project(project, path)
     monkeypatch.undo()
@@ -124,7 +124,7 @@ def test_settings_validation_names_the_setting():
 
 def test_mirror_option_round_trips_and_old_files_load_without_it(tmp_path):
     project = sample_project(tmp_path)
-    project.keyframes[1].extraction.mirror = True
+    project.keyframes[1].extraction = project.keyframes[1].extraction.with_(mirror=True)
     path = tmp_path / "m.json"
     save_project(project, path)
     data = json.loads(path.read_text())

@@ -312,15 +312,18 @@ class Document:
         self._emit("settings")
 
     def set_output(self, **changes) -> None:
-        """Change output options (frame count, fps, size, colours, GIF loop, ping-pong)."""
+        """Change output options (frame count, fps, size, colours, GIF loop, ping-pong).
+
+        Validated by :class:`OutputOptions` (the bounds of :data:`shapes_core.options.BOUNDS`): a bad value
+        raises its :class:`~shapes_core.errors.InvalidOptionError` and changes nothing.
+        """
         unknown = set(changes) - {f.name for f in dataclasses.fields(OutputOptions)}
         if unknown:
             raise ValueError(f"unknown output option(s): {', '.join(sorted(unknown))}")
         changed = {k for k, v in changes.items() if getattr(self.output, k) != v}
         if not changed:
             return
-        for k in changed:
-            setattr(self.output, k, changes[k])
+        self.output = self.output.with_(**{k: changes[k] for k in changed})
         self._touch()
         self._emit("output", fields=changed)
 
@@ -336,14 +339,13 @@ class Document:
     # ------------------------------------------------------------------------------------------ files
     def to_project(self) -> Project:
         """A :class:`Project` with copies of the keyframe entries, settings and output options."""
-        return Project([copy.deepcopy(k.entry) for k in self.keyframes], self.settings,
-                       copy.deepcopy(self.output))
+        return Project([copy.deepcopy(k.entry) for k in self.keyframes], self.settings, self.output)
 
     def load_project(self, project: Project, path=None) -> list[KeyframeItem]:
         """Replace everything by ``project`` (read from ``path``); the document is then clean."""
         self.keyframes = [KeyframeItem(next(_uids), copy.deepcopy(e)) for e in project.keyframes]
         self.settings = project.settings
-        self.output = copy.deepcopy(project.output)
+        self.output = project.output
         self.path = None if path is None else Path(path)
         self.dirty = False
         for event in ("keyframes", "settings"):

@@ -16,6 +16,7 @@ from PySide6.QtWidgets import (QCheckBox, QColorDialog, QComboBox, QDialog, QDia
                                QSpinBox, QVBoxLayout)
 
 from .export_settings import FORMAT_BY_KEY, FORMATS, ExportSettings, path_for_format
+from .option_ranges import set_range
 
 
 class ColourButton(QPushButton):
@@ -112,8 +113,9 @@ class ExportDialog(QDialog):
         size_row = QHBoxLayout()
         self.width_spin = QSpinBox()
         self.height_spin = QSpinBox()
+        set_range(self.width_spin, "width")
+        set_range(self.height_spin, "height")
         for s in (self.width_spin, self.height_spin):
-            s.setRange(1, 16384)
             s.setSuffix(" px")
         self.scale_spin = QDoubleSpinBox()
         self.scale_spin.setRange(1, 2000)
@@ -135,8 +137,8 @@ class ExportDialog(QDialog):
 
         fps_row = QHBoxLayout()
         self.fps_spin = QDoubleSpinBox()
-        self.fps_spin.setRange(0.5, 240)
         self.fps_spin.setDecimals(1)
+        set_range(self.fps_spin, "fps")
         self.fps_spin.setSuffix(" fps")
         self.fps_spin.valueChanged.connect(self._update_state)
         self.duration_label = QLabel()
@@ -145,7 +147,7 @@ class ExportDialog(QDialog):
         form.addRow("Speed", fps_row)
 
         self.loop_spin = QSpinBox()
-        self.loop_spin.setRange(0, 65535)
+        set_range(self.loop_spin, "gif_loop")
         self.loop_spin.setSpecialValueText("0 (forever)")
         self.loop_spin.setToolTip("How many times the animation plays; 0 = forever")
         self.loop_spin.setMaximumWidth(160)

@@ -6,6 +6,10 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
+from shapes_core.errors import InvalidInputError, InvalidOptionError
+from shapes_core.options import BOUNDS, check_bool, check_colour
+from shapes_core.render import DEFAULT_FILL
+
 
 @dataclass(frozen=True)
 class ExportFormat:
@@ -75,9 +79,24 @@ class ExportSettings:
     fps: float = 24.0
     gif_loop: int = 0
     background: str | None = "#ffffff"
-    fill: str = "#1f4e9c"
+    fill: str = DEFAULT_FILL
     outline: str | None = None
     ping_pong: bool = False
+
+    def __post_init__(self):
+        frames = BOUNDS["frames"]
+        start = _check(frames.check, self.start + 1, "start") - 1     # frames are shown counted from 1
+        stop = _check(frames.check, self.stop, "stop")
+        if start >= stop:
+            raise InvalidOptionError("start", f"before stop ({stop})", start)
+        for name in ("width", "height", "fps", "gif_loop"):
+            object.__setattr__(self, name, BOUNDS[name].check(getattr(self, name)))
+        object.__setattr__(self, "start", start)
+        object.__setattr__(self, "stop", stop)
+        check_colour(self.fill, "fill")
+        check_colour(self.outline, "outline", allow_none=True)
+        check_colour(self.background, "background", allow_none=True)
+        check_bool(self.ping_pong, "ping_pong")
 
     @property
     def n_frames(self) -> int:
@@ -96,22 +115,40 @@ class ExportSettings:
 
     @classmethod
     def from_dict(cls, data) -> "ExportSettings":
-        """Build from a stored dict, ignoring unknown keys and values of the wrong type."""
+        """Build from a stored dict, ignoring unknown keys and values that are not valid (a remembered choice
+        from an older version must never stop the dialog from opening)."""
+        kwargs: dict = {}
+        if not isinstance(data, dict):
+            return cls()
         defaults = cls()
-        kwargs = {}
         for f in dataclasses.fields(cls):
-            if not isinstance(data, dict) or f.name not in data:
+            if f.name not in data:
                 continue
-            value, default = data[f.name], getattr(defaults, f.name)
-            if default is None or value is None:
-                if f.name in ("background", "outline") and (value is None or isinstance(value, str)):
-                    kwargs[f.name] = value
-                continue
+            value = _stored(data[f.name], getattr(defaults, f.name))
             try:
-                kwargs[f.name] = type(default)(value) if not isinstance(default, bool) else \
-                    (value if isinstance(value, bool) else str(value).lower() == "true")
-            except (TypeError, ValueError):
-                pass
+                cls(**{**kwargs, f.name: value})
+            except (InvalidInputError, TypeError, ValueError):
+                continue
+            kwargs[f.name] = value
         if kwargs.get("format") not in FORMAT_BY_KEY:
             kwargs.pop("format", None)
         return cls(**kwargs)
+
+
+def _stored(value, default):
+    """A value as QSettings gives it back (some platforms store everything as text) in the default's type."""
+    if value is None or default is None:
+        return value
+    if isinstance(default, bool):
+        return value if isinstance(value, bool) else str(value).lower() == "true"
+    try:
+        return type(default)(value)
+    except (TypeError, ValueError):
+        return value
+
+
+def _check(check, value, name):
+    """``check(value, name)`` for an int (a bool or a float is not a frame number)."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InvalidOptionError(name, "a whole frame number", value)
+    return check(value, name)

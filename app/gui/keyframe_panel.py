@@ -14,6 +14,7 @@ from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QDoubleS
 
 from .document import Document
 from .qt_draw import thumbnail
+from .option_ranges import set_percent_range, set_range
 
 THUMB = 72
 PREVIEW = 220
@@ -110,8 +111,8 @@ class KeyframePanel(QWidget):
         form.addRow(self.message)
 
         self.time_spin = QDoubleSpinBox()
-        self.time_spin.setRange(-1e6, 1e6)
         self.time_spin.setDecimals(3)
+        set_range(self.time_spin, "time")
         self.time_spin.setSingleStep(0.1)
         self.time_spin.setKeyboardTracking(False)
         self.time_spin.setToolTip("Keyframe time; editing it switches the timing to explicit")
@@ -123,7 +124,7 @@ class KeyframePanel(QWidget):
         self.auto_threshold.setToolTip("Otsu's threshold, decided from the image")
         self.auto_threshold.toggled.connect(self._threshold_edited)
         self.threshold_slider = QSlider(Qt.Orientation.Horizontal)
-        self.threshold_slider.setRange(1, 99)
+        set_percent_range(self.threshold_slider, "threshold")
         self.threshold_slider.valueChanged.connect(self._threshold_edited)
         self.threshold_label = QLabel("0.50")
         self.threshold_label.setMinimumWidth(32)
@@ -139,7 +140,7 @@ class KeyframePanel(QWidget):
         form.addRow("Object", self.invert_combo)
 
         self.smoothing_spin = QDoubleSpinBox()
-        self.smoothing_spin.setRange(0.0, 20.0)
+        set_range(self.smoothing_spin, "smoothing")
         self.smoothing_spin.setSingleStep(0.5)
         self.smoothing_spin.setSuffix(" px")
         self.smoothing_spin.valueChanged.connect(self._smoothing_edited)

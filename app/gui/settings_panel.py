@@ -10,6 +10,7 @@ from PySide6.QtCore import QSignalBlocker
 from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QSpinBox, QVBoxLayout, QWidget
 
 from .document import Document
+from .option_ranges import set_range
 
 POSE_CHOICES = (("Keep in place", "keep"), ("Normalise", "normalize"))
 DIRECTION_CHOICES = (("Bisector (paper)", "bisector"), ("Optimal", "free"))
@@ -34,7 +35,7 @@ class SettingsPanel(QWidget):
         box = QGroupBox("Morph")
         form = QFormLayout(box)
         self.samples = QSpinBox()
-        self.samples.setRange(32, 2000)
+        set_range(self.samples, "n_samples")
         self.samples.setSingleStep(10)
         self.samples.setKeyboardTracking(False)
         self.samples.setToolTip("Points per outline in shape space")
@@ -52,7 +53,7 @@ class SettingsPanel(QWidget):
         self.timing = self._combo(TIMING_CHOICES, "timing")
         form.addRow("Timing", self.timing)
         self.max_rotation = QSpinBox()
-        self.max_rotation.setRange(1, 180)
+        set_range(self.max_rotation, "max_rotation")
         self.max_rotation.setSuffix("°")
         self.max_rotation.setKeyboardTracking(False)
         self.max_rotation.setToolTip("Largest turn of the shape between consecutive keyframes. Small values keep "

@@ -10,6 +10,8 @@ from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSizePolicy, QSpinBox,
                                QStyle, QToolButton, QVBoxLayout, QWidget)
 
+from .option_ranges import set_range
+
 READY_COLOUR = QColor(70, 170, 90)
 PENDING_COLOUR = QColor(205, 205, 205)
 PLAYHEAD_COLOUR = QColor(220, 40, 40)
@@ -218,13 +220,13 @@ class TimelinePanel(QWidget):
         self.ping_pong_check.setToolTip("Play forward then backward (also baked into exports)")
         self.ping_pong_check.toggled.connect(self.pingPongChanged)
         self.fps_spin = QDoubleSpinBox()
-        self.fps_spin.setRange(1, 240)
         self.fps_spin.setDecimals(1)
+        set_range(self.fps_spin, "fps")
         self.fps_spin.setSuffix(" fps")
         self.fps_spin.setKeyboardTracking(False)
         self.fps_spin.valueChanged.connect(self.fpsChanged)
         self.frames_spin = QSpinBox()
-        self.frames_spin.setRange(2, 100000)
+        set_range(self.frames_spin, "frames")
         self.frames_spin.setSuffix(" frames")
         self.frames_spin.setKeyboardTracking(False)
         self.frames_spin.valueChanged.connect(self.framesChanged)
