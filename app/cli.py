@@ -2,7 +2,8 @@
 
 ``main(argv) -> int`` so tests call it directly. One error boundary: a :class:`ShapeMorphError` prints
 one line on stderr and exits 1, bad usage exits 2, Ctrl-C exits 130; a traceback appears only with
-``--verbose``. This module never imports Qt: the GUI is imported lazily by the ``gui`` subcommand.
+``--verbose``. Anything else is a bug: its traceback is printed and the exit code is 70, so a script can tell
+a crash from a refused input. This module never imports Qt: the GUI is imported lazily by the ``gui`` subcommand.
 """
 
 from __future__ import annotations
@@ -14,9 +15,12 @@ import time
 import traceback
 from pathlib import Path
 
+from shapes_core import __version__
 from shapes_core.errors import ShapeMorphError
 
-EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+#: exit codes: success, a user-facing error, bad usage, an unexpected crash (a bug: EX_SOFTWARE of sysexits.h),
+#: interrupted
+EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_CRASH, EXIT_INTERRUPTED = 0, 1, 2, 70, 130
 SAMPLE_DIR = Path(__file__).resolve().parent.parent / "sample_contours"
 SAMPLE_KEYFRAMES = ("rabbit", "turtle", "bottle", "heart")
 
@@ -161,6 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="shapemorph",
         description="Smooth C1 morphs of 2D shapes through keyframe images (elastic shape space).")
     parser.add_argument("--verbose", action="store_true", help="show tracebacks of errors")
+    parser.add_argument("--version", action="version", version=f"shapemorph {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     gui = sub.add_parser("gui", help="open the desktop app (the default command)")
@@ -378,7 +383,7 @@ COMMANDS = {"gui": cmd_gui, "batch": cmd_batch, "contour": cmd_contour, "figures
 
 
 def main(argv=None) -> int:
-    """Run the command line; returns the exit code (0 ok, 1 error, 2 usage, 130 interrupted)."""
+    """Run the command line; returns the exit code (0 ok, 1 error, 2 usage, 70 internal error, 130 interrupted)."""
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -398,6 +403,11 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("\nshapemorph: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except Exception:                        # a bug, not the user's doing: the traceback is what a report needs
+        traceback.print_exc()
+        print(f"shapemorph: internal error (a bug in shapemorph {__version__}; please report it with the "
+              "traceback above)", file=sys.stderr)
+        return EXIT_CRASH
 
 
 if __name__ == "__main__":

@@ -26,23 +26,19 @@ import os
 import re
 import secrets
 import shutil
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 
-from .errors import Cancelled
+from .cancel import StopFn, check_stop
 
 __all__ = [
     "atomic_dir",
     "atomic_file",
-    "atomic_path",
     "remove_path",
     "temp_name",
     "write_bytes_atomic",
     "write_text_atomic",
 ]
-
-StopFn = Callable[[], bool] | None
-
 
 def temp_name(path, suffix: str = "") -> Path:
     """A fresh temporary name next to ``path``: ``<folder>/.<name>.<8 hex digits>.part<suffix>``."""
@@ -61,8 +57,7 @@ def remove_path(p) -> None:
 
 
 def _check_stop(should_stop: StopFn, path: Path) -> None:
-    if should_stop is not None and should_stop():
-        raise Cancelled(f"cancelled; {path} was not written")
+    check_stop(should_stop, f"cancelled; {path} was not written")
 
 
 @contextlib.contextmanager
@@ -208,7 +203,3 @@ def write_text_atomic(path, text: str, encoding: str = "utf-8", *, fsync: bool =
     """Write ``text`` to ``path`` atomically, encoded with ``encoding`` (see :func:`write_bytes_atomic`)."""
     return write_bytes_atomic(path, text.encode(encoding), fsync=fsync)
 
-
-def atomic_path(target, suffix: str | None = None):
-    """Same as :func:`atomic_file` (kept for callers of the earlier name)."""
-    return atomic_file(target, suffix=suffix)

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import Cancelled, InvalidInputError
+from .cancel import check_stop
+from .errors import InvalidInputError
 
 #: Default relative improvement of the shape distance above which a mirrored keyframe is suggested.
 DEFAULT_THRESHOLD = 0.15
@@ -170,8 +171,7 @@ def mirror_hints(outlines: Sequence, names: Sequence[str | None] | None = None, 
               for i, (xy, n) in enumerate(zip(outlines, names))]
 
     def distance(a, b):
-        if should_stop is not None and should_stop():
-            raise Cancelled("cancelled while comparing keyframes")
+        check_stop(should_stop, "cancelled while comparing keyframes")
         return space.distance(a, b)
 
     hints = []

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .cancel import check_stop
 from .contours import extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import export
@@ -56,8 +57,7 @@ def keyframes_from_project(project: Project, progress=None, should_stop=None) ->
     progress = progress or _noop
     keyframes = []
     for i, entry in enumerate(project.keyframes):
-        if should_stop is not None and should_stop():
-            raise Cancelled("cancelled while reading keyframes")
+        check_stop(should_stop, "cancelled while reading keyframes")
         ex = entry.extraction
         try:
             image = load_image(entry.image)

@@ -401,3 +401,33 @@ def test_no_crossing_says_so_without_quiet_and_nothing_with_it(tmp_path, monkeyp
     assert code == 0 and "no frame's outline crosses itself" in err
     code, _, err = run(capsys, *argv, "--quiet")
     assert code == 0 and err == ""
+
+
+def test_version_prints_the_one_version_string(capsys):
+    import shapes_core
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"shapemorph {shapes_core.__version__}"
+    from importlib.metadata import version
+
+    assert version("shapemorph") == shapes_core.__version__      # the package metadata reads the same string
+
+
+def test_an_unexpected_crash_exits_70_with_its_traceback_not_1(monkeypatch, capsys):
+    import app.cli as cli
+
+    def broken(args):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setitem(cli.COMMANDS, "figures", broken)
+    assert main(["figures", "-o", "x"]) == cli.EXIT_CRASH == 70
+    err = capsys.readouterr().err
+    assert "ZeroDivisionError: a bug" in err and "internal error" in err
+    # a user error still exits 1 with one line and no traceback
+    def refused(args):
+        raise cli.ShapeMorphError("no such thing")
+
+    monkeypatch.setitem(cli.COMMANDS, "figures", refused)
+    assert main(["figures", "-o", "x"]) == 1
+    err = capsys.readouterr().err
+    assert err.strip() == "shapemorph: error: no such thing"
