@@ -17,7 +17,8 @@ Pipeline (``shared/design/architecture.md``):
 4. **Frames**: outlines at any times: shape ``to_curve(q(t))`` placed by the pose at t. Frames are evaluated
    segment by segment in interleaved batches: the first batch of a segment is computed cold, every later
    batch is warm-started from the previous one, whose frames are one frame step away (a
-   :class:`~shapes_core.shape_space.GeodesicCache`).
+   :class:`~shapes_core.shape_space.GeodesicCache` of the call, passed to the shape space through a
+   :class:`~shapes_core.shape_space.WarmStartedSpace`; the morph and its ``ShapeSpace`` are not modified).
 
 With pose "keep", the frame at a keyframe's time is that keyframe's outline, resampled, in place; with pose
 "normalize" every frame is centred in the frame, at one common size, in the aligned orientation.
@@ -26,17 +27,18 @@ With pose "keep", the frame at a keyframe's time is that keyframe's outline, res
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
 from .detail import DetailLayer, blend_weights
-from .errors import Cancelled, InvalidInputError, TooFewPointsError
+from .cancel import check_stop
+from .errors import InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean
 from .polygon import crossing_frames
 from .settings import MorphSettings
-from .shape_space import GeodesicCache, ShapeSpace, align_chain
+from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
 from .shape_space.pose import Pose, compose_pose
 from .shape_space.srv import area_centroid, polygon_length
 
@@ -58,11 +60,6 @@ class Keyframe:
     time: float | None = None
     name: str = ""
     image_size: tuple[int, int] | None = None
-
-
-def _check(should_stop, what):
-    if should_stop is not None and should_stop():
-        raise Cancelled(f"cancelled while {what}")
 
 
 class Morph:
@@ -99,8 +96,12 @@ class Morph:
 
     Notes
     -----
-    A ``Morph`` is not thread-safe: frame evaluation installs a warm-start cache on its ``ShapeSpace``.
-    Use one thread at a time (the GUI serialises calls with a lock).
+    Evaluation (:meth:`outlines`, :meth:`srvs`, :meth:`speed`, :meth:`control_outlines`) does not modify the
+    morph: each call warm-starts its geodesics from its own :class:`~shapes_core.shape_space.GeodesicCache`,
+    and the ``ShapeSpace`` holds no state. Several threads may therefore evaluate one ``Morph`` at the same
+    time, with the same results as sequential calls. (The Bézier curves fill a read-only cache of stacked
+    control points on first use; threads that race on it store equal arrays.) The attributes are meant to be
+    read, not reassigned; a ``Morph`` under construction must not be shared.
     With ``timing="explicit"`` and ``loop``, the loop returns to the first keyframe after the mean spacing
     of the given times.
     """
@@ -119,7 +120,7 @@ class Morph:
         clock = time.perf_counter
         started = clock()
         self.timings = {}
-        _check(should_stop, "aligning keyframes")
+        check_stop(should_stop, "cancelled while aligning keyframes")
         # the turn limit keeps keyframes in their own orientation; normalised frames show the aligned shapes,
         # where the free (best) alignment already removes every turn between consecutive keyframes
         limited = settings.max_rotation < 180.0 and settings.pose == "keep"
@@ -130,7 +131,7 @@ class Morph:
                                  max_rotation=np.radians(settings.max_rotation) if limited else None)
         self.timings["alignment"] = clock() - started
         progress(0.4)
-        _check(should_stop, "measuring shape distances")
+        check_stop(should_stop, "cancelled while measuring shape distances")
         q = self.chain.q
         ends = np.roll(q, -1, axis=0) if settings.loop else q[1:]
         starts = q if settings.loop else q[:-1]
@@ -139,7 +140,7 @@ class Morph:
         self.timings["distances"] = clock() - started - self.timings["alignment"]
         progress(0.6)
 
-        _check(should_stop, "fitting the path")
+        check_stop(should_stop, "cancelled while fitting the path")
         self.detail = (DetailLayer.build(self.chain.outlines, self.chain.params, self.chain.curves)
                        if settings.detail else None)
         self.shape_curve: PiecewiseBezier = self._untangled_fit(q, should_stop)
@@ -187,7 +188,7 @@ class Morph:
         geodesic = self.space.geodesic(q[idx], q[(idx + 1) % n_pts], s)
         geodesic_tangled = self._tangled(geodesic, ts)
         for round_ in range(TENSION_ROUNDS + 1):
-            _check(should_stop, "fitting the path")
+            check_stop(should_stop, "cancelled while fitting the path")
             added = self._tangled(curve.evaluate_local(idx, s), ts) & ~geodesic_tangled
             bad = np.unique(idx[added])
             if bad.size == 0:
@@ -299,8 +300,21 @@ class Morph:
             return np.array([self.t_start])
         return np.linspace(self.t_start, self.t_end, n_frames)
 
-    def shapes(self, ts, progress=None, should_stop=None) -> np.ndarray:
-        """SRV points ``q(t)`` of the shape path, shape ``(len(ts), N, 2)`` (batched and warm-started)."""
+    def srvs(self, ts, progress=None, should_stop=None) -> np.ndarray:
+        """SRV points ``q(t)`` of the shape path (points of the shape space, not outlines).
+
+        Parameters
+        ----------
+        ts : float or array_like of shape (T,)
+            Times in the morph's domain (a loop's times wrap around the period).
+        progress, should_stop : callable, optional
+            As for :meth:`outlines`.
+
+        Returns
+        -------
+        ndarray of shape (T, N, 2)
+            Batched and warm-started (module docstring); :meth:`outlines` places them as frames.
+        """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self.shape_curve._local(ts)
         return self._evaluate_segments(idx, s, progress, should_stop)
@@ -311,7 +325,8 @@ class Morph:
         The frames of a segment, sorted by ``s``, are split into interleaved batches (batch c holds frames
         c, c + m, c + 2m, ...), so every frame of batch c + 1 is one frame step from a frame of batch c, from
         whose converged geodesics it is warm-started. Batches are padded to one size so that the batched
-        geodesic calls of consecutive batches line up in the cache.
+        geodesic calls of consecutive batches line up in the cache. Every segment has a fresh cache, owned by
+        this call.
         """
         out = np.empty((idx.shape[0],) + self.space.point_shape)
         order = np.lexsort((s, idx))
@@ -321,12 +336,13 @@ class Morph:
             n_chunks = -(-members.size // BATCH)
             size = -(-members.size // n_chunks)
             cache = GeodesicCache()
+            curve = replace(self.shape_curve, manifold=WarmStartedSpace(self.space, cache))
             for c in range(n_chunks):
-                _check(should_stop, "computing frames")
+                check_stop(should_stop, "cancelled while computing frames")
                 chunk = members[c::n_chunks]
                 padded = np.resize(chunk, size)
-                with self.space.warm_start(cache):
-                    q = self.shape_curve.evaluate_local(np.full(size, seg), s[padded])
+                cache.next_batch()
+                q = curve.evaluate_local(np.full(size, seg), s[padded])
                 out[chunk] = q[:chunk.size]
                 done += chunk.size
                 if progress is not None:
@@ -340,7 +356,7 @@ class Morph:
         of the outline through the morph).
         """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
-        q = self.shapes(ts, progress, should_stop)
+        q = self.srvs(ts, progress, should_stop)
         return self._dense(self._place(self.space.to_curve(q), ts), ts)
 
     def control_outlines(self) -> list:
@@ -366,7 +382,7 @@ class Morph:
 
         ``step`` is in local segment parameter; the difference never straddles a keyframe, so the one-sided
         limits at a keyframe are the two segments' own, and their agreement shows the C1 property. The
-        evaluations are batched and warm-started like :meth:`shapes`.
+        evaluations are batched and warm-started like :meth:`srvs`.
         """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self.shape_curve._local(ts)

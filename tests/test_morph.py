@@ -85,9 +85,60 @@ def test_frames_change_smoothly_and_keep_point_order(morph):
 
 def test_warm_started_batches_equal_cold_evaluation(morph):
     ts = morph.frame_times(40)
-    warm = morph.shapes(ts)
+    warm = morph.srvs(ts)
     cold = morph.shape_curve.evaluate(ts)
     assert np.max(np.abs(warm - cold)) < 1e-6
+
+
+def test_evaluation_changes_neither_the_morph_nor_its_shape_space(keyframes, monkeypatch):
+    """Warm starts live in each call's own cache: no attribute of the morph or its ShapeSpace changes, not
+    even while the (warm-started) geodesics are computed."""
+    import shapes_core.shape_space.space as space_module
+
+    m = Morph(keyframes[:3], MorphSettings(n_samples=40, max_rotation=180.0))
+    before, space_before = dict(vars(m)), dict(vars(m.space))
+    during = []
+
+    def spy(*args, **kwargs):
+        during.append(dict(vars(m.space)))
+        return path_straightening(*args, **kwargs)
+
+    path_straightening = space_module.path_straightening
+    monkeypatch.setattr(space_module, "path_straightening", spy)
+    m.outlines(m.frame_times(40))                 # 20 frames per segment: two batches, the second warm
+    m.speed(m.frame_times(20))
+    assert len(during) >= 16
+    for state in during + [dict(vars(m.space))]:
+        assert state.keys() == space_before.keys() and all(state[k] is space_before[k] for k in space_before)
+    assert vars(m).keys() == before.keys() and all(vars(m)[k] is before[k] for k in before)
+
+
+def test_two_threads_evaluating_one_morph_get_the_sequential_results(keyframes):
+    import threading
+
+    m = Morph(keyframes[:3], MorphSettings(n_samples=40, max_rotation=180.0))
+    jobs = {"outlines": lambda: m.outlines(m.frame_times(37)),
+            "speed": lambda: m.speed(np.linspace(m.t_start, m.t_end, 19)),
+            "outlines again": lambda: m.outlines(m.frame_times(37)),
+            "shifted": lambda: m.outlines(m.frame_times(29)[::-1])}
+    start = threading.Barrier(len(jobs))
+    results, errors = {}, []
+
+    def run(name):
+        try:
+            start.wait()
+            results[name] = jobs[name]()
+        except Exception as exc:                   # noqa: BLE001 - reported by the assertion below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=run, args=(name,)) for name in jobs]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert not errors
+    for name, job in jobs.items():
+        np.testing.assert_array_equal(results[name], job(), err_msg=name)
 
 
 def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):

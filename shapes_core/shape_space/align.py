@@ -24,7 +24,7 @@ import numpy as np
 
 from .closed import project_to_closed
 from .refine import refine_warp
-from .srv import arc_fractions, inner, rotate, sample_closed, srv_from_curve
+from .srv import arc_fractions, l2_inner, rotate, sample_closed, srv_from_curve
 
 
 # ------------------------------------------------------------------ rotation and starting point
@@ -223,7 +223,7 @@ class Alignment:
 
 def _unit_srv(poly, u):
     q = srv_from_curve(sample_closed(poly, u))
-    length = inner(q, q)
+    length = l2_inner(q, q)
     return project_to_closed(q), float(length)
 
 
@@ -289,7 +289,7 @@ def _rotated_onto(q0, rotation_range, u, q1, length):
     """The best rotation (within ``rotation_range``) of the unit SRV ``q1``, sampled at ``u``, onto ``q0``."""
     theta = float(limited_rotation(np.sum(np.conj(_complex(q0)) * _complex(q1)), rotation_range)[0])
     q = rotate(q1, theta)
-    return Alignment(q, theta, u, length, float(inner(q0, q)))
+    return Alignment(q, theta, u, length, float(l2_inner(q0, q)))
 
 
 class _Aligner:

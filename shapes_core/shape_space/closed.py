@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConvergenceError
-from .srv import inner, norm
+from .srv import l2_inner, l2_norm
 
 #: closure residual |G(q)| (gap / length of the polygon) below which a curve counts as closed
 CLOSURE_TOL = 1e-11
@@ -62,12 +62,6 @@ def _solve2(a, b):
     return np.stack([x0, x1], axis=-1)
 
 
-def _normal_combination(q, c):
-    """``sum_j c_j n_j(q)`` without forming the normals: ``|q_k| c + (q_k . c) q_k / |q_k|``."""
-    qhat, speed = _unit_dirs(q)
-    return speed[..., None] * c[..., None, :] + np.einsum("...ki,...i->...k", q, c)[..., None] * qhat
-
-
 def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
     """Project SRV functions onto C: Newton on the closure residual along the closure normals, renormalising.
 
@@ -101,7 +95,7 @@ def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
     """
     shape = q.shape
     q = q.reshape((-1,) + shape[-2:])
-    size = norm(q)
+    size = l2_norm(q)
     if not np.all((size > 0) & np.isfinite(size)):
         raise ConvergenceError(f"cannot project the {what} onto closed curves: it is zero or not finite")
     q = q / size[:, None, None]
@@ -122,7 +116,7 @@ def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
             st = step[:, None]
             # qa - sum_j (step c)_j n_j(qa), without forming the normals
             cand = qa - ((sa[..., None] * (st * c)[..., None, :]) + (st * qc)[..., None] * qhat)
-            cand /= norm(cand)[:, None, None]
+            cand /= l2_norm(cand)[:, None, None]
             cand_s = _speed(cand)
             cand_g = _gap(cand, cand_s)
             cand_r = _speed(cand_g)
@@ -228,4 +222,4 @@ def project_tangent(q, v):
 
 def closure_error(q):
     """How far ``q`` is from C: ``max(|<q, q> - 1|, |G(q)|)``, shape ``(...)``."""
-    return np.maximum(np.abs(inner(q, q) - 1.0), _speed(closure_residual(q)))
+    return np.maximum(np.abs(l2_inner(q, q) - 1.0), _speed(closure_residual(q)))

@@ -35,7 +35,7 @@ from .align import optimal_rotation
 from .closed import (
     TangentFrame, closure_normals, closure_residual, normal_basis, project_tangent, project_to_closed,
 )
-from .srv import inner, norm, quarter_turn, rotate
+from .srv import l2_inner, l2_norm, quarter_turn, rotate
 
 #: default number of path segments K
 N_PATH = 16
@@ -93,12 +93,12 @@ def path_energy(path):
     """Discrete energy ``(K / 2) sum_j |alpha_{j+1} - alpha_j|^2`` of paths ``(..., K + 1, N, 2)``: shape ``(...)``."""
     k = path.shape[-3] - 1
     d = np.diff(path, axis=-3)
-    return 0.5 * k * inner(d, d).sum(axis=-1)
+    return 0.5 * k * l2_inner(d, d).sum(axis=-1)
 
 
 def path_length(path):
     """Length ``sum_j 2 arcsin(|alpha_{j+1} - alpha_j| / 2)`` of paths on the unit sphere: shape ``(...)``."""
-    chord = norm(np.diff(path, axis=-3))
+    chord = l2_norm(np.diff(path, axis=-3))
     return (2.0 * np.arcsin(np.clip(0.5 * chord, 0.0, 1.0))).sum(axis=-1)
 
 
@@ -124,7 +124,7 @@ def _slerp_weights(phi, t):
 
 def _sphere_arc(q0, q1, k):
     """Points ``j / K`` of the great circle of the L2 sphere from ``q0`` to ``q1``: shape (..., K + 1, N, 2)."""
-    phi = np.arccos(np.clip(inner(q0, q1), -1.0, 1.0))
+    phi = np.arccos(np.clip(l2_inner(q0, q1), -1.0, 1.0))
     w0, w1 = _slerp_weights(phi[..., None], np.arange(k + 1) / k)
     return w0[..., None, None] * q0[..., None, :, :] + w1[..., None, None] * q1[..., None, :, :]
 
@@ -157,7 +157,7 @@ def great_circle_path(q0, q1, n_path=N_PATH):
         ``q0`` and ``q1`` are antipodal on the sphere (the great circle is not unique).
     """
     q0, q1 = np.broadcast_arrays(q0, q1)
-    if np.any(inner(q0, q1) < np.cos(np.pi - 1e-6)):
+    if np.any(l2_inner(q0, q1) < np.cos(np.pi - 1e-6)):
         raise CutLocusError("the two curves are antipodal in C (q1 = -q0); the geodesic is not unique")
     return _close_interior(_sphere_arc(q0, q1, n_path), q0, q1, "great-circle path")
 
@@ -171,7 +171,7 @@ def _warm_path(init, q0, q1):
     k = init.shape[-3] - 1
     path = init.copy()
     # paths whose ends did not move (beyond rounding) are kept as they are: the shift would be below 1e-12
-    moved = np.maximum(norm(q0 - init[..., 0, :, :]), norm(q1 - init[..., -1, :, :])) > 1e-12
+    moved = np.maximum(l2_norm(q0 - init[..., 0, :, :]), l2_norm(q1 - init[..., -1, :, :])) > 1e-12
     if np.any(moved):
         old_gc = _sphere_arc(init[moved][..., 0, :, :], init[moved][..., -1, :, :], k)
         path[moved] += _sphere_arc(q0[moved], q1[moved], k) - old_gc
@@ -187,8 +187,8 @@ def _best_proportional_rotation(path):
     """
     k = path.shape[-3] - 1
     nxt, cur = path[..., 1:, :, :], path[..., :-1, :, :]
-    a = inner(nxt, cur).sum(axis=-1)
-    b = inner(quarter_turn(nxt), cur).sum(axis=-1)
+    a = l2_inner(nxt, cur).sum(axis=-1)
+    b = l2_inner(quarter_turn(nxt), cur).sum(axis=-1)
     return k * np.arctan2(b, a)
 
 
@@ -204,11 +204,11 @@ def _palais_step(a, ainv, optimize_rotation):
     frame = TangentFrame(inner_pts)             # the point-only part of both projections, once
     grad = frame.project(-k * (a[:, 2:] - 2.0 * inner_pts + a[:, :-2]))
     w = frame.project((ainv @ grad.reshape(grad.shape[:2] + (-1,))).reshape(grad.shape) / k)
-    g = np.sqrt(np.max(inner(w, w), axis=-1))
+    g = np.sqrt(np.max(l2_inner(w, w), axis=-1))
     if optimize_rotation:
         # dE/dtheta = K <alpha_K - alpha_{K-1}, J alpha_K> (zero at the optimum); each candidate step is
         # turned by the exactly optimal proportional rotation, so this is ~0 after the first step
-        dth = -k * inner(a[:, -1] - a[:, -2], quarter_turn(a[:, -1]))
+        dth = -k * l2_inner(a[:, -1] - a[:, -2], quarter_turn(a[:, -1]))
         g = np.maximum(g, np.abs(dth))
     return w, g
 
@@ -369,7 +369,7 @@ def log_from_path(path, length=None):
     if length is None:
         length = path_length(path)
     d = project_tangent(path[..., 0, :, :], path[..., 1, :, :] - path[..., 0, :, :])
-    nd = norm(d)
+    nd = l2_norm(d)
     scale = np.where(nd > 0, length / np.where(nd > 0, nd, 1.0), 0.0)
     return scale[..., None, None] * d
 
@@ -404,7 +404,7 @@ def evaluate_path(path, t):
     mid = np.flatnonzero((f > 0.0) & (f < 1.0))
     if mid.size:
         a, b, fm = a[mid], b[mid], f[mid]
-        w0, w1 = _slerp_weights(np.arccos(np.clip(inner(a, b), -1.0, 1.0)), fm)
+        w0, w1 = _slerp_weights(np.arccos(np.clip(l2_inner(a, b), -1.0, 1.0)), fm)
         out[mid] = project_to_closed(w0[:, None, None] * a + w1[:, None, None] * b, what="geodesic point")
     return out.reshape(out_shape + path.shape[-2:])
 
@@ -417,13 +417,13 @@ def _step_onto_c(y, base, guess0, tol=1e-14, max_iter=30):
     c[..., 0] = guess0
     for _ in range(max_iter):
         x = y + np.einsum("...j,...jki->...ki", c, nu)
-        f = np.concatenate([(inner(x, x) - 1.0)[..., None], closure_residual(x)], axis=-1)
+        f = np.concatenate([(l2_inner(x, x) - 1.0)[..., None], closure_residual(x)], axis=-1)
         if np.all(np.abs(f) < tol):
             return x
         nx = closure_normals(x)                                     # (B, 2, N, 2)
         jac = np.empty(y.shape[:-2] + (3, 3))
-        jac[..., 0, :] = 2.0 * inner(x[..., None, :, :], nu)
-        jac[..., 1:, :] = inner(nx[..., :, None, :, :], nu[..., None, :, :, :])
+        jac[..., 0, :] = 2.0 * l2_inner(x[..., None, :, :], nu)
+        jac[..., 1:, :] = l2_inner(nx[..., :, None, :, :], nu[..., None, :, :, :])
         c = c - np.linalg.solve(jac, f[..., None])[..., 0]
     raise ConvergenceError(
         f"geodesic shooting: a step could not be put back on closed curves (residual "
@@ -438,7 +438,7 @@ def _shoot(q0, vhat, a, k):
     path[..., 1, :, :] = _step_onto_c(q0 + a_ * vhat, q0, np.sqrt(np.maximum(1.0 - a * a, 0.0)) - 1.0)
     for j in range(1, k):
         prev, cur = path[..., j - 1, :, :], path[..., j, :, :]
-        path[..., j + 1, :, :] = _step_onto_c(2.0 * cur - prev, cur, 2.0 * inner(cur, prev) - 2.0)
+        path[..., j + 1, :, :] = _step_onto_c(2.0 * cur - prev, cur, 2.0 * l2_inner(cur, prev) - 2.0)
     return path
 
 
@@ -474,7 +474,7 @@ def exp_shoot(q0, v, n_path=N_PATH, tol=1e-13, max_iter=30):
     n = q0.shape[-2]
     q0f = q0.reshape((-1, n, 2))
     vf = project_tangent(q0f, v.reshape((-1, n, 2)))
-    length = norm(vf)
+    length = l2_norm(vf)
     k = int(n_path)
     path = np.repeat(q0f[:, None], k + 1, axis=1)
     live = np.flatnonzero(length > 0)

@@ -30,26 +30,20 @@ de Casteljau produces from them are close, aligned representatives.
 
 Warm starts
 -----------
-Consecutive animation frames need geodesics between nearby end points. Two ways to reuse the previous frame:
+Consecutive animation frames need geodesics between nearby end points. A ``ShapeSpace`` keeps no state
+between calls (one instance can be used from several threads at once); the previous frame is reused
+explicitly:
 
-* explicit: ``res = S.geodesic_result(p, q)`` returns the full :class:`GeodesicResult`; pass
-  ``init_path=res.path`` (and ``init_theta=res.theta``) to the next ``geodesic``/``log``/``dist``/
-  ``geodesic_result`` call with arrays of the same batch shape;
-* transparent, for code that only calls ``M.geodesic(P, Q, t)`` (de Casteljau): ::
-
-      cache = GeodesicCache()
-      for t in frame_times:
-          with S.warm_start(cache):
-              frame = curve(t)
-
-  Inside the ``with`` block the k-th path-straightening call is warm-started from the k-th call of the
-  previous block when the batch shapes agree and the end points are within ``cache.max_jump`` (L2); the
-  cache then stores the new paths. A ``ShapeSpace`` with an active cache must not be shared between threads.
+* ``res = S.geodesic_result(p, q)`` returns the full :class:`GeodesicResult`; pass ``init_path=res.path``
+  (and ``init_theta=res.theta``) to the next ``geodesic``/``log``/``dist``/``geodesic_result`` call with
+  arrays of the same batch shape;
+* or pass ``cache=`` a :class:`~shapes_core.shape_space.warm.GeodesicCache`, which the caller owns: each
+  call is warm-started from the call at the same position in the cache's previous batch and stored in it.
+  :class:`~shapes_core.shape_space.warm.WarmStartedSpace` is the view for code that only calls
+  ``M.geodesic(P, Q, t)`` (de Casteljau), see :mod:`.warm`.
 """
 
 from __future__ import annotations
-
-from contextlib import contextmanager
 
 import numpy as np
 
@@ -58,52 +52,9 @@ from ..manifolds.base import Manifold
 from . import closed as _closed
 from .align import Alignment, align_outline, align_to_reference, srv_of_outline
 from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_straightening
-from .srv import check_int, check_n_samples, curve_from_srv, inner, prepare_outline, quarter_turn, rotate, sample_closed
-
-
-class GeodesicCache:
-    """Converged paths of the previous frame, for :meth:`ShapeSpace.warm_start`.
-
-    Attributes
-    ----------
-    max_jump : float
-        A stored path is used only if both end points moved by less than this L2 distance.
-    hits, misses : int
-        How many path-straightening calls were / were not warm-started (diagnostics).
-    """
-
-    def __init__(self, max_jump=0.5):
-        self.max_jump = float(max_jump)
-        self._previous = []
-        self._current = []
-        self.hits = 0
-        self.misses = 0
-
-    def _begin(self):
-        if self._current:
-            self._previous = self._current
-        self._current = []
-
-    def _lookup(self, q0, end_unrotated):
-        """Stored (path, theta) for the next call if it fits, else (None, None)."""
-        slot = len(self._current)
-        if slot < len(self._previous):
-            path, theta, q1_old = self._previous[slot]
-            if path.shape[:-3] == q0.shape[:-2] and path.shape[-2:] == q0.shape[-2:]:
-                jump0 = np.sqrt(np.max(inner(path[..., 0, :, :] - q0, path[..., 0, :, :] - q0), initial=0.0))
-                jump1 = np.sqrt(np.max(inner(q1_old - end_unrotated, q1_old - end_unrotated), initial=0.0))
-                if jump0 < self.max_jump and jump1 < self.max_jump:
-                    self.hits += 1
-                    return path, theta
-        self.misses += 1
-        return None, None
-
-    def _store(self, result, q1):
-        self._current.append((result.path, result.theta, q1))
-
-    def clear(self):
-        """Forget every stored path."""
-        self._previous, self._current = [], []
+from .srv import (check_int, check_n_samples, curve_from_srv, l2_inner, prepare_outline, quarter_turn, rotate,
+                  sample_closed)
+from .warm import GeodesicCache
 
 
 class ShapeSpace(Manifold):
@@ -130,6 +81,9 @@ class ShapeSpace(Manifold):
     ``dim = 2 N - 3`` is the dimension of C (the unit sphere of R^{2N} minus the two closure conditions).
     ``injectivity_radius`` is a conservative ``pi / 2``: the geodesic between two points of C whose L2 angle is
     below that is unique in practice, and ``exp``/``log`` are inverse there.
+
+    No attribute changes after construction: every method is a function of its arguments (warm starts are
+    passed in, see the module docstring), so one ``ShapeSpace`` can be used from several threads at once.
     """
 
     injectivity_radius = np.pi / 2
@@ -144,7 +98,6 @@ class ShapeSpace(Manifold):
         self.point_shape = (self.n_samples, 2)
         self.dim = 2 * self.n_samples - 3
         self.inner_scale = 1.0 / self.n_samples
-        self._cache = None
 
     def __repr__(self):
         return f"ShapeSpace(n_samples={self.n_samples}, elastic={self.elastic}, realign={self.realign})"
@@ -174,7 +127,7 @@ class ShapeSpace(Manifold):
         """Closest point of C (Newton projection): shape ``(..., N, 2)``; raises ``ConvergenceError``."""
         return _closed.project_to_closed(np.array(q, dtype=float))
 
-    def geodesic_result(self, p, q, init_path=None, init_theta=None):
+    def geodesic_result(self, p, q, init_path=None, init_theta=None, cache=None):
         """One batched path-straightening from ``p`` to ``q`` (base point first), with all its diagnostics.
 
         Parameters
@@ -187,6 +140,10 @@ class ShapeSpace(Manifold):
             Initial rotation of ``q``; only with ``realign``. By default it is derived from ``init_path``
             (the closed-form rotation of the new pair plus the warm path's offset from it), which is better
             than the previous ``theta`` when ``q`` has moved.
+        cache : GeodesicCache, optional
+            Without ``init_path``, warm-start from the call at the same position in the cache's previous batch
+            (if it fits); the result is stored in the cache's current batch either way. The cache is the
+            caller's: the space itself is not modified.
 
         Returns
         -------
@@ -194,7 +151,7 @@ class ShapeSpace(Manifold):
             ``path[..., K, :, :] = rotate(q, theta)``; ``theta = 0`` unless ``realign``.
         """
         p, q = self._as_pair(p, q)
-        return self._path_straighten(p, q, init_path, init_theta)
+        return self._path_straighten(p, q, init_path, init_theta, cache)
 
     def _as_pair(self, p, q, names=("p", "q")):
         """Validated points ``p`` and ``q``, broadcast against each other (a clear error if they cannot be)."""
@@ -206,20 +163,23 @@ class ShapeSpace(Manifold):
             raise InvalidInputError(f"{names[0]} and {names[1]} have batch shapes that do not broadcast: "
                                     f"{p.shape} and {q.shape}") from None
 
-    def _path_straighten(self, p, q, init_path, init_theta):
-        """:meth:`geodesic_result` on validated, broadcast ``p`` and ``q``, warm-started from the cache if any."""
-        cache = self._cache
+    def _path_straighten(self, p, q, init_path, init_theta, cache):
+        """:meth:`geodesic_result` on validated, broadcast ``p`` and ``q``, warm-started from ``cache`` if any."""
+        if cache is not None and not isinstance(cache, GeodesicCache):
+            raise InvalidInputError(f"cache must be a GeodesicCache, got {type(cache).__name__}")
         if init_path is None and cache is not None:
-            init_path, _ = cache._lookup(p, q)
+            init_path = cache.lookup(p, q)
         res = path_straightening(p, q, n_path=self.n_path, init_path=init_path, optimize_rotation=self.realign,
                                  theta=init_theta if self.realign else None,
                                  gtol=self.gtol)
         if cache is not None:
-            cache._store(res, q)
+            cache.store(res, q)
         return res
 
-    def log(self, p, q, init_path=None, init_theta=None):
+    def log(self, p, q, init_path=None, init_theta=None, cache=None):
         """``Log_p(q)``: base point first; shapes ``(*B, N, 2)`` broadcast. See the module docstring.
+
+        ``init_path``, ``init_theta`` and ``cache`` warm-start the computation (:meth:`geodesic_result`).
 
         Returns
         -------
@@ -227,7 +187,7 @@ class ShapeSpace(Manifold):
             With ``realign``: ``Log^C_p(R(theta) q) - theta J p`` (horizontal part plus rotation part);
             otherwise the initial velocity of the C-geodesic, of norm equal to its length.
         """
-        return self._log_of(self.geodesic_result(p, q, init_path, init_theta), p)
+        return self._log_of(self.geodesic_result(p, q, init_path, init_theta, cache), p)
 
     def _log_of(self, res, p):
         """``Log_p`` of the end of ``res`` (a path-straightening from ``p``), with the rotation part if ``realign``."""
@@ -256,20 +216,21 @@ class ShapeSpace(Manifold):
         v = _closed.project_tangent(p, v)
         if self.realign:
             jp = quarter_turn(p)
-            w = inner(v, jp)
+            w = l2_inner(v, jp)
             end = exp_shoot(p, v - w[..., None, None] * jp, self.n_path)[..., -1, :, :]
             return rotate(end, w)
         return exp_shoot(p, v, self.n_path)[..., -1, :, :]
 
-    def dist(self, p, q, init_path=None, init_theta=None):
+    def dist(self, p, q, init_path=None, init_theta=None, cache=None):
         """``|Log_p(q)|``: the length of the C-geodesic, combined with the re-alignment angle (module docstring).
 
         With ``realign`` this is ``sqrt(L^2 + theta^2)`` up to the convergence tolerance (the two parts of the
-        Log are orthogonal at the optimal ``theta``).
+        Log are orthogonal at the optimal ``theta``). ``init_path``, ``init_theta`` and ``cache`` warm-start the
+        computation (:meth:`geodesic_result`).
         """
-        return self.norm(p, self.log(p, q, init_path, init_theta))
+        return self.norm(p, self.log(p, q, init_path, init_theta, cache))
 
-    def geodesic(self, p, q, t, init_path=None, init_theta=None):
+    def geodesic(self, p, q, t, init_path=None, init_theta=None, cache=None):
         """Point at ``t`` on the geodesic from ``p`` (``t = 0``) to ``q`` (``t = 1``); one batched computation.
 
         Parameters
@@ -280,8 +241,8 @@ class ShapeSpace(Manifold):
             E.g. ``p, q`` of shape ``(B, N, 2)`` and ``t`` of shape ``(B,)``: B geodesics in ONE
             path-straightening, each evaluated at its own t; or ``p, q`` of shape ``(N, 2)`` and ``t`` of shape
             ``(T,)``: one geodesic at T parameters. Values outside [0, 1] extrapolate with ``exp``.
-        init_path, init_theta : optional
-            Warm start, as in :meth:`geodesic_result`.
+        init_path, init_theta, cache : optional
+            Warm start, as in :meth:`geodesic_result` (one path-straightening call: one slot of the cache).
 
         Returns
         -------
@@ -297,7 +258,7 @@ class ShapeSpace(Manifold):
         keep = tuple(slice(0, 1) if p.strides[ax] == 0 and q.strides[ax] == 0 else slice(None)
                      for ax in range(p.ndim - 2))
         p, q = p[keep], q[keep]
-        res = self._path_straighten(p, q, init_path, init_theta)
+        res = self._path_straighten(p, q, init_path, init_theta, cache)
         out = evaluate_path(res.path, t)
         shape = out.shape[:-2]
         tb = np.broadcast_to(t, shape)
@@ -312,19 +273,6 @@ class ShapeSpace(Manifold):
         if out.shape != full_shape:                 # an axis computed once above and not spanned by t
             out = np.broadcast_to(out, full_shape).copy()
         return out
-
-    @contextmanager
-    def warm_start(self, cache):
-        """Warm-start every path-straightening inside the block from ``cache`` (see :class:`GeodesicCache`)."""
-        if not isinstance(cache, GeodesicCache):
-            raise InvalidInputError(f"cache must be a GeodesicCache, got {type(cache).__name__}")
-        previous = self._cache
-        cache._begin()
-        self._cache = cache
-        try:
-            yield cache
-        finally:
-            self._cache = previous
 
     # ------------------------------------------------------------------ outlines
     def from_curve(self, xy):
@@ -462,4 +410,4 @@ class ShapeSpace(Manifold):
         return curve_from_srv(rotate(evaluate_path(res.path, 1.0 - t), -(al.theta + float(res.theta))))
 
 
-__all__ = ["Alignment", "GeodesicCache", "GeodesicResult", "ShapeSpace"]
+__all__ = ["Alignment", "GeodesicResult", "ShapeSpace"]

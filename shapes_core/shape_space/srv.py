@@ -28,14 +28,14 @@ MAX_REVISITED_FRACTION = 0.25
 
 
 # ------------------------------------------------------------------ small geometric helpers (batched)
-def inner(u, v):
+def l2_inner(u, v):
     """L2 inner product ``(1/N) sum_k u_k . v_k`` of arrays of shape ``(..., N, 2)``; returns shape ``(...)``."""
     return np.einsum("...ki,...ki->...", u, v) / u.shape[-2]
 
 
-def norm(u):
+def l2_norm(u):
     """L2 norm ``sqrt(<u, u>)`` of arrays of shape ``(..., N, 2)``; returns shape ``(...)``."""
-    return np.sqrt(np.maximum(inner(u, u), 0.0))
+    return np.sqrt(np.maximum(l2_inner(u, u), 0.0))
 
 
 def rotate(x, theta):

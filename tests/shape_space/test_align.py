@@ -6,7 +6,7 @@ from shapes_core.shape_space.align import (
     align_outline, best_rotation_shift, optimal_rotation, reparametrize_dp, rotation_shift_correlation,
     srv_of_outline,
 )
-from shapes_core.shape_space.srv import inner, prepare_outline, rotate, sample_closed, srv_from_curve
+from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, sample_closed, srv_from_curve
 from tests.shape_space.curves import blob, star
 
 
@@ -16,7 +16,7 @@ def _brute_force(q0, q1, n_angles=7200):
     best = (-np.inf, None, None)
     for tau in range(q0.shape[0]):
         shifted = np.roll(q1, -tau, axis=0)
-        vals = inner(q0[None], rotate(np.broadcast_to(shifted, (n_angles,) + shifted.shape), angles))
+        vals = l2_inner(q0[None], rotate(np.broadcast_to(shifted, (n_angles,) + shifted.shape), angles))
         i = int(np.argmax(vals))
         if vals[i] > best[0]:
             best = (vals[i], tau, angles[i])
@@ -32,8 +32,8 @@ def test_fft_rotation_and_shift_equal_brute_force(seed, n):
     v_bf, tau_bf, theta_bf = _brute_force(q0, q1)
     # the brute force is on a grid of spacing 2 pi / 7200, so it is below the optimum by O(spacing^2)
     assert v_bf <= value + 1e-12
-    assert value - v_bf < 1e-6 * np.sqrt(inner(q0, q0) * inner(q1, q1))
-    np.testing.assert_allclose(inner(q0, rotate(np.roll(q1, -tau, axis=0), theta)), value, rtol=1e-12)
+    assert value - v_bf < 1e-6 * np.sqrt(l2_inner(q0, q0) * l2_inner(q1, q1))
+    np.testing.assert_allclose(l2_inner(q0, rotate(np.roll(q1, -tau, axis=0), theta)), value, rtol=1e-12)
     second_best = np.sort(np.abs(rotation_shift_correlation(q0, q1)))[-2]
     if value - second_best > 1e-6:
         assert tau == tau_bf                                    # a unique best shift
@@ -70,18 +70,18 @@ def test_dp_undoes_a_reparametrisation():
     poly = prepare_outline(star(k=4, amp=0.35))
     u = np.arange(n) / n
     q0 = srv_from_curve(sample_closed(poly, u))
-    q0 /= np.sqrt(inner(q0, q0))
+    q0 /= np.sqrt(l2_inner(q0, q0))
     warp = u + 0.08 * np.sin(2 * np.pi * u)                       # increasing, fixes 0 and 1
     q1 = srv_from_curve(sample_closed(poly, warp))
-    q1 /= np.sqrt(inner(q1, q1))
+    q1 /= np.sqrt(l2_inner(q1, q1))
     gamma = reparametrize_dp(q0, q1)
     assert np.all(np.diff(gamma) > 0) and gamma[0] == 0 and gamma[-1] == 1
     # q1 o gamma ~ q0 means warp(gamma(t)) ~ t
     back = np.interp(gamma[:-1], np.append(u, 1.0), np.append(warp, 1.0))
     assert np.max(np.abs(back - u)) < 2.0 / n
     q1g = srv_from_curve(sample_closed(poly, back))
-    q1g /= np.sqrt(inner(q1g, q1g))
-    assert 1 - inner(q0, q1g) < 0.05 * (1 - inner(q0, q1))
+    q1g /= np.sqrt(l2_inner(q1g, q1g))
+    assert 1 - l2_inner(q0, q1g) < 0.05 * (1 - l2_inner(q0, q1))
 
 
 def test_elastic_alignment_improves_on_rigid_alignment():
@@ -91,5 +91,5 @@ def test_elastic_alignment_improves_on_rigid_alignment():
     elastic = align_outline(q0, poly, elastic=True)
     assert elastic.value > rigid.value + 1e-3
     for al in (rigid, elastic):
-        np.testing.assert_allclose(inner(al.q, al.q), 1.0, atol=1e-13)
+        np.testing.assert_allclose(l2_inner(al.q, al.q), 1.0, atol=1e-13)
         assert np.all(np.diff(al.u) > 0) and al.u[-1] < al.u[0] + 1

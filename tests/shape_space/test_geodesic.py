@@ -6,7 +6,7 @@ from shapes_core.shape_space.closed import closure_residual, project_tangent
 from shapes_core.shape_space.geodesic import (
     evaluate_path, exp_shoot, great_circle_path, path_energy, path_length, path_straightening,
 )
-from shapes_core.shape_space.srv import inner, norm, prepare_outline, quarter_turn, rotate
+from shapes_core.shape_space.srv import l2_inner, l2_norm, prepare_outline, quarter_turn, rotate
 from tests.shape_space.curves import blob, ellipse, star
 
 N = 100
@@ -33,7 +33,7 @@ def test_converges_and_every_curve_of_the_path_is_closed(result):
     assert result.closure < 1e-8
     res = np.linalg.norm(closure_residual(result.path), axis=-1)      # gap / length (unit-length curves)
     assert np.all(res < 1e-8)
-    np.testing.assert_allclose(inner(result.path, result.path), 1.0, atol=1e-13)
+    np.testing.assert_allclose(l2_inner(result.path, result.path), 1.0, atol=1e-13)
 
 
 def test_energy_decreases_and_length_never_exceeds_the_great_circle(pair, result):
@@ -71,7 +71,7 @@ def test_batched_equals_stacked():
 def test_exp_of_log_recovers_the_end_point(pair, result):
     end = exp_shoot(pair[0], result.log())[-1]
     np.testing.assert_allclose(end, pair[1], atol=1e-7)
-    np.testing.assert_allclose(norm(result.log()), result.length, rtol=1e-13)
+    np.testing.assert_allclose(l2_norm(result.log()), result.length, rtol=1e-13)
 
 
 @pytest.mark.parametrize("size", [0.05, 0.3])
@@ -79,7 +79,7 @@ def test_log_of_exp_recovers_the_vector(size):
     rng = np.random.default_rng(4)
     q0 = _q(blob(2))
     v = project_tangent(q0, rng.normal(size=q0.shape))
-    v *= size / norm(v)
+    v *= size / l2_norm(v)
     path = exp_shoot(q0, v)
     np.testing.assert_allclose(path_length(path), size, rtol=1e-12)
     res = path_straightening(q0, path[-1])
@@ -90,9 +90,9 @@ def test_log_is_horizontal_when_the_rotation_is_optimised(pair):
     q0, q1 = pair
     misaligned = rotate(q1, 0.3)
     plain = path_straightening(q0, misaligned)
-    assert abs(inner(plain.log(), quarter_turn(q0))) > 0.1          # the check can fail
+    assert abs(l2_inner(plain.log(), quarter_turn(q0))) > 0.1          # the check can fail
     res = path_straightening(q0, misaligned, optimize_rotation=True)
-    assert abs(inner(res.log(), quarter_turn(q0))) < 1e-8 * res.length
+    assert abs(l2_inner(res.log(), quarter_turn(q0))) < 1e-8 * res.length
     assert res.length < plain.length
     np.testing.assert_allclose(res.path[-1], rotate(misaligned, res.theta), atol=1e-15)
 
@@ -128,4 +128,4 @@ def test_evaluate_path_interpolates_nodes_and_ends(result):
     np.testing.assert_allclose(pts, result.path, atol=1e-15)
     mid = evaluate_path(result.path, 0.5 / k)
     assert np.linalg.norm(closure_residual(mid)) < 1e-11
-    np.testing.assert_allclose(norm(mid - result.path[0]), norm(mid - result.path[1]), rtol=1e-6)
+    np.testing.assert_allclose(l2_norm(mid - result.path[0]), l2_norm(mid - result.path[1]), rtol=1e-6)

@@ -4,7 +4,7 @@ import pytest
 from shapes_core.errors import DegenerateShapeError, InvalidInputError, TooFewPointsError
 from shapes_core.shape_space import ShapeSpace, align_chain, compose_pose, outline_pose, resample_closed
 from shapes_core.shape_space.pose import Pose
-from shapes_core.shape_space.srv import area_centroid, curve_from_srv, inner, polygon_length, sample_closed
+from shapes_core.shape_space.srv import area_centroid, curve_from_srv, l2_inner, polygon_length, sample_closed
 from shapes_core.shape_space.srv import prepare_outline
 from tests.shape_space.curves import blob, ellipse, star
 
@@ -46,7 +46,7 @@ def test_chain_reproduces_the_sampled_outlines_and_aligns_neighbours(keyframes, 
     assert np.all(np.abs(np.diff(chain.angles)) < np.pi)
     assert chain.angles[0] == 0.0
     for i in range(1, len(keyframes)):
-        np.testing.assert_allclose(inner(chain.q[i - 1], chain.q[i]), chain.values[i], rtol=1e-12)
+        np.testing.assert_allclose(l2_inner(chain.q[i - 1], chain.q[i]), chain.values[i], rtol=1e-12)
 
 
 def test_angles_are_unwrapped_across_a_full_turn():

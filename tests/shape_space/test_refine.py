@@ -4,7 +4,7 @@ from scipy.optimize import approx_fprime
 
 from shapes_core.shape_space.align import align_outline, optimal_rotation, reparametrize_dp, srv_of_outline
 from shapes_core.shape_space.refine import _WarpObjective, refine_warp
-from shapes_core.shape_space.srv import inner, prepare_outline, rotate, sample_closed, srv_from_curve
+from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, sample_closed, srv_from_curve
 from tests.shape_space.curves import blob, star
 
 N = 96
@@ -13,8 +13,8 @@ N = 96
 def _value(q0, poly, u, theta=None):
     """<q0, R q(u)> / |q(u)| computed independently: resample, SRV, normalise, best (or given) rotation."""
     q = srv_from_curve(sample_closed(poly, u))
-    q = q / np.sqrt(inner(q, q))
-    return float(inner(q0, rotate(q, optimal_rotation(q0, q) if theta is None else theta)))
+    q = q / np.sqrt(l2_inner(q, q))
+    return float(l2_inner(q0, rotate(q, optimal_rotation(q0, q) if theta is None else theta)))
 
 
 @pytest.mark.parametrize("theta", [None, 0.3])
@@ -38,10 +38,10 @@ def test_refinement_improves_on_the_dynamic_programme_and_recovers_a_known_warp(
     poly = prepare_outline(star(k=4, amp=0.35))
     t = np.arange(N) / N
     q0 = srv_from_curve(sample_closed(poly, t))
-    q0 /= np.sqrt(inner(q0, q0))
+    q0 /= np.sqrt(l2_inner(q0, q0))
     warp = t + 0.08 * np.sin(2 * np.pi * t)
     q1 = srv_from_curve(sample_closed(poly, warp))
-    q1 /= np.sqrt(inner(q1, q1))
+    q1 /= np.sqrt(l2_inner(q1, q1))
     gamma = reparametrize_dp(q0, q1)
     u_dp = np.interp(gamma[:-1], np.append(t, 1.0), np.append(warp, 1.0))      # the DP's warp of poly
     dp_gap = 1.0 - _value(q0, poly, u_dp, 0.0)
@@ -60,4 +60,4 @@ def test_elastic_alignment_is_at_least_as_good_as_without_the_refinement(monkeyp
     monkeypatch.setattr(align._Aligner, "refined", lambda self, al: al)
     plain = align_outline(q0, poly, elastic=True)
     assert refined.value >= plain.value
-    assert refined.value == pytest.approx(float(inner(q0, refined.q)), abs=1e-9)
+    assert refined.value == pytest.approx(float(l2_inner(q0, refined.q)), abs=1e-9)

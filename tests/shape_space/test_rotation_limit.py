@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from shapes_core.shape_space import align_chain
 from shapes_core.shape_space.align import limited_rotation, rotation_shift_correlation
-from shapes_core.shape_space.srv import inner, rotate
+from shapes_core.shape_space.srv import l2_inner, rotate
 from tests.shape_space.curves import blob, star
 
 
@@ -21,10 +21,10 @@ def test_limited_rotation_is_the_constrained_optimum(seed, centre, half):
     grid = centre + np.linspace(-half, half, 4001)
     for tau in range(12):
         shifted = np.roll(q1, -tau, axis=0)
-        vals = inner(q0[None], rotate(np.broadcast_to(shifted, (grid.size,) + shifted.shape), grid))
+        vals = l2_inner(q0[None], rotate(np.broadcast_to(shifted, (grid.size,) + shifted.shape), grid))
         assert vals.max() <= value[tau] + 1e-12                      # nothing in the range does better
         assert abs(np.angle(np.exp(1j * (theta[tau] - centre)))) <= half + 1e-12
-        np.testing.assert_allclose(inner(q0, rotate(shifted, theta[tau])), value[tau], rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(l2_inner(q0, rotate(shifted, theta[tau])), value[tau], rtol=1e-10, atol=1e-12)
     free_theta, free_value = limited_rotation(c)
     np.testing.assert_allclose(free_value, np.abs(c))
     assert np.all(value <= free_value + 1e-12)

@@ -5,9 +5,9 @@ from hypothesis import strategies as st
 
 from shapes_core.errors import DegenerateShapeError, InvalidInputError, NotOnManifoldError
 from shapes_core.manifolds import Manifold
-from shapes_core.shape_space import GeodesicCache, ShapeSpace
+from shapes_core.shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace
 from shapes_core.shape_space.closed import closure_residual
-from shapes_core.shape_space.srv import inner, polygon_length, quarter_turn, resample_closed, sample_closed
+from shapes_core.shape_space.srv import l2_inner, polygon_length, quarter_turn, resample_closed, sample_closed
 from tests.shape_space.curves import blob, ellipse, smooth_warp, star
 
 N = 100
@@ -39,7 +39,7 @@ def test_is_a_manifold_with_the_l2_inner_product(space):
     q = space.from_curve(star())
     space.check_point(q)
     u = np.random.default_rng(0).normal(size=q.shape)
-    np.testing.assert_allclose(space.inner(q, u, u), inner(u, u), rtol=1e-14)
+    np.testing.assert_allclose(space.inner(q, u, u), l2_inner(u, u), rtol=1e-14)
 
 
 def test_from_curve_and_to_curve(space):
@@ -171,11 +171,41 @@ def test_warm_start_cache_gives_the_same_geodesics(points):
     frames = []
     for f in range(3):
         qf = m.exp(q, 0.003 * f * m.project_tangent(q, rng.normal(size=q.shape)))
-        with m.warm_start(cache):
-            frames.append((m.geodesic(p, qf, 0.5), m.geodesic(p, qf, 0.5, init_path=None)))
+        cache.next_batch()
+        frames.append((m.geodesic(p, qf, 0.5, cache=cache), m.geodesic(p, qf, 0.5, init_path=None, cache=cache)))
         cold = ShapeSpace(N).geodesic(p, qf, 0.5)
         np.testing.assert_allclose(frames[-1][0], cold, atol=1e-8)
     assert cache.hits == 4 and cache.misses == 2
+
+
+def test_warm_started_view_matches_explicit_cache_calls(points):
+    """``WarmStartedSpace(S, cache).geodesic`` is ``S.geodesic(..., cache=cache)``, bit for bit."""
+    m = ShapeSpace(N)
+    p, q = points[:-1], points[1:]
+    explicit, viewed = GeodesicCache(), GeodesicCache()
+    view = WarmStartedSpace(m, viewed)
+    for f in range(2):
+        qf = m.exp(q, 0.002 * f * quarter_turn(q))
+        explicit.next_batch()
+        viewed.next_batch()
+        np.testing.assert_array_equal(view.geodesic(p, qf, 0.3), m.geodesic(p, qf, 0.3, cache=explicit))
+        np.testing.assert_array_equal(view.log(p, qf), m.log(p, qf, cache=explicit))
+    assert (viewed.hits, viewed.misses) == (explicit.hits, explicit.misses) == (2, 2)
+    assert view.point_shape == m.point_shape and view.inner_scale == m.inner_scale
+
+
+def test_warm_starts_leave_the_space_unchanged(points):
+    """Warm starts live in the caller's cache: the space has no attribute that a computation changes."""
+    m = ShapeSpace(N)
+    before = dict(vars(m))
+    cache = GeodesicCache()
+    for f in range(2):
+        cache.next_batch()
+        m.geodesic(points[:-1], points[1:], 0.5, cache=cache)
+        WarmStartedSpace(m, cache).dist(points[:-1], points[1:])
+    assert cache.hits == 2
+    assert vars(m).keys() == before.keys()
+    assert all(vars(m)[k] is before[k] for k in before)
 
 
 # ------------------------------------------------------------------ bad input
@@ -194,8 +224,9 @@ def test_bad_points_and_outlines_are_rejected(space):
     with pytest.raises(InvalidInputError, match="n_steps"):
         space.geodesic_curves(star(), blob(1), n_steps=1)
     with pytest.raises(InvalidInputError, match="GeodesicCache"):
-        with space.warm_start({}):
-            pass
+        space.geodesic(q, q, 0.5, cache={})
+    with pytest.raises(InvalidInputError, match="GeodesicCache"):
+        WarmStartedSpace(space, None)
 
 
 @pytest.mark.parametrize("bad", ["abc", None, float("nan"), float("inf"), 2.5, True])

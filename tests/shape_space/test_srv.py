@@ -6,7 +6,7 @@ from hypothesis import strategies as st
 from shapes_core.errors import DegenerateShapeError, InvalidInputError
 from shapes_core.shape_space.closed import closure_residual
 from shapes_core.shape_space.srv import (
-    area_centroid, curve_from_srv, inner, polygon_length, prepare_outline, resample_closed, signed_area,
+    area_centroid, curve_from_srv, l2_inner, polygon_length, prepare_outline, resample_closed, signed_area,
     srv_from_curve,
 )
 from tests.shape_space.curves import blob, ellipse, star
@@ -43,7 +43,7 @@ def test_repeated_closing_vertex_and_duplicates_are_dropped():
 def test_srv_inverse_is_exact(seed, n):
     beta = resample_closed(blob(seed, n=500), n) * 3.7 + [2.0, -1.0]
     q = srv_from_curve(beta)
-    np.testing.assert_allclose(inner(q, q), polygon_length(beta), rtol=1e-13)
+    np.testing.assert_allclose(l2_inner(q, q), polygon_length(beta), rtol=1e-13)
     assert np.linalg.norm(closure_residual(q)) < 1e-13 * polygon_length(beta)
     back = curve_from_srv(q, closed=False) + beta[0]
     np.testing.assert_allclose(back, beta, atol=1e-13 * np.abs(beta).max())
