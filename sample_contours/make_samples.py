@@ -25,7 +25,8 @@ from PIL import Image
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 
-from shapes_core.sample_shapes import SAMPLE_SHAPES, signed_area  # noqa: E402
+from shapes_core.polygon import signed_area  # noqa: E402
+from shapes_core.sample_shapes import SAMPLE_SHAPES  # noqa: E402
 
 N_POINTS = 400
 SUPERSAMPLE = 8

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .shape_space.srv import arc_fractions, polygon_length, sample_closed
+from .polygon import arc_fractions, polygon_length, sample_closed
 
 #: vertices of a keyframe outline within this fraction of its perimeter of the chord between their neighbours
 #: are dropped before the dense parameters are collected (0.2 px for a 2,000 px outline)

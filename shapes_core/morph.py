@@ -40,7 +40,7 @@ from .polygon import crossing_frames
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
 from .shape_space.pose import Pose, compose_pose
-from .shape_space.srv import area_centroid, polygon_length
+from .polygon import area_centroid, polygon_length
 
 #: frames evaluated together in one batched de Casteljau call
 BATCH = 16

@@ -1,4 +1,5 @@
-"""Ground-floor closed-polygon geometry: signed area and fast self-intersection detection.
+"""Ground-floor closed-polygon geometry: signed area, area centroid, perimeter, arc-length sampling and
+resampling, and fast self-intersection detection.
 
 Conventions
 -----------
@@ -62,9 +63,12 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-__all__ = ["signed_area", "self_intersections", "is_simple", "crossing_frames",
-           "ORIENT_EPS", "PAIR_CHUNK", "BATCH_EDGES"]
+__all__ = ["signed_area", "area_centroid", "polygon_length", "arc_fractions", "sample_closed", "resample_closed",
+           "self_intersections", "is_simple", "crossing_frames", "MIN_AREA_RATIO", "ORIENT_EPS", "PAIR_CHUNK",
+           "BATCH_EDGES"]
 
+#: a polygon whose area is below this fraction of its squared length is treated as having zero area
+MIN_AREA_RATIO = 1e-8
 #: relative tolerance: points within ``ORIENT_EPS`` times the polygon's largest absolute coordinate of a line
 #: or box count as on it (see the module docstring)
 ORIENT_EPS = 1e-12
@@ -105,6 +109,85 @@ def signed_area(xy):
     b = xy - xy.mean(axis=-2, keepdims=True)
     nxt = np.roll(b, -1, axis=-2)
     return (0.5 * np.sum(b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1], axis=-1))[()]
+
+
+def area_centroid(beta):
+    """Area centroid of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(..., 2)``.
+
+    Computed relative to the vertex mean, which keeps it accurate for outlines far from the origin. A polygon
+    whose net signed area (nearly) vanishes, such as a figure-eight that an extreme morph may pass through,
+    has no area centroid: the vertex mean is returned for it instead of dividing by zero.
+    """
+    mean = beta.mean(axis=-2, keepdims=True)
+    b = beta - mean
+    nxt = np.roll(b, -1, axis=-2)
+    cross = b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1]
+    area = 0.5 * cross.sum(axis=-1)
+    scale = np.sum(np.linalg.norm(nxt - b, axis=-1), axis=-1) ** 2          # squared perimeter
+    ok = np.abs(area) > MIN_AREA_RATIO * scale
+    c = np.einsum("...k,...ki->...i", cross, b + nxt) / (6.0 * np.where(ok, area, 1.0)[..., None])
+    return np.where(ok[..., None], c, 0.0) + mean[..., 0, :]
+
+
+def polygon_length(beta):
+    """Perimeter of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(...)``."""
+    return np.linalg.norm(np.roll(beta, -1, axis=-2) - beta, axis=-1).sum(axis=-1)
+
+
+def arc_fractions(beta):
+    """Arc-length fraction of each vertex of a closed polygon ``beta`` (shape (M, 2)) from vertex 0: shape (M,).
+
+    The inverse of :func:`sample_closed`: ``sample_closed(beta, arc_fractions(beta))`` is ``beta``.
+    """
+    seg = np.linalg.norm(np.roll(beta, -1, axis=0) - beta, axis=1)
+    return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
+
+
+def sample_closed(poly, u):
+    """Points of a closed polygon at arc-length fractions ``u``.
+
+    Parameters
+    ----------
+    poly : ndarray of shape (M, 2)
+        Closed polygon (the edge from the last vertex back to the first is implied), trusted.
+    u : ndarray of shape (...)
+        Arc-length fractions; ``u = 0`` is ``poly[0]``, ``u = 1`` is ``poly[0]`` again, taken modulo 1.
+
+    Returns
+    -------
+    ndarray of shape (..., 2)
+        The points, by linear interpolation along the edges.
+    """
+    closed = np.vstack([poly, poly[:1]])
+    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    target = np.mod(u, 1.0) * s[-1]
+    idx = np.clip(np.searchsorted(s, target, side="right") - 1, 0, len(seg) - 1)
+    # zero-length edges never get picked as idx by searchsorted(side="right"), except a trailing one
+    frac = np.where(seg[idx] > 0, (target - s[idx]) / np.where(seg[idx] > 0, seg[idx], 1.0), 0.0)
+    return closed[idx] + frac[..., None] * (closed[idx + 1] - closed[idx])
+
+
+def resample_closed(xy, n_points: int):
+    """A closed polygon resampled to ``n_points`` vertices evenly spaced by arc length.
+
+    Parameters
+    ----------
+    xy : array_like of shape (M, 2)
+        Vertices of a closed polygon, the closing vertex not repeated (trusted: the shape space validates and
+        orients outlines with :func:`~shapes_core.shape_space.srv.prepare_outline` first).
+    n_points : int
+        Number of vertices wanted (3 or more).
+
+    Returns
+    -------
+    ndarray of shape (n_points, 2)
+        Vertex ``k`` lies at arc-length fraction ``k / n_points`` from the first vertex of ``xy``; the
+        orientation is that of ``xy``.
+    """
+    if isinstance(n_points, bool) or int(n_points) != n_points or n_points < 3:
+        raise InvalidInputError(f"n_points must be an integer >= 3, got {n_points!r}")
+    return sample_closed(np.asarray(xy, dtype=float), np.arange(int(n_points)) / int(n_points))
 
 
 # ------------------------------------------------------------------ self-intersection: the flat core

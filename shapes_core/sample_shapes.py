@@ -26,7 +26,7 @@ import numpy as np
 from skimage.measure import find_contours
 
 from shapes_core.errors import InvalidInputError
-from shapes_core.shape_space import srv as _srv
+from .polygon import resample_closed, signed_area
 
 __all__ = [
     "SAMPLE_SHAPES",
@@ -41,50 +41,11 @@ __all__ = [
     "bird",
     "star",
     "blob",
-    "resample_closed",
-    "signed_area",
 ]
 
 _GRID = 700  # samples per side of the distance-field grid
 _EXTENT = 1.3  # the grid covers [-_EXTENT, _EXTENT]^2 in the primitives' coordinates
 _N_BLOBS = 6
-
-
-# --------------------------------------------------------------------------------------------------------------
-# Polygon helpers
-# --------------------------------------------------------------------------------------------------------------
-def signed_area(xy: np.ndarray) -> float:
-    """Shoelace signed area of a closed polygon.
-
-    Parameters
-    ----------
-    xy : ndarray of shape (M, 2)
-        Vertices, the closing vertex not repeated.
-
-    Returns
-    -------
-    float
-        Positive when the vertices run counter-clockwise in the coordinates as given (x right, y up).
-    """
-    return float(_srv.signed_area(np.asarray(xy, dtype=float)))
-
-
-def resample_closed(xy: np.ndarray, n_points: int) -> np.ndarray:
-    """Resample a closed polygon to ``n_points`` vertices evenly spaced by arc length.
-
-    Parameters
-    ----------
-    xy : ndarray of shape (M, 2)
-        Vertices of a closed polygon, the closing vertex not repeated.
-    n_points : int
-        Number of vertices wanted (>= 3).
-
-    Returns
-    -------
-    ndarray of shape (n_points, 2)
-        The resampled polygon; its first vertex is the first vertex of ``xy``.
-    """
-    return _srv.sample_closed(np.asarray(xy, dtype=float), np.arange(n_points) / n_points)
 
 
 def _normalise(xy: np.ndarray, n_points: int) -> np.ndarray:

@@ -234,7 +234,7 @@ def test_keyframe_detail_is_on_by_default_and_no_detail_gives_samples_points(tmp
 
 
 def test_normalized_pose_centres_every_exported_frame(tmp_path, capsys):
-    from shapes_core.shape_space.srv import area_centroid
+    from shapes_core.polygon import area_centroid
 
     out = tmp_path / "n.npz"
     code, _, err = run(capsys, "batch", *SAMPLES, "-o", str(out), "--frames", "7", "--pose", "normalize",

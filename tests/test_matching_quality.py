@@ -153,7 +153,7 @@ def test_the_iou_measure_is_exact_for_the_traced_silhouettes():
 def test_hard_shapes_have_thin_parts_that_200_samples_do_not_resolve():
     """The data is what it claims: 200 uniform samples of each quadruped are further apart than its legs
     are wide (6-9 px legs, 3-4 px antlers)."""
-    from shapes_core.shape_space.srv import polygon_length
+    from shapes_core.polygon import polygon_length
 
     spacing = {name: polygon_length(outline(name)) / 200 for name in ("horse", "deer", "camel", "bat", "octopus")}
     assert min(spacing.values()) > 6.5, spacing

@@ -10,7 +10,7 @@ from shapes_core.errors import (Cancelled, DegenerateShapeError, InvalidInputErr
 from shapes_core.manifolds import Euclidean
 from shapes_core.detail import morph_parameter_to_outline
 from shapes_core.morph import Keyframe, Morph
-from shapes_core.shape_space.srv import sample_closed
+from shapes_core.polygon import sample_closed
 from shapes_core.sample_shapes import SAMPLE_SHAPES
 from shapes_core.settings import MorphSettings
 
@@ -188,7 +188,7 @@ def test_loop_is_periodic_and_c1_across_the_wrap(keyframes):
 def test_normalized_pose_centres_every_frame(keyframes):
     m = Morph(keyframes, MorphSettings(n_samples=N, pose="normalize", elastic=False))
     frames = m.outlines(m.frame_times(9))
-    from shapes_core.shape_space.srv import area_centroid
+    from shapes_core.polygon import area_centroid
     np.testing.assert_allclose(area_centroid(frames), np.tile([150.0, 120.0], (9, 1)), atol=1e-8)
     lengths = np.sum(np.linalg.norm(np.roll(frames, -1, 1) - frames, axis=-1), axis=1)
     np.testing.assert_allclose(lengths, lengths[0], rtol=1e-9)

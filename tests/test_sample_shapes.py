@@ -6,14 +6,8 @@ import numpy as np
 import pytest
 
 from shapes_core.errors import InvalidInputError
-from shapes_core.sample_shapes import (
-    SAMPLE_SHAPES,
-    blob,
-    blob_names,
-    resample_closed,
-    sample_keyframe_names,
-    signed_area,
-)
+from shapes_core.polygon import resample_closed, signed_area
+from shapes_core.sample_shapes import SAMPLE_SHAPES, blob, blob_names, sample_keyframe_names
 
 REQUIRED = ["rabbit", "turtle", "bottle", "heart", "hand", "fish", "bird", "star"]
 

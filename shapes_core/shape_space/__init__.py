@@ -11,7 +11,8 @@ from .closed import closure_residual, project_tangent, project_to_closed
 from .geodesic import GeodesicResult, evaluate_path, exp_shoot, path_straightening
 from .pose import ChainAlignment, Pose, align_chain, compose_pose, outline_pose
 from .space import ShapeSpace
-from .srv import curve_from_srv, prepare_outline, resample_closed, sample_closed, srv_from_curve
+from ..polygon import resample_closed, sample_closed
+from .srv import curve_from_srv, prepare_outline, srv_from_curve
 from .warm import GeodesicCache, WarmStartedSpace
 
 __all__ = [

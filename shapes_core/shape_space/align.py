@@ -24,7 +24,8 @@ import numpy as np
 
 from .closed import project_to_closed
 from .refine import refine_warp
-from .srv import arc_fractions, l2_inner, rotate, sample_closed, srv_from_curve
+from ..polygon import arc_fractions, sample_closed
+from .srv import l2_inner, rotate, srv_from_curve
 
 
 # ------------------------------------------------------------------ rotation and starting point

@@ -18,7 +18,8 @@ import numpy as np
 
 from ..errors import InvalidInputError, TooFewPointsError
 from .align import align_to_reference, srv_of_outline, wrap_angle
-from .srv import area_centroid, check_n_samples, polygon_length, prepare_outline, rotate, sample_closed
+from ..polygon import area_centroid, polygon_length, sample_closed
+from .srv import check_n_samples, prepare_outline, rotate
 
 
 @dataclass

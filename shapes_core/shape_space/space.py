@@ -52,8 +52,8 @@ from ..manifolds.base import Manifold
 from . import closed as _closed
 from .align import Alignment, align_outline, align_to_reference, srv_of_outline
 from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_straightening
-from .srv import (check_int, check_n_samples, curve_from_srv, l2_inner, prepare_outline, quarter_turn, rotate,
-                  sample_closed)
+from ..polygon import sample_closed
+from .srv import check_int, check_n_samples, curve_from_srv, l2_inner, prepare_outline, quarter_turn, rotate
 from .warm import GeodesicCache
 
 

@@ -17,12 +17,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import DegenerateShapeError, InvalidInputError
-from ..polygon import signed_area
+from ..polygon import MIN_AREA_RATIO, area_centroid, polygon_length, signed_area
 
 #: fewest distinct vertices an outline must have
 MIN_DISTINCT_POINTS = 8
-#: an outline whose area is below this fraction of its squared length is treated as having zero area
-MIN_AREA_RATIO = 1e-8
 #: fraction of vertices that may coincide with another, non-adjacent vertex (pinch points of traced contours)
 MAX_REVISITED_FRACTION = 0.25
 
@@ -52,38 +50,6 @@ def rotate(x, theta):
 def quarter_turn(x):
     """``J x``: rotate every 2-vector of ``x`` (shape ``(..., 2)``) by +90 degrees."""
     return np.stack([-x[..., 1], x[..., 0]], axis=-1)
-
-
-def area_centroid(beta):
-    """Area centroid of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(..., 2)``.
-
-    Computed relative to the vertex mean, which keeps it accurate for outlines far from the origin. A polygon
-    whose net signed area (nearly) vanishes, such as a figure-eight that an extreme morph may pass through,
-    has no area centroid: the vertex mean is returned for it instead of dividing by zero.
-    """
-    mean = beta.mean(axis=-2, keepdims=True)
-    b = beta - mean
-    nxt = np.roll(b, -1, axis=-2)
-    cross = b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1]
-    area = 0.5 * cross.sum(axis=-1)
-    scale = np.sum(np.linalg.norm(nxt - b, axis=-1), axis=-1) ** 2          # squared perimeter
-    ok = np.abs(area) > MIN_AREA_RATIO * scale
-    c = np.einsum("...k,...ki->...i", cross, b + nxt) / (6.0 * np.where(ok, area, 1.0)[..., None])
-    return np.where(ok[..., None], c, 0.0) + mean[..., 0, :]
-
-
-def polygon_length(beta):
-    """Perimeter of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(...)``."""
-    return np.linalg.norm(np.roll(beta, -1, axis=-2) - beta, axis=-1).sum(axis=-1)
-
-
-def arc_fractions(beta):
-    """Arc-length fraction of each vertex of a closed polygon ``beta`` (shape (M, 2)) from vertex 0: shape (M,).
-
-    The inverse of :func:`sample_closed`: ``sample_closed(beta, arc_fractions(beta))`` is ``beta``.
-    """
-    seg = np.linalg.norm(np.roll(beta, -1, axis=0) - beta, axis=1)
-    return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
 
 
 # ------------------------------------------------------------------ outlines
@@ -137,53 +103,6 @@ def prepare_outline(xy, name="outline"):
     if area < 0:
         poly = np.roll(poly[::-1], 1, axis=0)                    # reverse, keep the first vertex first
     return poly
-
-
-def sample_closed(poly, u):
-    """Points of a closed polygon at arc-length fractions ``u``.
-
-    Parameters
-    ----------
-    poly : ndarray of shape (M, 2)
-        Closed polygon (the edge from the last vertex back to the first is implied), trusted.
-    u : ndarray of shape (...)
-        Arc-length fractions; ``u = 0`` is ``poly[0]``, ``u = 1`` is ``poly[0]`` again, taken modulo 1.
-
-    Returns
-    -------
-    ndarray of shape (..., 2)
-        The points, by linear interpolation along the edges.
-    """
-    closed = np.vstack([poly, poly[:1]])
-    seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    target = np.mod(u, 1.0) * s[-1]
-    idx = np.clip(np.searchsorted(s, target, side="right") - 1, 0, len(seg) - 1)
-    # zero-length edges never get picked as idx by searchsorted(side="right"), except a trailing one
-    frac = np.where(seg[idx] > 0, (target - s[idx]) / np.where(seg[idx] > 0, seg[idx], 1.0), 0.0)
-    return closed[idx] + frac[..., None] * (closed[idx + 1] - closed[idx])
-
-
-def resample_closed(xy, n_samples=200, name="outline"):
-    """Resample a closed outline to ``n_samples`` points uniformly spaced by arc length, counter-clockwise.
-
-    Parameters
-    ----------
-    xy : array_like of shape (M, 2)
-        Vertices of a closed outline (validated by :func:`prepare_outline`).
-    n_samples : int
-        Number of output vertices N.
-    name : str
-        Name of the argument, for error messages.
-
-    Returns
-    -------
-    ndarray of shape (N, 2)
-        Vertex ``k`` lies at arc-length fraction ``k / N`` from the first vertex of ``xy``.
-    """
-    n_samples = check_n_samples(n_samples)
-    poly = prepare_outline(xy, name)
-    return sample_closed(poly, np.arange(n_samples) / n_samples)
 
 
 def check_int(value, name, minimum):

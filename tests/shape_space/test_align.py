@@ -6,7 +6,8 @@ from shapes_core.shape_space.align import (
     align_outline, best_rotation_shift, optimal_rotation, reparametrize_dp, rotation_shift_correlation,
     srv_of_outline,
 )
-from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, sample_closed, srv_from_curve
+from shapes_core.polygon import sample_closed
+from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, srv_from_curve
 from tests.shape_space.curves import blob, star
 
 

@@ -6,7 +6,8 @@ from shapes_core.shape_space.closed import (
     TangentFrame, closure_error, closure_normals, closure_residual, normal_basis, project_tangent,
     project_to_closed,
 )
-from shapes_core.shape_space.srv import l2_inner, l2_norm, resample_closed, srv_from_curve
+from shapes_core.polygon import resample_closed
+from shapes_core.shape_space.srv import l2_inner, l2_norm, srv_from_curve
 from tests.shape_space.curves import blob, star
 
 

@@ -4,7 +4,8 @@ import pytest
 from shapes_core.errors import DegenerateShapeError, InvalidInputError, TooFewPointsError
 from shapes_core.shape_space import ShapeSpace, align_chain, compose_pose, outline_pose, resample_closed
 from shapes_core.shape_space.pose import Pose
-from shapes_core.shape_space.srv import area_centroid, curve_from_srv, l2_inner, polygon_length, sample_closed
+from shapes_core.polygon import area_centroid, polygon_length, sample_closed
+from shapes_core.shape_space.srv import curve_from_srv, l2_inner
 from shapes_core.shape_space.srv import prepare_outline
 from tests.shape_space.curves import blob, ellipse, star
 

@@ -4,7 +4,8 @@ from scipy.optimize import approx_fprime
 
 from shapes_core.shape_space.align import align_outline, optimal_rotation, reparametrize_dp, srv_of_outline
 from shapes_core.shape_space.refine import _WarpObjective, refine_warp
-from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, sample_closed, srv_from_curve
+from shapes_core.polygon import sample_closed
+from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, srv_from_curve
 from tests.shape_space.curves import blob, star
 
 N = 96

@@ -7,7 +7,8 @@ from shapes_core.errors import DegenerateShapeError, InvalidInputError, NotOnMan
 from shapes_core.manifolds import Manifold
 from shapes_core.shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace
 from shapes_core.shape_space.closed import closure_residual
-from shapes_core.shape_space.srv import l2_inner, polygon_length, quarter_turn, resample_closed, sample_closed
+from shapes_core.polygon import polygon_length, resample_closed, sample_closed
+from shapes_core.shape_space.srv import l2_inner, quarter_turn
 from tests.shape_space.curves import blob, ellipse, smooth_warp, star
 
 N = 100

@@ -5,10 +5,8 @@ from hypothesis import strategies as st
 
 from shapes_core.errors import DegenerateShapeError, InvalidInputError
 from shapes_core.shape_space.closed import closure_residual
-from shapes_core.shape_space.srv import (
-    area_centroid, curve_from_srv, l2_inner, polygon_length, prepare_outline, resample_closed, signed_area,
-    srv_from_curve,
-)
+from shapes_core.polygon import area_centroid, polygon_length, resample_closed, signed_area
+from shapes_core.shape_space.srv import curve_from_srv, l2_inner, prepare_outline, srv_from_curve
 from tests.shape_space.curves import blob, ellipse, star
 
 
@@ -29,7 +27,7 @@ def test_clockwise_input_becomes_counter_clockwise_keeping_first_vertex():
     poly = prepare_outline(xy)
     assert signed_area(poly) > 0
     np.testing.assert_array_equal(poly[0], xy[0])
-    assert signed_area(resample_closed(xy, 64)) > 0
+    assert signed_area(resample_closed(poly, 64)) > 0
 
 
 def test_repeated_closing_vertex_and_duplicates_are_dropped():
@@ -66,7 +64,7 @@ def test_nan_and_inf_are_rejected():
     xy = ellipse(n=50)
     xy[3, 0] = np.nan
     with pytest.raises(InvalidInputError, match="NaN or infinite"):
-        resample_closed(xy)
+        prepare_outline(xy)
     xy[3, 0] = np.inf
     with pytest.raises(InvalidInputError, match="NaN or infinite"):
         prepare_outline(xy)
@@ -75,8 +73,8 @@ def test_nan_and_inf_are_rejected():
 def test_wrong_shape_is_rejected():
     with pytest.raises(InvalidInputError, match=r"shape \(M, 2\)"):
         prepare_outline(np.zeros((10, 3)))
-    with pytest.raises(InvalidInputError, match="n_samples"):
-        resample_closed(ellipse(n=50), 4)
+    with pytest.raises(InvalidInputError, match="n_points"):
+        resample_closed(ellipse(n=50), 2)
 
 
 def test_too_few_distinct_points():
@@ -101,7 +99,7 @@ def test_outline_traced_twice_is_rejected():
 
 
 def test_area_centroid_of_a_zero_area_figure_eight_is_finite():
-    from shapes_core.shape_space.srv import area_centroid
+    from shapes_core.polygon import area_centroid
     t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
     eight = np.column_stack([np.sin(t), np.sin(t) * np.cos(t)]) + [3.0, -1.0]   # lobes of opposite sign
     np.testing.assert_allclose(area_centroid(eight), eight.mean(axis=0), atol=1e-12)
