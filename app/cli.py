@@ -174,12 +174,14 @@ def build_parser() -> argparse.ArgumentParser:
     gui.add_argument("--sample-keyframes", dest="samples", action="store_true",
                      help="load the sample keyframes (rabbit, turtle, bottle, heart)")
 
+    from shapes_core.export import describe_targets  # the export format registry's list
+
     batch = sub.add_parser("batch", help="render a morph headless",
                            description="Render a morph of keyframe IMAGES (or a --project) to OUT. OUT's "
-                                       "extension picks the format: .gif .mp4 .svg .json .npz, or a folder "
-                                       "for numbered PNGs.")
+                                       f"extension picks the format: {describe_targets(' ')}.")
     batch.add_argument("images", nargs="*", type=Path, help="keyframe images, in morph order")
-    batch.add_argument("-o", "--output", type=Path, required=True, metavar="OUT", help="output file or folder")
+    batch.add_argument("-o", "--output", type=Path, required=True, metavar="OUT",
+                       help=f"output file or folder: {describe_targets(' ')}")
     batch.add_argument("--project", type=Path, metavar="FILE", help="render this project file (options below override it)")
     batch.add_argument("--sample-keyframes", dest="use_samples", action="store_true",
                        help="use the sample keyframes (rabbit, turtle, bottle, heart)")
@@ -351,11 +353,12 @@ def cmd_batch(args) -> int:
 
 def _check_output_early(path, out):
     """Reject a bad output format before any work is done (the option values were checked when parsed)."""
-    from shapes_core.export import GIF_MAX_FPS, format_for_path
+    from shapes_core.export import export_format, format_for_path
 
-    if format_for_path(path) == "gif" and out.fps > GIF_MAX_FPS:
-        raise UsageError(f"GIF cannot play at {out.fps:g} fps (at most {GIF_MAX_FPS:g}); use a lower --fps, "
-                         "or MP4")
+    fmt = export_format(format_for_path(path))
+    if fmt.max_fps is not None and out.fps > fmt.max_fps:
+        raise UsageError(f"{fmt.key.upper()} cannot play at {out.fps:g} fps (at most {fmt.max_fps:g}); use a lower "
+                         "--fps, or MP4")
 
 
 def cmd_gui(args) -> int:

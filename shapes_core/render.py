@@ -33,7 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import Cancelled, DegenerateShapeError, InvalidInputError
+from .cancel import check_stop
+from .errors import DegenerateShapeError, InvalidInputError
 
 #: An RGBA colour, each channel an int in 0..255.
 RGBA = tuple[int, int, int, int]
@@ -504,9 +505,33 @@ def iter_frames(outlines, size, style: RenderStyle | None = None, should_stop=No
     arr = validate_outlines(outlines)
     size = validate_size(size)
     style = validate_style(style)
-    for outline in arr:
-        if should_stop is not None and should_stop():
-            raise Cancelled("rendering cancelled")
+    yield from iter_checked_frames(arr, size, style, should_stop)
+
+
+def iter_checked_frames(outlines: np.ndarray, size: tuple[int, int], style: RenderStyle,
+                        should_stop=None) -> Iterator[np.ndarray]:
+    """:func:`iter_frames` of inputs already checked: it trusts them and checks nothing.
+
+    For callers that checked their inputs once where their work began (the exporters).
+
+    Parameters
+    ----------
+    outlines : ndarray of shape (F, N, 2)
+        As returned by :func:`validate_outlines`.
+    size : tuple of int
+        As returned by :func:`validate_size`.
+    style : RenderStyle
+        As returned by :func:`validate_style`.
+    should_stop : callable () -> bool, optional
+        Polled before every frame; when it returns True, :class:`Cancelled` is raised.
+
+    Yields
+    ------
+    ndarray of shape (H, W, 4), uint8
+        Straight-alpha RGBA frame.
+    """
+    for outline in outlines:
+        check_stop(should_stop, "rendering cancelled")
         yield _render(outline, size, style)
 
 

@@ -11,17 +11,21 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from shapes_core import export as export_module
 from shapes_core.errors import Cancelled, ExportError, InvalidInputError
 from shapes_core.export import (
     export,
     format_for_path,
+    gif,
     gif_durations,
     load_outlines,
+    mp4,
+    png,
+    svg,
     write_gif,
     write_mp4,
     write_svg,
 )
+from shapes_core.export import outlines as outlines_module
 from shapes_core.render import RenderStyle, render_frame, render_frames
 
 SIZE = (64, 48)
@@ -360,7 +364,7 @@ def _disk_full(*args, **kwargs):
 
 
 def _fail_after_two_frames(monkeypatch):
-    real = export_module.iter_frames
+    real = gif.iter_checked_frames
 
     def failing(*args, **kwargs):
         for k, frame in enumerate(real(*args, **kwargs)):
@@ -368,7 +372,8 @@ def _fail_after_two_frames(monkeypatch):
                 _disk_full()
             yield frame
 
-    monkeypatch.setattr(export_module, "iter_frames", failing)
+    for module in (gif, mp4, png):  # the raster writers
+        monkeypatch.setattr(module, "iter_checked_frames", failing)
 
 
 @pytest.mark.parametrize("name", ALL_TARGETS)
@@ -387,11 +392,11 @@ def test_failed_export_keeps_existing_target(tmp_path, outlines, monkeypatch, na
         existing = path
     before_listing = sorted(os.listdir(tmp_path))
     if name == "out.json":
-        monkeypatch.setattr(export_module.json, "dump", _disk_full)
+        monkeypatch.setattr(outlines_module.json, "dump", _disk_full)
     elif name == "out.npz":
-        monkeypatch.setattr(export_module.np, "savez_compressed", _disk_full)
+        monkeypatch.setattr(outlines_module.np, "savez_compressed", _disk_full)
     elif name.startswith("out.svg"):
-        monkeypatch.setattr(export_module, "_write_xml", _disk_full)
+        monkeypatch.setattr(svg, "_write_xml", _disk_full)
     else:
         _fail_after_two_frames(monkeypatch)
     with pytest.raises(ExportError, match=r"cannot write .*No space left on device") as info:

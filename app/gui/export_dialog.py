@@ -15,7 +15,7 @@ from PySide6.QtWidgets import (QCheckBox, QColorDialog, QComboBox, QDialog, QDia
                                QFileDialog, QFormLayout, QHBoxLayout, QLabel, QLineEdit, QPushButton,
                                QSpinBox, QVBoxLayout)
 
-from .export_settings import FORMAT_BY_KEY, FORMATS, ExportSettings, path_for_format
+from .export_settings import FORMAT_BY_KEY, ExportSettings, format_label, path_for_format
 from .option_ranges import set_range
 
 
@@ -78,8 +78,8 @@ class ExportDialog(QDialog):
         form = QFormLayout()
         layout.addLayout(form)
         self.format_combo = QComboBox()
-        for f in FORMATS:
-            self.format_combo.addItem(f.label, f.key)
+        for f in FORMAT_BY_KEY.values():
+            self.format_combo.addItem(format_label(f), f.key)
         self.format_combo.currentIndexChanged.connect(self._format_changed)
         form.addRow("Format", self.format_combo)
 
@@ -236,8 +236,8 @@ class ExportDialog(QDialog):
         if text:
             with QSignalBlocker(self.path_edit):
                 self.path_edit.setText(path_for_format(text, fmt.key))
-        if fmt.key == "gif" and self.fps_spin.value() > 50:
-            self.fps_spin.setValue(50)
+        if fmt.max_fps is not None and self.fps_spin.value() > fmt.max_fps:
+            self.fps_spin.setValue(fmt.max_fps)
         self._update_state()
 
     def _size_changed(self, which, keep=True):
@@ -268,20 +268,22 @@ class ExportDialog(QDialog):
         self.outline_button.setEnabled(fmt.colours and self.outline_check.isChecked())
         s = self.export_settings()
         self.duration_label.setText(f"{s.n_frames} frames → {s.duration:.2f} s")
+        in_order = self.stop_spin.value() >= self.start_spin.value()
+        too_fast = fmt.max_fps is not None and s.fps > fmt.max_fps
+        name = fmt.key.upper()
         notes = []
-        if fmt.key == "gif" and s.fps > 50:
-            notes.append("GIF plays at most 50 fps (its delays are in 1/100 s).")
-        if fmt.key == "gif" and s.background is None:
-            notes.append("GIF transparency is 1-bit: edges are not antialiased against the page.")
-        if fmt.key == "mp4" and self.transparent.isChecked():
-            notes.append("MP4 has no transparency: the background will be white.")
-        if self.stop_spin.value() < self.start_spin.value():
+        if too_fast:
+            notes.append(f"{name} plays at most {fmt.max_fps:g} fps (its delays are in 1/100 s).")
+        if fmt.transparency and not fmt.partial_alpha and s.background is None:
+            notes.append(f"{name} transparency is 1-bit: edges are not antialiased against the page.")
+        if fmt.colours and not fmt.transparency and self.transparent.isChecked():
+            notes.append(f"{name} has no transparency: the background will be white.")
+        if not in_order:
             notes.append("The range ends before it starts.")
         if not s.path:
             notes.append("Choose where to save.")
         self.note.setText(" ".join(notes))
-        self.export_button.setEnabled(bool(s.path) and self.stop_spin.value() >= self.start_spin.value()
-                                      and not (fmt.key == "gif" and s.fps > 50))
+        self.export_button.setEnabled(bool(s.path) and in_order and not too_fast)
 
     def _browse(self):
         chosen = self.browse()

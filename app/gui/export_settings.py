@@ -7,31 +7,18 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from shapes_core.errors import InvalidInputError, InvalidOptionError
+from shapes_core.export import ExportFormat, path_formats
 from shapes_core.options import BOUNDS, check_bool, check_colour
 from shapes_core.render import DEFAULT_FILL
 
-
-@dataclass(frozen=True)
-class ExportFormat:
-    """One entry of the export dialog's format list."""
-
-    key: str            # 'gif', 'png', 'mp4', 'svg', 'json', 'npz'
-    label: str
-    suffix: str         # '' for a folder of numbered files
-    transparency: bool  # the format can have a transparent background
-    loops: bool         # the format has a loop count
-    colours: bool       # the format draws colours (JSON/NPZ store outlines only)
+#: The dialog's formats by key: the formats of the export registry that a path selects
+#: (:func:`shapes_core.export.path_formats`), in the registry's order.
+FORMAT_BY_KEY = {f.key: f for f in path_formats()}
 
 
-FORMATS = (
-    ExportFormat("gif", "GIF animation", ".gif", True, True, True),
-    ExportFormat("png", "PNG sequence (folder)", "", True, False, True),
-    ExportFormat("mp4", "MP4 video", ".mp4", False, False, True),
-    ExportFormat("svg", "SVG (animated)", ".svg", True, True, True),
-    ExportFormat("json", "JSON outlines", ".json", False, False, False),
-    ExportFormat("npz", "NPZ outlines (NumPy)", ".npz", False, False, False),
-)
-FORMAT_BY_KEY = {f.key: f for f in FORMATS}
+def format_label(fmt: ExportFormat) -> str:
+    """The dialog's name for a format, e.g. ``'GIF animation'``, ``'PNG sequence (folder)'``."""
+    return f"{fmt.label} (folder)" if fmt.folder else fmt.label
 
 
 def path_for_format(path: str, key: str) -> str:
@@ -40,7 +27,7 @@ def path_for_format(path: str, key: str) -> str:
         return path
     p = Path(path)
     fmt = FORMAT_BY_KEY[key]
-    known = {f.suffix for f in FORMATS if f.suffix}
+    known = {f.suffix for f in FORMAT_BY_KEY.values() if f.suffix}
     if p.suffix.lower() in known:
         p = p.with_suffix("")
     return str(p) + fmt.suffix
@@ -53,7 +40,7 @@ class ExportSettings:
     Attributes
     ----------
     format : str
-        Key of :data:`FORMATS`.
+        Key of :data:`FORMAT_BY_KEY` (a format of the export registry).
     path : str
         Target file (or folder for a PNG sequence).
     start, stop : int

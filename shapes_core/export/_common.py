@@ -1,0 +1,37 @@
+"""Helpers every writer shares: progress and cancel checks, frame file names, an opaque background."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from .. import cancel
+from ..cancel import ProgressFn, StopFn
+from ..render import RenderStyle
+
+__all__ = ["ProgressFn", "StopFn", "check_stop", "frame_names", "opaque_style", "report"]
+
+
+def check_stop(should_stop: StopFn) -> None:
+    """:func:`shapes_core.cancel.check_stop` with the exporters' message."""
+    cancel.check_stop(should_stop, "export cancelled")
+
+
+def report(progress: ProgressFn, fraction: float) -> None:
+    """Call ``progress`` with ``fraction`` clipped to [0, 1] (nothing when there is no callback)."""
+    if progress is not None:
+        progress(float(min(max(fraction, 0.0), 1.0)))
+
+
+def frame_names(count: int, ext: str) -> list[str]:
+    """``frame-0001.<ext>`` ... (at least 4 digits, more when there are 10000 frames or more)."""
+    digits = max(4, len(str(count)))
+    return [f"frame-{k:0{digits}d}.{ext}" for k in range(1, count + 1)]
+
+
+def opaque_style(style: RenderStyle) -> RenderStyle:
+    """The style with its background composited over white (for formats without transparency)."""
+    if style.background is not None and style.background[3] == 255:
+        return style
+    r, g, b, a = style.background if style.background is not None else (255, 255, 255, 0)
+    mix = [round(c * a / 255 + 255 * (1 - a / 255)) for c in (r, g, b)]
+    return dataclasses.replace(style, background=(*mix, 255))

@@ -1,0 +1,108 @@
+"""Argument checks, and :class:`CheckedExport`: what an export writes, checked once where the export begins.
+
+:func:`check_export` (called by :func:`shapes_core.export.export`) and the public ``write_*`` functions check
+their arguments and build a :class:`CheckedExport`; the writers behind them (the registry's ``writer``
+functions) trust it and check nothing again.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..render import RenderStyle, validate_outlines, validate_size, validate_style
+
+
+@dataclass(frozen=True, eq=False)
+class CheckedExport:
+    """Export inputs that passed the checks; writers use them as they are.
+
+    Attributes
+    ----------
+    outlines : ndarray of shape (F, N, 2)
+        float64, finite, N >= 3: the frames to write (frame range and ping-pong already applied).
+    size : tuple of int
+        ``(W, H)``, positive.
+    style : RenderStyle
+    fps : float
+        Finite, > 0.
+    loop : int
+        Number of plays, >= 0 (0 = forever).
+    times : ndarray of shape (F,), or None
+        Morph time of each frame; None where the writer does not store times.
+    """
+
+    outlines: np.ndarray
+    size: tuple[int, int]
+    style: RenderStyle = field(default_factory=RenderStyle)
+    fps: float = 24.0
+    loop: int = 0
+    times: np.ndarray | None = None
+
+
+def validate_fps(fps) -> float:
+    """``fps`` as a float, or :class:`InvalidInputError` unless it is a finite number > 0."""
+    if isinstance(fps, bool) or not isinstance(fps, (int, float, np.number)) or not (np.isfinite(fps) and fps > 0):
+        raise InvalidInputError(f"fps must be a finite number > 0; got {fps!r}")
+    return float(fps)
+
+
+def validate_loop(loop) -> int:
+    """``loop`` as an int, or :class:`InvalidInputError` unless it is an integer >= 0."""
+    if isinstance(loop, bool) or not isinstance(loop, (int, np.integer)) or loop < 0:
+        raise InvalidInputError(f"loop must be an integer >= 0 (0 = forever); got {loop!r}")
+    return int(loop)
+
+
+def validate_times(times, n_frames: int, fps: float) -> np.ndarray:
+    """``n_frames`` finite frame times as floats; None gives ``arange(n_frames) / fps``."""
+    if times is None:
+        return np.arange(n_frames) / fps
+    arr = np.asarray(times, dtype=float)
+    if arr.shape != (n_frames,) or not np.all(np.isfinite(arr)):
+        raise InvalidInputError(f"times must be {n_frames} finite numbers (one per frame); got shape {arr.shape}")
+    return arr
+
+
+def _frame_range(frames, n_frames: int) -> tuple[int, int]:
+    try:
+        start, stop = (int(v) for v in frames)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"frames must be (start, stop); got {frames!r}") from None
+    if not 0 <= start < stop <= n_frames:
+        raise InvalidInputError(
+            f"frames must satisfy 0 <= start < stop <= {n_frames} (the frame count); got {frames!r}"
+        )
+    return start, stop
+
+
+def check_export(outlines, *, times, size, fps, style, loop, frames, ping_pong) -> CheckedExport:
+    """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
+
+    The frame range ``frames`` (``(start, stop)``, slice convention) is applied first, then ping-pong (the
+    frames in reverse without repeating the ends are appended, to ``times`` too).
+
+    Returns
+    -------
+    CheckedExport
+
+    Raises
+    ------
+    InvalidInputError
+        On any bad argument.
+    """
+    arr = validate_outlines(outlines)
+    fps = validate_fps(fps)
+    size = validate_size(size)
+    style = validate_style(style)
+    loop = validate_loop(loop)
+    all_times = validate_times(times, arr.shape[0], fps)
+    if frames is not None:
+        start, stop = _frame_range(frames, arr.shape[0])
+        arr, all_times = arr[start:stop], all_times[start:stop]
+    if ping_pong and arr.shape[0] > 2:
+        arr = np.concatenate([arr, arr[-2:0:-1]])
+        all_times = np.concatenate([all_times, all_times[-2:0:-1]])
+    return CheckedExport(outlines=arr, size=size, style=style, fps=fps, loop=loop, times=all_times)

@@ -1,0 +1,82 @@
+"""``export()``: the one entry point that checks its inputs, then hands them to the format's writer."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..render import RenderStyle
+from ._common import ProgressFn, StopFn
+from .checked import check_export
+from .registry import format_entry_for_path
+
+
+def export(
+    path,
+    outlines,
+    *,
+    times=None,
+    size,
+    fps: float = 24.0,
+    style: RenderStyle = RenderStyle(),
+    loop: int = 0,
+    ping_pong: bool = False,
+    frames: tuple[int, int] | None = None,
+    svg_mode: str = "animated",
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+) -> Path:
+    """Export a morph, in the format the path's extension picks.
+
+    The arguments are checked here, once; the format's writer (from
+    :data:`~shapes_core.export.registry.EXPORT_FORMATS`) trusts them.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        ``.gif``, ``.mp4``, ``.svg``, ``.json``, ``.npz``, or a folder (an existing one, or a path without
+        extension) for a PNG sequence ``frame-0001.png``, ... With ``svg_mode='per-frame'``, ``x.svg`` writes
+        the folder ``x`` with ``frame-0001.svg``, ...
+    outlines : array_like of shape (F, N, 2)
+        One closed polygon per frame, output-pixel coordinates.
+    times : array_like of shape (F,), optional
+        Morph time of each frame, stored by JSON/NPZ. Default ``arange(F) / fps``.
+    size : tuple of int
+        Output ``(W, H)`` in pixels.
+    fps : float, optional
+        Frames per second. Default 24.
+    style : RenderStyle, optional
+        Colours, outline, background (None = transparent where the format allows it).
+    loop : int, optional
+        Number of times the animation plays, 0 = forever (GIF and animated SVG). Default 0.
+    ping_pong : bool, optional
+        Append the frames in reverse without repeating the ends (0 1 2 3 -> 0 1 2 3 2 1), so that a loop goes
+        back and forth. Applied after ``frames``.
+    frames : tuple of int, optional
+        ``(start, stop)``: export frames ``start <= k < stop`` only (Python slice convention).
+    svg_mode : {'animated', 'per-frame'}, optional
+        One SMIL-animated SVG, or a folder of one SVG per frame.
+    progress : callable (float) -> None, optional
+        Called with the fraction done.
+    should_stop : callable () -> bool, optional
+        Polled during the export; returning True raises :class:`Cancelled` and leaves nothing behind.
+
+    Returns
+    -------
+    pathlib.Path
+        What was written (a file, or the folder of a sequence).
+
+    Raises
+    ------
+    InvalidInputError
+        On bad arguments.
+    ExportError
+        On an unsupported extension or a failed write (an existing target is then left untouched).
+    Cancelled
+        When ``should_stop()`` returns True.
+    """
+    fmt = format_entry_for_path(path, svg_mode)
+    checked = check_export(outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=frames,
+                           ping_pong=ping_pong)
+    target = fmt.target(Path(path))
+    fmt.writer(target, checked, progress, should_stop)
+    return target

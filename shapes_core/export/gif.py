@@ -1,0 +1,180 @@
+"""Animated GIF with Pillow: exact frame timing, one shared adaptive palette, 1-bit transparency."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from ..errors import InvalidInputError
+from ..render import (
+    RenderStyle,
+    iter_checked_frames,
+    validate_outlines,
+    validate_size,
+    validate_style,
+)
+from ._atomic import export_file
+from ._common import ProgressFn, StopFn, check_stop, opaque_style, report
+from .checked import CheckedExport, validate_fps, validate_loop
+from .gif_palette import PaletteIndex, gif_palette, pack
+
+#: GIF delays are in 1/100 s and browsers slow down delays under 20 ms, so GIF cannot go faster than this.
+GIF_MAX_FPS = 50.0
+
+
+def gif_durations(n_frames: int, fps: float) -> list[int]:
+    """Per-frame GIF delays in milliseconds (multiples of 10) whose running total tracks ``k / fps``.
+
+    GIF stores delays in hundredths of a second. Frame ``k`` ends at ``round(100 (k + 1) / fps)`` cs, so the
+    rounding is spread over the frames and never accumulates: at 24 fps the delays are 40, 40, 40, 50, ...
+    (4.17 cs on average) and ``n`` frames last ``n / fps`` seconds to within 5 ms.
+
+    Parameters
+    ----------
+    n_frames : int
+        Number of frames F.
+    fps : float
+        Frames per second, at most ``GIF_MAX_FPS`` (50).
+
+    Returns
+    -------
+    list of int
+        F delays in ms.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``fps`` is not a finite number in (0, 50].
+    """
+    return _durations(n_frames, validate_fps(fps))
+
+
+def _durations(n_frames: int, fps: float) -> list[int]:
+    """:func:`gif_durations` of a checked ``fps``; only GIF's own speed limit is checked here."""
+    if fps > GIF_MAX_FPS:
+        raise InvalidInputError(
+            f"GIF cannot play at {fps:g} fps: its delays are in 1/100 s and browsers slow down delays under "
+            f"20 ms; use fps <= {GIF_MAX_FPS:g}, or MP4"
+        )
+    ends = np.floor(100.0 * np.arange(1, n_frames + 1) / fps + 0.5).astype(np.int64)
+    return (np.diff(ends, prepend=0) * 10).tolist()
+
+
+def write_gif(
+    path,
+    outlines,
+    size,
+    fps: float = 24.0,
+    style: RenderStyle = RenderStyle(),
+    loop: int = 0,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+) -> Path:
+    """Write an animated GIF (atomically) with Pillow.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target ``.gif`` file.
+    outlines : array_like of shape (F, N, 2)
+        One closed polygon per frame.
+    size : tuple of int
+        ``(W, H)``.
+    fps : float, optional
+        Frames per second, at most 50 (see :func:`gif_durations` for the exact timing). Default 24.
+    style : RenderStyle, optional
+        With ``background=None`` the GIF is transparent: pixels with alpha < 50 % use a transparent palette
+        index (GIF has 1-bit transparency, so antialiased edges are thresholded) and frames use disposal 2.
+    loop : int, optional
+        Number of times the animation plays; 0 = forever. Written as the NETSCAPE repeat count ``loop - 1``
+        (Pillow's ``loop``; 0 means forever there too), and omitted for ``loop=1`` (play once). Default 0.
+    progress, should_stop : callable, optional
+        Progress in [0, 1]; cancellation, polled before every frame.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Notes
+    -----
+    One adaptive palette (exact when the frames have at most 255 colours, else the 16 most frequent colours
+    exactly plus a median cut of the blends) is shared by all frames and applied without dithering, so flat
+    fills are noise-free and colours do not flicker between frames. All frames are rendered in memory first.
+    Pillow merges a frame identical to the previous one into it (adding their delays), so such frames are
+    not counted twice by readers; the total duration is unchanged.
+    """
+    arr = validate_outlines(outlines)
+    size = validate_size(size)
+    style = validate_style(style)
+    loop = validate_loop(loop)
+    checked = CheckedExport(outlines=arr, size=size, style=style, fps=validate_fps(fps), loop=loop)
+    return write_checked(Path(path), checked, progress, should_stop)
+
+
+def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = None,
+                  should_stop: StopFn = None) -> Path:
+    """:func:`write_gif` of inputs already checked (they are not checked again, only GIF's fps limit).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    checked : CheckedExport
+        Uses ``outlines``, ``size``, ``style``, ``fps`` and ``loop``.
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    arr, size, style = checked.outlines, checked.size, checked.style
+    durations = _durations(arr.shape[0], checked.fps)
+    transparent = style.background is None
+    if not transparent:
+        style = opaque_style(style)  # GIF has no partial transparency: a translucent background is made opaque
+    with export_file(path, should_stop) as tmp:
+        stack = np.empty((arr.shape[0], size[1], size[0], 4), np.uint8)
+        for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
+            stack[k] = frame
+            report(progress, 0.8 * (k + 1) / len(durations))
+        images = _indexed_frames(stack, size, transparent, should_stop)
+        options = dict(save_all=True, append_images=images[1:], duration=durations, optimize=False)
+        if checked.loop != 1:
+            options["loop"] = 0 if checked.loop == 0 else checked.loop - 1
+        if transparent:
+            options.update(transparency=0, disposal=2)
+        else:
+            options.update(disposal=1)
+        images[0].save(tmp, format="GIF", **options)
+        report(progress, 1.0)
+    return path
+
+
+def _indexed_frames(stack: np.ndarray, size: tuple[int, int], transparent: bool,
+                    should_stop: StopFn) -> list[Image.Image]:
+    """The RGBA frames ``stack`` (F, H, W, 4) as palette images sharing one palette (index 0 transparent)."""
+    step = max(1, int(np.ceil(stack[..., 0].size / 2_000_000)))  # palette from <= ~2 Mpixel of frames
+    sampled = stack[::step]
+    if transparent:
+        sample = sampled[..., :3][sampled[..., 3] >= 128]
+    else:  # every pixel is opaque
+        sample = sampled[..., :3].reshape(-1, 3)
+    if sample.size == 0:
+        sample = np.zeros((1, 3), np.uint8)
+    palette = gif_palette(sample, 255 if transparent else 256)
+    if transparent:
+        palette = np.concatenate([np.zeros((1, 3), np.uint8), palette])  # index 0 is transparent
+    flat_palette = np.zeros((256, 3), np.uint8)
+    flat_palette[: len(palette)] = palette
+    nearest = PaletteIndex(palette[1:], offset=1) if transparent else PaletteIndex(palette)
+    images = []
+    for frame in stack:
+        check_stop(should_stop)
+        index = nearest(pack(frame[..., :3]))
+        if transparent:
+            index = np.where(frame[..., 3] >= 128, index, 0)
+        im = Image.frombytes("P", size, index.astype(np.uint8).tobytes())
+        im.putpalette(flat_palette.ravel().tolist())
+        images.append(im)
+    return images

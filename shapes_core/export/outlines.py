@@ -1,0 +1,179 @@
+"""The outlines themselves, without rendering: JSON and NPZ writers, and :func:`load_outlines` to read them."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ExportError, ShapeMorphError
+from ..render import validate_outlines, validate_size
+from ._atomic import export_file
+from ._common import ProgressFn, StopFn, check_stop, report
+from .checked import CheckedExport, validate_fps, validate_times
+
+
+def _checked(outlines, size, fps, times) -> CheckedExport:
+    arr = validate_outlines(outlines)
+    size = validate_size(size)
+    fps = validate_fps(fps)
+    return CheckedExport(outlines=arr, size=size, fps=fps, times=validate_times(times, arr.shape[0], fps))
+
+
+# ---------------------------------------------------------------------------------------------- JSON
+def write_outlines_json(
+    path, outlines, size, fps: float = 24.0, times=None, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
+    """Write the outlines as JSON (atomically); floats round-trip exactly.
+
+    The document is ``{"format": "shapemorph-outlines", "version": 1, "fps": fps, "times": [...],
+    "size": [w, h], "frames": [[[x, y], ...], ...]}``, with the same point count and order in every frame.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target ``.json`` file.
+    outlines : array_like of shape (F, N, 2)
+    size : tuple of int
+        ``(W, H)`` of the frame the coordinates refer to.
+    fps : float, optional
+    times : array_like of shape (F,), optional
+        Morph time of each frame; default ``arange(F) / fps``.
+    progress, should_stop : callable, optional
+        Progress in [0, 1]; cancellation, polled before every frame.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    return write_checked_json(Path(path), _checked(outlines, size, fps, times), progress, should_stop)
+
+
+def write_checked_json(path: Path, checked: CheckedExport, progress: ProgressFn = None,
+                       should_stop: StopFn = None) -> Path:
+    """:func:`write_outlines_json` of inputs already checked (they are not checked again).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    checked : CheckedExport
+        Uses ``outlines``, ``size``, ``fps`` and ``times`` (which must be set).
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    arr = checked.outlines
+    with export_file(path, should_stop) as tmp:
+        frames = []
+        for k in range(arr.shape[0]):
+            check_stop(should_stop)
+            frames.append(arr[k].tolist())
+            report(progress, 0.9 * (k + 1) / arr.shape[0])
+        doc = {"format": "shapemorph-outlines", "version": 1, "fps": checked.fps, "times": checked.times.tolist(),
+               "size": list(checked.size), "frames": frames}
+        with open(tmp, "w", encoding="utf-8") as fh:
+            json.dump(doc, fh)
+        report(progress, 1.0)
+    return path
+
+
+# ---------------------------------------------------------------------------------------------- NPZ
+def write_outlines_npz(
+    path, outlines, size, fps: float = 24.0, times=None, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
+    """Write the outlines as a compressed NumPy ``.npz`` (atomically).
+
+    Arrays: ``outlines`` float64 (F, N, 2), ``times`` float64 (F,), ``fps`` float64 scalar, ``size`` int64
+    (2,) as ``(W, H)``.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target ``.npz`` file.
+    outlines : array_like of shape (F, N, 2)
+    size : tuple of int
+    fps : float, optional
+    times : array_like of shape (F,), optional
+        Default ``arange(F) / fps``.
+    progress, should_stop : callable, optional
+        Polled before writing and once more before the file is moved into place.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    return write_checked_npz(Path(path), _checked(outlines, size, fps, times), progress, should_stop)
+
+
+def write_checked_npz(path: Path, checked: CheckedExport, progress: ProgressFn = None,
+                      should_stop: StopFn = None) -> Path:
+    """:func:`write_outlines_npz` of inputs already checked (they are not checked again).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    checked : CheckedExport
+        Uses ``outlines``, ``size``, ``fps`` and ``times`` (which must be set).
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    with export_file(path, should_stop) as tmp:
+        check_stop(should_stop)
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, outlines=checked.outlines, times=checked.times, fps=np.float64(checked.fps),
+                                size=np.asarray(checked.size, np.int64))
+        report(progress, 1.0)
+    return path
+
+
+# ---------------------------------------------------------------------------------------------- reading
+def load_outlines(path) -> dict:
+    """Read outlines written by :func:`write_outlines_json` or :func:`write_outlines_npz`.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        A ``.json`` or ``.npz`` file.
+
+    Returns
+    -------
+    dict
+        ``outlines`` ndarray (F, N, 2), ``times`` ndarray (F,), ``fps`` float, ``size`` tuple (W, H).
+
+    Raises
+    ------
+    ExportError
+        If the file cannot be read or is not a shapemorph outlines file.
+    """
+    path = Path(path)
+    try:
+        if path.suffix.lower() == ".npz":
+            with np.load(path) as data:
+                out = {k: data[k] for k in ("outlines", "times", "fps", "size")}
+        else:
+            with open(path, encoding="utf-8") as fh:
+                doc = json.load(fh)
+            if doc.get("format") != "shapemorph-outlines" or doc.get("version") != 1:
+                raise ExportError(f"{path} is not a shapemorph-outlines file (version 1)")
+            out = {"outlines": doc["frames"], "times": doc["times"], "fps": doc["fps"], "size": doc["size"]}
+        arr = validate_outlines(out["outlines"])
+        fps = validate_fps(float(out["fps"]))
+        result = {
+            "outlines": arr,
+            "times": validate_times(out["times"], arr.shape[0], fps),
+            "fps": fps,
+            "size": validate_size(tuple(int(v) for v in np.asarray(out["size"]).tolist())),
+        }
+    except ShapeMorphError as exc:
+        if isinstance(exc, ExportError):
+            raise
+        raise ExportError(f"{path}: {exc}") from exc
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+        raise ExportError(f"cannot read outlines from {path}: {exc}") from exc
+    return result

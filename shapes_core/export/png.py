@@ -1,0 +1,75 @@
+"""PNG sequence: one PNG per frame, ``frame-0001.png``, ..., in a folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PIL import Image
+
+from ..render import (
+    RenderStyle,
+    iter_checked_frames,
+    validate_outlines,
+    validate_size,
+    validate_style,
+)
+from ._atomic import export_dir
+from ._common import ProgressFn, StopFn, frame_names, report
+from .checked import CheckedExport
+
+
+def write_png_sequence(
+    folder, outlines, size, style: RenderStyle = RenderStyle(), progress: ProgressFn = None, should_stop: StopFn = None
+) -> list[Path]:
+    """Write one PNG per frame, ``frame-0001.png``, ..., into a folder (atomically).
+
+    Frames are RGB when the background is opaque and RGBA otherwise. If ``folder`` exists, its earlier
+    ``frame-*.png`` files are replaced by the new ones on success and other files are left alone.
+
+    Parameters
+    ----------
+    folder : str or PathLike
+        Target folder (created).
+    outlines : array_like of shape (F, N, 2)
+        One closed polygon per frame.
+    size : tuple of int
+        ``(W, H)``.
+    style : RenderStyle, optional
+    progress : callable (float) -> None, optional
+    should_stop : callable () -> bool, optional
+        Polled before every frame; True raises :class:`Cancelled`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The F files written.
+    """
+    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size),
+                            style=validate_style(style))
+    return write_checked(Path(folder), checked, progress, should_stop)
+
+
+def write_checked(folder: Path, checked: CheckedExport, progress: ProgressFn = None,
+                  should_stop: StopFn = None) -> list[Path]:
+    """:func:`write_png_sequence` of inputs already checked (they are not checked again).
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+    checked : CheckedExport
+        Uses ``outlines``, ``size`` and ``style``.
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    list of pathlib.Path
+        The F files written.
+    """
+    arr, size, style = checked.outlines, checked.size, checked.style
+    names = frame_names(arr.shape[0], "png")
+    opaque = style.background is not None and style.background[3] == 255
+    with export_dir(folder, r"frame-\d+\.png", should_stop) as tmp:
+        for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
+            Image.fromarray(frame[..., :3] if opaque else frame).save(tmp / names[k], format="PNG")
+            report(progress, (k + 1) / len(names))
+    return [folder / n for n in names]

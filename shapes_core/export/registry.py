@@ -1,0 +1,196 @@
+"""The table of export formats, :data:`EXPORT_FORMATS`: the one place a format is declared.
+
+Each :class:`ExportFormat` says how a path selects it, what it supports and which writer writes it.
+:func:`format_for_path`, :func:`shapes_core.export.export`, the ``shapemorph batch`` help and the GUI's
+export dialog all read this table, so a new format is added here and nowhere else.
+
+The frame range and ping-pong of :func:`~shapes_core.export.export` apply to every format (the frames are
+selected before the writer runs), so they are not per-format entries.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..errors import ExportError, InvalidInputError
+from . import gif, mp4, outlines, png, svg
+from ._common import ProgressFn, StopFn
+from .checked import CheckedExport
+
+SVG_MODES = ("animated", "per-frame")
+DEFAULT_SVG_MODE = SVG_MODES[0]
+
+#: ``writer(path, checked, progress, should_stop)``: writes inputs already checked, returns nothing useful.
+Writer = Callable[[Path, CheckedExport, ProgressFn, StopFn], object]
+
+
+@dataclass(frozen=True)
+class ExportFormat:
+    """One output format.
+
+    Attributes
+    ----------
+    key : str
+        What :func:`format_for_path` returns, e.g. ``'gif'``.
+    label : str
+        Its name for people, e.g. ``'GIF animation'``.
+    extensions : tuple of str
+        Lower-case suffixes that select it, e.g. ``('.gif',)``; empty for the format a folder selects (an
+        existing folder, or a path without extension).
+    folder : bool
+        It writes a folder of numbered files: the path itself, or the path less its extension when an
+        extension selected the format.
+    transparency : bool
+        A transparent background (``background=None``) stays transparent.
+    partial_alpha : bool
+        Translucent colours keep their alpha (GIF's transparency is 1-bit; MP4 has none).
+    loops : bool
+        It stores a number of plays (``loop``).
+    fps : bool
+        It stores the frame rate (playback speed, or the ``fps`` of an outlines file).
+    colours : bool
+        It draws the style's colours (the outlines formats store geometry only).
+    times : bool
+        It stores each frame's morph time.
+    max_fps : float or None
+        The fastest frame rate it can play, if it has a limit.
+    svg_mode : str or None
+        The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
+    writer : callable
+        ``writer(path, checked, progress, should_stop)`` (:data:`Writer`); it trusts ``checked``.
+    """
+
+    key: str
+    label: str
+    extensions: tuple[str, ...]
+    folder: bool
+    transparency: bool
+    partial_alpha: bool
+    loops: bool
+    fps: bool
+    colours: bool
+    times: bool
+    writer: Writer
+    max_fps: float | None = None
+    svg_mode: str | None = None
+
+    @property
+    def suffix(self) -> str:
+        """The extension a path gets for this format (``''`` when a folder selects it)."""
+        return self.extensions[0] if self.extensions else ""
+
+    @property
+    def by_path(self) -> bool:
+        """True when a path alone selects it (with the default ``svg_mode``)."""
+        return self.svg_mode in (None, DEFAULT_SVG_MODE)
+
+    def target(self, path: Path) -> Path:
+        """What is written for the requested ``path``: a file, or the folder of a sequence."""
+        return path.with_suffix("") if self.folder and self.extensions else path
+
+
+#: Every output format, in the order the export dialog lists them.
+EXPORT_FORMATS: tuple[ExportFormat, ...] = (
+    ExportFormat("gif", "GIF animation", (".gif",), folder=False, transparency=True, partial_alpha=False,
+                 loops=True, fps=True, colours=True, times=False, writer=gif.write_checked,
+                 max_fps=gif.GIF_MAX_FPS),
+    ExportFormat("png", "PNG sequence", (), folder=True, transparency=True, partial_alpha=True,
+                 loops=False, fps=False, colours=True, times=False, writer=png.write_checked),
+    ExportFormat("mp4", "MP4 video", (".mp4",), folder=False, transparency=False, partial_alpha=False,
+                 loops=False, fps=True, colours=True, times=False, writer=mp4.write_checked),
+    ExportFormat("svg", "SVG (animated)", (".svg",), folder=False, transparency=True, partial_alpha=True,
+                 loops=True, fps=True, colours=True, times=False, writer=svg.write_checked_animated,
+                 svg_mode="animated"),
+    ExportFormat("svg-frames", "SVG frames", (".svg",), folder=True, transparency=True, partial_alpha=True,
+                 loops=False, fps=False, colours=True, times=False, writer=svg.write_checked_frames,
+                 svg_mode="per-frame"),
+    ExportFormat("json", "JSON outlines", (".json",), folder=False, transparency=False, partial_alpha=False,
+                 loops=False, fps=True, colours=False, times=True, writer=outlines.write_checked_json),
+    ExportFormat("npz", "NPZ outlines (NumPy)", (".npz",), folder=False, transparency=False,
+                 partial_alpha=False, loops=False, fps=True, colours=False, times=True,
+                 writer=outlines.write_checked_npz),
+)
+_BY_KEY = {f.key: f for f in EXPORT_FORMATS}
+
+
+def export_format(key: str) -> ExportFormat:
+    """The registry entry of format ``key``.
+
+    Raises
+    ------
+    InvalidInputError
+        For a key that is not in :data:`EXPORT_FORMATS`.
+    """
+    try:
+        return _BY_KEY[key]
+    except KeyError:
+        raise InvalidInputError(f"unknown export format {key!r}; known: {', '.join(_BY_KEY)}") from None
+
+
+def path_formats() -> tuple[ExportFormat, ...]:
+    """The formats a path selects on its own (default ``svg_mode``), in registry order.
+
+    These are what the command line and the export dialog offer.
+    """
+    return tuple(f for f in EXPORT_FORMATS if f.by_path)
+
+
+def file_extensions() -> tuple[str, ...]:
+    """Every extension that selects a format, in registry order, each once."""
+    return tuple(dict.fromkeys(ext for f in EXPORT_FORMATS for ext in f.extensions))
+
+
+def describe_targets(separator: str = ", ") -> str:
+    """The supported targets in words, e.g. ``'.gif, .mp4, ..., or a folder (...) for a PNG sequence'``.
+
+    Parameters
+    ----------
+    separator : str, optional
+        Put between the extensions.
+    """
+    folders = " or ".join(f"a {f.label}" for f in path_formats() if not f.extensions)
+    return f"{separator.join(file_extensions())}, or a folder (a path without extension) for {folders}"
+
+
+def format_for_path(path, svg_mode: str = "animated") -> str:
+    """The output format a path asks for.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target. An existing folder, or a path without extension, means a numbered PNG sequence.
+    svg_mode : {'animated', 'per-frame'}, optional
+        For ``.svg``: one animated file, or one file per frame.
+
+    Returns
+    -------
+    str
+        The ``key`` of an entry of :data:`EXPORT_FORMATS`: ``'png'``, ``'gif'``, ``'mp4'``, ``'svg'``,
+        ``'svg-frames'``, ``'json'`` or ``'npz'``.
+
+    Raises
+    ------
+    ExportError
+        For an unsupported extension (the message lists the supported ones).
+    InvalidInputError
+        For an unknown ``svg_mode``.
+    """
+    return format_entry_for_path(path, svg_mode).key
+
+
+def format_entry_for_path(path, svg_mode: str = "animated") -> ExportFormat:
+    """:func:`format_for_path`, returning the registry entry itself."""
+    if svg_mode not in SVG_MODES:
+        raise InvalidInputError(f"svg_mode must be 'animated' or 'per-frame'; got {svg_mode!r}")
+    path = Path(path)
+    if path.is_dir() or path.suffix == "":
+        candidates = [f for f in EXPORT_FORMATS if not f.extensions]
+    else:
+        suffix = path.suffix.lower()
+        candidates = [f for f in EXPORT_FORMATS if suffix in f.extensions]
+        if not candidates:
+            raise ExportError(f"cannot export to {path}: unsupported extension {path.suffix!r}; "
+                              f"use {describe_targets()}")
+    return next(f for f in candidates if f.svg_mode in (None, svg_mode))
