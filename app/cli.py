@@ -34,6 +34,20 @@ class UsageError(Exception):
     """Bad command-line usage (exit code 2)."""
 
 
+_CONTROL = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7f, *range(0x80, 0xa0))}
+
+
+def one_line(text: str) -> str:
+    """``text`` with control characters (newlines, ANSI escapes) written as ``\\xNN``: one line, nothing raw
+    reaches the terminal."""
+    return str(text).translate(_CONTROL)
+
+
+def quoted(path) -> str:
+    """A file name for a message: in quotes, with control characters escaped."""
+    return f"'{one_line(os.fspath(path))}'"
+
+
 # ---------------------------------------------------------------------------------------------- parsing
 def _bounded(name):
     """An argparse type for the option ``name`` of :data:`shapes_core.options.BOUNDS` (the project file's bounds)."""
@@ -79,6 +93,13 @@ def _size(text):
         raise argparse.ArgumentTypeError(f"size must be between {width.low:g}x{height.low:g} and "
                                          f"{width.high:g}x{height.high:g}, got {text!r}")
     return (w, h)
+
+
+def _output(text):
+    """``-o`` values: a path, never empty (an empty path would write into the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("the output path is empty")
+    return Path(text)
 
 
 def _times(text):
@@ -180,7 +201,7 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Render a morph of keyframe IMAGES (or a --project) to OUT. OUT's "
                                        f"extension picks the format: {describe_targets(' ')}.")
     batch.add_argument("images", nargs="*", type=Path, help="keyframe images, in morph order")
-    batch.add_argument("-o", "--output", type=Path, required=True, metavar="OUT",
+    batch.add_argument("-o", "--output", type=_output, required=True, metavar="OUT",
                        help=f"output file or folder: {describe_targets(' ')}")
     batch.add_argument("--project", type=Path, metavar="FILE", help="render this project file (options below override it)")
     batch.add_argument("--sample-keyframes", dest="use_samples", action="store_true",
@@ -194,11 +215,11 @@ def build_parser() -> argparse.ArgumentParser:
                              description="Extract the outline of IMAGE and write it to OUT: .svg or .json "
                                          "(the outline) or .png (the image with the outline drawn over it).")
     contour.add_argument("image", type=Path)
-    contour.add_argument("-o", "--output", type=Path, required=True, metavar="OUT")
+    contour.add_argument("-o", "--output", type=_output, required=True, metavar="OUT")
     _add_extraction_options(contour)
 
     figures = sub.add_parser("figures", help="reproduce the seed paper's figures as PNGs")
-    figures.add_argument("-o", "--output", type=Path, required=True, metavar="DIR", help="output folder")
+    figures.add_argument("-o", "--output", type=_output, required=True, metavar="DIR", help="output folder")
     figures.add_argument("--only", default=None, help="comma-separated subset, e.g. fig2,fig5")
     return parser
 
@@ -256,6 +277,7 @@ class ProgressBar:
 def cmd_contour(args) -> int:
     from shapes_core.contours import extract_contour, load_image, save_contour
 
+    _check_not_an_input(args.output, [args.image])
     image = load_image(args.image)
     xy, info = extract_contour(image, threshold=args.threshold, invert=args.invert,
                                smoothing=1.0 if args.smoothing is None else args.smoothing, return_info=True)
@@ -278,55 +300,12 @@ def cmd_figures(args) -> int:
 
 def cmd_batch(args) -> int:
     from shapes_core import pipeline
-    from shapes_core.project import KeyframeEntry, Project, load_project
 
-    sources = [bool(args.images), args.project is not None, args.use_samples]
-    if sum(sources) != 1:
-        raise UsageError("give keyframe IMAGES, or --project FILE, or --sample-keyframes (exactly one of them)")
-    if args.project is not None:
-        project = load_project(args.project)
-    else:
-        images = sample_keyframe_paths() if args.use_samples else list(args.images)
-        project = Project([KeyframeEntry(Path(p)) for p in images])
-    ex_overrides = {k: getattr(args, k) for k in ("threshold", "invert", "smoothing") if getattr(args, k) is not None}
-    if ex_overrides:
-        for k in project.keyframes:
-            k.extraction = k.extraction.with_(**ex_overrides)
-    if args.mirror:
-        count = len(project.keyframes)
-        numbers = sorted({n for group in args.mirror for n in group})
-        outside = [n for n in numbers if n > count]
-        if outside:
-            raise UsageError(f"--mirror {outside[0]}: there is no keyframe {outside[0]}, the {count} keyframes "
-                             f"are numbered 1..{count}")
-        for n in numbers:
-            k = project.keyframes[n - 1]
-            k.extraction = k.extraction.with_(mirror=True)
-
-    settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop",
-                                                    "max_rotation", "detail")
-                if getattr(args, k) is not None}
-    if args.times is not None:
-        if len(args.times) != len(project.keyframes):
-            raise UsageError(f"--times has {len(args.times)} values for {len(project.keyframes)} keyframes")
-        for k, t in zip(project.keyframes, args.times):
-            k.time = t
-        settings["timing"] = "explicit"
-    try:
-        project.settings = project.settings.with_(**settings)
-    except ShapeMorphError as exc:
-        raise UsageError(str(exc)) from None
-    changes = {name: getattr(args, name) for name in ("frames", "fps", "size", "fill", "outline", "background",
-                                                       "gif_loop", "ping_pong") if getattr(args, name) is not None}
-    for name in ("outline", "background"):
-        if changes.get(name) == "none":
-            changes[name] = None
-    try:
-        project.output = out = project.output.with_(**changes)
-    except ShapeMorphError as exc:
-        raise UsageError(str(exc)) from None
-
+    project = _project_from_args(args)
+    out = project.output
     _check_output_early(args.output, out)
+    _check_not_an_input(args.output, [k.image for k in project.keyframes] +
+                        ([args.project] if args.project is not None else []))
     bar = ProgressBar(quiet=args.quiet)
     report = pipeline.RenderReport()
 
@@ -349,6 +328,79 @@ def cmd_batch(args) -> int:
     if not args.quiet:
         print(f"wrote {result} ({out.frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     return EXIT_OK
+
+
+def _project_from_args(args):
+    """The project ``batch`` renders: the images, the samples or ``--project``, with the options given."""
+    from shapes_core.project import KeyframeEntry, Project, load_project
+
+    sources = [bool(args.images), args.project is not None, args.use_samples]
+    if sum(sources) != 1:
+        raise UsageError("give keyframe IMAGES, or --project FILE, or --sample-keyframes (exactly one of them)")
+    if args.project is not None:
+        project = load_project(args.project)
+    else:
+        images = sample_keyframe_paths() if args.use_samples else list(args.images)
+        project = Project([KeyframeEntry(Path(p)) for p in images])
+    _apply_extraction_options(project, args)
+    _apply_settings(project, args)
+    changes = {name: getattr(args, name) for name in ("frames", "fps", "size", "fill", "outline", "background",
+                                                       "gif_loop", "ping_pong") if getattr(args, name) is not None}
+    for name in ("outline", "background"):
+        if changes.get(name) == "none":
+            changes[name] = None
+    try:
+        project.output = project.output.with_(**changes)
+    except ShapeMorphError as exc:
+        raise UsageError(str(exc)) from None
+    return project
+
+
+def _apply_extraction_options(project, args) -> None:
+    """``--threshold``/``--invert``/``--smoothing`` for every keyframe, ``--mirror K`` for keyframe K."""
+    ex_overrides = {k: getattr(args, k) for k in ("threshold", "invert", "smoothing") if getattr(args, k) is not None}
+    if ex_overrides:
+        for k in project.keyframes:
+            k.extraction = k.extraction.with_(**ex_overrides)
+    if args.mirror:
+        count = len(project.keyframes)
+        numbers = sorted({n for group in args.mirror for n in group})
+        outside = [n for n in numbers if n > count]
+        if outside:
+            raise UsageError(f"--mirror {outside[0]}: there is no keyframe {outside[0]}, the {count} keyframes "
+                             f"are numbered 1..{count}")
+        for n in numbers:
+            k = project.keyframes[n - 1]
+            k.extraction = k.extraction.with_(mirror=True)
+
+
+def _apply_settings(project, args) -> None:
+    """The morph options given on the command line, and ``--times`` (explicit timing)."""
+    settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop",
+                                                    "max_rotation", "detail")
+                if getattr(args, k) is not None}
+    if args.times is not None:
+        if len(args.times) != len(project.keyframes):
+            raise UsageError(f"--times has {len(args.times)} values for {len(project.keyframes)} keyframes")
+        for k, t in zip(project.keyframes, args.times):
+            k.time = t
+        settings["timing"] = "explicit"
+    try:
+        project.settings = project.settings.with_(**settings)
+    except ShapeMorphError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _check_not_an_input(output: Path, inputs) -> None:
+    """Refuse an output that is one of the inputs, or a folder that holds one (it would be overwritten)."""
+    target = Path(output).resolve()
+    for path in inputs:
+        source = Path(path).resolve()
+        if source == target:
+            raise UsageError(f"the output {quoted(output)} is also an input; choose another output")
+        if target in source.parents:
+            raise UsageError(f"the output folder {quoted(output)} holds the input {quoted(path)}, whose frames "
+                             "would replace it; choose another output")
 
 
 def _check_output_early(path, out):
@@ -387,6 +439,7 @@ COMMANDS = {"gui": cmd_gui, "batch": cmd_batch, "contour": cmd_contour, "figures
 
 def main(argv=None) -> int:
     """Run the command line; returns the exit code (0 ok, 1 error, 2 usage, 70 internal error, 130 interrupted)."""
+    _usable_stderr()
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
@@ -396,12 +449,16 @@ def main(argv=None) -> int:
     try:
         return COMMANDS[args.command](args)
     except UsageError as exc:
-        print(f"shapemorph {args.command}: error: {exc}", file=sys.stderr)
+        print(f"shapemorph {args.command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_USAGE
     except ShapeMorphError as exc:
         if args.verbose:
             traceback.print_exc()
-        print(f"shapemorph: error: {exc}", file=sys.stderr)
+        print(f"shapemorph: error: {one_line(exc)}", file=sys.stderr)
+        return EXIT_ERROR
+    except BrokenPipeError:                  # the reader went away (`... | head -c1`): nothing left to tell it
+        _silence_stdout()
+        print("shapemorph: error: the output pipe was closed early", file=sys.stderr)
         return EXIT_ERROR
     except KeyboardInterrupt:
         print("\nshapemorph: interrupted", file=sys.stderr)
@@ -411,6 +468,28 @@ def main(argv=None) -> int:
         print(f"shapemorph: internal error (a bug in shapemorph {__version__}; please report it with the "
               "traceback above)", file=sys.stderr)
         return EXIT_CRASH
+
+
+def _usable_stderr() -> None:
+    """A closed or missing stderr (``2>&-``) must not fail the work: progress and warnings then go nowhere."""
+    stream = sys.stderr
+    try:
+        ok = stream is not None and not stream.closed
+        if ok:
+            stream.flush()
+    except (OSError, ValueError):
+        ok = False
+    if not ok:
+        sys.stderr = open(os.devnull, "w", encoding="utf-8")  # noqa: SIM115 - lives as long as the process
+
+
+def _silence_stdout() -> None:
+    """Point stdout at the null device, so that the interpreter's flush at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
 
 
 if __name__ == "__main__":

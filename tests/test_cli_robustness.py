@@ -1,0 +1,113 @@
+"""The command line never overwrites its inputs, never writes into the current folder by accident, and keeps
+every message one line, whatever the streams and file names (issue 12 cases)."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from app.cli import SAMPLE_DIR, main, one_line, quoted
+
+ROOT = Path(__file__).resolve().parent.parent
+RABBIT, HEART = SAMPLE_DIR / "rabbit.png", SAMPLE_DIR / "heart.png"
+
+
+def digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.fixture
+def images(tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    shutil.copy(RABBIT, a)
+    shutil.copy(HEART, b)
+    return a, b
+
+
+def test_contour_refuses_to_overwrite_its_input(images, capsys):
+    a, _ = images
+    before = digest(a)
+    assert main(["contour", str(a), "-o", str(a)]) == 2
+    assert "is also an input" in capsys.readouterr().err
+    assert digest(a) == before
+
+
+def test_batch_refuses_an_output_that_is_an_input(images, tmp_path, capsys):
+    a, b = images
+    gif = tmp_path / "in.gif"
+    shutil.copy(a, gif)                             # a GIF keyframe, and the same file as the output
+    before = digest(gif)
+    assert main(["batch", str(gif), str(b), "-o", str(gif), "--frames", "3"]) == 2
+    assert "is also an input" in capsys.readouterr().err
+    assert digest(gif) == before
+
+
+def test_batch_refuses_an_output_folder_that_holds_an_input(tmp_path, capsys):
+    d = tmp_path / "d"
+    d.mkdir()
+    frames = [d / "frame-0001.png", d / "frame-0002.png"]
+    for f, src in zip(frames, (RABBIT, HEART)):
+        shutil.copy(src, f)
+    before = [digest(f) for f in frames]
+    assert main(["batch", *map(str, frames), "-o", str(d), "--frames", "3"]) == 2
+    assert "holds the input" in capsys.readouterr().err
+    assert [digest(f) for f in frames] == before and sorted(p.name for p in d.iterdir()) == [f.name for f in frames]
+
+
+def test_batch_refuses_to_overwrite_its_project_file(images, tmp_path, capsys):
+    from shapes_core.project import KeyframeEntry, Project, save_project
+
+    p = tmp_path / "p.json"
+    save_project(Project([KeyframeEntry(x) for x in images]), p)
+    before = digest(p)
+    assert main(["batch", "--project", str(p), "-o", str(p)]) == 2
+    assert "is also an input" in capsys.readouterr().err
+    assert digest(p) == before
+
+
+def test_an_empty_output_path_is_refused_and_nothing_is_written(images, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    before = sorted(os.listdir(tmp_path))
+    assert main(["batch", *map(str, images), "-o", "", "--frames", "2"]) == 2
+    assert "output path is empty" in capsys.readouterr().err
+    assert sorted(os.listdir(tmp_path)) == before
+
+
+def test_control_characters_in_a_file_name_stay_escaped_on_one_line(tmp_path, capsys):
+    bad = tmp_path / "evil\n\x1b[31mname.png"
+    bad.write_bytes(b"not an image")
+    assert main(["contour", str(bad), "-o", str(tmp_path / "x.json")]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "\x1b" not in err and "\\x0a" in err, err
+    assert one_line("a\nb") == "a\\x0ab" and quoted(Path("x\ty")) == "'x\\x09y'"
+
+
+def _run(args, **kw):
+    return subprocess.run([sys.executable, "-m", "app.cli", *args], cwd=ROOT, capture_output=False, **kw)
+
+
+def test_a_closed_stdout_pipe_is_one_line_not_a_traceback(tmp_path):
+    read, write = os.pipe()
+    os.close(read)                                  # the reader has gone, as with `| head -c1`
+    try:
+        done = subprocess.run([sys.executable, "-m", "app.cli", "contour", str(RABBIT), "-o",
+                               str(tmp_path / "x.json")], cwd=ROOT, stdout=write, stderr=subprocess.PIPE,
+                              text=True, timeout=120)
+    finally:
+        os.close(write)
+    assert done.returncode == 1, done.stderr
+    assert "Traceback" not in done.stderr and "pipe was closed" in done.stderr
+    assert (tmp_path / "x.json").exists()           # the work itself was done
+
+
+def test_batch_with_stderr_closed_still_renders(tmp_path):
+    out = tmp_path / "m.npz"
+    cmd = f"{sys.executable} -m app.cli batch {RABBIT} {HEART} -o {out} --frames 3 2>&-"
+    done = subprocess.run(["bash", "-c", cmd], cwd=ROOT, timeout=300)
+    assert done.returncode == 0 and out.exists()
