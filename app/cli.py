@@ -291,6 +291,8 @@ def cmd_contour(args) -> int:
 def cmd_figures(args) -> int:
     from shapes_core.figures import make_figures
 
+    if args.output.exists() and not args.output.is_dir():
+        raise UsageError(f"{quoted(args.output)} is a file; figures are written into a folder (give a folder)")
     which = None if args.only is None else [w.strip() for w in args.only.split(",") if w.strip()]
     paths = make_figures(args.output, which=which)
     for path in paths:

@@ -111,3 +111,10 @@ def test_batch_with_stderr_closed_still_renders(tmp_path):
     cmd = f"{sys.executable} -m app.cli batch {RABBIT} {HEART} -o {out} --frames 3 2>&-"
     done = subprocess.run(["bash", "-c", cmd], cwd=ROOT, timeout=300)
     assert done.returncode == 0 and out.exists()
+
+
+def test_figures_into_an_existing_file_is_one_line(tmp_path, capsys):
+    f = tmp_path / "taken"
+    f.write_text("mine")
+    assert main(["figures", "-o", str(f), "--only", "fig2"]) == 2
+    assert "is a file" in capsys.readouterr().err and f.read_text() == "mine"
