@@ -40,13 +40,13 @@ __all__ = [
     "write_text_atomic",
 ]
 
-def temp_name(path, suffix: str = "") -> Path:
+def temp_name(path: str | os.PathLike[str], suffix: str = "") -> Path:
     """A fresh temporary name next to ``path``: ``<folder>/.<name>.<8 hex digits>.part<suffix>``."""
     path = Path(path)
     return path.parent / f".{path.name}.{secrets.token_hex(4)}.part{suffix}"
 
 
-def remove_path(p) -> None:
+def remove_path(p: str | os.PathLike[str]) -> None:
     """Remove a file or a folder tree, ignoring errors (cleanup must not mask the original exception)."""
     p = Path(p)
     with contextlib.suppress(OSError):
@@ -61,7 +61,8 @@ def _check_stop(should_stop: StopFn, path: Path) -> None:
 
 
 @contextlib.contextmanager
-def atomic_file(path, *, should_stop: StopFn = None, suffix: str | None = None) -> Iterator[Path]:
+def atomic_file(path: str | os.PathLike[str], *, should_stop: StopFn = None,
+                suffix: str | None = None) -> Iterator[Path]:
     """Yield a temporary file path next to ``path``; move it onto ``path`` when the block succeeds.
 
     Parameters
@@ -100,7 +101,8 @@ def atomic_file(path, *, should_stop: StopFn = None, suffix: str | None = None) 
 
 
 @contextlib.contextmanager
-def atomic_dir(path, *, replace: str | re.Pattern | None = None, should_stop: StopFn = None) -> Iterator[Path]:
+def atomic_dir(path: str | os.PathLike[str], *, replace: str | re.Pattern[str] | None = None,
+               should_stop: StopFn = None) -> Iterator[Path]:
     """Yield a temporary folder whose files become the contents of the folder ``path`` on success.
 
     A new ``path`` is created by renaming the temporary folder onto it. When ``path`` is an existing folder,
@@ -181,7 +183,7 @@ def _swap_files(src: Path, dst: Path, pattern: re.Pattern | None) -> None:
     remove_path(backup)
 
 
-def write_bytes_atomic(path, data: bytes, *, fsync: bool = True) -> Path:
+def write_bytes_atomic(path: str | os.PathLike[str], data: bytes, *, fsync: bool = True) -> Path:
     """Write ``data`` to ``path`` atomically (flushed to disk before the rename unless ``fsync=False``).
 
     Raises
@@ -199,7 +201,8 @@ def write_bytes_atomic(path, data: bytes, *, fsync: bool = True) -> Path:
     return path
 
 
-def write_text_atomic(path, text: str, encoding: str = "utf-8", *, fsync: bool = True) -> Path:
+def write_text_atomic(path: str | os.PathLike[str], text: str, encoding: str = "utf-8", *,
+                      fsync: bool = True) -> Path:
     """Write ``text`` to ``path`` atomically, encoded with ``encoding`` (see :func:`write_bytes_atomic`)."""
     return write_bytes_atomic(path, text.encode(encoding), fsync=fsync)
 

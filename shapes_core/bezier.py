@@ -12,11 +12,13 @@ On a manifold every ``p + x`` of the Euclidean construction becomes ``Exp_p(x)``
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from numpy.typing import ArrayLike
 
 from .errors import CutLocusError, InvalidInputError, NonIncreasingTimesError, TooFewPointsError
 from .manifolds import Euclidean, Manifold
@@ -28,13 +30,13 @@ CUSP_TOL = 1e-10
 
 
 # ---------------------------------------------------------------------------------------------- de Casteljau
-def de_casteljau(manifold: Manifold, control_points, s):
+def de_casteljau(manifold: Manifold, control_points: ArrayLike, s: ArrayLike) -> np.ndarray:
     """Evaluate Riemannian Bézier curves by de Casteljau's algorithm.
 
     Parameters
     ----------
     manifold : Manifold
-    control_points : ndarray of shape (k + 1, *point_shape) or (k + 1, T, *point_shape)
+    control_points : array_like of shape (k + 1, *point_shape) or (k + 1, T, *point_shape)
         The control points ``b_0 .. b_k`` of one curve, or of one curve per time.
     s : array_like of shape (T,)
         Local parameters (``[0, 1]`` interpolates; values slightly outside extrapolate along geodesics).
@@ -84,12 +86,12 @@ class PiecewiseBezier:
 
     manifold: Manifold
     times: np.ndarray
-    segments: list
+    segments: list[np.ndarray]
     alphas: np.ndarray | None = None
     directions: np.ndarray | None = None
     knot_velocities: np.ndarray | None = None
     periodic: bool = False
-    _stacks: dict = field(default_factory=dict, repr=False)
+    _stacks: dict[int, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict, repr=False)
 
     @property
     def n_segments(self) -> int:
@@ -97,7 +99,7 @@ class PiecewiseBezier:
         return len(self.segments)
 
     @property
-    def data_points(self):
+    def data_points(self) -> np.ndarray:
         """The interpolated points ``beta(t_i)``, shape ``(n + 1, *point_shape)``."""
         return np.stack([seg[0] for seg in self.segments] + [self.segments[-1][-1]])
 
@@ -130,7 +132,7 @@ class PiecewiseBezier:
             self._stacks[degree] = (np.stack([self.segments[k] for k in ids]), lookup)
         return self._stacks[degree]
 
-    def evaluate_local(self, idx, s):
+    def evaluate_local(self, idx: ArrayLike, s: ArrayLike) -> np.ndarray:
         """Points of segments ``idx`` at local parameters ``s`` (arrays of shape (T,)); batched per degree."""
         idx = np.atleast_1d(idx)
         s = np.atleast_1d(np.asarray(s, dtype=float))
@@ -143,18 +145,18 @@ class PiecewiseBezier:
             out[sel] = de_casteljau(self.manifold, ctrl, s[sel])
         return out
 
-    def evaluate(self, ts):
+    def evaluate(self, ts: ArrayLike) -> np.ndarray:
         """Points ``beta(t)`` at the times ``ts``, shape ``(len(ts), *point_shape)``."""
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self._local(ts)
         return self.evaluate_local(idx, s)
 
-    def __call__(self, t):
+    def __call__(self, t: float) -> np.ndarray:
         """The point ``beta(t)`` at one time ``t``, shape ``point_shape``."""
         return self.evaluate(np.array([float(t)]))[0]
 
     # -------------------------------------------------------------- derivatives
-    def velocity(self, ts, step=1e-5):
+    def velocity(self, ts: ArrayLike, step: float = 1e-5) -> np.ndarray:
         """Velocity ``beta'(t)`` in real time, shape ``(len(ts), *point_shape)``, tangent at ``beta(t)``.
 
         Central difference in the tangent space at ``beta(t)`` within the segment that contains ``t``:
@@ -176,11 +178,11 @@ class PiecewiseBezier:
         diff = m.log(base, fwd) - m.log(base, bwd)
         return base, m._scale(1.0 / (2 * step * h), diff)
 
-    def speed(self, ts, step=1e-5):
+    def speed(self, ts: ArrayLike, step: float = 1e-5) -> np.ndarray:
         """Speed ``|beta'(t)|`` at the times ``ts`` (see :meth:`velocity`)."""
         return self.manifold.norm(*self._point_and_velocity(ts, step))
 
-    def knot_velocity(self, knot, side):
+    def knot_velocity(self, knot: int, side: str) -> np.ndarray:
         """Exact one-sided velocity at knot ``knot`` (0-based index into ``times``), in real time.
 
         ``side="right"`` uses the segment starting at the knot, ``deg Log_{b_0}(b_1) / h``; ``side="left"``
@@ -197,7 +199,7 @@ class PiecewiseBezier:
             return -(seg.shape[0] - 1) * self.manifold.log(seg[-1], seg[-2]) / h
         raise InvalidInputError(f"side must be 'left' or 'right', got {side!r}")
 
-    def energy(self, samples_per_segment=64):
+    def energy(self, samples_per_segment: int = 64) -> float:
         """The paper's objective: the integral of the squared acceleration, ``int |beta''(t)|^2 dt``.
 
         Exact in ``R^m`` (from the control points: the second derivative of each segment is linear).
@@ -233,7 +235,8 @@ class PiecewiseBezier:
 
 
 # ---------------------------------------------------------------------------------------------- the fit
-def _validate(manifold, points, times, periodic):
+def _validate(manifold: Manifold, points: ArrayLike, times: ArrayLike | None,
+              periodic: bool) -> tuple[np.ndarray, np.ndarray]:
     if not isinstance(manifold, Manifold):
         raise InvalidInputError(f"manifold must be a Manifold, got {type(manifold).__name__}")
     points = np.asarray(points, dtype=float)
@@ -258,7 +261,7 @@ def _validate(manifold, points, times, periodic):
     return points, times
 
 
-def check_increasing_times(times, describe=None):
+def check_increasing_times(times: np.ndarray, describe: Callable[[int, np.ndarray], str] | None = None) -> None:
     """Raise unless ``times`` are finite and strictly increasing.
 
     ``describe(i, times)`` words the complaint about ``times[i + 1] <= times[i]`` (default: by index).
@@ -292,7 +295,8 @@ def _unit(manifold, base, x):
     return manifold._scale(np.where(ok, 1.0 / safe, 0.0), x), ok
 
 
-def bisector_directions(manifold, base, log_prev, log_next):
+def bisector_directions(manifold: Manifold, base: np.ndarray, log_prev: np.ndarray,
+                        log_next: np.ndarray) -> np.ndarray:
     """Unit bisector directions ``v_i`` with the degenerate-data policy of ``c1-bezier.md`` section 5.
 
     ``v_i = (v+ - v-) / |v+ - v-|`` with ``v+- = Log_{p_i}(p_{i+-1}) / |.|``. A zero chord contributes a zero
@@ -308,14 +312,15 @@ def bisector_directions(manifold, base, log_prev, log_next):
     return np.where(manifold._scale(cusp, np.ones_like(v)) > 0, vp, v)
 
 
-def fit_c1(manifold: Manifold, points, times=None, directions="bisector", periodic=False,
-           period_shift=None, velocity_scale=None) -> PiecewiseBezier:
+def fit_c1(manifold: Manifold, points: ArrayLike, times: ArrayLike | None = None, directions: str = "bisector",
+           periodic: bool = False, period_shift: ArrayLike | None = None,
+           velocity_scale: ArrayLike | None = None) -> PiecewiseBezier:
     """C1 piecewise-Bézier interpolation of data points on a manifold (seed paper, section II, corrected).
 
     Parameters
     ----------
     manifold : Manifold
-    points : ndarray of shape (n + 1, *point_shape)
+    points : array_like of shape (n + 1, *point_shape)
         Data points ``p_0 .. p_n`` (n >= 1). For ``periodic=True`` the points of one period, without
         repeating the first at the end.
     times : array_like of shape (n + 1,), optional
@@ -330,7 +335,7 @@ def fit_c1(manifold: Manifold, points, times=None, directions="bisector", period
     periodic : bool
         Closed loop: every segment is cubic, including the one from ``p_n`` back to ``p_0``; the system is
         cyclic tridiagonal and the curve is C1 across the wrap.
-    period_shift : ndarray of shape point_shape, optional
+    period_shift : array_like of shape point_shape, optional
         Quasi-periodic loop in R^m: the path returns to ``points[0] + period_shift``.
     velocity_scale : array_like of shape (n + 1,) (or (n,) for ``periodic``), optional
         Factor in ``[0, 1]`` applied to each data point's optimal velocity after the solve (the values at the

@@ -50,9 +50,11 @@ import os
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal, overload
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 from PIL import Image, ImageOps, UnidentifiedImageError
 from scipy import ndimage
 from skimage.filters import threshold_otsu
@@ -118,7 +120,8 @@ class ContourInfo:
 # --------------------------------------------------------------------------------------------------------------
 # Reading
 # --------------------------------------------------------------------------------------------------------------
-def load_image(path_or_array, *, max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+def load_image(path_or_array: str | os.PathLike[str] | np.ndarray, *,
+               max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
     """Read an image file (or check an array) into a float array scaled to [0, 1].
 
     Parameters
@@ -205,8 +208,7 @@ def _read_file(path: Path, max_pixels: int) -> np.ndarray:
             with Image.open(path) as im:
                 _check_pixels(im.width, im.height, max_pixels)
                 im.seek(0)
-                im = ImageOps.exif_transpose(im)
-                a = _pil_to_array(im)
+                a = _pil_to_array(ImageOps.exif_transpose(im))
     except ContourError:
         raise
     except Image.DecompressionBombError as exc:
@@ -249,8 +251,50 @@ def _pil_to_array(im: Image.Image) -> np.ndarray:
 # --------------------------------------------------------------------------------------------------------------
 # Extraction
 # --------------------------------------------------------------------------------------------------------------
+@overload
 def extract_contour(
-    path_or_array,
+    path_or_array: str | os.PathLike[str] | np.ndarray,
+    *,
+    threshold: float | None = ...,
+    invert: bool | None = ...,
+    smoothing: float = ...,
+    min_area: int = ...,
+    mirror: bool = ...,
+    max_pixels: int = ...,
+    return_info: Literal[False] = ...,
+) -> np.ndarray: ...
+
+
+@overload
+def extract_contour(
+    path_or_array: str | os.PathLike[str] | np.ndarray,
+    *,
+    threshold: float | None = ...,
+    invert: bool | None = ...,
+    smoothing: float = ...,
+    min_area: int = ...,
+    mirror: bool = ...,
+    max_pixels: int = ...,
+    return_info: Literal[True],
+) -> tuple[np.ndarray, ContourInfo]: ...
+
+
+@overload
+def extract_contour(
+    path_or_array: str | os.PathLike[str] | np.ndarray,
+    *,
+    threshold: float | None = ...,
+    invert: bool | None = ...,
+    smoothing: float = ...,
+    min_area: int = ...,
+    mirror: bool = ...,
+    max_pixels: int = ...,
+    return_info: bool = ...,
+) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
+
+
+def extract_contour(
+    path_or_array: str | os.PathLike[str] | np.ndarray,
     *,
     threshold: float | None = None,
     invert: bool | None = None,
@@ -259,7 +303,7 @@ def extract_contour(
     mirror: bool = False,
     max_pixels: int = DEFAULT_MAX_PIXELS,
     return_info: bool = False,
-):
+) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
     """Outer boundary of the main object of an image, at sub-pixel accuracy, keeping the gaps the image has.
 
     The object is segmented and traced at the image's own resolution, without blurring (a blur would bridge
@@ -584,7 +628,8 @@ def _signed_area(xy: np.ndarray) -> float:
 # --------------------------------------------------------------------------------------------------------------
 # Saving
 # --------------------------------------------------------------------------------------------------------------
-def save_contour(xy, out_path, image=None) -> Path:
+def save_contour(xy: ArrayLike, out_path: str | os.PathLike[str],
+                 image: str | os.PathLike[str] | np.ndarray | None = None) -> Path:
     """Write an outline as SVG, JSON or a PNG overlay, picked by the extension of ``out_path``.
 
     Parameters
@@ -628,7 +673,8 @@ def save_contour(xy, out_path, image=None) -> Path:
     if img is not None:
         size = (img.shape[1], img.shape[0])
     else:
-        size = tuple(int(v) for v in np.ceil(np.maximum(pts.max(axis=0), 1.0)))
+        width, height = (int(v) for v in np.ceil(np.maximum(pts.max(axis=0), 1.0)))
+        size = (width, height)
     if ext == ".svg":
         data = _svg(pts, size).encode("utf-8")
     elif ext == ".json":

@@ -24,6 +24,7 @@ keyframe's outline to rounding error, whatever the warp.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import cv2
@@ -38,7 +39,7 @@ SIMPLIFY_TOLERANCE = 1e-4
 MERGE_TOLERANCE = 1e-7
 
 
-def simplified_vertices(poly, tolerance=SIMPLIFY_TOLERANCE):
+def simplified_vertices(poly: np.ndarray, tolerance: float = SIMPLIFY_TOLERANCE) -> np.ndarray:
     """Indices of the vertices of a closed polygon kept by Douglas-Peucker at ``tolerance`` x its perimeter.
 
     Parameters
@@ -68,7 +69,7 @@ def _extended(params):
     return np.append(params, params[0] + 1.0)
 
 
-def outline_to_morph_parameter(fractions, params):
+def outline_to_morph_parameter(fractions: np.ndarray, params: np.ndarray) -> np.ndarray:
     """Morph parameters ``tau`` in ``[0, N)`` of points at arc-length ``fractions`` of a keyframe outline.
 
     ``params`` (shape (N,), increasing, less than one turn) are the arc-length fractions of the keyframe's
@@ -80,13 +81,13 @@ def outline_to_morph_parameter(fractions, params):
     return np.clip(np.interp(x, ext, np.arange(n + 1.0)), 0.0, np.nextafter(float(n), 0.0))
 
 
-def morph_parameter_to_outline(tau, params):
+def morph_parameter_to_outline(tau: np.ndarray, params: np.ndarray) -> np.ndarray:
     """Arc-length fractions on a keyframe outline of morph parameters ``tau`` (inverse of the map above)."""
     n = params.shape[0]
     return np.interp(tau, np.arange(n + 1.0), _extended(params))
 
 
-def blend_weights(knot_times, ts, n_keyframes, loop=False):
+def blend_weights(knot_times: np.ndarray, ts: np.ndarray, n_keyframes: int, loop: bool = False) -> np.ndarray:
     """C1 partition of unity over the keyframes: smoothstep between consecutive keyframes.
 
     Parameters
@@ -138,7 +139,8 @@ class DetailLayer:
     offsets: np.ndarray
 
     @classmethod
-    def build(cls, outlines, params, curves, tolerance=SIMPLIFY_TOLERANCE):
+    def build(cls, outlines: Sequence[np.ndarray], params: np.ndarray, curves: np.ndarray,
+              tolerance: float = SIMPLIFY_TOLERANCE) -> DetailLayer:
         """Dense parameters and offsets of keyframes aligned along a chain.
 
         Parameters
@@ -185,7 +187,7 @@ class DetailLayer:
         """Number P of dense points per outline."""
         return int(self.tau.size)
 
-    def apply(self, coarse, weights):
+    def apply(self, coarse: np.ndarray, weights: np.ndarray) -> np.ndarray:
         """Dense outlines from N-sample outlines and keyframe blend weights.
 
         Parameters

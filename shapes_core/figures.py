@@ -15,20 +15,27 @@ the very data it draws.
 
 from __future__ import annotations
 
+import os
 import pathlib
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyBboxPatch
+from numpy.typing import ArrayLike
 
 from .atomic import atomic_file
 from .bezier import PiecewiseBezier, fit_c1
+from .cancel import ProgressFn
 from .errors import InvalidInputError
 from .manifolds import SO3, Euclidean, Sphere
 from .manifolds.so3 import rotation_vector_to_matrix
+
+if TYPE_CHECKING:
+    from .shape_space import ShapeSpace
 
 __all__ = [
     "FIGURES",
@@ -61,7 +68,7 @@ KNOT_COLOUR = "0.6"
 
 
 # ---------------------------------------------------------------------------------------------- helpers
-def sample_times(times, per_segment: int = 100) -> np.ndarray:
+def sample_times(times: ArrayLike, per_segment: int = 100) -> np.ndarray:
     """Evaluation times: ``per_segment`` equally spaced times in each segment, every knot included.
 
     Parameters
@@ -169,7 +176,7 @@ def example_sphere(simple: bool = True) -> PiecewiseBezier:
     spiral that winds one and a half times around the sphere from the northern to the southern latitudes.
     """
     if simple:
-        lat_lon = [(-25.0, -55.0), (35.0, -25.0), (-20.0, 10.0), (30.0, 50.0)]
+        lat_lon: list[tuple[float, float]] | np.ndarray = [(-25.0, -55.0), (35.0, -25.0), (-20.0, 10.0), (30.0, 50.0)]
     else:
         k = np.arange(9)
         lat_lon = np.stack([62.0 - 15.5 * k, 20.0 + 68.0 * k], axis=1)
@@ -209,7 +216,7 @@ def _shaded_disk(n: int = 500) -> np.ndarray:
     return np.concatenate([rgb, alpha[..., None]], axis=-1)
 
 
-def _split_visible(xyz_cam: np.ndarray):
+def _split_visible(xyz_cam: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Screen polylines of the front (``z >= 0``) and back parts of a sampled curve in camera coordinates.
 
     Each is a list of ``(k, 2)`` arrays; the crossing of the silhouette is interpolated so runs meet there.
@@ -222,7 +229,8 @@ def _split_visible(xyz_cam: np.ndarray):
         w = z[i - 1] / (z[i - 1] - z[i])
         crossings.append(xyz_cam[i - 1, :2] + w * (xyz_cam[i, :2] - xyz_cam[i - 1, :2]))
     bounds = np.concatenate([[0], cuts, [len(z)]])
-    front, back = [], []
+    front: list[np.ndarray] = []
+    back: list[np.ndarray] = []
     for r, (a, b) in enumerate(zip(bounds[:-1], bounds[1:])):
         run = [xyz_cam[a:b, :2]]
         if r > 0:
@@ -419,7 +427,7 @@ def _satellite_model():
     return verts, normals, colours, np.array(two_sided)
 
 
-def _render_rigid_body(model, rotation, view, light) -> tuple[list, np.ndarray]:
+def _render_rigid_body(model, rotation, view, light) -> tuple[list[np.ndarray], np.ndarray, np.ndarray]:
     """Project the rotated model: visible faces sorted far to near, with Lambert shading.
 
     Returns the screen polygons (list of ``(4, 2)`` arrays), their RGB face colours and edge colours.
@@ -470,7 +478,7 @@ def figure_so3() -> Figure:
         centre = np.array([col * cell, -row * cell * row_gap])
         is_data = bool(np.any(np.isclose(t, curve.times)))
         if is_data:
-            ax.add_patch(FancyBboxPatch(centre - 0.47 * cell, 0.94 * cell, 0.94 * cell,
+            ax.add_patch(FancyBboxPatch((centre[0] - 0.47 * cell, centre[1] - 0.47 * cell), 0.94 * cell, 0.94 * cell,
                                         boxstyle="round,pad=0,rounding_size=0.25", fc="#fdeaea",
                                         ec=DATA_COLOUR, lw=1.3, zorder=0))
         p, c, e = _render_rigid_body(model, rot, view, light)
@@ -503,7 +511,7 @@ TISSUE_SHAPES = tuple(f"blob-{i}" for i in range(1, 7))
 SHAPE_SAMPLES = 200
 
 
-def example_shapes(names=KEYFRAME_SHAPES, n_samples: int = SHAPE_SAMPLES) -> PiecewiseBezier:
+def example_shapes(names: Sequence[str] = KEYFRAME_SHAPES, n_samples: int = SHAPE_SAMPLES) -> PiecewiseBezier:
     """The C1 fit of Figs. 6 and 7 in the elastic shape space, through sample outlines at times 0, 1, ...
 
     The outlines are aligned along the chain first (each to the previous one: rotation, starting point and
@@ -554,7 +562,7 @@ def shape_speed(curve: PiecewiseBezier, per_segment: int = 12) -> tuple[np.ndarr
 
 def _figure_shapes(curve: PiecewiseBezier, names, per_interval: int, title: str) -> Figure:
     """A row of shapes along the curve (data black, in-between red) above the curve's speed, same time axis."""
-    space = curve.manifold
+    space = cast("ShapeSpace", curve.manifold)                    # the curve of example_shapes
     times = curve.times
     n_int = len(times) - 1
     ts = sample_times(times, per_interval + 1)
@@ -625,7 +633,7 @@ def figure_shapes_tissue() -> Figure:
 
 
 # ---------------------------------------------------------------------------------------------- writing
-def save_figure(fig: Figure, path, dpi: int = DPI) -> pathlib.Path:
+def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = DPI) -> pathlib.Path:
     """Save ``fig`` as a PNG at ``path`` atomically.
 
     The image is written to a temporary file in the same folder and moved over ``path`` with
@@ -660,8 +668,8 @@ FIGURES: dict[str, tuple[str, Callable[[], Figure]]] = {
 }
 
 
-def make_figures(out_dir, which: Iterable[str] | None = None,
-                 progress: Callable[[float], None] | None = None) -> list[pathlib.Path]:
+def make_figures(out_dir: str | os.PathLike[str], which: Iterable[str] | None = None,
+                 progress: ProgressFn = None) -> list[pathlib.Path]:
     """Write the seed paper's figures as PNG files.
 
     Parameters

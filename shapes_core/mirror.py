@@ -14,12 +14,13 @@ shows on the keyframe. Nothing is ever flipped here: the fix is the keyframe's `
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .cancel import check_stop
+from .cancel import ProgressFn, StopFn, check_stop
 from .errors import InvalidInputError
 
 #: Default relative improvement of the shape distance above which a mirrored keyframe is suggested.
@@ -93,17 +94,17 @@ def mirror_image(image: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a[:, ::-1])
 
 
-def mirror_outline(xy) -> np.ndarray:
+def mirror_outline(xy: ArrayLike) -> np.ndarray:
     """The outline mirrored about the vertical axis x = 0 (x -> -x); shape distances ignore the offset."""
     xy = np.array(xy, dtype=float)
     xy[:, 0] = -xy[:, 0]
     return xy
 
 
-def mirror_hints(outlines: Sequence, names: Sequence[str | None] | None = None, n_samples: int = 200,
-                 elastic: bool = True, threshold: float = DEFAULT_THRESHOLD, *,
-                 min_difference: float = DEFAULT_MIN_DIFFERENCE, should_stop: Callable[[], bool] | None = None,
-                 progress: Callable[[float], None] | None = None) -> list[MirrorHint]:
+def mirror_hints(outlines: Sequence[ArrayLike] | np.ndarray, names: Sequence[str | None] | None = None,
+                 n_samples: int = 200, elastic: bool = True, threshold: float = DEFAULT_THRESHOLD, *,
+                 min_difference: float = DEFAULT_MIN_DIFFERENCE, should_stop: StopFn = None,
+                 progress: ProgressFn = None) -> list[MirrorHint]:
     """Keyframes that match their predecessor clearly better mirrored.
 
     For each ``i >= 1`` the shape distance ``d = ShapeSpace(n_samples, elastic).distance(outlines[i-1],

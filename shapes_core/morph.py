@@ -27,13 +27,15 @@ With pose "keep", the frame at a keyframe's time is that keyframe's outline, res
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
 from .detail import DetailLayer, blend_weights
-from .cancel import check_stop
+from .cancel import ProgressFn, StopFn, check_stop
 from .errors import InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean
 from .polygon import crossing_frames
@@ -106,7 +108,8 @@ class Morph:
     of the given times.
     """
 
-    def __init__(self, keyframes, settings: MorphSettings | None = None, progress=None, should_stop=None):
+    def __init__(self, keyframes: Sequence[Keyframe], settings: MorphSettings | None = None,
+                 progress: ProgressFn = None, should_stop: StopFn = None):
         settings = MorphSettings() if settings is None else settings
         if not isinstance(settings, MorphSettings):
             raise InvalidInputError(f"settings must be a MorphSettings, got {type(settings).__name__}")
@@ -300,7 +303,7 @@ class Morph:
             return np.array([self.t_start])
         return np.linspace(self.t_start, self.t_end, n_frames)
 
-    def srvs(self, ts, progress=None, should_stop=None) -> np.ndarray:
+    def srvs(self, ts: ArrayLike, progress: ProgressFn = None, should_stop: StopFn = None) -> np.ndarray:
         """SRV points ``q(t)`` of the shape path (points of the shape space, not outlines).
 
         Parameters
@@ -349,7 +352,7 @@ class Morph:
                     progress(done / idx.shape[0])
         return out
 
-    def outlines(self, ts, progress=None, should_stop=None) -> np.ndarray:
+    def outlines(self, ts: ArrayLike, progress: ProgressFn = None, should_stop: StopFn = None) -> np.ndarray:
         """Frame outlines at times ``ts``: shape ``(len(ts), N, 2)``, frame pixel coordinates (x right, y down).
 
         Every frame has the same number of points in corresponding order (index i follows one material point
@@ -359,7 +362,7 @@ class Morph:
         q = self.srvs(ts, progress, should_stop)
         return self._dense(self._place(self.space.to_curve(q), ts), ts)
 
-    def control_outlines(self) -> list:
+    def control_outlines(self) -> list[np.ndarray]:
         """Outlines of the intermediate Bézier control points of the shape path, placed like the frames.
 
         Each control shape is placed at the pose of the keyframe it belongs to (control points are not on
@@ -377,7 +380,8 @@ class Morph:
             out.extend(self._place(self.space.to_curve(inner), anchor))
         return out
 
-    def speed(self, ts, step=1e-3, progress=None, should_stop=None) -> np.ndarray:
+    def speed(self, ts: ArrayLike, step: float = 1e-3, progress: ProgressFn = None,
+              should_stop: StopFn = None) -> np.ndarray:
         """Shape-space speed ``|q'(t)|`` at times ``ts`` (L2 central difference within each segment).
 
         ``step`` is in local segment parameter; the difference never straddles a keyframe, so the one-sided

@@ -12,7 +12,9 @@ A :class:`Bound` checks one value (:meth:`Bound.check`) and describes its range 
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 from dataclasses import dataclass
+from typing import Any
 
 from .errors import InvalidInputError, InvalidOptionError, shown
 from .render import parse_color
@@ -58,7 +60,7 @@ class Bound:
             text = f"{kind} in {low}..{high}"
         return f"{text} {self.unit}".rstrip()
 
-    def accepts(self, value) -> bool:
+    def accepts(self, value: object) -> bool:
         """Whether ``value`` (a number, not a bool) lies in the range."""
         if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
             return False
@@ -72,7 +74,7 @@ class Bound:
         below = v < self.high if self.open_high else v <= self.high
         return above and below
 
-    def check(self, value, name: str | None = None):
+    def check(self, value: Any, name: str | None = None) -> int | float:
         """``value`` as an int or float if it is in the range, else :class:`InvalidInputError`.
 
         Parameters
@@ -86,7 +88,7 @@ class Bound:
             raise InvalidOptionError(name or self.name, self.describe(), value)
         return int(value) if self.integer else float(value)
 
-    def parse(self, text: str):
+    def parse(self, text: str) -> int | float:
         """``check`` of a command-line string (``"24"``, ``"12.5"``); raises :class:`InvalidInputError`."""
         try:
             value = int(text) if self.integer else float(text)
@@ -121,7 +123,7 @@ BOUNDS: dict[str, Bound] = {b.name: b for b in (
 )}
 
 
-def check_bool(value, name: str, allow_none: bool = False):
+def check_bool(value: object, name: str, allow_none: bool = False) -> bool | None:
     """``value`` if it is True or False (or None with ``allow_none``), else :class:`InvalidOptionError`."""
     if value is None and allow_none:
         return None
@@ -130,14 +132,14 @@ def check_bool(value, name: str, allow_none: bool = False):
     return value
 
 
-def check_choice(value, name: str, allowed) -> str:
+def check_choice(value: object, name: str, allowed: Collection[str]) -> str:
     """``value`` if it is one of ``allowed``, else :class:`InvalidOptionError` listing them."""
     if not isinstance(value, str) or value not in allowed:
         raise InvalidOptionError(name, f"one of {', '.join(allowed)}", value)
     return value
 
 
-def check_colour(value, name: str, allow_none: bool = False):
+def check_colour(value: object, name: str, allow_none: bool = False) -> str | None:
     """A colour string as :func:`~shapes_core.render.parse_color` reads it (``"#rrggbb"`` or ``"#rrggbbaa"``),
     returned unchanged; None (no colour: no outline, a transparent background) only with ``allow_none``."""
     if value is None:

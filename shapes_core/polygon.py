@@ -60,6 +60,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import InvalidInputError
 
@@ -79,7 +80,7 @@ BATCH_EDGES = 1 << 13
 
 
 # ------------------------------------------------------------------ area
-def signed_area(xy):
+def signed_area(xy: ArrayLike) -> np.ndarray | float:
     """Signed (shoelace) area of closed polygons.
 
     Parameters
@@ -111,7 +112,7 @@ def signed_area(xy):
     return (0.5 * np.sum(b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1], axis=-1))[()]
 
 
-def area_centroid(beta):
+def area_centroid(beta: np.ndarray) -> np.ndarray:
     """Area centroid of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(..., 2)``.
 
     Computed relative to the vertex mean, which keeps it accurate for outlines far from the origin. A polygon
@@ -129,12 +130,12 @@ def area_centroid(beta):
     return np.where(ok[..., None], c, 0.0) + mean[..., 0, :]
 
 
-def polygon_length(beta):
+def polygon_length(beta: np.ndarray) -> np.ndarray:
     """Perimeter of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(...)``."""
     return np.linalg.norm(np.roll(beta, -1, axis=-2) - beta, axis=-1).sum(axis=-1)
 
 
-def arc_fractions(beta):
+def arc_fractions(beta: np.ndarray) -> np.ndarray:
     """Arc-length fraction of each vertex of a closed polygon ``beta`` (shape (M, 2)) from vertex 0: shape (M,).
 
     The inverse of :func:`sample_closed`: ``sample_closed(beta, arc_fractions(beta))`` is ``beta``.
@@ -143,7 +144,7 @@ def arc_fractions(beta):
     return np.concatenate([[0.0], np.cumsum(seg[:-1])]) / seg.sum()
 
 
-def sample_closed(poly, u):
+def sample_closed(poly: np.ndarray, u: np.ndarray) -> np.ndarray:
     """Points of a closed polygon at arc-length fractions ``u``.
 
     Parameters
@@ -168,7 +169,7 @@ def sample_closed(poly, u):
     return closed[idx] + frac[..., None] * (closed[idx + 1] - closed[idx])
 
 
-def resample_closed(xy, n_points: int):
+def resample_closed(xy: ArrayLike, n_points: int) -> np.ndarray:
     """A closed polygon resampled to ``n_points`` vertices evenly spaced by arc length.
 
     Parameters
@@ -302,7 +303,7 @@ def _intersecting_pairs(p, q, group, pos, length, slack, first_only=False):
             b = a + 1 + (np.arange(m) - starts)
             keep = (o_lo[b] <= o_hi[a]) & (o_lo[a] <= o_hi[b])
             a, b = order[a[keep]], order[b[keep]]
-            if first_only:
+            if done is not None:
                 keep = ~done[group[a]]
                 a, b = a[keep], b[keep]
             # adjacency in the cyclic list of non-degenerate edges (same polygon guaranteed by the sweep)
@@ -315,7 +316,7 @@ def _intersecting_pairs(p, q, group, pos, length, slack, first_only=False):
                 if a.size:
                     found_a.append(np.minimum(a, b))
                     found_b.append(np.maximum(a, b))
-                    if first_only:
+                    if done is not None:
                         done[group[a]] = True
         r0 = r1
     if not found_a:
@@ -375,7 +376,7 @@ def _as_polygon(xy, name="xy"):
 
 
 # ------------------------------------------------------------------ self-intersection: public API
-def self_intersections(xy):
+def self_intersections(xy: ArrayLike) -> np.ndarray:
     """Pairs of non-adjacent edges of a closed polygon that cross or touch.
 
     Parameters
@@ -416,7 +417,7 @@ def self_intersections(xy):
     return out[np.lexsort((out[:, 1], out[:, 0]))] if out.shape[0] else out.reshape(0, 2)
 
 
-def is_simple(xy):
+def is_simple(xy: ArrayLike) -> bool:
     """Whether a closed polygon has no self-intersection (see :func:`self_intersections`).
 
     Parameters
@@ -432,7 +433,7 @@ def is_simple(xy):
     return not bool(crossing_frames([_as_polygon(xy)])[0])
 
 
-def crossing_frames(outlines):
+def crossing_frames(outlines: ArrayLike | Sequence[ArrayLike]) -> np.ndarray:
     """Which outlines of a batch (the frames of a morph) cross themselves.
 
     Parameters
@@ -452,6 +453,7 @@ def crossing_frames(outlines):
     pair spans two frames). This removes the per-call overhead for many small outlines while keeping the
     working set of large ones in cache; memory stays bounded by :data:`PAIR_CHUNK` candidate pairs at a time.
     """
+    polys: np.ndarray | list[np.ndarray]
     if isinstance(outlines, np.ndarray) or not isinstance(outlines, Sequence):
         polys = np.asarray(outlines, dtype=float)
         if polys.ndim != 3 or polys.shape[2] != 2:

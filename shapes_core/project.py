@@ -28,6 +28,7 @@ import json
 import os
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
+from typing import Any
 
 from .atomic import write_text_atomic
 from .errors import InvalidOptionError, ProjectFileError, shown
@@ -76,7 +77,7 @@ class ExtractionOptions:
         """Build from a dict (missing keys take their defaults), rejecting unknown keys by name."""
         return cls(**_known_fields(cls, data))
 
-    def with_(self, **changes) -> "ExtractionOptions":
+    def with_(self, **changes: Any) -> "ExtractionOptions":
         """A copy with some fields changed (validated)."""
         return replace(self, **changes)
 
@@ -144,7 +145,7 @@ class OutputOptions:
         """Build from a dict (missing keys take their defaults), rejecting unknown keys by name."""
         return cls(**_known_fields(cls, data))
 
-    def with_(self, **changes) -> "OutputOptions":
+    def with_(self, **changes: Any) -> "OutputOptions":
         """A copy with some fields changed (validated)."""
         return replace(self, **changes)
 
@@ -166,7 +167,7 @@ class Project:
     settings: MorphSettings = field(default_factory=MorphSettings)
     output: OutputOptions = field(default_factory=OutputOptions)
 
-    def to_json(self, base_dir=None) -> str:
+    def to_json(self, base_dir: str | os.PathLike[str] | None = None) -> str:
         """Serialise; image paths are made relative to ``base_dir`` when they lie below it."""
         def rel(p: Path) -> str:
             p = Path(p)
@@ -188,7 +189,7 @@ class Project:
         return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
 
 
-def save_project(project: Project, path) -> None:
+def save_project(project: Project, path: str | os.PathLike[str]) -> None:
     """Write ``project`` to ``path`` atomically (image paths relative to the file's folder)."""
     path = Path(path)
     try:
@@ -278,7 +279,7 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options)
 
 
-def load_project(path) -> Project:
+def load_project(path: str | os.PathLike[str]) -> Project:
     """Read and validate a project file; every problem is a :class:`ProjectFileError` naming the field.
 
     The values are checked by the option objects themselves (:class:`ExtractionOptions`,

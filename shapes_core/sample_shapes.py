@@ -145,7 +145,7 @@ def _trace(sdf: np.ndarray, n_points: int) -> np.ndarray:
     return _normalise(xy, n_points)
 
 
-def _cached(builder: Callable[[np.ndarray], np.ndarray]):
+def _cached(builder: Callable[[np.ndarray], np.ndarray]) -> Callable[..., np.ndarray]:
     """Turn a distance-field builder into a public ``shape(n_points=300)`` with a cache."""
 
     @lru_cache(maxsize=8)
@@ -157,7 +157,7 @@ def _cached(builder: Callable[[np.ndarray], np.ndarray]):
 
     shape.__name__ = builder.__name__.lstrip("_")
     shape.__qualname__ = shape.__name__
-    shape.__doc__ = builder.__doc__ + _SHAPE_DOC
+    shape.__doc__ = (builder.__doc__ or "") + _SHAPE_DOC        # every builder has its docstring
     return shape
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields, replace
+from typing import Any
 
 from .errors import InvalidOptionError
 from .options import BOUNDS, check_bool, check_choice
@@ -76,6 +77,6 @@ class MorphSettings:
             raise InvalidOptionError(unknown[0], problem=f"is not a known setting (known: {', '.join(known)})")
         return cls(**data)
 
-    def with_(self, **changes) -> "MorphSettings":
+    def with_(self, **changes: Any) -> "MorphSettings":
         """A copy with some fields changed (validated)."""
         return replace(self, **changes)

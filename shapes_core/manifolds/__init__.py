@@ -1,5 +1,7 @@
 """Riemannian manifolds with batched exp/log (base point first). See :mod:`.base` for the conventions."""
 
+from __future__ import annotations
+
 from .base import Manifold
 from .euclidean import Euclidean
 from .product import Product

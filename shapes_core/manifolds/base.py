@@ -18,6 +18,7 @@ overrides a default only where it has a closed form.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, NotOnManifoldError
 
@@ -45,23 +46,23 @@ class Manifold:
     atol: float = 1e-8
 
     # ------------------------------------------------------------------ primitives
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Riemannian exponential ``Exp_p(v)``; base point first; batch axes broadcast."""
         raise NotImplementedError
 
-    def log(self, p, q):
+    def log(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Riemannian logarithm ``Log_p(q)``, the inverse of ``exp`` inside the injectivity radius."""
         raise NotImplementedError
 
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """Raise :class:`NotOnManifoldError` unless every point of the batch ``p`` lies on the manifold."""
         raise NotImplementedError
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Orthogonal projection of the ambient vector ``v`` onto the tangent space at ``p``."""
         raise NotImplementedError
 
-    def tangent_basis(self, p):
+    def tangent_basis(self, p: np.ndarray) -> np.ndarray | None:
         """Orthonormal basis of ``T_p M``: array of shape ``(*batch, *point_shape, dim)``.
 
         Small manifolds implement it (the free-direction C1 fit then solves the exact block system);
@@ -74,21 +75,21 @@ class Manifold:
     def _axes(self):
         return tuple(range(-len(self.point_shape), 0))
 
-    def inner(self, p, u, v):
+    def inner(self, p: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Inner product ``<u, v>_p`` of tangent vectors at ``p`` (batched over leading axes)."""
         u = np.asarray(u, dtype=float)
         v = np.asarray(v, dtype=float)
         return self.inner_scale * np.sum(u * v, axis=self._axes)
 
-    def norm(self, p, v):
+    def norm(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Norm ``|v|_p`` of a tangent vector at ``p``."""
         return np.sqrt(np.maximum(self.inner(p, v, v), 0.0))
 
-    def dist(self, p, q):
+    def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Geodesic distance ``|Log_p(q)|_p``."""
         return self.norm(p, self.log(p, q))
 
-    def geodesic(self, p, q, t):
+    def geodesic(self, p: np.ndarray, q: np.ndarray, t: ArrayLike) -> np.ndarray:
         """Point at parameter ``t`` on the geodesic from ``p`` (``t = 0``) to ``q`` (``t = 1``).
 
         ``t`` is a scalar or an array that broadcasts against the batch axes of ``p`` and ``q``.
@@ -97,7 +98,7 @@ class Manifold:
         v = self.log(p, q)
         return self.exp(p, self._scale(t, v))
 
-    def within_injectivity_radius(self, p, v):
+    def within_injectivity_radius(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """True where ``|v| < injectivity_radius``: ``exp(p, v)`` is then inverted by ``log``.
 
         Products check each factor on its own (a long step in a flat factor is harmless).
@@ -110,7 +111,7 @@ class Manifold:
         return t.reshape(t.shape + (1,) * len(self.point_shape)) * v
 
     # ------------------------------------------------------------------ validation helpers
-    def as_points(self, p, name="point"):
+    def as_points(self, p: ArrayLike, name: str = "point") -> np.ndarray:
         """Return ``p`` as a float array of points, validated (shape, finiteness, on the manifold)."""
         p = np.asarray(p, dtype=float)
         k = len(self.point_shape)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .base import Manifold
 
@@ -21,27 +22,27 @@ class Euclidean(Manifold):
         self.point_shape = (self.dim,)
         self.injectivity_radius = np.inf
 
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``Exp_p(v) = p + v``."""
         return np.asarray(p, dtype=float) + np.asarray(v, dtype=float)
 
-    def log(self, p, q):
+    def log(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``Log_p(q) = q - p``."""
         return np.asarray(q, dtype=float) - np.asarray(p, dtype=float)
 
-    def geodesic(self, p, q, t):
+    def geodesic(self, p: np.ndarray, q: np.ndarray, t: ArrayLike) -> np.ndarray:
         """Straight line ``(1 - t) p + t q``."""
         p = np.asarray(p, dtype=float)
         return p + self._scale(t, np.asarray(q, dtype=float) - p)
 
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """Every finite array of the right shape is a point of ``R^dim``."""
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The tangent space is all of ``R^dim``."""
         return np.broadcast_to(np.asarray(v, dtype=float), np.broadcast_shapes(np.shape(p), np.shape(v))).copy()
 
-    def tangent_basis(self, p):
+    def tangent_basis(self, p: np.ndarray) -> np.ndarray:
         """The standard basis, shape ``(*batch, dim, dim)``."""
         p = np.asarray(p, dtype=float)
         return np.broadcast_to(np.eye(self.dim), p.shape + (self.dim,)).copy()

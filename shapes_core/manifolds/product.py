@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .base import Manifold
 
@@ -32,14 +35,14 @@ class Product(Manifold):
         self.point_shape = (int(self._offsets[-1]),)
         self.injectivity_radius = min(f.injectivity_radius for f in self.factors)
 
-    def split(self, x):
+    def split(self, x: ArrayLike) -> list[np.ndarray]:
         """The factor components of ``x`` (points or tangent vectors), each in its factor's own shape."""
         x = np.asarray(x, dtype=float)
         batch = x.shape[:-1]
         return [x[..., a:b].reshape(batch + f.point_shape)
                 for f, a, b in zip(self.factors, self._offsets[:-1], self._offsets[1:])]
 
-    def join(self, *parts):
+    def join(self, *parts: ArrayLike) -> np.ndarray:
         """Inverse of :meth:`split`: concatenate factor components into product arrays."""
         flat = []
         for f, part in zip(self.factors, parts):
@@ -52,36 +55,36 @@ class Product(Manifold):
         parts = [self.split(a) for a in arrays]
         return [getattr(f, method)(*(p[i] for p in parts)) for i, f in enumerate(self.factors)]
 
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Factor-wise exponential."""
         return self.join(*self._each("exp", p, v))
 
-    def log(self, p, q):
+    def log(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Factor-wise logarithm."""
         return self.join(*self._each("log", p, q))
 
-    def inner(self, p, u, v):
+    def inner(self, p: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Sum of the factors' inner products."""
         return sum(self._each("inner", p, u, v))
 
-    def dist(self, p, q):
+    def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``sqrt(sum_i dist_i^2)``."""
         return np.sqrt(sum(d ** 2 for d in self._each("dist", p, q)))
 
-    def within_injectivity_radius(self, p, v):
+    def within_injectivity_radius(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """True where every factor's component of ``v`` is within that factor's injectivity radius."""
         return np.logical_and.reduce(self._each("within_injectivity_radius", p, v))
 
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """Check every factor."""
         for f, part in zip(self.factors, self.split(p)):
             f.check_point(part)
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Factor-wise projection."""
         return self.join(*self._each("project_tangent", p, v))
 
-    def tangent_basis(self, p):
+    def tangent_basis(self, p: np.ndarray) -> np.ndarray | None:
         """Block-diagonal orthonormal basis, shape ``(..., size, dim)``, or ``None`` if a factor has none."""
         p = np.asarray(p, dtype=float)
         bases = [f.tangent_basis(part) for f, part in zip(self.factors, self.split(p))]
@@ -89,7 +92,7 @@ class Product(Manifold):
             return None
         out = np.zeros(p.shape + (self.dim,))
         col = 0
-        for f, b, a, s in zip(self.factors, bases, self._offsets[:-1], self._sizes):
+        for f, b, a, s in zip(self.factors, cast("list[np.ndarray]", bases), self._offsets[:-1], self._sizes):
             out[..., a:a + s, col:col + f.dim] = b.reshape(p.shape[:-1] + (s, f.dim))
             col += f.dim
         return out

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .base import Manifold
 
 
-def hat(omega):
+def hat(omega: ArrayLike) -> np.ndarray:
     """Skew matrix ``[omega]_x`` of shape ``(..., 3, 3)`` with ``[omega]_x y = omega x y``."""
     omega = np.asarray(omega, dtype=float)
     x, y, z = omega[..., 0], omega[..., 1], omega[..., 2]
@@ -15,14 +16,14 @@ def hat(omega):
     return np.stack([np.stack([zero, -z, y], -1), np.stack([z, zero, -x], -1), np.stack([-y, x, zero], -1)], -2)
 
 
-def vee(mat):
+def vee(mat: ArrayLike) -> np.ndarray:
     """Inverse of :func:`hat` applied to the skew part of ``mat``: ``(..., 3, 3) -> (..., 3)``."""
     mat = np.asarray(mat, dtype=float)
     return 0.5 * np.stack([mat[..., 2, 1] - mat[..., 1, 2], mat[..., 0, 2] - mat[..., 2, 0],
                            mat[..., 1, 0] - mat[..., 0, 1]], -1)
 
 
-def rotation_vector_to_matrix(omega):
+def rotation_vector_to_matrix(omega: ArrayLike) -> np.ndarray:
     """Rodrigues' formula: ``expm([omega]_x)``, stable at ``omega = 0``; shape ``(..., 3) -> (..., 3, 3)``."""
     omega = np.asarray(omega, dtype=float)
     theta = np.linalg.norm(omega, axis=-1)[..., None, None]
@@ -32,7 +33,7 @@ def rotation_vector_to_matrix(omega):
     return np.eye(3) + a * k + b * (k @ k)
 
 
-def matrix_to_rotation_vector(rot):
+def matrix_to_rotation_vector(rot: ArrayLike) -> np.ndarray:
     """Principal rotation vector ``omega`` (``|omega| <= pi``) with ``expm([omega]_x) = rot``.
 
     Accurate near the identity (``atan2`` of the skew and symmetric parts) and near rotations by ``pi``,
@@ -83,34 +84,34 @@ class SO3(Manifold):
         self.injectivity_radius = np.pi
 
     @staticmethod
-    def to_body(rot, v):
+    def to_body(rot: ArrayLike, v: ArrayLike) -> np.ndarray:
         """Body angular velocity ``omega`` (``(..., 3)``) of the tangent vector ``v = R [omega]_x`` at ``rot``."""
         return vee(np.swapaxes(rot, -1, -2) @ v)
 
     @staticmethod
-    def from_body(rot, omega):
+    def from_body(rot: ArrayLike, omega: ArrayLike) -> np.ndarray:
         """Tangent vector ``R [omega]_x`` at ``rot`` from the body angular velocity ``omega``."""
         return np.asarray(rot, dtype=float) @ hat(omega)
 
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``Exp_R(V) = R expm(R^T V)`` by Rodrigues' formula."""
         p = np.asarray(p, dtype=float)
         return p @ rotation_vector_to_matrix(self.to_body(p, v))
 
-    def log(self, p, q):
+    def log(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``Log_R(Q) = R logm(R^T Q)``, the principal logarithm."""
         p = np.asarray(p, dtype=float)
         q = np.asarray(q, dtype=float)
         return self.from_body(p, matrix_to_rotation_vector(np.swapaxes(p, -1, -2) @ q))
 
-    def dist(self, p, q):
+    def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Angle of the relative rotation ``R^T Q``."""
         rel = np.swapaxes(np.asarray(p, float), -1, -2) @ np.asarray(q, float)
         s = np.linalg.norm(vee(rel), axis=-1)
         c = 0.5 * (np.trace(rel, axis1=-2, axis2=-1) - 1.0)
         return np.arctan2(s, c)
 
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """Raise unless ``R^T R = I`` and ``det R = +1`` within ``atol`` (reflections are rejected)."""
         p = np.asarray(p, dtype=float)
         err = np.max(np.abs(np.swapaxes(p, -1, -2) @ p - np.eye(3)), axis=(-2, -1))
@@ -120,12 +121,12 @@ class SO3(Manifold):
         if np.any(det < 0):
             self._fail("matrix (a reflection, det = -1)", np.abs(det - 1))
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``R skew(R^T V)``: the tangent part of an ambient matrix."""
         p = np.asarray(p, dtype=float)
         return p @ hat(self.to_body(p, v))
 
-    def tangent_basis(self, p):
+    def tangent_basis(self, p: np.ndarray) -> np.ndarray:
         """``R [e_k]_x`` for k = 1, 2, 3 (orthonormal for ``inner``), shape ``(..., 3, 3, 3)``."""
         p = np.asarray(p, dtype=float)
         basis = hat(np.eye(3))                       # (3 [k], 3, 3)

@@ -32,7 +32,7 @@ class Sphere(Manifold):
         self.point_shape = (self.dim + 1,)
         self.injectivity_radius = np.pi
 
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``Exp_p(v) = cos|v| p + sin|v| v/|v|`` (stable at ``v = 0``), renormalised to unit length."""
         p = np.asarray(p, dtype=float)
         v = np.asarray(v, dtype=float)
@@ -40,7 +40,7 @@ class Sphere(Manifold):
         x = np.cos(theta) * p + _sinc(theta) * v
         return x / np.linalg.norm(x, axis=-1, keepdims=True)
 
-    def log(self, p, q):
+    def log(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``Log_p(q)``: the tangent vector at ``p`` of length ``angle(p, q)`` pointing to ``q``.
 
         Uses ``atan2(|p x q|, p.q)`` for accuracy at small and large angles.
@@ -60,7 +60,7 @@ class Sphere(Manifold):
         theta = np.arctan2(s, c)
         return w / _sinc(theta)
 
-    def dist(self, p, q):
+    def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """Great-circle distance ``atan2(|p x q|, p.q)`` (accurate at every angle, defined at the cut locus)."""
         p = np.asarray(p, dtype=float)
         q = np.asarray(q, dtype=float)
@@ -68,19 +68,19 @@ class Sphere(Manifold):
         s = np.linalg.norm(q - c[..., None] * p, axis=-1)
         return np.arctan2(s, c)
 
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """Raise unless every ``|p| = 1`` within ``atol``."""
         err = np.abs(np.linalg.norm(p, axis=-1) - 1.0)
         if np.any(err > self.atol):
             self._fail("point (not a unit vector)", err)
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Remove the component of ``v`` along ``p``."""
         p = np.asarray(p, dtype=float)
         v = np.asarray(v, dtype=float)
         return v - np.sum(p * v, axis=-1, keepdims=True) * p
 
-    def tangent_basis(self, p):
+    def tangent_basis(self, p: np.ndarray) -> np.ndarray:
         """Orthonormal basis of ``p``'s orthogonal complement, shape ``(*batch, dim + 1, dim)``.
 
         Computed from the full QR factorisation of ``[p, I]``, so it is smooth enough and exact to rounding.
@@ -91,7 +91,7 @@ class Sphere(Manifold):
         qmat, _ = np.linalg.qr(mat)
         return qmat[..., :, 1:n]
 
-    def random_point(self, rng, size=()):
+    def random_point(self, rng: np.random.Generator, size: int | tuple[int, ...] = ()) -> np.ndarray:
         """Uniform random points, shape ``(*size, dim + 1)``."""
         x = rng.standard_normal(tuple(np.atleast_1d(size)) + (self.dim + 1,) if size != () else (self.dim + 1,))
         return x / np.linalg.norm(x, axis=-1, keepdims=True)

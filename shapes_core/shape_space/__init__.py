@@ -6,6 +6,8 @@ start point by FFT, elastic reparametrisation by DP), :mod:`.geodesic` (path-str
 :mod:`.pose` (keyframe poses and the alignment chain).
 """
 
+from __future__ import annotations
+
 from .align import Alignment, align_outline, best_rotation_shift, optimal_rotation, reparametrize_dp
 from .closed import closure_residual, project_tangent, project_to_closed
 from .geodesic import GeodesicResult, evaluate_path, exp_shoot, path_straightening

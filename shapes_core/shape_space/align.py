@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from math import gcd
+from typing import Any
 
 import numpy as np
 
@@ -33,7 +34,7 @@ def _complex(q):
     return q[..., 0] + 1j * q[..., 1]
 
 
-def rotation_shift_correlation(q0, q1):
+def rotation_shift_correlation(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
     """``c(tau) = (1/N) sum_k conj(z0_k) z1_{k+tau}`` for every shift: shape ``(..., N)`` complex."""
     n = q0.shape[-2]
     f0 = np.fft.fft(_complex(q0), axis=-1)
@@ -41,7 +42,7 @@ def rotation_shift_correlation(q0, q1):
     return np.fft.ifft(np.conj(f0) * f1, axis=-1) / n
 
 
-def best_rotation_shift(q0, q1):
+def best_rotation_shift(q0: np.ndarray, q1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Best integer start shift and rotation of ``q1`` onto ``q0``, jointly, by FFT cross-correlation.
 
     Parameters
@@ -64,7 +65,7 @@ def best_rotation_shift(q0, q1):
     return tau, -np.angle(best), np.abs(best)
 
 
-def optimal_rotation(q0, q1):
+def optimal_rotation(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
     """Angle ``theta`` (shape ``(...)``) maximising ``<q0, R(theta) q1>`` with no shift (closed form)."""
     c = np.sum(np.conj(_complex(q0)) * _complex(q1), axis=-1)
     return -np.angle(c)
@@ -75,7 +76,8 @@ def wrap_angle(angle):
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def limited_rotation(c, rotation_range=None):
+def limited_rotation(c: np.ndarray | complex,
+                     rotation_range: tuple[float, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Best rotation and its value for correlations ``c`` (complex), optionally with the angle limited.
 
     ``<q0, R(theta) q1> = Re(e^{i theta} c)`` is maximised over ``theta`` in ``[centre - half, centre + half]``
@@ -115,7 +117,7 @@ def _dp_steps(neighbourhood):
             if gcd(di, dj) == 1]
 
 
-def reparametrize_dp(q0, q1, neighbourhood=4):
+def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> np.ndarray:
     """Optimal reparametrisation ``gamma`` of ``q1`` onto ``q0`` by dynamic programming (Srivastava 2011, s. 3).
 
     Maximises ``<q0, (q1 o gamma) sqrt(gamma')>`` over piecewise-linear increasing ``gamma`` with
@@ -240,7 +242,7 @@ def _reparametrize_params(u, gamma):
     return np.interp(gamma[:n] - whole, grid, np.append(u, u[0] + 1.0)) + whole
 
 
-def limit_slope(u, max_slope=MAX_SLOPE):
+def limit_slope(u: np.ndarray, max_slope: float = MAX_SLOPE) -> np.ndarray:
     """Arc-length parameters ``u`` (shape (N,), increasing, span < 1) with every spacing within a factor
     ``max_slope`` of the uniform one ``1 / N``.
 
@@ -375,8 +377,9 @@ class _Aligner:
         return cand if cand.value > al.value else al
 
 
-def align_outline(q0, poly, elastic=False, subsample=True, rounds=4, neighbourhood=4, rotation_range=None,
-                  seeds=N_SEEDS, max_slope=MAX_SLOPE):
+def align_outline(q0: np.ndarray, poly: np.ndarray, elastic: bool = False, subsample: bool = True, rounds: int = 4,
+                  neighbourhood: int = 4, rotation_range: tuple[float, float] | None = None, seeds: int = N_SEEDS,
+                  max_slope: float = MAX_SLOPE) -> Alignment:
     """Align an outline to a reference SRV: rotation and start point, optionally elastic reparametrisation.
 
     Parameters
@@ -438,8 +441,9 @@ def _invert_params(u_back, ref_fractions):
     return t
 
 
-def align_to_reference(q0, ref_curve, poly, elastic=False, subsample=True, rotation_range=None,
-                       ref_theta=0.0, both_sides=True, **options):
+def align_to_reference(q0: np.ndarray, ref_curve: np.ndarray, poly: np.ndarray, elastic: bool = False,
+                       subsample: bool = True, rotation_range: tuple[float, float] | None = None,
+                       ref_theta: float = 0.0, both_sides: bool = True, **options: Any) -> Alignment:
     """Align an outline to a reference from both sides and keep the better match.
 
     The elastic matching is a discrete search that depends on which curve is reparametrised: aligning the
@@ -483,7 +487,7 @@ def align_to_reference(q0, ref_curve, poly, elastic=False, subsample=True, rotat
     return reverse
 
 
-def srv_of_outline(poly, n_samples):
+def srv_of_outline(poly: np.ndarray, n_samples: int) -> np.ndarray:
     """Unit-length SRV in C of an outline sampled uniformly from its first vertex: shape ``(n_samples, 2)``."""
     return _unit_srv(poly, np.arange(n_samples) / n_samples)[0]
 

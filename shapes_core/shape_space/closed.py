@@ -10,6 +10,7 @@ Every function takes arrays of shape ``(..., N, 2)`` and works on all leading ax
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ConvergenceError
 from .srv import l2_inner, l2_norm
@@ -18,7 +19,7 @@ from .srv import l2_inner, l2_norm
 CLOSURE_TOL = 1e-11
 
 
-def closure_residual(q):
+def closure_residual(q: np.ndarray) -> np.ndarray:
     """Closure vector ``G(q) = (1/N) sum_k q_k |q_k|``: shape ``(..., 2)``; the polygon's end-to-start gap."""
     return _gap(q, _speed(q))
 
@@ -40,7 +41,7 @@ def _unit_dirs(q):
     return q / np.where(speed > 0, speed, 1.0)[..., None], speed
 
 
-def closure_normals(q):
+def closure_normals(q: np.ndarray) -> np.ndarray:
     """The two closure normals ``n_1, n_2`` at ``q``: shape ``(..., 2, N, 2)`` (index -3 is j)."""
     qhat, speed = _unit_dirs(q)
     eye = np.eye(2)
@@ -62,7 +63,7 @@ def _solve2(a, b):
     return np.stack([x0, x1], axis=-1)
 
 
-def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
+def project_to_closed(q: np.ndarray, tol: float = CLOSURE_TOL, max_iter: int = 50, what: str = "curve") -> np.ndarray:
     """Project SRV functions onto C: Newton on the closure residual along the closure normals, renormalising.
 
     Parameters
@@ -136,7 +137,7 @@ def project_to_closed(q, tol=CLOSURE_TOL, max_iter=50, what="curve"):
         f"{float(np.max(res)):.3g} > {tol:g} after {max_iter} Newton iterations (the curve cannot be closed)")
 
 
-def normal_basis(q):
+def normal_basis(q: np.ndarray) -> np.ndarray:
     """The three normal directions ``q, n_1, n_2`` of C at ``q``: shape ``(..., 3, N, 2)``."""
     return np.concatenate([q[..., None, :, :], closure_normals(q)], axis=-3)
 
@@ -163,7 +164,7 @@ class TangentFrame:
 
     __slots__ = ("basis", "gram_inv", "point_shape")
 
-    def __init__(self, q):
+    def __init__(self, q: ArrayLike):
         q = np.asarray(q, dtype=float)
         n = q.shape[-2]
         self.point_shape = q.shape[-2:]
@@ -190,7 +191,7 @@ class TangentFrame:
         gram[..., 1, 2] = gram[..., 2, 1] = 3.0 * mxy
         self.gram_inv = np.linalg.inv(gram) / n
 
-    def project(self, v):
+    def project(self, v: ArrayLike) -> np.ndarray:
         """L2-orthogonal projection of ``v`` (shape ``(..., N, 2)``, batch axes broadcasting with the points')
         onto the tangent spaces: shape ``broadcast(...) + (N, 2)``."""
         v = np.asarray(v, dtype=float)
@@ -200,7 +201,7 @@ class TangentFrame:
         return out.reshape(out.shape[:-2] + self.point_shape)
 
 
-def project_tangent(q, v):
+def project_tangent(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Orthogonal (L2) projection of ``v`` onto the tangent space ``T_q C``.
 
     Parameters
@@ -220,6 +221,6 @@ def project_tangent(q, v):
     return TangentFrame(q).project(v)
 
 
-def closure_error(q):
+def closure_error(q: np.ndarray) -> np.ndarray:
     """How far ``q`` is from C: ``max(|<q, q> - 1|, |G(q)|)``, shape ``(...)``."""
     return np.maximum(np.abs(l2_inner(q, q) - 1.0), _speed(closure_residual(q)))

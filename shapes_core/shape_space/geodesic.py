@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ConvergenceError, CutLocusError
 from .align import optimal_rotation
@@ -79,24 +80,24 @@ class GeodesicResult:
     closure: np.ndarray
     energy_history: np.ndarray = field(repr=False)
 
-    def log(self):
+    def log(self) -> np.ndarray:
         """``Log_{q0}`` of the end point: shape ``(*B, N, 2)``; see :func:`log_from_path`."""
         return log_from_path(self.path, self.length)
 
-    def at(self, t):
+    def at(self, t: ArrayLike) -> np.ndarray:
         """Points of the paths at parameters ``t`` (shape broadcasting with B); see :func:`evaluate_path`."""
         return evaluate_path(self.path, t)
 
 
 # ------------------------------------------------------------------ path-space helpers
-def path_energy(path):
+def path_energy(path: np.ndarray) -> np.ndarray:
     """Discrete energy ``(K / 2) sum_j |alpha_{j+1} - alpha_j|^2`` of paths ``(..., K + 1, N, 2)``: shape ``(...)``."""
     k = path.shape[-3] - 1
     d = np.diff(path, axis=-3)
     return 0.5 * k * l2_inner(d, d).sum(axis=-1)
 
 
-def path_length(path):
+def path_length(path: np.ndarray) -> np.ndarray:
     """Length ``sum_j 2 arcsin(|alpha_{j+1} - alpha_j| / 2)`` of paths on the unit sphere: shape ``(...)``."""
     chord = l2_norm(np.diff(path, axis=-3))
     return (2.0 * np.arcsin(np.clip(0.5 * chord, 0.0, 1.0))).sum(axis=-1)
@@ -137,7 +138,7 @@ def _close_interior(path, q0, q1, what):
     return path
 
 
-def great_circle_path(q0, q1, n_path=N_PATH):
+def great_circle_path(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH) -> np.ndarray:
     """Great circle of the L2 sphere from ``q0`` to ``q1``, interior points projected onto C.
 
     Parameters
@@ -213,8 +214,9 @@ def _palais_step(a, ainv, optimize_rotation):
     return w, g
 
 
-def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=False, theta=None,
-                       gtol=1e-9, rtol=0.0, max_iter=300):
+def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, init_path: np.ndarray | None = None,
+                       optimize_rotation: bool = False, theta: ArrayLike | None = None, gtol: float = 1e-9,
+                       rtol: float = 0.0, max_iter: int = 300) -> GeodesicResult:
     """Geodesics in C between ``q0`` and ``q1`` by path-straightening, many at once.
 
     Parameters
@@ -230,7 +232,7 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
         the L2 sphere, projected onto C.
     optimize_rotation : bool
         Optimise the rotation ``theta`` of the end point ``R(theta) q1`` jointly with the path.
-    theta : ndarray of shape B, optional
+    theta : float or ndarray of shape B, optional
         Initial rotation when ``optimize_rotation`` (default: the closed-form L2-optimal one, corrected by the
         warm path's own offset from it when ``init_path`` is given), or the fixed rotation otherwise
         (default 0).
@@ -351,7 +353,7 @@ def path_straightening(q0, q1, n_path=N_PATH, init_path=None, optimize_rotation=
 
 
 # ------------------------------------------------------------------ using a path
-def log_from_path(path, length=None):
+def log_from_path(path: np.ndarray, length: np.ndarray | None = None) -> np.ndarray:
     """``Log_{q0}(q1)`` from a discrete geodesic: ``K (alpha_1 - alpha_0)`` projected onto ``T_{q0} C``, scaled to L.
 
     Parameters
@@ -374,7 +376,7 @@ def log_from_path(path, length=None):
     return scale[..., None, None] * d
 
 
-def evaluate_path(path, t):
+def evaluate_path(path: np.ndarray, t: ArrayLike) -> np.ndarray:
     """Points at parameters ``t in [0, 1]`` of discrete geodesics.
 
     Between nodes ``j / K`` and ``(j + 1) / K`` the point is the great-circle interpolation of the two nodes,
@@ -442,7 +444,8 @@ def _shoot(q0, vhat, a, k):
     return path
 
 
-def exp_shoot(q0, v, n_path=N_PATH, tol=1e-13, max_iter=30):
+def exp_shoot(q0: np.ndarray, v: np.ndarray, n_path: int = N_PATH, tol: float = 1e-13,
+              max_iter: int = 30) -> np.ndarray:
     """``Exp_{q0}(v)`` in C by discrete geodesic shooting, consistent with :func:`log_from_path`.
 
     The first step is ``alpha_1 = q0 + a v / |v| + (normal part at q0)`` in C, then

@@ -12,9 +12,11 @@ consecutive ones differ by less than pi.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, TooFewPointsError
 from .align import align_to_reference, srv_of_outline, wrap_angle
@@ -37,23 +39,23 @@ class Pose:
     """
 
     centroid: np.ndarray
-    log_length: np.ndarray
-    angle: np.ndarray
+    log_length: np.ndarray | float
+    angle: np.ndarray | float
 
-    def as_vector(self):
+    def as_vector(self) -> np.ndarray:
         """``[c_x, c_y, s, phi]``: shape ``(..., 4)``, the R^4 point the morph interpolates."""
         return np.concatenate([np.asarray(self.centroid, float),
                                np.asarray(self.log_length, float)[..., None],
                                np.asarray(self.angle, float)[..., None]], axis=-1)
 
     @classmethod
-    def from_vector(cls, x):
+    def from_vector(cls, x: ArrayLike) -> Pose:
         """Inverse of :meth:`as_vector` for ``x`` of shape ``(..., 4)``."""
         x = np.asarray(x, dtype=float)
         return cls(x[..., :2], x[..., 2], x[..., 3])
 
 
-def outline_pose(xy, angle=0.0):
+def outline_pose(xy: ArrayLike, angle: float = 0.0) -> Pose:
     """Pose of an outline: its area centroid and log-length (the angle is given, 0 by default).
 
     Parameters
@@ -71,7 +73,7 @@ def outline_pose(xy, angle=0.0):
     return Pose(area_centroid(poly), float(np.log(polygon_length(poly))), float(angle))
 
 
-def compose_pose(curve, pose):
+def compose_pose(curve: np.ndarray, pose: Pose) -> np.ndarray:
     """Place a unit-length shape curve: ``c + exp(s) R(phi) curve``.
 
     Parameters
@@ -123,16 +125,17 @@ class ChainAlignment:
     params: np.ndarray
     curves: np.ndarray
     values: np.ndarray
-    outlines: list
+    outlines: list[np.ndarray]
 
-    def pose(self, i=None):
+    def pose(self, i: int | None = None) -> Pose:
         """Pose of keyframe ``i`` (all keyframes, batched, if ``i`` is None)."""
         if i is None:
             return Pose(self.centroids, self.log_lengths, self.angles)
         return Pose(self.centroids[i], self.log_lengths[i], self.angles[i])
 
 
-def align_chain(outlines, n_samples=200, elastic=True, subsample=True, max_rotation=None):
+def align_chain(outlines: Sequence[ArrayLike], n_samples: int = 200, elastic: bool = True, subsample: bool = True,
+                max_rotation: float | None = None) -> ChainAlignment:
     """Align each keyframe outline to the previous aligned one and record its pose.
 
     Parameters

@@ -79,7 +79,8 @@ class _WarpObjective:
         return -value, -np.concatenate([[grad_u.sum()], grad_w])
 
 
-def refine_warp(q0, poly, u, theta=None, iterations=REFINE_ITERATIONS):
+def refine_warp(q0: np.ndarray, poly: np.ndarray, u: np.ndarray, theta: float | None = None,
+                iterations: int = REFINE_ITERATIONS) -> tuple[np.ndarray, float]:
     """Refine an elastic alignment's warp by gradient ascent on the exact alignment value.
 
     Parameters

@@ -46,6 +46,7 @@ explicitly:
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
 from ..manifolds.base import Manifold
@@ -89,7 +90,8 @@ class ShapeSpace(Manifold):
     injectivity_radius = np.pi / 2
     atol = 1e-8
 
-    def __init__(self, n_samples=200, elastic=True, realign=True, n_path=N_PATH, gtol=1e-9):
+    def __init__(self, n_samples: int = 200, elastic: bool = True, realign: bool = True, n_path: int = N_PATH,
+                 gtol: float = 1e-9):
         self.n_samples = check_n_samples(n_samples)
         self.elastic = bool(elastic)
         self.realign = bool(realign)
@@ -103,13 +105,13 @@ class ShapeSpace(Manifold):
         return f"ShapeSpace(n_samples={self.n_samples}, elastic={self.elastic}, realign={self.realign})"
 
     # ------------------------------------------------------------------ manifold primitives
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """Raise :class:`NotOnManifoldError` unless every ``p`` (shape ``(..., N, 2)``) is in C (unit, closed)."""
         err = _closed.closure_error(np.asarray(p, dtype=float))
         if np.any(err > self.atol):
             self._fail("SRV function", err)
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """L2-orthogonal projection of ``v`` onto ``T_p C`` (removes the components along p and the closure normals).
 
         Parameters
@@ -123,11 +125,12 @@ class ShapeSpace(Manifold):
         """
         return _closed.project_tangent(np.asarray(p, dtype=float), np.asarray(v, dtype=float))
 
-    def project(self, q):
+    def project(self, q: ArrayLike) -> np.ndarray:
         """Closest point of C (Newton projection): shape ``(..., N, 2)``; raises ``ConvergenceError``."""
         return _closed.project_to_closed(np.array(q, dtype=float))
 
-    def geodesic_result(self, p, q, init_path=None, init_theta=None, cache=None):
+    def geodesic_result(self, p: np.ndarray, q: np.ndarray, init_path: np.ndarray | None = None,
+                        init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> GeodesicResult:
         """One batched path-straightening from ``p`` to ``q`` (base point first), with all its diagnostics.
 
         Parameters
@@ -176,7 +179,8 @@ class ShapeSpace(Manifold):
             cache.store(res, q)
         return res
 
-    def log(self, p, q, init_path=None, init_theta=None, cache=None):
+    def log(self, p: np.ndarray, q: np.ndarray, init_path: np.ndarray | None = None,
+            init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> np.ndarray:
         """``Log_p(q)``: base point first; shapes ``(*B, N, 2)`` broadcast. See the module docstring.
 
         ``init_path``, ``init_theta`` and ``cache`` warm-start the computation (:meth:`geodesic_result`).
@@ -196,7 +200,7 @@ class ShapeSpace(Manifold):
             v = v - res.theta[..., None, None] * quarter_turn(np.broadcast_to(np.asarray(p, dtype=float), v.shape))
         return v
 
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``Exp_p(v)`` by discrete geodesic shooting: base point first; shapes ``(*B, N, 2)`` broadcast.
 
         With ``realign``: ``R(w) Exp^C_p(v_h)`` with ``w = <v, J p>`` and ``v_h = v - w J p`` (module docstring).
@@ -221,7 +225,8 @@ class ShapeSpace(Manifold):
             return rotate(end, w)
         return exp_shoot(p, v, self.n_path)[..., -1, :, :]
 
-    def dist(self, p, q, init_path=None, init_theta=None, cache=None):
+    def dist(self, p: np.ndarray, q: np.ndarray, init_path: np.ndarray | None = None,
+             init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> np.ndarray:
         """``|Log_p(q)|``: the length of the C-geodesic, combined with the re-alignment angle (module docstring).
 
         With ``realign`` this is ``sqrt(L^2 + theta^2)`` up to the convergence tolerance (the two parts of the
@@ -230,7 +235,8 @@ class ShapeSpace(Manifold):
         """
         return self.norm(p, self.log(p, q, init_path, init_theta, cache))
 
-    def geodesic(self, p, q, t, init_path=None, init_theta=None, cache=None):
+    def geodesic(self, p: np.ndarray, q: np.ndarray, t: ArrayLike, init_path: np.ndarray | None = None,
+                 init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> np.ndarray:
         """Point at ``t`` on the geodesic from ``p`` (``t = 0``) to ``q`` (``t = 1``); one batched computation.
 
         Parameters
@@ -275,7 +281,7 @@ class ShapeSpace(Manifold):
         return out
 
     # ------------------------------------------------------------------ outlines
-    def from_curve(self, xy):
+    def from_curve(self, xy: ArrayLike) -> np.ndarray:
         """SRV in C of an outline: resampled to N points by arc length, counter-clockwise, unit length.
 
         Parameters
@@ -289,7 +295,7 @@ class ShapeSpace(Manifold):
         """
         return srv_of_outline(prepare_outline(xy, "xy"), self.n_samples)
 
-    def to_curve(self, q):
+    def to_curve(self, q: np.ndarray) -> np.ndarray:
         """Unit-length closed polygon of SRV ``q`` (shape ``(..., N, 2)``), area centroid at the origin.
 
         Exact inverse of :meth:`from_curve` up to translation and scale: ``beta_{k+1} = beta_k + q_k |q_k| / N``.
@@ -301,7 +307,7 @@ class ShapeSpace(Manifold):
             raise InvalidInputError("q contains NaN or infinite values")
         return curve_from_srv(q)
 
-    def align(self, q_ref, xy, elastic=None):
+    def align(self, q_ref: np.ndarray, xy: ArrayLike, elastic: bool | None = None) -> Alignment:
         """Align an outline to a reference SRV (rotation, start point, optional elastic reparametrisation).
 
         Parameters
@@ -323,7 +329,8 @@ class ShapeSpace(Manifold):
             raise InvalidInputError(f"q_ref must be one point of shape {self.point_shape}, got {q_ref.shape}")
         return align_outline(q_ref, prepare_outline(xy, "xy"), self.elastic if elastic is None else elastic)
 
-    def shape_geodesic(self, xy_a, xy_b, elastic=None):
+    def shape_geodesic(self, xy_a: ArrayLike, xy_b: ArrayLike,
+                       elastic: bool | None = None) -> tuple[GeodesicResult, Alignment]:
         """Geodesic in shape space between two outlines: align ``xy_b`` to ``xy_a``, then path-straighten.
 
         Returns
@@ -344,7 +351,7 @@ class ShapeSpace(Manifold):
         res = path_straightening(q0, al.q, n_path=self.n_path, optimize_rotation=True, theta=0.0, gtol=self.gtol)
         return res, al
 
-    def distance(self, xy_a, xy_b, elastic=None):
+    def distance(self, xy_a: ArrayLike, xy_b: ArrayLike, elastic: bool | None = None) -> float:
         """Elastic shape distance between two outlines (any point counts, poses and start points).
 
         The distance is invariant to translation, scale, rotation and start point (and, with ``elastic``, to
@@ -383,7 +390,8 @@ class ShapeSpace(Manifold):
             return res_ba, al_ba, True
         return res_ab, al_ab, False
 
-    def geodesic_curves(self, xy_a, xy_b, n_steps=10, elastic=None):
+    def geodesic_curves(self, xy_a: ArrayLike, xy_b: ArrayLike, n_steps: int = 10,
+                        elastic: bool | None = None) -> np.ndarray:
         """Outlines along the shape-space geodesic from ``xy_a`` to ``xy_b``.
 
         Parameters

@@ -14,7 +14,10 @@ come out clockwise-on-screen; the choice only has to be the same for every keyfr
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import DegenerateShapeError, InvalidInputError
 from ..polygon import MIN_AREA_RATIO, area_centroid, polygon_length, signed_area
@@ -26,17 +29,17 @@ MAX_REVISITED_FRACTION = 0.25
 
 
 # ------------------------------------------------------------------ small geometric helpers (batched)
-def l2_inner(u, v):
+def l2_inner(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """L2 inner product ``(1/N) sum_k u_k . v_k`` of arrays of shape ``(..., N, 2)``; returns shape ``(...)``."""
     return np.einsum("...ki,...ki->...", u, v) / u.shape[-2]
 
 
-def l2_norm(u):
+def l2_norm(u: np.ndarray) -> np.ndarray:
     """L2 norm ``sqrt(<u, u>)`` of arrays of shape ``(..., N, 2)``; returns shape ``(...)``."""
     return np.sqrt(np.maximum(l2_inner(u, u), 0.0))
 
 
-def rotate(x, theta):
+def rotate(x: np.ndarray, theta: ArrayLike) -> np.ndarray:
     """Rotate the 2-vectors of ``x`` (shape ``(..., N, 2)``) counter-clockwise by ``theta`` (shape ``(...)``)."""
     theta = np.asarray(theta, dtype=float)
     c = np.cos(theta)[..., None]
@@ -47,13 +50,13 @@ def rotate(x, theta):
     return out
 
 
-def quarter_turn(x):
+def quarter_turn(x: np.ndarray) -> np.ndarray:
     """``J x``: rotate every 2-vector of ``x`` (shape ``(..., 2)``) by +90 degrees."""
     return np.stack([-x[..., 1], x[..., 0]], axis=-1)
 
 
 # ------------------------------------------------------------------ outlines
-def prepare_outline(xy, name="outline"):
+def prepare_outline(xy: ArrayLike, name: str = "outline") -> np.ndarray:
     """Validate an outline and return it as a counter-clockwise closed polygon.
 
     Parameters
@@ -96,7 +99,7 @@ def prepare_outline(xy, name="outline"):
             f"{name} is self-overlapping: {revisited} of its {len(poly)} vertices repeat earlier ones "
             "(an outline traced more than once?)")
     length = polygon_length(poly)
-    area = signed_area(poly - poly.mean(axis=0))
+    area = float(signed_area(poly - poly.mean(axis=0)))         # one polygon: a scalar
     if abs(area) < MIN_AREA_RATIO * length ** 2:
         raise DegenerateShapeError(
             f"{name} has zero area (area {area:.3g} for length {length:.3g}); it must enclose a region")
@@ -105,7 +108,7 @@ def prepare_outline(xy, name="outline"):
     return poly
 
 
-def check_int(value, name, minimum):
+def check_int(value: Any, name: str, minimum: int) -> int:
     """Return ``value`` as an int after checking that it is an integer ``>= minimum``.
 
     Raises :class:`InvalidInputError` naming ``name`` for anything else (bools, fractions, NaN, strings, None).
@@ -119,13 +122,13 @@ def check_int(value, name, minimum):
     return int(value)
 
 
-def check_n_samples(n_samples):
+def check_n_samples(n_samples: object) -> int:
     """Return ``n_samples`` as an int after checking ``8 <= n_samples``; raise :class:`InvalidInputError`."""
     return check_int(n_samples, "n_samples", MIN_DISTINCT_POINTS)
 
 
 # ------------------------------------------------------------------ SRV transform
-def srv_from_curve(beta):
+def srv_from_curve(beta: np.ndarray) -> np.ndarray:
     """Edge-form SRV of closed polygons (design note, section 1).
 
     Parameters
@@ -144,7 +147,7 @@ def srv_from_curve(beta):
     return d / np.sqrt(np.where(speed > 0, speed, 1.0))
 
 
-def curve_from_srv(q, closed=True):
+def curve_from_srv(q: np.ndarray, closed: bool = True) -> np.ndarray:
     """Exact inverse of :func:`srv_from_curve`, up to translation.
 
     Parameters

@@ -18,11 +18,18 @@ number of caches at once; a cache belongs to one sequence of batches and so to o
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
 from ..manifolds.base import Manifold
 from .srv import l2_inner
+
+if TYPE_CHECKING:
+    from .geodesic import GeodesicResult
+    from .space import ShapeSpace
 
 
 class GeodesicCache:
@@ -44,14 +51,14 @@ class GeodesicCache:
     A cache is mutable: use each one from one thread at a time (one cache per sequence of frames).
     """
 
-    def __init__(self, max_jump=0.5):
+    def __init__(self, max_jump: float = 0.5):
         self.max_jump = float(max_jump)
-        self._previous = []
-        self._current = []
+        self._previous: list[tuple[np.ndarray, np.ndarray]] = []
+        self._current: list[tuple[np.ndarray, np.ndarray]] = []
         self.hits = 0
         self.misses = 0
 
-    def next_batch(self):
+    def next_batch(self) -> None:
         """Start a new batch: the calls stored since the last ``next_batch`` become the warm starts.
 
         A batch in which nothing was stored keeps the warm starts of the one before.
@@ -60,7 +67,7 @@ class GeodesicCache:
             self._previous = self._current
         self._current = []
 
-    def lookup(self, p, q):
+    def lookup(self, p: np.ndarray, q: np.ndarray) -> np.ndarray | None:
         """The stored path for the next call of this batch, or None if it does not fit.
 
         Parameters
@@ -86,11 +93,11 @@ class GeodesicCache:
         self.misses += 1
         return None
 
-    def store(self, result, q):
+    def store(self, result: GeodesicResult, q: np.ndarray) -> None:
         """Record the converged ``result`` (a :class:`GeodesicResult`) of the call to ``q`` in this batch."""
         self._current.append((result.path, q))
 
-    def clear(self):
+    def clear(self) -> None:
         """Forget every stored path."""
         self._previous, self._current = [], []
 
@@ -109,7 +116,7 @@ class WarmStartedSpace(Manifold):
     cache : GeodesicCache
     """
 
-    def __init__(self, space, cache):
+    def __init__(self, space: ShapeSpace, cache: GeodesicCache):
         if not isinstance(cache, GeodesicCache):
             raise InvalidInputError(f"cache must be a GeodesicCache, got {type(cache).__name__}")
         self.space = space
@@ -123,31 +130,31 @@ class WarmStartedSpace(Manifold):
     def __repr__(self):
         return f"WarmStartedSpace({self.space!r})"
 
-    def check_point(self, p):
+    def check_point(self, p: np.ndarray) -> None:
         """``space.check_point(p)``."""
         self.space.check_point(p)
 
-    def project_tangent(self, p, v):
+    def project_tangent(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``space.project_tangent(p, v)``."""
         return self.space.project_tangent(p, v)
 
-    def inner(self, p, u, v):
+    def inner(self, p: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``space.inner(p, u, v)``."""
         return self.space.inner(p, u, v)
 
-    def exp(self, p, v):
+    def exp(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``space.exp(p, v)`` (shooting needs no warm start)."""
         return self.space.exp(p, v)
 
-    def log(self, p, q):
+    def log(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``space.log(p, q)``, warm-started from the cache."""
         return self.space.log(p, q, cache=self.cache)
 
-    def dist(self, p, q):
+    def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``space.dist(p, q)``, warm-started from the cache."""
         return self.space.dist(p, q, cache=self.cache)
 
-    def geodesic(self, p, q, t):
+    def geodesic(self, p: np.ndarray, q: np.ndarray, t: ArrayLike) -> np.ndarray:
         """``space.geodesic(p, q, t)``, warm-started from the cache."""
         return self.space.geodesic(p, q, t, cache=self.cache)
 
