@@ -11,14 +11,17 @@ file, and fills in a :class:`RenderReport`: the keyframes that face the other wa
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import os
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Literal, overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .cancel import check_stop
-from .contours import extract_contour, load_image
+from .cancel import ProgressFn, StopFn, check_stop
+from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import export
 from .mirror import MirrorHint, mirror_hints
@@ -28,11 +31,24 @@ from .project import ExtractionOptions, Project
 from .render import RenderStyle
 
 
-def _noop(*_args):
+def _noop(*_args: object) -> None:
     return None
 
 
-def extract_outline(image, options: ExtractionOptions, return_info: bool = False):
+@overload
+def extract_outline(image: np.ndarray, options: ExtractionOptions,
+                    return_info: Literal[False] = False) -> np.ndarray: ...
+
+@overload
+def extract_outline(image: np.ndarray, options: ExtractionOptions,
+                    return_info: Literal[True]) -> tuple[np.ndarray, ContourInfo]: ...
+
+@overload
+def extract_outline(image: np.ndarray, options: ExtractionOptions,
+                    return_info: bool = False) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
+
+def extract_outline(image: np.ndarray, options: ExtractionOptions,
+                    return_info: bool = False) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
     """The outline of a keyframe image (an array from :func:`~shapes_core.contours.load_image`) with its options.
 
     With ``options.mirror`` the image is flipped left-right first, so the outline is in the mirrored image's
@@ -46,7 +62,8 @@ def extract_outline(image, options: ExtractionOptions, return_info: bool = False
                            smoothing=options.smoothing, mirror=bool(options.mirror), return_info=return_info)
 
 
-def keyframes_from_project(project: Project, progress=None, should_stop=None) -> list[Keyframe]:
+def keyframes_from_project(project: Project, progress: ProgressFn = None,
+                           should_stop: StopFn = None) -> list[Keyframe]:
     """Extract the outline of every keyframe image of ``project``.
 
     Raises
@@ -70,12 +87,13 @@ def keyframes_from_project(project: Project, progress=None, should_stop=None) ->
     return keyframes
 
 
-def output_size(morph: Morph, size=None) -> tuple[int, int]:
+def output_size(morph: Morph, size: Sequence[int] | None = None) -> tuple[int, int]:
     """The frame size: ``size`` if given, else the first keyframe image's size."""
-    return tuple(size) if size is not None else tuple(morph.frame_size)
+    w, h = size if size is not None else morph.frame_size
+    return w, h
 
 
-def to_output_pixels(morph: Morph, outlines, size) -> np.ndarray:
+def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int]) -> np.ndarray:
     """Map morph outlines into a frame of ``size``.
 
     The morph's coordinates are the pixels of a frame of ``morph.frame_size`` (the first keyframe image's
@@ -118,8 +136,8 @@ class RenderReport:
         return None if self.crossing is None else crossing_summary(self.crossing)
 
 
-def project_mirror_hints(project: Project, keyframes: Sequence[Keyframe], should_stop=None,
-                         progress=None) -> tuple[list[MirrorHint], list[str]]:
+def project_mirror_hints(project: Project, keyframes: Sequence[Keyframe], should_stop: StopFn = None,
+                         progress: ProgressFn = None) -> tuple[list[MirrorHint], list[str]]:
     """:func:`~shapes_core.mirror.mirror_hints` of a project's extracted keyframes, with their messages.
 
     Uses the project's ``n_samples`` and ``elastic`` settings; the messages say when the keyframe is mirrored
@@ -137,7 +155,7 @@ def project_mirror_hints(project: Project, keyframes: Sequence[Keyframe], should
     return hints, messages
 
 
-def frame_ranges(frames, limit: int = 10) -> str:
+def frame_ranges(frames: Iterable[int], limit: int = 10) -> str:
     """1-based frame numbers as compressed ranges: ``[17, 18, 19, 20, 25]`` -> ``"17-20, 25"``.
 
     At most ``limit`` items (a range counts as one) are listed, then ``", ..."``.
@@ -156,7 +174,7 @@ def frame_ranges(frames, limit: int = 10) -> str:
     return ", ".join(items)
 
 
-def crossing_summary(crossing, limit: int = 10) -> str:
+def crossing_summary(crossing: ArrayLike, limit: int = 10) -> str:
     """One line about the frames whose outline crosses itself.
 
     ``crossing`` is the (F,) bool array of :func:`shapes_core.polygon.crossing_frames`; frames are numbered
@@ -172,8 +190,9 @@ def crossing_summary(crossing, limit: int = 10) -> str:
             f"itself: {frame_ranges(bad, limit)}")
 
 
-def render_project(project: Project, out, stage=None, progress=None, should_stop=None, *,
-                   report: RenderReport | None = None, warn=None) -> Path:
+def render_project(project: Project, out: os.PathLike[str] | str, stage: Callable[[str], None] | None = None,
+                   progress: ProgressFn = None, should_stop: StopFn = None, *, report: RenderReport | None = None,
+                   warn: Callable[[str], None] | None = None) -> Path:
     """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
 
     ``stage(label)`` is called at the start of each step, ``progress(fraction)`` within it.

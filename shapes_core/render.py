@@ -28,16 +28,20 @@ un-premultiplied to straight alpha (RGB is 0 where alpha is 0).
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .cancel import check_stop
+from .cancel import ProgressFn, StopFn, check_stop
 from .errors import DegenerateShapeError, InvalidInputError
 
 #: An RGBA colour, each channel an int in 0..255.
 RGBA = tuple[int, int, int, int]
+#: A colour as :func:`parse_color` reads it: ``'#rrggbb'``, ``'#rrggbbaa'``, or 3 or 4 ints in 0..255.
+ColorLike = str | tuple[int, ...] | list[int] | np.ndarray
 
 #: the one default fill colour of a morph (render style, project files, the command line, the GUI)
 DEFAULT_FILL = "#1f4e9c"
@@ -45,7 +49,7 @@ DEFAULT_FILL = "#1f4e9c"
 _HEX_COLOUR = re.compile(r"#([0-9a-fA-F]{6}|[0-9a-fA-F]{8})")
 
 
-def parse_color(value, *, name: str = "colour") -> RGBA:
+def parse_color(value: ColorLike, *, name: str = "colour") -> RGBA:
     """Parse a colour into an RGBA tuple of ints in 0..255.
 
     Parameters
@@ -90,7 +94,8 @@ def parse_color(value, *, name: str = "colour") -> RGBA:
         raise InvalidInputError(f"{name} must be {expected}; got {value!r}")
     if len(channels) == 3:
         channels.append(255)
-    return tuple(channels)  # type: ignore[return-value]
+    r, g, b, a = channels
+    return r, g, b, a
 
 
 def color_to_hex(color: RGBA) -> str:
@@ -119,13 +124,19 @@ class RenderStyle:
         Scanlines per pixel row used to antialias the outline (1..32); the fill is always exact. Default 5.
     """
 
-    fill: RGBA | str | Sequence[int] = DEFAULT_FILL
-    outline: RGBA | str | Sequence[int] | None = None
+    # the defaults are ColorLike strings, like any colour given: __post_init__ stores them as RGBA
+    fill: RGBA = cast(RGBA, DEFAULT_FILL)
+    outline: RGBA | None = None
     outline_width: float = 2.0
-    background: RGBA | str | Sequence[int] | None = "#ffffff"
+    background: RGBA | None = cast(RGBA, "#ffffff")
     supersample: int = 5
 
-    def __post_init__(self):
+    if TYPE_CHECKING:  # what the generated __init__ accepts: colours as any ColorLike
+        def __init__(self, fill: ColorLike = DEFAULT_FILL, outline: ColorLike | None = None,
+                     outline_width: float = 2.0, background: ColorLike | None = "#ffffff",
+                     supersample: int = 5) -> None: ...
+
+    def __post_init__(self) -> None:
         object.__setattr__(self, "fill", parse_color(self.fill, name="fill"))
         if self.outline is not None:
             object.__setattr__(self, "outline", parse_color(self.outline, name="outline"))
@@ -149,7 +160,7 @@ class RenderStyle:
 
 
 # ---------------------------------------------------------------------------------------------- validation
-def validate_size(size) -> tuple[int, int]:
+def validate_size(size: Sequence[int]) -> tuple[int, int]:
     """Check an output size ``(W, H)`` and return it as a tuple of two positive ints.
 
     Raises
@@ -167,7 +178,7 @@ def validate_size(size) -> tuple[int, int]:
     return int(w), int(h)
 
 
-def validate_style(style) -> RenderStyle:
+def validate_style(style: RenderStyle | None) -> RenderStyle:
     """Check a render style: ``None`` gives the default ``RenderStyle()``; anything else must be a RenderStyle.
 
     Raises
@@ -182,7 +193,7 @@ def validate_style(style) -> RenderStyle:
     return style
 
 
-def validate_outlines(outlines, *, name: str = "outlines") -> np.ndarray:
+def validate_outlines(outlines: ArrayLike, *, name: str = "outlines") -> np.ndarray:
     """Check a stack of outlines and return it as a float64 array of shape (F, N, 2).
 
     Parameters
@@ -205,7 +216,7 @@ def validate_outlines(outlines, *, name: str = "outlines") -> np.ndarray:
     return arr
 
 
-def _validate_outline(outline) -> np.ndarray:
+def _validate_outline(outline: ArrayLike) -> np.ndarray:
     arr = np.asarray(outline, dtype=float)
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 3:
         raise InvalidInputError(f"outline must have shape (N, 2) with N >= 3; got {arr.shape}")
@@ -215,7 +226,7 @@ def _validate_outline(outline) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------------------------- geometry
-def fit_outlines_to_size(outlines, size, margin: float = 0.05) -> np.ndarray:
+def fit_outlines_to_size(outlines: ArrayLike, size: tuple[int, int], margin: float = 0.05) -> np.ndarray:
     """Map outlines into a ``W x H`` frame, keeping the aspect ratio, with one transform for all frames.
 
     The bounding box of *all* frames together is scaled uniformly and centred so that it fits inside the
@@ -448,7 +459,7 @@ def _render(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) -> n
     return out
 
 
-def render_frame(outline, size, style: RenderStyle | None = None) -> np.ndarray:
+def render_frame(outline: ArrayLike, size: tuple[int, int], style: RenderStyle | None = None) -> np.ndarray:
     """Render one filled, antialiased outline.
 
     Parameters
@@ -476,7 +487,8 @@ def render_frame(outline, size, style: RenderStyle | None = None) -> np.ndarray:
     return _render(_validate_outline(outline), validate_size(size), style)
 
 
-def iter_frames(outlines, size, style: RenderStyle | None = None, should_stop=None) -> Iterator[np.ndarray]:
+def iter_frames(outlines: ArrayLike, size: tuple[int, int], style: RenderStyle | None = None,
+                should_stop: StopFn = None) -> Iterator[np.ndarray]:
     """Render frames one at a time (for exporters that stream them to disk).
 
     Parameters
@@ -509,7 +521,7 @@ def iter_frames(outlines, size, style: RenderStyle | None = None, should_stop=No
 
 
 def iter_checked_frames(outlines: np.ndarray, size: tuple[int, int], style: RenderStyle,
-                        should_stop=None) -> Iterator[np.ndarray]:
+                        should_stop: StopFn = None) -> Iterator[np.ndarray]:
     """:func:`iter_frames` of inputs already checked: it trusts them and checks nothing.
 
     For callers that checked their inputs once where their work began (the exporters).
@@ -536,11 +548,11 @@ def iter_checked_frames(outlines: np.ndarray, size: tuple[int, int], style: Rend
 
 
 def render_frames(
-    outlines,
-    size,
+    outlines: ArrayLike,
+    size: tuple[int, int],
     style: RenderStyle | None = None,
-    progress: Callable[[float], None] | None = None,
-    should_stop: Callable[[], bool] | None = None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
 ) -> np.ndarray:
     """Render every frame of a morph.
 

@@ -33,5 +33,5 @@ def opaque_style(style: RenderStyle) -> RenderStyle:
     if style.background is not None and style.background[3] == 255:
         return style
     r, g, b, a = style.background if style.background is not None else (255, 255, 255, 0)
-    mix = [round(c * a / 255 + 255 * (1 - a / 255)) for c in (r, g, b)]
-    return dataclasses.replace(style, background=(*mix, 255))
+    r, g, b = (round(c * a / 255 + 255 * (1 - a / 255)) for c in (r, g, b))
+    return dataclasses.replace(style, background=(r, g, b, 255))

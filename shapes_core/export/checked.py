@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
 from ..render import RenderStyle, validate_outlines, validate_size, validate_style
@@ -42,21 +43,21 @@ class CheckedExport:
     times: np.ndarray | None = None
 
 
-def validate_fps(fps) -> float:
+def validate_fps(fps: float) -> float:
     """``fps`` as a float, or :class:`InvalidInputError` unless it is a finite number > 0."""
     if isinstance(fps, bool) or not isinstance(fps, (int, float, np.number)) or not (np.isfinite(fps) and fps > 0):
         raise InvalidInputError(f"fps must be a finite number > 0; got {fps!r}")
     return float(fps)
 
 
-def validate_loop(loop) -> int:
+def validate_loop(loop: int) -> int:
     """``loop`` as an int, or :class:`InvalidInputError` unless it is an integer >= 0."""
     if isinstance(loop, bool) or not isinstance(loop, (int, np.integer)) or loop < 0:
         raise InvalidInputError(f"loop must be an integer >= 0 (0 = forever); got {loop!r}")
     return int(loop)
 
 
-def validate_times(times, n_frames: int, fps: float) -> np.ndarray:
+def validate_times(times: ArrayLike | None, n_frames: int, fps: float) -> np.ndarray:
     """``n_frames`` finite frame times as floats; None gives ``arange(n_frames) / fps``."""
     if times is None:
         return np.arange(n_frames) / fps
@@ -66,7 +67,7 @@ def validate_times(times, n_frames: int, fps: float) -> np.ndarray:
     return arr
 
 
-def _frame_range(frames, n_frames: int) -> tuple[int, int]:
+def _frame_range(frames: tuple[int, int], n_frames: int) -> tuple[int, int]:
     try:
         start, stop = (int(v) for v in frames)
     except (TypeError, ValueError):
@@ -78,7 +79,9 @@ def _frame_range(frames, n_frames: int) -> tuple[int, int]:
     return start, stop
 
 
-def check_export(outlines, *, times, size, fps, style, loop, frames, ping_pong) -> CheckedExport:
+def check_export(outlines: ArrayLike, *, times: ArrayLike | None, size: tuple[int, int], fps: float,
+                 style: RenderStyle | None, loop: int, frames: tuple[int, int] | None,
+                 ping_pong: bool) -> CheckedExport:
     """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
 
     The frame range ``frames`` (``(start, stop)``, slice convention) is applied first, then ping-pong (the

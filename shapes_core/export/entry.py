@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+from numpy.typing import ArrayLike
 
 from ..render import RenderStyle
 from ._common import ProgressFn, StopFn
@@ -11,11 +14,11 @@ from .registry import format_entry_for_path
 
 
 def export(
-    path,
-    outlines,
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
     *,
-    times=None,
-    size,
+    times: ArrayLike | None = None,
+    size: tuple[int, int],
     fps: float = 24.0,
     style: RenderStyle = RenderStyle(),
     loop: int = 0,

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 from PIL import Image
 
 from ..errors import InvalidInputError
@@ -63,9 +65,9 @@ def _durations(n_frames: int, fps: float) -> list[int]:
 
 
 def write_gif(
-    path,
-    outlines,
-    size,
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
     fps: float = 24.0,
     style: RenderStyle = RenderStyle(),
     loop: int = 0,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 from PIL import Image
 
@@ -35,8 +37,11 @@ def gif_palette(sample: np.ndarray, max_colours: int) -> np.ndarray:
     quant = Image.fromarray(img.reshape(side, side, 3)).quantize(
         colors=max_colours - len(keys), method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
     )
-    used = sorted(c for _, c in quant.getcolors(max_colours))
-    blends = np.asarray(quant.getpalette()[: 3 * (max(used) + 1)], np.uint8).reshape(-1, 3)[used]
+    # Pillow types these for any mode; a "P" image of at most max_colours colours has a palette and gives
+    # (count, palette index) pairs
+    used = sorted(c for _, c in cast(list[tuple[int, int]], quant.getcolors(max_colours)))
+    palette = cast(list[int], quant.getpalette())
+    blends = np.asarray(palette[: 3 * (max(used) + 1)], np.uint8).reshape(-1, 3)[used]
     packed = np.concatenate([keys, pack(blends)])
     _, first = np.unique(packed, return_index=True)
     return unpack(packed[np.sort(first)])

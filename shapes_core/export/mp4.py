@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import contextlib
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ExportError
 from ..render import (
@@ -26,7 +28,7 @@ _mp4_codec_failed: set[str] = set()
 
 
 @contextlib.contextmanager
-def _quiet_native_stderr():
+def _quiet_native_stderr() -> Iterator[None]:
     """Silence what native code (FFmpeg, OpenCV) writes to file descriptor 2 inside the block.
 
     Probing for an H.264 encoder makes OpenCV's FFmpeg print several lines of errors when none exists,
@@ -54,7 +56,7 @@ def _open_video(tmp: Path, fps: float, size: tuple[int, int]) -> tuple[cv2.Video
         if codec in _mp4_codec_failed:
             continue
         with _quiet_native_stderr():        # FFmpeg prints its failed H.264 probes straight to fd 2
-            writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*codec), fps, size)
+            writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter.fourcc(*codec), fps, size)
         if writer.isOpened():
             if codec == "mp4v":
                 _mp4_codec_failed.add("avc1")  # the path works, so it was the codec: do not probe it again
@@ -64,9 +66,9 @@ def _open_video(tmp: Path, fps: float, size: tuple[int, int]) -> tuple[cv2.Video
 
 
 def write_mp4(
-    path,
-    outlines,
-    size,
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
     fps: float = 24.0,
     style: RenderStyle = RenderStyle(),
     progress: ProgressFn = None,
@@ -132,6 +134,7 @@ def _write(path: Path, checked: CheckedExport, progress: ProgressFn, should_stop
     """Write the video; returns the codec used."""
     arr, (w, h) = checked.outlines, checked.size
     style = opaque_style(checked.style)
+    assert style.background is not None  # opaque_style always sets an opaque background
     even = (w + w % 2, h + h % 2)
     background = np.asarray(style.background[:3], np.uint8)[::-1]  # BGR
     with export_file(path, should_stop) as tmp:

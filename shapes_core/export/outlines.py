@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
+from typing import TypedDict, cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ExportError, ShapeMorphError
 from ..render import validate_outlines, validate_size
@@ -14,16 +17,34 @@ from ._common import ProgressFn, StopFn, check_stop, report
 from .checked import CheckedExport, validate_fps, validate_times
 
 
-def _checked(outlines, size, fps, times) -> CheckedExport:
+def _checked(outlines: ArrayLike, size: tuple[int, int], fps: float, times: ArrayLike | None) -> CheckedExport:
     arr = validate_outlines(outlines)
     size = validate_size(size)
     fps = validate_fps(fps)
     return CheckedExport(outlines=arr, size=size, fps=fps, times=validate_times(times, arr.shape[0], fps))
 
 
+class LoadedOutlines(TypedDict):
+    """What :func:`load_outlines` returns (a plain dict)."""
+
+    #: (F, N, 2) float64
+    outlines: np.ndarray
+    #: (F,) float64
+    times: np.ndarray
+    fps: float
+    #: ``(W, H)``
+    size: tuple[int, int]
+
+
 # ---------------------------------------------------------------------------------------------- JSON
 def write_outlines_json(
-    path, outlines, size, fps: float = 24.0, times=None, progress: ProgressFn = None, should_stop: StopFn = None
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    fps: float = 24.0,
+    times: ArrayLike | None = None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
 ) -> Path:
     """Write the outlines as JSON (atomically); floats round-trip exactly.
 
@@ -65,14 +86,14 @@ def write_checked_json(path: Path, checked: CheckedExport, progress: ProgressFn 
     -------
     pathlib.Path
     """
-    arr = checked.outlines
+    arr, times = checked.outlines, cast(np.ndarray, checked.times)  # set, as documented (not checked again)
     with export_file(path, should_stop) as tmp:
         frames = []
         for k in range(arr.shape[0]):
             check_stop(should_stop)
             frames.append(arr[k].tolist())
             report(progress, 0.9 * (k + 1) / arr.shape[0])
-        doc = {"format": "shapemorph-outlines", "version": 1, "fps": checked.fps, "times": checked.times.tolist(),
+        doc = {"format": "shapemorph-outlines", "version": 1, "fps": checked.fps, "times": times.tolist(),
                "size": list(checked.size), "frames": frames}
         with open(tmp, "w", encoding="utf-8") as fh:
             json.dump(doc, fh)
@@ -82,7 +103,13 @@ def write_checked_json(path: Path, checked: CheckedExport, progress: ProgressFn 
 
 # ---------------------------------------------------------------------------------------------- NPZ
 def write_outlines_npz(
-    path, outlines, size, fps: float = 24.0, times=None, progress: ProgressFn = None, should_stop: StopFn = None
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    fps: float = 24.0,
+    times: ArrayLike | None = None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
 ) -> Path:
     """Write the outlines as a compressed NumPy ``.npz`` (atomically).
 
@@ -123,17 +150,18 @@ def write_checked_npz(path: Path, checked: CheckedExport, progress: ProgressFn =
     -------
     pathlib.Path
     """
+    times = cast(np.ndarray, checked.times)  # set, as documented (not checked again)
     with export_file(path, should_stop) as tmp:
         check_stop(should_stop)
         with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, outlines=checked.outlines, times=checked.times, fps=np.float64(checked.fps),
+            np.savez_compressed(fh, outlines=checked.outlines, times=times, fps=np.float64(checked.fps),
                                 size=np.asarray(checked.size, np.int64))
         report(progress, 1.0)
     return path
 
 
 # ---------------------------------------------------------------------------------------------- reading
-def load_outlines(path) -> dict:
+def load_outlines(path: os.PathLike[str] | str) -> LoadedOutlines:
     """Read outlines written by :func:`write_outlines_json` or :func:`write_outlines_npz`.
 
     Parameters
@@ -143,7 +171,7 @@ def load_outlines(path) -> dict:
 
     Returns
     -------
-    dict
+    dict (:class:`LoadedOutlines`)
         ``outlines`` ndarray (F, N, 2), ``times`` ndarray (F,), ``fps`` float, ``size`` tuple (W, H).
 
     Raises
@@ -164,7 +192,7 @@ def load_outlines(path) -> dict:
             out = {"outlines": doc["frames"], "times": doc["times"], "fps": doc["fps"], "size": doc["size"]}
         arr = validate_outlines(out["outlines"])
         fps = validate_fps(float(out["fps"]))
-        result = {
+        result: LoadedOutlines = {
             "outlines": arr,
             "times": validate_times(out["times"], arr.shape[0], fps),
             "fps": fps,

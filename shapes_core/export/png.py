@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
+from numpy.typing import ArrayLike
 from PIL import Image
 
 from ..render import (
@@ -19,7 +21,12 @@ from .checked import CheckedExport
 
 
 def write_png_sequence(
-    folder, outlines, size, style: RenderStyle = RenderStyle(), progress: ProgressFn = None, should_stop: StopFn = None
+    folder: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    style: RenderStyle = RenderStyle(),
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
 ) -> list[Path]:
     """Write one PNG per frame, ``frame-0001.png``, ..., into a folder (atomically).
 

@@ -10,6 +10,7 @@ selected before the writer runs), so they are not per-format entries.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -154,7 +155,7 @@ def describe_targets(separator: str = ", ") -> str:
     return f"{separator.join(file_extensions())}, or a folder (a path without extension) for {folders}"
 
 
-def format_for_path(path, svg_mode: str = "animated") -> str:
+def format_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") -> str:
     """The output format a path asks for.
 
     Parameters
@@ -180,7 +181,7 @@ def format_for_path(path, svg_mode: str = "animated") -> str:
     return format_entry_for_path(path, svg_mode).key
 
 
-def format_entry_for_path(path, svg_mode: str = "animated") -> ExportFormat:
+def format_entry_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") -> ExportFormat:
     """:func:`format_for_path`, returning the registry entry itself."""
     if svg_mode not in SVG_MODES:
         raise InvalidInputError(f"svg_mode must be 'animated' or 'per-frame'; got {svg_mode!r}")

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
 from ..render import (
+    RGBA,
     RenderStyle,
     color_to_hex,
     validate_outlines,
@@ -48,7 +51,7 @@ def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET
     return root, shape
 
 
-def _paint(element: ET.Element, attr: str, colour) -> None:
+def _paint(element: ET.Element, attr: str, colour: RGBA) -> None:
     element.set(attr, color_to_hex(colour))
     if colour[3] < 255:
         element.set(f"{attr}-opacity", f"{colour[3] / 255:.4g}")
@@ -60,9 +63,9 @@ def _write_xml(root: ET.Element, target: Path) -> None:
 
 # ---------------------------------------------------------------------------------------------- animated
 def write_svg(
-    path,
-    outlines,
-    size,
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
     fps: float = 24.0,
     style: RenderStyle = RenderStyle(),
     loop: int = 0,
@@ -157,7 +160,12 @@ def write_checked_animated(path: Path, checked: CheckedExport, progress: Progres
 
 # ---------------------------------------------------------------------------------------------- per frame
 def write_svg_frames(
-    folder, outlines, size, style: RenderStyle = RenderStyle(), progress: ProgressFn = None, should_stop: StopFn = None
+    folder: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    style: RenderStyle = RenderStyle(),
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
 ) -> list[Path]:
     """Write one static SVG per frame, ``frame-0001.svg``, ..., into a folder (atomically).
 

@@ -214,6 +214,70 @@ def _palais_step(a, ainv, optimize_rotation):
     return w, g
 
 
+def _starting_path(q0, q1, n_path, init_path, optimize_rotation, theta):
+    """The first iterate of :func:`path_straightening`, flattened over the batch: ``(path, theta)``.
+
+    ``path`` has shape ``(B, K + 1, N, 2)`` and ends at ``R(theta) q1``.
+    """
+    batch = q0.shape[:-2]
+    n = q0.shape[-1 - 1]
+    q0f = q0.reshape((-1, n, 2))
+    q1f = q1.reshape((-1, n, 2))
+    nb = q0f.shape[0]
+    if init_path is not None:
+        init = np.broadcast_to(np.asarray(init_path, float), batch + np.shape(init_path)[-3:])
+        init = init.reshape((nb,) + init.shape[-3:])
+    if theta is None and optimize_rotation and init_path is not None:
+        # the warm path ends at the discretely optimal rotation of the old pair; carry over its offset from
+        # the closed-form L2 rotation (rotation equivariance: that offset is -theta_L2(old ends))
+        th = optimal_rotation(q0f, q1f) - optimal_rotation(init[:, 0], init[:, -1])
+    elif theta is None:
+        th = optimal_rotation(q0f, q1f) if optimize_rotation else np.zeros(nb)
+    else:
+        th = np.broadcast_to(np.asarray(theta, float), batch).reshape(nb).copy()
+    end = rotate(q1f, th)
+    if init_path is not None:
+        return _warm_path(init, q0f, end), th
+    return great_circle_path(q0f, end, int(n_path)), th
+
+
+def _line_search(path, active, a, w, e_old, eps, done, optimize_rotation, frac):
+    """Backtracking along the Palais steps ``w`` of the active paths ``a = path[active]``.
+
+    Each path not ``done`` halves its step ``eps`` (updated in place) until the energy does not rise; the
+    accepted candidates are written into ``path`` at once. Returns ``(accepted, e_new, rot)``: which paths
+    took a step (``done`` ones count as accepted), their new energies, and the rotation each step added.
+    """
+    inner_pts = a[:, 1:-1]
+    accepted = done.copy()
+    e_new = e_old.copy()
+    todo = ~done
+    rot = np.zeros(len(active))
+    for _ in range(30):
+        if not np.any(todo):
+            break
+        idx = np.flatnonzero(todo)
+        sel = slice(None) if idx.size == len(active) else idx
+        cand = np.empty((idx.size,) + a.shape[1:])
+        cand[:, 0] = a[sel, 0]
+        cand[:, -1] = a[sel, -1]
+        cand[:, 1:-1] = project_to_closed(inner_pts[sel] - eps[sel, None, None, None] * w[sel],
+                                          what="path-straightening iterate")
+        if optimize_rotation:
+            rot[idx] = _best_proportional_rotation(cand)
+            cand[:, 1:] = rotate(cand[:, 1:], rot[idx, None] * frac)
+        ec = path_energy(cand)
+        ok = ec <= e_old[idx]
+        path[active[idx[ok]]] = cand[ok]            # ``a`` is a copy: the path can take the step at once
+        e_new[idx[ok]] = ec[ok]
+        accepted[idx[ok]] = True
+        todo[idx[ok]] = False
+        eps[idx[~ok]] *= 0.5
+        if np.all(eps[todo] < 1e-10):
+            break
+    return accepted, e_new, rot
+
+
 def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, init_path: np.ndarray | None = None,
                        optimize_rotation: bool = False, theta: ArrayLike | None = None, gtol: float = 1e-9,
                        rtol: float = 0.0, max_iter: int = 300) -> GeodesicResult:
@@ -258,28 +322,8 @@ def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, ini
     """
     q0, q1 = np.broadcast_arrays(np.asarray(q0, float), np.asarray(q1, float))
     batch = q0.shape[:-2]
-    n = q0.shape[-1 - 1]
-    q0f = q0.reshape((-1, n, 2))
-    q1f = q1.reshape((-1, n, 2))
-    nb = q0f.shape[0]
-    if init_path is not None:
-        init = np.broadcast_to(np.asarray(init_path, float), batch + np.shape(init_path)[-3:])
-        init = init.reshape((nb,) + init.shape[-3:])
-    if theta is None and optimize_rotation and init_path is not None:
-        # the warm path ends at the discretely optimal rotation of the old pair; carry over its offset from
-        # the closed-form L2 rotation (rotation equivariance: that offset is -theta_L2(old ends))
-        th = optimal_rotation(q0f, q1f) - optimal_rotation(init[:, 0], init[:, -1])
-    elif theta is None:
-        th = optimal_rotation(q0f, q1f) if optimize_rotation else np.zeros(nb)
-    else:
-        th = np.broadcast_to(np.asarray(theta, float), batch).reshape(nb).copy()
-    end = rotate(q1f, th)
-    if init_path is not None:
-        k = init.shape[-3] - 1
-        path = _warm_path(init, q0f, end)
-    else:
-        k = int(n_path)
-        path = great_circle_path(q0f, end, k)
+    path, th = _starting_path(q0, q1, n_path, init_path, optimize_rotation, theta)
+    nb, k = path.shape[0], path.shape[1] - 1
     ainv = _palais_inverse(k)
     frac = np.arange(1, k + 1) / k                  # share of a rotation step taken by alpha_1 .. alpha_K
     energy = path_energy(path)
@@ -293,38 +337,12 @@ def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, ini
         if active.size == 0:
             break
         a = path[active]
-        inner_pts = a[:, 1:-1]
         w, g_act = _palais_step(a, ainv, optimize_rotation)
         done = g_act < gtol
         gnorm[active] = g_act
         e_old = energy[active]
         eps = step[active].copy()
-        accepted = done.copy()
-        e_new = e_old.copy()
-        todo = ~done
-        rot = np.zeros(len(active))
-        for _ in range(30):
-            if not np.any(todo):
-                break
-            idx = np.flatnonzero(todo)
-            sel = slice(None) if idx.size == len(active) else idx
-            cand = np.empty((idx.size,) + a.shape[1:])
-            cand[:, 0] = a[sel, 0]
-            cand[:, -1] = a[sel, -1]
-            cand[:, 1:-1] = project_to_closed(inner_pts[sel] - eps[sel, None, None, None] * w[sel],
-                                              what="path-straightening iterate")
-            if optimize_rotation:
-                rot[idx] = _best_proportional_rotation(cand)
-                cand[:, 1:] = rotate(cand[:, 1:], rot[idx, None] * frac)
-            ec = path_energy(cand)
-            ok = ec <= e_old[idx]
-            path[active[idx[ok]]] = cand[ok]        # ``a`` is a copy: the path can take the step at once
-            e_new[idx[ok]] = ec[ok]
-            accepted[idx[ok]] = True
-            todo[idx[ok]] = False
-            eps[idx[~ok]] *= 0.5
-            if np.all(eps[todo] < 1e-10):
-                break
+        accepted, e_new, rot = _line_search(path, active, a, w, e_old, eps, done, optimize_rotation, frac)
         moved = accepted & ~done
         th[active[moved]] += rot[moved]
         energy[active] = e_new
