@@ -334,6 +334,7 @@ def cmd_batch(args) -> int:
 
 def _project_from_args(args):
     """The project ``batch`` renders: the images, the samples or ``--project``, with the options given."""
+    from shapes_core.limits import DEFAULT_LIMITS
     from shapes_core.project import KeyframeEntry, Project, load_project
 
     sources = [bool(args.images), args.project is not None, args.use_samples]
@@ -343,6 +344,9 @@ def _project_from_args(args):
         project = load_project(args.project)
     else:
         images = sample_keyframe_paths() if args.use_samples else list(args.images)
+        if len(images) > DEFAULT_LIMITS.keyframes:
+            raise UsageError(f"{len(images)} keyframe images given; a morph may have at most "
+                             f"{DEFAULT_LIMITS.keyframes} (shapes_core.limits)")
         project = Project([KeyframeEntry(Path(p)) for p in images])
     _apply_extraction_options(project, args)
     _apply_settings(project, args)

@@ -61,12 +61,13 @@ from skimage.filters import threshold_otsu
 from skimage.measure import find_contours
 
 from shapes_core.atomic import write_bytes_atomic
-from shapes_core.errors import ContourError, ExportError
+from shapes_core.errors import ContourError, ExportError, InvalidInputError
+from shapes_core.limits import DEFAULT_LIMITS, IMAGE_FORMATS, check_regular_file
 from shapes_core.polygon import signed_area
 
 __all__ = ["ContourInfo", "extract_contour", "load_image", "save_contour", "SUPPORTED_OUTPUTS"]
 
-DEFAULT_MAX_PIXELS = 50_000_000
+DEFAULT_MAX_PIXELS = DEFAULT_LIMITS.image_pixels
 """Default limit on width x height of an input image (a guard against decompression bombs)."""
 
 SUPPORTED_OUTPUTS = (".svg", ".json", ".png")
@@ -196,16 +197,20 @@ def _check_pixels(width: int, height: int, max_pixels: int) -> None:
 
 
 def _read_file(path: Path, max_pixels: int) -> np.ndarray:
-    if not path.exists():
-        raise ContourError(f"image file not found: {path}")
-    if path.is_dir():
-        raise ContourError(f"expected an image file, got a folder: {path}")
+    try:
+        check_regular_file(path, "image file")
+    except InvalidInputError as exc:
+        raise ContourError(str(exc)) from None
     try:
         with warnings.catch_warnings():
             # Pillow warns (and past twice its limit raises) on huge images; we apply our own limit instead,
             # checked from the header before any pixel is decoded.
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
-            with Image.open(path) as im:
+            # Pillow's other warnings (corrupt EXIF or TIFF tags it skips) would reach the terminal raw; the
+            # pixels decoded are what counts, and a file it cannot decode still raises below
+            warnings.simplefilter("ignore", UserWarning)
+            # only the formats the README lists, recognised by content: other decoders are never reached
+            with Image.open(path, formats=IMAGE_FORMATS) as im:
                 _check_pixels(im.width, im.height, max_pixels)
                 im.seek(0)
                 a = _pil_to_array(ImageOps.exif_transpose(im))
@@ -215,7 +220,7 @@ def _read_file(path: Path, max_pixels: int) -> np.ndarray:
         raise ContourError(f"refusing to decode {path.name}: {exc}") from None
     except UnidentifiedImageError:
         raise ContourError(
-            f"{path.name} is not an image file shapemorph can read (PNG, JPEG, BMP, TIFF or GIF)"
+            f"{path.name} is not an image file shapemorph can read (PNG, JPEG, BMP, TIFF, GIF or WebP)"
         ) from None
     except (OSError, ValueError, SyntaxError) as exc:  # truncated or corrupt data, unreadable file
         raise ContourError(f"could not read the image {path.name}: {exc}") from None

@@ -64,6 +64,26 @@ class Keyframe:
     image_size: tuple[int, int] | None = None
 
 
+#: shape distances below this count as zero (identical keyframes: the alignment's own noise is ~1e-3)
+SAME_SHAPE_DISTANCE = 1e-2
+#: with distance timing, the shortest segment lasts at least this share of the mean segment
+MIN_SEGMENT_SHARE = 0.05
+
+
+def _distance_times(distances: np.ndarray) -> np.ndarray:
+    """Keyframe times 0 .. n spaced by shape distance, with a rule for keyframes that do not differ.
+
+    Segments between (nearly) identical keyframes would last no time at all, so each lasts at least
+    :data:`MIN_SEGMENT_SHARE` of the mean; when no keyframe differs from the next, the times are uniform.
+    """
+    n_seg = distances.size
+    d = np.where(distances < SAME_SHAPE_DISTANCE, 0.0, distances)
+    if not np.any(d > 0):
+        return np.arange(n_seg + 1, dtype=float)
+    d = np.maximum(d, MIN_SEGMENT_SHARE * float(np.mean(d)))
+    return np.concatenate([[0.0], np.cumsum(d) * n_seg / np.sum(d)])
+
+
 class Morph:
     """A C1 morph through keyframes (see the module docstring).
 
@@ -219,8 +239,7 @@ class Morph:
         if timing == "uniform":
             return np.arange(n_seg + 1, dtype=float)
         if timing == "distance":
-            d = np.maximum(distances, 1e-6 * max(float(np.max(distances)), 1e-12))
-            return np.concatenate([[0.0], np.cumsum(d) * n_seg / np.sum(d)])
+            return _distance_times(np.asarray(distances, dtype=float))
         given = [k.time for k in self.keyframes]
         if any(t is None for t in given):
             missing = [i + 1 for i, t in enumerate(given) if t is None]

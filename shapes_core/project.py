@@ -31,7 +31,8 @@ from pathlib import Path
 from typing import Any
 
 from .atomic import write_text_atomic
-from .errors import InvalidOptionError, ProjectFileError, shown
+from .errors import InvalidInputError, InvalidOptionError, ProjectFileError, shown
+from .limits import DEFAULT_LIMITS, Limits, check_regular_file, read_bounded
 from .options import BOUNDS, check_bool, check_colour
 from .render import DEFAULT_FILL
 from .settings import MorphSettings
@@ -203,11 +204,13 @@ def _bad(path, field_name, msg):
     return ProjectFileError(f"{path}: field '{field_name}' {msg}")
 
 
-def _read_json(path: Path):
+def _read_json(path: Path, limits: Limits = DEFAULT_LIMITS):
+    """The JSON value of a project file: a regular file of at most ``limits.project_bytes``."""
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ProjectFileError(f"project file not found: {path}") from None
+        check_regular_file(path, "project file")
+        text = read_bounded(path, limits.project_bytes, "project file").decode("utf-8")
+    except InvalidInputError as exc:
+        raise ProjectFileError(str(exc)) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ProjectFileError(f"cannot read project file {path}: {exc}") from None
     try:
@@ -215,6 +218,8 @@ def _read_json(path: Path):
     except json.JSONDecodeError as exc:
         raise ProjectFileError(f"{path} is not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") \
             from None
+    except RecursionError:
+        raise ProjectFileError(f"{path} is not a project file: its JSON is nested too deeply") from None
 
 
 def _check_header(path: Path, data) -> None:
@@ -294,6 +299,9 @@ def load_project(path: str | os.PathLike[str]) -> Project:
     entries = data.get("keyframes")
     if not isinstance(entries, list):
         raise _bad(path, "keyframes", f"must be a list, got {_json(entries)}")
+    if len(entries) > DEFAULT_LIMITS.keyframes:
+        raise _bad(path, "keyframes", f"has {len(entries)} keyframes; a morph may have at most "
+                                      f"{DEFAULT_LIMITS.keyframes}")
     keyframes = [_keyframe(path, i, entry) for i, entry in enumerate(entries)]
     settings_data = _object(path, data.get("settings"), "settings.")
     settings = _build(path, "settings.", lambda: MorphSettings.from_dict(settings_data))

@@ -174,7 +174,8 @@ def format_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") ->
     Raises
     ------
     ExportError
-        For an unsupported extension (the message lists the supported ones).
+        For an unsupported extension (the message lists the supported ones), or an existing folder whose
+        name ends in a file format's extension (``out.gif/``).
     InvalidInputError
         For an unknown ``svg_mode``.
     """
@@ -186,11 +187,16 @@ def format_entry_for_path(path: os.PathLike[str] | str, svg_mode: str = "animate
     if svg_mode not in SVG_MODES:
         raise InvalidInputError(f"svg_mode must be 'animated' or 'per-frame'; got {svg_mode!r}")
     path = Path(path)
+    suffix = path.suffix.lower()
+    by_extension = [f for f in EXPORT_FORMATS if suffix and suffix in f.extensions]
+    if by_extension and path.is_dir():
+        # the extension names a file format: writing frames into the folder would not be what was asked
+        raise ExportError(f"cannot export to {path}: it is an existing folder, but {path.suffix!r} names a file "
+                          "format; remove the folder or choose another name")
     if path.is_dir() or path.suffix == "":
         candidates = [f for f in EXPORT_FORMATS if not f.extensions]
     else:
-        suffix = path.suffix.lower()
-        candidates = [f for f in EXPORT_FORMATS if suffix in f.extensions]
+        candidates = by_extension
         if not candidates:
             raise ExportError(f"cannot export to {path}: unsupported extension {path.suffix!r}; "
                               f"use {describe_targets()}")
