@@ -129,11 +129,18 @@ def test_gif_max_fps_is_enforced(tmp_path, outlines):
     export(tmp_path / "a.gif", outlines, size=SIZE, fps=gif.max_fps)
 
 
-def test_an_existing_folder_with_an_extension_is_a_png_sequence(tmp_path, outlines):
+def test_an_existing_folder_named_like_a_file_format_is_refused(tmp_path, outlines):
+    """``out.gif/`` asks for a GIF: frames are not written into the folder (issue 12); a folder whose suffix
+    names no format is still a PNG sequence."""
     folder = tmp_path / "seq.gif"
     folder.mkdir()
-    assert export(folder, outlines, size=SIZE) == folder
-    assert min(p.name for p in folder.iterdir()) == "frame-0001.png"
+    with pytest.raises(ExportError, match="existing folder"):
+        export(folder, outlines, size=SIZE)
+    assert list(folder.iterdir()) == []
+    other = tmp_path / "seq.v2"
+    other.mkdir()
+    assert export(other, outlines, size=SIZE) == other
+    assert min(p.name for p in other.iterdir()) == "frame-0001.png"
 
 
 # ---------------------------------------------------------------------------------------------- the CLI
