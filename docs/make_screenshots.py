@@ -42,9 +42,9 @@ def main(out_dir) -> int:
         window = MainWindow(settings=settings)
         window.resize(1400, 900)
         window.show()
-        window.add_images(sample_keyframe_paths())
-        wait(app, lambda: window.cache is not None and window.cache.complete)
-        wait(app, lambda: len(window.speed_plot.times) == window.speed_samples)
+        window.files.add_images(sample_keyframe_paths())
+        wait(app, lambda: window.session.frames_complete)
+        wait(app, lambda: len(window.speed_plot.times) == window.session.speed_samples)
         window.set_overlay("onion", True)
         window.set_overlay("correspondence", True)
         window.keyframe_panel.select(window.doc.keyframes[1].uid)
@@ -54,7 +54,7 @@ def main(out_dir) -> int:
             time.sleep(0.02)
         window.grab().save(str(out / "screenshot-main.png"))
 
-        dialog = ExportDialog(window.default_export_settings(), window.n_frames, window.morph.frame_size, window)
+        dialog = ExportDialog(window.exporter.default_settings(), window.n_frames, window.session.morph.frame_size, window)
         dialog.path_edit.setText(str(Path.home() / "morph.gif"))
         dialog.show()
         for _ in range(20):

@@ -8,18 +8,14 @@ call :mod:`shapes_core`.
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from shapes_core.errors import Cancelled
+from shapes_core.cancel import ProgressFn, StopFn, check_stop
 from shapes_core.project import ExtractionOptions
-
-ProgressFn = Callable[[float], None] | None
-StopFn = Callable[[], bool] | None
 
 #: Frames evaluated per call of ``Morph.outlines`` by :func:`compute_frames`.
 CHUNK = 8
@@ -28,8 +24,7 @@ SPEED_SAMPLES = 96
 
 
 def _stop(should_stop: StopFn) -> None:
-    if should_stop is not None and should_stop():
-        raise Cancelled("cancelled")
+    check_stop(should_stop, "cancelled")
 
 
 # ---------------------------------------------------------------------------------------------- extraction
@@ -137,25 +132,20 @@ def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None,
 
 # ---------------------------------------------------------------------------------------------- morph
 class MorphHandle:
-    """A fitted morph shared by several workers: evaluation goes through one lock.
-
-    The frame worker, the export worker and the speed plot may ask a :class:`~shapes_core.morph.Morph` for
-    outlines at the same time; the lock makes sure it is used by one thread at a time.
-    """
+    """A fitted morph shared by several workers (frames, export, speed plot), which may evaluate it at the same
+    time: :class:`~shapes_core.morph.Morph` evaluation modifies nothing (each call owns its warm-start cache),
+    so no lock is needed."""
 
     def __init__(self, morph):
         self.morph = morph
-        self._lock = threading.Lock()
 
     def outlines(self, ts, should_stop: StopFn = None) -> np.ndarray:
-        """``morph.outlines(ts)`` under the lock."""
-        with self._lock:
-            return np.asarray(self.morph.outlines(np.asarray(ts, float), should_stop=should_stop), float)
+        """``morph.outlines(ts)`` as a float array."""
+        return np.asarray(self.morph.outlines(np.asarray(ts, float), should_stop=should_stop), float)
 
     def speed(self, ts) -> np.ndarray:
-        """``morph.speed(ts)`` under the lock."""
-        with self._lock:
-            return np.asarray(self.morph.speed(np.asarray(ts, float)), float)
+        """``morph.speed(ts)`` as a float array."""
+        return np.asarray(self.morph.speed(np.asarray(ts, float)), float)
 
 
 @dataclass
@@ -291,6 +281,28 @@ class ExportJob:
     ping_pong: bool
     frames: tuple              # (start, stop), Python slice convention
     svg_mode: str = "animated"
+
+    @classmethod
+    def from_settings(cls, settings, times) -> ExportJob:
+        """The export the dialog's :class:`~app.gui.export_settings.ExportSettings` ask for.
+
+        Parameters
+        ----------
+        settings : ExportSettings
+        times : array_like of shape (F,)
+            Frame times of the whole timeline (copied).
+
+        Raises
+        ------
+        ShapeMorphError
+            When the colours make no :class:`~shapes_core.render.RenderStyle`.
+        """
+        from shapes_core.render import RenderStyle
+
+        s = settings
+        style = RenderStyle(fill=s.fill, outline=s.outline, background=s.background)
+        return cls(path=Path(s.path), times=np.array(times, float), size=(s.width, s.height), fps=float(s.fps),
+                   style=style, loop=int(s.gif_loop), ping_pong=bool(s.ping_pong), frames=(s.start, s.stop))
 
 
 def run_export(job: ExportJob, handle: MorphHandle, cached: np.ndarray | None, ready: np.ndarray | None,

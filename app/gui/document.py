@@ -341,8 +341,13 @@ class Document:
         """A :class:`Project` with copies of the keyframe entries, settings and output options."""
         return Project([copy.deepcopy(k.entry) for k in self.keyframes], self.settings, self.output)
 
-    def load_project(self, project: Project, path=None) -> list[KeyframeItem]:
-        """Replace everything by ``project`` (read from ``path``); the document is then clean."""
+    def replace_with_project(self, project: Project, path=None) -> list[KeyframeItem]:
+        """Replace everything by ``project`` (read from ``path``); the document is then clean.
+
+        The keyframes are new (new uids, not extracted yet); observers hear ``"keyframes"``, ``"settings"``,
+        ``"output"`` (every field), ``"path"`` and ``"dirty"``. Reading the file is
+        :func:`shapes_core.project.load_project`'s job (or :meth:`app.gui.session.Session.open_project`'s).
+        """
         self.keyframes = [KeyframeItem(next(_uids), copy.deepcopy(e)) for e in project.keyframes]
         self.settings = project.settings
         self.output = project.output

@@ -1,91 +1,41 @@
-"""The main window: keyframe panel, canvas, speed plot, timeline, settings; menus, shortcuts, files, export.
+"""The main window: it builds the widgets and connects them to the session, the exporter and the user's files.
 
-The window wires a plain :class:`~app.gui.document.Document` to the widgets and runs every computation in
-:class:`~app.gui.workers.JobSlot` workers on its own thread pool: outline extraction (one slot per
-keyframe), the mirror check of the keyframes (:func:`shapes_core.mirror.mirror_hints`, shown as badges in
-the keyframe panel), the morph fit, frame evaluation in chunks (into a
-:class:`~app.gui.frame_cache.FrameCache`, with the frames whose outline crosses itself marked red on the
-timeline), the speed curve, and the export. A new request cancels the previous one of its kind; results of
-a cancelled request are never applied.
-
-Modal questions go through :class:`Dialogs`, which tests replace so that nothing blocks.
+What the window shows and does is elsewhere: a Qt-free :class:`~app.gui.session.Session` owns the
+:class:`~app.gui.document.Document` and runs the jobs its changes call for (extraction, mirror check, morph
+fit, frames, speed) through a :class:`~app.gui.workers.QtJobRunner` on the window's thread pool;
+:class:`~app.gui.session_view.SessionView` shows the session in the canvas, timeline, speed plot and keyframe
+panel; :class:`~app.gui.project_files.ProjectFiles` opens and saves through the window's
+:class:`~app.gui.dialogs.Dialogs` (which tests replace so that nothing blocks);
+:class:`~app.gui.export_controller.ExportController` exports, shown by
+:class:`~app.gui.export_progress.ExportProgress` in the status bar. The window adds the menus and shortcuts,
+playback, the overlays, drag and drop, the persisted window state, and a close that waits for the jobs
+without freezing.
 """
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
-import numpy as np
 from PySide6.QtCore import QByteArray, QSettings, Qt, QThreadPool, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QApplication, QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox,
-                               QProgressBar, QPushButton, QSplitter, QToolBar, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QMainWindow, QSplitter, QToolBar, QVBoxLayout, QWidget
 
-from shapes_core.errors import ShapeMorphError
-from shapes_core.project import load_project, save_project
-from shapes_core.render import RenderStyle
-
-from . import compute
 from .canvas import MorphCanvas
-from .document import Document
-from .export_dialog import ExportDialog
-from .export_settings import ExportSettings
-from .frame_cache import FrameCache
+from .dialogs import Dialogs
+from .export_controller import NOTHING_TO_EXPORT, ExportController
+from .export_progress import ExportProgress
 from .keyframe_panel import KeyframePanel
-from .playback import Player
+from .playback import Player, keyframe_step
+from .project_files import ProjectFiles
+from .session import Session
+from .session_view import SessionView
 from .settings_panel import SettingsPanel
 from .speed_plot import SpeedPlot
 from .timeline import TimelinePanel
-from .workers import JobSlot
+from .workers import QtJobRunner
 
-IMAGE_FILTER = "Images (*.png *.jpg *.jpeg *.bmp *.tif *.tiff *.gif);;All files (*)"
-PROJECT_FILTER = "shapemorph project (*.smproj *.json);;All files (*)"
-IMAGE_SUFFIXES = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".gif"}
-PROJECT_SUFFIXES = {".smproj", ".json"}
-ONION_GHOSTS = 3
-
-
-class Dialogs:
-    """The window's modal questions, in one replaceable object (tests substitute a scripted one)."""
-
-    def open_images(self, parent, folder: str) -> list[str]:
-        """Ask for keyframe image files."""
-        files, _ = QFileDialog.getOpenFileNames(parent, "Add keyframe images", folder, IMAGE_FILTER)
-        return files
-
-    def open_project(self, parent, folder: str) -> str | None:
-        """Ask for a project file to open."""
-        name, _ = QFileDialog.getOpenFileName(parent, "Open project", folder, PROJECT_FILTER)
-        return name or None
-
-    def save_project(self, parent, start: str) -> str | None:
-        """Ask where to save the project."""
-        name, _ = QFileDialog.getSaveFileName(parent, "Save project", start, PROJECT_FILTER)
-        if name and not Path(name).suffix:
-            name += ".smproj"
-        return name or None
-
-    def ask_unsaved(self, parent) -> str:
-        """``"save"``, ``"discard"`` or ``"cancel"``."""
-        box = QMessageBox(QMessageBox.Icon.Question, "Unsaved changes",
-                          "The project has unsaved changes. Save them?", parent=parent)
-        box.setStandardButtons(QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
-                               | QMessageBox.StandardButton.Cancel)
-        box.setDefaultButton(QMessageBox.StandardButton.Save)
-        answer = box.exec()
-        return {QMessageBox.StandardButton.Save: "save",
-                QMessageBox.StandardButton.Discard: "discard"}.get(QMessageBox.StandardButton(answer), "cancel")
-
-    def error(self, parent, title: str, text: str) -> None:
-        """Tell the user something went wrong (and what to do about it)."""
-        QMessageBox.warning(parent, title, text)
-
-    def export(self, parent, settings: ExportSettings, n_frames: int, frame_size) -> ExportSettings | None:
-        """Run the export dialog; the chosen settings, or None when cancelled."""
-        dialog = ExportDialog(settings, n_frames, frame_size, parent)
-        return dialog.export_settings() if dialog.exec() == ExportDialog.DialogCode.Accepted else None
+__all__ = ["Dialogs", "MainWindow", "run_gui"]
 
 
 class MainWindow(QMainWindow):
@@ -100,6 +50,14 @@ class MainWindow(QMainWindow):
         Modal questions (replaceable in tests).
     morph_factory : callable, optional
         Passed to :func:`app.gui.compute.fit_morph` (default: :class:`shapes_core.morph.Morph`).
+
+    Attributes
+    ----------
+    session : Session
+        The document and its jobs (``session.doc`` is also :attr:`doc`).
+    view : SessionView
+    files : ProjectFiles
+    exporter : ExportController
 
     Signals
     -------
@@ -123,43 +81,35 @@ class MainWindow(QMainWindow):
         super().__init__()
         self.qsettings = settings if settings is not None else QSettings("shapemorph", "shapemorph")
         self.dialogs = dialogs or Dialogs()
-        self.morph_factory = morph_factory
-        self.doc = Document()
         self.pool = QThreadPool(self)
         self.pool.setMaxThreadCount(4)
-        self.fit_slot = JobSlot(self.pool, "morph fit")
-        self.frames_slot = JobSlot(self.pool, "frames")
-        self.speed_slot = JobSlot(self.pool, "speed")
-        self.export_slot = JobSlot(self.pool, "export")
-        self.hints_slot = JobSlot(self.pool, "mirror check")
-        self._hints_key = None        # what the current mirror hints were computed from
-        self.extract_slots: dict[int, JobSlot] = {}
-        self.refuse_on_error: set[int] = set()
-        self.fit: compute.FitResult | None = None
-        self.cache: FrameCache | None = None
-        self.speed_samples = compute.SPEED_SAMPLES
-        self.last_export: ExportSettings | None = self._stored_export()
-        self._export_path: Path | None = None      # the running export's target, None when none runs
-        self.morph_error: str | None = None
-        self._last_outline = None
+        runner = QtJobRunner(self.pool, self)
+        self.player = Player(is_ready=lambda k: self.session.cache is not None
+                             and self.session.cache.get(k) is not None, parent=self)
+        self.session = Session(runner, morph_factory=morph_factory, current_frame=lambda: self.player.frame)
+        self.doc = self.session.doc
+        self.files = ProjectFiles(self, self.session, self.dialogs, self.qsettings, self._status)
+        self.export_progress = ExportProgress(status=self._status, notice=self._notice, error=self._error,
+                                              finished=self.exportFinished.emit)
+        self.exporter = ExportController(self.session, runner, self.qsettings, self.export_progress)
         self._closing = False
         self.close_wait_ms = self.CLOSE_WAIT_MS
         self.close_timer = QTimer(self, interval=50)       # polls the pool while a close waits for jobs
         self.close_timer.timeout.connect(self._close_when_done)
-
-        self.player = Player(is_ready=lambda k: self.cache is not None and self.cache.get(k) is not None,
-                             parent=self)
         self._build()
+        self.view = SessionView(self.session, canvas=self.canvas, timeline=self.timeline,
+                                speed_plot=self.speed_plot, keyframe_panel=self.keyframe_panel, player=self.player,
+                                status=self._status, notice=self._notice, error=self._error,
+                                on_morph=self.morphApplied.emit, on_frames_complete=self.framesComplete.emit)
+        self.session.listener = self.view
         self.doc.subscribe(self._on_doc)
-        self.morph_timer = QTimer(self, singleShot=True, interval=250)
-        self.morph_timer.timeout.connect(self.start_morph)
-        self.extract_timers: dict[int, QTimer] = {}
-        self._sync_output()
+        self.player.frameChanged.connect(self.view.show_frame)
+        self.view.sync_output()
         self.timeline.ruler.set_frames(self.n_frames)
         self._update_title()
         self._restore_state()
         self.setAcceptDrops(True)
-        self._show_frame(0)
+        self.view.show_frame(0)
 
     # ------------------------------------------------------------------------------------------ layout
     @staticmethod
@@ -174,7 +124,7 @@ class MainWindow(QMainWindow):
     def _build(self):
         self.resize(*self._default_size())
         self.keyframe_panel = KeyframePanel(self.doc)
-        self.keyframe_panel.addRequested.connect(self.open_images)
+        self.keyframe_panel.addRequested.connect(self.files.open_images)
         left = QDockWidget("Keyframes", self)
         left.setObjectName("keyframes")
         left.setWidget(self.keyframe_panel)
@@ -218,11 +168,10 @@ class MainWindow(QMainWindow):
         self.timeline.stepRequested.connect(self.step)
         self.timeline.keyframeStepRequested.connect(self.step_keyframe)
         self.timeline.playToggled.connect(self.toggle_play)
-        self.timeline.loopChanged.connect(self._loop_changed)
-        self.timeline.pingPongChanged.connect(lambda v: self.doc.set_output(ping_pong=bool(v)))
-        self.timeline.fpsChanged.connect(lambda v: self.doc.set_output(fps=float(v)))
-        self.timeline.framesChanged.connect(lambda v: self.doc.set_output(frames=int(v)))
-        self.player.frameChanged.connect(self._show_frame)
+        self.timeline.loopChanged.connect(lambda on: setattr(self.player, "loop", bool(on)))
+        self.timeline.pingPongChanged.connect(lambda v: self.session.set_output(ping_pong=bool(v)))
+        self.timeline.fpsChanged.connect(lambda v: self.session.set_output(fps=float(v)))
+        self.timeline.framesChanged.connect(lambda v: self.session.set_output(frames=int(v)))
         self.player.playingChanged.connect(self.timeline.set_playing)
 
         self.splitter = QSplitter(Qt.Orientation.Vertical)
@@ -242,17 +191,10 @@ class MainWindow(QMainWindow):
         status = self.statusBar()
         self.status_label = QLabel()
         status.addWidget(self.status_label, 1)
-        self.progress_bar = QProgressBar()
-        self.progress_bar.setMaximumWidth(220)
-        self.progress_bar.setRange(0, 1000)
-        self.progress_bar.setTextVisible(True)
-        self.cancel_button = QPushButton("Cancel")
-        self.cancel_button.setToolTip("Stop the export (nothing partial is left behind)")
+        self.progress_bar, self.cancel_button = self.export_progress.bar, self.export_progress.cancel_button
         self.cancel_button.clicked.connect(self.cancel_export)
         status.addPermanentWidget(self.progress_bar)
         status.addPermanentWidget(self.cancel_button)
-        self.progress_bar.hide()
-        self.cancel_button.hide()
         self._build_menus()
 
     def _build_menus(self):
@@ -271,11 +213,11 @@ class MainWindow(QMainWindow):
             return action
 
         file_menu = bar.addMenu("&File")
-        add(file_menu, "open_images", "&Add keyframe images…", self.open_images, "Ctrl+O")
-        add(file_menu, "open_project", "&Open project…", self.open_project, "Ctrl+Shift+O")
+        add(file_menu, "open_images", "&Add keyframe images…", self.files.open_images, "Ctrl+O")
+        add(file_menu, "open_project", "&Open project…", self.files.open_project, "Ctrl+Shift+O")
         file_menu.addSeparator()
-        add(file_menu, "save", "&Save project", self.save, "Ctrl+S")
-        add(file_menu, "save_as", "Save project &as…", self.save_as, "Ctrl+Shift+S")
+        add(file_menu, "save", "&Save project", self.files.save, "Ctrl+S")
+        add(file_menu, "save_as", "Save project &as…", self.files.save_as, "Ctrl+Shift+S")
         file_menu.addSeparator()
         add(file_menu, "export", "&Export…", self.export_dialog, "Ctrl+E")
         add(file_menu, "export_again", "Export a&gain", self.export_again, "Ctrl+Shift+E",
@@ -303,12 +245,11 @@ class MainWindow(QMainWindow):
     @property
     def n_frames(self) -> int:
         """Frames in the timeline (the output frame count)."""
-        return int(self.doc.output.frames)
+        return self.session.n_frames
 
-    @property
-    def morph(self):
-        """The current :class:`~shapes_core.morph.Morph`, or None."""
-        return None if self.fit is None else self.fit.morph
+    def _on_doc(self, event, **data):
+        if event in ("dirty", "path"):
+            self._update_title()
 
     def _update_title(self):
         self.setWindowTitle(self.doc.title())
@@ -316,291 +257,16 @@ class MainWindow(QMainWindow):
     def _status(self, text: str) -> None:
         self.status_label.setText(text)
 
-    def _sync_output(self):
-        out = self.doc.output
-        self.timeline.set_values(fps=out.fps, frames=out.frames, ping_pong=out.ping_pong)
-        self.player.set_fps(out.fps)
-        self.player.ping_pong = out.ping_pong
-        self.player.set_frame_count(out.frames)
-        self.canvas.set_style(out.fill, out.outline, out.background)
+    def _notice(self, text: str, timeout_ms: int) -> None:
+        self.statusBar().showMessage(text, timeout_ms)
 
-    # ------------------------------------------------------------------------------------------ documents
-    def _on_doc(self, event, **data):
-        if event in ("dirty", "path"):
-            self._update_title()
-        elif event == "keyframes":
-            alive = {k.uid for k in self.doc.keyframes}
-            for uid in list(self.extract_slots):
-                if uid not in alive:
-                    self.extract_slots.pop(uid).cancel()
-            for k in self.doc.keyframes:
-                if k.status == "pending" and not (k.uid in self.extract_slots and self.extract_slots[k.uid].busy):
-                    self._start_extraction(k.uid)
-            self.schedule_morph()
-            self._drop_hints()
-        elif event == "keyframe":
-            self._drop_hints()
-            self._schedule_extraction(data["uid"])
-        elif event == "extracted":
-            self._drop_hints()
-            self.schedule_morph()
-        elif event in ("settings", "time"):
-            self.schedule_morph()
-        elif event == "output":
-            fields = data.get("fields", set())
-            self._sync_output()
-            if "frames" in fields and self.fit is not None:
-                self._start_frames()
-            else:
-                if "frames" in fields:          # no morph yet: the ruler still shows the frame count
-                    self.timeline.ruler.set_frames(self.n_frames)
-                self._show_frame(self.player.frame)
-
-    def add_images(self, paths) -> None:
-        """Add keyframe images (in this order, after the existing ones); bad ones are refused with a message."""
-        paths = [Path(p) for p in paths]
-        if not paths:
-            return
-        self.qsettings.setValue("folders/images", str(paths[-1].parent))
-        new = self.doc.add_images(paths)
-        self.refuse_on_error.update(k.uid for k in new)
-
-    def _schedule_extraction(self, uid: int) -> None:
-        timer = self.extract_timers.get(uid)
-        if timer is None:
-            timer = QTimer(self, singleShot=True, interval=120)
-            timer.timeout.connect(lambda uid=uid: self._start_extraction(uid))
-            self.extract_timers[uid] = timer
-        timer.start()
-
-    def _start_extraction(self, uid: int) -> None:
-        try:
-            item = self.doc.item(uid)
-        except KeyError:
-            return
-        slot = self.extract_slots.setdefault(uid, JobSlot(self.pool, f"extract {item.name}"))
-        path, options, image, flipped = item.entry.image, item.entry.extraction, item.image, item.image_mirrored
-        slot.start(lambda ctx: compute.extract_keyframe(path, options, image, ctx.should_stop, flipped),
-                   on_result=lambda r, uid=uid: self._extracted(uid, r),
-                   on_error=lambda msg, uid=uid: self._extraction_failed(uid, msg))
-        self._status(f"Extracting the outline of {item.name}…")
-
-    def _extracted(self, uid, result):
-        if uid not in {k.uid for k in self.doc.keyframes}:
-            return
-        self.refuse_on_error.discard(uid)
-        self.doc.set_extraction_result(uid, result.outline, result.info, result.image, result.mirrored)
-
-    def _extraction_failed(self, uid, message):
-        try:
-            item = self.doc.item(uid)
-        except KeyError:
-            return
-        if uid in self.refuse_on_error and item.image is None:
-            self.refuse_on_error.discard(uid)
-            self.doc.remove(uid)
-            text = f"{item.entry.image.name} was not added: {message}"
-            self._status(text)
-            self.statusBar().showMessage(text, 15000)
-            self.dialogs.error(self, "Cannot use this image", text)
-        else:
-            self.doc.set_extraction_error(uid, message)
-            self._status(f"{item.name}: {message}")
-
-    # ------------------------------------------------------------------------------------------ morph
-    def schedule_morph(self) -> None:
-        """Recompute the morph shortly (changes in quick succession start one fit).
-
-        A fit in progress is cancelled now: its input is outdated, so its result must not be applied.
-        """
-        self.fit_slot.cancel()
-        self.morph_timer.start()
-
-    def start_morph(self) -> None:
-        """Fit the morph now in the background (cancelling the fit, frames and speed in progress)."""
-        self.morph_timer.stop()
-        if self.doc.pending():
-            self._status("Extracting outlines…")
-            return
-        items = self.doc.morph_items()
-        self.frames_slot.cancel()
-        self.speed_slot.cancel()
-        if len(items) < 2:
-            self.fit_slot.cancel()
-            self._clear_morph()
-            bad = len(self.doc.keyframes) - len(items)
-            self._status("Add at least two keyframe images (Ctrl+O, or drop them on the window)"
-                         + (f"; {bad} keyframe(s) could not be used" if bad else ""))
-            return
-        self._start_hints(items)
-        explicit = self.doc.settings.timing == "explicit"
-        keyframes = [dict(outline=k.outline, time=k.entry.time if explicit else None, name=k.name,
-                          image_size=k.image_size) for k in items]
-        settings, factory = self.doc.settings, self.morph_factory
-        self.canvas.set_message("Computing the morph…")
-        if self._last_outline is not None:
-            self.canvas.set_frame(self._last_outline, stale=True)
-        self._status(f"Fitting the morph through {len(items)} keyframes…")
-        self.fit_slot.start(lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop,
-                                                          factory),
-                            on_result=lambda r, uids=[k.uid for k in items]: self._morph_ready(r, uids),
-                            on_error=self._morph_failed)
-
-    # ------------------------------------------------------------------------------------------ mirror hints
-    def _drop_hints(self) -> None:
-        """The keyframes changed: the running mirror check is outdated (the document dropped the hints)."""
-        self.hints_slot.cancel()
-        self._hints_key = None
-
-    def _start_hints(self, items) -> None:
-        """Check in the background whether a keyframe matches the one before it clearly better mirrored.
-
-        Runs again only when the outlines or the samples/elastic settings changed; the result is shown as
-        badges in the keyframe panel (the document drops them whenever the keyframes change).
-        """
-        settings = self.doc.settings
-        key = (tuple((k.uid, id(k.outline)) for k in items), settings.n_samples, settings.elastic)
-        if key == self._hints_key:
-            return
-        self._hints_key = key
-        outlines, names, uids = [k.outline for k in items], [k.name for k in items], [k.uid for k in items]
-        self.hints_slot.start(
-            lambda ctx: compute.compute_mirror_hints(outlines, names, settings, ctx.progress, ctx.should_stop),
-            on_result=lambda hints: self._hints_ready(hints, uids),
-            on_error=lambda message: self._status(f"Mirror check: {message}"))
-
-    def _hints_ready(self, hints, uids) -> None:
-        shown = {}
-        for h in hints:
-            try:
-                item, before = self.doc.item(uids[h.index]), self.doc.item(uids[h.index - 1])
-                number, previous = self.doc.index_of(item.uid) + 1, self.doc.index_of(before.uid) + 1
-            except (KeyError, IndexError):
-                return                     # the keyframes changed meanwhile (then this result is stale)
-            shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror))
-        self.doc.set_mirror_hints(shown)
-        for _, message in shown.values():
-            self.statusBar().showMessage(message, 12000)
-            break
-
-    def mirror_hint_messages(self) -> list[str]:
-        """The mirror hints shown now, in keyframe order."""
-        return [k.mirror_message for k in self.doc.keyframes if k.mirror_message]
-
-    def _clear_morph(self):
-        self.fit = None
-        self.cache = None
-        self.canvas.set_keyframe_outlines([])
-        self.canvas.set_control_outlines([])
-        self.canvas.set_frame(None)
-        self.canvas.set_ghosts([], [])
-        self.canvas.set_message("Add keyframe images: Ctrl+O, or drop them here" if not self.doc.keyframes
-                                else "A morph needs at least two usable keyframes")
-        self.timeline.ruler.set_keyframes([], [])
-        self.timeline.ruler.set_frames(self.n_frames)
-        self.speed_plot.set_data(None, None, [], [])
-        self.keyframe_panel.set_morph_times(None)
-
-    def _morph_failed(self, message):
-        self.morph_error = message
-        self.canvas.set_message("The morph could not be computed (see the status bar)")
-        self._status(f"Morph: {message}")
-        self.statusBar().showMessage(f"Morph: {message}", 15000)
-
-    def _morph_ready(self, result: compute.FitResult, uids=None):
-        """Install a fitted morph; ``uids`` are the keyframes it went through, in its order."""
-        self.fit = result
-        self.morph_error = None
-        morph = result.morph
-        self.canvas.set_frame_size(morph.frame_size)
-        self.canvas.set_keyframe_outlines(result.keyframe_outlines)
-        self.canvas.set_control_outlines(result.control_outlines)
-        self.keyframe_panel.set_morph_times(morph.times, uids)
-        self.speed_plot.set_data(None, None, [], [])
-        self.morphApplied.emit(result)
-        self._start_frames()
-
-    def key_frame_positions(self) -> list[float]:
-        """The keyframes' positions on the timeline, in (fractional) frames."""
-        if self.fit is None:
-            return []
-        m, n = self.fit.morph, self.n_frames
-        times = np.asarray(m.times, float)
-        span = m.t_end - m.t_start
-        if span <= 0:
-            return [0.0] * len(times)
-        if m.settings.loop:
-            return list((times[:-1] - m.t_start) / span * n)
-        return list((times - m.t_start) / span * (n - 1))
-
-    def _start_frames(self):
-        morph = self.fit.morph
-        self.cache = FrameCache(morph.frame_times(self.n_frames), self.fit_slot.generation)
-        self.player.set_frame_count(self.n_frames)
-        self.timeline.ruler.set_frames(self.n_frames, self.cache.ready, self.cache.crossing)
-        self.timeline.ruler.set_keyframes(self.key_frame_positions(), self.fit.names)
-        cache, handle = self.cache, self.fit.handle
-        order = cache.missing(self.player.frame)
-        self._status(f"Computing {len(order)} frames…")
-        self.frames_slot.start(
-            lambda ctx: compute.compute_frames(handle, cache.times, order,
-                                               lambda i, o, c: ctx.partial((i, o, c)),
-                                               should_stop=ctx.should_stop, crossing=True),
-            on_partial=lambda chunk: self._frames_arrived(cache, chunk),
-            on_result=lambda n: self._frames_done(cache))
-        self._show_frame(self.player.frame)
-
-    def _frames_arrived(self, cache, chunk):
-        if cache is not self.cache:
-            return
-        idx, outlines, crossing = chunk
-        cache.put(idx, outlines, crossing)
-        self.timeline.ruler.set_ready(cache.ready)
-        if np.any(crossing) or self.timeline.ruler.crossing_count:
-            self.timeline.ruler.set_crossing(cache.crossing)
-        self._status(f"Computing frames… {int(100 * cache.fraction)} %")
-        current = self.player.frame
-        if self.canvas.stale or current in idx or self.canvas.drawn_outline() is None or self.canvas.show_onion:
-            self._show_frame(current)
-
-    def _frames_done(self, cache):
-        if cache is not self.cache:
-            return
-        self.canvas.set_message("")
-        self.timeline.ruler.set_crossing(cache.crossing)
-        text = f"Ready: {len(cache)} frames, keyframes at t = " + ", ".join(f"{t:.3g}" for t in self.fit.morph.times)
-        if cache.crossing.any():
-            from shapes_core.pipeline import crossing_summary
-
-            text += f"; {crossing_summary(cache.crossing)} (red on the timeline)"
-        self._status(text)
-        self.framesComplete.emit()
-        self._start_speed()
-
-    def _start_speed(self):
-        """Sample the speed over the timeline's time span (for a loop: one period less the wrap, as the ruler)."""
-        morph, handle = self.fit.morph, self.fit.handle
-        span = (float(self.cache.times[0]), float(self.cache.times[-1]))
-        ts = np.linspace(*span, self.speed_samples)
-        key_times = list(np.asarray(morph.times, float)[:len(self.fit.names)])   # a loop's wrap time is left out
-        names = list(self.fit.names)
-        self.speed_slot.start(
-            lambda ctx: compute.compute_speed(handle, ts, lambda t, v: ctx.partial((t, v)),
-                                              should_stop=ctx.should_stop),
-            on_partial=lambda tv: self._speed_arrived(tv, key_times, names, span),
-            on_result=lambda v: self.speed_plot.flush())
-
-    def _speed_arrived(self, tv, key_times, names, span):
-        t, v = tv
-        self.speed_plot.set_data(t, v, key_times, names, span)
-        self.speed_plot.set_time(self.current_time())
+    def _error(self, title: str, text: str) -> None:
+        self.dialogs.error(self, title, text)
 
     # ------------------------------------------------------------------------------------------ playback
     def current_time(self) -> float | None:
         """Morph time of the current frame (None without a morph)."""
-        if self.cache is None or not len(self.cache):
-            return None
-        return float(self.cache.times[min(self.player.frame, len(self.cache) - 1)])
+        return self.view.current_time()
 
     def seek(self, frame: int) -> None:
         """Make ``frame`` current."""
@@ -613,55 +279,20 @@ class MainWindow(QMainWindow):
 
     def step_keyframe(self, direction: int) -> None:
         """Jump to the previous (-1) or next (+1) keyframe's frame."""
-        positions = [int(round(p)) for p in self.key_frame_positions()]
-        here = self.player.frame
-        if direction > 0:
-            later = [p for p in positions if p > here]
-            target = min(later) if later else self.n_frames - 1
-        else:
-            earlier = [p for p in positions if p < here]
-            target = max(earlier) if earlier else 0
+        target = keyframe_step(self.session.key_frame_positions(), self.player.frame, direction, self.n_frames)
         self.player.pause()
-        self.seek(min(target, self.n_frames - 1))
+        self.seek(target)
 
     def toggle_play(self) -> None:
         """Play/pause."""
         self.player.toggle()
-
-    def _loop_changed(self, on):
-        self.player.loop = bool(on)
-
-    def _show_frame(self, frame: int) -> None:
-        n = self.n_frames
-        self.timeline.set_position(frame, n, self.current_time())
-        self.speed_plot.set_time(self.current_time())
-        if self.cache is None:
-            if self.fit is None and not self.fit_slot.busy:
-                self.canvas.set_message("Add keyframe images: Ctrl+O, or drop them here"
-                                        if not self.doc.keyframes else self.canvas.message)
-            return
-        outline = self.cache.get(frame)
-        if outline is None:
-            if self._last_outline is not None:
-                self.canvas.set_frame(self._last_outline, stale=True)
-            self.canvas.set_message("Computing this frame…")
-        else:
-            self._last_outline = outline
-            self.canvas.set_frame(outline)
-            if not self.fit_slot.busy:
-                self.canvas.set_message("")
-        if self.canvas.show_onion:
-            step = max(1, n // 30)
-            past = [self.cache.get(frame - step * j) for j in range(1, ONION_GHOSTS + 1)]
-            future = [self.cache.get(frame + step * j) for j in range(1, ONION_GHOSTS + 1)]
-            self.canvas.set_ghosts([o for o in past if o is not None], [o for o in future if o is not None])
 
     def set_overlay(self, key: str, on: bool) -> None:
         """Switch a canvas overlay (``onion``, ``keyframes``, ``controls``, ``correspondence``)."""
         self.canvas.set_overlays(**{key: on})
         if key == "onion":
             if on:
-                self._show_frame(self.player.frame)
+                self.view.show_frame(self.player.frame)
             else:
                 self.canvas.set_ghosts([], [])
         action = self.overlay_actions[key]
@@ -669,195 +300,28 @@ class MainWindow(QMainWindow):
             action.setChecked(on)
         self.qsettings.setValue(f"view/{key}", bool(on))
 
-    # ------------------------------------------------------------------------------------------ files
-    def _folder(self, key: str) -> str:
-        return str(self.qsettings.value(f"folders/{key}", str(Path.home())))
-
-    def open_images(self) -> None:
-        """Ask for keyframe images and add them (Ctrl+O)."""
-        files = self.dialogs.open_images(self, self._folder("images"))
-        if files:
-            self.add_images(files)
-
-    def maybe_save(self) -> bool:
-        """Ask about unsaved changes; True when it is fine to go on (saved or discarded)."""
-        if not self.doc.dirty:
-            return True
-        answer = self.dialogs.ask_unsaved(self)
-        if answer == "save":
-            return self.save()
-        return answer == "discard"
-
-    def open_project(self) -> None:
-        """Ask for a project file and open it (asking first about unsaved changes)."""
-        if not self.maybe_save():
-            return
-        name = self.dialogs.open_project(self, self._folder("project"))
-        if name:
-            self.open_project_file(name)
-
-    def open_project_file(self, path) -> bool:
-        """Open ``path``; a bad file is reported and the current project stays."""
-        path = Path(path)
-        try:
-            project = load_project(path)
-        except ShapeMorphError as exc:
-            self.dialogs.error(self, "Cannot open project", str(exc))
-            self._status(str(exc))
-            return False
-        for slot in self.extract_slots.values():
-            slot.cancel()
-        self.extract_slots.clear()
-        self.refuse_on_error.clear()
-        self.player.pause()
-        self.player.seek(0)
-        self.doc.load_project(project, path)
-        self.qsettings.setValue("folders/project", str(path.parent))
-        self._status(f"Opened {path.name}")
-        return True
-
-    def save(self) -> bool:
-        """Save the project (Ctrl+S); asks for a file the first time. True when saved."""
-        if self.doc.path is None:
-            return self.save_as()
-        return self.save_to(self.doc.path)
-
-    def save_as(self) -> bool:
-        """Ask for a file and save the project there."""
-        start = str(self.doc.path) if self.doc.path else str(Path(self._folder("project")) / "morph.smproj")
-        name = self.dialogs.save_project(self, start)
-        return self.save_to(name) if name else False
-
-    def save_to(self, path) -> bool:
-        """Write the project to ``path``; errors are reported. True when saved."""
-        path = Path(path)
-        try:
-            save_project(self.doc.to_project(), path)
-        except ShapeMorphError as exc:
-            self.dialogs.error(self, "Cannot save project", str(exc))
-            return False
-        self.doc.mark_saved(path)
-        self.qsettings.setValue("folders/project", str(path.parent))
-        self._status(f"Saved {path}")
-        return True
-
     # ------------------------------------------------------------------------------------------ export
-    def _stored_export(self) -> ExportSettings | None:
-        raw = self.qsettings.value("export/last")
-        if not raw:
-            return None
-        try:
-            return ExportSettings.from_dict(json.loads(str(raw)))
-        except (ValueError, TypeError):
-            return None
-
-    def default_export_settings(self) -> ExportSettings:
-        """The export dialog's starting values: the last export's, adjusted to this project."""
-        out = self.doc.output
-        w, h = out.size or (self.morph.frame_size if self.morph is not None else (400, 400))
-        base = self.last_export or ExportSettings(
-            path=str(Path(self._folder("export")) / ((self.doc.path.stem if self.doc.path else "morph") + ".gif")))
-        full = self.last_export is None or self.last_export.stop - self.last_export.start >= self.n_frames \
-            or self.last_export.stop > self.n_frames
-        start, stop = (0, self.n_frames) if full else (base.start, base.stop)
-        return ExportSettings(format=base.format, path=base.path, start=start, stop=stop, width=int(w),
-                              height=int(h), fps=out.fps, gif_loop=out.gif_loop, background=out.background,
-                              fill=out.fill, outline=out.outline, ping_pong=out.ping_pong)
-
     def export_dialog(self) -> None:
         """Open the export dialog and export (Ctrl+E)."""
-        if self.fit is None:
-            self.dialogs.error(self, "Nothing to export", "Add at least two keyframes and wait for the morph.")
+        if not self.exporter.can_export:
+            self.dialogs.error(self, *NOTHING_TO_EXPORT)
             return
-        chosen = self.dialogs.export(self, self.default_export_settings(), self.n_frames, self.morph.frame_size)
+        chosen = self.dialogs.export(self, self.exporter.default_settings(), self.n_frames,
+                                     self.session.morph.frame_size)
         if chosen is not None:
-            self.start_export(chosen)
+            self.exporter.start(chosen)
 
     def export_again(self) -> None:
         """Export with the last export's settings, without the dialog (Ctrl+Shift+E)."""
-        if self.last_export is None or not self.last_export.path:
+        settings = self.exporter.again_settings()
+        if settings is None:
             self.export_dialog()
-            return
-        if self.fit is None:
-            self.dialogs.error(self, "Nothing to export", "Add at least two keyframes and wait for the morph.")
-            return
-        s = self.last_export
-        stop = min(s.stop, self.n_frames)
-        start = min(s.start, stop - 1)
-        self.start_export(ExportSettings(**{**s.to_dict(), "start": start, "stop": stop}))
-
-    def start_export(self, s: ExportSettings) -> None:
-        """Export the current morph as ``s`` says, in the background, with progress and Cancel."""
-        if self.fit is None or self.cache is None:
-            self.dialogs.error(self, "Nothing to export", "Add at least two keyframes and wait for the morph.")
-            return
-        try:
-            style = RenderStyle(fill=s.fill, outline=s.outline, background=s.background)
-        except ShapeMorphError as exc:     # before anything is remembered: bad colours change nothing
-            self.dialogs.error(self, "Cannot export", str(exc))
-            return
-        self._end_cancelled_export()         # a new export cancels the running one: say so, as Cancel does
-        self.last_export = s
-        self.qsettings.setValue("export/last", json.dumps(s.to_dict()))
-        self.qsettings.setValue("folders/export", str(Path(s.path).parent))
-        frame_size = tuple(self.morph.frame_size)
-        self.doc.set_output(fps=float(s.fps), gif_loop=int(s.gif_loop), background=s.background, fill=s.fill,
-                            outline=s.outline, ping_pong=bool(s.ping_pong),
-                            size=None if (s.width, s.height) == frame_size else (s.width, s.height))
-        job = compute.ExportJob(path=Path(s.path), times=self.cache.times.copy(), size=(s.width, s.height),
-                                fps=float(s.fps), style=style, loop=int(s.gif_loop), ping_pong=bool(s.ping_pong),
-                                frames=(s.start, s.stop))
-        cached = None if self.cache.outlines is None else self.cache.outlines.copy()
-        ready = self.cache.ready.copy()
-        handle = self.fit.handle
-        self.progress_bar.setValue(0)
-        self.progress_bar.setFormat("Export %p%")
-        self.progress_bar.show()
-        self.cancel_button.show()
-        self._status(f"Exporting {Path(s.path).name}…")
-        self._export_path = Path(s.path)
-        self.export_slot.start(
-            lambda ctx: compute.run_export(job, handle, cached, ready, ctx.progress, ctx.should_stop),
-            on_progress=lambda f: self.progress_bar.setValue(int(1000 * f)),
-            on_result=self._export_done, on_error=self._export_failed)
-
-    def _export_ended(self):
-        self._export_path = None
-        self.progress_bar.setValue(0)
-        self.progress_bar.hide()
-        self.cancel_button.hide()
-
-    def _export_done(self, path):
-        self._export_ended()
-        self._status(f"Exported {path}")
-        self.statusBar().showMessage(f"Exported {path}", 10000)
-        self.exportFinished.emit(str(path))
-
-    def _export_failed(self, message):
-        self._export_ended()
-        self._status(f"Export failed: {message}")
-        self.dialogs.error(self, "Export failed", message)
-        self.exportFinished.emit("")
+        else:
+            self.exporter.start(settings)
 
     def cancel_export(self) -> None:
         """Stop the running export; nothing partial is left behind."""
-        self._end_cancelled_export()
-
-    def _end_cancelled_export(self) -> None:
-        """Cancel the running export (if any) and end it visibly: progress hidden, message, ``exportFinished("")``.
-
-        The slot drops the cancelled job's callbacks, so this is where its end is reported, whether the user
-        pressed Cancel or started another export. ``shapes_core.export`` writes atomically: a cancelled export
-        leaves no partial file.
-        """
-        if self._export_path is None:     # not ``export_slot.busy``: that stays on until ``finished`` arrives
-            return
-        name = self._export_path.name
-        self.export_slot.cancel()
-        self._export_ended()
-        self._status(f"Export cancelled: {name}")
-        self.statusBar().showMessage(f"Export cancelled: nothing was written to {name}", 8000)
-        self.exportFinished.emit("")
+        self.exporter.cancel()
 
     # ------------------------------------------------------------------------------------------ drag & drop
     def dragEnterEvent(self, event):  # noqa: D102
@@ -866,19 +330,8 @@ class MainWindow(QMainWindow):
 
     def dropEvent(self, event):  # noqa: D102
         paths = [Path(u.toLocalFile()) for u in event.mimeData().urls() if u.isLocalFile()]
-        self.handle_dropped(paths)
+        self.files.handle_dropped(paths)
         event.acceptProposedAction()
-
-    def handle_dropped(self, paths) -> None:
-        """Files dropped on the window: a project file opens, images become keyframes."""
-        paths = [Path(p) for p in paths]
-        projects = [p for p in paths if p.suffix.lower() in PROJECT_SUFFIXES]
-        if projects:
-            if self.maybe_save():
-                self.open_project_file(projects[0])
-            return
-        images = [p for p in paths if p.is_file()]
-        self.add_images(images)
 
     # ------------------------------------------------------------------------------------------ lifetime
     def _restore_state(self):
@@ -895,27 +348,19 @@ class MainWindow(QMainWindow):
     def shutdown(self, timeout_ms: int = 10000) -> bool:
         """Cancel every job and wait up to ``timeout_ms`` (-1: no limit) for the pool. True when every thread ended."""
         self.player.pause()
-        self.morph_timer.stop()
-        for timer in self.extract_timers.values():
-            timer.stop()
-        self._end_cancelled_export()
-        for slot in self._slots():
-            slot.cancel()
+        self.exporter.cancel()
+        self.session.cancel_all()
         return self.pool.waitForDone(timeout_ms)
-
-    def _slots(self) -> list[JobSlot]:
-        return [self.fit_slot, self.frames_slot, self.speed_slot, self.export_slot, self.hints_slot,
-                *self.extract_slots.values()]
 
     def running_jobs(self) -> list[str]:
         """Names of the jobs whose threads still run (cancelled ones included)."""
-        return [slot.name for slot in self._slots() if slot.running]
+        return [slot.name for slot in (*self.session.jobs(), self.exporter.slot) if slot.running]
 
     def closeEvent(self, event):  # noqa: D102
         if self.close_timer.isActive():           # already closing, waiting for jobs to end
             event.ignore()
             return
-        if not self._closing and not self.maybe_save():
+        if not self._closing and not self.files.maybe_save():
             event.ignore()
             return
         self._closing = True
@@ -926,17 +371,20 @@ class MainWindow(QMainWindow):
             # Jobs are cooperative and stop at their next check; one still running is waited for here,
             # without holding the GUI thread, and the window closes when it has ended.
             event.ignore()
-            for widget in (self.menuBar(), self.centralWidget(), *self.findChildren(QDockWidget)):
-                widget.setEnabled(False)
-            for action in self.findChildren(QAction):
-                action.setEnabled(False)
-            names = ", ".join(self.running_jobs()) or "background jobs"
-            text = f"Closing: waiting for {names} to finish…"
-            self._status(text)
-            self.statusBar().showMessage(text)
-            self.close_timer.start()
+            self._wait_for_jobs()
             return
         event.accept()
+
+    def _wait_for_jobs(self):
+        for widget in (self.menuBar(), self.centralWidget(), *self.findChildren(QDockWidget)):
+            widget.setEnabled(False)
+        for action in self.findChildren(QAction):
+            action.setEnabled(False)
+        names = ", ".join(self.running_jobs()) or "background jobs"
+        text = f"Closing: waiting for {names} to finish…"
+        self._status(text)
+        self.statusBar().showMessage(text)
+        self.close_timer.start()
 
     def _close_when_done(self):
         if self.pool.waitForDone(0):
@@ -964,9 +412,9 @@ def run_gui(images=(), project=None) -> int:
     app.setApplicationName("shapemorph")
     window = MainWindow()
     if project is not None:
-        window.open_project_file(project)
+        window.files.open_project_file(project)
     if images:
-        window.add_images(images)
+        window.files.add_images(images)
     window.show()
     code = app.exec()
     window.shutdown(-1)          # should the loop end another way: no job thread runs into interpreter shutdown

@@ -31,6 +31,22 @@ def next_frame(index: int, direction: int, n_frames: int, loop: bool, ping_pong:
     return index, direction, False
 
 
+def keyframe_step(positions, frame: int, direction: int, n_frames: int) -> int:
+    """The frame of the previous (``direction`` -1) or next (+1) keyframe from ``frame``.
+
+    ``positions`` are the keyframes' (fractional) frames; past the last keyframe it is the last frame,
+    before the first the first frame.
+    """
+    frames = [int(round(p)) for p in positions]
+    if direction > 0:
+        later = [p for p in frames if p > frame]
+        target = min(later) if later else n_frames - 1
+    else:
+        earlier = [p for p in frames if p < frame]
+        target = max(earlier) if earlier else 0
+    return min(target, n_frames - 1)
+
+
 class Player(QObject):
     """The playhead: current frame, play/pause at ``fps``, loop and ping-pong.
 

@@ -9,6 +9,10 @@ A :class:`JobSlot` holds at most one live job of a kind (the morph fit, the fram
 keyframe's extraction, the export). Starting a job cancels the previous one and bumps a generation
 counter; callbacks of a job whose generation is no longer current are never called, so a stale result is
 never applied even when the old job finished before it noticed the cancel.
+
+:class:`QtJobRunner` is the :class:`~app.gui.jobs.JobRunner` the window gives its
+:class:`~app.gui.session.Session` and :class:`~app.gui.export_controller.ExportController`: its slots are
+:class:`JobSlot` objects on one thread pool, its timers :class:`QTimer` objects.
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ import threading
 import traceback
 from collections.abc import Callable
 
-from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
+from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
 
 from shapes_core.errors import Cancelled, ShapeMorphError
 
@@ -42,7 +46,7 @@ class WorkerSignals(QObject):
 class JobContext:
     """What a job function receives: progress and partial-result reporting, and the stop flag."""
 
-    def __init__(self, worker: "Worker"):
+    def __init__(self, worker: Worker):
         self._worker = worker
 
     def progress(self, fraction: float) -> None:
@@ -202,3 +206,49 @@ class JobSlot:
     def wait(self, timeout_s: float = 10.0) -> bool:
         """Block until every job of this slot ended (for shutdown and tests)."""
         return all(w.done.wait(timeout_s) for w in list(self._live))
+
+
+class SingleShotTimer:
+    """A :class:`~app.gui.jobs.TimerLike` on a :class:`QTimer`: ``callback`` runs once, ``interval_ms`` after
+    the last :meth:`start`."""
+
+    def __init__(self, interval_ms: int, callback: Callable[[], None], parent: QObject | None = None):
+        self.qtimer = QTimer(parent, singleShot=True, interval=int(interval_ms))
+        self.qtimer.timeout.connect(callback)
+
+    @property
+    def active(self) -> bool:
+        """True from :meth:`start` until it fires or is stopped."""
+        return self.qtimer.isActive()
+
+    def start(self) -> None:
+        """Start, or restart from zero."""
+        self.qtimer.start()
+
+    def stop(self) -> None:
+        """Do not fire."""
+        self.qtimer.stop()
+
+
+class QtJobRunner:
+    """The :class:`~app.gui.jobs.JobRunner` of the GUI: :class:`JobSlot` slots on ``pool``, Qt timers.
+
+    Parameters
+    ----------
+    pool : QThreadPool
+        Where every job of the runner's slots runs.
+    parent : QObject, optional
+        Parent of the timers (they stop with it).
+    """
+
+    def __init__(self, pool: QThreadPool, parent: QObject | None = None):
+        self.pool = pool
+        self.parent = parent
+
+    def slot(self, name: str) -> JobSlot:
+        """A new :class:`JobSlot` on the runner's pool."""
+        return JobSlot(self.pool, name)
+
+    def timer(self, interval_ms: int, callback: Callable[[], None]) -> SingleShotTimer:
+        """A new single-shot timer."""
+        return SingleShotTimer(interval_ms, callback, self.parent)

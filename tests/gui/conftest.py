@@ -12,7 +12,7 @@ from PySide6.QtCore import QSettings, QThreadPool  # noqa: E402
 
 
 class ScriptedDialogs:
-    """Stands in for :class:`app.gui.main_window.Dialogs`: answers from attributes, records messages."""
+    """Stands in for :class:`app.gui.dialogs.Dialogs`: answers from attributes, records messages."""
 
     def __init__(self):
         self.errors: list[tuple[str, str]] = []
@@ -73,11 +73,11 @@ def make_window(qtbot, qsettings, dialogs, no_threads_left):
     def make(samples=False, frames=13, n_samples=64, settings=None):
         w = MainWindow(settings=settings or qsettings, dialogs=dialogs)
         qtbot.addWidget(w)
-        w.speed_samples = 16
-        w.doc.set_settings(n_samples=n_samples)
-        w.doc.set_output(frames=frames)
+        w.session.speed_samples = 16
+        w.session.set_settings(n_samples=n_samples)
+        w.session.set_output(frames=frames)
         if samples:
-            w.add_images(sample_keyframe_paths())
+            w.files.add_images(sample_keyframe_paths())
         windows.append(w)
         return w
 
@@ -93,6 +93,5 @@ def make_window(qtbot, qsettings, dialogs, no_threads_left):
 def wait_for_frames(qtbot):
     """``wait_for_frames(window)``: wait until the morph is fitted and every frame is computed."""
     def wait(window, timeout=20000):
-        qtbot.waitUntil(lambda: window.cache is not None and window.cache.complete and not window.fit_slot.busy
-                        and not window.morph_timer.isActive() and not window.frames_slot.busy, timeout=timeout)
+        qtbot.waitUntil(lambda: window.session.frames_complete, timeout=timeout)
     return wait

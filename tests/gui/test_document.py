@@ -91,7 +91,7 @@ def test_project_round_trip(tmp_path):
     assert not doc.dirty and doc.title().startswith("p.smproj")
 
     other = Document()
-    other.load_project(load_project(path), path)
+    other.replace_with_project(load_project(path), path)
     assert [Path(k.entry.image).name for k in other.keyframes] == ["a.png", "b.png"]
     assert other.keyframes[1].entry.extraction.invert is True
     assert other.keyframes[1].entry.extraction.smoothing == 2.0

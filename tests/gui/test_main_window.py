@@ -22,7 +22,7 @@ def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window,
     # Shift+Right: the next keyframe (turtle at t = 1 is frame 4 of 13)
     w.actions["next_key"].trigger()
     assert w.player.frame == 4 and w.current_time() == pytest.approx(1.0)
-    np.testing.assert_allclose(w.canvas.drawn_outline(), w.morph.keyframe_outlines[1], atol=1e-6)
+    np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.morph.keyframe_outlines[1], atol=1e-6)
     # and what is painted is that silhouette: compare with the turtle image's mask (IoU)
     w.canvas.resize(400 + 24, 400 + 24)
     w.canvas.set_style("#000000", None, "#ffffff")
@@ -39,7 +39,7 @@ def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window,
     assert w.player.frame == 0
     w.actions["last"].trigger()
     assert w.player.frame == 12
-    np.testing.assert_allclose(w.canvas.drawn_outline(), w.morph.keyframe_outlines[3], atol=1e-6)
+    np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.morph.keyframe_outlines[3], atol=1e-6)
 
 
 def _grab_rgb(widget):
@@ -61,7 +61,7 @@ def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window, wait_for_
     assert not w.player.playing
     frame = w.player.frame
     assert f"frame {frame + 1} / 13" in w.timeline.position.text()
-    np.testing.assert_allclose(w.canvas.drawn_outline(), w.cache.get(frame))
+    np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.cache.get(frame))
     qtbot.waitUntil(lambda: w.speed_plot.playhead_time() is not None and len(w.speed_plot.times) == 16,
                     timeout=20000)
     w.seek(6)
@@ -75,20 +75,21 @@ def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, ma
     applied = []
     w.morphApplied.connect(applied.append)
     w.settings_panel.elastic.setChecked(False)     # user input: a recompute is scheduled
-    w.start_morph()
-    old = w.fit_slot.worker
+    w.session.start_morph()
+    old = w.session.fit_slot.worker
     w.settings_panel.samples.setValue(100)          # a second change before the first fit is done
-    w.start_morph()
+    w.session.start_morph()
     assert old.is_cancelled
     wait_for_frames(w)
     qtbot.waitUntil(old.done.is_set, timeout=10000)
     qtbot.wait(50)
     assert len(applied) == 1
     assert applied[0].morph.settings.n_samples == 100 and not applied[0].morph.settings.elastic
-    assert w.morph.settings.n_samples == 100
+    assert w.session.morph.settings.n_samples == 100
     # the frames are the new morph's: its N = 100 samples plus the keyframes' detail
-    assert w.cache.outlines.shape[1] == applied[0].morph.outlines([0.0]).shape[1]
-    assert w.morph.detail.tau[w.morph.detail.tau == np.round(w.morph.detail.tau)].size == 100
+    assert w.session.cache.outlines.shape[1] == applied[0].morph.outlines([0.0]).shape[1]
+    tau = w.session.morph.detail.tau
+    assert tau[tau == np.round(tau)].size == 100
 
 
 def test_an_edit_during_a_fit_cancels_it_at_once(qtbot, make_window, wait_for_frames):
@@ -97,13 +98,13 @@ def test_an_edit_during_a_fit_cancels_it_at_once(qtbot, make_window, wait_for_fr
     applied = []
     w.morphApplied.connect(applied.append)
     w.settings_panel.elastic.setChecked(False)
-    w.start_morph()
-    old = w.fit_slot.worker
+    w.session.start_morph()
+    old = w.session.fit_slot.worker
     w.settings_panel.samples.setValue(100)          # only scheduled: the running fit is already outdated
-    assert old.is_cancelled and w.morph_timer.isActive()
+    assert old.is_cancelled and w.session.morph_scheduled
     wait_for_frames(w)
     assert [r.morph.settings.n_samples for r in applied] == [100]
-    assert w.fit.names == ["rabbit", "turtle", "bottle", "heart"]
+    assert w.session.fit.names == ["rabbit", "turtle", "bottle", "heart"]
 
 
 def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dialogs, tmp_path, qsettings,
@@ -128,7 +129,7 @@ def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dia
     assert finished.args == [str(target)], dialogs.errors
     with Image.open(target) as gif:
         assert gif.n_frames == 13 and gif.size == (200, 200)
-    assert w.last_export.path == str(target)
+    assert w.exporter.last.path == str(target)
     assert "morph.gif" in str(qsettings.value("export/last"))       # remembered in the (temporary) QSettings
 
     target.unlink()
@@ -140,14 +141,14 @@ def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dia
 
 def test_cancelled_export_leaves_no_file(qtbot, make_window, tmp_path):
     w = make_window(samples=True, frames=40)
-    w.start_morph()
-    qtbot.waitUntil(lambda: w.cache is not None, timeout=20000)
+    w.session.start_morph()
+    qtbot.waitUntil(lambda: w.session.cache is not None, timeout=20000)
     from app.gui.export_settings import ExportSettings
 
     target = tmp_path / "cancelled.mp4"
-    w.start_export(ExportSettings(format="mp4", path=str(target), start=0, stop=40, width=400, height=400))
-    assert w.cancel_button.isVisible() or w.export_slot.busy
-    worker = w.export_slot.worker
+    w.exporter.start(ExportSettings(format="mp4", path=str(target), start=0, stop=40, width=400, height=400))
+    assert w.cancel_button.isVisible() or w.exporter.slot.busy
+    worker = w.exporter.slot.worker
     w.cancel_export()
     qtbot.waitUntil(worker.done.is_set, timeout=20000)
     assert not target.exists()
@@ -171,7 +172,7 @@ def test_save_and_reopen_gives_the_same_frames(qtbot, make_window, tmp_path, dia
     wait_for_frames(other)
     assert [k.name for k in other.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
     assert not other.doc.dirty
-    np.testing.assert_allclose(other.cache.outlines, w.cache.outlines, atol=1e-9)
+    np.testing.assert_allclose(other.session.cache.outlines, w.session.cache.outlines, atol=1e-9)
 
 
 def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs, tmp_path, wait_for_frames):
@@ -186,7 +187,7 @@ def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs
     assert "broken.png" in text
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
     wait_for_frames(w)
-    assert w.morph is not None and len(w.morph.keyframe_outlines) == 4
+    assert w.session.morph is not None and len(w.session.morph.keyframe_outlines) == 4
 
 
 def test_dropping_images_adds_keyframes(qtbot, make_window, wait_for_frames):
@@ -198,7 +199,7 @@ def test_dropping_images_adds_keyframes(qtbot, make_window, wait_for_frames):
     w.dropEvent(event)
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle"]
     wait_for_frames(w)
-    assert len(w.morph.keyframe_outlines) == 2
+    assert len(w.session.morph.keyframe_outlines) == 2
 
 
 def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window, tmp_path, wait_for_frames):
@@ -206,7 +207,7 @@ def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window
     faint = np.where((xx - 100) ** 2 + (yy - 100) ** 2 < 60 ** 2, 200, 255).astype(np.uint8)  # light grey disk
     Image.fromarray(faint).save(tmp_path / "faint.png")
     w = make_window()
-    w.add_images(sample_keyframe_paths()[:3] + [tmp_path / "faint.png"])
+    w.files.add_images(sample_keyframe_paths()[:3] + [tmp_path / "faint.png"])
     wait_for_frames(w)
     disk = w.doc.keyframes[3]
     assert disk.status == "ok"
@@ -218,13 +219,13 @@ def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window
     assert disk in w.doc.keyframes and disk.error
     assert "not used" in w.keyframe_panel.list.item(3).text()
     wait_for_frames(w)
-    assert len(w.morph.keyframe_outlines) == 3                       # the morph goes on without it
+    assert len(w.session.morph.keyframe_outlines) == 3               # the morph goes on without it
     w.keyframe_panel.select(disk.uid)
     w.keyframe_panel.auto_threshold.setChecked(True)
     w.keyframe_panel.invert_combo.setCurrentIndex(0)
     qtbot.waitUntil(lambda: disk.status == "ok", timeout=10000)
     wait_for_frames(w)
-    assert len(w.morph.keyframe_outlines) == 4
+    assert len(w.session.morph.keyframe_outlines) == 4
 
 
 def test_close_asks_about_unsaved_changes(qtbot, make_window, dialogs, tmp_path):
@@ -283,8 +284,8 @@ def test_loop_and_explicit_times_from_the_panels(qtbot, make_window, wait_for_fr
     wait_for_frames(w)
     w.settings_panel.loop.setChecked(True)
     wait_for_frames(w)
-    assert w.morph.settings.loop and len(w.morph.times) == 5
-    assert w.key_frame_positions() == pytest.approx([0, 3, 6, 9])
+    assert w.session.morph.settings.loop and len(w.session.morph.times) == 5
+    assert w.session.key_frame_positions() == pytest.approx([0, 3, 6, 9])
     w.settings_panel.loop.setChecked(False)
     wait_for_frames(w)
     # the user types a time for the turtle: timing becomes explicit and the morph follows
@@ -293,20 +294,21 @@ def test_loop_and_explicit_times_from_the_panels(qtbot, make_window, wait_for_fr
     assert w.doc.settings.timing == "explicit"
     assert w.settings_panel.timing.currentData() == "explicit"
     wait_for_frames(w)
-    assert w.morph.times == pytest.approx([0, 1.5, 2, 3])
+    assert w.session.morph.times == pytest.approx([0, 1.5, 2, 3])
     # explicit times with a loop close after the mean spacing
     w.settings_panel.loop.setChecked(True)
-    qtbot.waitUntil(lambda: w.morph_error is not None or (w.morph is not None and w.morph.settings.loop), timeout=10000)
-    assert w.morph_error is None, w.morph_error
+    qtbot.waitUntil(lambda: w.session.morph_error is not None
+                    or (w.session.morph is not None and w.session.morph.settings.loop), timeout=10000)
+    assert w.session.morph_error is None, w.session.morph_error
     wait_for_frames(w)
-    assert w.morph.times == pytest.approx([0, 1.5, 2, 3, 4])
+    assert w.session.morph.times == pytest.approx([0, 1.5, 2, 3, 4])
     w.settings_panel.loop.setChecked(False)
     wait_for_frames(w)
     # an impossible time is explained, and the last good morph stays on screen
     w.keyframe_panel.time_spin.setValue(2.5)
-    qtbot.waitUntil(lambda: w.morph_error is not None, timeout=10000)
+    qtbot.waitUntil(lambda: w.session.morph_error is not None, timeout=10000)
     assert "increase" in w.status_label.text() and "Morph" in w.status_label.text()
-    assert w.morph.times == pytest.approx([0, 1.5, 2, 3]) and w.canvas.drawn_outline() is not None
+    assert w.session.morph.times == pytest.approx([0, 1.5, 2, 3]) and w.canvas.drawn_outline() is not None
 
 
 @pytest.mark.parametrize("loop", [False, True])
@@ -325,8 +327,8 @@ def test_speed_plot_times_line_up_with_the_timeline_ruler(qtbot, make_window, wa
     ratio = plot.canvas.device_pixel_ratio
     plot_left = plot.canvas.mapTo(w, QPoint(0, 0)).x()
     ruler_left = ruler.mapTo(w, QPoint(0, 0)).x()
-    assert plot.axes.get_xlim() == pytest.approx((w.cache.times[0], w.cache.times[-1]))
-    for t, frame in zip(w.morph.times, w.key_frame_positions()):
+    assert plot.axes.get_xlim() == pytest.approx((w.session.cache.times[0], w.session.cache.times[-1]))
+    for t, frame in zip(w.session.morph.times, w.session.key_frame_positions()):
         x_plot = plot_left + plot.axes.transData.transform((t, 0))[0] / ratio
         x_ruler = ruler_left + ruler._x(frame)
         assert x_plot == pytest.approx(x_ruler, abs=1.5)
@@ -337,15 +339,15 @@ def test_a_new_export_ends_the_running_one_visibly(qtbot, make_window, tmp_path)
     from app.gui.export_settings import ExportSettings
 
     w = make_window(samples=True, frames=40)
-    w.start_morph()
-    qtbot.waitUntil(lambda: w.cache is not None, timeout=20000)
+    w.session.start_morph()
+    qtbot.waitUntil(lambda: w.session.cache is not None, timeout=20000)
     ended = []
     w.exportFinished.connect(ended.append)
     first, second = tmp_path / "first.mp4", tmp_path / "second.gif"
-    w.start_export(ExportSettings(format="mp4", path=str(first), start=0, stop=40, width=400, height=400))
-    old = w.export_slot.worker
+    w.exporter.start(ExportSettings(format="mp4", path=str(first), start=0, stop=40, width=400, height=400))
+    old = w.exporter.slot.worker
     w.progress_bar.setValue(700)                  # as if the first export had got this far
-    w.start_export(ExportSettings(format="gif", path=str(second), start=0, stop=5, width=100, height=100))
+    w.exporter.start(ExportSettings(format="gif", path=str(second), start=0, stop=5, width=100, height=100))
     assert old.is_cancelled
     assert ended == [""]                          # the first export ended, as cancelled
     assert "export cancelled" in w.statusBar().currentMessage().lower()
@@ -361,7 +363,7 @@ def test_a_new_export_ends_the_running_one_visibly(qtbot, make_window, tmp_path)
 
 def test_frame_count_updates_the_ruler_before_any_morph(qtbot, make_window):
     w = make_window(frames=13)
-    assert w.fit is None and w.timeline.ruler.n_frames == 13
+    assert w.session.fit is None and w.timeline.ruler.n_frames == 13
     w.timeline.frames_spin.setValue(30)            # user input
     assert w.doc.output.frames == 30
     assert w.timeline.ruler.n_frames == 30 and len(w.timeline.ruler.ready) == 30
@@ -381,8 +383,8 @@ def test_editing_a_time_keeps_the_others_when_a_keyframe_failed(qtbot, make_wind
     rabbit, turtle, bottle, heart = w.doc.keyframes
     w.doc.set_extraction_error(turtle.uid, "no shape found")      # left out of the morph
     wait_for_frames(w)
-    assert w.fit.names == ["rabbit", "bottle", "heart"]
-    before = dict(zip(w.fit.names, w.morph.times))
+    assert w.session.fit.names == ["rabbit", "bottle", "heart"]
+    before = dict(zip(w.session.fit.names, w.session.morph.times))
     w.keyframe_panel.select(bottle.uid)
     new = (before["bottle"] + before["heart"]) / 2
     w.keyframe_panel.time_spin.setValue(new)                      # user input
@@ -406,7 +408,7 @@ def test_closing_waits_briefly_then_closes_when_the_jobs_have_ended(qtbot, make_
     qtbot.waitExposed(w)
     w.close_wait_ms = 300
     release = threading.Event()
-    worker = w.speed_slot.start(lambda ctx: release.wait(30))     # slow to notice the cancel
+    worker = w.session.speed_slot.start(lambda ctx: release.wait(30))     # slow to notice the cancel
     try:
         qtbot.waitUntil(lambda: w.pool.activeThreadCount() == 1, timeout=5000)
         start = time.monotonic()

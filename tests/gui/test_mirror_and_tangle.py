@@ -177,14 +177,14 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     left = letter_p_image(tmp_path / "p-left.png")
     right = letter_p_image(tmp_path / "p-right.png", flip=True, offset=(25, 10))
     w = make_window(frames=5)
-    w.add_images([left, right])
+    w.files.add_images([left, right])
     wait_for_frames(w)
     qtbot.waitUntil(lambda: bool(w.doc.keyframes[1].mirror_message), timeout=20000)
     assert threads and threading.main_thread() not in threads          # computed in a worker
     first, second = w.doc.keyframes
     assert first.mirror_message is None
     assert second.mirror_message.startswith("keyframe 2 (p-right) faces the other way from keyframe 1")
-    assert w.mirror_hint_messages() == [second.mirror_message]
+    assert w.session.mirror_hint_messages() == [second.mirror_message]
     panel = w.keyframe_panel
     assert "faces the other way" in panel.list.item(1).text()
 
@@ -193,7 +193,7 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     assert second.mirror_message is None                                # dropped at once
     qtbot.waitUntil(lambda: second.image_mirrored, timeout=20000)
     wait_for_frames(w)
-    qtbot.waitUntil(lambda: not w.hints_slot.busy, timeout=20000)
+    qtbot.waitUntil(lambda: not w.session.hints_slot.busy, timeout=20000)
     qtbot.wait(50)
     assert second.mirror_message is None and "faces the other way" not in panel.list.item(1).text()
     shown = np.asarray(Image.open(right).convert("RGBA"))
@@ -205,7 +205,7 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     assert [k["extraction"]["mirror"] for k in data["keyframes"]] == [False, True]
 
     other = make_window(frames=5)                                       # and it loads mirrored
-    assert other.open_project_file(tmp_path / "m.smproj")
+    assert other.files.open_project_file(tmp_path / "m.smproj")
     wait_for_frames(other)
     assert other.doc.keyframes[1].entry.extraction.mirror and other.doc.keyframes[1].image_mirrored
     np.testing.assert_allclose(other.doc.keyframes[1].outline, second.outline)
@@ -225,11 +225,11 @@ def test_the_timeline_marks_the_frames_whose_outline_crosses_itself(qtbot, make_
     monkeypatch.setattr(polygon, "crossing_frames", recording)
     w = make_window(frames=21)
     w.doc.set_settings(elastic=False)
-    w.add_images([SAMPLE_DIR / "hand.png", SAMPLE_DIR / "star.png"])
+    w.files.add_images([SAMPLE_DIR / "hand.png", SAMPLE_DIR / "star.png"])
     wait_for_frames(w)
     assert threads and threading.main_thread() not in threads          # checked in the frame worker
-    expected = real(w.cache.outlines)
-    np.testing.assert_array_equal(w.cache.crossing, expected)
+    expected = real(w.session.cache.outlines)
+    np.testing.assert_array_equal(w.session.cache.crossing, expected)
     np.testing.assert_array_equal(w.timeline.ruler.crossing, expected)
     if expected.any():
         from shapes_core.pipeline import crossing_summary
@@ -240,4 +240,4 @@ def test_the_timeline_marks_the_frames_whose_outline_crosses_itself(qtbot, make_
     w.doc.set_output(frames=9)
     assert w.timeline.ruler.crossing_count == 0 or len(w.timeline.ruler.crossing) == 9
     wait_for_frames(w)
-    np.testing.assert_array_equal(w.timeline.ruler.crossing, crossing_frames(w.cache.outlines))
+    np.testing.assert_array_equal(w.timeline.ruler.crossing, crossing_frames(w.session.cache.outlines))

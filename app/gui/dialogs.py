@@ -1,0 +1,57 @@
+"""The main window's modal questions (file dialogs, unsaved changes, errors, export) in one replaceable object.
+
+Tests substitute a scripted :class:`Dialogs` so that nothing blocks.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtWidgets import QFileDialog, QMessageBox
+
+from .export_dialog import ExportDialog
+from .export_settings import ExportSettings
+
+IMAGE_FILTER = "Images (*.png *.jpg *.jpeg *.bmp *.tif *.tiff *.gif);;All files (*)"
+PROJECT_FILTER = "shapemorph project (*.smproj *.json);;All files (*)"
+
+
+class Dialogs:
+    """The window's modal questions, in one replaceable object (tests substitute a scripted one)."""
+
+    def open_images(self, parent, folder: str) -> list[str]:
+        """Ask for keyframe image files."""
+        files, _ = QFileDialog.getOpenFileNames(parent, "Add keyframe images", folder, IMAGE_FILTER)
+        return files
+
+    def open_project(self, parent, folder: str) -> str | None:
+        """Ask for a project file to open."""
+        name, _ = QFileDialog.getOpenFileName(parent, "Open project", folder, PROJECT_FILTER)
+        return name or None
+
+    def save_project(self, parent, start: str) -> str | None:
+        """Ask where to save the project."""
+        name, _ = QFileDialog.getSaveFileName(parent, "Save project", start, PROJECT_FILTER)
+        if name and not Path(name).suffix:
+            name += ".smproj"
+        return name or None
+
+    def ask_unsaved(self, parent) -> str:
+        """``"save"``, ``"discard"`` or ``"cancel"``."""
+        box = QMessageBox(QMessageBox.Icon.Question, "Unsaved changes",
+                          "The project has unsaved changes. Save them?", parent=parent)
+        box.setStandardButtons(QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard
+                               | QMessageBox.StandardButton.Cancel)
+        box.setDefaultButton(QMessageBox.StandardButton.Save)
+        answer = box.exec()
+        return {QMessageBox.StandardButton.Save: "save",
+                QMessageBox.StandardButton.Discard: "discard"}.get(QMessageBox.StandardButton(answer), "cancel")
+
+    def error(self, parent, title: str, text: str) -> None:
+        """Tell the user something went wrong (and what to do about it)."""
+        QMessageBox.warning(parent, title, text)
+
+    def export(self, parent, settings: ExportSettings, n_frames: int, frame_size) -> ExportSettings | None:
+        """Run the export dialog; the chosen settings, or None when cancelled."""
+        dialog = ExportDialog(settings, n_frames, frame_size, parent)
+        return dialog.export_settings() if dialog.exec() == ExportDialog.DialogCode.Accepted else None

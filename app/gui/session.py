@@ -1,0 +1,419 @@
+"""The editing session: the document, the background jobs its changes call for, the fitted morph and its frames.
+
+Plain Python, no Qt. A :class:`Session` owns a :class:`~app.gui.document.Document` and decides, whenever
+the document changes, which jobs must run (through a :class:`~app.gui.jobs.JobRunner`):
+
+- a keyframe added, or its extraction options changed: extract that keyframe's outline again;
+- outlines, order, settings or times changed: fit the morph again (once for a burst of changes), check the
+  keyframes for mirrored ones, then compute the frames into a :class:`~app.gui.frame_cache.FrameCache`
+  (from the playhead on) and the speed curve;
+- the frame count changed: compute the frames of the fitted morph again.
+
+A new request cancels the previous one of its kind, and the result of a cancelled request is never applied.
+What the user should see is told to a :class:`SessionListener` (the window's is
+:class:`~app.gui.session_view.SessionView`). Edits go through the session's methods (``add_keyframes``,
+``set_settings`` ...), which undo commands can call; the session also follows edits made on the document
+directly (by the keyframe and settings panels).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+
+import numpy as np
+
+from shapes_core.project import load_project, save_project
+
+from . import compute
+from .document import Document, KeyframeItem
+from .extractions import Extractions
+from .frame_cache import FrameCache
+from .jobs import JobRunner, JobSlotLike
+
+#: Delay before a fit starts, so that a burst of edits starts one fit.
+MORPH_DELAY_MS = 250
+
+
+class SessionListener:
+    """What a :class:`Session` tells its view; every method does nothing here (override what you show)."""
+
+    def status(self, text: str) -> None:
+        """What the session is doing now (a status line)."""
+
+    def notice(self, text: str, timeout_ms: int) -> None:
+        """A message to show for a while (a mirror hint, a failure)."""
+
+    def error(self, title: str, text: str) -> None:
+        """Something the user must acknowledge (an image that cannot be used)."""
+
+    def output_changed(self, fields: set) -> None:
+        """Output options changed; when ``"frames"`` is among ``fields`` and a morph is fitted,
+        :meth:`frames_started` follows."""
+
+    def project_replacing(self) -> None:
+        """A project file was read; the document is about to be replaced by it."""
+
+    def fit_started(self) -> None:
+        """A fit of the morph started (the morph shown is outdated until :meth:`morph_installed`)."""
+
+    def morph_installed(self, fit: compute.FitResult, uids: list[int]) -> None:
+        """A fitted morph is the current one; ``uids`` are the keyframes it went through, in its order."""
+
+    def morph_cleared(self) -> None:
+        """There is no morph (fewer than two usable keyframes)."""
+
+    def morph_failed(self, message: str) -> None:
+        """The fit failed (the last good morph stays current)."""
+
+    def frames_started(self, cache: FrameCache) -> None:
+        """A new frame cache is current; its frames arrive through :meth:`frames_arrived`."""
+
+    def frames_arrived(self, cache: FrameCache, indices: np.ndarray, crossing: np.ndarray) -> None:
+        """Frames ``indices`` of ``cache`` are computed (``crossing``: which of them cross themselves)."""
+
+    def frames_done(self, cache: FrameCache) -> None:
+        """Every frame of ``cache`` is computed."""
+
+    def speed_arrived(self, times, speed, key_times, names, span) -> None:
+        """The speed curve so far: ``speed`` at ``times``, the keyframes at ``key_times`` over ``span``."""
+
+    def speed_done(self) -> None:
+        """The whole speed curve is computed."""
+
+
+class Session:
+    """A document being edited, with the jobs that keep its morph and frames up to date.
+
+    Parameters
+    ----------
+    runner : JobRunner
+        Where the jobs run (:class:`app.gui.workers.QtJobRunner` in the GUI, :class:`app.gui.jobs.SyncRunner`
+        in tests).
+    listener : SessionListener, optional
+        Told what to show; may be set later as :attr:`listener`.
+    morph_factory : callable, optional
+        Passed to :func:`app.gui.compute.fit_morph` (default: :class:`shapes_core.morph.Morph`).
+    document : Document, optional
+        The document to edit (default a new, empty one).
+    current_frame : callable () -> int, optional
+        The playhead's frame: frames are computed from there on. Default 0.
+
+    Attributes
+    ----------
+    doc : Document
+    extractions : Extractions
+        The keyframes' extraction jobs.
+    fit : FitResult or None
+        The current morph (the last fit that succeeded for the current keyframes).
+    cache : FrameCache or None
+        The current morph's frames at the output's frame count.
+    morph_error : str or None
+        Why the last fit failed, None after a fit that succeeded.
+    speed_samples : int
+        Time samples of the speed curve.
+    """
+
+    def __init__(self, runner: JobRunner, listener: SessionListener | None = None, morph_factory=None,
+                 document: Document | None = None, current_frame: Callable[[], int] | None = None):
+        self.runner = runner
+        self.listener = listener or SessionListener()
+        self.morph_factory = morph_factory
+        self.doc = document if document is not None else Document()
+        self.current_frame = current_frame or (lambda: 0)
+        self.fit_slot = runner.slot("morph fit")
+        self.frames_slot = runner.slot("frames")
+        self.speed_slot = runner.slot("speed")
+        self.hints_slot = runner.slot("mirror check")
+        self.morph_timer = runner.timer(MORPH_DELAY_MS, self.start_morph)
+        self.extractions = Extractions(self.doc, runner, lambda: self.listener)
+        self._hints_key = None                    # what the current mirror hints were computed from
+        self.fit: compute.FitResult | None = None
+        self.cache: FrameCache | None = None
+        self.morph_error: str | None = None
+        self.speed_samples = compute.SPEED_SAMPLES
+        self.doc.subscribe(self._on_doc)
+
+    # ------------------------------------------------------------------------------------------ state
+    @property
+    def morph(self):
+        """The current :class:`~shapes_core.morph.Morph`, or None."""
+        return None if self.fit is None else self.fit.morph
+
+    @property
+    def n_frames(self) -> int:
+        """Frames in the timeline (the output frame count)."""
+        return int(self.doc.output.frames)
+
+    @property
+    def fitting(self) -> bool:
+        """True while a fit runs (its result not yet applied)."""
+        return self.fit_slot.busy
+
+    @property
+    def morph_scheduled(self) -> bool:
+        """True while a fit waits to start (edits in quick succession start one)."""
+        return self.morph_timer.active
+
+    @property
+    def frames_complete(self) -> bool:
+        """True when every frame of the current morph is computed and no new fit is due."""
+        return (self.cache is not None and self.cache.complete and not self.fitting and not self.morph_scheduled
+                and not self.frames_slot.busy)
+
+    def frame_time(self, frame: int) -> float | None:
+        """Morph time of ``frame`` (clamped to the timeline), None without frames."""
+        if self.cache is None or not len(self.cache):
+            return None
+        return float(self.cache.times[min(frame, len(self.cache) - 1)])
+
+    def key_frame_positions(self) -> list[float]:
+        """The keyframes' positions on the timeline, in (fractional) frames."""
+        if self.fit is None:
+            return []
+        m, n = self.fit.morph, self.n_frames
+        times = np.asarray(m.times, float)
+        span = m.t_end - m.t_start
+        if span <= 0:
+            return [0.0] * len(times)
+        if m.settings.loop:
+            return list((times[:-1] - m.t_start) / span * n)
+        return list((times - m.t_start) / span * (n - 1))
+
+    def mirror_hint_messages(self) -> list[str]:
+        """The mirror hints shown now, in keyframe order."""
+        return [k.mirror_message for k in self.doc.keyframes if k.mirror_message]
+
+    def jobs(self) -> list[JobSlotLike]:
+        """Every slot of the session."""
+        return [self.fit_slot, self.frames_slot, self.speed_slot, self.hints_slot, *self.extractions.slots.values()]
+
+    def cancel_all(self) -> None:
+        """Stop the timers and cancel every job (for shutdown); nothing is applied afterwards."""
+        self.morph_timer.stop()
+        self.extractions.cancel_all()
+        for slot in self.jobs():
+            slot.cancel()
+
+    # ------------------------------------------------------------------------------------------ edits
+    def add_keyframes(self, paths: Iterable, index: int | None = None) -> list[KeyframeItem]:
+        """Add one keyframe per image (at ``index``, default after the others); they are extracted next.
+
+        An image that cannot be used is removed again, with an :meth:`SessionListener.error`.
+        """
+        new = self.doc.add_images([Path(p) for p in paths], index)
+        self.extractions.refuse_on_error(new)
+        return new
+
+    def remove_keyframe(self, uid: int) -> None:
+        """Remove keyframe ``uid``."""
+        self.doc.remove(uid)
+
+    def move_keyframe(self, uid: int, index: int) -> None:
+        """Move keyframe ``uid`` to position ``index`` in morph order."""
+        self.doc.move(uid, index)
+
+    def reorder_keyframes(self, uids: list[int]) -> None:
+        """Put the keyframes in the order of ``uids``."""
+        self.doc.reorder(uids)
+
+    def set_extraction(self, uid: int, **changes) -> None:
+        """Change keyframe ``uid``'s extraction options; it is extracted again (after a short delay)."""
+        self.doc.set_extraction(uid, **changes)
+
+    def set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None = None) -> None:
+        """Give keyframe ``uid`` an explicit time (see :meth:`Document.set_time`)."""
+        self.doc.set_time(uid, time, fill_times)
+
+    def set_settings(self, **changes) -> None:
+        """Change the morph settings (validated; raises the settings' error when invalid)."""
+        self.doc.set_settings(**changes)
+
+    def set_output(self, **changes) -> None:
+        """Change the output options (validated; raises their error when invalid)."""
+        self.doc.set_output(**changes)
+
+    # ------------------------------------------------------------------------------------------ files
+    def open_project(self, path) -> None:
+        """Replace the document by the project file ``path`` (then clean, its keyframes extracted next).
+
+        Raises
+        ------
+        ShapeMorphError
+            When the file cannot be read or is not a valid project; the document is then unchanged.
+        """
+        path = Path(path)
+        project = load_project(path)
+        self.extractions.forget()
+        self.listener.project_replacing()
+        self.doc.replace_with_project(project, path)
+
+    def save_project(self, path=None) -> Path:
+        """Write the project to ``path`` (default: where it was opened or last saved); the document is then
+        clean. Returns the path written.
+
+        Raises
+        ------
+        ShapeMorphError
+            When the file cannot be written (the document stays dirty).
+        ValueError
+            Without ``path`` for a project never saved.
+        """
+        if path is None and self.doc.path is None:
+            raise ValueError("save_project needs a path: the project was never saved")
+        path = Path(path) if path is not None else self.doc.path
+        save_project(self.doc.to_project(), path)
+        self.doc.mark_saved(path)
+        return path
+
+    # ------------------------------------------------------------------------------------------ document events
+    def _on_doc(self, event, **data):
+        if event == "keyframes":
+            self.extractions.sync()
+            self.schedule_morph()
+            self._drop_hints()
+        elif event == "keyframe":
+            self._drop_hints()
+            self.extractions.schedule(data["uid"])
+        elif event == "extracted":
+            self._drop_hints()
+            self.schedule_morph()
+        elif event in ("settings", "time"):
+            self.schedule_morph()
+        elif event == "output":
+            fields = data.get("fields", set())
+            self.listener.output_changed(fields)
+            if "frames" in fields and self.fit is not None:
+                self._start_frames()
+
+    # ------------------------------------------------------------------------------------------ morph
+    def schedule_morph(self) -> None:
+        """Fit the morph again shortly (changes in quick succession start one fit).
+
+        A fit in progress is cancelled now: its input is outdated, so its result must not be applied.
+        """
+        self.fit_slot.cancel()
+        self.morph_timer.start()
+
+    def start_morph(self) -> None:
+        """Fit the morph now (cancelling the fit, frames and speed in progress); waits for extractions."""
+        self.morph_timer.stop()
+        if self.doc.pending():
+            self.listener.status("Extracting outlines…")
+            return
+        items = self.doc.morph_items()
+        self.frames_slot.cancel()
+        self.speed_slot.cancel()
+        if len(items) < 2:
+            self.fit_slot.cancel()
+            self.fit = self.cache = None
+            self.listener.morph_cleared()
+            bad = len(self.doc.keyframes) - len(items)
+            self.listener.status("Add at least two keyframe images (Ctrl+O, or drop them on the window)"
+                                 + (f"; {bad} keyframe(s) could not be used" if bad else ""))
+            return
+        self._start_hints(items)
+        explicit = self.doc.settings.timing == "explicit"
+        keyframes = [dict(outline=k.outline, time=k.entry.time if explicit else None, name=k.name,
+                          image_size=k.image_size) for k in items]
+        settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
+        self.listener.fit_started()
+        self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
+        self.fit_slot.start(lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop,
+                                                          factory),
+                            on_result=lambda r: self._morph_ready(r, uids), on_error=self._morph_failed)
+
+    def _morph_failed(self, message: str) -> None:
+        self.morph_error = message
+        self.listener.morph_failed(message)
+        self.listener.status(f"Morph: {message}")
+        self.listener.notice(f"Morph: {message}", 15000)
+
+    def _morph_ready(self, result: compute.FitResult, uids: list[int]) -> None:
+        self.fit = result
+        self.morph_error = None
+        self.listener.morph_installed(result, uids)
+        self._start_frames()
+
+    # ------------------------------------------------------------------------------------------ mirror hints
+    def _drop_hints(self) -> None:
+        """The keyframes changed: the running mirror check is outdated (the document dropped the hints)."""
+        self.hints_slot.cancel()
+        self._hints_key = None
+
+    def _start_hints(self, items: list[KeyframeItem]) -> None:
+        """Check whether a keyframe matches the one before it clearly better mirrored.
+
+        Runs again only when the outlines or the samples/elastic settings changed; the result goes to the
+        document (:meth:`Document.set_mirror_hints`), which drops it whenever the keyframes change.
+        """
+        settings = self.doc.settings
+        key = (tuple((k.uid, id(k.outline)) for k in items), settings.n_samples, settings.elastic)
+        if key == self._hints_key:
+            return
+        self._hints_key = key
+        outlines, names, uids = [k.outline for k in items], [k.name for k in items], [k.uid for k in items]
+        self.hints_slot.start(
+            lambda ctx: compute.compute_mirror_hints(outlines, names, settings, ctx.progress, ctx.should_stop),
+            on_result=lambda hints: self._hints_ready(hints, uids),
+            on_error=lambda message: self.listener.status(f"Mirror check: {message}"))
+
+    def _hints_ready(self, hints, uids: list[int]) -> None:
+        shown = {}
+        for h in hints:
+            try:
+                item, before = self.doc.item(uids[h.index]), self.doc.item(uids[h.index - 1])
+                number, previous = self.doc.index_of(item.uid) + 1, self.doc.index_of(before.uid) + 1
+            except (KeyError, IndexError):
+                return                     # the keyframes changed meanwhile (then this result is stale)
+            shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror))
+        self.doc.set_mirror_hints(shown)
+        for _, message in list(shown.values())[:1]:
+            self.listener.notice(message, 12000)
+
+    # ------------------------------------------------------------------------------------------ frames
+    def _start_frames(self) -> None:
+        cache = self.cache = FrameCache(self.fit.morph.frame_times(self.n_frames), self.fit_slot.generation)
+        self.listener.frames_started(cache)
+        handle = self.fit.handle
+        order = cache.missing(self.current_frame())
+        self.listener.status(f"Computing {len(order)} frames…")
+        self.frames_slot.start(
+            lambda ctx: compute.compute_frames(handle, cache.times, order,
+                                               lambda i, o, c: ctx.partial((i, o, c)),
+                                               should_stop=ctx.should_stop, crossing=True),
+            on_partial=lambda chunk: self._frames_arrived(cache, chunk),
+            on_result=lambda n: self._frames_done(cache))
+
+    def _frames_arrived(self, cache: FrameCache, chunk) -> None:
+        if cache is not self.cache:
+            return
+        idx, outlines, crossing = chunk
+        cache.put(idx, outlines, crossing)
+        self.listener.frames_arrived(cache, idx, crossing)
+        self.listener.status(f"Computing frames… {int(100 * cache.fraction)} %")
+
+    def _frames_done(self, cache: FrameCache) -> None:
+        if cache is not self.cache:
+            return
+        text = f"Ready: {len(cache)} frames, keyframes at t = " + ", ".join(f"{t:.3g}" for t in self.fit.morph.times)
+        if cache.crossing.any():
+            from shapes_core.pipeline import crossing_summary
+
+            text += f"; {crossing_summary(cache.crossing)} (red on the timeline)"
+        self.listener.status(text)
+        self.listener.frames_done(cache)
+        self._start_speed()
+
+    def _start_speed(self) -> None:
+        """Sample the speed over the timeline's time span (for a loop: one period less the wrap, as the ruler)."""
+        morph, handle = self.fit.morph, self.fit.handle
+        span = (float(self.cache.times[0]), float(self.cache.times[-1]))
+        ts = np.linspace(*span, self.speed_samples)
+        key_times = list(np.asarray(morph.times, float)[:len(self.fit.names)])   # a loop's wrap time is left out
+        names = list(self.fit.names)
+        self.speed_slot.start(
+            lambda ctx: compute.compute_speed(handle, ts, lambda t, v: ctx.partial((t, v)),
+                                              should_stop=ctx.should_stop),
+            on_partial=lambda tv: self.listener.speed_arrived(tv[0], tv[1], key_times, names, span),
+            on_result=lambda v: self.listener.speed_done())
