@@ -1,4 +1,5 @@
-# shapemorph: `make run` opens the GUI with the sample keyframes, `make test` runs every test.
+# shapemorph: `make run` opens the GUI with the sample keyframes, `make test` runs the linters (ruff: lint and
+# format), the type checker (mypy) and every test.
 # Both create .venv when it is missing or older than pyproject.toml, so they work on a fresh machine.
 
 PYTHON ?= python3
@@ -20,6 +21,9 @@ run: $(STAMP)
 	$(VENV)/bin/shapemorph gui --sample-keyframes
 
 test: $(STAMP)
+	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
+	$(PY) -m mypy
 	QT_QPA_PLATFORM=offscreen $(PY) -m pytest
 
 demo: $(STAMP)

@@ -34,7 +34,7 @@ class UsageError(Exception):
     """Bad command-line usage (exit code 2)."""
 
 
-_CONTROL = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7f, *range(0x80, 0xa0))}
+_CONTROL = {c: f"\\x{c:02x}" for c in (*range(0x20), 0x7F, *range(0x80, 0xA0))}
 
 
 def one_line(text: str) -> str:
@@ -60,7 +60,8 @@ def _bounded(name):
             return bound.parse(text)
         except ShapeMorphError:
             raise argparse.ArgumentTypeError(f"expected {bound.describe()}, got {text!r}") from None
-    parse.__name__ = name                    # argparse names the type in its messages
+
+    parse.__name__ = name  # argparse names the type in its messages
     return parse
 
 
@@ -74,8 +75,8 @@ def _colour(allow_none):
         try:
             return check_colour(text, "colour")
         except ShapeMorphError:
-            raise argparse.ArgumentTypeError(f"expected a colour like '#ff8800' or '#ff880080', got {text!r}") \
-                from None
+            raise argparse.ArgumentTypeError(f"expected a colour like '#ff8800' or '#ff880080', got {text!r}") from None
+
     parse.__name__ = "colour"
     return parse
 
@@ -90,8 +91,9 @@ def _size(text):
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT like 640x480, got {text!r}") from None
     width, height = BOUNDS["width"], BOUNDS["height"]
     if not (width.accepts(w) and height.accepts(h)):
-        raise argparse.ArgumentTypeError(f"size must be between {width.low:g}x{height.low:g} and "
-                                         f"{width.high:g}x{height.high:g}, got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"size must be between {width.low:g}x{height.low:g} and {width.high:g}x{height.high:g}, got {text!r}"
+        )
     return (w, h)
 
 
@@ -108,8 +110,9 @@ def _times(text):
     try:
         return [BOUNDS["time"].parse(t) for t in text.split(",")]
     except ShapeMorphError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated times like 0,1,2.5, each "
-                                         f"{BOUNDS['time'].describe()}, got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated times like 0,1,2.5, each {BOUNDS['time'].describe()}, got {text!r}"
+        ) from None
 
 
 def _keyframe_numbers(text):
@@ -118,8 +121,9 @@ def _keyframe_numbers(text):
     try:
         numbers = [int(t) for t in parts]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected keyframe numbers like 2 or 2,4 (counted from 1), got "
-                                         f"{text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"expected keyframe numbers like 2 or 2,4 (counted from 1), got {text!r}"
+        ) from None
     if any(n < 1 for n in numbers):
         raise argparse.ArgumentTypeError(f"keyframes are numbered from 1, got {text!r}")
     return numbers
@@ -128,63 +132,142 @@ def _keyframe_numbers(text):
 def _add_extraction_options(p, keyframes=False):
     g = p.add_argument_group("contour extraction")
     if keyframes:
-        g.add_argument("--mirror", action="append", type=_keyframe_numbers, default=None, metavar="K[,K...]",
-                       help="flip keyframe K (numbered from 1) left-right before extraction: for a keyframe "
-                            "that faces the other way; repeatable, or a comma list like 2,4; adds to a "
-                            "--project's mirrored keyframes")
-    g.add_argument("--threshold", type=_bounded("threshold"), default=None, metavar="T",
-                   help="manual threshold strictly between 0 and 1 (default: Otsu)")
-    g.add_argument("--invert", action="store_true", default=None,
-                   help="the object is lighter than the background (default: decided automatically)")
-    g.add_argument("--smoothing", type=_bounded("smoothing"), default=None, metavar="PX",
-                   help="boundary smoothing in pixels, 0..50 (default 1)")
+        g.add_argument(
+            "--mirror",
+            action="append",
+            type=_keyframe_numbers,
+            default=None,
+            metavar="K[,K...]",
+            help="flip keyframe K (numbered from 1) left-right before extraction: for a keyframe "
+            "that faces the other way; repeatable, or a comma list like 2,4; adds to a "
+            "--project's mirrored keyframes",
+        )
+    g.add_argument(
+        "--threshold",
+        type=_bounded("threshold"),
+        default=None,
+        metavar="T",
+        help="manual threshold strictly between 0 and 1 (default: Otsu)",
+    )
+    g.add_argument(
+        "--invert",
+        action="store_true",
+        default=None,
+        help="the object is lighter than the background (default: decided automatically)",
+    )
+    g.add_argument(
+        "--smoothing",
+        type=_bounded("smoothing"),
+        default=None,
+        metavar="PX",
+        help="boundary smoothing in pixels, 0..50 (default 1)",
+    )
 
 
 def _add_morph_options(p):
     g = p.add_argument_group("morph")
-    g.add_argument("--samples", dest="n_samples", type=_bounded("n_samples"), default=None, metavar="N",
-                   help="points per outline (32..2000, default 200)")
-    g.add_argument("--no-detail", dest="detail", action="store_false", default=None,
-                   help="frames of exactly --samples points (default: every keyframe's outline at full detail)")
-    g.add_argument("--no-elastic", dest="elastic", action="store_false", default=None,
-                   help="align by rotation and start point only (no elastic reparametrisation)")
-    g.add_argument("--pose", choices=("keep", "normalize"), default=None,
-                   help="keep each keyframe where it was (default) or centre and normalise every frame")
-    g.add_argument("--directions", choices=("bisector", "free"), default=None,
-                   help="velocity directions: the paper's bisector rule (default) or optimal")
-    g.add_argument("--timing", choices=("uniform", "distance"), default=None,
-                   help="keyframe times 0,1,2,... (default) or spaced by shape distance; see --times")
-    g.add_argument("--times", type=_times, default=None, metavar="T0,T1,...", help="explicit keyframe times T0,T1,... (increasing)")
-    g.add_argument("--max-rotation", dest="max_rotation", type=_bounded("max_rotation"), default=None, metavar="DEG",
-                   help="largest turn between consecutive keyframes, 1..180 degrees (default 45; 180: any, "
-                        "the best shape match)")
-    g.add_argument("--loop", action="store_true", default=None,
-                   help="closed loop back to the first keyframe, smooth across the wrap")
+    g.add_argument(
+        "--samples",
+        dest="n_samples",
+        type=_bounded("n_samples"),
+        default=None,
+        metavar="N",
+        help="points per outline (32..2000, default 200)",
+    )
+    g.add_argument(
+        "--no-detail",
+        dest="detail",
+        action="store_false",
+        default=None,
+        help="frames of exactly --samples points (default: every keyframe's outline at full detail)",
+    )
+    g.add_argument(
+        "--no-elastic",
+        dest="elastic",
+        action="store_false",
+        default=None,
+        help="align by rotation and start point only (no elastic reparametrisation)",
+    )
+    g.add_argument(
+        "--pose",
+        choices=("keep", "normalize"),
+        default=None,
+        help="keep each keyframe where it was (default) or centre and normalise every frame",
+    )
+    g.add_argument(
+        "--directions",
+        choices=("bisector", "free"),
+        default=None,
+        help="velocity directions: the paper's bisector rule (default) or optimal",
+    )
+    g.add_argument(
+        "--timing",
+        choices=("uniform", "distance"),
+        default=None,
+        help="keyframe times 0,1,2,... (default) or spaced by shape distance; see --times",
+    )
+    g.add_argument(
+        "--times", type=_times, default=None, metavar="T0,T1,...", help="explicit keyframe times T0,T1,... (increasing)"
+    )
+    g.add_argument(
+        "--max-rotation",
+        dest="max_rotation",
+        type=_bounded("max_rotation"),
+        default=None,
+        metavar="DEG",
+        help="largest turn between consecutive keyframes, 1..180 degrees (default 45; 180: any, the best shape match)",
+    )
+    g.add_argument(
+        "--loop",
+        action="store_true",
+        default=None,
+        help="closed loop back to the first keyframe, smooth across the wrap",
+    )
 
 
 def _add_output_options(p):
     g = p.add_argument_group("output")
-    g.add_argument("--frames", type=_bounded("frames"), default=None, metavar="N",
-                   help="number of frames, 1..100000 (default 120)")
-    g.add_argument("--fps", type=_bounded("fps"), default=None, metavar="F",
-                   help="frames per second, 0.5..240 (default 24; a GIF plays at most 50)")
-    g.add_argument("--size", type=_size, default=None, metavar="WxH", help="frame size WxH (default: first keyframe image)")
-    g.add_argument("--fill", type=_colour(False), default=None, metavar="COLOUR",
-                   help="fill colour, e.g. '#1f4e9c' (the default)")
-    g.add_argument("--outline", type=_colour(True), default=None, metavar="COLOUR",
-                   help="outline colour (default: none)")
-    g.add_argument("--background", type=_colour(True), default=None, metavar="COLOUR",
-                   help="background colour, or 'none' for transparent")
-    g.add_argument("--gif-loop", type=_bounded("gif_loop"), default=None, metavar="N",
-                   help="GIF loop count, 0..65535 (0 = forever, the default)")
+    g.add_argument(
+        "--frames", type=_bounded("frames"), default=None, metavar="N", help="number of frames, 1..100000 (default 120)"
+    )
+    g.add_argument(
+        "--fps",
+        type=_bounded("fps"),
+        default=None,
+        metavar="F",
+        help="frames per second, 0.5..240 (default 24; a GIF plays at most 50)",
+    )
+    g.add_argument(
+        "--size", type=_size, default=None, metavar="WxH", help="frame size WxH (default: first keyframe image)"
+    )
+    g.add_argument(
+        "--fill", type=_colour(False), default=None, metavar="COLOUR", help="fill colour, e.g. '#1f4e9c' (the default)"
+    )
+    g.add_argument(
+        "--outline", type=_colour(True), default=None, metavar="COLOUR", help="outline colour (default: none)"
+    )
+    g.add_argument(
+        "--background",
+        type=_colour(True),
+        default=None,
+        metavar="COLOUR",
+        help="background colour, or 'none' for transparent",
+    )
+    g.add_argument(
+        "--gif-loop",
+        type=_bounded("gif_loop"),
+        default=None,
+        metavar="N",
+        help="GIF loop count, 0..65535 (0 = forever, the default)",
+    )
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``shapemorph``."""
     parser = argparse.ArgumentParser(
-        prog="shapemorph",
-        description="Smooth C1 morphs of 2D shapes through keyframe images (elastic shape space).")
+        prog="shapemorph", description="Smooth C1 morphs of 2D shapes through keyframe images (elastic shape space)."
+    )
     parser.add_argument("--verbose", action="store_true", help="show tracebacks of errors")
     parser.add_argument("--version", action="version", version=f"shapemorph {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -192,28 +275,50 @@ def build_parser() -> argparse.ArgumentParser:
     gui = sub.add_parser("gui", help="open the desktop app (the default command)")
     gui.add_argument("images", nargs="*", type=Path, help="keyframe images to load")
     gui.add_argument("--project", type=Path, metavar="FILE", help="project file to open")
-    gui.add_argument("--sample-keyframes", dest="samples", action="store_true",
-                     help="load the sample keyframes (rabbit, turtle, bottle, heart)")
+    gui.add_argument(
+        "--sample-keyframes",
+        dest="samples",
+        action="store_true",
+        help="load the sample keyframes (rabbit, turtle, bottle, heart)",
+    )
 
     from shapes_core.export import describe_targets  # the export format registry's list
 
-    batch = sub.add_parser("batch", help="render a morph headless",
-                           description="Render a morph of keyframe IMAGES (or a --project) to OUT. OUT's "
-                                       f"extension picks the format: {describe_targets(' ')}.")
+    batch = sub.add_parser(
+        "batch",
+        help="render a morph headless",
+        description="Render a morph of keyframe IMAGES (or a --project) to OUT. OUT's "
+        f"extension picks the format: {describe_targets(' ')}.",
+    )
     batch.add_argument("images", nargs="*", type=Path, help="keyframe images, in morph order")
-    batch.add_argument("-o", "--output", type=_output, required=True, metavar="OUT",
-                       help=f"output file or folder: {describe_targets(' ')}")
-    batch.add_argument("--project", type=Path, metavar="FILE", help="render this project file (options below override it)")
-    batch.add_argument("--sample-keyframes", dest="use_samples", action="store_true",
-                       help="use the sample keyframes (rabbit, turtle, bottle, heart)")
+    batch.add_argument(
+        "-o",
+        "--output",
+        type=_output,
+        required=True,
+        metavar="OUT",
+        help=f"output file or folder: {describe_targets(' ')}",
+    )
+    batch.add_argument(
+        "--project", type=Path, metavar="FILE", help="render this project file (options below override it)"
+    )
+    batch.add_argument(
+        "--sample-keyframes",
+        dest="use_samples",
+        action="store_true",
+        help="use the sample keyframes (rabbit, turtle, bottle, heart)",
+    )
     batch.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_morph_options(batch)
     _add_output_options(batch)
     _add_extraction_options(batch, keyframes=True)
 
-    contour = sub.add_parser("contour", help="show what the outline extraction sees",
-                             description="Extract the outline of IMAGE and write it to OUT: .svg or .json "
-                                         "(the outline) or .png (the image with the outline drawn over it).")
+    contour = sub.add_parser(
+        "contour",
+        help="show what the outline extraction sees",
+        description="Extract the outline of IMAGE and write it to OUT: .svg or .json "
+        "(the outline) or .png (the image with the outline drawn over it).",
+    )
     contour.add_argument("image", type=Path)
     contour.add_argument("-o", "--output", type=_output, required=True, metavar="OUT")
     _add_extraction_options(contour)
@@ -279,8 +384,13 @@ def cmd_contour(args) -> int:
 
     _check_not_an_input(args.output, [args.image])
     image = load_image(args.image)
-    xy, info = extract_contour(image, threshold=args.threshold, invert=args.invert,
-                               smoothing=1.0 if args.smoothing is None else args.smoothing, return_info=True)
+    xy, info = extract_contour(
+        image,
+        threshold=args.threshold,
+        invert=args.invert,
+        smoothing=1.0 if args.smoothing is None else args.smoothing,
+        return_info=True,
+    )
     save_contour(xy, args.output, image=image if args.output.suffix.lower() == ".png" else None)
     for warning in info.warnings:
         print(f"warning: {warning}", file=sys.stderr)
@@ -306,19 +416,19 @@ def cmd_batch(args) -> int:
     project = _project_from_args(args)
     out = project.output
     _check_output_early(args.output, out)
-    _check_not_an_input(args.output, [k.image for k in project.keyframes] +
-                        ([args.project] if args.project is not None else []))
+    _check_not_an_input(
+        args.output, [k.image for k in project.keyframes] + ([args.project] if args.project is not None else [])
+    )
     bar = ProgressBar(quiet=args.quiet)
     report = pipeline.RenderReport()
 
-    def warn(message):             # a mirror hint, right after extraction: on its own line, also with --quiet
+    def warn(message):  # a mirror hint, right after extraction: on its own line, also with --quiet
         bar.done()
         print(f"warning: {message}", file=sys.stderr)
 
     started = time.perf_counter()
     try:
-        result = pipeline.render_project(project, args.output, stage=bar.stage, progress=bar, report=report,
-                                         warn=warn)
+        result = pipeline.render_project(project, args.output, stage=bar.stage, progress=bar, report=report, warn=warn)
     finally:
         bar.done()
     if report.crossing is not None:
@@ -345,13 +455,18 @@ def _project_from_args(args):
     else:
         images = sample_keyframe_paths() if args.use_samples else list(args.images)
         if len(images) > DEFAULT_LIMITS.keyframes:
-            raise UsageError(f"{len(images)} keyframe images given; a morph may have at most "
-                             f"{DEFAULT_LIMITS.keyframes} (shapes_core.limits)")
+            raise UsageError(
+                f"{len(images)} keyframe images given; a morph may have at most "
+                f"{DEFAULT_LIMITS.keyframes} (shapes_core.limits)"
+            )
         project = Project([KeyframeEntry(Path(p)) for p in images])
     _apply_extraction_options(project, args)
     _apply_settings(project, args)
-    changes = {name: getattr(args, name) for name in ("frames", "fps", "size", "fill", "outline", "background",
-                                                       "gif_loop", "ping_pong") if getattr(args, name) is not None}
+    changes = {
+        name: getattr(args, name)
+        for name in ("frames", "fps", "size", "fill", "outline", "background", "gif_loop", "ping_pong")
+        if getattr(args, name) is not None
+    }
     for name in ("outline", "background"):
         if changes.get(name) == "none":
             changes[name] = None
@@ -373,8 +488,10 @@ def _apply_extraction_options(project, args) -> None:
         numbers = sorted({n for group in args.mirror for n in group})
         outside = [n for n in numbers if n > count]
         if outside:
-            raise UsageError(f"--mirror {outside[0]}: there is no keyframe {outside[0]}, the {count} keyframes "
-                             f"are numbered 1..{count}")
+            raise UsageError(
+                f"--mirror {outside[0]}: there is no keyframe {outside[0]}, the {count} keyframes "
+                f"are numbered 1..{count}"
+            )
         for n in numbers:
             k = project.keyframes[n - 1]
             k.extraction = k.extraction.with_(mirror=True)
@@ -382,9 +499,11 @@ def _apply_extraction_options(project, args) -> None:
 
 def _apply_settings(project, args) -> None:
     """The morph options given on the command line, and ``--times`` (explicit timing)."""
-    settings = {k: getattr(args, k) for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop",
-                                                    "max_rotation", "detail")
-                if getattr(args, k) is not None}
+    settings = {
+        k: getattr(args, k)
+        for k in ("n_samples", "elastic", "pose", "directions", "timing", "loop", "max_rotation", "detail")
+        if getattr(args, k) is not None
+    }
     if args.times is not None:
         if len(args.times) != len(project.keyframes):
             raise UsageError(f"--times has {len(args.times)} values for {len(project.keyframes)} keyframes")
@@ -405,8 +524,10 @@ def _check_not_an_input(output: Path, inputs) -> None:
         if source == target:
             raise UsageError(f"the output {quoted(output)} is also an input; choose another output")
         if target in source.parents:
-            raise UsageError(f"the output folder {quoted(output)} holds the input {quoted(path)}, whose frames "
-                             "would replace it; choose another output")
+            raise UsageError(
+                f"the output folder {quoted(output)} holds the input {quoted(path)}, whose frames "
+                "would replace it; choose another output"
+            )
 
 
 def _check_output_early(path, out):
@@ -415,14 +536,18 @@ def _check_output_early(path, out):
 
     fmt = export_format(format_for_path(path))
     if fmt.max_fps is not None and out.fps > fmt.max_fps:
-        raise UsageError(f"{fmt.key.upper()} cannot play at {out.fps:g} fps (at most {fmt.max_fps:g}); use a lower "
-                         "--fps, or MP4")
+        raise UsageError(
+            f"{fmt.key.upper()} cannot play at {out.fps:g} fps (at most {fmt.max_fps:g}); use a lower --fps, or MP4"
+        )
 
 
 def cmd_gui(args) -> int:
     if not _display_available():
-        print("shapemorph: no display found (DISPLAY/WAYLAND_DISPLAY unset), so the GUI cannot open. "
-              "Run headless with `shapemorph batch IMAGES... -o out.gif` (or `make demo`).", file=sys.stderr)
+        print(
+            "shapemorph: no display found (DISPLAY/WAYLAND_DISPLAY unset), so the GUI cannot open. "
+            "Run headless with `shapemorph batch IMAGES... -o out.gif` (or `make demo`).",
+            file=sys.stderr,
+        )
         return EXIT_ERROR
     from app.gui.main_window import run_gui
 
@@ -450,7 +575,7 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = parser.parse_args(argv if argv and argv != ["--verbose"] else argv + ["gui"])
-    except SystemExit as exc:                # argparse already printed the usage message
+    except SystemExit as exc:  # argparse already printed the usage message
         return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
     try:
         return COMMANDS[args.command](args)
@@ -462,17 +587,20 @@ def main(argv=None) -> int:
             traceback.print_exc()
         print(f"shapemorph: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_ERROR
-    except BrokenPipeError:                  # the reader went away (`... | head -c1`): nothing left to tell it
+    except BrokenPipeError:  # the reader went away (`... | head -c1`): nothing left to tell it
         _silence_stdout()
         print("shapemorph: error: the output pipe was closed early", file=sys.stderr)
         return EXIT_ERROR
     except KeyboardInterrupt:
         print("\nshapemorph: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except Exception:                        # a bug, not the user's doing: the traceback is what a report needs
+    except Exception:  # a bug, not the user's doing: the traceback is what a report needs
         traceback.print_exc()
-        print(f"shapemorph: internal error (a bug in shapemorph {__version__}; please report it with the "
-              "traceback above)", file=sys.stderr)
+        print(
+            f"shapemorph: internal error (a bug in shapemorph {__version__}; please report it with the "
+            "traceback above)",
+            file=sys.stderr,
+        )
         return EXIT_CRASH
 
 

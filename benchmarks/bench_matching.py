@@ -48,12 +48,17 @@ CHAINS = [
     ("bird-1", "butterfly-1", "cup-1", "octopus-1"),
 ]
 HORSES = ("horse-1", "horse-2", "horse-3", "horse-4")
-SIZE_CHAINS = [                       # image sizes (w x h) grow along each chain
-    ("bird-2", "butterfly-1", "bird-4"),             # 253x248 -> 500x459 -> 715x739
-    ("octopus-1", "camel-1", "deer-4"),              # 256x256 -> 391x355 -> 984x986
+SIZE_CHAINS = [  # image sizes (w x h) grow along each chain
+    ("bird-2", "butterfly-1", "bird-4"),  # 253x248 -> 500x459 -> 715x739
+    ("octopus-1", "camel-1", "deer-4"),  # 256x256 -> 391x355 -> 984x986
 ]
-PAIRS = [("bird-1", "butterfly-1"), ("horse-1", "deer-1"), ("cup-1", "octopus-1"), ("camel-1", "elephant-1"),
-         ("horse-1", "horse-3")]
+PAIRS = [
+    ("bird-1", "butterfly-1"),
+    ("horse-1", "deer-1"),
+    ("cup-1", "octopus-1"),
+    ("camel-1", "elephant-1"),
+    ("horse-1", "horse-3"),
+]
 
 
 # ------------------------------------------------------------------ helpers
@@ -70,7 +75,8 @@ def iou(a, b):
 def crossing(outlines):
     try:
         from shapes_core.polygon import crossing_frames
-    except ImportError:                                     # brute force until shapes_core.polygon exists
+    except ImportError:  # brute force until shapes_core.polygon exists
+
         def crossing_frames(frames):
             out = []
             for xy in frames:
@@ -80,10 +86,20 @@ def crossing(outlines):
                 i, j = i[keep], j[keep]
 
                 def o(a, b, c):
-                    return np.sign((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
-                out.append(bool(np.any((o(p[i], q[i], p[j]) * o(p[i], q[i], q[j]) < 0)
-                                       & (o(p[j], q[j], p[i]) * o(p[j], q[j], q[i]) < 0))))
+                    return np.sign(
+                        (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+                    )
+
+                out.append(
+                    bool(
+                        np.any(
+                            (o(p[i], q[i], p[j]) * o(p[i], q[i], q[j]) < 0)
+                            & (o(p[j], q[j], p[i]) * o(p[j], q[j], q[i]) < 0)
+                        )
+                    )
+                )
             return np.array(out)
+
     return np.asarray(crossing_frames(np.asarray(outlines)), dtype=bool)
 
 
@@ -110,12 +126,13 @@ def run_chain(data, names, n_frames):
     t0 = time.perf_counter()
     items = [data.get(n) for n in names]
     t1 = time.perf_counter()
-    morph = Morph([Keyframe(outline=xy, name=n, image_size=size) for n, (xy, _, size) in zip(names, items)],
-                  MorphSettings())
+    morph = Morph(
+        [Keyframe(outline=xy, name=n, image_size=size) for n, (xy, _, size) in zip(names, items)], MorphSettings()
+    )
     ts = morph.frame_times(n_frames)
     frames = morph.outlines(ts)
     elapsed = time.perf_counter() - t1
-    times = np.asarray(morph.times)[:len(names)]
+    times = np.asarray(morph.times)[: len(names)]
     key = [int(np.argmin(np.abs(ts - t))) for t in times]
     ious = [iou(fill_outline(frames[f], mask.shape), mask) for f, (_, mask, _) in zip(key, items)]
     ious_cv = [iou(fill_cv(frames[f], mask.shape), mask) for f, (_, mask, _) in zip(key, items)]
@@ -125,11 +142,23 @@ def run_chain(data, names, n_frames):
     w, h = morph.frame_size
     sizes = [size for _, _, size in items]
     expected = (max(s[0] for s in sizes), max(s[1] for s in sizes))
-    inside = all(frames[f].min() >= -1e-6 and frames[f][:, 0].max() <= w + 1e-6 and frames[f][:, 1].max() <= h + 1e-6
-                 for f in key)
-    return dict(names=names, ious=ious, ious_cv=ious_cv, crossing=float(cross[inner].mean()), points=frames.shape[1],
-                frame_size=(w, h), expected_size=expected, sizes=sizes, inside=inside, time=elapsed,
-                load=t1 - t0)
+    inside = all(
+        frames[f].min() >= -1e-6 and frames[f][:, 0].max() <= w + 1e-6 and frames[f][:, 1].max() <= h + 1e-6
+        for f in key
+    )
+    return dict(
+        names=names,
+        ious=ious,
+        ious_cv=ious_cv,
+        crossing=float(cross[inner].mean()),
+        points=frames.shape[1],
+        frame_size=(w, h),
+        expected_size=expected,
+        sizes=sizes,
+        inside=inside,
+        time=elapsed,
+        load=t1 - t0,
+    )
 
 
 def unit_srv(c):
@@ -148,9 +177,16 @@ def run_pair(data, space, a, b):
     path = float(np.sum(np.sqrt(np.sum((q[1:] - q[:-1]) ** 2, axis=(1, 2)) / q.shape[1])))
     mid = curves[4]
     ratio = (float(space.distance(xa, mid)) + float(space.distance(mid, xb))) / d
-    return dict(pair=f"{a} / {b}", d=d, ratio=ratio, path_err=abs(path - d) / d,
-                one_sided=abs(d_ab_one - d_ba_one) / min(d_ab_one, d_ba_one), ab=d_ab_one, ba=d_ba_one,
-                time=time.perf_counter() - t0)
+    return dict(
+        pair=f"{a} / {b}",
+        d=d,
+        ratio=ratio,
+        path_err=abs(path - d) / d,
+        one_sided=abs(d_ab_one - d_ba_one) / min(d_ab_one, d_ba_one),
+        ab=d_ab_one,
+        ba=d_ba_one,
+        time=time.perf_counter() - t0,
+    )
 
 
 def main(argv=None):
@@ -159,16 +195,20 @@ def main(argv=None):
     ap.add_argument("--frames", type=int, default=61)
     args = ap.parse_args(argv)
     if not args.data.is_dir() or not (args.data / "horse-1.gif").is_file():
-        sys.exit(f"bench_matching: the MPEG-7 silhouettes are not at {args.data} (expected horse-1.gif etc.; "
-                 "they are not part of the repository: pass --data DIR)")
+        sys.exit(
+            f"bench_matching: the MPEG-7 silhouettes are not at {args.data} (expected horse-1.gif etc.; "
+            "they are not part of the repository: pass --data DIR)"
+        )
     data = Data(args.data)
     print(f"MPEG-7 silhouettes from {args.data}; default MorphSettings(); {args.frames} frames\n")
 
     def chain_row(r, label=None):
         label = label or " -> ".join(r["names"])
         worst = int(np.argmin(r["ious"]))
-        print(f"  {label:<48} IoU min {min(r['ious']):.3f} ({r['names'][worst]}; fillPoly {min(r['ious_cv']):.3f})"
-              f"  crossing {100 * r['crossing']:5.1f} %  P {r['points']:5d}  {r['time']:5.1f} s")
+        print(
+            f"  {label:<48} IoU min {min(r['ious']):.3f} ({r['names'][worst]}; fillPoly {min(r['ious_cv']):.3f})"
+            f"  crossing {100 * r['crossing']:5.1f} %  P {r['points']:5d}  {r['time']:5.1f} s"
+        )
 
     print("keyframe fidelity (IoU >= 0.98) and in-between frames crossing themselves (<= 5 %)")
     for names in CHAINS:
@@ -183,20 +223,26 @@ def main(argv=None):
         r = run_chain(data, names, args.frames)
         sizes = " -> ".join(f"{w}x{h}" for w, h in r["sizes"])
         ok = r["frame_size"] == r["expected_size"] and r["inside"]
-        print(f"  {' -> '.join(names):<34} {sizes:<30} frame {r['frame_size'][0]}x{r['frame_size'][1]} "
-              f"(expected {r['expected_size'][0]}x{r['expected_size'][1]}), keyframes inside: {r['inside']}, "
-              f"IoU min {min(r['ious']):.3f}  {'OK' if ok else 'FAIL'}  {r['time']:.1f} s")
+        print(
+            f"  {' -> '.join(names):<34} {sizes:<30} frame {r['frame_size'][0]}x{r['frame_size'][1]} "
+            f"(expected {r['expected_size'][0]}x{r['expected_size'][1]}), keyframes inside: {r['inside']}, "
+            f"IoU min {min(r['ious']):.3f}  {'OK' if ok else 'FAIL'}  {r['time']:.1f} s"
+        )
 
     print("\ngeodesics (ShapeSpace(200, elastic=True))")
     space = ShapeSpace(200, elastic=True)
     rows = [run_pair(data, space, a, b) for a, b in PAIRS]
     for p in rows:
-        print(f"  {p['pair']:<26} d {p['d']:.4f}  midpoint ratio {p['ratio']:.4f}  path-length error "
-              f"{100 * p['path_err']:5.2f} %  one-sided {p['ab']:.4f} / {p['ba']:.4f} ({100 * p['one_sided']:5.2f} %)"
-              f"  {p['time']:.1f} s")
-    print(f"  max |midpoint ratio - 1| {max(abs(p['ratio'] - 1) for p in rows):.4f} (<= 0.02); "
-          f"max path-length error {100 * max(p['path_err'] for p in rows):.2f} % (<= 1 %); "
-          f"max one-sided asymmetry {100 * max(p['one_sided'] for p in rows):.2f} % (<= 2 %)")
+        print(
+            f"  {p['pair']:<26} d {p['d']:.4f}  midpoint ratio {p['ratio']:.4f}  path-length error "
+            f"{100 * p['path_err']:5.2f} %  one-sided {p['ab']:.4f} / {p['ba']:.4f} ({100 * p['one_sided']:5.2f} %)"
+            f"  {p['time']:.1f} s"
+        )
+    print(
+        f"  max |midpoint ratio - 1| {max(abs(p['ratio'] - 1) for p in rows):.4f} (<= 0.02); "
+        f"max path-length error {100 * max(p['path_err'] for p in rows):.2f} % (<= 1 %); "
+        f"max one-sided asymmetry {100 * max(p['one_sided'] for p in rows):.2f} % (<= 2 %)"
+    )
 
 
 if __name__ == "__main__":

@@ -38,11 +38,11 @@ def run(n_samples=200, n_frames=120, elastic=True, max_rotation=45.0):
     outlines = to_output_pixels(morph, morph.outlines(times), morph.frame_size)
     rows["frame evaluation"] = time.perf_counter() - t
     t = time.perf_counter()
-    morph.shape_curve.evaluate(times)          # the same frames in one cold batch, no warm starts
+    morph.shape_curve.evaluate(times)  # the same frames in one cold batch, no warm starts
     rows["(frames: one cold batch)"] = time.perf_counter() - t
     t = time.perf_counter()
     for ti in times[::4]:
-        morph.shape_curve.evaluate([ti])       # frame by frame, cold (30 of the 120 frames)
+        morph.shape_curve.evaluate([ti])  # frame by frame, cold (30 of the 120 frames)
     rows["(frames: one by one, cold)"] = 4 * (time.perf_counter() - t)
     style = RenderStyle()
     t = time.perf_counter()
@@ -53,8 +53,13 @@ def run(n_samples=200, n_frames=120, elastic=True, max_rotation=45.0):
         export(Path(tmp) / "morph.gif", outlines, times=times, size=morph.frame_size, fps=24, style=style)
         export_time = time.perf_counter() - t
     rows["encode (GIF export - render)"] = max(export_time - rows["render (alone)"], 0.0)
-    total = (rows["extraction"] + rows["alignment"] + rows["fit (distances + C1 fit)"] + rows["frame evaluation"]
-             + export_time)
+    total = (
+        rows["extraction"]
+        + rows["alignment"]
+        + rows["fit (distances + C1 fit)"]
+        + rows["frame evaluation"]
+        + export_time
+    )
     return rows, total
 
 

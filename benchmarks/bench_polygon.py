@@ -75,8 +75,12 @@ def brute_force(xy, rows_per_chunk=512):
         s2 = s1 + (d[j, 0] * d[i, 1] - d[j, 1] * d[i, 0])
         s3 = d[i, 1] * wx - d[i, 0] * wy
         s4 = s3 + (d[i, 0] * d[j, 1] - d[i, 1] * d[j, 0])
-        boxes = ((lo[i, 0] <= hi[j, 0]) & (lo[j, 0] <= hi[i, 0])       # needed for collinear pairs
-                 & (lo[i, 1] <= hi[j, 1]) & (lo[j, 1] <= hi[i, 1]))
+        boxes = (
+            (lo[i, 0] <= hi[j, 0])
+            & (lo[j, 0] <= hi[i, 0])  # needed for collinear pairs
+            & (lo[i, 1] <= hi[j, 1])
+            & (lo[j, 1] <= hi[i, 1])
+        )
         hit = (s1 * s2 <= 0) & (s3 * s4 <= 0) & boxes & (j > i + 1) & ~((i == 0) & (j == m - 1))
         ii, jj = np.nonzero(hit)
         out.append(np.c_[ii + i0, jj])
@@ -84,7 +88,7 @@ def brute_force(xy, rows_per_chunk=512):
 
 
 def timeit(fn, min_time=0.3, max_reps=2000, stat=np.median):
-    fn()                                          # warm-up
+    fn()  # warm-up
     times = []
     start = time.perf_counter()
     while len(times) < max_reps and (time.perf_counter() - start < min_time or len(times) < 3):
@@ -128,8 +132,7 @@ def main(argv=None):
         s = np.linspace(0, 1, n_frames)[:, None, None]
         frames = (1 - s) * wiggly_star(m, a=0.05) + s * figure_eight(m)
         t_batch = timeit(lambda: crossing_frames(frames), min_time=0.5, max_reps=20, stat=min)
-        t_loop = timeit(lambda: [len(self_intersections(f)) > 0 for f in frames], min_time=0.5, max_reps=20,
-                        stat=min)
+        t_loop = timeit(lambda: [len(self_intersections(f)) > 0 for f in frames], min_time=0.5, max_reps=20, stat=min)
         got = crossing_frames(frames)
         assert got.tolist() == [len(self_intersections(f)) > 0 for f in frames]
         print(f"{n_frames:>5} x {m:<5}  {int(got.sum()):>8}  {fmt(t_batch):>11}  {fmt(t_loop):>11}")

@@ -35,8 +35,10 @@ def blob(seed, n=1000, rot=0.0):
 
 PAIRS = {
     "star3 / blob": (radial(lambda t: 1 + 0.3 * np.cos(3 * t)), blob(7, rot=0.4)),
-    "ellipse / star5": (radial(lambda t: 2.0 / np.sqrt(np.cos(t) ** 2 + 4 * np.sin(t) ** 2)),
-                        radial(lambda t: 1 + 0.2 * np.cos(5 * t), rot=1.0)),
+    "ellipse / star5": (
+        radial(lambda t: 2.0 / np.sqrt(np.cos(t) ** 2 + 4 * np.sin(t) ** 2)),
+        radial(lambda t: 1 + 0.2 * np.cos(5 * t), rot=1.0),
+    ),
     "blob / blob": (blob(1), blob(2, rot=2.0)),
 }
 
@@ -54,8 +56,10 @@ def best_time(fn, repeat=5):
 def table_ours():
     print("shapemorph: one aligned geodesic (xy_b aligned to xy_a, then path-straightening, K = 16), and")
     print("distance() = the smaller of both directions (symmetric); best of 5, milliseconds")
-    head = (f"{'N':>4} {'pair':<16} {'geo rigid':>9} {'it':>3} {'length':>8} {'geo elastic':>11} {'it':>3} "
-            f"{'length':>8} {'dist rigid':>10} {'dist elastic':>12}")
+    head = (
+        f"{'N':>4} {'pair':<16} {'geo rigid':>9} {'it':>3} {'length':>8} {'geo elastic':>11} {'it':>3} "
+        f"{'length':>8} {'dist rigid':>10} {'dist elastic':>12}"
+    )
     print(head)
     print("-" * len(head))
     for n in (100, 200, 400):
@@ -65,9 +69,11 @@ def table_ours():
             te, (re, _) = best_time(lambda: s.shape_geodesic(a, b, elastic=True))
             tdr, _ = best_time(lambda: s.distance(a, b, elastic=False), 3)
             tde, _ = best_time(lambda: s.distance(a, b, elastic=True), 3)
-            print(f"{n:>4} {name:<16} {1e3 * tr:>9.1f} {int(rr.iterations):>3} {float(rr.length):>8.4f} "
-                  f"{1e3 * te:>11.1f} {int(re.iterations):>3} {float(re.length):>8.4f} {1e3 * tdr:>10.1f} "
-                  f"{1e3 * tde:>12.1f}")
+            print(
+                f"{n:>4} {name:<16} {1e3 * tr:>9.1f} {int(rr.iterations):>3} {float(rr.length):>8.4f} "
+                f"{1e3 * te:>11.1f} {int(re.iterations):>3} {float(re.length):>8.4f} {1e3 * tdr:>10.1f} "
+                f"{1e3 * tde:>12.1f}"
+            )
 
 
 def table_warm(n=200, batch=100, jump=0.01):
@@ -88,16 +94,19 @@ def table_warm(n=200, batch=100, jump=0.01):
     p0, p1 = nudge(q0), nudge(q1)
     t_cold, cold = best_time(lambda: path_straightening(p0, p1, optimize_rotation=True), 3)
     t_warm, warm = best_time(lambda: path_straightening(p0, p1, optimize_rotation=True, init_path=prev.path), 3)
-    t_seq, _ = best_time(lambda: [path_straightening(p0[i], p1[i], optimize_rotation=True)
-                                  for i in range(batch)], 1)
+    t_seq, _ = best_time(lambda: [path_straightening(p0[i], p1[i], optimize_rotation=True) for i in range(batch)], 1)
     err = np.max(np.abs(warm.path - cold.path))
     print(f"\n{batch} geodesics at N = {n}, end points moved by {jump} (L2) from the previous frame's:")
     print(f"  cold, one by one      {1e3 * t_seq:8.1f} ms")
     print(f"  cold, one batch       {1e3 * t_cold:8.1f} ms   mean iterations {cold.iterations.mean():.2f}")
-    print(f"  warm, one batch       {1e3 * t_warm:8.1f} ms   mean iterations {warm.iterations.mean():.2f}"
-          f"   (max |warm - cold| = {err:.1e})")
-    print(f"  ratios: cold one-by-one / warm batch = {t_seq / t_warm:.1f}x, "
-          f"cold batch / warm batch = {t_cold / t_warm:.2f}x")
+    print(
+        f"  warm, one batch       {1e3 * t_warm:8.1f} ms   mean iterations {warm.iterations.mean():.2f}"
+        f"   (max |warm - cold| = {err:.1e})"
+    )
+    print(
+        f"  ratios: cold one-by-one / warm batch = {t_seq / t_warm:.1f}x, "
+        f"cold batch / warm batch = {t_cold / t_warm:.2f}x"
+    )
 
 
 def table_fdasrsf():
@@ -109,8 +118,10 @@ def table_fdasrsf():
         return
     print("\nfdasrsf (closed curves, rotation, DP; its path-straightening with its default k = 5 path points),")
     print("same pairs resampled to N points; ours elastic with K = 16; milliseconds, best of 3")
-    head = (f"{'N':>4} {'pair':<16} {'fda ps':>8} {'fda len':>8} {'ours':>7} {'len':>8} {'ratio':>6} "
-            f"{'fda dist':>9} {'fda d':>7} {'ours':>7} {'d':>7} {'ratio':>6}")
+    head = (
+        f"{'N':>4} {'pair':<16} {'fda ps':>8} {'fda len':>8} {'ours':>7} {'len':>8} {'ratio':>6} "
+        f"{'fda dist':>9} {'fda d':>7} {'ours':>7} {'d':>7} {'ratio':>6}"
+    )
     print(head)
     print("-" * len(head))
     for n in (100, 200, 400):
@@ -121,9 +132,11 @@ def table_fdasrsf():
             tfd, dd = best_time(lambda: cf.elastic_distance_curve(ba, bb, closed=1), 3)
             to, (res, _) = best_time(lambda: s.shape_geodesic(a, b, elastic=True), 3)
             tod, d = best_time(lambda: s.distance(a, b, elastic=True), 3)
-            print(f"{n:>4} {name:<16} {1e3 * tf:>8.0f} {float(out[0]):>8.4f} {1e3 * to:>7.1f} "
-                  f"{float(res.length):>8.4f} {tf / to:>6.0f} {1e3 * tfd:>9.0f} {float(dd[0]):>7.4f} "
-                  f"{1e3 * tod:>7.1f} {d:>7.4f} {tfd / tod:>6.1f}")
+            print(
+                f"{n:>4} {name:<16} {1e3 * tf:>8.0f} {float(out[0]):>8.4f} {1e3 * to:>7.1f} "
+                f"{float(res.length):>8.4f} {tf / to:>6.0f} {1e3 * tfd:>9.0f} {float(dd[0]):>7.4f} "
+                f"{1e3 * tod:>7.1f} {d:>7.4f} {tfd / tod:>6.1f}"
+            )
 
 
 if __name__ == "__main__":

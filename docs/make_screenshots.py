@@ -54,7 +54,9 @@ def main(out_dir) -> int:
             time.sleep(0.02)
         window.grab().save(str(out / "screenshot-main.png"))
 
-        dialog = ExportDialog(window.exporter.default_settings(), window.n_frames, window.session.morph.frame_size, window)
+        dialog = ExportDialog(
+            window.exporter.default_settings(), window.n_frames, window.session.morph.frame_size, window
+        )
         dialog.path_edit.setText(str(Path.home() / "morph.gif"))
         dialog.show()
         for _ in range(20):

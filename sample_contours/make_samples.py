@@ -67,10 +67,7 @@ SPECS: tuple[Spec, ...] = (
     Spec("bottle", (400, 400), (195, 200), 170, 8),
     Spec("heart", (400, 400), (215, 190), 135, 0),
     # Fig. 7's tissue-like sequence: one canvas, drifting slowly.
-    *(
-        Spec(f"blob-{i}", (360, 300), (170 + 4 * i, 148 + 2 * i), 105 + 3 * i, 6 * i)
-        for i in range(1, 7)
-    ),
+    *(Spec(f"blob-{i}", (360, 300), (170 + 4 * i, 148 + 2 * i), 105 + 3 * i, 6 * i) for i in range(1, 7)),
     Spec("hand", (300, 420), (150, 215), 185, -10),
     Spec("fish", (480, 300), (250, 150), 200, 12),
     Spec("bird", (350, 350), (170, 180), 140, 0, white_on_black=True),

@@ -40,6 +40,7 @@ __all__ = [
     "write_text_atomic",
 ]
 
+
 def temp_name(path: str | os.PathLike[str], suffix: str = "") -> Path:
     """A fresh temporary name next to ``path``: ``<folder>/.<name>.<8 hex digits>.part<suffix>``."""
     path = Path(path)
@@ -61,8 +62,9 @@ def _check_stop(should_stop: StopFn, path: Path) -> None:
 
 
 @contextlib.contextmanager
-def atomic_file(path: str | os.PathLike[str], *, should_stop: StopFn = None,
-                suffix: str | None = None) -> Iterator[Path]:
+def atomic_file(
+    path: str | os.PathLike[str], *, should_stop: StopFn = None, suffix: str | None = None
+) -> Iterator[Path]:
     """Yield a temporary file path next to ``path``; move it onto ``path`` when the block succeeds.
 
     Parameters
@@ -101,8 +103,9 @@ def atomic_file(path: str | os.PathLike[str], *, should_stop: StopFn = None,
 
 
 @contextlib.contextmanager
-def atomic_dir(path: str | os.PathLike[str], *, replace: str | re.Pattern[str] | None = None,
-               should_stop: StopFn = None) -> Iterator[Path]:
+def atomic_dir(
+    path: str | os.PathLike[str], *, replace: str | re.Pattern[str] | None = None, should_stop: StopFn = None
+) -> Iterator[Path]:
     """Yield a temporary folder whose files become the contents of the folder ``path`` on success.
 
     A new ``path`` is created by renaming the temporary folder onto it. When ``path`` is an existing folder,
@@ -159,7 +162,8 @@ def _swap_files(src: Path, dst: Path, pattern: re.Pattern | None) -> None:
     backup = temp_name(dst / "old")
     os.mkdir(backup)
     old = [
-        p for p in dst.iterdir()
+        p
+        for p in dst.iterdir()
         if p.is_file() and (p.name in new_names if pattern is None else pattern.fullmatch(p.name))
     ]
     moved_old: list[Path] = []
@@ -201,8 +205,6 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes, *, fsync: bool
     return path
 
 
-def write_text_atomic(path: str | os.PathLike[str], text: str, encoding: str = "utf-8", *,
-                      fsync: bool = True) -> Path:
+def write_text_atomic(path: str | os.PathLike[str], text: str, encoding: str = "utf-8", *, fsync: bool = True) -> Path:
     """Write ``text`` to ``path`` atomically, encoded with ``encoding`` (see :func:`write_bytes_atomic`)."""
     return write_bytes_atomic(path, text.encode(encoding), fsync=fsync)
-

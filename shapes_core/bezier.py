@@ -117,7 +117,8 @@ class PiecewiseBezier:
             if np.any(ts < t0 - 1e-12 * span) or np.any(ts > t1 + 1e-12 * span):
                 raise InvalidInputError(
                     f"evaluation time outside the curve's domain [{t0:g}, {t1:g}]: "
-                    f"got values in [{ts.min():g}, {ts.max():g}]")
+                    f"got values in [{ts.min():g}, {ts.max():g}]"
+                )
             ts = np.clip(ts, t0, t1)
         idx = np.clip(np.searchsorted(self.times, ts, side="right") - 1, 0, self.n_segments - 1)
         h = self.times[idx + 1] - self.times[idx]
@@ -141,7 +142,7 @@ class PiecewiseBezier:
         for degree in np.unique(degrees):
             sel = degrees == degree
             stack, lookup = self._segment_stack(int(degree))
-            ctrl = np.moveaxis(stack[lookup[idx[sel]]], 1, 0)         # (degree + 1, T_sel, *point_shape)
+            ctrl = np.moveaxis(stack[lookup[idx[sel]]], 1, 0)  # (degree + 1, T_sel, *point_shape)
             out[sel] = de_casteljau(self.manifold, ctrl, s[sel])
         return out
 
@@ -216,11 +217,11 @@ class PiecewiseBezier:
                     continue
                 if k == 2:
                     d2 = 2.0 * (seg[2] - 2 * seg[1] + seg[0])
-                    total += float(d2 @ d2) / hk ** 3
+                    total += float(d2 @ d2) / hk**3
                 else:
                     x = 6.0 * (seg[2] - 2 * seg[1] + seg[0])
                     y = 6.0 * (seg[3] - 2 * seg[2] + seg[1])
-                    total += float(x @ x + x @ y + y @ y) / 3.0 / hk ** 3
+                    total += float(x @ x + x @ y + y @ y) / 3.0 / hk**3
             return total
         m = samples_per_segment
         s = (np.arange(m) + 0.5) / m
@@ -230,13 +231,14 @@ class PiecewiseBezier:
         pts = self.evaluate_local(np.concatenate([idx, idx, idx]), np.concatenate([ss, ss + d, ss - d]))
         x, fwd, bwd = np.split(pts, 3)
         acc = self.manifold.log(x, fwd) + self.manifold.log(x, bwd)
-        sq = self.manifold.inner(x, acc, acc) / d ** 4
+        sq = self.manifold.inner(x, acc, acc) / d**4
         return float(np.sum(sq * d / h[idx] ** 3))
 
 
 # ---------------------------------------------------------------------------------------------- the fit
-def _validate(manifold: Manifold, points: ArrayLike, times: ArrayLike | None,
-              periodic: bool) -> tuple[np.ndarray, np.ndarray]:
+def _validate(
+    manifold: Manifold, points: ArrayLike, times: ArrayLike | None, periodic: bool
+) -> tuple[np.ndarray, np.ndarray]:
     if not isinstance(manifold, Manifold):
         raise InvalidInputError(f"manifold must be a Manifold, got {type(manifold).__name__}")
     points = np.asarray(points, dtype=float)
@@ -244,7 +246,8 @@ def _validate(manifold: Manifold, points: ArrayLike, times: ArrayLike | None,
     if points.ndim != k + 1:
         raise InvalidInputError(
             f"points must have shape (n_points, {', '.join(map(str, manifold.point_shape))}) for {manifold!r}, "
-            f"got shape {points.shape}")
+            f"got shape {points.shape}"
+        )
     need = 2
     if points.shape[0] < need:
         raise TooFewPointsError(f"fit_c1 needs at least {need} data points, got {points.shape[0]}")
@@ -279,8 +282,9 @@ def check_increasing_times(times: np.ndarray, describe: Callable[[int, np.ndarra
     if bad.size:
         i = int(bad[0])
         if describe is None:
-            message = (f"times must be strictly increasing, but times[{i + 1}] = {times[i + 1]:g} <= "
-                       f"times[{i}] = {times[i]:g}")
+            message = (
+                f"times must be strictly increasing, but times[{i + 1}] = {times[i + 1]:g} <= times[{i}] = {times[i]:g}"
+            )
         else:
             message = describe(i, times)
         raise NonIncreasingTimesError(message)
@@ -295,8 +299,7 @@ def _unit(manifold, base, x):
     return manifold._scale(np.where(ok, 1.0 / safe, 0.0), x), ok
 
 
-def bisector_directions(manifold: Manifold, base: np.ndarray, log_prev: np.ndarray,
-                        log_next: np.ndarray) -> np.ndarray:
+def bisector_directions(manifold: Manifold, base: np.ndarray, log_prev: np.ndarray, log_next: np.ndarray) -> np.ndarray:
     """Unit bisector directions ``v_i`` with the degenerate-data policy of ``c1-bezier.md`` section 5.
 
     ``v_i = (v+ - v-) / |v+ - v-|`` with ``v+- = Log_{p_i}(p_{i+-1}) / |.|``. A zero chord contributes a zero
@@ -312,9 +315,15 @@ def bisector_directions(manifold: Manifold, base: np.ndarray, log_prev: np.ndarr
     return np.where(manifold._scale(cusp, np.ones_like(v)) > 0, vp, v)
 
 
-def fit_c1(manifold: Manifold, points: ArrayLike, times: ArrayLike | None = None, directions: str = "bisector",
-           periodic: bool = False, period_shift: ArrayLike | None = None,
-           velocity_scale: ArrayLike | None = None) -> PiecewiseBezier:
+def fit_c1(
+    manifold: Manifold,
+    points: ArrayLike,
+    times: ArrayLike | None = None,
+    directions: str = "bisector",
+    periodic: bool = False,
+    period_shift: ArrayLike | None = None,
+    velocity_scale: ArrayLike | None = None,
+) -> PiecewiseBezier:
     """C1 piecewise-Bézier interpolation of data points on a manifold (seed paper, section II, corrected).
 
     Parameters
@@ -383,20 +392,25 @@ def fit_c1(manifold: Manifold, points: ArrayLike, times: ArrayLike | None = None
     if periodic:
         if n_pts < 2:
             raise TooFewPointsError("a periodic fit needs at least 2 points")
-        knots = np.arange(n_pts)                             # every point has a velocity
+        knots = np.arange(n_pts)  # every point has a velocity
         prev_pts, next_pts = np.roll(points, 1, axis=0), np.roll(points, -1, axis=0)
-        if shift is not None:                                # neighbours across the wrap, lifted
+        if shift is not None:  # neighbours across the wrap, lifted
             prev_pts[0] -= shift
             next_pts[-1] += shift
-        h_left, h_right = np.roll(h, 1), h                   # h_left[j] = h of the segment ending at knot j
+        h_left, h_right = np.roll(h, 1), h  # h_left[j] = h of the segment ending at knot j
         w_left = w_right = np.ones(n_pts)
     else:
         n = n_pts - 1
         if n == 1:
-            m.log(points[0], points[1])          # raises CutLocusError where the geodesic is not unique
-            return PiecewiseBezier(m, times, [points.copy()], alphas=np.zeros(0),
-                                   directions=np.zeros((0,) + m.point_shape),
-                                   knot_velocities=np.zeros((0,) + m.point_shape))
+            m.log(points[0], points[1])  # raises CutLocusError where the geodesic is not unique
+            return PiecewiseBezier(
+                m,
+                times,
+                [points.copy()],
+                alphas=np.zeros(0),
+                directions=np.zeros((0,) + m.point_shape),
+                knot_velocities=np.zeros((0,) + m.point_shape),
+            )
         knots = np.arange(1, n)
         prev_pts, next_pts = points[:-2], points[2:]
         h_left, h_right = h[:-1], h[1:]
@@ -410,7 +424,7 @@ def fit_c1(manifold: Manifold, points: ArrayLike, times: ArrayLike | None = None
     # off-diagonal couples knot j and knot j+1 (wrapping when periodic) through the segment between them
     n_off = n_k if (periodic and n_k > 1) else n_k - 1
     off_h = h_right[:n_off]
-    rhs_vec = m._scale(w_right / h_right ** 2, log_next) - m._scale(w_left / h_left ** 2, log_prev)
+    rhs_vec = m._scale(w_right / h_right**2, log_next) - m._scale(w_left / h_left**2, log_prev)
 
     if directions == "bisector":
         v = bisector_directions(m, base, log_prev, log_next)
@@ -426,18 +440,18 @@ def fit_c1(manifold: Manifold, points: ArrayLike, times: ArrayLike | None = None
     if velocity_scale is not None:
         scale = np.asarray(velocity_scale, dtype=float)
         if scale.shape != (n_pts,) or not np.all((scale >= 0.0) & (scale <= 1.0)):
-            raise InvalidInputError(f"velocity_scale must have shape ({n_pts},) with values in [0, 1], "
-                                    f"got {velocity_scale!r}")
+            raise InvalidInputError(
+                f"velocity_scale must have shape ({n_pts},) with values in [0, 1], got {velocity_scale!r}"
+            )
         u = m._scale(scale[knots], u)
         if alphas is not None:
             alphas = alphas * scale[knots]
 
     segments = _control_points(m, points, h, knots, u, periodic)
-    if shift is not None:                                    # the last segment ends at the lifted first point
+    if shift is not None:  # the last segment ends at the lifted first point
         segments[-1] = segments[-1].copy()
         segments[-1][2:] += shift
-    return PiecewiseBezier(m, times, segments, alphas=alphas, directions=v, knot_velocities=3.0 * u,
-                           periodic=periodic)
+    return PiecewiseBezier(m, times, segments, alphas=alphas, directions=v, knot_velocities=3.0 * u, periodic=periodic)
 
 
 def _solve_cyclic_tridiagonal(diag, off, rhs, periodic):
@@ -466,7 +480,7 @@ def _solve_block_system(diag, blocks, rhs, d):
     rows = np.concatenate([(np.arange(n)[:, None] * d + eye).ravel(), (j * d + r).ravel(), (jn * d + c).ravel()])
     cols = np.concatenate([(np.arange(n)[:, None] * d + eye).ravel(), (jn * d + c).ravel(), (j * d + r).ravel()])
     vals = np.concatenate([np.repeat(diag, d), blocks.ravel(), blocks.ravel()])
-    mat = sp.csc_matrix((vals, (rows, cols)), shape=(n * d, n * d))   # duplicates (n = 2 cyclic) are summed
+    mat = sp.csc_matrix((vals, (rows, cols)), shape=(n * d, n * d))  # duplicates (n = 2 cyclic) are summed
     return np.asarray(spla.spsolve(mat, rhs)).reshape(rhs.shape)
 
 
@@ -480,13 +494,13 @@ def _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off):
         u = _solve_cyclic_tridiagonal(diag, 1.0 / off_h, flat, periodic).reshape((n_k,) + shape)
         return m.project_tangent(base, u)
     d = basis.shape[-1]
-    cols = np.moveaxis(basis, -1, 1)                                  # (n_k, d, *point_shape)
-    b_here = cols[:n_off, :, None]                                     # (n_off, d, 1, *point_shape)
-    b_next = np.roll(cols, -1, axis=0)[:n_off, None, :]                # (n_off, 1, d, *point_shape)
+    cols = np.moveaxis(basis, -1, 1)  # (n_k, d, *point_shape)
+    b_here = cols[:n_off, :, None]  # (n_off, d, 1, *point_shape)
+    b_next = np.roll(cols, -1, axis=0)[:n_off, None, :]  # (n_off, 1, d, *point_shape)
     at = base[:n_off].reshape((n_off, 1, 1) + shape)
     # K_{j,j+1}[a, b] = <B_j[a], B_{j+1}[b]> / h_{j+1}, in the (ambient) inner product of the manifold
     blocks = m.inner(at, b_here, b_next) / off_h[:, None, None]
-    g = m.inner(base.reshape((n_k, 1) + shape), cols, rhs_vec[:, None])          # (n_k, d)
+    g = m.inner(base.reshape((n_k, 1) + shape), cols, rhs_vec[:, None])  # (n_k, d)
     x = _solve_block_system(diag, blocks, g.reshape(-1, 1), d).reshape(n_k, d)
     return np.einsum("k...d,kd->k...", basis, x)
 
@@ -496,13 +510,13 @@ def _control_points(m, points, h, knots, u, periodic):
     n_seg = h.shape[0]
     if periodic:
         n_pts = points.shape[0]
-        steps_plus, steps_minus = h, np.roll(h, 1)          # b_j^+ starts segment j, b_j^- ends the one before
+        steps_plus, steps_minus = h, np.roll(h, 1)  # b_j^+ starts segment j, b_j^- ends the one before
         base = points
     else:
         n = n_seg
         # knot i (1..n-1) <-> row i-1 of u; factor 3/2 next to the quadratic end segments
-        steps_plus = np.where(knots == n - 1, 1.5, 1.0) * h[knots]          # h_{i+1}
-        steps_minus = np.where(knots == 1, 1.5, 1.0) * h[knots - 1]        # h_i
+        steps_plus = np.where(knots == n - 1, 1.5, 1.0) * h[knots]  # h_{i+1}
+        steps_minus = np.where(knots == 1, 1.5, 1.0) * h[knots - 1]  # h_i
         base = points[knots]
     handle_plus, handle_minus = m._scale(steps_plus, u), m._scale(-steps_minus, u)
     ok = m.within_injectivity_radius(base, handle_plus) & m.within_injectivity_radius(base, handle_minus)
@@ -510,11 +524,11 @@ def _control_points(m, points, h, knots, u, periodic):
         longest = float(np.max(np.maximum(m.norm(base, handle_plus), m.norm(base, handle_minus))))
         raise CutLocusError(
             f"a control-point handle (length up to {longest:.3g}) reaches the injectivity radius "
-            f"{m.injectivity_radius:.3g} of {m!r}: the data points are too far apart for a C1 Bézier fit")
+            f"{m.injectivity_radius:.3g} of {m!r}: the data points are too far apart for a C1 Bézier fit"
+        )
     plus, minus = m.exp(base, handle_plus), m.exp(base, handle_minus)
     if periodic:
-        segs = [np.stack([points[k], plus[k], minus[(k + 1) % n_pts], points[(k + 1) % n_pts]])
-                for k in range(n_seg)]
+        segs = [np.stack([points[k], plus[k], minus[(k + 1) % n_pts], points[(k + 1) % n_pts]]) for k in range(n_seg)]
     else:
         segs = [np.stack([points[0], minus[0], points[1]])]
         segs += [np.stack([points[k - 1], plus[k - 2], minus[k - 1], points[k]]) for k in range(2, n)]

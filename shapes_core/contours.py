@@ -121,8 +121,9 @@ class ContourInfo:
 # --------------------------------------------------------------------------------------------------------------
 # Reading
 # --------------------------------------------------------------------------------------------------------------
-def load_image(path_or_array: str | os.PathLike[str] | np.ndarray, *,
-               max_pixels: int = DEFAULT_MAX_PIXELS) -> np.ndarray:
+def load_image(
+    path_or_array: str | os.PathLike[str] | np.ndarray, *, max_pixels: int = DEFAULT_MAX_PIXELS
+) -> np.ndarray:
     """Read an image file (or check an array) into a float array scaled to [0, 1].
 
     Parameters
@@ -149,9 +150,7 @@ def load_image(path_or_array: str | os.PathLike[str] | np.ndarray, *,
     if isinstance(path_or_array, np.ndarray):
         return _check_array(path_or_array, max_pixels)
     if not isinstance(path_or_array, (str, os.PathLike)):
-        raise ContourError(
-            f"expected an image file path or a numpy array; got {type(path_or_array).__name__}"
-        )
+        raise ContourError(f"expected an image file path or a numpy array; got {type(path_or_array).__name__}")
     return _read_file(Path(path_or_array), max_pixels)
 
 
@@ -159,9 +158,7 @@ def _check_array(a: np.ndarray, max_pixels: int) -> np.ndarray:
     if a.ndim == 3 and a.shape[2] == 1:
         a = a[..., 0]
     if a.ndim not in (2, 3) or (a.ndim == 3 and a.shape[2] not in (3, 4)):
-        raise ContourError(
-            f"image array must have shape (H, W), (H, W, 3) or (H, W, 4); got shape {a.shape}"
-        )
+        raise ContourError(f"image array must have shape (H, W), (H, W, 3) or (H, W, 4); got shape {a.shape}")
     if a.size == 0:
         raise ContourError(f"the image is empty (shape {a.shape})")
     _check_pixels(a.shape[1], a.shape[0], max_pixels)
@@ -179,9 +176,7 @@ def _check_array(a: np.ndarray, max_pixels: int) -> np.ndarray:
         if not np.all(np.isfinite(f)):
             raise ContourError("image array has NaN or infinite values")
         if f.min() < 0 or f.max() > 1:
-            raise ContourError(
-                f"float image array must lie in [0, 1]; got values in [{f.min():.4g}, {f.max():.4g}]"
-            )
+            raise ContourError(f"float image array must lie in [0, 1]; got values in [{f.min():.4g}, {f.max():.4g}]")
         return f
     raise ContourError(f"image array has unsupported dtype {a.dtype}")
 
@@ -417,8 +412,7 @@ def _check_params(threshold, invert, smoothing, min_area, mirror):
             raise ContourError(f"threshold must be a number in (0, 1) or None; got {threshold!r}")
         if not 0 < threshold < 1:
             raise ContourError(
-                f"threshold must be in (0, 1), a fraction of the full grey range (0.5 is 128 of 255); "
-                f"got {threshold!r}"
+                f"threshold must be in (0, 1), a fraction of the full grey range (0.5 is 128 of 255); got {threshold!r}"
             )
         threshold = float(threshold)
     if invert is not None and not isinstance(invert, (bool, np.bool_)):
@@ -507,8 +501,9 @@ class _Piece:
         return self.cols.start, self.rows.start
 
 
-def _level(feature: np.ndarray, name: str, threshold: float | None, inverted: bool,
-           rough: np.ndarray | None = None) -> float:
+def _level(
+    feature: np.ndarray, name: str, threshold: float | None, inverted: bool, rough: np.ndarray | None = None
+) -> float:
     """The level that separates object from background on the ``feature`` scale.
 
     It is both the threshold of the object mask and the level at which the outline is traced, so the traced
@@ -633,8 +628,9 @@ def _signed_area(xy: np.ndarray) -> float:
 # --------------------------------------------------------------------------------------------------------------
 # Saving
 # --------------------------------------------------------------------------------------------------------------
-def save_contour(xy: ArrayLike, out_path: str | os.PathLike[str],
-                 image: str | os.PathLike[str] | np.ndarray | None = None) -> Path:
+def save_contour(
+    xy: ArrayLike, out_path: str | os.PathLike[str], image: str | os.PathLike[str] | np.ndarray | None = None
+) -> Path:
     """Write an outline as SVG, JSON or a PNG overlay, picked by the extension of ``out_path``.
 
     Parameters

@@ -55,7 +55,7 @@ def simplified_vertices(poly: np.ndarray, tolerance: float = SIMPLIFY_TOLERANCE)
     """
     length = float(polygon_length(poly))
     centre = poly.mean(axis=0)
-    scale = 1e4 / max(float(np.max(np.abs(poly - centre))), 1e-300)   # float32-friendly coordinates
+    scale = 1e4 / max(float(np.max(np.abs(poly - centre))), 1e-300)  # float32-friendly coordinates
     pts = ((poly - centre) * scale).astype(np.float32)
     kept = cv2.approxPolyDP(pts.reshape(-1, 1, 2), tolerance * length * scale, True).reshape(-1, 2)
     # approxPolyDP returns a subset of its input points: find their indices (in polygon order)
@@ -139,8 +139,13 @@ class DetailLayer:
     offsets: np.ndarray
 
     @classmethod
-    def build(cls, outlines: Sequence[np.ndarray], params: np.ndarray, curves: np.ndarray,
-              tolerance: float = SIMPLIFY_TOLERANCE) -> DetailLayer:
+    def build(
+        cls,
+        outlines: Sequence[np.ndarray],
+        params: np.ndarray,
+        curves: np.ndarray,
+        tolerance: float = SIMPLIFY_TOLERANCE,
+    ) -> DetailLayer:
         """Dense parameters and offsets of keyframes aligned along a chain.
 
         Parameters
@@ -209,5 +214,10 @@ class DetailLayer:
         return np.stack([d.real, d.imag], axis=-1)
 
 
-__all__ = ["DetailLayer", "blend_weights", "morph_parameter_to_outline", "outline_to_morph_parameter",
-           "simplified_vertices"]
+__all__ = [
+    "DetailLayer",
+    "blend_weights",
+    "morph_parameter_to_outline",
+    "outline_to_morph_parameter",
+    "simplified_vertices",
+]

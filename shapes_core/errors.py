@@ -30,8 +30,7 @@ class InvalidOptionError(InvalidInputError):
         The message after the name, e.g. ``"must be an integer in 1..100000, got 0"``.
     """
 
-    def __init__(self, field: str, expected: str | None = None, value: object = None,
-                 problem: str | None = None):
+    def __init__(self, field: str, expected: str | None = None, value: object = None, problem: str | None = None):
         self.field, self.expected, self.value = field, expected, value
         self.problem = problem if problem is not None else f"must be {expected}, got {shown(value)}"
         super().__init__(f"{field} {self.problem}")
@@ -41,9 +40,9 @@ def shown(value: object, limit: int = 40) -> str:
     """``repr(value)`` for a message, cut to ``limit`` characters (a huge number or string stays one line)."""
     try:
         text = repr(value)
-    except ValueError:                                  # an int beyond Python's digit limit for str()
+    except ValueError:  # an int beyond Python's digit limit for str()
         text = "<an integer with thousands of digits>"
-    return text if len(text) <= limit else text[:limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 class NotOnManifoldError(InvalidInputError):

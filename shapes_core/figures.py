@@ -9,8 +9,8 @@
 Every figure is built on a :class:`matplotlib.figure.Figure` created directly (no ``pyplot``, so no global
 state: safe inside a GUI process) and saved with the Agg renderer. The data are fixed coordinates, so the
 pictures are deterministic. The example curves behind the figures are public (:func:`example_r2`,
-:func:`example_sphere`, :func:`example_so3`, :func:`example_shapes`) so tests can check the property a figure illustrates on
-the very data it draws.
+:func:`example_sphere`, :func:`example_so3`, :func:`example_shapes`) so tests can check the property a figure
+illustrates on the very data it draws.
 """
 
 from __future__ import annotations
@@ -60,10 +60,10 @@ __all__ = [
 DPI = 150
 
 # the paper's colour code
-DATA_COLOUR = "#d62728"        # red: data points
-CONTROL_COLOUR = "#2ca02c"     # green: intermediate control points
-CURVE_COLOUR = "#1f4fd8"       # blue: the curve
-POLYGON_COLOUR = "0.55"        # grey: control polygon
+DATA_COLOUR = "#d62728"  # red: data points
+CONTROL_COLOUR = "#2ca02c"  # green: intermediate control points
+CURVE_COLOUR = "#1f4fd8"  # blue: the curve
+POLYGON_COLOUR = "0.55"  # grey: control polygon
 KNOT_COLOUR = "0.6"
 
 
@@ -99,8 +99,16 @@ def _draw_speed(ax, curve: PiecewiseBezier, ylabel: str, per_segment: int = 150)
     ax.plot(ts, curve.speed(ts), color=CURVE_COLOUR, lw=2, label=r"speed $\|\dot\beta(t)\|$")
     for t in curve.times:
         ax.axvline(t, color=KNOT_COLOUR, lw=0.8, ls="--", zorder=0)
-    ax.plot(curve.times, curve.speed(curve.times), "o", color=DATA_COLOUR, ms=6, zorder=3, clip_on=False,
-            label=r"data times $t_i$")
+    ax.plot(
+        curve.times,
+        curve.speed(curve.times),
+        "o",
+        color=DATA_COLOUR,
+        ms=6,
+        zorder=3,
+        clip_on=False,
+        label=r"data times $t_i$",
+    )
     ax.set_xlabel("$t$")
     ax.set_ylabel(ylabel)
     ax.set_xlim(curve.times[0], curve.times[-1])
@@ -136,19 +144,34 @@ def figure_r2() -> Figure:
     ax, ax_speed = fig.subplots(2, 1, height_ratios=[1.6, 1])
 
     for k, seg in enumerate(curve.segments):
-        ax.plot(seg[:, 0], seg[:, 1], color=POLYGON_COLOUR, lw=0.8, zorder=1,
-                label="control polygon" if k == 0 else None)
+        ax.plot(
+            seg[:, 0], seg[:, 1], color=POLYGON_COLOUR, lw=0.8, zorder=1, label="control polygon" if k == 0 else None
+        )
     xy = curve.evaluate(sample_times(curve.times, 200))
     ax.plot(xy[:, 0], xy[:, 1], color=CURVE_COLOUR, lw=2.2, zorder=2, label=r"C$^1$ Bézier curve $\beta$")
     ctrl = _intermediate_controls(curve)
-    ax.plot(ctrl[:, 0], ctrl[:, 1], "o", color=CONTROL_COLOUR, ms=6, mec="k", mew=0.5, zorder=3,
-            label="control points $b_i^\\pm$")
+    ax.plot(
+        ctrl[:, 0],
+        ctrl[:, 1],
+        "o",
+        color=CONTROL_COLOUR,
+        ms=6,
+        mec="k",
+        mew=0.5,
+        zorder=3,
+        label="control points $b_i^\\pm$",
+    )
     data = curve.data_points
-    ax.plot(data[:, 0], data[:, 1], "o", color=DATA_COLOUR, ms=8, mec="k", mew=0.6, zorder=4,
-            label="data points $p_i$")
+    ax.plot(data[:, 0], data[:, 1], "o", color=DATA_COLOUR, ms=8, mec="k", mew=0.6, zorder=4, label="data points $p_i$")
     for i, p in enumerate(data):
-        ax.annotate(f"$p_{i}$", p, xytext=(8, -4 if i % 2 == 0 else 4), textcoords="offset points",
-                    fontsize=11, va="top" if i % 2 == 0 else "bottom")
+        ax.annotate(
+            f"$p_{i}$",
+            p,
+            xytext=(8, -4 if i % 2 == 0 else 4),
+            textcoords="offset points",
+            fontsize=11,
+            va="top" if i % 2 == 0 else "bottom",
+        )
     ax.set_aspect("equal")
     ax.set_xlabel("$x_1$")
     ax.set_ylabel("$x_2$")
@@ -198,7 +221,7 @@ def _shaded_disk(n: int = 500) -> np.ndarray:
     """RGBA image of a lit unit sphere in orthographic view (Lambert + Phong highlight), shape (n, n, 4)."""
     u = np.linspace(-1.0, 1.0, n)
     x, y = np.meshgrid(u, u[::-1])
-    r2 = x ** 2 + y ** 2
+    r2 = x**2 + y**2
     inside = r2 <= 1.0
     z = np.sqrt(np.clip(1.0 - r2, 0.0, None))
     normal = np.stack([x, y, z], axis=-1)
@@ -223,9 +246,9 @@ def _split_visible(xyz_cam: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarr
     """
     z = xyz_cam[:, 2]
     vis = z >= 0
-    cuts = np.flatnonzero(vis[1:] != vis[:-1]) + 1           # first index of each new run
+    cuts = np.flatnonzero(vis[1:] != vis[:-1]) + 1  # first index of each new run
     crossings = []
-    for i in cuts:                                           # where the chord meets the plane z = 0
+    for i in cuts:  # where the chord meets the plane z = 0
         w = z[i - 1] / (z[i - 1] - z[i])
         crossings.append(xyz_cam[i - 1, :2] + w * (xyz_cam[i, :2] - xyz_cam[i - 1, :2]))
     bounds = np.concatenate([[0], cuts, [len(z)]])
@@ -251,6 +274,7 @@ def _draw_sphere_view(ax, curve: PiecewiseBezier, view: np.ndarray, title: str) 
 
     def cam(p):
         return np.asarray(p) @ view.T
+
     ax.imshow(_shaded_disk(), extent=(-1, 1, -1, 1), interpolation="bilinear", zorder=0)
     ax.add_patch(Circle((0, 0), 1.0, fill=False, ec="0.35", lw=1.0, zorder=1))
 
@@ -274,31 +298,50 @@ def _draw_sphere_view(ax, curve: PiecewiseBezier, view: np.ndarray, title: str) 
             arc = sphere.geodesic(np.broadcast_to(a, (u.size, 3)), np.broadcast_to(b, (u.size, 3)), u)
             front, back = _split_visible(cam(arc))
             ax.add_collection(LineCollection(front, colors=POLYGON_COLOUR, linewidths=0.8, zorder=2))
-            ax.add_collection(LineCollection(back, colors=POLYGON_COLOUR, linewidths=0.6, linestyles=":",
-                                             alpha=0.6, zorder=2))
+            ax.add_collection(
+                LineCollection(back, colors=POLYGON_COLOUR, linewidths=0.6, linestyles=":", alpha=0.6, zorder=2)
+            )
 
     # the curve
     xyz = cam(curve.evaluate(sample_times(curve.times, 150)))
     front, back = _split_visible(xyz)
-    ax.add_collection(LineCollection(back, colors=CURVE_COLOUR, linewidths=1.3, linestyles=(0, (4, 3)),
-                                     alpha=0.45, zorder=3))
+    ax.add_collection(
+        LineCollection(back, colors=CURVE_COLOUR, linewidths=1.3, linestyles=(0, (4, 3)), alpha=0.45, zorder=3)
+    )
     ax.add_collection(LineCollection(front, colors=CURVE_COLOUR, linewidths=2.2, zorder=4))
 
     def points(p, colour, size, z):
         q = cam(p)
         vis = q[:, 2] >= 0
         ax.scatter(q[vis, 0], q[vis, 1], s=size, c=colour, edgecolors="k", linewidths=0.6, zorder=z + 1)
-        ax.scatter(q[~vis, 0], q[~vis, 1], s=size * 0.7, facecolors="none", edgecolors=colour,
-                   linewidths=1.0, alpha=0.6, zorder=z)
+        ax.scatter(
+            q[~vis, 0],
+            q[~vis, 1],
+            s=size * 0.7,
+            facecolors="none",
+            edgecolors=colour,
+            linewidths=1.0,
+            alpha=0.6,
+            zorder=z,
+        )
         return q
 
     points(_intermediate_controls(curve), CONTROL_COLOUR, 30, 5)
     q = points(curve.data_points, DATA_COLOUR, 55, 7)
-    for i, (x, y, z) in enumerate(q):                     # labels pushed radially outwards
+    for i, (x, y, z) in enumerate(q):  # labels pushed radially outwards
         r = np.hypot(x, y)
         dx, dy = (x / r, y / r) if r > 1e-6 else (1.0, 0.0)
-        ax.annotate(f"$p_{{{i}}}$", (x, y), xytext=(11 * dx, 11 * dy), textcoords="offset points",
-                    ha="center", va="center", fontsize=10, alpha=1.0 if z >= 0 else 0.5, zorder=9)
+        ax.annotate(
+            f"$p_{{{i}}}$",
+            (x, y),
+            xytext=(11 * dx, 11 * dy),
+            textcoords="offset points",
+            ha="center",
+            va="center",
+            fontsize=10,
+            alpha=1.0 if z >= 0 else 0.5,
+            zorder=9,
+        )
     ax.set_xlim(-1.12, 1.12)
     ax.set_ylim(-1.12, 1.12)
     ax.set_aspect("equal")
@@ -349,8 +392,11 @@ def figure_sphere(simple: bool = True) -> Figure:
         hidden = False
         for ax, sign, name in zip(axes, (1.0, -1.0), ("front view", "back view (opposite side)")):
             hidden |= _draw_sphere_view(ax, curve, _camera(sign * d), name)
-        fig.suptitle(r"C$^1$ piecewise-Bézier interpolation on $S^2$ (complicated configuration, "
-                     f"{len(data)} points)", fontsize=11)
+        fig.suptitle(
+            r"C$^1$ piecewise-Bézier interpolation on $S^2$ (complicated configuration, "
+            f"{len(data)} points)",
+            fontsize=11,
+        )
     _sphere_legend(fig, hidden)
     return fig
 
@@ -359,14 +405,18 @@ def figure_sphere(simple: bool = True) -> Figure:
 def _euler(yaw, pitch, roll) -> np.ndarray:
     """Rotation ``Rz(yaw) Ry(pitch) Rx(roll)`` from angles in degrees."""
     z, y, x = np.radians([yaw, pitch, roll])
-    return (rotation_vector_to_matrix(np.array([0.0, 0.0, z])) @ rotation_vector_to_matrix(np.array([0.0, y, 0.0]))
-            @ rotation_vector_to_matrix(np.array([x, 0.0, 0.0])))
+    return (
+        rotation_vector_to_matrix(np.array([0.0, 0.0, z]))
+        @ rotation_vector_to_matrix(np.array([0.0, y, 0.0]))
+        @ rotation_vector_to_matrix(np.array([x, 0.0, 0.0]))
+    )
 
 
 def example_so3() -> PiecewiseBezier:
     """The C1 fit drawn in Fig. 5: five observed attitudes of a satellite on SO(3), times 0..4."""
-    rotations = np.stack([_euler(0, 0, 0), _euler(40, 20, 30), _euler(80, -15, 75), _euler(125, 25, 40),
-                          _euler(165, 0, -10)])
+    rotations = np.stack(
+        [_euler(0, 0, 0), _euler(40, 20, 30), _euler(80, -15, 75), _euler(125, 25, 40), _euler(165, 0, -10)]
+    )
     return fit_c1(SO3(), rotations)
 
 
@@ -433,7 +483,7 @@ def _render_rigid_body(model, rotation, view, light) -> tuple[list[np.ndarray], 
     Returns the screen polygons (list of ``(4, 2)`` arrays), their RGB face colours and edge colours.
     """
     verts, normals, colours, two_sided = model
-    world = verts @ rotation.T @ view.T                  # camera coordinates
+    world = verts @ rotation.T @ view.T  # camera coordinates
     nrm = normals @ rotation.T @ view.T
     facing = nrm[:, 2]
     keep = two_sided | (facing > 1e-9)
@@ -469,7 +519,7 @@ def figure_so3() -> Figure:
 
     n_cols = 9
     n_rows = (len(ts) + n_cols - 1) // n_cols
-    cell, row_gap = 3.2, 1.12                          # cell side (model units), row pitch / cell side
+    cell, row_gap = 3.2, 1.12  # cell side (model units), row pitch / cell side
     fig = _new_figure(11.0, 6.4)
     ax, ax_speed = fig.subplots(2, 1, height_ratios=[1.45, 1])
     polys, colours, edges = [], [], []
@@ -478,25 +528,47 @@ def figure_so3() -> Figure:
         centre = np.array([col * cell, -row * cell * row_gap])
         is_data = bool(np.any(np.isclose(t, curve.times)))
         if is_data:
-            ax.add_patch(FancyBboxPatch((centre[0] - 0.47 * cell, centre[1] - 0.47 * cell), 0.94 * cell, 0.94 * cell,
-                                        boxstyle="round,pad=0,rounding_size=0.25", fc="#fdeaea",
-                                        ec=DATA_COLOUR, lw=1.3, zorder=0))
+            ax.add_patch(
+                FancyBboxPatch(
+                    (centre[0] - 0.47 * cell, centre[1] - 0.47 * cell),
+                    0.94 * cell,
+                    0.94 * cell,
+                    boxstyle="round,pad=0,rounding_size=0.25",
+                    fc="#fdeaea",
+                    ec=DATA_COLOUR,
+                    lw=1.3,
+                    zorder=0,
+                )
+            )
         p, c, e = _render_rigid_body(model, rot, view, light)
         polys += [q + centre for q in p]
         colours.append(c)
         edges.append(e)
         i = int(np.argmin(np.abs(curve.times - t)))
         label = f"$p_{i}$  ($t={t:g}$)" if is_data else f"$t={t:g}$"
-        ax.text(centre[0], centre[1] - 0.56 * cell, label, ha="center", va="center", fontsize=8,
-                color=DATA_COLOUR if is_data else "0.3")
-    ax.add_collection(PolyCollection(polys, facecolors=np.concatenate(colours), edgecolors=np.concatenate(edges),
-                                     linewidths=0.3, zorder=2))
+        ax.text(
+            centre[0],
+            centre[1] - 0.56 * cell,
+            label,
+            ha="center",
+            va="center",
+            fontsize=8,
+            color=DATA_COLOUR if is_data else "0.3",
+        )
+    ax.add_collection(
+        PolyCollection(
+            polys, facecolors=np.concatenate(colours), edgecolors=np.concatenate(edges), linewidths=0.3, zorder=2
+        )
+    )
     ax.set_xlim(-0.5 * cell, (n_cols - 0.5) * cell)
     ax.set_ylim(-((n_rows - 1) * row_gap + 0.65) * cell, 0.5 * cell)
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title("Satellite attitude along the C$^1$ Bézier curve on SO(3) at equally spaced times "
-                 "(data rotations boxed in red)", fontsize=10)
+    ax.set_title(
+        "Satellite attitude along the C$^1$ Bézier curve on SO(3) at equally spaced times "
+        "(data rotations boxed in red)",
+        fontsize=10,
+    )
 
     _draw_speed(ax_speed, curve, r"angular speed $\|\dot\beta(t)\|$ (rad / unit time)")
     ax_speed.set_title("Angular speed along the interpolation curve (continuous at the knots)", fontsize=10)
@@ -562,12 +634,12 @@ def shape_speed(curve: PiecewiseBezier, per_segment: int = 12) -> tuple[np.ndarr
 
 def _figure_shapes(curve: PiecewiseBezier, names, per_interval: int, title: str) -> Figure:
     """A row of shapes along the curve (data black, in-between red) above the curve's speed, same time axis."""
-    space = cast("ShapeSpace", curve.manifold)                    # the curve of example_shapes
+    space = cast("ShapeSpace", curve.manifold)  # the curve of example_shapes
     times = curve.times
     n_int = len(times) - 1
     ts = sample_times(times, per_interval + 1)
     outlines = space.to_curve(curve.evaluate(ts))
-    slot = (times[-1] - times[0]) / (n_int * (per_interval + 1))            # time between drawn shapes
+    slot = (times[-1] - times[0]) / (n_int * (per_interval + 1))  # time between drawn shapes
     extent = np.max(np.ptp(outlines, axis=1))
     scale = 0.85 * slot / extent
     n = len(ts)
@@ -576,22 +648,28 @@ def _figure_shapes(curve: PiecewiseBezier, names, per_interval: int, title: str)
     for t, xy in zip(ts, outlines):
         is_data = bool(np.any(np.isclose(t, times)))
         xy = (xy - 0.5 * (xy.max(axis=0) + xy.min(axis=0))) * scale + np.array([t, 0.0])
-        ax.fill(xy[:, 0], xy[:, 1], fc="0.85" if is_data else "#fbe1e1", ec="k" if is_data else DATA_COLOUR,
-                lw=1.5 if is_data else 1.1, zorder=3 if is_data else 2)
+        ax.fill(
+            xy[:, 0],
+            xy[:, 1],
+            fc="0.85" if is_data else "#fbe1e1",
+            ec="k" if is_data else DATA_COLOUR,
+            lw=1.5 if is_data else 1.1,
+            zorder=3 if is_data else 2,
+        )
     ax.set_xlim(times[0] - 0.5 * slot, times[-1] + 0.5 * slot)
     ax.set_ylim(-0.52 * slot, 0.52 * slot)
-    ax.set_aspect("equal", adjustable="box")       # the row is wider than tall: it keeps the speed plot's width
+    ax.set_aspect("equal", adjustable="box")  # the row is wider than tall: it keeps the speed plot's width
     ax.set_yticks([])
     ax.set_xticks(times, [f"{name}\n$t={t:g}$" for name, t in zip(names, times)], fontsize=8)
     ax.tick_params(axis="x", length=0)
     for side in ("left", "right", "top"):
         ax.spines[side].set_visible(False)
-    fig.suptitle(title + "\n(data shapes in black, shapes along the path in red, at equally spaced times)",
-                 fontsize=10)
+    fig.suptitle(title + "\n(data shapes in black, shapes along the path in red, at equally spaced times)", fontsize=10)
 
     t_mid, speed = shape_speed(curve)
-    ax_speed.plot(t_mid, speed, color=CURVE_COLOUR, lw=2, marker=".", ms=3,
-                  label=r"speed $d(\beta(t), \beta(t+\delta))/\delta$")
+    ax_speed.plot(
+        t_mid, speed, color=CURVE_COLOUR, lw=2, marker=".", ms=3, label=r"speed $d(\beta(t), \beta(t+\delta))/\delta$"
+    )
     for t in times:
         ax_speed.axvline(t, color=KNOT_COLOUR, lw=0.8, ls="--", zorder=0)
     ax_speed.set_xlim(ax.get_xlim())
@@ -614,8 +692,12 @@ def figure_shapes_keyframes() -> Figure:
         Two axes: the data shapes (black) and three in-between shapes per interval (red) along a time axis,
         each outline in normalised pose (aligned along the chain); below, the speed of the path.
     """
-    return _figure_shapes(example_shapes(KEYFRAME_SHAPES), KEYFRAME_SHAPES, 3,
-                          "C$^1$ piecewise-Bézier path in the elastic shape space: rabbit, turtle, bottle, heart")
+    return _figure_shapes(
+        example_shapes(KEYFRAME_SHAPES),
+        KEYFRAME_SHAPES,
+        3,
+        "C$^1$ piecewise-Bézier path in the elastic shape space: rabbit, turtle, bottle, heart",
+    )
 
 
 def figure_shapes_tissue() -> Figure:
@@ -628,8 +710,12 @@ def figure_shapes_tissue() -> Figure:
         below, the speed of the path.
     """
     names = [f"obs. {i}" for i in range(1, len(TISSUE_SHAPES) + 1)]
-    return _figure_shapes(example_shapes(TISSUE_SHAPES), names, 2,
-                          "C$^1$ piecewise-Bézier path in the elastic shape space through observed tissues")
+    return _figure_shapes(
+        example_shapes(TISSUE_SHAPES),
+        names,
+        2,
+        "C$^1$ piecewise-Bézier path in the elastic shape space through observed tissues",
+    )
 
 
 # ---------------------------------------------------------------------------------------------- writing
@@ -668,8 +754,9 @@ FIGURES: dict[str, tuple[str, Callable[[], Figure]]] = {
 }
 
 
-def make_figures(out_dir: str | os.PathLike[str], which: Iterable[str] | None = None,
-                 progress: ProgressFn = None) -> list[pathlib.Path]:
+def make_figures(
+    out_dir: str | os.PathLike[str], which: Iterable[str] | None = None, progress: ProgressFn = None
+) -> list[pathlib.Path]:
     """Write the seed paper's figures as PNG files.
 
     Parameters
@@ -696,8 +783,9 @@ def make_figures(out_dir: str | os.PathLike[str], which: Iterable[str] | None = 
     names = list(FIGURES) if which is None else list(which)
     unknown = [n for n in names if n not in FIGURES]
     if unknown:
-        raise InvalidInputError(f"unknown figure name(s) {', '.join(map(repr, unknown))}; "
-                                f"choose among {', '.join(FIGURES)}")
+        raise InvalidInputError(
+            f"unknown figure name(s) {', '.join(map(repr, unknown))}; choose among {', '.join(FIGURES)}"
+        )
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []

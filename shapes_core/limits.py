@@ -36,7 +36,7 @@ class Limits:
     image_pixels: int = 50_000_000
     project_bytes: int = 4 * 1024 * 1024
     keyframes: int = 1000
-    export_bytes: int = 2 * 1024 ** 3
+    export_bytes: int = 2 * 1024**3
 
 
 #: the limits in force unless a caller passes others
@@ -86,7 +86,7 @@ def read_bounded(path: Path, limit: int, what: str) -> bytes:
     with open(path, "rb") as fh:
         data = fh.read(limit + 1)
     if len(data) > limit:
-        raise InvalidInputError(f"{path} is larger than the {limit / 1024 ** 2:g} MiB a {what} may have")
+        raise InvalidInputError(f"{path} is larger than the {limit / 1024**2:g} MiB a {what} may have")
     return data
 
 

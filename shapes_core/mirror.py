@@ -78,12 +78,13 @@ class MirrorHint:
         who = f"keyframe {number}" + (f" ({self.name})" if self.name else "")
         percent = int(math.floor(100 * self.gain))
         if mirrored:
-            fix = (f"it is mirrored now: take the mirror off (drop {number} from --mirror, or clear the "
-                   "keyframe's Mirror box)")
+            fix = (
+                f"it is mirrored now: take the mirror off (drop {number} from --mirror, or clear the "
+                "keyframe's Mirror box)"
+            )
         else:
             fix = f"mirror it with --mirror {number} or the keyframe's Mirror box"
-        return (f"{who} faces the other way from keyframe {previous}: mirrored it matches {percent} % better; "
-                f"{fix}")
+        return f"{who} faces the other way from keyframe {previous}: mirrored it matches {percent} % better; {fix}"
 
 
 def mirror_image(image: np.ndarray) -> np.ndarray:
@@ -101,10 +102,17 @@ def mirror_outline(xy: ArrayLike) -> np.ndarray:
     return xy
 
 
-def mirror_hints(outlines: Sequence[ArrayLike] | np.ndarray, names: Sequence[str | None] | None = None,
-                 n_samples: int = 200, elastic: bool = True, threshold: float = DEFAULT_THRESHOLD, *,
-                 min_difference: float = DEFAULT_MIN_DIFFERENCE, should_stop: StopFn = None,
-                 progress: ProgressFn = None) -> list[MirrorHint]:
+def mirror_hints(
+    outlines: Sequence[ArrayLike] | np.ndarray,
+    names: Sequence[str | None] | None = None,
+    n_samples: int = 200,
+    elastic: bool = True,
+    threshold: float = DEFAULT_THRESHOLD,
+    *,
+    min_difference: float = DEFAULT_MIN_DIFFERENCE,
+    should_stop: StopFn = None,
+    progress: ProgressFn = None,
+) -> list[MirrorHint]:
     """Keyframes that match their predecessor clearly better mirrored.
 
     For each ``i >= 1`` the shape distance ``d = ShapeSpace(n_samples, elastic).distance(outlines[i-1],
@@ -161,15 +169,20 @@ def mirror_hints(outlines: Sequence[ArrayLike] | np.ndarray, names: Sequence[str
             raise InvalidInputError(f"names has {len(names)} entries for {len(outlines)} outlines")
     if isinstance(threshold, bool) or not isinstance(threshold, (int, float)) or not 0 <= threshold < 1:
         raise InvalidInputError(f"threshold must be a number in [0, 1), got {threshold!r}")
-    if isinstance(min_difference, bool) or not isinstance(min_difference, (int, float)) \
-            or not 0 <= min_difference < math.inf:
+    if (
+        isinstance(min_difference, bool)
+        or not isinstance(min_difference, (int, float))
+        or not 0 <= min_difference < math.inf
+    ):
         raise InvalidInputError(f"min_difference must be a finite number >= 0, got {min_difference!r}")
     if not isinstance(elastic, (bool, np.bool_)):
         raise InvalidInputError(f"elastic must be true or false, got {elastic!r}")
     space = ShapeSpace(n_samples=n_samples, elastic=bool(elastic))
     # validated once, naming the outline; the distances below then only meet valid shapes
-    arrays = [prepare_outline(xy, f"outlines[{i}]" + (f" ({n})" if n else ""))
-              for i, (xy, n) in enumerate(zip(outlines, names))]
+    arrays = [
+        prepare_outline(xy, f"outlines[{i}]" + (f" ({n})" if n else ""))
+        for i, (xy, n) in enumerate(zip(outlines, names))
+    ]
 
     def distance(a, b):
         check_stop(should_stop, "cancelled while comparing keyframes")

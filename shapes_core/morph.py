@@ -34,15 +34,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
-from .detail import DetailLayer, blend_weights
 from .cancel import ProgressFn, StopFn, check_stop
+from .detail import DetailLayer, blend_weights
 from .errors import InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean
-from .polygon import crossing_frames
+from .polygon import area_centroid, crossing_frames, polygon_length
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
 from .shape_space.pose import Pose, compose_pose
-from .polygon import area_centroid, polygon_length
 
 #: frames evaluated together in one batched de Casteljau call
 BATCH = 16
@@ -128,8 +127,13 @@ class Morph:
     of the given times.
     """
 
-    def __init__(self, keyframes: Sequence[Keyframe], settings: MorphSettings | None = None,
-                 progress: ProgressFn = None, should_stop: StopFn = None):
+    def __init__(
+        self,
+        keyframes: Sequence[Keyframe],
+        settings: MorphSettings | None = None,
+        progress: ProgressFn = None,
+        should_stop: StopFn = None,
+    ):
         settings = MorphSettings() if settings is None else settings
         if not isinstance(settings, MorphSettings):
             raise InvalidInputError(f"settings must be a MorphSettings, got {type(settings).__name__}")
@@ -149,9 +153,12 @@ class Morph:
         limited = settings.max_rotation < 180.0 and settings.pose == "keep"
         # with a rotation limit the geodesics must not re-optimise the rotation either (realign=False)
         self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=not limited)
-        self.chain = align_chain([k.outline for k in keyframes], n_samples=settings.n_samples,
-                                 elastic=settings.elastic,
-                                 max_rotation=np.radians(settings.max_rotation) if limited else None)
+        self.chain = align_chain(
+            [k.outline for k in keyframes],
+            n_samples=settings.n_samples,
+            elastic=settings.elastic,
+            max_rotation=np.radians(settings.max_rotation) if limited else None,
+        )
         self.timings["alignment"] = clock() - started
         progress(0.4)
         check_stop(should_stop, "cancelled while measuring shape distances")
@@ -164,22 +171,24 @@ class Morph:
         progress(0.6)
 
         check_stop(should_stop, "cancelled while fitting the path")
-        self.detail = (DetailLayer.build(self.chain.outlines, self.chain.params, self.chain.curves)
-                       if settings.detail else None)
+        self.detail = (
+            DetailLayer.build(self.chain.outlines, self.chain.params, self.chain.curves) if settings.detail else None
+        )
         self.shape_curve: PiecewiseBezier = self._untangled_fit(q, should_stop)
         progress(0.9)
         self._unit = float(np.exp(self.chain.log_lengths[0]))
         self.pose_space = Euclidean(4)
         pose_points = self._pose_points(self.chain.pose())
         shift = None
-        if settings.loop:                 # back to the first angle + 2 pi k, the one nearest the last angle
+        if settings.loop:  # back to the first angle + 2 pi k, the one nearest the last angle
             turns = np.round((pose_points[-1, 3] - pose_points[0, 3]) / (2 * np.pi))
             shift = np.array([0.0, 0.0, 0.0, 2 * np.pi * turns])
-        self.pose_curve: PiecewiseBezier = fit_c1(self.pose_space, pose_points, self.times, settings.directions,
-                                                  periodic=settings.loop, period_shift=shift)
+        self.pose_curve: PiecewiseBezier = fit_c1(
+            self.pose_space, pose_points, self.times, settings.directions, periodic=settings.loop, period_shift=shift
+        )
         self.frame_size = self._frame_size()
         self._normal_scale, self._normal_centre = self._normalisation()
-        kf_times = self.times[:len(q)]
+        kf_times = self.times[: len(q)]
         self.keyframe_outlines = list(self._dense(self._place(self.space.to_curve(q), kf_times), kf_times))
         self.timings["fit"] = clock() - started - self.timings["alignment"] - self.timings["distances"]
         progress(1.0)
@@ -201,8 +210,8 @@ class Morph:
         n_pts = q.shape[0]
         scale = np.ones(n_pts)
         curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop)
-        self.velocity_scale = scale                          # updated in place below
-        if n_pts + settings.loop < 3:                        # a single geodesic: nothing to overshoot
+        self.velocity_scale = scale  # updated in place below
+        if n_pts + settings.loop < 3:  # a single geodesic: nothing to overshoot
             return curve
         n_seg = curve.n_segments
         idx = np.repeat(np.arange(n_seg), TANGLE_CHECKS.size)
@@ -220,8 +229,7 @@ class Morph:
             for k in bad:
                 scale[k] *= factor
                 scale[(k + 1) % n_pts] *= factor
-            curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop,
-                           velocity_scale=scale)
+            curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop, velocity_scale=scale)
         return curve
 
     def _tangled(self, shapes, ts):
@@ -245,8 +253,13 @@ class Morph:
             missing = [i + 1 for i, t in enumerate(given) if t is None]
             raise InvalidInputError(f"timing is 'explicit' but keyframe(s) {missing} have no time")
         times = np.asarray(given, dtype=float)
-        check_increasing_times(times, lambda i, t: f"keyframe times must increase: keyframe {i + 2} has time "
-                                                   f"{t[i + 1]:g}, not after keyframe {i + 1} at {t[i]:g}")
+        check_increasing_times(
+            times,
+            lambda i, t: (
+                f"keyframe times must increase: keyframe {i + 2} has time "
+                f"{t[i + 1]:g}, not after keyframe {i + 1} at {t[i]:g}"
+            ),
+        )
         if self.settings.loop:
             # the loop returns to the first keyframe after the mean keyframe spacing
             times = np.append(times, times[-1] + np.mean(np.diff(times)))
@@ -279,7 +292,7 @@ class Morph:
     def _normalisation(self):
         """Scale and centre of normalised frames: the largest keyframe shape fits in the frame."""
         shapes = self.space.to_curve(self.chain.q)
-        extent = np.max(np.abs(shapes), axis=(0, 1))               # half-extents in x and y
+        extent = np.max(np.abs(shapes), axis=(0, 1))  # half-extents in x and y
         w, h = self.frame_size
         scale = NORMALIZED_FILL * 0.5 * min(w / max(extent[0], 1e-12), h / max(extent[1], 1e-12))
         return scale, np.array([w / 2.0, h / 2.0])
@@ -290,7 +303,7 @@ class Morph:
             return coarse
         weights = blend_weights(self.times, ts, len(self.keyframes), self.settings.loop)
         dense = self.detail.apply(coarse, weights)
-        if normalise and self.settings.pose == "normalize":    # centred, one size: as the N-sample frames are
+        if normalise and self.settings.pose == "normalize":  # centred, one size: as the N-sample frames are
             centre = area_centroid(dense)[..., None, :]
             size = polygon_length(dense)[..., None, None]
             dense = self._normal_centre + (dense - centre) * (self._normal_scale / size)
@@ -354,7 +367,7 @@ class Morph:
         order = np.lexsort((s, idx))
         done = 0
         for seg in np.unique(idx):
-            members = order[idx[order] == seg]                     # frames of this segment, by time
+            members = order[idx[order] == seg]  # frames of this segment, by time
             n_chunks = -(-members.size // BATCH)
             size = -(-members.size // n_chunks)
             cache = GeodesicCache()
@@ -365,7 +378,7 @@ class Morph:
                 padded = np.resize(chunk, size)
                 cache.next_batch()
                 q = curve.evaluate_local(np.full(size, seg), s[padded])
-                out[chunk] = q[:chunk.size]
+                out[chunk] = q[: chunk.size]
                 done += chunk.size
                 if progress is not None:
                     progress(done / idx.shape[0])
@@ -394,13 +407,14 @@ class Morph:
             if inner.shape[0] == 0:
                 continue
             anchor = np.where(np.arange(inner.shape[0]) < inner.shape[0] / 2, times[k], times[k + 1])
-            if inner.shape[0] == 1:                                  # quadratic: the keyframe it hangs off
+            if inner.shape[0] == 1:  # quadratic: the keyframe it hangs off
                 anchor = np.array([times[k + 1] if k == 0 else times[k]])
             out.extend(self._place(self.space.to_curve(inner), anchor))
         return out
 
-    def speed(self, ts: ArrayLike, step: float = 1e-3, progress: ProgressFn = None,
-              should_stop: StopFn = None) -> np.ndarray:
+    def speed(
+        self, ts: ArrayLike, step: float = 1e-3, progress: ProgressFn = None, should_stop: StopFn = None
+    ) -> np.ndarray:
         """Shape-space speed ``|q'(t)|`` at times ``ts`` (L2 central difference within each segment).
 
         ``step`` is in local segment parameter; the difference never straddles a keyframe, so the one-sided
@@ -410,7 +424,8 @@ class Morph:
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         idx, s = self.shape_curve._local(ts)
         h = self.shape_curve.times[idx + 1] - self.shape_curve.times[idx]
-        both = self._evaluate_segments(np.concatenate([idx, idx]), np.concatenate([s + step, s - step]),
-                                       progress, should_stop)
+        both = self._evaluate_segments(
+            np.concatenate([idx, idx]), np.concatenate([s + step, s - step]), progress, should_stop
+        )
         fwd, bwd = np.split(both, 2)
         return np.sqrt(self.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2 * step * h)

@@ -94,7 +94,7 @@ class Bound:
             value = int(text) if self.integer else float(text)
         except ValueError:
             try:
-                value = float(text)            # "3.0" for an integer option: checked (and refused if 3.5)
+                value = float(text)  # "3.0" for an integer option: checked (and refused if 3.5)
             except ValueError:
                 raise InvalidOptionError(self.name, self.describe(), text) from None
         return self.check(value)
@@ -105,22 +105,25 @@ def _fmt(x: float) -> str:
 
 
 #: every numeric option, by name
-BOUNDS: dict[str, Bound] = {b.name: b for b in (
-    # morph settings (MorphSettings)
-    Bound("n_samples", True, 32, 2000),
-    Bound("max_rotation", False, 1, 180, unit="degrees"),
-    # output (OutputOptions, the GUI's timeline and export dialog, the CLI)
-    Bound("frames", True, 1, 100000),
-    Bound("fps", False, 0.5, 240),
-    Bound("width", True, 1, 16384, unit="pixels"),
-    Bound("height", True, 1, 16384, unit="pixels"),
-    Bound("gif_loop", True, 0, 65535),
-    # extraction (ExtractionOptions, the keyframe panel, the CLI)
-    Bound("threshold", False, 0, 1, open_low=True, open_high=True),
-    Bound("smoothing", False, 0, 50, unit="pixels"),
-    # a keyframe's explicit time
-    Bound("time", False, -1e6, 1e6),
-)}
+BOUNDS: dict[str, Bound] = {
+    b.name: b
+    for b in (
+        # morph settings (MorphSettings)
+        Bound("n_samples", True, 32, 2000),
+        Bound("max_rotation", False, 1, 180, unit="degrees"),
+        # output (OutputOptions, the GUI's timeline and export dialog, the CLI)
+        Bound("frames", True, 1, 100000),
+        Bound("fps", False, 0.5, 240),
+        Bound("width", True, 1, 16384, unit="pixels"),
+        Bound("height", True, 1, 16384, unit="pixels"),
+        Bound("gif_loop", True, 0, 65535),
+        # extraction (ExtractionOptions, the keyframe panel, the CLI)
+        Bound("threshold", False, 0, 1, open_low=True, open_high=True),
+        Bound("smoothing", False, 0, 50, unit="pixels"),
+        # a keyframe's explicit time
+        Bound("time", False, -1e6, 1e6),
+    )
+}
 
 
 def check_bool(value: object, name: str, allow_none: bool = False) -> bool | None:

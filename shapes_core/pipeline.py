@@ -36,19 +36,26 @@ def _noop(*_args: object) -> None:
 
 
 @overload
-def extract_outline(image: np.ndarray, options: ExtractionOptions,
-                    return_info: Literal[False] = False) -> np.ndarray: ...
+def extract_outline(
+    image: np.ndarray, options: ExtractionOptions, return_info: Literal[False] = False
+) -> np.ndarray: ...
+
 
 @overload
-def extract_outline(image: np.ndarray, options: ExtractionOptions,
-                    return_info: Literal[True]) -> tuple[np.ndarray, ContourInfo]: ...
+def extract_outline(
+    image: np.ndarray, options: ExtractionOptions, return_info: Literal[True]
+) -> tuple[np.ndarray, ContourInfo]: ...
+
 
 @overload
-def extract_outline(image: np.ndarray, options: ExtractionOptions,
-                    return_info: bool = False) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
+def extract_outline(
+    image: np.ndarray, options: ExtractionOptions, return_info: bool = False
+) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
 
-def extract_outline(image: np.ndarray, options: ExtractionOptions,
-                    return_info: bool = False) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
+
+def extract_outline(
+    image: np.ndarray, options: ExtractionOptions, return_info: bool = False
+) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
     """The outline of a keyframe image (an array from :func:`~shapes_core.contours.load_image`) with its options.
 
     With ``options.mirror`` the image is flipped left-right first, so the outline is in the mirrored image's
@@ -58,12 +65,17 @@ def extract_outline(image: np.ndarray, options: ExtractionOptions,
     -------
     ndarray (M, 2), or (ndarray, ContourInfo) with ``return_info``
     """
-    return extract_contour(image, threshold=options.threshold, invert=options.invert,
-                           smoothing=options.smoothing, mirror=bool(options.mirror), return_info=return_info)
+    return extract_contour(
+        image,
+        threshold=options.threshold,
+        invert=options.invert,
+        smoothing=options.smoothing,
+        mirror=bool(options.mirror),
+        return_info=return_info,
+    )
 
 
-def keyframes_from_project(project: Project, progress: ProgressFn = None,
-                           should_stop: StopFn = None) -> list[Keyframe]:
+def keyframes_from_project(project: Project, progress: ProgressFn = None, should_stop: StopFn = None) -> list[Keyframe]:
     """Extract the outline of every keyframe image of ``project``.
 
     Raises
@@ -81,8 +93,11 @@ def keyframes_from_project(project: Project, progress: ProgressFn = None,
             xy = extract_outline(image, ex)
         except ContourError as exc:
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
-        keyframes.append(Keyframe(outline=xy, time=entry.time, name=Path(entry.image).stem,
-                                  image_size=(image.shape[1], image.shape[0])))
+        keyframes.append(
+            Keyframe(
+                outline=xy, time=entry.time, name=Path(entry.image).stem, image_size=(image.shape[1], image.shape[0])
+            )
+        )
         progress((i + 1) / len(project.keyframes))
     return keyframes
 
@@ -136,17 +151,23 @@ class RenderReport:
         return None if self.crossing is None else crossing_summary(self.crossing)
 
 
-def project_mirror_hints(project: Project, keyframes: Sequence[Keyframe], should_stop: StopFn = None,
-                         progress: ProgressFn = None) -> tuple[list[MirrorHint], list[str]]:
+def project_mirror_hints(
+    project: Project, keyframes: Sequence[Keyframe], should_stop: StopFn = None, progress: ProgressFn = None
+) -> tuple[list[MirrorHint], list[str]]:
     """:func:`~shapes_core.mirror.mirror_hints` of a project's extracted keyframes, with their messages.
 
     Uses the project's ``n_samples`` and ``elastic`` settings; the messages say when the keyframe is mirrored
     already. An outline the comparison cannot use gives no hint (the fit reports it).
     """
     try:
-        hints = mirror_hints([k.outline for k in keyframes], [k.name for k in keyframes],
-                             n_samples=project.settings.n_samples, elastic=project.settings.elastic,
-                             should_stop=should_stop, progress=progress)
+        hints = mirror_hints(
+            [k.outline for k in keyframes],
+            [k.name for k in keyframes],
+            n_samples=project.settings.n_samples,
+            elastic=project.settings.elastic,
+            should_stop=should_stop,
+            progress=progress,
+        )
     except Cancelled:
         raise
     except ShapeMorphError:
@@ -186,13 +207,22 @@ def crossing_summary(crossing: ArrayLike, limit: int = 10) -> str:
     if not len(bad):
         return "no frame's outline crosses itself"
     verb = "has" if len(bad) == 1 else "have"
-    return (f"{len(bad)} of {len(flags)} frame{'s' if len(flags) != 1 else ''} {verb} an outline that crosses "
-            f"itself: {frame_ranges(bad, limit)}")
+    return (
+        f"{len(bad)} of {len(flags)} frame{'s' if len(flags) != 1 else ''} {verb} an outline that crosses "
+        f"itself: {frame_ranges(bad, limit)}"
+    )
 
 
-def render_project(project: Project, out: os.PathLike[str] | str, stage: Callable[[str], None] | None = None,
-                   progress: ProgressFn = None, should_stop: StopFn = None, *, report: RenderReport | None = None,
-                   warn: Callable[[str], None] | None = None) -> Path:
+def render_project(
+    project: Project,
+    out: os.PathLike[str] | str,
+    stage: Callable[[str], None] | None = None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    *,
+    report: RenderReport | None = None,
+    warn: Callable[[str], None] | None = None,
+) -> Path:
     """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
 
     ``stage(label)`` is called at the start of each step, ``progress(fraction)`` within it.
@@ -218,8 +248,7 @@ def render_project(project: Project, out: os.PathLike[str] | str, stage: Callabl
     keyframes = keyframes_from_project(project, progress, should_stop)
     if len(keyframes) >= 2:
         stage("comparing keyframes")
-        report.mirror_hints, report.mirror_messages = project_mirror_hints(project, keyframes, should_stop,
-                                                                           progress)
+        report.mirror_hints, report.mirror_messages = project_mirror_hints(project, keyframes, should_stop, progress)
         for message in report.mirror_messages:
             (warn or _noop)(message)
     stage("fitting the path")
@@ -237,6 +266,16 @@ def render_project(project: Project, out: os.PathLike[str] | str, stage: Callabl
     except OSError as exc:
         raise ExportError(f"cannot create the folder {out.parent}: {exc.strerror or exc}") from None
     style = RenderStyle(fill=opts.fill, outline=opts.outline, background=opts.background)
-    report.path = export(out, pixels, times=times, size=size, fps=opts.fps, style=style, loop=opts.gif_loop,
-                         ping_pong=opts.ping_pong, progress=progress, should_stop=should_stop)
+    report.path = export(
+        out,
+        pixels,
+        times=times,
+        size=size,
+        fps=opts.fps,
+        style=style,
+        loop=opts.gif_loop,
+        ping_pong=opts.ping_pong,
+        progress=progress,
+        should_stop=should_stop,
+    )
     return report.path

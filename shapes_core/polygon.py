@@ -64,9 +64,21 @@ from numpy.typing import ArrayLike
 
 from .errors import InvalidInputError
 
-__all__ = ["signed_area", "area_centroid", "polygon_length", "arc_fractions", "sample_closed", "resample_closed",
-           "self_intersections", "is_simple", "crossing_frames", "MIN_AREA_RATIO", "ORIENT_EPS", "PAIR_CHUNK",
-           "BATCH_EDGES"]
+__all__ = [
+    "signed_area",
+    "area_centroid",
+    "polygon_length",
+    "arc_fractions",
+    "sample_closed",
+    "resample_closed",
+    "self_intersections",
+    "is_simple",
+    "crossing_frames",
+    "MIN_AREA_RATIO",
+    "ORIENT_EPS",
+    "PAIR_CHUNK",
+    "BATCH_EDGES",
+]
 
 #: a polygon whose area is below this fraction of its squared length is treated as having zero area
 MIN_AREA_RATIO = 1e-8
@@ -124,7 +136,7 @@ def area_centroid(beta: np.ndarray) -> np.ndarray:
     nxt = np.roll(b, -1, axis=-2)
     cross = b[..., 0] * nxt[..., 1] - nxt[..., 0] * b[..., 1]
     area = 0.5 * cross.sum(axis=-1)
-    scale = np.sum(np.linalg.norm(nxt - b, axis=-1), axis=-1) ** 2          # squared perimeter
+    scale = np.sum(np.linalg.norm(nxt - b, axis=-1), axis=-1) ** 2  # squared perimeter
     ok = np.abs(area) > MIN_AREA_RATIO * scale
     c = np.einsum("...k,...ki->...i", cross, b + nxt) / (6.0 * np.where(ok, area, 1.0)[..., None])
     return np.where(ok[..., None], c, 0.0) + mean[..., 0, :]
@@ -212,15 +224,19 @@ def _segments_meet(p, q, r, s, slack):
     """
     px, py, qx, qy = p[:, 0], p[:, 1], q[:, 0], q[:, 1]
     rx, ry, sx, sy = r[:, 0], r[:, 1], s[:, 0], s[:, 1]
-    d1 = _orient_sign(rx, ry, sx, sy, px, py, slack)          # p against line r s
-    d2 = _orient_sign(rx, ry, sx, sy, qx, qy, slack)          # q against line r s
-    d3 = _orient_sign(px, py, qx, qy, rx, ry, slack)          # r against line p q
-    d4 = _orient_sign(px, py, qx, qy, sx, sy, slack)          # s against line p q
-    hit = (d1 * d2 < 0) & (d3 * d4 < 0)                # proper crossing
+    d1 = _orient_sign(rx, ry, sx, sy, px, py, slack)  # p against line r s
+    d2 = _orient_sign(rx, ry, sx, sy, qx, qy, slack)  # q against line r s
+    d3 = _orient_sign(px, py, qx, qy, rx, ry, slack)  # r against line p q
+    d4 = _orient_sign(px, py, qx, qy, sx, sy, slack)  # s against line p q
+    hit = (d1 * d2 < 0) & (d3 * d4 < 0)  # proper crossing
 
     def within(tx, ty, ax, ay, bx, by):
-        return ((np.minimum(ax, bx) - slack <= tx) & (tx <= np.maximum(ax, bx) + slack)
-                & (np.minimum(ay, by) - slack <= ty) & (ty <= np.maximum(ay, by) + slack))
+        return (
+            (np.minimum(ax, bx) - slack <= tx)
+            & (tx <= np.maximum(ax, bx) + slack)
+            & (np.minimum(ay, by) - slack <= ty)
+            & (ty <= np.maximum(ay, by) + slack)
+        )
 
     hit |= (d1 == 0) & within(px, py, rx, ry, sx, sy)
     hit |= (d2 == 0) & within(qx, qy, rx, ry, sx, sy)
@@ -262,7 +278,7 @@ def _intersecting_pairs(p, q, group, pos, length, slack, first_only=False):
         # Map polygon g to the band [3g, 3g + 1] of the sweep axis. Every step is a correctly rounded monotone
         # operation, so "lo_b <= hi_a" within a polygon survives the mapping (it can only gain candidates from
         # lost precision, never lose one), and different polygons never overlap.
-        starts = np.flatnonzero(np.diff(group, prepend=-1))     # polygons are contiguous runs of edges
+        starts = np.flatnonzero(np.diff(group, prepend=-1))  # polygons are contiguous runs of edges
         run = np.diff(np.append(starts, n))
         off = np.repeat(3.0 * group[starts], run)
 
@@ -271,6 +287,7 @@ def _intersecting_pairs(p, q, group, pos, length, slack, first_only=False):
             width = np.maximum.reduceat(hi, starts) - np.minimum.reduceat(lo, starts)
             width = np.repeat(np.where(width > 0, width, 1.0), run)
             return (lo - glo) / width + off, (hi - glo) / width + off
+
         kx, ky = banded(xmin, xmax), banded(ymin, ymax)
     else:
         kx, ky = (xmin, xmax), (ymin, ymax)
@@ -279,7 +296,7 @@ def _intersecting_pairs(p, q, group, pos, length, slack, first_only=False):
     order_y, counts_y = _candidate_counts(*ky)
     if counts_y.sum() < counts_x.sum():
         order, counts = order_y, counts_y
-        o_lo, o_hi = xmin[order], xmax[order]          # the other axis, in sweep order
+        o_lo, o_hi = xmin[order], xmax[order]  # the other axis, in sweep order
     else:
         order, counts = order_x, counts_x
         o_lo, o_hi = ymin[order], ymax[order]
@@ -337,7 +354,7 @@ def _prepare(polygons):
         sizes = np.array([xy.shape[0] for xy in polygons], dtype=np.intp)
     n_groups = sizes.size
     if len(set(sizes.tolist())) == 1:
-        allxy = np.asarray(polygons) if isinstance(polygons, np.ndarray) else np.stack(polygons)   # (G, M, 2)
+        allxy = np.asarray(polygons) if isinstance(polygons, np.ndarray) else np.stack(polygons)  # (G, M, 2)
         nxt = np.roll(allxy, -1, axis=1).reshape(-1, 2)
         scale = np.abs(allxy).max(axis=(1, 2)) if sizes[0] else np.zeros(n_groups)
         allxy = allxy.reshape(-1, 2)
@@ -356,7 +373,7 @@ def _prepare(polygons):
     s = ORIENT_EPS * scale
     nondeg = np.any(np.abs(nxt - allxy) > s[gid][:, None], axis=1)
     length = np.bincount(gid[nondeg], minlength=n_groups)
-    nondeg &= (length >= 4)[gid]        # three or fewer edges are all pairwise adjacent
+    nondeg &= (length >= 4)[gid]  # three or fewer edges are all pairwise adjacent
     length[length < 4] = 0
     sel = np.flatnonzero(nondeg)
     group = gid[sel]

@@ -74,11 +74,11 @@ class ExtractionOptions:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "ExtractionOptions":
+    def from_dict(cls, data: dict) -> ExtractionOptions:
         """Build from a dict (missing keys take their defaults), rejecting unknown keys by name."""
         return cls(**_known_fields(cls, data))
 
-    def with_(self, **changes: Any) -> "ExtractionOptions":
+    def with_(self, **changes: Any) -> ExtractionOptions:
         """A copy with some fields changed (validated)."""
         return replace(self, **changes)
 
@@ -127,8 +127,14 @@ class OutputOptions:
         if self.size is not None:
             if isinstance(self.size, (str, bytes)) or not hasattr(self.size, "__len__") or len(self.size) != 2:
                 raise InvalidOptionError("size", "[width, height] in pixels or null", self.size)
-            object.__setattr__(self, "size", (BOUNDS["width"].check(self.size[0], "size width"),
-                                              BOUNDS["height"].check(self.size[1], "size height")))
+            object.__setattr__(
+                self,
+                "size",
+                (
+                    BOUNDS["width"].check(self.size[0], "size width"),
+                    BOUNDS["height"].check(self.size[1], "size height"),
+                ),
+            )
         check_colour(self.fill, "fill")
         check_colour(self.outline, "outline", allow_none=True)
         check_colour(self.background, "background", allow_none=True)
@@ -142,11 +148,11 @@ class OutputOptions:
         return out
 
     @classmethod
-    def from_dict(cls, data: dict) -> "OutputOptions":
+    def from_dict(cls, data: dict) -> OutputOptions:
         """Build from a dict (missing keys take their defaults), rejecting unknown keys by name."""
         return cls(**_known_fields(cls, data))
 
-    def with_(self, **changes: Any) -> "OutputOptions":
+    def with_(self, **changes: Any) -> OutputOptions:
         """A copy with some fields changed (validated)."""
         return replace(self, **changes)
 
@@ -170,20 +176,22 @@ class Project:
 
     def to_json(self, base_dir: str | os.PathLike[str] | None = None) -> str:
         """Serialise; image paths are made relative to ``base_dir`` when they lie below it."""
+
         def rel(p: Path) -> str:
             p = Path(p)
             if base_dir is not None:
                 try:
                     return Path(os.path.relpath(p.resolve(), Path(base_dir).resolve())).as_posix()
-                except ValueError:   # another drive on Windows
+                except ValueError:  # another drive on Windows
                     pass
             return p.as_posix()
 
         data = {
             "format": FORMAT,
             "version": VERSION,
-            "keyframes": [{"image": rel(k.image), "time": k.time, "extraction": k.extraction.to_dict()}
-                          for k in self.keyframes],
+            "keyframes": [
+                {"image": rel(k.image), "time": k.time, "extraction": k.extraction.to_dict()} for k in self.keyframes
+            ],
             "settings": self.settings.to_dict(),
             "output": self.output.to_dict(),
         }
@@ -216,8 +224,7 @@ def _read_json(path: Path, limits: Limits = DEFAULT_LIMITS):
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
-        raise ProjectFileError(f"{path} is not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") \
-            from None
+        raise ProjectFileError(f"{path} is not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
     except RecursionError:
         raise ProjectFileError(f"{path} is not a project file: its JSON is nested too deeply") from None
 
@@ -226,14 +233,16 @@ def _check_header(path: Path, data) -> None:
     if not isinstance(data, dict):
         raise ProjectFileError(f"{path}: a project file must hold a JSON object")
     if data.get("format") != FORMAT:
-        raise _bad(path, "format", f"must be \"{FORMAT}\" (is this a shapemorph project?), got "
-                                   f"{_json(data.get('format'))}")
+        raise _bad(
+            path, "format", f'must be "{FORMAT}" (is this a shapemorph project?), got {_json(data.get("format"))}'
+        )
     version = data.get("version")
     if isinstance(version, bool) or not isinstance(version, int):
         raise _bad(path, "version", f"must be an integer, got {_json(version)}")
     if version > VERSION:
-        raise _bad(path, "version", f"is {version}, newer than this shapemorph understands ({VERSION}); "
-                                    "update shapemorph")
+        raise _bad(
+            path, "version", f"is {version}, newer than this shapemorph understands ({VERSION}); update shapemorph"
+        )
     if version < 1:
         raise _bad(path, "version", f"must be >= 1, got {version}")
     _object(path, data, "", ["format", "version", "keyframes", "settings", "output"])
@@ -300,8 +309,9 @@ def load_project(path: str | os.PathLike[str]) -> Project:
     if not isinstance(entries, list):
         raise _bad(path, "keyframes", f"must be a list, got {_json(entries)}")
     if len(entries) > DEFAULT_LIMITS.keyframes:
-        raise _bad(path, "keyframes", f"has {len(entries)} keyframes; a morph may have at most "
-                                      f"{DEFAULT_LIMITS.keyframes}")
+        raise _bad(
+            path, "keyframes", f"has {len(entries)} keyframes; a morph may have at most {DEFAULT_LIMITS.keyframes}"
+        )
     keyframes = [_keyframe(path, i, entry) for i, entry in enumerate(entries)]
     settings_data = _object(path, data.get("settings"), "settings.")
     settings = _build(path, "settings.", lambda: MorphSettings.from_dict(settings_data))
@@ -310,5 +320,5 @@ def load_project(path: str | os.PathLike[str]) -> Project:
     if settings.timing == "explicit":
         missing = [i for i, k in enumerate(keyframes) if k.time is None]
         if missing:
-            raise _bad(path, f"keyframes[{missing[0]}].time", "is needed when settings.timing is \"explicit\"")
+            raise _bad(path, f"keyframes[{missing[0]}].time", 'is needed when settings.timing is "explicit"')
     return Project(keyframes, settings, output)

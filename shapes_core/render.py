@@ -132,9 +132,15 @@ class RenderStyle:
     supersample: int = 5
 
     if TYPE_CHECKING:  # what the generated __init__ accepts: colours as any ColorLike
-        def __init__(self, fill: ColorLike = DEFAULT_FILL, outline: ColorLike | None = None,
-                     outline_width: float = 2.0, background: ColorLike | None = "#ffffff",
-                     supersample: int = 5) -> None: ...
+
+        def __init__(
+            self,
+            fill: ColorLike = DEFAULT_FILL,
+            outline: ColorLike | None = None,
+            outline_width: float = 2.0,
+            background: ColorLike | None = "#ffffff",
+            supersample: int = 5,
+        ) -> None: ...
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "fill", parse_color(self.fill, name="fill"))
@@ -143,8 +149,10 @@ class RenderStyle:
         if self.background is not None:
             object.__setattr__(self, "background", parse_color(self.background, name="background"))
         width = self.outline_width
-        if isinstance(width, bool) or not isinstance(width, (int, float, np.number)) or not (
-            np.isfinite(width) and width >= 0
+        if (
+            isinstance(width, bool)
+            or not isinstance(width, (int, float, np.number))
+            or not (np.isfinite(width) and width >= 0)
         ):
             raise InvalidInputError(f"outline_width must be a finite number >= 0 (pixels); got {width!r}")
         object.__setattr__(self, "outline_width", float(width))
@@ -487,8 +495,9 @@ def render_frame(outline: ArrayLike, size: tuple[int, int], style: RenderStyle |
     return _render(_validate_outline(outline), validate_size(size), style)
 
 
-def iter_frames(outlines: ArrayLike, size: tuple[int, int], style: RenderStyle | None = None,
-                should_stop: StopFn = None) -> Iterator[np.ndarray]:
+def iter_frames(
+    outlines: ArrayLike, size: tuple[int, int], style: RenderStyle | None = None, should_stop: StopFn = None
+) -> Iterator[np.ndarray]:
     """Render frames one at a time (for exporters that stream them to disk).
 
     Parameters
@@ -520,8 +529,9 @@ def iter_frames(outlines: ArrayLike, size: tuple[int, int], style: RenderStyle |
     yield from iter_checked_frames(arr, size, style, should_stop)
 
 
-def iter_checked_frames(outlines: np.ndarray, size: tuple[int, int], style: RenderStyle,
-                        should_stop: StopFn = None) -> Iterator[np.ndarray]:
+def iter_checked_frames(
+    outlines: np.ndarray, size: tuple[int, int], style: RenderStyle, should_stop: StopFn = None
+) -> Iterator[np.ndarray]:
     """:func:`iter_frames` of inputs already checked: it trusts them and checks nothing.
 
     For callers that checked their inputs once where their work began (the exporters).
@@ -589,4 +599,3 @@ def render_frames(
         if progress is not None:
             progress((k + 1) / arr.shape[0])
     return out
-

@@ -26,6 +26,7 @@ import numpy as np
 from skimage.measure import find_contours
 
 from shapes_core.errors import InvalidInputError
+
 from .polygon import resample_closed, signed_area
 
 __all__ = [
@@ -157,7 +158,7 @@ def _cached(builder: Callable[[np.ndarray], np.ndarray]) -> Callable[..., np.nda
 
     shape.__name__ = builder.__name__.lstrip("_")
     shape.__qualname__ = shape.__name__
-    shape.__doc__ = (builder.__doc__ or "") + _SHAPE_DOC        # every builder has its docstring
+    shape.__doc__ = (builder.__doc__ or "") + _SHAPE_DOC  # every builder has its docstring
     return shape
 
 

@@ -69,7 +69,7 @@ class MorphSettings:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "MorphSettings":
+    def from_dict(cls, data: dict) -> MorphSettings:
         """Build from a dict, rejecting unknown keys by name."""
         known = [f.name for f in fields(cls)]
         unknown = sorted(set(data) - set(known))
@@ -77,6 +77,6 @@ class MorphSettings:
             raise InvalidOptionError(unknown[0], problem=f"is not a known setting (known: {', '.join(known)})")
         return cls(**data)
 
-    def with_(self, **changes: Any) -> "MorphSettings":
+    def with_(self, **changes: Any) -> MorphSettings:
         """A copy with some fields changed (validated)."""
         return replace(self, **changes)

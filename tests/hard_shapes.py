@@ -27,11 +27,27 @@ centres lie inside an outline) and :func:`letter_p_image` (an image file of a sh
 
 from __future__ import annotations
 
-import numpy as np
 import cv2
+import numpy as np
 
-__all__ = ["HORSE_POSES", "SHAPES", "bat", "bird", "camel", "contact_sheet", "cup", "deer", "elephant", "fill_outline",
-           "fish", "four_horses", "horse", "letter_p_image", "mask", "octopus"]
+__all__ = [
+    "HORSE_POSES",
+    "SHAPES",
+    "bat",
+    "bird",
+    "camel",
+    "contact_sheet",
+    "cup",
+    "deer",
+    "elephant",
+    "fill_outline",
+    "fish",
+    "four_horses",
+    "horse",
+    "letter_p_image",
+    "mask",
+    "octopus",
+]
 
 FG = 255
 #: gallop phases of four clearly different horses (see :func:`horse`)
@@ -52,8 +68,17 @@ def _poly(img, pts):
 
 
 def _ellipse(img, centre, axes, angle=0.0):
-    cv2.ellipse(img, tuple(int(round(c)) for c in centre), tuple(int(round(a)) for a in axes), float(angle),
-                0.0, 360.0, FG, -1, cv2.LINE_8)
+    cv2.ellipse(
+        img,
+        tuple(int(round(c)) for c in centre),
+        tuple(int(round(a)) for a in axes),
+        float(angle),
+        0.0,
+        360.0,
+        FG,
+        -1,
+        cv2.LINE_8,
+    )
 
 
 def _disc(img, centre, r):
@@ -71,8 +96,15 @@ def _smooth_path(ctrl, n=48):
     for i in range(seg):
         p0, p1, p2, p3 = p[i], p[i + 1], p[i + 2], p[i + 3]
         for t in np.linspace(0, 1, max(2, n // seg), endpoint=i == seg - 1):
-            out.append(0.5 * ((2 * p1) + (-p0 + p2) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t ** 2
-                              + (-p0 + 3 * p1 - 3 * p2 + p3) * t ** 3))
+            out.append(
+                0.5
+                * (
+                    (2 * p1)
+                    + (-p0 + p2) * t
+                    + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t**2
+                    + (-p0 + 3 * p1 - 3 * p2 + p3) * t**3
+                )
+            )
     return np.array(out)
 
 
@@ -131,26 +163,32 @@ def _gait(pose):
     legs of a pair diverge and never cross.
     """
     ph = 2 * np.pi * float(pose)
-    front = 28.0 * np.sin(ph)                    # + forward
+    front = 28.0 * np.sin(ph)  # + forward
     back = -26.0 * np.sin(ph + 0.9)
     spread = 9.0 + 7.0 * np.cos(ph)
     fbend = 10.0 + 45.0 * max(0.0, np.cos(ph + 0.5))
     bbend = 8.0 + 28.0 * max(0.0, -np.cos(ph + 0.4))
-    return ((front + spread, fbend), (front - spread, fbend * 0.7),
-            (back + spread * 0.8, bbend), (back - spread * 0.8, bbend * 0.8))
+    return (
+        (front + spread, fbend),
+        (front - spread, fbend * 0.7),
+        (back + spread * 0.8, bbend),
+        (back - spread * 0.8, bbend * 0.8),
+    )
 
 
 # ------------------------------------------------------------------ quadrupeds
 #: canonical horse poses at gallop phases 0, 0.25, 0.5, 0.75 (interpolated linearly, cyclically, in between):
 #: body pitch (degrees, negative = nose up), the legs' (hip, bend) in degrees -- front-root then back-root leg of
 #: the fore pair, the same for the hind pair -- and the head and tail swings
-_HORSE_KEYS = np.array([
-    # pitch, fore1 hip, bend, fore2 hip, bend, hind1 hip, bend, hind2 hip, bend, head, tail
-    [0.0, -2.0, 2.0, 6.0, 3.0, 2.0, 14.0, -10.0, 14.0, 0.0, -16.0],         # standing (narrow gaps)
-    [-4.0, 62.0, 14.0, 40.0, 40.0, -30.0, 10.0, -54.0, 6.0, -14.0, -78.0],  # stretched out, in flight
-    [4.0, 20.0, 70.0, 0.0, 40.0, 18.0, 12.0, 4.0, 16.0, 10.0, -40.0],      # gathered, legs under the body
-    [-28.0, 76.0, 100.0, 22.0, 66.0, 24.0, 30.0, 4.0, 24.0, 14.0, -8.0],   # rearing
-])
+_HORSE_KEYS = np.array(
+    [
+        # pitch, fore1 hip, bend, fore2 hip, bend, hind1 hip, bend, hind2 hip, bend, head, tail
+        [0.0, -2.0, 2.0, 6.0, 3.0, 2.0, 14.0, -10.0, 14.0, 0.0, -16.0],  # standing (narrow gaps)
+        [-4.0, 62.0, 14.0, 40.0, 40.0, -30.0, 10.0, -54.0, 6.0, -14.0, -78.0],  # stretched out, in flight
+        [4.0, 20.0, 70.0, 0.0, 40.0, 18.0, 12.0, 4.0, 16.0, 10.0, -40.0],  # gathered, legs under the body
+        [-28.0, 76.0, 100.0, 22.0, 66.0, 24.0, 30.0, 4.0, 24.0, 14.0, -8.0],  # rearing
+    ]
+)
 
 
 def _horse_params(pose):
@@ -175,19 +213,19 @@ def horse(pose=0.0, facing="right"):
     """
     img = _canvas(460, 380)
     pitch, f1, fb1, f2, fb2, h1, hb1, h2, hb2, head, tail = _horse_params(pose)
-    pivot = np.array([130.0, 232.0])                          # the hind hip: rearing turns about it
+    pivot = np.array([130.0, 232.0])  # the hind hip: rearing turns about it
     c, s = np.cos(np.radians(pitch)), np.sin(np.radians(pitch))
     rot = np.array([[c, -s], [s, c]])
 
-    def T(*pts):                                              # body frame -> image
+    def T(*pts):  # body frame -> image
         return [rot @ (np.asarray(p, float) - pivot) + pivot for p in pts]
 
     def ell(centre, axes, angle=0.0):
         _ellipse(img, T(centre)[0], axes, angle + pitch)
 
-    ell((200, 222), (80, 34))                                 # barrel
-    ell((138, 220), (40, 35), -8)                             # rump
-    ell((258, 224), (33, 37), 10)                             # chest
+    ell((200, 222), (80, 34))  # barrel
+    ell((138, 220), (40, 35), -8)  # rump
+    ell((258, 224), (33, 37), 10)  # chest
     # head swing: turn the head about the poll
     poll = np.array([300.0, 154.0])
     hc, hs = np.cos(np.radians(head)), np.sin(np.radians(head))
@@ -196,17 +234,21 @@ def horse(pose=0.0, facing="right"):
     def HT(*pts):
         return T(*[hrot @ (np.asarray(p, float) - poll) + poll for p in pts])
 
-    _limb(img, T((252, 222), (274, 190), (300, 154)), 46, 22)                               # neck
-    _limb(img, HT((300, 154), (326, 172), (348, 194)), 26, 15)                             # head
-    _poly(img, HT((290, 146), (294, 122), (302, 144)))                                     # ears
+    _limb(img, T((252, 222), (274, 190), (300, 154)), 46, 22)  # neck
+    _limb(img, HT((300, 154), (326, 172), (348, 194)), 26, 15)  # head
+    _poly(img, HT((290, 146), (294, 122), (302, 144)))  # ears
     _poly(img, HT((298, 148), (306, 126), (310, 150)))
-    for k in range(5):                                                                      # mane tufts
+    for k in range(5):  # mane tufts
         a = np.array([272 - 8 * k, 172 + 9 * k], float)
         _poly(img, T(a + (-2, -2), a + (-14, -10), a + (6, -6)))
     ft = T((268, 244), (246, 246))
     ht = T((152, 240), (128, 238))
-    for root, (hip, bend), hock, top in ((ft[0], (f1, fb1), False, 11), (ft[1], (f2, fb2), False, 11),
-                                         (ht[0], (h1, hb1), True, 15), (ht[1], (h2, hb2), True, 15)):
+    for root, (hip, bend), hock, top in (
+        (ft[0], (f1, fb1), False, 11),
+        (ft[1], (f2, fb2), False, 11),
+        (ht[0], (h1, hb1), True, 15),
+        (ht[1], (h2, hb2), True, 15),
+    ):
         _leg(img, root, 40, 40, hip, bend, top, 6.5, hoof=4.5, hock=hock)
     # tail: three strands from the dock, fanning out from the direction `tail` (0 = hanging down, negative =
     # streaming back), each curving down a little
@@ -223,31 +265,36 @@ def four_horses(facing="right"):
 
 
 def deer(pose=0.15, facing="right"):
-    """A deer, 400 x 340: a slim quadruped (legs 6-7 px wide, ~78 px long), upright neck, branching antlers 3-4 px thick."""
+    """A deer, 400 x 340: a slim quadruped (legs 6-7 px wide, ~78 px long), upright neck, branching antlers
+    3-4 px thick."""
     img = _canvas(400, 340)
     oy = 90
     _ellipse(img, (180, oy + 110), (74, 31))
     _ellipse(img, (126, oy + 106), (34, 31), -10)
     _ellipse(img, (236, oy + 110), (30, 33), 10)
-    _limb(img, [(236, oy + 100), (252, oy + 66), (262, oy + 34)], 40, 22)                    # neck
-    _limb(img, [(262, oy + 30), (286, oy + 42), (306, oy + 56)], 22, 11)                     # head
-    _poly(img, [(252, oy + 28), (236, oy + 14), (256, oy + 20)])                             # ear
+    _limb(img, [(236, oy + 100), (252, oy + 66), (262, oy + 34)], 40, 22)  # neck
+    _limb(img, [(262, oy + 30), (286, oy + 42), (306, oy + 56)], 22, 11)  # head
+    _poly(img, [(252, oy + 28), (236, oy + 14), (256, oy + 20)])  # ear
     (fa, fb), (fa2, fb2), (ba, bb), (ba2, bb2) = _gait(pose)
     _leg(img, (250, oy + 130), 40, 40, fa * 0.6, fb * 0.6, 9, 6, hoof=3.5)
     _leg(img, (228, oy + 132), 40, 40, fa2 * 0.6, fb2 * 0.6, 9, 6, hoof=3.5)
     _leg(img, (142, oy + 128), 42, 40, ba * 0.6, bb * 0.6, 12, 6, hoof=3.5, hock=True)
     _leg(img, (116, oy + 126), 42, 40, ba2 * 0.6, bb2 * 0.6, 12, 6, hoof=3.5, hock=True)
-    _limb(img, [(94, oy + 94), (82, oy + 86), (76, oy + 76)], 9, 5)                         # short tail up
+    _limb(img, [(94, oy + 94), (82, oy + 86), (76, oy + 76)], 9, 5)  # short tail up
     # antlers: two beams from the crown, each with three tines, 4 px then 3 px thick
     for base, lean, s in (((262, oy + 22), -1.0, 1.0), ((274, oy + 24), 1.0, 0.85)):
         bx, by = base
-        beam = [(bx, by), (bx + 10 * lean - 6, by - 30 * s), (bx + 26 * lean - 4, by - 58 * s),
-                (bx + 46 * lean, by - 84 * s)]
+        beam = [
+            (bx, by),
+            (bx + 10 * lean - 6, by - 30 * s),
+            (bx + 26 * lean - 4, by - 58 * s),
+            (bx + 46 * lean, by - 84 * s),
+        ]
         _limb(img, beam, 4, 3)
         path = _smooth_path(beam)
         for frac, ang, ln in ((0.22, 75, 20), (0.5, 45, 26), (0.75, 15, 22)):
             p = path[int(frac * (len(path) - 1))]
-            a = np.radians(-90 + lean * ang)                       # up, fanning out to the lean's side
+            a = np.radians(-90 + lean * ang)  # up, fanning out to the lean's side
             tip = p + ln * s * np.array([np.cos(a), np.sin(a)])
             _limb(img, [p, 0.5 * (p + tip) + np.array([lean * 3.0, 0.0]), tip], 3, 3)
     return _finish(img, facing)
@@ -257,17 +304,17 @@ def camel(facing="right"):
     """A camel, 420 x 380: two humps, a long neck dropping forward then rising to the head, long thin legs."""
     img = _canvas(420, 380)
     _ellipse(img, (190, 190), (80, 38))
-    _ellipse(img, (160, 155), (30, 32))                        # hump 1
-    _ellipse(img, (224, 158), (28, 28))                        # hump 2
+    _ellipse(img, (160, 155), (30, 32))  # hump 1
+    _ellipse(img, (224, 158), (28, 28))  # hump 2
     _ellipse(img, (130, 190), (34, 34))
-    _limb(img, [(258, 185), (290, 200), (312, 170), (320, 118)], 36, 18)                    # neck
-    _limb(img, [(318, 112), (344, 116), (362, 126)], 22, 13)                                # head
+    _limb(img, [(258, 185), (290, 200), (312, 170), (320, 118)], 36, 18)  # neck
+    _limb(img, [(318, 112), (344, 116), (362, 126)], 22, 13)  # head
     _poly(img, [(312, 106), (314, 92), (322, 104)])
     _leg(img, (250, 212), 44, 46, 6, 8, 12, 8, hoof=6)
     _leg(img, (226, 214), 44, 46, -6, 4, 12, 8, hoof=6)
     _leg(img, (146, 212), 46, 46, 8, 10, 14, 8, hoof=6, hock=True)
     _leg(img, (118, 210), 46, 46, -8, 8, 14, 8, hoof=6, hock=True)
-    _limb(img, [(98, 182), (86, 200), (84, 232)], 7, 4)                                     # tail
+    _limb(img, [(98, 182), (86, 200), (84, 232)], 7, 4)  # tail
     return _finish(img, facing)
 
 
@@ -275,14 +322,14 @@ def elephant(facing="right"):
     """An elephant, 460 x 360: big body, thick legs, a big ear, a long curled trunk, a tusk and a thin tail."""
     img = _canvas(460, 360)
     _ellipse(img, (200, 160), (110, 72))
-    _ellipse(img, (312, 132), (48, 50))                        # head
-    _ellipse(img, (280, 118), (40, 62), 12)                    # big ear, standing out above the neck
-    _limb(img, [(345, 150), (366, 196), (368, 250), (382, 284), (398, 280)], 28, 9)         # trunk
-    _limb(img, [(334, 168), (360, 194), (384, 194)], 8, 4)                                  # tusk
+    _ellipse(img, (312, 132), (48, 50))  # head
+    _ellipse(img, (280, 118), (40, 62), 12)  # big ear, standing out above the neck
+    _limb(img, [(345, 150), (366, 196), (368, 250), (382, 284), (398, 280)], 28, 9)  # trunk
+    _limb(img, [(334, 168), (360, 194), (384, 194)], 8, 4)  # tusk
     for x, dx in ((118, -6), (150, 2), (250, -2), (282, 6)):
         _limb(img, [(x, 200), (x + dx, 300)], 34, 30, smooth=False)
         _ellipse(img, (x + dx, 304), (17, 8))
-    _limb(img, [(100, 140), (80, 164), (74, 200)], 6, 4)                                     # thin tail
+    _limb(img, [(100, 140), (80, 164), (74, 200)], 6, 4)  # thin tail
     _ellipse(img, (74, 204), (5, 8))
     return _finish(img, facing)
 
@@ -293,7 +340,7 @@ def bird(facing="right"):
     img = _canvas(240, 200)
     _ellipse(img, (110, 95), (50, 30), -20)
     _disc(img, (155, 62), 20)
-    _poly(img, [(170, 56), (196, 64), (170, 70)])             # beak
+    _poly(img, [(170, 56), (196, 64), (170, 70)])  # beak
     _poly(img, [(70, 108), (28, 140), (36, 148), (80, 120)])  # tail
     for x in (98, 126):
         _limb(img, [(x, 118), (x - 2, 162)], 3, 3, smooth=False)
@@ -307,10 +354,10 @@ def fish(facing="right"):
     """A fish, 320 x 200: body, forked tail, dorsal and pectoral fins."""
     img = _canvas(320, 200)
     _ellipse(img, (170, 100), (95, 40))
-    _poly(img, [(82, 100), (34, 52), (46, 98), (30, 150)])     # forked tail
-    _poly(img, [(140, 66), (176, 28), (206, 66)])              # dorsal fin
-    _poly(img, [(150, 130), (130, 168), (176, 134)])           # pelvic fin
-    _poly(img, [(200, 110), (184, 138), (214, 112)])           # pectoral fin
+    _poly(img, [(82, 100), (34, 52), (46, 98), (30, 150)])  # forked tail
+    _poly(img, [(140, 66), (176, 28), (206, 66)])  # dorsal fin
+    _poly(img, [(150, 130), (130, 168), (176, 134)])  # pelvic fin
+    _poly(img, [(200, 110), (184, 138), (214, 112)])  # pectoral fin
     return _finish(img, facing)
 
 
@@ -318,17 +365,17 @@ def bat(facing="right"):
     """A bat with wings spread, 480 x 300 (a larger image than the bird's): scalloped wings, ears, feet."""
     img = _canvas(480, 300)
     cx = 240
-    _ellipse(img, (cx, 150), (24, 50))                         # body
-    _disc(img, (cx, 96), 20)                                   # head
-    _poly(img, [(cx - 16, 86), (cx - 22, 56), (cx - 4, 80)])   # ears
+    _ellipse(img, (cx, 150), (24, 50))  # body
+    _disc(img, (cx, 96), 20)  # head
+    _poly(img, [(cx - 16, 86), (cx - 22, 56), (cx - 4, 80)])  # ears
     _poly(img, [(cx + 16, 86), (cx + 22, 56), (cx + 4, 80)])
     for side in (-1, 1):
         wrist = (cx + side * 120, 84)
         tips = [(cx + side * 226, 120), (cx + side * 200, 190), (cx + side * 140, 228), (cx + side * 60, 214)]
-        _limb(img, [(cx + side * 14, 122), (cx + side * 70, 96), wrist], 9, 6)      # arm
-        for tip in tips:                                                              # fingers
+        _limb(img, [(cx + side * 14, 122), (cx + side * 70, 96), wrist], 9, 6)  # arm
+        for tip in tips:  # fingers
             _limb(img, [wrist, tip], 5, 3, smooth=False)
-        pts = [(cx + side * 18, 120), wrist]                                          # membrane, scalloped
+        pts = [(cx + side * 18, 120), wrist]  # membrane, scalloped
         for a, b in zip(tips[:-1], tips[1:]):
             mid = 0.5 * (np.array(a) + np.array(b))
             pts += [a, mid + 0.22 * (np.array([cx, 130]) - mid)]
@@ -344,7 +391,7 @@ def cup(facing="right"):
     img = _canvas(340, 300)
     _poly(img, [(70, 50), (230, 50), (222, 260), (78, 260)])
     _ellipse(img, (150, 260), (72, 12))
-    cv2.ellipse(img, (222, 150), (62, 64), 0.0, -90.0, 90.0, FG, 14, cv2.LINE_8)            # handle loop
+    cv2.ellipse(img, (222, 150), (62, 64), 0.0, -90.0, 90.0, FG, 14, cv2.LINE_8)  # handle loop
     return _finish(img, facing)
 
 
@@ -362,8 +409,17 @@ def octopus():
     return _finish(img)
 
 
-SHAPES = {"horse": horse, "deer": deer, "camel": camel, "elephant": elephant, "bird": bird, "fish": fish,
-          "bat": bat, "cup": cup, "octopus": octopus}
+SHAPES = {
+    "horse": horse,
+    "deer": deer,
+    "camel": camel,
+    "elephant": elephant,
+    "bird": bird,
+    "fish": fish,
+    "bat": bat,
+    "cup": cup,
+    "octopus": octopus,
+}
 
 
 def mask(img):
@@ -395,7 +451,7 @@ def fill_outline(xy, shape):
     x = p[edge, 0] + t * (q[edge, 0] - p[edge, 0])
     order = np.lexsort((x, row))
     row, x = row[order], x[order]
-    start = np.clip(np.ceil(x[0::2] - 0.5), 0, w).astype(np.intp)      # spans [x_in, x_out) of each row
+    start = np.clip(np.ceil(x[0::2] - 0.5), 0, w).astype(np.intp)  # spans [x_in, x_out) of each row
     stop = np.clip(np.ceil(x[1::2] - 0.5), 0, w).astype(np.intp)
     diff = np.zeros((h, w + 1), np.int32)
     np.add.at(diff, (row[0::2], start), 1)
@@ -431,17 +487,17 @@ def contact_sheet(path, tile=240):
         s = (tile - 20) / max(w, h)
         small = cv2.resize(im, (max(1, int(w * s)), max(1, int(h * s))), interpolation=cv2.INTER_AREA)
         t = np.full((tile, tile), 60, np.uint8)
-        t[20:20 + small.shape[0], :small.shape[1]] = small
+        t[20 : 20 + small.shape[0], : small.shape[1]] = small
         cv2.putText(t, f"{name} {w}x{h}", (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, 200, 1, cv2.LINE_AA)
         tiles.append(t)
     cols = 5
     while len(tiles) % cols:
         tiles.append(np.full((tile, tile), 60, np.uint8))
-    rows = [np.hstack(tiles[i:i + cols]) for i in range(0, len(tiles), cols)]
+    rows = [np.hstack(tiles[i : i + cols]) for i in range(0, len(tiles), cols)]
     cv2.imwrite(str(path), np.vstack(rows))
 
 
-if __name__ == "__main__":      # pragma: no cover - a preview by hand
+if __name__ == "__main__":  # pragma: no cover - a preview by hand
     import sys
 
     contact_sheet(sys.argv[1] if len(sys.argv) > 1 else "hard_shapes.png")

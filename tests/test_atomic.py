@@ -149,12 +149,16 @@ def test_existing_folder_swaps_matching_files_only(tmp_path):
         (tmp / "frame-1.png").write_bytes(b"new")
         (tmp / "frame-2.png").write_bytes(b"new")
     assert {p.name: p.read_bytes() for p in target.iterdir()} == {
-        "frame-1.png": b"new", "frame-2.png": b"new", "notes.txt": b"old"
+        "frame-1.png": b"new",
+        "frame-2.png": b"new",
+        "notes.txt": b"old",
     }  # the stale frame-3 went, the unrelated file stayed, no temporary or backup is left
     with atomic_dir(target) as tmp:  # replace=None: only same-named files are replaced
         (tmp / "frame-2.png").write_bytes(b"newer")
     assert {p.name: p.read_bytes() for p in target.iterdir()} == {
-        "frame-1.png": b"new", "frame-2.png": b"newer", "notes.txt": b"old"
+        "frame-1.png": b"new",
+        "frame-2.png": b"newer",
+        "notes.txt": b"old",
     }
 
 

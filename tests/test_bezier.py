@@ -7,8 +7,13 @@ from scipy.optimize import minimize
 from scipy.special import comb
 
 from shapes_core.bezier import de_casteljau, fit_c1
-from shapes_core.errors import (CutLocusError, InvalidInputError, NonIncreasingTimesError, NotOnManifoldError,
-                                TooFewPointsError)
+from shapes_core.errors import (
+    CutLocusError,
+    InvalidInputError,
+    NonIncreasingTimesError,
+    NotOnManifoldError,
+    TooFewPointsError,
+)
 from shapes_core.manifolds import SO3, Euclidean, Product, Sphere
 from tests.manifold_samplers import random_point, random_tangent
 
@@ -22,7 +27,7 @@ def bernstein_second_derivative(ctrl, s):
     if k < 2:
         return np.zeros((s.size, ctrl.shape[1]))
     d2 = ctrl[2:] - 2 * ctrl[1:-1] + ctrl[:-2]
-    basis = np.stack([comb(k - 2, i) * s ** i * (1 - s) ** (k - 2 - i) for i in range(k - 1)], axis=1)
+    basis = np.stack([comb(k - 2, i) * s**i * (1 - s) ** (k - 2 - i) for i in range(k - 1)], axis=1)
     return k * (k - 1) * basis @ d2
 
 
@@ -33,7 +38,7 @@ def exact_energy(segments, times):
     total = 0.0
     for ctrl, h in zip(segments, np.diff(times)):
         acc = bernstein_second_derivative(ctrl, s)
-        total += np.sum(w * np.sum(acc ** 2, axis=1)) / h ** 3
+        total += np.sum(w * np.sum(acc**2, axis=1)) / h**3
     return total
 
 
@@ -42,16 +47,23 @@ def euclidean_segments(points, times, u, periodic=False):
     h = np.diff(times)
     if periodic:
         n = len(points)
-        return [np.stack([points[k], points[k] + h[k] * u[k], points[(k + 1) % n] - h[k] * u[(k + 1) % n],
-                          points[(k + 1) % n]]) for k in range(n)]
+        return [
+            np.stack(
+                [points[k], points[k] + h[k] * u[k], points[(k + 1) % n] - h[k] * u[(k + 1) % n], points[(k + 1) % n]]
+            )
+            for k in range(n)
+        ]
     n = len(points) - 1
     if n == 2:
-        return [np.stack([points[0], points[1] - 1.5 * h[0] * u[0], points[1]]),
-                np.stack([points[1], points[1] + 1.5 * h[1] * u[0], points[2]])]
+        return [
+            np.stack([points[0], points[1] - 1.5 * h[0] * u[0], points[1]]),
+            np.stack([points[1], points[1] + 1.5 * h[1] * u[0], points[2]]),
+        ]
     segs = [np.stack([points[0], points[1] - 1.5 * h[0] * u[0], points[1]])]
-    for k in range(2, n):   # segment from p_{k-1} to p_k, knots k-1 and k are rows k-2 and k-1 of u
-        segs.append(np.stack([points[k - 1], points[k - 1] + h[k - 1] * u[k - 2],
-                              points[k] - h[k - 1] * u[k - 1], points[k]]))
+    for k in range(2, n):  # segment from p_{k-1} to p_k, knots k-1 and k are rows k-2 and k-1 of u
+        segs.append(
+            np.stack([points[k - 1], points[k - 1] + h[k - 1] * u[k - 2], points[k] - h[k - 1] * u[k - 1], points[k]])
+        )
     segs.append(np.stack([points[n - 1], points[n - 1] + 1.5 * h[n - 1] * u[n - 2], points[n]]))
     return segs
 
@@ -103,8 +115,9 @@ def test_free_velocities_minimise_the_exact_energy(uniform, n):
 
     best = minimize(energy, np.zeros(2 * (n - 1)), method="BFGS", options={"gtol": 1e-11})
     free = fit_c1(R2, points, times, directions="free")
-    np.testing.assert_allclose(free.knot_velocities / 3, best.x.reshape(n - 1, 2),
-                               atol=2e-6 * max(1.0, np.abs(best.x).max()))
+    np.testing.assert_allclose(
+        free.knot_velocities / 3, best.x.reshape(n - 1, 2), atol=2e-6 * max(1.0, np.abs(best.x).max())
+    )
     assert free.energy() <= fit_c1(R2, points, times).energy() + 1e-12
 
 
@@ -112,7 +125,7 @@ def test_free_velocities_minimise_the_exact_energy(uniform, n):
 @pytest.mark.parametrize("directions", ["bisector", "free"])
 def test_periodic_fit_minimises_the_cyclic_energy(n, directions):
     rng = np.random.default_rng(n)
-    points = rng.normal(size=(n + 1, 2))          # n + 1 points, n + 1 cubic segments around the loop
+    points = rng.normal(size=(n + 1, 2))  # n + 1 points, n + 1 cubic segments around the loop
     times = random_times(rng, n + 1, False)
     v = bisector(points, periodic=True)
 
@@ -147,7 +160,7 @@ def test_the_seed_printed_sign_of_c_n_minus_1_is_worse():
     seed_alpha = np.linalg.solve(a, c)
     seed_energy = exact_energy(euclidean_segments(points, np.arange(6.0), seed_alpha[:, None] * v), np.arange(6.0))
     assert seed_energy > curve.energy() * 1.01
-    c[-1] = -c[-1]   # the corrected sign reproduces our solution
+    c[-1] = -c[-1]  # the corrected sign reproduces our solution
     np.testing.assert_allclose(np.linalg.solve(a, c), curve.alphas, atol=1e-12)
 
 
@@ -197,8 +210,13 @@ def test_reversing_the_data_reverses_the_curve(manifold):
 
 def manifold_data(name, rng, n):
     """Smooth random walks on each manifold (steps well inside the injectivity radius)."""
-    m = {"R2": R2, "S2": Sphere(2), "SO3": SO3(), "SE3": Product(SO3(), Euclidean(3)),
-         "SO3xS2": Product(SO3(), Sphere(2))}[name]
+    m = {
+        "R2": R2,
+        "S2": Sphere(2),
+        "SO3": SO3(),
+        "SE3": Product(SO3(), Euclidean(3)),
+        "SO3xS2": Product(SO3(), Sphere(2)),
+    }[name]
     pts = [random_point(m, rng, 1)[0]]
     for _ in range(n):
         pts.append(m.exp(pts[-1], random_tangent(m, pts[-1][None], rng, 0.8)[0]))
@@ -222,10 +240,9 @@ def test_interpolates_and_is_c1_at_every_knot(name, directions, periodic):
         left = -m.log(p[i], curve(ti - d if i > 0 else times[-1] - d)) / d
         right = m.log(p[i], curve(ti + d)) / d
         scale = max(1.0, float(m.norm(p[i], right)))
-        np.testing.assert_allclose(left, right, atol=1e-4 * scale)          # finite-difference accuracy
+        np.testing.assert_allclose(left, right, atol=1e-4 * scale)  # finite-difference accuracy
         np.testing.assert_allclose(right, curve.knot_velocities[list(inner_knots).index(i)], atol=1e-4 * scale)
-        np.testing.assert_allclose(curve.knot_velocity(i, "left"), curve.knot_velocity(i, "right"),
-                                   atol=1e-10 * scale)
+        np.testing.assert_allclose(curve.knot_velocity(i, "left"), curve.knot_velocity(i, "right"), atol=1e-10 * scale)
 
 
 def test_velocity_and_speed_on_the_sphere_are_continuous():
@@ -253,7 +270,7 @@ def test_euclidean_de_casteljau_matches_bernstein():
     rng = np.random.default_rng(0)
     ctrl = rng.normal(size=(4, 2))
     s = np.linspace(0, 1, 9)
-    bern = sum(comb(3, i) * np.outer(s ** i * (1 - s) ** (3 - i), ctrl[i]) for i in range(4))
+    bern = sum(comb(3, i) * np.outer(s**i * (1 - s) ** (3 - i), ctrl[i]) for i in range(4))
     np.testing.assert_allclose(de_casteljau(R2, ctrl, s), bern, atol=1e-15)
 
 
@@ -273,8 +290,8 @@ def test_coincident_points_follow_the_policy():
     p = np.array([[0.0, 0], [1, 0], [1, 0], [2, 1], [3, 0]])
     curve = fit_c1(R2, p)
     v = curve.directions
-    np.testing.assert_allclose(v[0], [1, 0], atol=1e-15)              # v_1 = -v_1^- (arrival direction)
-    np.testing.assert_allclose(v[1], np.array([1, 1]) / np.sqrt(2), atol=1e-15)   # v_2 = v_2^+
+    np.testing.assert_allclose(v[0], [1, 0], atol=1e-15)  # v_1 = -v_1^- (arrival direction)
+    np.testing.assert_allclose(v[1], np.array([1, 1]) / np.sqrt(2), atol=1e-15)  # v_2 = v_2^+
     assert np.all(np.isfinite(curve.evaluate(np.linspace(0, 4, 50))))
     np.testing.assert_allclose(curve.evaluate(curve.times), p, atol=1e-15)
 
@@ -287,7 +304,7 @@ def test_all_points_equal_gives_a_constant_curve():
 
 
 def test_cusp_uses_the_data_line_and_signed_alpha():
-    p = np.array([[0.0, 0], [1, 0], [2, 0], [1, 0], [0, 0]])     # straight out and back
+    p = np.array([[0.0, 0], [1, 0], [2, 0], [1, 0], [0, 0]])  # straight out and back
     curve = fit_c1(R2, p)
     np.testing.assert_allclose(np.abs(curve.directions[1]), [1, 0], atol=1e-15)
     assert np.all(np.isfinite(curve.alphas))
@@ -319,20 +336,28 @@ def test_bad_inputs_raise_clear_errors():
 def test_quasi_periodic_fit_lifts_a_winding_loop():
     """A loop of angles that winds once: beta(t + T) = beta(t) + shift, C1 across the wrap, optimal."""
     rng = np.random.default_rng(8)
-    points = np.column_stack([rng.normal(size=4), [0.0, 1.9, 3.8, 5.0]])     # 2nd coordinate winds by 2 pi
+    points = np.column_stack([rng.normal(size=4), [0.0, 1.9, 3.8, 5.0]])  # 2nd coordinate winds by 2 pi
     shift = np.array([0.0, 2 * np.pi])
     times = random_times(rng, 4, False)
     curve = fit_c1(R2, points, times, periodic=True, period_shift=shift)
     np.testing.assert_allclose(curve.segments[-1][-1], points[0] + shift, atol=1e-15)
     np.testing.assert_allclose(curve.knot_velocity(0, "left"), curve.knot_velocity(0, "right"), atol=1e-12)
     lifted = np.vstack([points, points[:1] + shift])
-    v = bisector(np.vstack([points[-1:] - shift, points, points[:1] + shift]))   # lifted neighbours
+    v = bisector(np.vstack([points[-1:] - shift, points, points[:1] + shift]))  # lifted neighbours
 
     def energy(alpha):
         u = alpha[:, None] * v
-        segs = [np.stack([lifted[k], lifted[k] + (times[k + 1] - times[k]) * u[k],
-                          lifted[k + 1] - (times[k + 1] - times[k]) * u[(k + 1) % 4], lifted[k + 1]])
-                for k in range(4)]
+        segs = [
+            np.stack(
+                [
+                    lifted[k],
+                    lifted[k] + (times[k + 1] - times[k]) * u[k],
+                    lifted[k + 1] - (times[k + 1] - times[k]) * u[(k + 1) % 4],
+                    lifted[k + 1],
+                ]
+            )
+            for k in range(4)
+        ]
         segs[-1][2] = lifted[4] - (times[4] - times[3]) * u[0]
         return exact_energy(segs, times)
 

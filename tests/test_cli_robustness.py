@@ -41,7 +41,7 @@ def test_contour_refuses_to_overwrite_its_input(images, capsys):
 def test_batch_refuses_an_output_that_is_an_input(images, tmp_path, capsys):
     a, b = images
     gif = tmp_path / "in.gif"
-    shutil.copy(a, gif)                             # a GIF keyframe, and the same file as the output
+    shutil.copy(a, gif)  # a GIF keyframe, and the same file as the output
     before = digest(gif)
     assert main(["batch", str(gif), str(b), "-o", str(gif), "--frames", "3"]) == 2
     assert "is also an input" in capsys.readouterr().err
@@ -94,16 +94,21 @@ def _run(args, **kw):
 
 def test_a_closed_stdout_pipe_is_one_line_not_a_traceback(tmp_path):
     read, write = os.pipe()
-    os.close(read)                                  # the reader has gone, as with `| head -c1`
+    os.close(read)  # the reader has gone, as with `| head -c1`
     try:
-        done = subprocess.run([sys.executable, "-m", "app.cli", "contour", str(RABBIT), "-o",
-                               str(tmp_path / "x.json")], cwd=ROOT, stdout=write, stderr=subprocess.PIPE,
-                              text=True, timeout=120)
+        done = subprocess.run(
+            [sys.executable, "-m", "app.cli", "contour", str(RABBIT), "-o", str(tmp_path / "x.json")],
+            cwd=ROOT,
+            stdout=write,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=120,
+        )
     finally:
         os.close(write)
     assert done.returncode == 1, done.stderr
     assert "Traceback" not in done.stderr and "pipe was closed" in done.stderr
-    assert (tmp_path / "x.json").exists()           # the work itself was done
+    assert (tmp_path / "x.json").exists()  # the work itself was done
 
 
 def test_batch_with_stderr_closed_still_renders(tmp_path):

@@ -19,9 +19,13 @@ SOURCES = sorted(p for folder in ("shapes_core", "app") for p in (ROOT / folder)
 
 def _body_lines(node) -> int:
     body = node.body
-    if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None), ast.Constant) \
-            and isinstance(body[0].value.value, str):
-        body = body[1:]                                   # the docstring does not count
+    if (
+        body
+        and isinstance(body[0], ast.Expr)
+        and isinstance(getattr(body[0], "value", None), ast.Constant)
+        and isinstance(body[0].value.value, str)
+    ):
+        body = body[1:]  # the docstring does not count
     if not body:
         return 0
     return body[-1].end_lineno - body[0].lineno + 1

@@ -67,7 +67,7 @@ def test_every_entry_maps_back_through_format_for_path(tmp_path, fmt):
     mode = fmt.svg_mode or "animated"
     if not fmt.extensions:
         assert format_for_path(tmp_path / "seq", mode) == fmt.key
-        assert format_for_path(tmp_path, mode) == fmt.key          # an existing folder
+        assert format_for_path(tmp_path, mode) == fmt.key  # an existing folder
     for ext in fmt.extensions:
         assert format_for_path(tmp_path / f"a{ext}", mode) == fmt.key
         assert format_for_path(tmp_path / f"a{ext.upper()}", mode) == fmt.key
@@ -85,8 +85,9 @@ def test_unsupported_extension_lists_the_registry(tmp_path):
     with pytest.raises(ExportError) as info:
         format_for_path(tmp_path / "a.bmp")
     assert describe_targets() in str(info.value)
-    assert describe_targets() == (".gif, .mp4, .svg, .json, .npz, or a folder (a path without extension) "
-                                  "for a PNG sequence")
+    assert describe_targets() == (
+        ".gif, .mp4, .svg, .json, .npz, or a folder (a path without extension) for a PNG sequence"
+    )
 
 
 def test_a_new_format_is_added_in_one_place(tmp_path, monkeypatch):
@@ -98,13 +99,15 @@ def test_a_new_format_is_added_in_one_place(tmp_path, monkeypatch):
 
 
 # ---------------------------------------------------------------------------------------------- the flags
-_VARIATIONS = {     # flag: two export keyword sets whose outputs differ exactly for the formats with the flag
+_VARIATIONS = {  # flag: two export keyword sets whose outputs differ exactly for the formats with the flag
     "loops": ({"loop": 0}, {"loop": 3}),
     "fps": ({"fps": 10.0}, {"fps": 20.0}),
     "colours": ({"style": RenderStyle(fill="#ff0000")}, {"style": RenderStyle(fill="#00ff00")}),
     "transparency": ({"style": RenderStyle(background=None)}, {"style": RenderStyle(background="#ffffff")}),
-    "partial_alpha": ({"style": RenderStyle(background=(255, 255, 255, 128))},
-                      {"style": RenderStyle(background="#ffffff")}),
+    "partial_alpha": (
+        {"style": RenderStyle(background=(255, 255, 255, 128))},
+        {"style": RenderStyle(background="#ffffff")},
+    ),
     "times": ({"times": np.arange(F) * 2.0}, {}),
 }
 
@@ -180,6 +183,7 @@ class _Counter:
         def counting(*args, **kwargs):
             self.calls[name] += 1
             return real(*args, **kwargs)
+
         return counting
 
 

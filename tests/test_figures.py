@@ -25,14 +25,14 @@ def read_rgb(path):
 
 def count_colour(rgb, colour, tol=40):
     """Pixels within ``tol`` (per channel) of a hex colour."""
-    target = np.array([int(colour[i:i + 2], 16) for i in (1, 3, 5)])
+    target = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)])
     return int(np.sum(np.all(np.abs(rgb - target) <= tol, axis=-1)))
 
 
 # ------------------------------------------------------------------ files
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
-    out = tmp_path_factory.mktemp("figs") / "nested"          # make_figures creates missing folders
+    out = tmp_path_factory.mktemp("figs") / "nested"  # make_figures creates missing folders
     calls = []
     paths = figures.make_figures(out, which=["fig2", "fig3", "fig4", "fig5"], progress=calls.append)
     return out, paths, calls
@@ -41,7 +41,7 @@ def written(tmp_path_factory):
 def test_make_figures_writes_the_requested_pngs(written):
     out, paths, _ = written
     assert [p.name for p in paths] == [figures.FIGURES[n][0] for n in ("fig2", "fig3", "fig4", "fig5")]
-    assert sorted(os.listdir(out)) == sorted(p.name for p in paths)     # no temporary files left
+    assert sorted(os.listdir(out)) == sorted(p.name for p in paths)  # no temporary files left
     for p in paths:
         assert p.read_bytes()[:8] == PNG_MAGIC
         with Image.open(p) as im:
@@ -50,7 +50,7 @@ def test_make_figures_writes_the_requested_pngs(written):
         rgb = read_rgb(p)
         q = rgb // 16
         distinct = np.unique(q[..., 0] * 256 + q[..., 1] * 16 + q[..., 2]).size
-        assert distinct > 50, p.name                                      # not blank, not flat
+        assert distinct > 50, p.name  # not blank, not flat
         assert np.mean(np.all(rgb > 245, axis=-1)) < 0.97, p.name
 
 
@@ -58,9 +58,9 @@ def test_paper_colour_code_is_visible(written):
     _, paths, _ = written
     for p in paths[:4]:
         rgb = read_rgb(p)
-        assert count_colour(rgb, figures.DATA_COLOUR) > 50, p.name        # red data points / poses
-        assert count_colour(rgb, figures.CURVE_COLOUR) > 300, p.name      # blue curve / speed
-    for p in paths[:3]:                                                     # R^2 and S^2: green controls
+        assert count_colour(rgb, figures.DATA_COLOUR) > 50, p.name  # red data points / poses
+        assert count_colour(rgb, figures.CURVE_COLOUR) > 300, p.name  # blue curve / speed
+    for p in paths[:3]:  # R^2 and S^2: green controls
         assert count_colour(read_rgb(p), figures.CONTROL_COLOUR) > 50, p.name
 
 
@@ -109,14 +109,17 @@ def test_figures_are_deterministic():
         buf = io.BytesIO()
         figures.figure_r2().savefig(buf, format="png", dpi=60)
         return buf.getvalue()
+
     assert render() == render()
 
 
 def test_no_pyplot_state_is_used(tmp_path):
-    code = ("import sys; from shapes_core.figures import make_figures; "
-            f"make_figures({str(tmp_path)!r}, ['fig2']); "
-            "sys.exit(int('matplotlib.pyplot' in sys.modules))")
-    env = dict(os.environ, MPLBACKEND="")                  # no backend forced from outside either
+    code = (
+        "import sys; from shapes_core.figures import make_figures; "
+        f"make_figures({str(tmp_path)!r}, ['fig2']); "
+        "sys.exit(int('matplotlib.pyplot' in sys.modules))"
+    )
+    env = dict(os.environ, MPLBACKEND="")  # no backend forced from outside either
     env.pop("MPLBACKEND")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
     assert res.returncode == 0, res.stderr
@@ -124,12 +127,15 @@ def test_no_pyplot_state_is_used(tmp_path):
 
 
 # ------------------------------------------------------------------ figure structure
-@pytest.mark.parametrize("build, n_axes", [
-    (figures.figure_r2, 2),
-    (lambda: figures.figure_sphere(simple=True), 1),
-    (lambda: figures.figure_sphere(simple=False), 2),
-    (figures.figure_so3, 2),
-])
+@pytest.mark.parametrize(
+    "build, n_axes",
+    [
+        (figures.figure_r2, 2),
+        (lambda: figures.figure_sphere(simple=True), 1),
+        (lambda: figures.figure_sphere(simple=False), 2),
+        (figures.figure_so3, 2),
+    ],
+)
 def test_figure_functions_return_figures_with_expected_axes(build, n_axes):
     fig = build()
     assert isinstance(fig, Figure)
@@ -143,7 +149,7 @@ def test_fig2_draws_the_fitted_curve_and_its_control_points():
     data = by_label["data points $p_i$"].get_xydata()
     np.testing.assert_allclose(data, curve.data_points)
     ctrl = by_label["control points $b_i^\\pm$"].get_xydata()
-    assert ctrl.shape == (4, 2)                         # 1 + 2 + 1 intermediate points for 3 segments
+    assert ctrl.shape == (4, 2)  # 1 + 2 + 1 intermediate points for 3 segments
     drawn = by_label[r"C$^1$ Bézier curve $\beta$"].get_xydata()
     np.testing.assert_allclose(drawn[0], curve.data_points[0])
     np.testing.assert_allclose(drawn[-1], curve.data_points[-1])
@@ -168,20 +174,21 @@ def test_so3_example_has_five_data_rotations():
 # ------------------------------------------------------------------ the property the figures illustrate
 def plotted_speed(fig):
     """The speed line of a figure's speed axes, as (t, speed)."""
-    line = next(l for l in fig.axes[1].lines if l.get_label().startswith("speed"))
+    line = next(ln for ln in fig.axes[1].lines if ln.get_label().startswith("speed"))
     return line.get_xdata(), line.get_ydata()
 
 
-@pytest.mark.parametrize("example, build", [(figures.example_r2, figures.figure_r2),
-                                            (figures.example_so3, figures.figure_so3)])
+@pytest.mark.parametrize(
+    "example, build", [(figures.example_r2, figures.figure_r2), (figures.example_so3, figures.figure_so3)]
+)
 def test_plotted_speed_is_continuous_at_the_knots(example, build):
     curve = example()
     t, s = plotted_speed(build())
-    np.testing.assert_allclose(s, curve.speed(t), rtol=1e-12)       # the plot shows this curve's speed
+    np.testing.assert_allclose(s, curve.speed(t), rtol=1e-12)  # the plot shows this curve's speed
     steps = np.abs(np.diff(s))
     typical = np.median(steps)
     for i, knot in enumerate(curve.times[1:-1], start=1):
-        k = int(np.flatnonzero(np.isclose(t, knot))[0])             # every knot is a sample time
+        k = int(np.flatnonzero(np.isclose(t, knot))[0])  # every knot is a sample time
         # no jump in the plotted samples across the knot
         assert abs(s[k] - s[k - 1]) < 5 * typical and abs(s[k + 1] - s[k]) < 5 * typical
         # left and right limits agree: finite differences just inside each segment ...
@@ -229,9 +236,9 @@ def test_shape_figures_are_written_with_black_data_and_red_path(shape_figures):
         assert p.read_bytes()[:8] == PNG_MAGIC
         rgb = read_rgb(p)
         assert 600 <= rgb.shape[1] <= 2500
-        assert count_colour(rgb, "#000000", tol=30) > 500                 # black data outlines
-        assert count_colour(rgb, figures.DATA_COLOUR) > 500               # red in-between outlines
-        assert count_colour(rgb, figures.CURVE_COLOUR) > 300              # blue speed
+        assert count_colour(rgb, "#000000", tol=30) > 500  # black data outlines
+        assert count_colour(rgb, figures.DATA_COLOUR) > 500  # red in-between outlines
+        assert count_colour(rgb, figures.CURVE_COLOUR) > 300  # blue speed
 
 
 @pytest.mark.slow
@@ -243,8 +250,8 @@ def test_shape_figures_draw_data_and_in_between_shapes(shape_figures, name, n_da
     patches = fig.axes[0].patches
     assert len(patches) == n_data + (n_data - 1) * per_interval
     edges = [tuple(np.round(p.get_edgecolor()[:3], 3)) for p in patches]
-    assert edges.count((0.0, 0.0, 0.0)) == n_data                          # data shapes in black
-    assert edges[::per_interval + 1] == [(0.0, 0.0, 0.0)] * n_data         # ... at the keyframe times
+    assert edges.count((0.0, 0.0, 0.0)) == n_data  # data shapes in black
+    assert edges[:: per_interval + 1] == [(0.0, 0.0, 0.0)] * n_data  # ... at the keyframe times
 
 
 @pytest.mark.slow
@@ -255,8 +262,8 @@ def test_shape_path_speed_is_continuous_at_the_knots(shape_figures, name, shapes
     curve = figures.example_shapes(shapes)
     steps = np.abs(np.diff(s))
     for i, knot in enumerate(curve.times[1:-1], start=1):
-        j = int(np.searchsorted(t, knot))                                  # t[j-1] < knot < t[j]
-        assert abs(s[j] - s[j - 1]) < 3 * np.median(steps) + 1e-12         # no jump in the plotted speed
+        j = int(np.searchsorted(t, knot))  # t[j-1] < knot < t[j]
+        assert abs(s[j] - s[j - 1]) < 3 * np.median(steps) + 1e-12  # no jump in the plotted speed
         m, p = curve.manifold, curve.data_points[i]
         v_left, v_right = curve.knot_velocity(i, "left"), curve.knot_velocity(i, "right")
         assert m.norm(p, v_left) > 0.01

@@ -29,7 +29,7 @@ def imported_modules(path: Path, top_level_only: bool = False) -> set[str]:
             names |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom):
             if node.level:
-                base = package.split(".")[:len(package.split(".")) - node.level + 1]
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
                 names.add(".".join(base + ([node.module] if node.module else [])))
             else:
                 names.add(node.module or "")
@@ -57,8 +57,10 @@ def test_the_gui_does_not_import_the_command_line():
 
 
 def test_importing_the_command_line_and_the_library_loads_no_qt():
-    code = ("import sys, app.cli, shapes_core.pipeline, shapes_core.figures, shapes_core.export; "
-            "print(sorted(m for m in sys.modules if m.startswith(('PySide6', 'app.gui'))))")
+    code = (
+        "import sys, app.cli, shapes_core.pipeline, shapes_core.figures, shapes_core.export; "
+        "print(sorted(m for m in sys.modules if m.startswith(('PySide6', 'app.gui'))))"
+    )
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout + out.stderr
 

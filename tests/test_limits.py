@@ -40,7 +40,7 @@ def test_a_fifo_is_refused_at_once_as_an_image_and_as_a_project(fifo):
         load_image(fifo)
     with pytest.raises(ProjectFileError, match="pipe, socket or device"):
         load_project(fifo)
-    assert time.monotonic() - started < 5                     # nothing waited for a writer
+    assert time.monotonic() - started < 5  # nothing waited for a writer
 
 
 def test_dev_zero_is_not_read_into_memory():
@@ -90,8 +90,7 @@ def test_an_oversized_project_file_is_refused_without_reading_it_all(tmp_path):
 def test_too_many_keyframes_are_refused_up_front(tmp_path, capsys):
     n = DEFAULT_LIMITS.keyframes + 1
     path = tmp_path / "many.json"
-    path.write_text(json.dumps({"format": "shapemorph-project", "version": 1,
-                                "keyframes": [{"image": "k.png"}] * n}))
+    path.write_text(json.dumps({"format": "shapemorph-project", "version": 1, "keyframes": [{"image": "k.png"}] * n}))
     with pytest.raises(ProjectFileError, match=f"has {n} keyframes; a morph may have at most"):
         load_project(path)
     assert main(["batch", *[str(HEART)] * n, "-o", str(tmp_path / "m.npz")]) == 2
@@ -123,10 +122,14 @@ def _no_new_files(folder, before):
 
 
 @settings(max_examples=150, deadline=2000, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(data=st.one_of(st.binary(max_size=4096),
-                      st.sampled_from([b"\x89PNG\r\n\x1a\n", b"GIF89a", b"BM", b"II*\x00", b"RIFF\x00\x00\x00\x00WEBP",
-                                       b"\xff\xd8\xff"]).flatmap(lambda head: st.binary(max_size=2048).map(
-                                           lambda tail: head + tail))))
+@given(
+    data=st.one_of(
+        st.binary(max_size=4096),
+        st.sampled_from(
+            [b"\x89PNG\r\n\x1a\n", b"GIF89a", b"BM", b"II*\x00", b"RIFF\x00\x00\x00\x00WEBP", b"\xff\xd8\xff"]
+        ).flatmap(lambda head: st.binary(max_size=2048).map(lambda tail: head + tail)),
+    )
+)
 def test_arbitrary_bytes_as_an_image_raise_only_contour_errors(tmp_path, data):
     path = tmp_path / "fuzz.img"
     path.write_bytes(data)
@@ -138,18 +141,41 @@ def test_arbitrary_bytes_as_an_image_raise_only_contour_errors(tmp_path, data):
     _no_new_files(tmp_path, before)
 
 
-JSON = st.recursive(st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=20),
-                    lambda inner: st.lists(inner, max_size=5) | st.dictionaries(st.text(max_size=12), inner,
-                                                                                  max_size=5), max_leaves=30)
-KEYS = ["format", "version", "keyframes", "settings", "output", "image", "time", "extraction", "frames", "fps",
-        "size", "fill", "smoothing", "threshold", "n_samples", "pose", "timing", "mirror", "gif_loop"]
+JSON = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=False) | st.text(max_size=20),
+    lambda inner: st.lists(inner, max_size=5) | st.dictionaries(st.text(max_size=12), inner, max_size=5),
+    max_leaves=30,
+)
+KEYS = [
+    "format",
+    "version",
+    "keyframes",
+    "settings",
+    "output",
+    "image",
+    "time",
+    "extraction",
+    "frames",
+    "fps",
+    "size",
+    "fill",
+    "smoothing",
+    "threshold",
+    "n_samples",
+    "pose",
+    "timing",
+    "mirror",
+    "gif_loop",
+]
 
 
 @st.composite
 def projects(draw):
     """Project-shaped JSON: the right header most of the time, fields drawn from the real names."""
-    data = {"format": draw(st.sampled_from(["shapemorph-project", "x", None])),
-            "version": draw(st.sampled_from([1, 0, 2, "1", None]))}
+    data = {
+        "format": draw(st.sampled_from(["shapemorph-project", "x", None])),
+        "version": draw(st.sampled_from([1, 0, 2, "1", None])),
+    }
     for key in draw(st.lists(st.sampled_from(KEYS), max_size=6)):
         data[key] = draw(st.dictionaries(st.sampled_from(KEYS), JSON, max_size=4) | JSON)
     return data
@@ -184,7 +210,7 @@ def test_a_png_with_a_lying_header_is_refused_before_decoding(tmp_path):
     buf = io.BytesIO()
     Image.new("L", (10, 10)).save(buf, format="PNG")
     raw = bytearray(buf.getvalue())
-    raw[16:24] = (60000).to_bytes(4, "big") + (60000).to_bytes(4, "big")      # IHDR width and height
+    raw[16:24] = (60000).to_bytes(4, "big") + (60000).to_bytes(4, "big")  # IHDR width and height
     path = tmp_path / "bomb.png"
     path.write_bytes(bytes(raw))
     with pytest.raises(ContourError):

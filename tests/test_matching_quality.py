@@ -39,7 +39,7 @@ from shapes_core.shape_space.srv import srv_from_curve  # noqa: E402
 
 try:
     from shapes_core.polygon import crossing_frames
-except ImportError:                                    # pragma: no cover - until shapes_core.polygon exists
+except ImportError:  # pragma: no cover - until shapes_core.polygon exists
     crossing_frames = None
 
 N_FRAMES = 61
@@ -77,24 +77,25 @@ def crossing(outlines):
     """Bool per frame: does its outline cross itself (``shapes_core.polygon.crossing_frames`` when present)."""
     if crossing_frames is not None:
         return np.asarray(crossing_frames(np.asarray(outlines)), dtype=bool)
-    return np.array([_segments_cross(o) for o in outlines])              # pragma: no cover
+    return np.array([_segments_cross(o) for o in outlines])  # pragma: no cover
 
 
 # ------------------------------------------------------------------ the shapes and morphs (computed once)
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def image(name, *args):
     return hs.SHAPES[name](*args)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def outline(name, *args):
     return extract_contour(image(name, *args))
 
 
 def keyframe(name, *args):
     img = image(name, *args)
-    return Keyframe(outline=outline(name, *args), name="-".join([name, *map(str, args)]),
-                    image_size=(img.shape[1], img.shape[0]))
+    return Keyframe(
+        outline=outline(name, *args), name="-".join([name, *map(str, args)]), image_size=(img.shape[1], img.shape[0])
+    )
 
 
 class Run:
@@ -106,7 +107,7 @@ class Run:
         self.morph = Morph([keyframe(*s) for s in specs], MorphSettings())
         self.ts = self.morph.frame_times(N_FRAMES)
         self.frames = self.morph.outlines(self.ts)
-        times = np.asarray(self.morph.times)[:len(specs)]
+        times = np.asarray(self.morph.times)[: len(specs)]
         self.key_index = [int(np.argmin(np.abs(self.ts - t))) for t in times]
         assert np.allclose(self.ts[self.key_index], times, atol=1e-9), (self.ts, times)
 
@@ -123,14 +124,14 @@ class Run:
         return float(cross[inner].mean()), np.flatnonzero(cross & inner)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def run(specs):
     return Run(specs)
 
 
 ANIMALS = (("horse",), ("deer",), ("camel",), ("elephant",))
 HORSES = tuple(("horse", p) for p in hs.HORSE_POSES)
-SIZES = (("bird",), ("fish",), ("bat",))                # 240 x 200, 320 x 200, 480 x 300
+SIZES = (("bird",), ("fish",), ("bat",))  # 240 x 200, 320 x 200, 480 x 300
 
 
 def _iou_report(r):
@@ -168,22 +169,28 @@ def test_hard_shapes_have_thin_parts_that_200_samples_do_not_resolve():
 def test_keyframes_are_reproduced_horse_deer_camel_elephant():
     r = run(ANIMALS)
     values = r.keyframe_ious()
-    assert min(values) >= IOU_MIN, (f"keyframe IoU (min {min(values):.4f}, need >= {IOU_MIN}): {_iou_report(r)}; "
-                                    f"{r.frames.shape[1]} points per frame")
+    assert min(values) >= IOU_MIN, (
+        f"keyframe IoU (min {min(values):.4f}, need >= {IOU_MIN}): {_iou_report(r)}; "
+        f"{r.frames.shape[1]} points per frame"
+    )
 
 
 def test_keyframes_are_reproduced_four_horses():
     r = run(HORSES)
     values = r.keyframe_ious()
-    assert min(values) >= IOU_MIN, (f"keyframe IoU (min {min(values):.4f}, need >= {IOU_MIN}): {_iou_report(r)}; "
-                                    f"{r.frames.shape[1]} points per frame")
+    assert min(values) >= IOU_MIN, (
+        f"keyframe IoU (min {min(values):.4f}, need >= {IOU_MIN}): {_iou_report(r)}; "
+        f"{r.frames.shape[1]} points per frame"
+    )
 
 
 def test_four_horses_inbetween_frames_do_not_cross_themselves():
     r = run(HORSES)
     fraction, which = r.inbetween_crossing_fraction()
-    assert fraction <= CROSSING_MAX, (f"{100 * fraction:.1f} % of the in-between frames cross themselves (need <= "
-                                      f"{100 * CROSSING_MAX:.0f} %): frames {which.tolist()} of {N_FRAMES}")
+    assert fraction <= CROSSING_MAX, (
+        f"{100 * fraction:.1f} % of the in-between frames cross themselves (need <= "
+        f"{100 * CROSSING_MAX:.0f} %): frames {which.tolist()} of {N_FRAMES}"
+    )
 
 
 # ------------------------------------------------------------------ canvas
@@ -202,7 +209,8 @@ def test_canvas_holds_every_keyframe_when_a_later_image_is_larger():
             outside[name] = (lo.round(1).tolist(), hi.round(1).tolist())
     assert (w, h) == expected and not outside, (
         f"frame_size {(w, h)}, expected {expected} (image sizes {sizes}); keyframes outside the frame "
-        f"(min, max): {outside}")
+        f"(min, max): {outside}"
+    )
     # in place: each keyframe's frame has its silhouette's centroid (pixel coordinates of its own image)
     for spec, f in zip(SIZES, r.key_index):
         ys, xs = np.nonzero(hs.mask(image(*spec)))
@@ -226,28 +234,32 @@ PAIR_IDS = [f"{a[0]}-{b[0]}" for a, b in PAIRS]
 
 def _open_issue(reason, failing):
     """PAIRS as pytest params, the ``failing`` ids marked as strict expected failures (still open in issue 8)."""
-    return [pytest.param(a, b, id=i, marks=[pytest.mark.xfail(strict=True, reason=reason)] if i in failing else [])
-            for (a, b), i in zip(PAIRS, PAIR_IDS)]
+    return [
+        pytest.param(a, b, id=i, marks=[pytest.mark.xfail(strict=True, reason=reason)] if i in failing else [])
+        for (a, b), i in zip(PAIRS, PAIR_IDS)
+    ]
 
 
-MIDPOINT_PAIRS = _open_issue("issue 8, open: the alignment of a geodesic's midpoint misses the correspondence the "
-                             "path itself has, or d(a, b) misses the best alignment",
-                             {"bird-fish", "horse-deer", "cup-octopus", "camel-elephant"})
+MIDPOINT_PAIRS = _open_issue(
+    "issue 8, open: the alignment of a geodesic's midpoint misses the correspondence the "
+    "path itself has, or d(a, b) misses the best alignment",
+    {"bird-fish", "horse-deer", "cup-octopus", "camel-elephant"},
+)
 ONE_SIDED_PAIRS = _open_issue("issue 8, open: one-sided alignments still differ by up to 5 %", {"bird-fish"})
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def space():
     return ShapeSpace(200, elastic=True)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def one_sided(a, b):
     """Geodesic length from aligning b to a: ``S.shape_geodesic(a, b)[0].length``."""
     return float(space().shape_geodesic(outline(*a), outline(*b))[0].length)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def distance(a, b):
     return float(space().distance(outline(*a), outline(*b)))
 
@@ -270,7 +282,8 @@ def test_geodesic_midpoint_is_halfway(a, b):
     ratio = (d_am + d_mb) / d_ab
     assert 2.0 - GEODESIC_RATIO_MAX <= ratio <= GEODESIC_RATIO_MAX, (
         f"(d(a, mid) + d(mid, b)) / d(a, b) = ({d_am:.4f} + {d_mb:.4f}) / {d_ab:.4f} = {ratio:.4f}, "
-        f"need <= {GEODESIC_RATIO_MAX} (and >= {2.0 - GEODESIC_RATIO_MAX})")
+        f"need <= {GEODESIC_RATIO_MAX} (and >= {2.0 - GEODESIC_RATIO_MAX})"
+    )
 
 
 @pytest.mark.parametrize(("a", "b"), PAIRS, ids=PAIR_IDS)
@@ -286,7 +299,8 @@ def test_distance_is_the_length_of_the_returned_geodesic(a, b):
     assert abs(length - d) <= PATH_LENGTH_RTOL * d, (
         f"distance {d:.4f}, geodesic_curves path length {length:.4f} (relative difference "
         f"{abs(length - d) / d:.4f}, need <= {PATH_LENGTH_RTOL}); one-sided lengths a->b {one_sided(a, b):.4f}, "
-        f"b->a {one_sided(b, a):.4f}")
+        f"b->a {one_sided(b, a):.4f}"
+    )
 
 
 @pytest.mark.parametrize(("a", "b"), PAIRS, ids=PAIR_IDS)
@@ -300,8 +314,10 @@ def test_one_sided_alignment_finds_the_same_geodesic_both_ways(a, b):
     """Aligning b to a and aligning a to b find geodesics of the same length, within 2 %."""
     ab, ba = one_sided(a, b), one_sided(b, a)
     rel = abs(ab - ba) / min(ab, ba)
-    assert rel <= ONE_SIDED_RTOL, (f"shape_geodesic(a, b).length {ab:.4f}, shape_geodesic(b, a).length {ba:.4f}: "
-                                   f"relative difference {rel:.4f}, need <= {ONE_SIDED_RTOL}")
+    assert rel <= ONE_SIDED_RTOL, (
+        f"shape_geodesic(a, b).length {ab:.4f}, shape_geodesic(b, a).length {ba:.4f}: "
+        f"relative difference {rel:.4f}, need <= {ONE_SIDED_RTOL}"
+    )
 
 
 # ------------------------------------------------------------------ mirrored keyframes

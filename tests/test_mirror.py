@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from shapes_core.errors import Cancelled, InvalidInputError
-from shapes_core.mirror import MirrorHint, mirror_hints as _mirror_hints, mirror_image, mirror_outline
+from shapes_core.mirror import MirrorHint, mirror_image, mirror_outline
+from shapes_core.mirror import mirror_hints as _mirror_hints
 
-N = 64   # points per outline in the comparisons (the default 200 is slower and tells the same)
+N = 64  # points per outline in the comparisons (the default 200 is slower and tells the same)
 
 
 def mirror_hints(*args, **kwargs):
@@ -32,16 +33,44 @@ def letter_p():
 
 def quadruped():
     """A side view of a four-legged animal, head up on the right, tail on the left (image coordinates)."""
-    return chaikin(np.array([
-        (20, 60), (40, 50), (110, 50), (130, 20), (150, 15), (160, 30), (140, 45), (135, 60), (135, 110),
-        (125, 110), (122, 75), (100, 80), (98, 110), (88, 110), (88, 80), (60, 80), (58, 110), (48, 110),
-        (48, 80), (38, 80), (35, 110), (25, 110), (28, 72), (5, 90), (0, 85)], float))
+    return chaikin(
+        np.array(
+            [
+                (20, 60),
+                (40, 50),
+                (110, 50),
+                (130, 20),
+                (150, 15),
+                (160, 30),
+                (140, 45),
+                (135, 60),
+                (135, 110),
+                (125, 110),
+                (122, 75),
+                (100, 80),
+                (98, 110),
+                (88, 110),
+                (88, 80),
+                (60, 80),
+                (58, 110),
+                (48, 110),
+                (48, 80),
+                (38, 80),
+                (35, 110),
+                (25, 110),
+                (28, 72),
+                (5, 90),
+                (0, 85),
+            ],
+            float,
+        )
+    )
 
 
 def vase():
     """A left-right symmetric outline (x -> -x maps it onto itself)."""
     t = np.linspace(0, 2 * np.pi, 240, endpoint=False)
-    r = 1 + 0.25 * np.cos(3 * t + np.pi / 2) + 0.1 * np.cos(2 * t)     # even in t -> pi - t: mirror symmetric
+    r = 1 + 0.25 * np.cos(3 * t + np.pi / 2) + 0.1 * np.cos(2 * t)  # even in t -> pi - t: mirror symmetric
     return np.c_[r * np.cos(t), r * np.sin(t)] * 80
 
 
@@ -63,7 +92,7 @@ def deform(xy, amount=4.0):
 @pytest.mark.parametrize("elastic", [True, False])
 def test_a_mirror_image_keyframe_gets_a_hint(shape, elastic):
     a = shape()
-    b = rotate(mirror_outline(deform(a, 2.0)), -8, 0.7, (300, 40))   # faces the other way, elsewhere, smaller
+    b = rotate(mirror_outline(deform(a, 2.0)), -8, 0.7, (300, 40))  # faces the other way, elsewhere, smaller
     hints = mirror_hints([a, b], ["left", "right"], n_samples=100, elastic=elastic)
     assert len(hints) == 1
     h = hints[0]
@@ -84,39 +113,43 @@ def test_a_slightly_deformed_copy_facing_the_same_way_gets_none(shape):
 @pytest.mark.parametrize("elastic", [True, False])
 def test_a_left_right_symmetric_shape_gets_none(elastic):
     v = vase()
-    np.testing.assert_allclose(np.sort(mirror_outline(v), axis=0), np.sort(v, axis=0), atol=1e-9)   # symmetric
+    np.testing.assert_allclose(np.sort(mirror_outline(v), axis=0), np.sort(v, axis=0), atol=1e-9)  # symmetric
     for n in (48, 100):
-        assert mirror_hints([v, mirror_outline(v), rotate(v, 30, 1.5, (5, 5)), deform(v)], n_samples=n,
-                            elastic=elastic) == []
+        assert (
+            mirror_hints([v, mirror_outline(v), rotate(v, 30, 1.5, (5, 5)), deform(v)], n_samples=n, elastic=elastic)
+            == []
+        )
 
 
 def test_the_message_names_the_keyframe_and_the_fix():
     a = letter_p()
-    h, = mirror_hints([a, deform(a), mirror_outline(a)], ["p-1", "p-2", "horse-7"])
+    (h,) = mirror_hints([a, deform(a), mirror_outline(a)], ["p-1", "p-2", "horse-7"])
     assert h.index == 2
     text = h.message()
     percent = int(np.floor(100 * h.gain))
-    assert text == (f"keyframe 3 (horse-7) faces the other way from keyframe 2: mirrored it matches {percent} % "
-                    "better; mirror it with --mirror 3 or the keyframe's Mirror box")
+    assert text == (
+        f"keyframe 3 (horse-7) faces the other way from keyframe 2: mirrored it matches {percent} % "
+        "better; mirror it with --mirror 3 or the keyframe's Mirror box"
+    )
     assert h.message(number=5, previous=3).startswith("keyframe 5 (horse-7) faces the other way from keyframe 3")
     assert "--mirror 5 " in h.message(number=5, previous=3)
     assert "mirrored now" in h.message(mirrored=True) and "take the mirror off" in h.message(mirrored=True)
-    unnamed, = mirror_hints([a, mirror_outline(a)])
+    (unnamed,) = mirror_hints([a, mirror_outline(a)])
     assert unnamed.name is None and unnamed.message().startswith("keyframe 2 faces the other way from keyframe 1:")
 
 
 def test_the_outlines_are_compared_as_the_user_has_them():
     a, m = letter_p(), mirror_outline(letter_p())
-    assert [h.index for h in mirror_hints([a, m, m])] == [1]           # the third matches the second as it is
+    assert [h.index for h in mirror_hints([a, m, m])] == [1]  # the third matches the second as it is
     assert [h.index for h in mirror_hints([a, m, a])] == [1, 2]
-    assert mirror_hints([m, mirror_outline(m)]) != []                    # a mirrored first keyframe too
+    assert mirror_hints([m, mirror_outline(m)]) != []  # a mirrored first keyframe too
     assert mirror_hints([m, m + 7]) == []
 
 
 def test_threshold_decides():
     a = letter_p()
     b = mirror_outline(a)
-    assert mirror_hints([a, b], threshold=0.99, min_difference=0.0)     # gain is ~1
+    assert mirror_hints([a, b], threshold=0.99, min_difference=0.0)  # gain is ~1
     assert all(h.gain < 0.15 for h in mirror_hints([a, deform(a)], threshold=0.0, min_difference=0.0))
 
 
@@ -125,18 +158,21 @@ def test_fewer_than_two_outlines_give_no_hint():
     assert mirror_hints([letter_p()], ["only"]) == []
 
 
-@pytest.mark.parametrize("args, kwargs, match", [
-    (([np.zeros((5, 3)), np.zeros((5, 2))],), {}, r"outlines\[0\].*shape \(M, 2\)"),
-    (([letter_p(), np.full((20, 2), np.nan)],), {}, r"outlines\[1\].*NaN"),
-    (([letter_p(), "abc"],), {}, r"outlines\[1\]"),
-    (("abc",), {}, "sequence"),
-    (([letter_p(), letter_p()], ["a"]), {}, "names has 1 entries for 2 outlines"),
-    (([letter_p(), letter_p()],), {"threshold": 1.5}, "threshold"),
-    (([letter_p(), letter_p()],), {"threshold": True}, "threshold"),
-    (([letter_p(), letter_p()],), {"min_difference": -1}, "min_difference"),
-    (([letter_p(), letter_p()],), {"n_samples": 3}, "n_samples"),
-    (([letter_p(), letter_p()],), {"elastic": "yes"}, "elastic"),
-])
+@pytest.mark.parametrize(
+    "args, kwargs, match",
+    [
+        (([np.zeros((5, 3)), np.zeros((5, 2))],), {}, r"outlines\[0\].*shape \(M, 2\)"),
+        (([letter_p(), np.full((20, 2), np.nan)],), {}, r"outlines\[1\].*NaN"),
+        (([letter_p(), "abc"],), {}, r"outlines\[1\]"),
+        (("abc",), {}, "sequence"),
+        (([letter_p(), letter_p()], ["a"]), {}, "names has 1 entries for 2 outlines"),
+        (([letter_p(), letter_p()],), {"threshold": 1.5}, "threshold"),
+        (([letter_p(), letter_p()],), {"threshold": True}, "threshold"),
+        (([letter_p(), letter_p()],), {"min_difference": -1}, "min_difference"),
+        (([letter_p(), letter_p()],), {"n_samples": 3}, "n_samples"),
+        (([letter_p(), letter_p()],), {"elastic": "yes"}, "elastic"),
+    ],
+)
 def test_bad_input_is_a_clear_error(args, kwargs, match):
     with pytest.raises(InvalidInputError, match=match):
         mirror_hints(*args, **kwargs)

@@ -5,10 +5,15 @@ import numpy as np
 import pytest
 
 from shapes_core.bezier import fit_c1
-from shapes_core.errors import (Cancelled, DegenerateShapeError, InvalidInputError, NonIncreasingTimesError,
-                                TooFewPointsError)
-from shapes_core.manifolds import Euclidean
 from shapes_core.detail import morph_parameter_to_outline
+from shapes_core.errors import (
+    Cancelled,
+    DegenerateShapeError,
+    InvalidInputError,
+    NonIncreasingTimesError,
+    TooFewPointsError,
+)
+from shapes_core.manifolds import Euclidean
 from shapes_core.morph import Keyframe, Morph
 from shapes_core.polygon import sample_closed
 from shapes_core.sample_shapes import SAMPLE_SHAPES
@@ -27,10 +32,12 @@ def placed(name, centre, size, angle):
 
 @pytest.fixture(scope="module")
 def keyframes():
-    return [Keyframe(placed("rabbit", (120, 110), 70, 0.2), name="rabbit", image_size=(300, 240)),
-            Keyframe(placed("turtle", (170, 120), 60, -0.4), name="turtle", image_size=(300, 240)),
-            Keyframe(placed("bottle", (150, 130), 80, 2.5), name="bottle", image_size=(300, 240)),
-            Keyframe(placed("heart", (140, 100), 50, 0.0), name="heart", image_size=(300, 240))]
+    return [
+        Keyframe(placed("rabbit", (120, 110), 70, 0.2), name="rabbit", image_size=(300, 240)),
+        Keyframe(placed("turtle", (170, 120), 60, -0.4), name="turtle", image_size=(300, 240)),
+        Keyframe(placed("bottle", (150, 130), 80, 2.5), name="bottle", image_size=(300, 240)),
+        Keyframe(placed("heart", (140, 100), 50, 0.0), name="heart", image_size=(300, 240)),
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -56,6 +63,7 @@ def test_keyframes_are_reproduced_in_place(morph):
 def test_keyframe_outline_lies_on_the_input_outline(morph, keyframes):
     """The reproduced keyframe is a resampling of the user's outline: every vertex is on it."""
     from matplotlib.path import Path as MplPath
+
     for frame, kf in zip(morph.keyframe_outlines, keyframes):
         poly = np.vstack([kf.outline, kf.outline[:1]])
         seg_a, seg_b = poly[:-1], poly[1:]
@@ -80,7 +88,7 @@ def test_frames_change_smoothly_and_keep_point_order(morph):
     frames = morph.outlines(morph.frame_times(31))
     step = np.linalg.norm(np.diff(frames, axis=0), axis=-1).max(axis=1)
     assert frames.shape == (31, morph.detail.n_points, 2) and morph.detail.n_points > N
-    assert step.max() < 0.25 * np.ptp(frames)       # no jump of a point between consecutive frames
+    assert step.max() < 0.25 * np.ptp(frames)  # no jump of a point between consecutive frames
 
 
 def test_warm_started_batches_equal_cold_evaluation(morph):
@@ -105,7 +113,7 @@ def test_evaluation_changes_neither_the_morph_nor_its_shape_space(keyframes, mon
 
     path_straightening = space_module.path_straightening
     monkeypatch.setattr(space_module, "path_straightening", spy)
-    m.outlines(m.frame_times(40))                 # 20 frames per segment: two batches, the second warm
+    m.outlines(m.frame_times(40))  # 20 frames per segment: two batches, the second warm
     m.speed(m.frame_times(20))
     assert len(during) >= 16
     for state in during + [dict(vars(m.space))]:
@@ -117,10 +125,12 @@ def test_two_threads_evaluating_one_morph_get_the_sequential_results(keyframes):
     import threading
 
     m = Morph(keyframes[:3], MorphSettings(n_samples=40, max_rotation=180.0))
-    jobs = {"outlines": lambda: m.outlines(m.frame_times(37)),
-            "speed": lambda: m.speed(np.linspace(m.t_start, m.t_end, 19)),
-            "outlines again": lambda: m.outlines(m.frame_times(37)),
-            "shifted": lambda: m.outlines(m.frame_times(29)[::-1])}
+    jobs = {
+        "outlines": lambda: m.outlines(m.frame_times(37)),
+        "speed": lambda: m.speed(np.linspace(m.t_start, m.t_end, 19)),
+        "outlines again": lambda: m.outlines(m.frame_times(37)),
+        "shifted": lambda: m.outlines(m.frame_times(29)[::-1]),
+    }
     start = threading.Barrier(len(jobs))
     results, errors = {}, []
 
@@ -128,7 +138,7 @@ def test_two_threads_evaluating_one_morph_get_the_sequential_results(keyframes):
         try:
             start.wait()
             results[name] = jobs[name]()
-        except Exception as exc:                   # noqa: BLE001 - reported by the assertion below
+        except Exception as exc:  # noqa: BLE001 - reported by the assertion below
             errors.append(exc)
 
     threads = [threading.Thread(target=run, args=(name,)) for name in jobs]
@@ -189,6 +199,7 @@ def test_normalized_pose_centres_every_frame(keyframes):
     m = Morph(keyframes, MorphSettings(n_samples=N, pose="normalize", elastic=False))
     frames = m.outlines(m.frame_times(9))
     from shapes_core.polygon import area_centroid
+
     np.testing.assert_allclose(area_centroid(frames), np.tile([150.0, 120.0], (9, 1)), atol=1e-8)
     lengths = np.sum(np.linalg.norm(np.roll(frames, -1, 1) - frames, axis=-1), axis=1)
     np.testing.assert_allclose(lengths, lengths[0], rtol=1e-9)
@@ -251,8 +262,6 @@ def test_cancel_and_progress(keyframes):
     assert seen == sorted(seen) and seen[-1] == pytest.approx(1.0)
 
 
-
-
 def test_explicit_times_with_a_loop_close_after_the_mean_spacing(keyframes):
     kfs = [Keyframe(k.outline, t, k.name, k.image_size) for k, t in zip(keyframes[:3], [0.0, 1.0, 3.0])]
     m = Morph(kfs, MorphSettings(n_samples=N, timing="explicit", loop=True, elastic=False))
@@ -273,8 +282,10 @@ def test_speed_matches_a_cold_central_difference(morph):
 def test_default_rotation_limit_keeps_upright_keyframes_from_spinning(keyframes):
     """The sample rabbit and turtle match best turned over (about 170 degrees); by default the displayed
     orientation turns at most 45 degrees per keyframe, and max_rotation=180 restores the paper's free match."""
-    upright = [Keyframe(placed(name, (150, 120), 60, 0.0), image_size=(300, 240))
-               for name in ("rabbit", "turtle", "bottle", "heart")]
+    upright = [
+        Keyframe(placed(name, (150, 120), 60, 0.0), image_size=(300, 240))
+        for name in ("rabbit", "turtle", "bottle", "heart")
+    ]
     limited = Morph(upright, MorphSettings(n_samples=N))
     free = Morph(upright, MorphSettings(n_samples=N, max_rotation=180))
     assert np.max(np.abs(np.diff(limited.chain.angles))) <= np.radians(45) + 1e-12
@@ -285,7 +296,7 @@ def test_default_rotation_limit_keeps_upright_keyframes_from_spinning(keyframes)
     # spinning round in between
     assert np.ptp(angle_path) <= np.ptp(limited.chain.angles) + np.radians(5)
     assert np.max(np.abs(limited.chain.angles)) < np.radians(90)
-    for m in (limited, free):                         # both reproduce the keyframes in place
+    for m in (limited, free):  # both reproduce the keyframes in place
         np.testing.assert_allclose(m.outlines(m.times), np.stack(m.keyframe_outlines), atol=1e-8 * 300)
 
 

@@ -7,6 +7,7 @@ numbers, non-numbers, NaN and infinities, huge numbers) are given to ``shapemorp
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -52,13 +53,18 @@ def project_accepts(tmp_path, where, text: str) -> bool:
     try:
         value = json.loads(text)
     except ValueError:
-        value = text                            # not a JSON number: stored as a string
+        value = text  # not a JSON number: stored as a string
     if isinstance(value, float) and math.isinf(value):
-        value = text                            # JSON has no infinity; a file could only hold it as text
+        value = text  # JSON has no infinity; a file could only hold it as text
     section, field = where
     keyframe = {"image": "a.png"}
-    data = {"format": "shapemorph-project", "version": 1, "keyframes": [keyframe, {"image": "b.png"}],
-            "settings": {}, "output": {}}
+    data = {
+        "format": "shapemorph-project",
+        "version": 1,
+        "keyframes": [keyframe, {"image": "b.png"}],
+        "settings": {},
+        "output": {},
+    }
     if section == "extraction":
         keyframe["extraction"] = {field: value}
     else:
@@ -76,8 +82,7 @@ def project_accepts(tmp_path, where, text: str) -> bool:
 def test_the_cli_and_a_project_file_accept_and_refuse_the_same_values(tmp_path, name, capsys):
     flag, where = SHARED[name]
     bound = BOUNDS[name]
-    verdicts = {text: (cli_accepts(flag, text), project_accepts(tmp_path, where, text))
-                for text in candidates(bound)}
+    verdicts = {text: (cli_accepts(flag, text), project_accepts(tmp_path, where, text)) for text in candidates(bound)}
     capsys.readouterr()
     differ = {t: v for t, v in verdicts.items() if v[0] != v[1]}
     assert not differ, f"{name}: (cli, project) verdicts differ for {differ}"
@@ -91,8 +96,9 @@ def test_the_size_has_the_same_bounds_on_the_cli_and_in_a_project(tmp_path):
     for w, ok in ((1, True), (16384, True), (0, False), (16385, False)):
         assert cli_accepts("--size", f"{w}x10") is ok
         path = tmp_path / "p.json"
-        path.write_text(json.dumps({"format": "shapemorph-project", "version": 1, "keyframes": [],
-                                    "output": {"size": [w, 10]}}))
+        path.write_text(
+            json.dumps({"format": "shapemorph-project", "version": 1, "keyframes": [], "output": {"size": [w, 10]}})
+        )
         try:
             load_project(path)
             loaded = True
@@ -106,8 +112,9 @@ def test_the_size_has_the_same_bounds_on_the_cli_and_in_a_project(tmp_path):
 def test_colours_are_checked_alike(tmp_path, text, ok):
     assert cli_accepts("--fill", text) is ok
     path = tmp_path / "p.json"
-    path.write_text(json.dumps({"format": "shapemorph-project", "version": 1, "keyframes": [],
-                                "output": {"fill": text}}))
+    path.write_text(
+        json.dumps({"format": "shapemorph-project", "version": 1, "keyframes": [], "output": {"fill": text}})
+    )
     if ok:
         assert load_project(path).output.fill == text
     else:
@@ -119,11 +126,11 @@ def test_a_bound_describes_and_checks_its_range():
     b = Bound("x", True, 1, 10)
     assert b.describe() == "an integer in 1..10"
     assert b.check(3) == 3 and b.check(3.0) == 3 and isinstance(b.check(3.0), int)
-    for bad in (0, 11, 2.5, True, "3", None, float("nan"), float("inf"), 10 ** 400):
+    for bad in (0, 11, 2.5, True, "3", None, float("nan"), float("inf"), 10**400):
         with pytest.raises(InvalidOptionError) as info:
             b.check(bad)
         assert info.value.field == "x" and info.value.expected == "an integer in 1..10"
-        assert len(str(info.value)) < 120                       # a huge value stays one short line
+        assert len(str(info.value)) < 120  # a huge value stays one short line
     t = BOUNDS["threshold"]
     assert t.describe() == "a number strictly between 0 and 1"
     assert not t.accepts(0) and not t.accepts(1) and t.accepts(0.5)
@@ -141,11 +148,12 @@ def test_the_value_objects_validate_themselves_with_the_table():
         OutputOptions(fill="blueish")
     out = OutputOptions(size=[320, 240])
     assert out.size == (320, 240)
-    with pytest.raises(Exception):
-        out.frames = 3                                          # frozen: change with with_()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        out.frames = 3  # frozen: change with with_()
     assert out.with_(frames=3).frames == 3 and out.frames == 120
     assert OutputOptions.from_dict(out.to_dict()) == out
-    assert ExtractionOptions.from_dict(ExtractionOptions(0.3, True, 2.0, True).to_dict()) == \
-        ExtractionOptions(0.3, True, 2.0, True)
+    assert ExtractionOptions.from_dict(ExtractionOptions(0.3, True, 2.0, True).to_dict()) == ExtractionOptions(
+        0.3, True, 2.0, True
+    )
     with pytest.raises(InvalidInputError, match="colour"):
         check_colour(3, "fill")

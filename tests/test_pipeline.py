@@ -5,21 +5,23 @@ import pytest
 
 from app.cli import SAMPLE_DIR
 from shapes_core.contours import extract_contour, load_image
-from shapes_core.pipeline import (RenderReport, crossing_summary, extract_outline, frame_ranges,
-                                  render_project)
+from shapes_core.pipeline import RenderReport, crossing_summary, extract_outline, frame_ranges, render_project
 from shapes_core.polygon import crossing_frames
 from shapes_core.project import ExtractionOptions, KeyframeEntry, Project
 from shapes_core.settings import MorphSettings
 
 
-@pytest.mark.parametrize("frames, expected", [
-    ([17, 18], "17-18"),
-    ([17, 18, 19, 20, 25], "17-20, 25"),
-    ([5], "5"),
-    ([3, 1, 2, 2], "1-3"),
-    ([1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23], "1, 3, 5, 7, 9, 11, 13, 15, 17, 19, ..."),
-    ([], ""),
-])
+@pytest.mark.parametrize(
+    "frames, expected",
+    [
+        ([17, 18], "17-18"),
+        ([17, 18, 19, 20, 25], "17-20, 25"),
+        ([5], "5"),
+        ([3, 1, 2, 2], "1-3"),
+        ([1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23], "1, 3, 5, 7, 9, 11, 13, 15, 17, 19, ..."),
+        ([], ""),
+    ],
+)
 def test_frame_ranges_compress_runs(frames, expected):
     assert frame_ranges(frames) == expected
 
@@ -65,8 +67,10 @@ def test_render_project_fills_the_report_and_returns_the_path(tmp_path):
 
     with Image.open(hand) as im:
         im.transpose(Image.Transpose.FLIP_LEFT_RIGHT).save(flipped)
-    project = Project([KeyframeEntry(hand), KeyframeEntry(flipped), KeyframeEntry(SAMPLE_DIR / "star.png")],
-                      MorphSettings(n_samples=64))
+    project = Project(
+        [KeyframeEntry(hand), KeyframeEntry(flipped), KeyframeEntry(SAMPLE_DIR / "star.png")],
+        MorphSettings(n_samples=64),
+    )
     project.output = project.output.with_(frames=9)
     report, warned, stages = RenderReport(), [], []
     path = render_project(project, tmp_path / "m.json", stage=stages.append, report=report, warn=warned.append)
@@ -82,8 +86,10 @@ def test_render_project_fills_the_report_and_returns_the_path(tmp_path):
     render_project(project, tmp_path / "m2.json", report=report)
     assert report.mirror_hints == []
     # the hand mirrored after the hand: the hint says to take the mirror off
-    project = Project([KeyframeEntry(hand), KeyframeEntry(hand, extraction=ExtractionOptions(mirror=True))],
-                      MorphSettings(n_samples=64))
+    project = Project(
+        [KeyframeEntry(hand), KeyframeEntry(hand, extraction=ExtractionOptions(mirror=True))],
+        MorphSettings(n_samples=64),
+    )
     project.output = project.output.with_(frames=3)
     report = RenderReport()
     render_project(project, tmp_path / "m3.json", report=report)

@@ -38,7 +38,7 @@ def _meet_exact(p, q, r, s):
         t = _cross(*w, *d2) / den
         u = _cross(*w, *d1) / den
         return 0 <= t <= 1 and 0 <= u <= 1
-    if _cross(*w, *d1) != 0:                       # parallel, distinct lines
+    if _cross(*w, *d1) != 0:  # parallel, distinct lines
         return False
     # collinear: project on d1 (nonzero) and compare intervals
     dd = d1[0] * d1[0] + d1[1] * d1[1]
@@ -129,7 +129,7 @@ def integer_polygon(rng, m, size=5):
 
 
 def integer_walk(rng, m):
-    steps = rng.integers(-1, 2, size=(m, 2))          # includes zero steps: repeated vertices
+    steps = rng.integers(-1, 2, size=(m, 2))  # includes zero steps: repeated vertices
     return np.cumsum(steps, axis=0).astype(float)
 
 
@@ -156,9 +156,9 @@ def test_matches_float_brute_force(kind):
         assert is_simple(xy) == (not ref)
         n_crossing += bool(ref)
     if kind == "walk":
-        assert n_crossing > 20          # the references are not vacuous
+        assert n_crossing > 20  # the references are not vacuous
     if kind == "star":
-        assert n_crossing == 0          # star-shaped with sorted angles: always simple
+        assert n_crossing == 0  # star-shaped with sorted angles: always simple
 
 
 @pytest.mark.parametrize("maker", [integer_polygon, integer_walk])
@@ -182,8 +182,8 @@ def test_output_format():
     got = self_intersections(xy)
     assert got.dtype.kind == "i" and got.ndim == 2 and got.shape[1] == 2
     assert np.all(got[:, 0] < got[:, 1])
-    assert len(as_set(got)) == len(got)                                 # no duplicates
-    assert np.array_equal(got, got[np.lexsort((got[:, 1], got[:, 0]))])   # sorted
+    assert len(as_set(got)) == len(got)  # no duplicates
+    assert np.array_equal(got, got[np.lexsort((got[:, 1], got[:, 0]))])  # sorted
     empty = self_intersections(circle(50))
     assert empty.shape == (0, 2) and empty.dtype.kind == "i"
 
@@ -199,7 +199,7 @@ def test_small_chunks_and_batches_give_the_same_answer(monkeypatch):
         monkeypatch.setattr(poly, "PAIR_CHUNK", chunk)
         assert [as_set(self_intersections(xy)) for xy in cases] == expected
         assert np.array_equal(crossing_frames(frames), frames_expected)
-    for batch in (1, 40, 70, 10**6):                 # frames per sweep: one, a few, all
+    for batch in (1, 40, 70, 10**6):  # frames per sweep: one, a few, all
         monkeypatch.setattr(poly, "BATCH_EDGES", batch)
         assert np.array_equal(crossing_frames(frames), frames_expected)
 
@@ -230,7 +230,7 @@ def test_figure_eight_crosses_once_through_the_closing_edge(m):
 def test_small_twist_makes_one_loop():
     m, k = 300, 123
     xy = circle(m)
-    xy[[k, k + 1]] = xy[[k + 1, k]]           # swap two neighbours: a tiny loop
+    xy[[k, k + 1]] = xy[[k + 1, k]]  # swap two neighbours: a tiny loop
     assert self_intersections(xy).tolist() == [[k - 1, k + 1]]
 
 
@@ -262,15 +262,15 @@ def test_closing_pair_is_adjacent_even_when_overlapping():
 
 def test_triangles_and_tiny_inputs():
     assert self_intersections([[0, 0], [1, 0], [0, 1]]).shape == (0, 2)
-    assert self_intersections([[0, 0], [1, 0], [2, 0]]).shape == (0, 2)     # flat triangle: all adjacent
+    assert self_intersections([[0, 0], [1, 0], [2, 0]]).shape == (0, 2)  # flat triangle: all adjacent
     assert self_intersections(np.zeros((0, 2))).shape == (0, 2)
     assert self_intersections([[0, 0], [1, 1]]).shape == (0, 2)
-    assert self_intersections(np.ones((6, 2))).shape == (0, 2)               # all one point
+    assert self_intersections(np.ones((6, 2))).shape == (0, 2)  # all one point
     assert is_simple([[0, 0], [1, 0], [0, 1]])
 
 
 def test_zero_length_edges_do_not_touch_their_neighbours():
-    square = [[0, 0], [0, 0], [1, 0], [1, 0], [1, 0], [1, 1], [0, 1], [0, 0]]   # repeats, also across the wrap
+    square = [[0, 0], [0, 0], [1, 0], [1, 0], [1, 0], [1, 1], [0, 1], [0, 0]]  # repeats, also across the wrap
     assert self_intersections(square).shape == (0, 2)
     assert is_simple(square)
     xy = circle(500)
@@ -311,7 +311,7 @@ def test_vertex_rounded_onto_an_edge_counts_as_touching():
         b = a + d
         v = a + rng.uniform(0.1, 0.9) * (b - a)
         n = np.array([-d[1], d[0]])
-        xy = np.array([a, b, b + n, v, a + n])          # edges 2 and 3 come down to touch edge 0 at v
+        xy = np.array([a, b, b + n, v, a + n])  # edges 2 and 3 come down to touch edge 0 at v
         assert self_intersections(xy).tolist() == [[0, 2], [0, 3]]
 
 
@@ -343,7 +343,7 @@ def test_cyclic_shift_and_reversal(maker):
         s = int(rng.integers(1, m))
         assert as_set(self_intersections(np.roll(xy, -s, axis=0))) == _shift_pairs(base, s, m)
         assert as_set(self_intersections(xy[::-1])) == _reverse_pairs(base, m)
-        assert as_set(self_intersections(xy[:, ::-1])) == base            # swapping x and y
+        assert as_set(self_intersections(xy[:, ::-1])) == base  # swapping x and y
         assert as_set(self_intersections(-xy)) == base
 
 
@@ -366,7 +366,7 @@ def test_crossing_frames_morph_like_sequence_matches_per_frame():
     got = crossing_frames(frames)
     expected = np.array([bool(reference_float(f)) for f in frames])
     assert np.array_equal(got, expected)
-    assert 0 < got.sum() < n_frames                         # the sequence passes from simple to crossing
+    assert 0 < got.sum() < n_frames  # the sequence passes from simple to crossing
     assert np.array_equal(got, [not is_simple(f) for f in frames])
 
 
@@ -403,16 +403,16 @@ def test_is_not_quadratic():
 
 # ------------------------------------------------------------------ signed area
 def test_signed_area_known_values_and_sign():
-    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)     # counter-clockwise (y up)
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)  # counter-clockwise (y up)
     assert signed_area(square) == pytest.approx(1.0)
     assert signed_area(square[::-1]) == pytest.approx(-1.0)
     assert signed_area([[0, 0], [4, 0], [0, 3]]) == pytest.approx(6.0)
     assert signed_area([[0, 0], [0, 3], [4, 0]]) == pytest.approx(-6.0)
     assert signed_area(circle(4000, r=2.0)) == pytest.approx(4 * np.pi, rel=1e-5)
-    assert signed_area([[0, 0], [1, 1], [1, 0], [0, 1]]) == pytest.approx(0.0)   # bow-tie lobes cancel
+    assert signed_area([[0, 0], [1, 1], [1, 0], [0, 1]]) == pytest.approx(0.0)  # bow-tie lobes cancel
     # an L shape: 2x2 square minus a 1x1 corner
     assert signed_area([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]]) == pytest.approx(3.0)
-    assert signed_area(square + 1e8) == pytest.approx(1.0, rel=1e-9)                 # far from the origin
+    assert signed_area(square + 1e8) == pytest.approx(1.0, rel=1e-9)  # far from the origin
     assert isinstance(signed_area(square), float)
 
 

@@ -12,12 +12,24 @@ from shapes_core.settings import MorphSettings
 
 def sample_project(folder: Path) -> Project:
     return Project(
-        keyframes=[KeyframeEntry(folder / "a.png", 0.0), KeyframeEntry(folder / "imgs" / "b.png", 1.5,
-                                                                        ExtractionOptions(0.4, True, 2.0))],
-        settings=MorphSettings(n_samples=120, elastic=False, pose="normalize", directions="free",
-                               timing="explicit", loop=False),
-        output=OutputOptions(frames=30, fps=12.5, size=(320, 240), fill="#ff0000", outline="#000000",
-                             background=None, gif_loop=3, ping_pong=True))
+        keyframes=[
+            KeyframeEntry(folder / "a.png", 0.0),
+            KeyframeEntry(folder / "imgs" / "b.png", 1.5, ExtractionOptions(0.4, True, 2.0)),
+        ],
+        settings=MorphSettings(
+            n_samples=120, elastic=False, pose="normalize", directions="free", timing="explicit", loop=False
+        ),
+        output=OutputOptions(
+            frames=30,
+            fps=12.5,
+            size=(320, 240),
+            fill="#ff0000",
+            outline="#000000",
+            background=None,
+            gif_loop=3,
+            ping_pong=True,
+        ),
+    )
 
 
 def test_round_trip_is_exact_and_paths_are_relative(tmp_path):
@@ -52,29 +64,32 @@ def good():
     return json.loads(sample_project(Path("/x")).to_json())
 
 
-@pytest.mark.parametrize("mutate, field", [
-    (lambda d: d.update(format="other"), "format"),
-    (lambda d: d.update(version="1"), "version"),
-    (lambda d: d.update(version=99), "version"),
-    (lambda d: d.update(keyframes="a.png"), "keyframes"),
-    (lambda d: d["keyframes"][0].update(image=3), r"keyframes\[0\].image"),
-    (lambda d: d["keyframes"][1].update(time="soon"), r"keyframes\[1\].time"),
-    (lambda d: d["keyframes"][0].update(colour="red"), r"keyframes\[0\].colour"),
-    (lambda d: d["keyframes"][0]["extraction"].update(threshold=128), r"keyframes\[0\].extraction.threshold"),
-    (lambda d: d["keyframes"][0]["extraction"].update(invert="yes"), r"keyframes\[0\].extraction.invert"),
-    (lambda d: d["keyframes"][1]["extraction"].update(mirror="yes"), r"keyframes\[1\].extraction.mirror"),
-    (lambda d: d["keyframes"][0]["extraction"].update(mirror=1), r"keyframes\[0\].extraction.mirror"),
-    (lambda d: d["keyframes"][0]["extraction"].update(mirror=None), r"keyframes\[0\].extraction.mirror"),
-    (lambda d: d["settings"].update(n_samples=5), "settings.*n_samples"),
-    (lambda d: d["settings"].update(pose="sideways"), "settings.*pose"),
-    (lambda d: d["settings"].update(speed=2), "settings.*speed"),
-    (lambda d: d["output"].update(frames=0), "output.frames"),
-    (lambda d: d["output"].update(fps=-1), "output.fps"),
-    (lambda d: d["output"].update(size=[0, 10]), "output.size"),
-    (lambda d: d["output"].update(fill=None), "output.fill"),
-    (lambda d: d["output"].update(gif_loop=-2), "output.gif_loop"),
-    (lambda d: d["keyframes"][0].update(time=None), r"keyframes\[0\].time"),   # explicit timing needs it
-])
+@pytest.mark.parametrize(
+    "mutate, field",
+    [
+        (lambda d: d.update(format="other"), "format"),
+        (lambda d: d.update(version="1"), "version"),
+        (lambda d: d.update(version=99), "version"),
+        (lambda d: d.update(keyframes="a.png"), "keyframes"),
+        (lambda d: d["keyframes"][0].update(image=3), r"keyframes\[0\].image"),
+        (lambda d: d["keyframes"][1].update(time="soon"), r"keyframes\[1\].time"),
+        (lambda d: d["keyframes"][0].update(colour="red"), r"keyframes\[0\].colour"),
+        (lambda d: d["keyframes"][0]["extraction"].update(threshold=128), r"keyframes\[0\].extraction.threshold"),
+        (lambda d: d["keyframes"][0]["extraction"].update(invert="yes"), r"keyframes\[0\].extraction.invert"),
+        (lambda d: d["keyframes"][1]["extraction"].update(mirror="yes"), r"keyframes\[1\].extraction.mirror"),
+        (lambda d: d["keyframes"][0]["extraction"].update(mirror=1), r"keyframes\[0\].extraction.mirror"),
+        (lambda d: d["keyframes"][0]["extraction"].update(mirror=None), r"keyframes\[0\].extraction.mirror"),
+        (lambda d: d["settings"].update(n_samples=5), "settings.*n_samples"),
+        (lambda d: d["settings"].update(pose="sideways"), "settings.*pose"),
+        (lambda d: d["settings"].update(speed=2), "settings.*speed"),
+        (lambda d: d["output"].update(frames=0), "output.frames"),
+        (lambda d: d["output"].update(fps=-1), "output.fps"),
+        (lambda d: d["output"].update(size=[0, 10]), "output.size"),
+        (lambda d: d["output"].update(fill=None), "output.fill"),
+        (lambda d: d["output"].update(gif_loop=-2), "output.gif_loop"),
+        (lambda d: d["keyframes"][0].update(time=None), r"keyframes\[0\].time"),  # explicit timing needs it
+    ],
+)
 def test_every_bad_field_is_named(tmp_path, mutate, field):
     data = good()
     mutate(data)
@@ -130,7 +145,7 @@ def test_mirror_option_round_trips_and_old_files_load_without_it(tmp_path):
     data = json.loads(path.read_text())
     assert [k["extraction"]["mirror"] for k in data["keyframes"]] == [False, True]
     assert [k.extraction.mirror for k in load_project(path).keyframes] == [False, True]
-    for k in data["keyframes"]:                     # a file written before the option existed
+    for k in data["keyframes"]:  # a file written before the option existed
         del k["extraction"]["mirror"]
     loaded = load_project(write(tmp_path, data))
     assert [k.extraction.mirror for k in loaded.keyframes] == [False, False]

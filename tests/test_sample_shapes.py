@@ -90,9 +90,11 @@ def test_turtle_has_head_and_four_legs():
 
 def test_bottle_has_a_narrow_neck():
     xy = SAMPLE_SHAPES["bottle"](600)
+
     def width(y):
         near = np.abs(xy[:, 1] - y) < 0.02
         return np.ptp(xy[near, 0])
+
     assert width(0.75) < 0.4 * width(-0.5)
 
 
@@ -113,7 +115,7 @@ def test_star_has_five_points():
 def test_blobs_evolve_gradually():
     blobs = [blob(i, 200) for i in range(1, 7)]
     radii = [np.hypot(*b.T) for b in blobs]
-    for b, r in zip(blobs, radii):
+    for r in radii:
         assert r.min() > 0.3  # star-shaped about the centre, irregular but not spiky
     diffs = [np.mean(np.abs(np.sort(r1) - np.sort(r0))) for r0, r1 in zip(radii, radii[1:])]
     assert all(0 < d < 0.1 for d in diffs)

@@ -36,8 +36,11 @@ def unannotated(path: Path) -> list[str]:
         if isinstance(node, ast.FunctionDef) and public(node.name):
             functions.append((node.name, node))
         elif isinstance(node, ast.ClassDef) and public(node.name):
-            functions += [(f"{node.name}.{m.name}", m) for m in node.body if isinstance(m, ast.FunctionDef)
-                          and (not m.name.startswith("_") or m.name in ("__init__", "__call__"))]
+            functions += [
+                (f"{node.name}.{m.name}", m)
+                for m in node.body
+                if isinstance(m, ast.FunctionDef) and (not m.name.startswith("_") or m.name in ("__init__", "__call__"))
+            ]
     missing = []
     for name, fn in functions:
         args = fn.args.posonlyargs + fn.args.args + fn.args.kwonlyargs
@@ -56,11 +59,13 @@ def test_every_public_function_is_annotated(path):
 
 def test_the_checker_finds_a_missing_annotation(tmp_path):
     probe = tmp_path / "m.py"
-    probe.write_text("__all__ = ['f', 'C']\n"
-                     "def f(x: int, y) -> int: ...\n"
-                     "def g(x): ...\n"
-                     "class C:\n"
-                     "    def __init__(self, a: int): ...\n"
-                     "    def m(self, b: int): ...\n"
-                     "    def _p(self, c): ...\n")
+    probe.write_text(
+        "__all__ = ['f', 'C']\n"
+        "def f(x: int, y) -> int: ...\n"
+        "def g(x): ...\n"
+        "class C:\n"
+        "    def __init__(self, a: int): ...\n"
+        "    def m(self, b: int): ...\n"
+        "    def _p(self, c): ...\n"
+    )
     assert unannotated(probe) == ["f", "C.m"]

@@ -18,8 +18,8 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from .qt_draw import hue_colours, outline_path
 
-PAST_COLOUR = QColor(220, 60, 40)     # onion skin: frames before the playhead
-FUTURE_COLOUR = QColor(30, 150, 70)   # onion skin: frames after the playhead
+PAST_COLOUR = QColor(220, 60, 40)  # onion skin: frames before the playhead
+FUTURE_COLOUR = QColor(30, 150, 70)  # onion skin: frames after the playhead
 KEYFRAME_COLOUR = QColor(90, 90, 90)
 CONTROL_COLOUR = QColor(240, 140, 0)
 
@@ -140,7 +140,7 @@ class MorphCanvas(QWidget):
         p.end()
 
     def _paint_background(self, p: QPainter, rect: QRectF) -> None:
-        if self.background is None:   # transparent: a checkerboard
+        if self.background is None:  # transparent: a checkerboard
             p.save()
             p.setClipRect(rect)
             step = 12
@@ -208,7 +208,7 @@ class MorphCanvas(QWidget):
             p.drawLine(pts[i], pts[(i + 1) % n])
         p.setPen(QPen(QColor("black"), 1))
         p.setBrush(QColor("white"))
-        p.drawEllipse(pts[0], 4.5, 4.5)   # point 0: where the hue wheel starts
+        p.drawEllipse(pts[0], 4.5, 4.5)  # point 0: where the hue wheel starts
 
     def _paint_message(self, p):
         font = p.font()

@@ -56,8 +56,13 @@ def image_to_rgba8(img: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.clip(np.round(out * 255), 0, 255).astype(np.uint8))
 
 
-def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None = None,
-                     should_stop: StopFn = None, image_mirrored: bool = False) -> Extraction:
+def extract_keyframe(
+    path,
+    options: ExtractionOptions,
+    image: np.ndarray | None = None,
+    should_stop: StopFn = None,
+    image_mirrored: bool = False,
+) -> Extraction:
     """Read a keyframe image and extract its outline, exactly as ``shapemorph batch`` does.
 
     The outline is traced on the image as :func:`shapes_core.contours.load_image` reads it (full bit
@@ -106,8 +111,7 @@ def extract_keyframe(path, options: ExtractionOptions, image: np.ndarray | None 
 
 
 # ---------------------------------------------------------------------------------------------- mirror hints
-def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None,
-                         should_stop: StopFn = None) -> list:
+def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None, should_stop: StopFn = None) -> list:
     """:func:`shapes_core.mirror.mirror_hints` of the keyframe outlines, with the morph's samples and matching.
 
     Parameters
@@ -126,8 +130,14 @@ def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None,
     """
     from shapes_core.mirror import mirror_hints
 
-    return mirror_hints(outlines, names, n_samples=settings.n_samples, elastic=settings.elastic,
-                        should_stop=should_stop, progress=progress)
+    return mirror_hints(
+        outlines,
+        names,
+        n_samples=settings.n_samples,
+        elastic=settings.elastic,
+        should_stop=should_stop,
+        progress=progress,
+    )
 
 
 # ---------------------------------------------------------------------------------------------- morph
@@ -163,8 +173,9 @@ class FitResult:
         return self.handle.morph
 
 
-def fit_morph(keyframes: list[dict], settings, progress: ProgressFn = None, should_stop: StopFn = None,
-              morph_factory=None) -> FitResult:
+def fit_morph(
+    keyframes: list[dict], settings, progress: ProgressFn = None, should_stop: StopFn = None, morph_factory=None
+) -> FitResult:
     """Fit the morph through the keyframes.
 
     Parameters
@@ -190,15 +201,24 @@ def fit_morph(keyframes: list[dict], settings, progress: ProgressFn = None, shou
         morph_factory = _default_morph_factory
     morph = morph_factory(keyframes, settings, progress, should_stop)
     _stop(should_stop)
-    result = FitResult(MorphHandle(morph), [np.asarray(o, float) for o in morph.keyframe_outlines],
-                       [np.asarray(o, float) for o in morph.control_outlines()], [k["name"] for k in keyframes])
+    result = FitResult(
+        MorphHandle(morph),
+        [np.asarray(o, float) for o in morph.keyframe_outlines],
+        [np.asarray(o, float) for o in morph.control_outlines()],
+        [k["name"] for k in keyframes],
+    )
     if progress is not None:
         progress(1.0)
     return result
 
 
-def compute_speed(handle: MorphHandle, times, partial: Callable[[np.ndarray, np.ndarray], None],
-                  chunk: int = 8, should_stop: StopFn = None) -> np.ndarray:
+def compute_speed(
+    handle: MorphHandle,
+    times,
+    partial: Callable[[np.ndarray, np.ndarray], None],
+    chunk: int = 8,
+    should_stop: StopFn = None,
+) -> np.ndarray:
     """Sample the shape-space speed at ``times`` in chunks; ``partial(ts_so_far, speed_so_far)`` after each.
 
     Returns
@@ -209,22 +229,30 @@ def compute_speed(handle: MorphHandle, times, partial: Callable[[np.ndarray, np.
     out = np.empty(len(times))
     for lo in range(0, len(times), chunk):
         _stop(should_stop)
-        out[lo:lo + chunk] = handle.speed(times[lo:lo + chunk])
-        partial(times[:lo + chunk].copy(), out[:lo + chunk].copy())
+        out[lo : lo + chunk] = handle.speed(times[lo : lo + chunk])
+        partial(times[: lo + chunk].copy(), out[: lo + chunk].copy())
     return out
 
 
 def _default_morph_factory(keyframes, settings, progress, should_stop):
     from shapes_core.morph import Keyframe, Morph
 
-    kfs = [Keyframe(outline=k["outline"], time=k["time"], name=k["name"], image_size=k["image_size"])
-           for k in keyframes]
+    kfs = [
+        Keyframe(outline=k["outline"], time=k["time"], name=k["name"], image_size=k["image_size"]) for k in keyframes
+    ]
     return Morph(kfs, settings, progress=progress, should_stop=should_stop)
 
 
-def compute_frames(handle: MorphHandle, times, order, partial: Callable[..., None],
-                   chunk: int = CHUNK, progress: ProgressFn = None, should_stop: StopFn = None,
-                   crossing: bool = False) -> int:
+def compute_frames(
+    handle: MorphHandle,
+    times,
+    order,
+    partial: Callable[..., None],
+    chunk: int = CHUNK,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    crossing: bool = False,
+) -> int:
     """Evaluate frames in chunks and hand each chunk to ``partial(indices, outlines)``.
 
     With ``crossing`` each chunk is also checked for outlines that cross themselves
@@ -256,7 +284,7 @@ def compute_frames(handle: MorphHandle, times, order, partial: Callable[..., Non
         from shapes_core.polygon import crossing_frames
     for start in range(0, len(order), chunk):
         _stop(should_stop)
-        idx = order[start:start + chunk]
+        idx = order[start : start + chunk]
         outlines = handle.outlines(times[idx], should_stop=should_stop)
         if crossing:
             partial(idx, outlines, crossing_frames(outlines))
@@ -273,13 +301,13 @@ class ExportJob:
     """Everything an export needs, decided on the GUI thread."""
 
     path: Path
-    times: np.ndarray          # (F,) frame times of the whole timeline
-    size: tuple                # (w, h) output size
+    times: np.ndarray  # (F,) frame times of the whole timeline
+    size: tuple  # (w, h) output size
     fps: float
-    style: object              # RenderStyle
+    style: object  # RenderStyle
     loop: int
     ping_pong: bool
-    frames: tuple              # (start, stop), Python slice convention
+    frames: tuple  # (start, stop), Python slice convention
     svg_mode: str = "animated"
 
     @classmethod
@@ -301,12 +329,26 @@ class ExportJob:
 
         s = settings
         style = RenderStyle(fill=s.fill, outline=s.outline, background=s.background)
-        return cls(path=Path(s.path), times=np.array(times, float), size=(s.width, s.height), fps=float(s.fps),
-                   style=style, loop=int(s.gif_loop), ping_pong=bool(s.ping_pong), frames=(s.start, s.stop))
+        return cls(
+            path=Path(s.path),
+            times=np.array(times, float),
+            size=(s.width, s.height),
+            fps=float(s.fps),
+            style=style,
+            loop=int(s.gif_loop),
+            ping_pong=bool(s.ping_pong),
+            frames=(s.start, s.stop),
+        )
 
 
-def run_export(job: ExportJob, handle: MorphHandle, cached: np.ndarray | None, ready: np.ndarray | None,
-               progress: ProgressFn = None, should_stop: StopFn = None) -> Path:
+def run_export(
+    job: ExportJob,
+    handle: MorphHandle,
+    cached: np.ndarray | None,
+    ready: np.ndarray | None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+) -> Path:
     """Compute the missing frames of the range, map them to the output size and export.
 
     The mapping to output pixels is :func:`shapes_core.pipeline.to_output_pixels`, the one
@@ -343,7 +385,7 @@ def run_export(job: ExportJob, handle: MorphHandle, cached: np.ndarray | None, r
     done = 0
     for lo in range(0, len(todo), CHUNK):
         _stop(should_stop)
-        idx = todo[lo:lo + CHUNK]
+        idx = todo[lo : lo + CHUNK]
         outs = handle.outlines(times[idx], should_stop=should_stop)
         if outlines is None:
             outlines = np.zeros((len(want),) + outs.shape[1:], float)
@@ -354,6 +396,16 @@ def run_export(job: ExportJob, handle: MorphHandle, cached: np.ndarray | None, r
     base = 0.5 if len(todo) else 0.0
     scaled = to_output_pixels(handle.morph, outlines, tuple(job.size))
     export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
-    return export(job.path, scaled, times=times[start:stop], size=tuple(job.size), fps=job.fps,
-                  style=job.style, loop=job.loop, ping_pong=job.ping_pong, svg_mode=job.svg_mode,
-                  progress=export_progress, should_stop=should_stop)
+    return export(
+        job.path,
+        scaled,
+        times=times[start:stop],
+        size=tuple(job.size),
+        fps=job.fps,
+        style=job.style,
+        loop=job.loop,
+        ping_pong=job.ping_pong,
+        svg_mode=job.svg_mode,
+        progress=export_progress,
+        should_stop=should_stop,
+    )

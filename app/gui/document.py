@@ -130,6 +130,7 @@ class Document:
         def unsubscribe():
             if callback in self._observers:
                 self._observers.remove(callback)
+
         return unsubscribe
 
     def _emit(self, event: str, **data) -> None:
@@ -374,4 +375,3 @@ class Document:
         """Window title: the project name with ``*`` when there are unsaved changes."""
         name = self.path.name if self.path else "Untitled"
         return f"{name}{' *' if self.dirty else ''} — shapemorph"
-

@@ -72,7 +72,7 @@ class ExportController:
         self.listener = listener or ExportListener()
         self.slot = runner.slot("export")
         self.last: ExportSettings | None = self._stored()
-        self.target: Path | None = None        # the running export's target, None when none runs
+        self.target: Path | None = None  # the running export's target, None when none runs
 
     @property
     def can_export(self) -> bool:
@@ -103,12 +103,24 @@ class ExportController:
         out, morph, last = doc.output, self.session.morph, self.last
         w, h = out.size or (morph.frame_size if morph is not None else (400, 400))
         base = last or ExportSettings(
-            path=str(Path(self._folder()) / ((doc.path.stem if doc.path else "morph") + ".gif")))
+            path=str(Path(self._folder()) / ((doc.path.stem if doc.path else "morph") + ".gif"))
+        )
         full = last is None or last.stop - last.start >= n or last.stop > n
         start, stop = (0, n) if full else (base.start, base.stop)
-        return ExportSettings(format=base.format, path=base.path, start=start, stop=stop, width=int(w),
-                              height=int(h), fps=out.fps, gif_loop=out.gif_loop, background=out.background,
-                              fill=out.fill, outline=out.outline, ping_pong=out.ping_pong)
+        return ExportSettings(
+            format=base.format,
+            path=base.path,
+            start=start,
+            stop=stop,
+            width=int(w),
+            height=int(h),
+            fps=out.fps,
+            gif_loop=out.gif_loop,
+            background=out.background,
+            fill=out.fill,
+            outline=out.outline,
+            ping_pong=out.ping_pong,
+        )
 
     def again_settings(self) -> ExportSettings | None:
         """The last export's settings with the frame range clamped to the timeline; None when there are none
@@ -129,22 +141,32 @@ class ExportController:
             return False
         try:
             job = compute.ExportJob.from_settings(settings, session.cache.times)
-        except ShapeMorphError as exc:     # before anything is remembered: bad colours change nothing
+        except ShapeMorphError as exc:  # before anything is remembered: bad colours change nothing
             self.listener.error("Cannot export", str(exc))
             return False
-        self.cancel()                       # a new export cancels the running one: reported as Cancel does
+        self.cancel()  # a new export cancels the running one: reported as Cancel does
         self._remember(settings)
         s, frame_size = settings, tuple(session.morph.frame_size)
-        session.set_output(fps=float(s.fps), gif_loop=int(s.gif_loop), background=s.background, fill=s.fill,
-                           outline=s.outline, ping_pong=bool(s.ping_pong),
-                           size=None if (s.width, s.height) == frame_size else (s.width, s.height))
+        session.set_output(
+            fps=float(s.fps),
+            gif_loop=int(s.gif_loop),
+            background=s.background,
+            fill=s.fill,
+            outline=s.outline,
+            ping_pong=bool(s.ping_pong),
+            size=None if (s.width, s.height) == frame_size else (s.width, s.height),
+        )
         cache, handle = session.cache, session.fit.handle
         cached = None if cache.outlines is None else cache.outlines.copy()
         ready = cache.ready.copy()
         self.target = job.path
         self.listener.export_started(job.path)
-        self.slot.start(lambda ctx: compute.run_export(job, handle, cached, ready, ctx.progress, ctx.should_stop),
-                        on_progress=self.listener.export_progress, on_result=self._done, on_error=self._failed)
+        self.slot.start(
+            lambda ctx: compute.run_export(job, handle, cached, ready, ctx.progress, ctx.should_stop),
+            on_progress=self.listener.export_progress,
+            on_result=self._done,
+            on_error=self._failed,
+        )
         return True
 
     def _remember(self, settings: ExportSettings) -> None:
@@ -167,7 +189,7 @@ class ExportController:
         pressed Cancel or started another export. ``shapes_core.export`` writes atomically: a cancelled export
         leaves no partial file.
         """
-        if self.target is None:     # not ``slot.busy``: that stays on until the job's end is delivered
+        if self.target is None:  # not ``slot.busy``: that stays on until the job's end is delivered
             return
         target, self.target = self.target, None
         self.slot.cancel()

@@ -11,9 +11,22 @@ from pathlib import Path
 
 from PySide6.QtCore import QSignalBlocker
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import (QCheckBox, QColorDialog, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox,
-                               QFileDialog, QFormLayout, QHBoxLayout, QLabel, QLineEdit, QPushButton,
-                               QSpinBox, QVBoxLayout)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QColorDialog,
+    QComboBox,
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QFormLayout,
+    QHBoxLayout,
+    QLabel,
+    QLineEdit,
+    QPushButton,
+    QSpinBox,
+    QVBoxLayout,
+)
 
 from .export_settings import FORMAT_BY_KEY, ExportSettings, format_label, path_for_format
 from .option_ranges import set_range
@@ -40,9 +53,11 @@ class ColourButton(QPushButton):
         self.setText(self._colour)
         faded = QColor(self._colour)
         faded.setAlpha(70)
-        self.setStyleSheet(f"QPushButton {{ background-color: {self._colour}; color: {text}; }} "
-                           f"QPushButton:disabled {{ background-color: {faded.name(QColor.NameFormat.HexArgb)}; "
-                           "color: #888888; }")
+        self.setStyleSheet(
+            f"QPushButton {{ background-color: {self._colour}; color: {text}; }} "
+            f"QPushButton:disabled {{ background-color: {faded.name(QColor.NameFormat.HexArgb)}; "
+            "color: #888888; }"
+        )
 
     def _choose(self):
         chosen = self.pick(self._colour)
@@ -68,7 +83,7 @@ class ExportDialog(QDialog):
         self.setWindowTitle("Export morph")
         self.n_frames = max(1, int(n_frames))
         self.frame_size = (max(1, int(frame_size[0])), max(1, int(frame_size[1])))
-        self.browse = self._browse_dialog   # injectable: () -> str | None
+        self.browse = self._browse_dialog  # injectable: () -> str | None
         self._build()
         self.set_export_settings(settings)
 
@@ -220,14 +235,21 @@ class ExportDialog(QDialog):
         start = self.start_spin.value() - 1
         stop = max(self.stop_spin.value(), start + 1)
         return ExportSettings(
-            format=fmt, path=path_for_format(self.path_edit.text().strip(), fmt), start=start, stop=stop,
-            width=self.width_spin.value(), height=self.height_spin.value(), fps=self.fps_spin.value(),
+            format=fmt,
+            path=path_for_format(self.path_edit.text().strip(), fmt),
+            start=start,
+            stop=stop,
+            width=self.width_spin.value(),
+            height=self.height_spin.value(),
+            fps=self.fps_spin.value(),
             gif_loop=self.loop_spin.value(),
-            background=None if self.transparent.isChecked() and FORMAT_BY_KEY[fmt].transparency
+            background=None
+            if self.transparent.isChecked() and FORMAT_BY_KEY[fmt].transparency
             else self.background_button.colour(),
             fill=self.fill_button.colour(),
             outline=self.outline_button.colour() if self.outline_check.isChecked() else None,
-            ping_pong=self.ping_pong.isChecked())
+            ping_pong=self.ping_pong.isChecked(),
+        )
 
     # ------------------------------------------------------------------------------------------ behaviour
     def _format_changed(self, index):
@@ -297,4 +319,3 @@ class ExportDialog(QDialog):
             return QFileDialog.getSaveFileName(self, "PNG sequence folder (created)", start)[0] or None
         name, _ = QFileDialog.getSaveFileName(self, "Export to", start, f"{fmt.label} (*{fmt.suffix})")
         return name or None
-

@@ -27,8 +27,14 @@ class ExportProgress(ExportListener):
         Both for the window's status bar; the window connects the button to the controller's cancel.
     """
 
-    def __init__(self, *, status: Callable[[str], None], notice: Callable[[str, int], None],
-                 error: Callable[[str, str], None], finished: Callable[[str], None]):
+    def __init__(
+        self,
+        *,
+        status: Callable[[str], None],
+        notice: Callable[[str, int], None],
+        error: Callable[[str, str], None],
+        finished: Callable[[str], None],
+    ):
         self._status, self._notice, self._error, self._finished = status, notice, error, finished
         self.bar = QProgressBar()
         self.bar.setMaximumWidth(220)

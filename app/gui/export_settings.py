@@ -72,7 +72,7 @@ class ExportSettings:
 
     def __post_init__(self):
         frames = BOUNDS["frames"]
-        start = _check(frames.check, self.start + 1, "start") - 1     # frames are shown counted from 1
+        start = _check(frames.check, self.start + 1, "start") - 1  # frames are shown counted from 1
         stop = _check(frames.check, self.stop, "stop")
         if start >= stop:
             raise InvalidOptionError("start", f"before stop ({stop})", start)
@@ -101,7 +101,7 @@ class ExportSettings:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, data) -> "ExportSettings":
+    def from_dict(cls, data) -> ExportSettings:
         """Build from a stored dict, ignoring unknown keys and values that are not valid (a remembered choice
         from an older version must never stop the dialog from opening)."""
         kwargs: dict = {}

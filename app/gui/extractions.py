@@ -35,7 +35,7 @@ class Extractions:
         self.doc, self.runner, self._listener = doc, runner, listener
         self.slots: dict[int, JobSlotLike] = {}
         self.timers: dict[int, TimerLike] = {}
-        self._refuse_on_error: set[int] = set()   # added keyframes not yet extracted: removed if they fail
+        self._refuse_on_error: set[int] = set()  # added keyframes not yet extracted: removed if they fail
 
     def refuse_on_error(self, items: Iterable[KeyframeItem]) -> None:
         """Remove these (new) keyframes again, with an error message, should their first extraction fail."""
@@ -69,9 +69,11 @@ class Extractions:
         if slot is None:
             slot = self.slots[uid] = self.runner.slot(f"extract {item.name}")
         path, options, image, flipped = item.entry.image, item.entry.extraction, item.image, item.image_mirrored
-        slot.start(lambda ctx: compute.extract_keyframe(path, options, image, ctx.should_stop, flipped),
-                   on_result=lambda r, uid=uid: self._extracted(uid, r),
-                   on_error=lambda msg, uid=uid: self._failed(uid, msg))
+        slot.start(
+            lambda ctx: compute.extract_keyframe(path, options, image, ctx.should_stop, flipped),
+            on_result=lambda r, uid=uid: self._extracted(uid, r),
+            on_error=lambda msg, uid=uid: self._failed(uid, msg),
+        )
         self._listener().status(f"Extracting the outline of {item.name}…")
 
     def cancel_all(self) -> None:

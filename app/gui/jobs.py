@@ -37,9 +37,17 @@ class JobSlotLike(Protocol):
     def running(self) -> bool:
         """True while a job of this slot still runs (cancelled ones included)."""
 
-    def start(self, fn: Callable, *, on_result: Callback = None, on_error: Callback = None,
-              on_progress: Callback = None, on_partial: Callback = None, on_aborted: Callback = None,
-              on_finished: Callback = None) -> object:
+    def start(
+        self,
+        fn: Callable,
+        *,
+        on_result: Callback = None,
+        on_error: Callback = None,
+        on_progress: Callback = None,
+        on_partial: Callback = None,
+        on_aborted: Callback = None,
+        on_finished: Callback = None,
+    ) -> object:
         """Cancel the current job and start ``fn(context)``; callbacks run only while it is current."""
 
     def cancel(self) -> None:
@@ -108,13 +116,24 @@ class SyncSlot:
     def running(self) -> bool:  # noqa: D102 - JobSlotLike
         return self.job is not None and not self.job.done
 
-    def start(self, fn, *, on_result=None, on_error=None, on_progress=None, on_partial=None, on_aborted=None,
-              on_finished=None):  # noqa: D102 - JobSlotLike
+    def start(
+        self, fn, *, on_result=None, on_error=None, on_progress=None, on_partial=None, on_aborted=None, on_finished=None
+    ):  # noqa: D102 - JobSlotLike
         self.cancel()
         self.generation += 1
-        self.job = _SyncJob(self, fn, dict(result=on_result, error=on_error, progress=on_progress,
-                                           partial=on_partial, aborted=on_aborted, finished=on_finished),
-                            self.generation)
+        self.job = _SyncJob(
+            self,
+            fn,
+            dict(
+                result=on_result,
+                error=on_error,
+                progress=on_progress,
+                partial=on_partial,
+                aborted=on_aborted,
+                finished=on_finished,
+            ),
+            self.generation,
+        )
         self.runner.started.append(self.name)
         self.runner._queue.append(lambda job=self.job: self.runner._run(job))
         return self.job
@@ -183,6 +202,7 @@ class SyncRunner:
             current = job.generation == job.slot.generation
             if current and (kind == "aborted" or not job.cancelled):
                 callback(*args)
+
         self._queue.append(deliver)
 
     def _run(self, job: _SyncJob) -> None:
@@ -201,6 +221,7 @@ class SyncRunner:
                 job.slot.job = None
                 if job.callbacks["finished"] is not None:
                     job.callbacks["finished"]()
+
         self._queue.append(finished)
 
     def step(self) -> bool:

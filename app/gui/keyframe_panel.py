@@ -8,25 +8,40 @@ import html
 
 from PySide6.QtCore import QSignalBlocker, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QPixmap
-from PySide6.QtWidgets import (QAbstractItemView, QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout,
-                               QGroupBox, QHBoxLayout, QLabel, QListWidget, QListWidgetItem, QPushButton,
-                               QSlider, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QListWidget,
+    QListWidgetItem,
+    QPushButton,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
 
 from .document import Document
-from .qt_draw import thumbnail
 from .option_ranges import set_percent_range, set_range
+from .qt_draw import thumbnail
 
 THUMB = 72
 PREVIEW = 220
 INVERT_CHOICES = (("Automatic", None), ("Dark object on light", False), ("Light object on dark", True))
-MIRROR_TIP = ("Flip the image left-right before extracting the outline: for a keyframe that faces the other "
-              "way from its neighbours (a blue ↔ badge suggests it)")
+MIRROR_TIP = (
+    "Flip the image left-right before extracting the outline: for a keyframe that faces the other "
+    "way from its neighbours (a blue ↔ badge suggests it)"
+)
 
 
 class KeyframeList(QListWidget):
     """Thumbnails of the keyframes; internal drag and drop reorders them."""
 
-    orderChanged = Signal(list)   # list of uids in the new order
+    orderChanged = Signal(list)  # list of uids in the new order
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -66,8 +81,8 @@ class KeyframePanel(QWidget):
     def __init__(self, document: Document, parent=None):
         super().__init__(parent)
         self.doc = document
-        self.morph_times: dict[int, float] | None = None   # uid -> time in the current morph, set by the window
-        self._thumbs = {}                              # (uid, size) -> ((image, outline, status, warn), pixmap)
+        self.morph_times: dict[int, float] | None = None  # uid -> time in the current morph, set by the window
+        self._thumbs = {}  # (uid, size) -> ((image, outline, status, warn), pixmap)
         self._build()
         self.doc.subscribe(self._on_doc)
         self.refresh()
@@ -199,8 +214,7 @@ class KeyframePanel(QWidget):
         key = (k.uid, size)
         state = (k.image, k.outline, k.status, bool(k.warnings), k.mirror_hint is not None)
         cached = self._thumbs.get(key)
-        if cached is not None and all(a is b for a, b in zip(cached[0][:2], state[:2])) \
-                and cached[0][2:] == state[2:]:
+        if cached is not None and all(a is b for a, b in zip(cached[0][:2], state[:2])) and cached[0][2:] == state[2:]:
             return cached[1]
         pix = thumbnail(k.image, k.outline, size, k.status, bool(k.warnings), k.mirror_hint is not None)
         self._thumbs[key] = (state, pix)
@@ -224,9 +238,12 @@ class KeyframePanel(QWidget):
                     label += "\n↔ faces the other way?"
                 item = QListWidgetItem(self._thumbnail(k, THUMB), label)
                 item.setData(Qt.ItemDataRole.UserRole, k.uid)
-                tip = [str(k.entry.image) + (" (mirrored)" if k.entry.extraction.mirror else "")] \
-                    + ([k.error] if k.error else []) + k.warnings \
+                tip = (
+                    [str(k.entry.image) + (" (mirrored)" if k.entry.extraction.mirror else "")]
+                    + ([k.error] if k.error else [])
+                    + k.warnings
                     + ([f"↔ {k.mirror_message}"] if k.mirror_message else [])
+                )
                 item.setToolTip("\n".join(tip))
                 if k.status == "error":
                     item.setForeground(QColor(200, 30, 30))
@@ -248,8 +265,17 @@ class KeyframePanel(QWidget):
             return
         k = self.doc.item(uid)
         ex = k.entry.extraction
-        blockers = [QSignalBlocker(w) for w in (self.time_spin, self.auto_threshold, self.threshold_slider,
-                                                 self.invert_combo, self.smoothing_spin, self.mirror_check)]
+        blockers = [
+            QSignalBlocker(w)
+            for w in (
+                self.time_spin,
+                self.auto_threshold,
+                self.threshold_slider,
+                self.invert_combo,
+                self.smoothing_spin,
+                self.mirror_check,
+            )
+        ]
         t = self._time_of(self.doc.index_of(uid), k)
         self.time_spin.setValue(t if t is not None else float(self.doc.index_of(uid)))
         self.auto_threshold.setChecked(ex.threshold is None)
@@ -262,19 +288,26 @@ class KeyframePanel(QWidget):
         self.mirror_check.setChecked(bool(ex.mirror))
         del blockers
         self.preview.setPixmap(self._thumbnail(k, PREVIEW))
-        hint = (f"<br><span style='color:#1e6edc'>↔ {html.escape(k.mirror_message, quote=False)}</span>"
-                if k.mirror_message else "")
+        hint = (
+            f"<br><span style='color:#1e6edc'>↔ {html.escape(k.mirror_message, quote=False)}</span>"
+            if k.mirror_message
+            else ""
+        )
         if k.status == "error":
-            self.message.setText(f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe "
-                                 "is left out of the morph until its outline can be extracted.")
+            self.message.setText(
+                f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe "
+                "is left out of the morph until its outline can be extracted."
+            )
         elif k.warnings:
-            self.message.setText("<span style='color:#b07000'>⚠ " + "<br>⚠ ".join(k.warnings)
-                                 + "</span>" + hint)
+            self.message.setText("<span style='color:#b07000'>⚠ " + "<br>⚠ ".join(k.warnings) + "</span>" + hint)
         elif k.status == "pending":
             self.message.setText("Extracting the outline…")
         else:
-            self.message.setText(f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px"
-                                 + (", mirrored" if ex.mirror else "") + hint)
+            self.message.setText(
+                f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px"
+                + (", mirrored" if ex.mirror else "")
+                + hint
+            )
 
     # ------------------------------------------------------------------------------------------ view -> model
     def _selected(self, row):

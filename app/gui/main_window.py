@@ -84,23 +84,34 @@ class MainWindow(QMainWindow):
         self.pool = QThreadPool(self)
         self.pool.setMaxThreadCount(4)
         runner = QtJobRunner(self.pool, self)
-        self.player = Player(is_ready=lambda k: self.session.cache is not None
-                             and self.session.cache.get(k) is not None, parent=self)
+        self.player = Player(
+            is_ready=lambda k: self.session.cache is not None and self.session.cache.get(k) is not None, parent=self
+        )
         self.session = Session(runner, morph_factory=morph_factory, current_frame=lambda: self.player.frame)
         self.doc = self.session.doc
         self.files = ProjectFiles(self, self.session, self.dialogs, self.qsettings, self._status)
-        self.export_progress = ExportProgress(status=self._status, notice=self._notice, error=self._error,
-                                              finished=self.exportFinished.emit)
+        self.export_progress = ExportProgress(
+            status=self._status, notice=self._notice, error=self._error, finished=self.exportFinished.emit
+        )
         self.exporter = ExportController(self.session, runner, self.qsettings, self.export_progress)
         self._closing = False
         self.close_wait_ms = self.CLOSE_WAIT_MS
-        self.close_timer = QTimer(self, interval=50)       # polls the pool while a close waits for jobs
+        self.close_timer = QTimer(self, interval=50)  # polls the pool while a close waits for jobs
         self.close_timer.timeout.connect(self._close_when_done)
         self._build()
-        self.view = SessionView(self.session, canvas=self.canvas, timeline=self.timeline,
-                                speed_plot=self.speed_plot, keyframe_panel=self.keyframe_panel, player=self.player,
-                                status=self._status, notice=self._notice, error=self._error,
-                                on_morph=self.morphApplied.emit, on_frames_complete=self.framesComplete.emit)
+        self.view = SessionView(
+            self.session,
+            canvas=self.canvas,
+            timeline=self.timeline,
+            speed_plot=self.speed_plot,
+            keyframe_panel=self.keyframe_panel,
+            player=self.player,
+            status=self._status,
+            notice=self._notice,
+            error=self._error,
+            on_morph=self.morphApplied.emit,
+            on_frames_complete=self.framesComplete.emit,
+        )
         self.session.listener = self.view
         self.doc.subscribe(self._on_doc)
         self.player.frameChanged.connect(self.view.show_frame)
@@ -128,8 +139,9 @@ class MainWindow(QMainWindow):
         left = QDockWidget("Keyframes", self)
         left.setObjectName("keyframes")
         left.setWidget(self.keyframe_panel)
-        left.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
-                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable)
+        left.setFeatures(
+            QDockWidget.DockWidgetFeature.DockWidgetMovable | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+        )
         self.addDockWidget(Qt.DockWidgetArea.LeftDockWidgetArea, left)
 
         self.settings_panel = SettingsPanel(self.doc)
@@ -144,10 +156,11 @@ class MainWindow(QMainWindow):
         self.overlay_bar = QToolBar("Overlays")
         self.overlay_actions = {}
         for key, text, tip, shortcut in (
-                ("onion", "Onion skin", "Ghosts of past (red) and future (green) frames", "O"),
-                ("keyframes", "Keyframes", "Outlines of the keyframes (dashed)", "K"),
-                ("controls", "Control shapes", "The Bézier control shapes (dotted orange)", "B"),
-                ("correspondence", "Correspondence", "Colour band by point index: what maps to what", "C")):
+            ("onion", "Onion skin", "Ghosts of past (red) and future (green) frames", "O"),
+            ("keyframes", "Keyframes", "Outlines of the keyframes (dashed)", "K"),
+            ("controls", "Control shapes", "The Bézier control shapes (dotted orange)", "B"),
+            ("correspondence", "Correspondence", "Colour band by point index: what maps to what", "C"),
+        ):
             action = QAction(text, self, checkable=True)
             action.setToolTip(f"{tip} ({shortcut})")
             action.setShortcut(QKeySequence(shortcut))
@@ -163,7 +176,7 @@ class MainWindow(QMainWindow):
 
         self.speed_plot = SpeedPlot()
         self.timeline = TimelinePanel()
-        self.speed_plot.set_axis_margins(*self.timeline.axis_margins())   # times line up with the ruler
+        self.speed_plot.set_axis_margins(*self.timeline.axis_margins())  # times line up with the ruler
         self.timeline.frameRequested.connect(self.seek)
         self.timeline.stepRequested.connect(self.step)
         self.timeline.keyframeStepRequested.connect(self.step_keyframe)
@@ -220,8 +233,14 @@ class MainWindow(QMainWindow):
         add(file_menu, "save_as", "Save project &as…", self.files.save_as, "Ctrl+Shift+S")
         file_menu.addSeparator()
         add(file_menu, "export", "&Export…", self.export_dialog, "Ctrl+E")
-        add(file_menu, "export_again", "Export a&gain", self.export_again, "Ctrl+Shift+E",
-            "Export with the last export's settings")
+        add(
+            file_menu,
+            "export_again",
+            "Export a&gain",
+            self.export_again,
+            "Ctrl+Shift+E",
+            "Export with the last export's settings",
+        )
         file_menu.addSeparator()
         add(file_menu, "quit", "&Quit", self.close, "Ctrl+Q")
 
@@ -306,8 +325,9 @@ class MainWindow(QMainWindow):
         if not self.exporter.can_export:
             self.dialogs.error(self, *NOTHING_TO_EXPORT)
             return
-        chosen = self.dialogs.export(self, self.exporter.default_settings(), self.n_frames,
-                                     self.session.morph.frame_size)
+        chosen = self.dialogs.export(
+            self, self.exporter.default_settings(), self.n_frames, self.session.morph.frame_size
+        )
         if chosen is not None:
             self.exporter.start(chosen)
 
@@ -357,7 +377,7 @@ class MainWindow(QMainWindow):
         return [slot.name for slot in (*self.session.jobs(), self.exporter.slot) if slot.running]
 
     def closeEvent(self, event):  # noqa: D102
-        if self.close_timer.isActive():           # already closing, waiting for jobs to end
+        if self.close_timer.isActive():  # already closing, waiting for jobs to end
             event.ignore()
             return
         if not self._closing and not self.files.maybe_save():
@@ -417,5 +437,5 @@ def run_gui(images=(), project=None) -> int:
         window.files.add_images(images)
     window.show()
     code = app.exec()
-    window.shutdown(-1)          # should the loop end another way: no job thread runs into interpreter shutdown
+    window.shutdown(-1)  # should the loop end another way: no job thread runs into interpreter shutdown
     return code

@@ -127,7 +127,7 @@ class Player(QObject):
     def _tick(self):
         nxt, direction, keep = next_frame(self.frame, self.direction, self.n_frames, self.loop, self.ping_pong)
         if not self.is_ready(nxt):
-            return            # wait for the worker to compute it
+            return  # wait for the worker to compute it
         self.direction = direction
         self.seek(nxt)
         if not keep:

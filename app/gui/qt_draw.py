@@ -6,9 +6,9 @@ import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QPainterPath, QPen, QPixmap
 
-OUTLINE_COLOUR = QColor(236, 0, 140)   # magenta: visible over black, white and photos
+OUTLINE_COLOUR = QColor(236, 0, 140)  # magenta: visible over black, white and photos
 WARNING_COLOUR = QColor(230, 150, 0)
-MIRROR_HINT_COLOUR = QColor(30, 110, 220)   # the "faces the other way" badge
+MIRROR_HINT_COLOUR = QColor(30, 110, 220)  # the "faces the other way" badge
 ERROR_COLOUR = QColor(200, 30, 30)
 
 
@@ -32,8 +32,9 @@ def outline_path(xy, transform=None) -> QPainterPath:
     return path if transform is None else transform.map(path)
 
 
-def thumbnail(image: np.ndarray | None, outline, size: int, status: str = "ok",
-              warnings: bool = False, mirror_hint: bool = False) -> QPixmap:
+def thumbnail(
+    image: np.ndarray | None, outline, size: int, status: str = "ok", warnings: bool = False, mirror_hint: bool = False
+) -> QPixmap:
     """A square thumbnail of a keyframe: the image, its outline over it, a warning or error badge, and the
     blue mirror badge (a left-right arrow, top left) when the keyframe seems to face the other way.
 

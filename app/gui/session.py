@@ -114,8 +114,14 @@ class Session:
         Time samples of the speed curve.
     """
 
-    def __init__(self, runner: JobRunner, listener: SessionListener | None = None, morph_factory=None,
-                 document: Document | None = None, current_frame: Callable[[], int] | None = None):
+    def __init__(
+        self,
+        runner: JobRunner,
+        listener: SessionListener | None = None,
+        morph_factory=None,
+        document: Document | None = None,
+        current_frame: Callable[[], int] | None = None,
+    ):
         self.runner = runner
         self.listener = listener or SessionListener()
         self.morph_factory = morph_factory
@@ -127,7 +133,7 @@ class Session:
         self.hints_slot = runner.slot("mirror check")
         self.morph_timer = runner.timer(MORPH_DELAY_MS, self.start_morph)
         self.extractions = Extractions(self.doc, runner, lambda: self.listener)
-        self._hints_key = None                    # what the current mirror hints were computed from
+        self._hints_key = None  # what the current mirror hints were computed from
         self.fit: compute.FitResult | None = None
         self.cache: FrameCache | None = None
         self.morph_error: str | None = None
@@ -158,8 +164,13 @@ class Session:
     @property
     def frames_complete(self) -> bool:
         """True when every frame of the current morph is computed and no new fit is due."""
-        return (self.cache is not None and self.cache.complete and not self.fitting and not self.morph_scheduled
-                and not self.frames_slot.busy)
+        return (
+            self.cache is not None
+            and self.cache.complete
+            and not self.fitting
+            and not self.morph_scheduled
+            and not self.frames_slot.busy
+        )
 
     def frame_time(self, frame: int) -> float | None:
         """Morph time of ``frame`` (clamped to the timeline), None without frames."""
@@ -309,19 +320,25 @@ class Session:
             self.fit = self.cache = None
             self.listener.morph_cleared()
             bad = len(self.doc.keyframes) - len(items)
-            self.listener.status("Add at least two keyframe images (Ctrl+O, or drop them on the window)"
-                                 + (f"; {bad} keyframe(s) could not be used" if bad else ""))
+            self.listener.status(
+                "Add at least two keyframe images (Ctrl+O, or drop them on the window)"
+                + (f"; {bad} keyframe(s) could not be used" if bad else "")
+            )
             return
         self._start_hints(items)
         explicit = self.doc.settings.timing == "explicit"
-        keyframes = [dict(outline=k.outline, time=k.entry.time if explicit else None, name=k.name,
-                          image_size=k.image_size) for k in items]
+        keyframes = [
+            dict(outline=k.outline, time=k.entry.time if explicit else None, name=k.name, image_size=k.image_size)
+            for k in items
+        ]
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
         self.listener.fit_started()
         self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
-        self.fit_slot.start(lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop,
-                                                          factory),
-                            on_result=lambda r: self._morph_ready(r, uids), on_error=self._morph_failed)
+        self.fit_slot.start(
+            lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory),
+            on_result=lambda r: self._morph_ready(r, uids),
+            on_error=self._morph_failed,
+        )
 
     def _morph_failed(self, message: str) -> None:
         self.morph_error = message
@@ -356,7 +373,8 @@ class Session:
         self.hints_slot.start(
             lambda ctx: compute.compute_mirror_hints(outlines, names, settings, ctx.progress, ctx.should_stop),
             on_result=lambda hints: self._hints_ready(hints, uids),
-            on_error=lambda message: self.listener.status(f"Mirror check: {message}"))
+            on_error=lambda message: self.listener.status(f"Mirror check: {message}"),
+        )
 
     def _hints_ready(self, hints, uids: list[int]) -> None:
         shown = {}
@@ -365,7 +383,7 @@ class Session:
                 item, before = self.doc.item(uids[h.index]), self.doc.item(uids[h.index - 1])
                 number, previous = self.doc.index_of(item.uid) + 1, self.doc.index_of(before.uid) + 1
             except (KeyError, IndexError):
-                return                     # the keyframes changed meanwhile (then this result is stale)
+                return  # the keyframes changed meanwhile (then this result is stale)
             shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror))
         self.doc.set_mirror_hints(shown)
         for _, message in list(shown.values())[:1]:
@@ -379,11 +397,17 @@ class Session:
         order = cache.missing(self.current_frame())
         self.listener.status(f"Computing {len(order)} frames…")
         self.frames_slot.start(
-            lambda ctx: compute.compute_frames(handle, cache.times, order,
-                                               lambda i, o, c: ctx.partial((i, o, c)),
-                                               should_stop=ctx.should_stop, crossing=True),
+            lambda ctx: compute.compute_frames(
+                handle,
+                cache.times,
+                order,
+                lambda i, o, c: ctx.partial((i, o, c)),
+                should_stop=ctx.should_stop,
+                crossing=True,
+            ),
             on_partial=lambda chunk: self._frames_arrived(cache, chunk),
-            on_result=lambda n: self._frames_done(cache))
+            on_result=lambda n: self._frames_done(cache),
+        )
 
     def _frames_arrived(self, cache: FrameCache, chunk) -> None:
         if cache is not self.cache:
@@ -410,10 +434,12 @@ class Session:
         morph, handle = self.fit.morph, self.fit.handle
         span = (float(self.cache.times[0]), float(self.cache.times[-1]))
         ts = np.linspace(*span, self.speed_samples)
-        key_times = list(np.asarray(morph.times, float)[:len(self.fit.names)])   # a loop's wrap time is left out
+        key_times = list(np.asarray(morph.times, float)[: len(self.fit.names)])  # a loop's wrap time is left out
         names = list(self.fit.names)
         self.speed_slot.start(
-            lambda ctx: compute.compute_speed(handle, ts, lambda t, v: ctx.partial((t, v)),
-                                              should_stop=ctx.should_stop),
+            lambda ctx: compute.compute_speed(
+                handle, ts, lambda t, v: ctx.partial((t, v)), should_stop=ctx.should_stop
+            ),
             on_partial=lambda tv: self.listener.speed_arrived(tv[0], tv[1], key_times, names, span),
-            on_result=lambda v: self.listener.speed_done())
+            on_result=lambda v: self.listener.speed_done(),
+        )

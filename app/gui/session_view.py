@@ -39,16 +39,28 @@ class SessionView(SessionListener):
         ``on_morph(fit)`` when a morph is installed, ``on_frames_complete()`` when all its frames are in.
     """
 
-    def __init__(self, session: Session, *, canvas, timeline, speed_plot, keyframe_panel, player,
-                 status: Callable[[str], None], notice: Callable[[str, int], None],
-                 error: Callable[[str, str], None], on_morph=None, on_frames_complete=None):
+    def __init__(
+        self,
+        session: Session,
+        *,
+        canvas,
+        timeline,
+        speed_plot,
+        keyframe_panel,
+        player,
+        status: Callable[[str], None],
+        notice: Callable[[str, int], None],
+        error: Callable[[str, str], None],
+        on_morph=None,
+        on_frames_complete=None,
+    ):
         self.session = session
         self.canvas, self.timeline, self.speed_plot = canvas, timeline, speed_plot
         self.keyframe_panel, self.player = keyframe_panel, player
         self._status, self._notice, self._error = status, notice, error
         self._on_morph = on_morph or (lambda fit: None)
         self._on_frames_complete = on_frames_complete or (lambda: None)
-        self._last_outline = None     # the last frame drawn, shown greyed while the current one is computed
+        self._last_outline = None  # the last frame drawn, shown greyed while the current one is computed
 
     # ------------------------------------------------------------------------------------------ messages
     def status(self, text):  # noqa: D102 - SessionListener
@@ -73,8 +85,8 @@ class SessionView(SessionListener):
     def output_changed(self, fields):  # noqa: D102 - SessionListener
         self.sync_output()
         if "frames" in fields and self.session.fit is not None:
-            return                              # new frames follow (frames_started)
-        if "frames" in fields:                  # no morph yet: the ruler still shows the frame count
+            return  # new frames follow (frames_started)
+        if "frames" in fields:  # no morph yet: the ruler still shows the frame count
             self.timeline.ruler.set_frames(self.session.n_frames)
         self.show_frame(self.player.frame)
 
@@ -102,8 +114,9 @@ class SessionView(SessionListener):
         self.canvas.set_control_outlines([])
         self.canvas.set_frame(None)
         self.canvas.set_ghosts([], [])
-        self.canvas.set_message(EMPTY_MESSAGE if not self.session.doc.keyframes
-                                else "A morph needs at least two usable keyframes")
+        self.canvas.set_message(
+            EMPTY_MESSAGE if not self.session.doc.keyframes else "A morph needs at least two usable keyframes"
+        )
         self.timeline.ruler.set_keyframes([], [])
         self.timeline.ruler.set_frames(self.session.n_frames)
         self.speed_plot.set_data(None, None, [], [])

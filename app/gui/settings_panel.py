@@ -17,10 +17,10 @@ DIRECTION_CHOICES = (("Bisector (paper)", "bisector"), ("Optimal", "free"))
 TIMING_CHOICES = (("Uniform", "uniform"), ("By shape distance", "distance"), ("Explicit", "explicit"))
 TOOLTIPS = {
     "pose": "Keep in place: frames overlay the keyframe images (position, size and angle are interpolated).\n"
-            "Normalise: every frame centred, one size, aligned (as in the paper's figures).",
+    "Normalise: every frame centred, one size, aligned (as in the paper's figures).",
     "directions": "Velocity directions at the keyframes: the paper's bisector rule, or the optimal velocities.",
     "timing": "Keyframe times: uniform (0, 1, 2, ...), spaced by elastic shape distance, or each keyframe's own "
-              "time (set in the keyframe panel).",
+    "time (set in the keyframe panel).",
 }
 
 
@@ -42,8 +42,9 @@ class SettingsPanel(QWidget):
         self.samples.valueChanged.connect(lambda v: self._set(n_samples=int(v)))
         form.addRow("Samples", self.samples)
         self.elastic = QCheckBox("Elastic matching")
-        self.elastic.setToolTip("Re-parametrise so that features correspond (slower); off: rotation and start "
-                                "point only")
+        self.elastic.setToolTip(
+            "Re-parametrise so that features correspond (slower); off: rotation and start point only"
+        )
         self.elastic.toggled.connect(lambda v: self._set(elastic=bool(v)))
         form.addRow(self.elastic)
         self.pose = self._combo(POSE_CHOICES, "pose")
@@ -56,9 +57,11 @@ class SettingsPanel(QWidget):
         set_range(self.max_rotation, "max_rotation")
         self.max_rotation.setSuffix("°")
         self.max_rotation.setKeyboardTracking(False)
-        self.max_rotation.setToolTip("Largest turn of the shape between consecutive keyframes. Small values keep "
-                                     "upright keyframes upright;\n180° allows any rotation (the best shape "
-                                     "match, as in the paper).")
+        self.max_rotation.setToolTip(
+            "Largest turn of the shape between consecutive keyframes. Small values keep "
+            "upright keyframes upright;\n180° allows any rotation (the best shape "
+            "match, as in the paper)."
+        )
         self.max_rotation.valueChanged.connect(lambda v: self._set(max_rotation=float(v)))
         form.addRow("Max turn", self.max_rotation)
         self.loop = QCheckBox("Closed loop")
@@ -67,7 +70,7 @@ class SettingsPanel(QWidget):
         form.addRow(self.loop)
         layout.addWidget(box)
         layout.addStretch(1)
-        self.error_handler = None   # callable(str) for invalid values; set by the window
+        self.error_handler = None  # callable(str) for invalid values; set by the window
         self.doc.subscribe(self._on_doc)
         self.refresh()
 
@@ -96,14 +99,13 @@ class SettingsPanel(QWidget):
     def refresh(self) -> None:
         """Show the document's settings."""
         s = self.doc.settings
-        widgets = (self.samples, self.elastic, self.pose, self.directions, self.timing, self.loop,
-                   self.max_rotation)
+        widgets = (self.samples, self.elastic, self.pose, self.directions, self.timing, self.loop, self.max_rotation)
         blockers = [QSignalBlocker(w) for w in widgets]
         self.samples.setValue(s.n_samples)
         self.elastic.setChecked(s.elastic)
         self.loop.setChecked(s.loop)
         self.max_rotation.setValue(int(round(s.max_rotation)))
-        self.max_rotation.setEnabled(s.pose == "keep")        # normalised frames use the best alignment
+        self.max_rotation.setEnabled(s.pose == "keep")  # normalised frames use the best alignment
         for combo, value in ((self.pose, s.pose), (self.directions, s.directions), (self.timing, s.timing)):
             combo.setCurrentIndex(max(0, combo.findData(value)))
         del blockers

@@ -44,11 +44,11 @@ class SpeedPlot(QWidget):
         self.times = np.zeros(0)
         self.speed = np.zeros(0)
         self._background = None
-        self._shown = None               # (key times, names, span) the axes were built for; "empty" when cleared
+        self._shown = None  # (key times, names, span) the axes were built for; "empty" when cleared
         self._last_draw = -float("inf")  # time.monotonic() of the last full draw
         self._redraw_timer = QTimer(self, singleShot=True)
         self._redraw_timer.timeout.connect(self.canvas.draw_idle)
-        self.margins = (44, 16)          # left, right in pixels; bottom and top are fixed below
+        self.margins = (44, 16)  # left, right in pixels; bottom and top are fixed below
         self.canvas.mpl_connect("draw_event", self._on_draw)
         self.canvas.mpl_connect("resize_event", lambda event: self._apply_margins())
         self.set_data(None, None, [], [])
@@ -62,8 +62,9 @@ class SpeedPlot(QWidget):
     def _apply_margins(self):
         w, h = max(1, self.canvas.width()), max(1, self.canvas.height())
         left, right = self.margins
-        self.figure.subplots_adjust(left=min(0.45, left / w), right=max(0.55, 1 - right / w),
-                                    bottom=min(0.45, 34 / h), top=max(0.55, 1 - 6 / h))
+        self.figure.subplots_adjust(
+            left=min(0.45, left / w), right=max(0.55, 1 - right / w), bottom=min(0.45, 34 / h), top=max(0.55, 1 - 6 / h)
+        )
 
     def set_data(self, times, speed, key_times, key_names, span=None) -> None:
         """Plot ``speed`` (F,) at ``times`` (F,), with vertical ticks at ``key_times``; None clears.
@@ -92,10 +93,18 @@ class SpeedPlot(QWidget):
         (self._curve,) = ax.plot(self.times, self.speed, color="#1f4e9c", lw=1.6)
         for t, name in zip(key_times, list(key_names) + [""] * len(key_times)):
             ax.axvline(t, color="#e0a000", lw=1, ls="--")
-            at_end = t >= t1 - 1e-9 * max(1.0, abs(t1 - t0))    # no room on the right: label on the left
-            ax.annotate(name, (t, 1), xycoords=("data", "axes fraction"), fontsize=7, color="#806000",
-                        xytext=(-2 if at_end else 2, -2), textcoords="offset points", va="top",
-                        ha="right" if at_end else "left")
+            at_end = t >= t1 - 1e-9 * max(1.0, abs(t1 - t0))  # no room on the right: label on the left
+            ax.annotate(
+                name,
+                (t, 1),
+                xycoords=("data", "axes fraction"),
+                fontsize=7,
+                color="#806000",
+                xytext=(-2 if at_end else 2, -2),
+                textcoords="offset points",
+                va="top",
+                ha="right" if at_end else "left",
+            )
         ax.set_ylim(*self._ylim())
         ax.set_xlim(t0, t1)
         self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5, animated=True)
@@ -119,15 +128,23 @@ class SpeedPlot(QWidget):
 
     def _build_empty(self):
         ax = self._clear_axes()
-        ax.text(0.5, 0.5, "shape-space speed appears here", ha="center", va="center",
-                transform=ax.transAxes, fontsize=8, color="0.5")
+        ax.text(
+            0.5,
+            0.5,
+            "shape-space speed appears here",
+            ha="center",
+            va="center",
+            transform=ax.transAxes,
+            fontsize=8,
+            color="0.5",
+        )
         self._shown = "empty"
         self._request_draw()
 
     def _request_draw(self) -> None:
         """A full redraw soon: now if the last one is :data:`REDRAW_INTERVAL_MS` old, else when it will be."""
         if self._redraw_timer.isActive():
-            return                        # the pending redraw will show this change too
+            return  # the pending redraw will show this change too
         wait_ms = REDRAW_INTERVAL_MS - 1000 * (time.monotonic() - self._last_draw)
         if wait_ms <= 0:
             self.canvas.draw_idle()

@@ -7,8 +7,18 @@ from __future__ import annotations
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSignalBlocker, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
-from PySide6.QtWidgets import (QCheckBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSizePolicy, QSpinBox,
-                               QStyle, QToolButton, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QDoubleSpinBox,
+    QHBoxLayout,
+    QLabel,
+    QSizePolicy,
+    QSpinBox,
+    QStyle,
+    QToolButton,
+    QVBoxLayout,
+    QWidget,
+)
 
 from .option_ranges import set_range
 
@@ -32,8 +42,8 @@ class TimelineRuler(QWidget):
         self.n_frames = 1
         self.current = 0
         self.ready = np.zeros(1, bool)
-        self.crossing = np.zeros(1, bool)   # frames whose outline crosses itself (red ticks on the strip)
-        self.key_frames: list[float] = []   # keyframe positions in (fractional) frame units
+        self.crossing = np.zeros(1, bool)  # frames whose outline crosses itself (red ticks on the strip)
+        self.key_frames: list[float] = []  # keyframe positions in (fractional) frame units
         self.key_names: list[str] = []
         self.setMinimumHeight(54)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
@@ -111,8 +121,9 @@ class TimelineRuler(QWidget):
             step = (self._x(1) - self._x(0)) if n > 1 else w - MARGIN_LEFT - MARGIN_RIGHT
             for k in range(n):
                 x0 = self._x(k) - step / 2
-                p.fillRect(QRectF(x0, strip_top, step + 0.6, strip_h),
-                           READY_COLOUR if self.ready[k] else PENDING_COLOUR)
+                p.fillRect(
+                    QRectF(x0, strip_top, step + 0.6, strip_h), READY_COLOUR if self.ready[k] else PENDING_COLOUR
+                )
         # red ticks where the outline crosses itself, over the strip and a little above it
         if len(self.crossing) == n and self.crossing.any():
             step = (self._x(1) - self._x(0)) if n > 1 else w - MARGIN_LEFT - MARGIN_RIGHT
@@ -123,7 +134,7 @@ class TimelineRuler(QWidget):
         p.setPen(QPen(QColor(150, 150, 150), 1))
         major = max(1, int(10 ** np.floor(np.log10(max(1, n / 4)))))
         minor = max(1, major // 5) if n / major < 12 else major
-        for number in range(minor, n + 1, minor):     # frames are numbered from 1 in the interface
+        for number in range(minor, n + 1, minor):  # frames are numbered from 1 in the interface
             x = self._x(number - 1)
             tall = number % major == 0
             p.drawLine(QPointF(x, strip_top - (10 if tall else 5)), QPointF(x, strip_top - 1))
@@ -137,12 +148,10 @@ class TimelineRuler(QWidget):
             p.setBrush(KEY_COLOUR)
             p.drawPolygon(diamond)
             p.drawLine(QPointF(x, 12), QPointF(x, strip_top + strip_h))
-            if x + 6 + p.fontMetrics().horizontalAdvance(name) > w:   # no room on the right: label on the left
-                p.drawText(QRectF(x - 96, 0, 90, 14), Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter,
-                           name)
+            if x + 6 + p.fontMetrics().horizontalAdvance(name) > w:  # no room on the right: label on the left
+                p.drawText(QRectF(x - 96, 0, 90, 14), Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter, name)
             else:
-                p.drawText(QRectF(x + 6, 0, 90, 14), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter,
-                           name)
+                p.drawText(QRectF(x + 6, 0, 90, 14), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter, name)
         # playhead
         x = self._x(self.current)
         p.setPen(QPen(PLAYHEAD_COLOUR, 2))
@@ -189,15 +198,20 @@ class TimelinePanel(QWidget):
         self.buttons = {}
         sp = QStyle.StandardPixmap
         for key, icon, text, tip, slot in (
-                ("first", sp.SP_MediaSkipBackward, "", "First frame (Home)", lambda: self.frameRequested.emit(0)),
-                ("prev_key", None, "◆◀", "Previous keyframe (Shift+Left)",
-                 lambda: self.keyframeStepRequested.emit(-1)),
-                ("prev", sp.SP_MediaSeekBackward, "", "Previous frame (Left)", lambda: self.stepRequested.emit(-1)),
-                ("play", sp.SP_MediaPlay, "", "Play/pause (Space)", self.playToggled.emit),
-                ("next", sp.SP_MediaSeekForward, "", "Next frame (Right)", lambda: self.stepRequested.emit(1)),
-                ("next_key", None, "▶◆", "Next keyframe (Shift+Right)", lambda: self.keyframeStepRequested.emit(1)),
-                ("last", sp.SP_MediaSkipForward, "", "Last frame (End)",
-                 lambda: self.frameRequested.emit(self.ruler.n_frames - 1))):
+            ("first", sp.SP_MediaSkipBackward, "", "First frame (Home)", lambda: self.frameRequested.emit(0)),
+            ("prev_key", None, "◆◀", "Previous keyframe (Shift+Left)", lambda: self.keyframeStepRequested.emit(-1)),
+            ("prev", sp.SP_MediaSeekBackward, "", "Previous frame (Left)", lambda: self.stepRequested.emit(-1)),
+            ("play", sp.SP_MediaPlay, "", "Play/pause (Space)", self.playToggled.emit),
+            ("next", sp.SP_MediaSeekForward, "", "Next frame (Right)", lambda: self.stepRequested.emit(1)),
+            ("next_key", None, "▶◆", "Next keyframe (Shift+Right)", lambda: self.keyframeStepRequested.emit(1)),
+            (
+                "last",
+                sp.SP_MediaSkipForward,
+                "",
+                "Last frame (End)",
+                lambda: self.frameRequested.emit(self.ruler.n_frames - 1),
+            ),
+        ):
             b = QToolButton()
             if icon is not None:
                 b.setIcon(self.style().standardIcon(icon))
@@ -245,9 +259,12 @@ class TimelinePanel(QWidget):
 
     def set_values(self, *, fps=None, frames=None, ping_pong=None, loop=None) -> None:
         """Show values from the document without emitting change signals."""
-        for widget, value, setter in ((self.fps_spin, fps, "setValue"), (self.frames_spin, frames, "setValue"),
-                                      (self.ping_pong_check, ping_pong, "setChecked"),
-                                      (self.loop_check, loop, "setChecked")):
+        for widget, value, setter in (
+            (self.fps_spin, fps, "setValue"),
+            (self.frames_spin, frames, "setValue"),
+            (self.ping_pong_check, ping_pong, "setChecked"),
+            (self.loop_check, loop, "setChecked"),
+        ):
             if value is not None:
                 with QSignalBlocker(widget):
                     getattr(widget, setter)(value)

@@ -155,8 +155,17 @@ class JobSlot:
         """True while a thread still runs a job of this slot (cancelled ones included)."""
         return any(not w.done.is_set() for w in list(self._live))
 
-    def start(self, fn: Callable[[JobContext], object], *, on_result=None, on_error=None, on_progress=None,
-              on_partial=None, on_aborted=None, on_finished=None) -> Worker:
+    def start(
+        self,
+        fn: Callable[[JobContext], object],
+        *,
+        on_result=None,
+        on_error=None,
+        on_progress=None,
+        on_partial=None,
+        on_aborted=None,
+        on_finished=None,
+    ) -> Worker:
         """Cancel the current job and start ``fn``; callbacks run on the GUI thread, only while current.
 
         ``on_finished`` runs for the current job whatever its outcome (after the other callbacks).
@@ -174,11 +183,16 @@ class JobSlot:
             def guarded(*args):
                 if gen == self.generation and not worker.is_cancelled:
                     callback(*args)
+
             return guarded
 
         s = worker.signals
-        for signal, cb in ((s.result, on_result), (s.error, on_error), (s.progress, on_progress),
-                           (s.partial, on_partial)):
+        for signal, cb in (
+            (s.result, on_result),
+            (s.error, on_error),
+            (s.progress, on_progress),
+            (s.partial, on_partial),
+        ):
             if cb is not None:
                 signal.connect(current(cb))
         if on_aborted is not None:
@@ -190,6 +204,7 @@ class JobSlot:
                 self.worker = None
                 if on_finished is not None:
                     on_finished()
+
         s.finished.connect(finished)
         self._live.add(worker)
         self.worker = worker

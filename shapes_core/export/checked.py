@@ -79,9 +79,17 @@ def _frame_range(frames: tuple[int, int], n_frames: int) -> tuple[int, int]:
     return start, stop
 
 
-def check_export(outlines: ArrayLike, *, times: ArrayLike | None, size: tuple[int, int], fps: float,
-                 style: RenderStyle | None, loop: int, frames: tuple[int, int] | None,
-                 ping_pong: bool) -> CheckedExport:
+def check_export(
+    outlines: ArrayLike,
+    *,
+    times: ArrayLike | None,
+    size: tuple[int, int],
+    fps: float,
+    style: RenderStyle | None,
+    loop: int,
+    frames: tuple[int, int] | None,
+    ping_pong: bool,
+) -> CheckedExport:
     """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
 
     The frame range ``frames`` (``(start, stop)``, slice convention) is applied first, then ping-pong (the

@@ -78,8 +78,9 @@ def export(
         When ``should_stop()`` returns True.
     """
     fmt = format_entry_for_path(path, svg_mode)
-    checked = check_export(outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=frames,
-                           ping_pong=ping_pong)
+    checked = check_export(
+        outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=frames, ping_pong=ping_pong
+    )
     target = fmt.target(Path(path))
     fmt.writer(target, checked, progress, should_stop)
     return target

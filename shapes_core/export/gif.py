@@ -115,8 +115,7 @@ def write_gif(
     return write_checked(Path(path), checked, progress, should_stop)
 
 
-def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = None,
-                  should_stop: StopFn = None) -> Path:
+def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None) -> Path:
     """:func:`write_gif` of inputs already checked (they are not checked again, only GIF's fps limit).
 
     Parameters
@@ -153,8 +152,9 @@ def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = Non
     return path
 
 
-def _indexed_frames(stack: np.ndarray, size: tuple[int, int], transparent: bool,
-                    should_stop: StopFn) -> list[Image.Image]:
+def _indexed_frames(
+    stack: np.ndarray, size: tuple[int, int], transparent: bool, should_stop: StopFn
+) -> list[Image.Image]:
     """The RGBA frames ``stack`` (F, H, W, 4) as palette images sharing one palette (index 0 transparent)."""
     step = max(1, int(np.ceil(stack[..., 0].size / 2_000_000)))  # palette from <= ~2 Mpixel of frames
     sampled = stack[::step]

@@ -55,7 +55,7 @@ def _open_video(tmp: Path, fps: float, size: tuple[int, int]) -> tuple[cv2.Video
     for codec in ("avc1", "mp4v"):
         if codec in _mp4_codec_failed:
             continue
-        with _quiet_native_stderr():        # FFmpeg prints its failed H.264 probes straight to fd 2
+        with _quiet_native_stderr():  # FFmpeg prints its failed H.264 probes straight to fd 2
             writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter.fourcc(*codec), fps, size)
         if writer.isOpened():
             if codec == "mp4v":
@@ -111,8 +111,7 @@ def write_mp4(
     return _write(Path(path), checked, progress, should_stop)
 
 
-def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = None,
-                  should_stop: StopFn = None) -> Path:
+def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None) -> Path:
     """:func:`write_mp4` of inputs already checked (they are not checked again).
 
     Parameters
@@ -162,5 +161,6 @@ def _verify_video(tmp: Path, path: Path, n_frames: int, size: tuple[int, int]) -
         cap.release()
     if not ok or count != n_frames or first.shape[1::-1] != size:
         got = "nothing readable" if not ok else f"{count} frames of {first.shape[1]}x{first.shape[0]}"
-        raise ExportError(f"cannot write {path}: the video read back has {got}, expected {n_frames} frames of "
-                          f"{size[0]}x{size[1]}")
+        raise ExportError(
+            f"cannot write {path}: the video read back has {got}, expected {n_frames} frames of {size[0]}x{size[1]}"
+        )

@@ -71,8 +71,9 @@ def write_outlines_json(
     return write_checked_json(Path(path), _checked(outlines, size, fps, times), progress, should_stop)
 
 
-def write_checked_json(path: Path, checked: CheckedExport, progress: ProgressFn = None,
-                       should_stop: StopFn = None) -> Path:
+def write_checked_json(
+    path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
     """:func:`write_outlines_json` of inputs already checked (they are not checked again).
 
     Parameters
@@ -93,8 +94,14 @@ def write_checked_json(path: Path, checked: CheckedExport, progress: ProgressFn 
             check_stop(should_stop)
             frames.append(arr[k].tolist())
             report(progress, 0.9 * (k + 1) / arr.shape[0])
-        doc = {"format": "shapemorph-outlines", "version": 1, "fps": checked.fps, "times": times.tolist(),
-               "size": list(checked.size), "frames": frames}
+        doc = {
+            "format": "shapemorph-outlines",
+            "version": 1,
+            "fps": checked.fps,
+            "times": times.tolist(),
+            "size": list(checked.size),
+            "frames": frames,
+        }
         with open(tmp, "w", encoding="utf-8") as fh:
             json.dump(doc, fh)
         report(progress, 1.0)
@@ -135,8 +142,9 @@ def write_outlines_npz(
     return write_checked_npz(Path(path), _checked(outlines, size, fps, times), progress, should_stop)
 
 
-def write_checked_npz(path: Path, checked: CheckedExport, progress: ProgressFn = None,
-                      should_stop: StopFn = None) -> Path:
+def write_checked_npz(
+    path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
     """:func:`write_outlines_npz` of inputs already checked (they are not checked again).
 
     Parameters
@@ -154,8 +162,13 @@ def write_checked_npz(path: Path, checked: CheckedExport, progress: ProgressFn =
     with export_file(path, should_stop) as tmp:
         check_stop(should_stop)
         with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, outlines=checked.outlines, times=times, fps=np.float64(checked.fps),
-                                size=np.asarray(checked.size, np.int64))
+            np.savez_compressed(
+                fh,
+                outlines=checked.outlines,
+                times=times,
+                fps=np.float64(checked.fps),
+                size=np.asarray(checked.size, np.int64),
+            )
         report(progress, 1.0)
     return path
 

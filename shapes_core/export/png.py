@@ -51,13 +51,13 @@ def write_png_sequence(
     list of pathlib.Path
         The F files written.
     """
-    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size),
-                            style=validate_style(style))
+    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size), style=validate_style(style))
     return write_checked(Path(folder), checked, progress, should_stop)
 
 
-def write_checked(folder: Path, checked: CheckedExport, progress: ProgressFn = None,
-                  should_stop: StopFn = None) -> list[Path]:
+def write_checked(
+    folder: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> list[Path]:
     """:func:`write_png_sequence` of inputs already checked (they are not checked again).
 
     Parameters

@@ -94,24 +94,100 @@ class ExportFormat:
 
 #: Every output format, in the order the export dialog lists them.
 EXPORT_FORMATS: tuple[ExportFormat, ...] = (
-    ExportFormat("gif", "GIF animation", (".gif",), folder=False, transparency=True, partial_alpha=False,
-                 loops=True, fps=True, colours=True, times=False, writer=gif.write_checked,
-                 max_fps=gif.GIF_MAX_FPS),
-    ExportFormat("png", "PNG sequence", (), folder=True, transparency=True, partial_alpha=True,
-                 loops=False, fps=False, colours=True, times=False, writer=png.write_checked),
-    ExportFormat("mp4", "MP4 video", (".mp4",), folder=False, transparency=False, partial_alpha=False,
-                 loops=False, fps=True, colours=True, times=False, writer=mp4.write_checked),
-    ExportFormat("svg", "SVG (animated)", (".svg",), folder=False, transparency=True, partial_alpha=True,
-                 loops=True, fps=True, colours=True, times=False, writer=svg.write_checked_animated,
-                 svg_mode="animated"),
-    ExportFormat("svg-frames", "SVG frames", (".svg",), folder=True, transparency=True, partial_alpha=True,
-                 loops=False, fps=False, colours=True, times=False, writer=svg.write_checked_frames,
-                 svg_mode="per-frame"),
-    ExportFormat("json", "JSON outlines", (".json",), folder=False, transparency=False, partial_alpha=False,
-                 loops=False, fps=True, colours=False, times=True, writer=outlines.write_checked_json),
-    ExportFormat("npz", "NPZ outlines (NumPy)", (".npz",), folder=False, transparency=False,
-                 partial_alpha=False, loops=False, fps=True, colours=False, times=True,
-                 writer=outlines.write_checked_npz),
+    ExportFormat(
+        "gif",
+        "GIF animation",
+        (".gif",),
+        folder=False,
+        transparency=True,
+        partial_alpha=False,
+        loops=True,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=gif.write_checked,
+        max_fps=gif.GIF_MAX_FPS,
+    ),
+    ExportFormat(
+        "png",
+        "PNG sequence",
+        (),
+        folder=True,
+        transparency=True,
+        partial_alpha=True,
+        loops=False,
+        fps=False,
+        colours=True,
+        times=False,
+        writer=png.write_checked,
+    ),
+    ExportFormat(
+        "mp4",
+        "MP4 video",
+        (".mp4",),
+        folder=False,
+        transparency=False,
+        partial_alpha=False,
+        loops=False,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=mp4.write_checked,
+    ),
+    ExportFormat(
+        "svg",
+        "SVG (animated)",
+        (".svg",),
+        folder=False,
+        transparency=True,
+        partial_alpha=True,
+        loops=True,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=svg.write_checked_animated,
+        svg_mode="animated",
+    ),
+    ExportFormat(
+        "svg-frames",
+        "SVG frames",
+        (".svg",),
+        folder=True,
+        transparency=True,
+        partial_alpha=True,
+        loops=False,
+        fps=False,
+        colours=True,
+        times=False,
+        writer=svg.write_checked_frames,
+        svg_mode="per-frame",
+    ),
+    ExportFormat(
+        "json",
+        "JSON outlines",
+        (".json",),
+        folder=False,
+        transparency=False,
+        partial_alpha=False,
+        loops=False,
+        fps=True,
+        colours=False,
+        times=True,
+        writer=outlines.write_checked_json,
+    ),
+    ExportFormat(
+        "npz",
+        "NPZ outlines (NumPy)",
+        (".npz",),
+        folder=False,
+        transparency=False,
+        partial_alpha=False,
+        loops=False,
+        fps=True,
+        colours=False,
+        times=True,
+        writer=outlines.write_checked_npz,
+    ),
 )
 _BY_KEY = {f.key: f for f in EXPORT_FORMATS}
 
@@ -191,13 +267,16 @@ def format_entry_for_path(path: os.PathLike[str] | str, svg_mode: str = "animate
     by_extension = [f for f in EXPORT_FORMATS if suffix and suffix in f.extensions]
     if by_extension and path.is_dir():
         # the extension names a file format: writing frames into the folder would not be what was asked
-        raise ExportError(f"cannot export to {path}: it is an existing folder, but {path.suffix!r} names a file "
-                          "format; remove the folder or choose another name")
+        raise ExportError(
+            f"cannot export to {path}: it is an existing folder, but {path.suffix!r} names a file "
+            "format; remove the folder or choose another name"
+        )
     if path.is_dir() or path.suffix == "":
         candidates = [f for f in EXPORT_FORMATS if not f.extensions]
     else:
         candidates = by_extension
         if not candidates:
-            raise ExportError(f"cannot export to {path}: unsupported extension {path.suffix!r}; "
-                              f"use {describe_targets()}")
+            raise ExportError(
+                f"cannot export to {path}: unsupported extension {path.suffix!r}; use {describe_targets()}"
+            )
     return next(f for f in candidates if f.svg_mode in (None, svg_mode))

@@ -113,8 +113,14 @@ def write_svg(
     return write_checked_animated(Path(path), checked, progress, should_stop, calc_mode=calc_mode)
 
 
-def write_checked_animated(path: Path, checked: CheckedExport, progress: ProgressFn = None,
-                           should_stop: StopFn = None, *, calc_mode: str = "linear") -> Path:
+def write_checked_animated(
+    path: Path,
+    checked: CheckedExport,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    *,
+    calc_mode: str = "linear",
+) -> Path:
     """:func:`write_svg` of inputs already checked (they are not checked again, ``calc_mode`` included).
 
     Parameters
@@ -186,13 +192,13 @@ def write_svg_frames(
     list of pathlib.Path
         The F files written.
     """
-    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size),
-                            style=validate_style(style))
+    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size), style=validate_style(style))
     return write_checked_frames(Path(folder), checked, progress, should_stop)
 
 
-def write_checked_frames(folder: Path, checked: CheckedExport, progress: ProgressFn = None,
-                         should_stop: StopFn = None) -> list[Path]:
+def write_checked_frames(
+    folder: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> list[Path]:
     """:func:`write_svg_frames` of inputs already checked (they are not checked again).
 
     Parameters

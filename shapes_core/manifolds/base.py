@@ -115,10 +115,11 @@ class Manifold:
         """Return ``p`` as a float array of points, validated (shape, finiteness, on the manifold)."""
         p = np.asarray(p, dtype=float)
         k = len(self.point_shape)
-        if p.ndim < k or p.shape[p.ndim - k:] != tuple(self.point_shape):
+        if p.ndim < k or p.shape[p.ndim - k :] != tuple(self.point_shape):
             raise InvalidInputError(
                 f"{name} must have shape (..., {', '.join(map(str, self.point_shape))}) for {self!r}, "
-                f"got shape {p.shape}")
+                f"got shape {p.shape}"
+            )
         if not np.all(np.isfinite(p)):
             raise InvalidInputError(f"{name} contains NaN or infinite values")
         self.check_point(p)

@@ -39,15 +39,17 @@ class Product(Manifold):
         """The factor components of ``x`` (points or tangent vectors), each in its factor's own shape."""
         x = np.asarray(x, dtype=float)
         batch = x.shape[:-1]
-        return [x[..., a:b].reshape(batch + f.point_shape)
-                for f, a, b in zip(self.factors, self._offsets[:-1], self._offsets[1:])]
+        return [
+            x[..., a:b].reshape(batch + f.point_shape)
+            for f, a, b in zip(self.factors, self._offsets[:-1], self._offsets[1:])
+        ]
 
     def join(self, *parts: ArrayLike) -> np.ndarray:
         """Inverse of :meth:`split`: concatenate factor components into product arrays."""
         flat = []
         for f, part in zip(self.factors, parts):
             part = np.asarray(part, dtype=float)
-            flat.append(part.reshape(part.shape[:part.ndim - len(f.point_shape)] + (-1,)))
+            flat.append(part.reshape(part.shape[: part.ndim - len(f.point_shape)] + (-1,)))
         batch = np.broadcast_shapes(*(a.shape[:-1] for a in flat))
         return np.concatenate([np.broadcast_to(a, batch + a.shape[-1:]) for a in flat], axis=-1)
 
@@ -69,7 +71,7 @@ class Product(Manifold):
 
     def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``sqrt(sum_i dist_i^2)``."""
-        return np.sqrt(sum(d ** 2 for d in self._each("dist", p, q)))
+        return np.sqrt(sum(d**2 for d in self._each("dist", p, q)))
 
     def within_injectivity_radius(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
         """True where every factor's component of ``v`` is within that factor's injectivity radius."""
@@ -93,7 +95,7 @@ class Product(Manifold):
         out = np.zeros(p.shape + (self.dim,))
         col = 0
         for f, b, a, s in zip(self.factors, cast("list[np.ndarray]", bases), self._offsets[:-1], self._sizes):
-            out[..., a:a + s, col:col + f.dim] = b.reshape(p.shape[:-1] + (s, f.dim))
+            out[..., a : a + s, col : col + f.dim] = b.reshape(p.shape[:-1] + (s, f.dim))
             col += f.dim
         return out
 

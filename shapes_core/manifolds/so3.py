@@ -19,8 +19,9 @@ def hat(omega: ArrayLike) -> np.ndarray:
 def vee(mat: ArrayLike) -> np.ndarray:
     """Inverse of :func:`hat` applied to the skew part of ``mat``: ``(..., 3, 3) -> (..., 3)``."""
     mat = np.asarray(mat, dtype=float)
-    return 0.5 * np.stack([mat[..., 2, 1] - mat[..., 1, 2], mat[..., 0, 2] - mat[..., 2, 0],
-                           mat[..., 1, 0] - mat[..., 0, 1]], -1)
+    return 0.5 * np.stack(
+        [mat[..., 2, 1] - mat[..., 1, 2], mat[..., 0, 2] - mat[..., 2, 0], mat[..., 1, 0] - mat[..., 0, 1]], -1
+    )
 
 
 def rotation_vector_to_matrix(omega: ArrayLike) -> np.ndarray:
@@ -28,8 +29,8 @@ def rotation_vector_to_matrix(omega: ArrayLike) -> np.ndarray:
     omega = np.asarray(omega, dtype=float)
     theta = np.linalg.norm(omega, axis=-1)[..., None, None]
     k = hat(omega)
-    a = np.sinc(theta / np.pi)                       # sin(t)/t
-    b = 0.5 * np.sinc(theta / (2 * np.pi)) ** 2      # (1 - cos t)/t^2
+    a = np.sinc(theta / np.pi)  # sin(t)/t
+    b = 0.5 * np.sinc(theta / (2 * np.pi)) ** 2  # (1 - cos t)/t^2
     return np.eye(3) + a * k + b * (k @ k)
 
 
@@ -42,7 +43,7 @@ def matrix_to_rotation_vector(rot: ArrayLike) -> np.ndarray:
     component is positive.
     """
     rot = np.asarray(rot, dtype=float)
-    w = vee(rot)                                     # sin(theta) * axis
+    w = vee(rot)  # sin(theta) * axis
     s = np.linalg.norm(w, axis=-1)
     c = 0.5 * (np.trace(rot, axis1=-2, axis2=-1) - 1.0)
     theta = np.arctan2(s, c)
@@ -50,7 +51,7 @@ def matrix_to_rotation_vector(rot: ArrayLike) -> np.ndarray:
     near_pi = theta > 3.0
     if np.any(near_pi):
         sym = 0.5 * (rot + np.swapaxes(rot, -1, -2))
-        aat = (sym - c[..., None, None] * np.eye(3)) / (1.0 - c)[..., None, None]   # = axis axis^T
+        aat = (sym - c[..., None, None] * np.eye(3)) / (1.0 - c)[..., None, None]  # = axis axis^T
         col = np.argmax(np.diagonal(aat, axis1=-2, axis2=-1), axis=-1)
         axis = np.take_along_axis(aat, col[..., None, None], axis=-1)[..., 0]
         axis = axis / np.linalg.norm(axis, axis=-1, keepdims=True)
@@ -129,7 +130,7 @@ class SO3(Manifold):
     def tangent_basis(self, p: np.ndarray) -> np.ndarray:
         """``R [e_k]_x`` for k = 1, 2, 3 (orthonormal for ``inner``), shape ``(..., 3, 3, 3)``."""
         p = np.asarray(p, dtype=float)
-        basis = hat(np.eye(3))                       # (3 [k], 3, 3)
+        basis = hat(np.eye(3))  # (3 [k], 3, 3)
         return np.moveaxis(p[..., None, :, :] @ basis, -3, -1)
 
     def __repr__(self):

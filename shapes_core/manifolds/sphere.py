@@ -53,7 +53,7 @@ class Sphere(Manifold):
         p = np.asarray(p, dtype=float)
         q = np.asarray(q, dtype=float)
         c = np.sum(p * q, axis=-1, keepdims=True)
-        w = q - c * p                                   # component of q orthogonal to p
+        w = q - c * p  # component of q orthogonal to p
         s = np.linalg.norm(w, axis=-1, keepdims=True)
         if np.any(np.linalg.norm(p + q, axis=-1) < self.cut_tolerance):
             raise CutLocusError("Sphere.log: antipodal points have no unique geodesic")

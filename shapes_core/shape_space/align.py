@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
+from ..polygon import arc_fractions, sample_closed
 from .closed import project_to_closed
 from .refine import refine_warp
-from ..polygon import arc_fractions, sample_closed
 from .srv import l2_inner, rotate, srv_from_curve
 
 
@@ -76,8 +76,9 @@ def wrap_angle(angle):
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
 
-def limited_rotation(c: np.ndarray | complex,
-                     rotation_range: tuple[float, float] | None = None) -> tuple[np.ndarray, np.ndarray]:
+def limited_rotation(
+    c: np.ndarray | complex, rotation_range: tuple[float, float] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Best rotation and its value for correlations ``c`` (complex), optionally with the angle limited.
 
     ``<q0, R(theta) q1> = Re(e^{i theta} c)`` is maximised over ``theta`` in ``[centre - half, centre + half]``
@@ -113,8 +114,7 @@ def _subsample_peak(values, tau):
 
 # ------------------------------------------------------------------ elastic reparametrisation
 def _dp_steps(neighbourhood):
-    return [(di, dj) for di in range(1, neighbourhood + 1) for dj in range(1, neighbourhood + 1)
-            if gcd(di, dj) == 1]
+    return [(di, dj) for di in range(1, neighbourhood + 1) for dj in range(1, neighbourhood + 1) if gcd(di, dj) == 1]
 
 
 def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> np.ndarray:
@@ -148,8 +148,8 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> 
     q1b = q1[None] if single else q1
     batch, n = q1b.shape[0], q0.shape[0]
     steps = _dp_steps(neighbourhood)
-    mid = np.arange(-1, n + 2) + 0.5                              # midpoints of q1's edges, one extra each side
-    q1ext = q1b[:, np.arange(-1, n + 2) % n]                      # (B, N + 3, 2)
+    mid = np.arange(-1, n + 2) + 0.5  # midpoints of q1's edges, one extra each side
+    q1ext = q1b[:, np.arange(-1, n + 2) % n]  # (B, N + 3, 2)
     costs = []
     for di, dj in steps:
         m = dj / di
@@ -157,11 +157,11 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> 
         cost = np.zeros((batch, n + 1 - di, n + 1 - dj))
         for r in range(di):
             s = j0 + m * (r + 0.5)
-            pos = np.interp(s, mid, np.arange(mid.size, dtype=float))   # fractional index into q1ext
+            pos = np.interp(s, mid, np.arange(mid.size, dtype=float))  # fractional index into q1ext
             lo = np.minimum(pos.astype(np.intp), mid.size - 2)
             w = (pos - lo)[None, :, None]
-            q1s = (1.0 - w) * q1ext[:, lo] + w * q1ext[:, lo + 1]      # (B, n + 1 - dj, 2)
-            cost += (q0[r:r + n + 1 - di] @ q1s.reshape(-1, 2).T).reshape(n + 1 - di, batch, -1).transpose(1, 0, 2)
+            q1s = (1.0 - w) * q1ext[:, lo] + w * q1ext[:, lo + 1]  # (B, n + 1 - dj, 2)
+            cost += (q0[r : r + n + 1 - di] @ q1s.reshape(-1, 2).T).reshape(n + 1 - di, batch, -1).transpose(1, 0, 2)
         costs.append(cost * (np.sqrt(m) / n))
     energy = np.full((n + 1, batch, n + 1), -np.inf)
     energy[0, :, 0] = 0.0
@@ -172,14 +172,14 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> 
         for s, (di, dj) in enumerate(steps):
             i0 = i - di
             if i0 >= 0:
-                np.add(energy[i0, :, :n + 1 - dj], costs[s][:, i0], out=cand[s, :, dj:])
+                np.add(energy[i0, :, : n + 1 - dj], costs[s][:, i0], out=cand[s, :, dj:])
         arg = np.argmax(cand, axis=0)
         choice[i] = arg
         energy[i] = cand[arg, rows, cols]
     di_of = np.array([d for d, _ in steps])
     dj_of = np.array([d for _, d in steps])
     gammas = np.empty((batch, n + 1))
-    for b in range(batch):                                        # backtrack from (N, N): O(N) steps each
+    for b in range(batch):  # backtrack from (N, N): O(N) steps each
         path_i, path_j = [n], [n]
         i = j = n
         while i > 0:
@@ -285,7 +285,7 @@ def _unroll(u, anchor):
     if anchor == 0:
         return u
     n = len(u)
-    return np.concatenate([u[n - anchor:] - 1.0, u[:n - anchor]])
+    return np.concatenate([u[n - anchor :] - 1.0, u[: n - anchor]])
 
 
 def _rotated_onto(q0, rotation_range, u, q1, length):
@@ -351,12 +351,14 @@ class _Aligner:
                 break
             anchor = (round_ % 2) * (self.n // 2)
             q_ref = np.roll(self.q0, -anchor, axis=0)
-            gammas = reparametrize_dp(q_ref, np.stack([np.roll(a.q, -anchor, axis=0) for a in active]),
-                                      self.neighbourhood)
+            gammas = reparametrize_dp(
+                q_ref, np.stack([np.roll(a.q, -anchor, axis=0) for a in active]), self.neighbourhood
+            )
             improved = []
             for al, gamma in zip(active, gammas):
-                u = limit_slope(_unroll(_reparametrize_params(_roll_params(al.u, anchor), gamma), anchor),
-                                self.max_slope)
+                u = limit_slope(
+                    _unroll(_reparametrize_params(_roll_params(al.u, anchor), gamma), anchor), self.max_slope
+                )
                 cand = self.rotate_to(u, *_unit_srv(self.poly, u))
                 cand = max(cand, self.restart(cand), key=lambda a: a.value)
                 if cand.value > al.value + 1e-9:
@@ -377,9 +379,17 @@ class _Aligner:
         return cand if cand.value > al.value else al
 
 
-def align_outline(q0: np.ndarray, poly: np.ndarray, elastic: bool = False, subsample: bool = True, rounds: int = 4,
-                  neighbourhood: int = 4, rotation_range: tuple[float, float] | None = None, seeds: int = N_SEEDS,
-                  max_slope: float = MAX_SLOPE) -> Alignment:
+def align_outline(
+    q0: np.ndarray,
+    poly: np.ndarray,
+    elastic: bool = False,
+    subsample: bool = True,
+    rounds: int = 4,
+    neighbourhood: int = 4,
+    rotation_range: tuple[float, float] | None = None,
+    seeds: int = N_SEEDS,
+    max_slope: float = MAX_SLOPE,
+) -> Alignment:
     """Align an outline to a reference SRV: rotation and start point, optionally elastic reparametrisation.
 
     Parameters
@@ -432,18 +442,25 @@ def _invert_params(u_back, ref_fractions):
     n = len(u_back)
     grid = np.arange(n + 1) / n
     ext = np.append(u_back, u_back[0] + 1.0)
-    x = ref_fractions + np.where(ref_fractions < u_back[0] - np.floor(u_back[0]), 1.0, 0.0) \
-        + np.floor(u_back[0])
+    x = ref_fractions + np.where(ref_fractions < u_back[0] - np.floor(u_back[0]), 1.0, 0.0) + np.floor(u_back[0])
     t = np.interp(x, ext, grid)
     wrap = np.flatnonzero(np.diff(t) < 0)
-    if wrap.size:                                  # vertices before the start point of the reverse match
-        t[:wrap[0] + 1] -= 1.0
+    if wrap.size:  # vertices before the start point of the reverse match
+        t[: wrap[0] + 1] -= 1.0
     return t
 
 
-def align_to_reference(q0: np.ndarray, ref_curve: np.ndarray, poly: np.ndarray, elastic: bool = False,
-                       subsample: bool = True, rotation_range: tuple[float, float] | None = None,
-                       ref_theta: float = 0.0, both_sides: bool = True, **options: Any) -> Alignment:
+def align_to_reference(
+    q0: np.ndarray,
+    ref_curve: np.ndarray,
+    poly: np.ndarray,
+    elastic: bool = False,
+    subsample: bool = True,
+    rotation_range: tuple[float, float] | None = None,
+    ref_theta: float = 0.0,
+    both_sides: bool = True,
+    **options: Any,
+) -> Alignment:
     """Align an outline to a reference from both sides and keep the better match.
 
     The elastic matching is a discrete search that depends on which curve is reparametrised: aligning the
@@ -482,7 +499,7 @@ def align_to_reference(q0: np.ndarray, ref_curve: np.ndarray, poly: np.ndarray, 
     u = limit_slope(u, options.get("max_slope", MAX_SLOPE))
     reverse = _rotated_onto(q0, rotation_range, u, *_unit_srv(poly, u))
     if reverse.value <= forward.value:
-        return forward                                     # align_outline has projected it onto C already
+        return forward  # align_outline has projected it onto C already
     reverse.q = project_to_closed(reverse.q)
     return reverse
 
@@ -492,6 +509,16 @@ def srv_of_outline(poly: np.ndarray, n_samples: int) -> np.ndarray:
     return _unit_srv(poly, np.arange(n_samples) / n_samples)[0]
 
 
-__all__ = ["Alignment", "MAX_SLOPE", "align_outline", "align_to_reference", "best_rotation_shift",
-           "limit_slope", "limited_rotation", "optimal_rotation", "reparametrize_dp", "rotation_shift_correlation",
-           "srv_of_outline"]
+__all__ = [
+    "Alignment",
+    "MAX_SLOPE",
+    "align_outline",
+    "align_to_reference",
+    "best_rotation_shift",
+    "limit_slope",
+    "limited_rotation",
+    "optimal_rotation",
+    "reparametrize_dp",
+    "rotation_shift_correlation",
+    "srv_of_outline",
+]

@@ -45,8 +45,7 @@ def closure_normals(q: np.ndarray) -> np.ndarray:
     """The two closure normals ``n_1, n_2`` at ``q``: shape ``(..., 2, N, 2)`` (index -3 is j)."""
     qhat, speed = _unit_dirs(q)
     eye = np.eye(2)
-    return (speed[..., None, :, None] * eye[:, None, :]
-            + np.moveaxis(q, -1, -2)[..., :, :, None] * qhat[..., None, :, :])
+    return speed[..., None, :, None] * eye[:, None, :] + np.moveaxis(q, -1, -2)[..., :, :, None] * qhat[..., None, :, :]
 
 
 def _closure_gram(q):
@@ -85,7 +84,8 @@ def project_to_closed(q: np.ndarray, tol: float = CLOSURE_TOL, max_iter: int = 5
     Raises
     ------
     ConvergenceError
-        Some curve of the batch is zero or not finite, or did not close within ``max_iter`` iterations; the message gives the residual.
+        Some curve of the batch is zero or not finite, or did not close within ``max_iter`` iterations; the
+        message gives the residual.
         An open curve is never returned.
 
     Notes
@@ -111,7 +111,7 @@ def project_to_closed(q: np.ndarray, tol: float = CLOSURE_TOL, max_iter: int = 5
         qa, ra, sa = q[active], res[active], speed[active]
         c = _solve2(_closure_gram(qa), gap[active])
         qhat = qa / np.where(sa > 0, sa, 1.0)[..., None]
-        qc = (qa @ c[..., None])[..., 0]                               # q_k . c
+        qc = (qa @ c[..., None])[..., 0]  # q_k . c
         step = np.ones(len(active))
         for _ in range(20):
             st = step[:, None]
@@ -134,7 +134,8 @@ def project_to_closed(q: np.ndarray, tol: float = CLOSURE_TOL, max_iter: int = 5
         return q.reshape(shape)
     raise ConvergenceError(
         f"projection of the {what} onto closed curves did not converge: closure residual "
-        f"{float(np.max(res)):.3g} > {tol:g} after {max_iter} Newton iterations (the curve cannot be closed)")
+        f"{float(np.max(res)):.3g} > {tol:g} after {max_iter} Newton iterations (the curve cannot be closed)"
+    )
 
 
 def normal_basis(q: np.ndarray) -> np.ndarray:
@@ -175,10 +176,10 @@ class TangentFrame:
         inv = 1.0 / np.where(speed > 0, speed, 1.0)
         basis = np.empty(q.shape[:-2] + (3, n, 2))
         basis[..., 0, :, :] = q
-        xy_hat = xy * inv                                              # q^(1) q^(2) / |q|
-        basis[..., 1, :, 0] = speed + xx * inv                         # n_1 = |q| e_1 + q^(1) q / |q|
+        xy_hat = xy * inv  # q^(1) q^(2) / |q|
+        basis[..., 1, :, 0] = speed + xx * inv  # n_1 = |q| e_1 + q^(1) q / |q|
         basis[..., 1, :, 1] = xy_hat
-        basis[..., 2, :, 0] = xy_hat                                   # n_2 = |q| e_2 + q^(2) q / |q|
+        basis[..., 2, :, 0] = xy_hat  # n_2 = |q| e_2 + q^(2) q / |q|
         basis[..., 2, :, 1] = speed + yy * inv
         self.basis = basis.reshape(q.shape[:-2] + (3, 2 * n))
         mxx, myy, mxy = xx.mean(-1), yy.mean(-1), xy.mean(-1)

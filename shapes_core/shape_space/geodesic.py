@@ -34,7 +34,12 @@ from numpy.typing import ArrayLike
 from ..errors import ConvergenceError, CutLocusError
 from .align import optimal_rotation
 from .closed import (
-    TangentFrame, closure_normals, closure_residual, normal_basis, project_tangent, project_to_closed,
+    TangentFrame,
+    closure_normals,
+    closure_residual,
+    normal_basis,
+    project_tangent,
+    project_to_closed,
 )
 from .srv import l2_inner, l2_norm, quarter_turn, rotate
 
@@ -202,7 +207,7 @@ def _palais_step(a, ainv, optimize_rotation):
     """
     k = a.shape[1] - 1
     inner_pts = a[:, 1:-1]
-    frame = TangentFrame(inner_pts)             # the point-only part of both projections, once
+    frame = TangentFrame(inner_pts)  # the point-only part of both projections, once
     grad = frame.project(-k * (a[:, 2:] - 2.0 * inner_pts + a[:, :-2]))
     w = frame.project((ainv @ grad.reshape(grad.shape[:2] + (-1,))).reshape(grad.shape) / k)
     g = np.sqrt(np.max(l2_inner(w, w), axis=-1))
@@ -261,14 +266,15 @@ def _line_search(path, active, a, w, e_old, eps, done, optimize_rotation, frac):
         cand = np.empty((idx.size,) + a.shape[1:])
         cand[:, 0] = a[sel, 0]
         cand[:, -1] = a[sel, -1]
-        cand[:, 1:-1] = project_to_closed(inner_pts[sel] - eps[sel, None, None, None] * w[sel],
-                                          what="path-straightening iterate")
+        cand[:, 1:-1] = project_to_closed(
+            inner_pts[sel] - eps[sel, None, None, None] * w[sel], what="path-straightening iterate"
+        )
         if optimize_rotation:
             rot[idx] = _best_proportional_rotation(cand)
             cand[:, 1:] = rotate(cand[:, 1:], rot[idx, None] * frac)
         ec = path_energy(cand)
         ok = ec <= e_old[idx]
-        path[active[idx[ok]]] = cand[ok]            # ``a`` is a copy: the path can take the step at once
+        path[active[idx[ok]]] = cand[ok]  # ``a`` is a copy: the path can take the step at once
         e_new[idx[ok]] = ec[ok]
         accepted[idx[ok]] = True
         todo[idx[ok]] = False
@@ -278,9 +284,17 @@ def _line_search(path, active, a, w, e_old, eps, done, optimize_rotation, frac):
     return accepted, e_new, rot
 
 
-def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, init_path: np.ndarray | None = None,
-                       optimize_rotation: bool = False, theta: ArrayLike | None = None, gtol: float = 1e-9,
-                       rtol: float = 0.0, max_iter: int = 300) -> GeodesicResult:
+def path_straightening(
+    q0: np.ndarray,
+    q1: np.ndarray,
+    n_path: int = N_PATH,
+    init_path: np.ndarray | None = None,
+    optimize_rotation: bool = False,
+    theta: ArrayLike | None = None,
+    gtol: float = 1e-9,
+    rtol: float = 0.0,
+    max_iter: int = 300,
+) -> GeodesicResult:
     """Geodesics in C between ``q0`` and ``q1`` by path-straightening, many at once.
 
     Parameters
@@ -325,7 +339,7 @@ def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, ini
     path, th = _starting_path(q0, q1, n_path, init_path, optimize_rotation, theta)
     nb, k = path.shape[0], path.shape[1] - 1
     ainv = _palais_inverse(k)
-    frac = np.arange(1, k + 1) / k                  # share of a rotation step taken by alpha_1 .. alpha_K
+    frac = np.arange(1, k + 1) / k  # share of a rotation step taken by alpha_1 .. alpha_K
     energy = path_energy(path)
     history = [energy.copy()]
     iterations = np.zeros(nb, dtype=int)
@@ -364,10 +378,16 @@ def path_straightening(q0: np.ndarray, q1: np.ndarray, n_path: int = N_PATH, ini
     closure = np.max(np.linalg.norm(closure_residual(path), axis=-1), axis=-1)
     length = path_length(path)
     return GeodesicResult(
-        path=path.reshape(batch + path.shape[1:]), theta=th.reshape(batch), length=length.reshape(batch),
-        energy=energy.reshape(batch), iterations=iterations.reshape(batch), converged=converged.reshape(batch),
-        gradient_norm=gnorm.reshape(batch), closure=closure.reshape(batch),
-        energy_history=np.array(history).reshape((len(history),) + batch))
+        path=path.reshape(batch + path.shape[1:]),
+        theta=th.reshape(batch),
+        length=length.reshape(batch),
+        energy=energy.reshape(batch),
+        iterations=iterations.reshape(batch),
+        converged=converged.reshape(batch),
+        gradient_norm=gnorm.reshape(batch),
+        closure=closure.reshape(batch),
+        energy_history=np.array(history).reshape((len(history),) + batch),
+    )
 
 
 # ------------------------------------------------------------------ using a path
@@ -432,7 +452,7 @@ def evaluate_path(path: np.ndarray, t: ArrayLike) -> np.ndarray:
 # ------------------------------------------------------------------ shooting (Exp)
 def _step_onto_c(y, base, guess0, tol=1e-14, max_iter=30):
     """Solve for ``x = y + c_0 base + c_1 n_1(base) + c_2 n_2(base)`` in C (3 unknowns, 3 equations)."""
-    nu = normal_basis(base)                                        # (B, 3, N, 2)
+    nu = normal_basis(base)  # (B, 3, N, 2)
     c = np.zeros(y.shape[:-2] + (3,))
     c[..., 0] = guess0
     for _ in range(max_iter):
@@ -440,14 +460,15 @@ def _step_onto_c(y, base, guess0, tol=1e-14, max_iter=30):
         f = np.concatenate([(l2_inner(x, x) - 1.0)[..., None], closure_residual(x)], axis=-1)
         if np.all(np.abs(f) < tol):
             return x
-        nx = closure_normals(x)                                     # (B, 2, N, 2)
+        nx = closure_normals(x)  # (B, 2, N, 2)
         jac = np.empty(y.shape[:-2] + (3, 3))
         jac[..., 0, :] = 2.0 * l2_inner(x[..., None, :, :], nu)
         jac[..., 1:, :] = l2_inner(nx[..., :, None, :, :], nu[..., None, :, :, :])
         c = c - np.linalg.solve(jac, f[..., None])[..., 0]
     raise ConvergenceError(
         f"geodesic shooting: a step could not be put back on closed curves (residual "
-        f"{float(np.max(np.abs(f))):.3g} after {max_iter} Newton iterations); the tangent vector is too long")
+        f"{float(np.max(np.abs(f))):.3g} after {max_iter} Newton iterations); the tangent vector is too long"
+    )
 
 
 def _shoot(q0, vhat, a, k):
@@ -462,8 +483,9 @@ def _shoot(q0, vhat, a, k):
     return path
 
 
-def exp_shoot(q0: np.ndarray, v: np.ndarray, n_path: int = N_PATH, tol: float = 1e-13,
-              max_iter: int = 30) -> np.ndarray:
+def exp_shoot(
+    q0: np.ndarray, v: np.ndarray, n_path: int = N_PATH, tol: float = 1e-13, max_iter: int = 30
+) -> np.ndarray:
     """``Exp_{q0}(v)`` in C by discrete geodesic shooting, consistent with :func:`log_from_path`.
 
     The first step is ``alpha_1 = q0 + a v / |v| + (normal part at q0)`` in C, then
@@ -518,10 +540,20 @@ def exp_shoot(q0: np.ndarray, v: np.ndarray, n_path: int = N_PATH, tol: float = 
             a0, f0, a1 = a1, f1, a2
         else:
             raise ConvergenceError(
-                f"geodesic shooting: the path length did not reach |v| (off by {float(np.max(np.abs(f1))):.3g})")
+                f"geodesic shooting: the path length did not reach |v| (off by {float(np.max(np.abs(f1))):.3g})"
+            )
         path[live] = best
     return path.reshape(batch + path.shape[1:])
 
 
-__all__ = ["GeodesicResult", "N_PATH", "evaluate_path", "exp_shoot", "great_circle_path", "log_from_path",
-           "path_energy", "path_length", "path_straightening"]
+__all__ = [
+    "GeodesicResult",
+    "N_PATH",
+    "evaluate_path",
+    "exp_shoot",
+    "great_circle_path",
+    "log_from_path",
+    "path_energy",
+    "path_length",
+    "path_straightening",
+]

@@ -19,8 +19,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, TooFewPointsError
-from .align import align_to_reference, srv_of_outline, wrap_angle
 from ..polygon import area_centroid, polygon_length, sample_closed
+from .align import align_to_reference, srv_of_outline, wrap_angle
 from .srv import check_n_samples, prepare_outline, rotate
 
 
@@ -44,9 +44,14 @@ class Pose:
 
     def as_vector(self) -> np.ndarray:
         """``[c_x, c_y, s, phi]``: shape ``(..., 4)``, the R^4 point the morph interpolates."""
-        return np.concatenate([np.asarray(self.centroid, float),
-                               np.asarray(self.log_length, float)[..., None],
-                               np.asarray(self.angle, float)[..., None]], axis=-1)
+        return np.concatenate(
+            [
+                np.asarray(self.centroid, float),
+                np.asarray(self.log_length, float)[..., None],
+                np.asarray(self.angle, float)[..., None],
+            ],
+            axis=-1,
+        )
 
     @classmethod
     def from_vector(cls, x: ArrayLike) -> Pose:
@@ -134,8 +139,13 @@ class ChainAlignment:
         return Pose(self.centroids[i], self.log_lengths[i], self.angles[i])
 
 
-def align_chain(outlines: Sequence[ArrayLike], n_samples: int = 200, elastic: bool = True, subsample: bool = True,
-                max_rotation: float | None = None) -> ChainAlignment:
+def align_chain(
+    outlines: Sequence[ArrayLike],
+    n_samples: int = 200,
+    elastic: bool = True,
+    subsample: bool = True,
+    max_rotation: float | None = None,
+) -> ChainAlignment:
     """Align each keyframe outline to the previous aligned one and record its pose.
 
     Parameters
@@ -171,7 +181,7 @@ def align_chain(outlines: Sequence[ArrayLike], n_samples: int = 200, elastic: bo
     n_samples = check_n_samples(n_samples)
     if max_rotation is not None:
         try:
-            ok = float(max_rotation) >= 0.0                     # False for NaN
+            ok = float(max_rotation) >= 0.0  # False for NaN
         except (TypeError, ValueError):
             ok = False
         if not ok:
@@ -191,14 +201,28 @@ def align_chain(outlines: Sequence[ArrayLike], n_samples: int = 200, elastic: bo
         # pose angle phi_i = -theta_i; limiting |phi_i - phi_{i-1}| means theta_i near -phi_{i-1}
         limit = None if max_rotation is None else (-angles[i - 1], float(max_rotation))
         reference = sample_closed(polys[i - 1], params[i - 1])
-        al = align_to_reference(q[i - 1], reference, polys[i], elastic=elastic, subsample=subsample,
-                                rotation_range=limit, ref_theta=thetas[i - 1])
+        al = align_to_reference(
+            q[i - 1],
+            reference,
+            polys[i],
+            elastic=elastic,
+            subsample=subsample,
+            rotation_range=limit,
+            ref_theta=thetas[i - 1],
+        )
         q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
         angles[i] = angles[i - 1] + wrap_angle(-thetas[i] - angles[i - 1])
     curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
-    return ChainAlignment(q=q, angles=angles, centroids=area_centroid(curves),
-                          log_lengths=np.log(polygon_length(curves)), params=params, curves=curves, values=values,
-                          outlines=polys)
+    return ChainAlignment(
+        q=q,
+        angles=angles,
+        centroids=area_centroid(curves),
+        log_lengths=np.log(polygon_length(curves)),
+        params=params,
+        curves=curves,
+        values=values,
+        outlines=polys,
+    )
 
 
 __all__ = ["ChainAlignment", "Pose", "align_chain", "compose_pose", "outline_pose"]

@@ -57,12 +57,12 @@ class _WarpObjective:
         edge = self.closed[idx + 1] - self.closed[idx]
         length = np.where(self.seg[idx] > 0, self.seg[idx], 1.0)
         beta = self.closed[idx] + ((target - self.cum[idx]) / length)[:, None] * edge
-        tangent = (edge[:, 0] + 1j * edge[:, 1]) / length * self.total          # d beta / d u
+        tangent = (edge[:, 0] + 1j * edge[:, 1]) / length * self.total  # d beta / d u
         b = beta[:, 0] + 1j * beta[:, 1]
         z = np.roll(b, -1) - b
         size = np.maximum(np.abs(z), self.tiny)
         s = np.sqrt(size)
-        c = np.sum(np.conj(self.z0) * z / s) / np.sqrt(self.n)               # (1/N) sum conj(z0) q
+        c = np.sum(np.conj(self.z0) * z / s) / np.sqrt(self.n)  # (1/N) sum conj(z0) q
         total_length = size.sum()
         if self.theta is None:
             e = np.conj(c) / max(abs(c), 1e-300)
@@ -70,17 +70,18 @@ class _WarpObjective:
             e = np.exp(1j * self.theta)
         value = float(np.real(e * c)) / np.sqrt(total_length)
         a = e * np.conj(self.z0) / np.sqrt(self.n)
-        grad_c = np.conj(a) / s - np.real(a * z) * z / (2.0 * s ** 5)
+        grad_c = np.conj(a) / s - np.real(a * z) * z / (2.0 * s**5)
         grad_z = grad_c / np.sqrt(total_length) - value / (2.0 * total_length) * z / size
         grad_u = np.real(np.conj(np.roll(grad_z, 1) - grad_z) * tangent)
-        after = np.cumsum(grad_u[::-1])[::-1]                                # sum over k >= j
-        grad_g = np.append(after[1:], 0.0)                                   # u_k depends on g_j for j < k
+        after = np.cumsum(grad_u[::-1])[::-1]  # sum over k >= j
+        grad_g = np.append(after[1:], 0.0)  # u_k depends on g_j for j < k
         grad_w = g * (grad_g - np.dot(g, grad_g))
         return -value, -np.concatenate([[grad_u.sum()], grad_w])
 
 
-def refine_warp(q0: np.ndarray, poly: np.ndarray, u: np.ndarray, theta: float | None = None,
-                iterations: int = REFINE_ITERATIONS) -> tuple[np.ndarray, float]:
+def refine_warp(
+    q0: np.ndarray, poly: np.ndarray, u: np.ndarray, theta: float | None = None, iterations: int = REFINE_ITERATIONS
+) -> tuple[np.ndarray, float]:
     """Refine an elastic alignment's warp by gradient ascent on the exact alignment value.
 
     Parameters

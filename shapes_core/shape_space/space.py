@@ -50,10 +50,10 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
 from ..manifolds.base import Manifold
+from ..polygon import sample_closed
 from . import closed as _closed
 from .align import Alignment, align_outline, align_to_reference, srv_of_outline
 from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_straightening
-from ..polygon import sample_closed
 from .srv import check_int, check_n_samples, curve_from_srv, l2_inner, prepare_outline, quarter_turn, rotate
 from .warm import GeodesicCache
 
@@ -90,8 +90,9 @@ class ShapeSpace(Manifold):
     injectivity_radius = np.pi / 2
     atol = 1e-8
 
-    def __init__(self, n_samples: int = 200, elastic: bool = True, realign: bool = True, n_path: int = N_PATH,
-                 gtol: float = 1e-9):
+    def __init__(
+        self, n_samples: int = 200, elastic: bool = True, realign: bool = True, n_path: int = N_PATH, gtol: float = 1e-9
+    ):
         self.n_samples = check_n_samples(n_samples)
         self.elastic = bool(elastic)
         self.realign = bool(realign)
@@ -129,8 +130,14 @@ class ShapeSpace(Manifold):
         """Closest point of C (Newton projection): shape ``(..., N, 2)``; raises ``ConvergenceError``."""
         return _closed.project_to_closed(np.array(q, dtype=float))
 
-    def geodesic_result(self, p: np.ndarray, q: np.ndarray, init_path: np.ndarray | None = None,
-                        init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> GeodesicResult:
+    def geodesic_result(
+        self,
+        p: np.ndarray,
+        q: np.ndarray,
+        init_path: np.ndarray | None = None,
+        init_theta: np.ndarray | None = None,
+        cache: GeodesicCache | None = None,
+    ) -> GeodesicResult:
         """One batched path-straightening from ``p`` to ``q`` (base point first), with all its diagnostics.
 
         Parameters
@@ -163,8 +170,9 @@ class ShapeSpace(Manifold):
         try:
             return np.broadcast_arrays(p, q)
         except ValueError:
-            raise InvalidInputError(f"{names[0]} and {names[1]} have batch shapes that do not broadcast: "
-                                    f"{p.shape} and {q.shape}") from None
+            raise InvalidInputError(
+                f"{names[0]} and {names[1]} have batch shapes that do not broadcast: {p.shape} and {q.shape}"
+            ) from None
 
     def _path_straighten(self, p, q, init_path, init_theta, cache):
         """:meth:`geodesic_result` on validated, broadcast ``p`` and ``q``, warm-started from ``cache`` if any."""
@@ -172,15 +180,27 @@ class ShapeSpace(Manifold):
             raise InvalidInputError(f"cache must be a GeodesicCache, got {type(cache).__name__}")
         if init_path is None and cache is not None:
             init_path = cache.lookup(p, q)
-        res = path_straightening(p, q, n_path=self.n_path, init_path=init_path, optimize_rotation=self.realign,
-                                 theta=init_theta if self.realign else None,
-                                 gtol=self.gtol)
+        res = path_straightening(
+            p,
+            q,
+            n_path=self.n_path,
+            init_path=init_path,
+            optimize_rotation=self.realign,
+            theta=init_theta if self.realign else None,
+            gtol=self.gtol,
+        )
         if cache is not None:
             cache.store(res, q)
         return res
 
-    def log(self, p: np.ndarray, q: np.ndarray, init_path: np.ndarray | None = None,
-            init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> np.ndarray:
+    def log(
+        self,
+        p: np.ndarray,
+        q: np.ndarray,
+        init_path: np.ndarray | None = None,
+        init_theta: np.ndarray | None = None,
+        cache: GeodesicCache | None = None,
+    ) -> np.ndarray:
         """``Log_p(q)``: base point first; shapes ``(*B, N, 2)`` broadcast. See the module docstring.
 
         ``init_path``, ``init_theta`` and ``cache`` warm-start the computation (:meth:`geodesic_result`).
@@ -215,8 +235,9 @@ class ShapeSpace(Manifold):
         try:
             p, v = np.broadcast_arrays(p, v)
         except ValueError:
-            raise InvalidInputError(f"p and v have batch shapes that do not broadcast: {p.shape} and {v.shape}") \
-                from None
+            raise InvalidInputError(
+                f"p and v have batch shapes that do not broadcast: {p.shape} and {v.shape}"
+            ) from None
         v = _closed.project_tangent(p, v)
         if self.realign:
             jp = quarter_turn(p)
@@ -225,8 +246,14 @@ class ShapeSpace(Manifold):
             return rotate(end, w)
         return exp_shoot(p, v, self.n_path)[..., -1, :, :]
 
-    def dist(self, p: np.ndarray, q: np.ndarray, init_path: np.ndarray | None = None,
-             init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> np.ndarray:
+    def dist(
+        self,
+        p: np.ndarray,
+        q: np.ndarray,
+        init_path: np.ndarray | None = None,
+        init_theta: np.ndarray | None = None,
+        cache: GeodesicCache | None = None,
+    ) -> np.ndarray:
         """``|Log_p(q)|``: the length of the C-geodesic, combined with the re-alignment angle (module docstring).
 
         With ``realign`` this is ``sqrt(L^2 + theta^2)`` up to the convergence tolerance (the two parts of the
@@ -235,8 +262,15 @@ class ShapeSpace(Manifold):
         """
         return self.norm(p, self.log(p, q, init_path, init_theta, cache))
 
-    def geodesic(self, p: np.ndarray, q: np.ndarray, t: ArrayLike, init_path: np.ndarray | None = None,
-                 init_theta: np.ndarray | None = None, cache: GeodesicCache | None = None) -> np.ndarray:
+    def geodesic(
+        self,
+        p: np.ndarray,
+        q: np.ndarray,
+        t: ArrayLike,
+        init_path: np.ndarray | None = None,
+        init_theta: np.ndarray | None = None,
+        cache: GeodesicCache | None = None,
+    ) -> np.ndarray:
         """Point at ``t`` on the geodesic from ``p`` (``t = 0``) to ``q`` (``t = 1``); one batched computation.
 
         Parameters
@@ -261,8 +295,9 @@ class ShapeSpace(Manifold):
         full_shape = np.broadcast_shapes(p.shape[:-2], t.shape) + self.point_shape
         # batch axes along which p and q are broadcast views (stride 0, e.g. np.broadcast_to over times in
         # de Casteljau's first level) hold one pair: compute that geodesic once
-        keep = tuple(slice(0, 1) if p.strides[ax] == 0 and q.strides[ax] == 0 else slice(None)
-                     for ax in range(p.ndim - 2))
+        keep = tuple(
+            slice(0, 1) if p.strides[ax] == 0 and q.strides[ax] == 0 else slice(None) for ax in range(p.ndim - 2)
+        )
         p, q = p[keep], q[keep]
         res = self._path_straighten(p, q, init_path, init_theta, cache)
         out = evaluate_path(res.path, t)
@@ -276,7 +311,7 @@ class ShapeSpace(Manifold):
             pb = np.broadcast_to(p, out.shape)[outside]
             vb = np.broadcast_to(v, out.shape)[outside]
             out[outside] = self.exp(pb, tb[outside][:, None, None] * vb)
-        if out.shape != full_shape:                 # an axis computed once above and not spanned by t
+        if out.shape != full_shape:  # an axis computed once above and not spanned by t
             out = np.broadcast_to(out, full_shape).copy()
         return out
 
@@ -329,8 +364,9 @@ class ShapeSpace(Manifold):
             raise InvalidInputError(f"q_ref must be one point of shape {self.point_shape}, got {q_ref.shape}")
         return align_outline(q_ref, prepare_outline(xy, "xy"), self.elastic if elastic is None else elastic)
 
-    def shape_geodesic(self, xy_a: ArrayLike, xy_b: ArrayLike,
-                       elastic: bool | None = None) -> tuple[GeodesicResult, Alignment]:
+    def shape_geodesic(
+        self, xy_a: ArrayLike, xy_b: ArrayLike, elastic: bool | None = None
+    ) -> tuple[GeodesicResult, Alignment]:
         """Geodesic in shape space between two outlines: align ``xy_b`` to ``xy_a``, then path-straighten.
 
         Returns
@@ -390,8 +426,9 @@ class ShapeSpace(Manifold):
             return res_ba, al_ba, True
         return res_ab, al_ab, False
 
-    def geodesic_curves(self, xy_a: ArrayLike, xy_b: ArrayLike, n_steps: int = 10,
-                        elastic: bool | None = None) -> np.ndarray:
+    def geodesic_curves(
+        self, xy_a: ArrayLike, xy_b: ArrayLike, n_steps: int = 10, elastic: bool | None = None
+    ) -> np.ndarray:
         """Outlines along the shape-space geodesic from ``xy_a`` to ``xy_b``.
 
         Parameters

@@ -90,21 +90,24 @@ def prepare_outline(xy: ArrayLike, name: str = "outline") -> np.ndarray:
     n_distinct = len(np.unique(xy, axis=0))
     if n_distinct < MIN_DISTINCT_POINTS:
         raise DegenerateShapeError(
-            f"{name} has {n_distinct} distinct points; a shape needs at least {MIN_DISTINCT_POINTS}")
-    keep = np.any(xy != np.roll(xy, -1, axis=0), axis=1)        # drop a vertex equal to the next (cyclic)
+            f"{name} has {n_distinct} distinct points; a shape needs at least {MIN_DISTINCT_POINTS}"
+        )
+    keep = np.any(xy != np.roll(xy, -1, axis=0), axis=1)  # drop a vertex equal to the next (cyclic)
     poly = xy[keep]
     revisited = len(poly) - n_distinct
     if revisited > MAX_REVISITED_FRACTION * len(poly):
         raise DegenerateShapeError(
             f"{name} is self-overlapping: {revisited} of its {len(poly)} vertices repeat earlier ones "
-            "(an outline traced more than once?)")
+            "(an outline traced more than once?)"
+        )
     length = polygon_length(poly)
-    area = float(signed_area(poly - poly.mean(axis=0)))         # one polygon: a scalar
-    if abs(area) < MIN_AREA_RATIO * length ** 2:
+    area = float(signed_area(poly - poly.mean(axis=0)))  # one polygon: a scalar
+    if abs(area) < MIN_AREA_RATIO * length**2:
         raise DegenerateShapeError(
-            f"{name} has zero area (area {area:.3g} for length {length:.3g}); it must enclose a region")
+            f"{name} has zero area (area {area:.3g} for length {length:.3g}); it must enclose a region"
+        )
     if area < 0:
-        poly = np.roll(poly[::-1], 1, axis=0)                    # reverse, keep the first vertex first
+        poly = np.roll(poly[::-1], 1, axis=0)  # reverse, keep the first vertex first
     return poly
 
 

@@ -67,20 +67,26 @@ def test_batched_equals_stacked(m, rng):
     p = random_point(m, rng, 6)
     q = m.exp(p, random_tangent(m, p, rng, safe_radius(m)))
     t = np.linspace(0.1, 0.9, 6)
-    batched = {"exp": m.exp(p, m.log(p, q)), "log": m.log(p, q), "dist": m.dist(p, q),
-               "geodesic": m.geodesic(p, q, t), "inner": m.inner(p, m.log(p, q), m.log(p, q))}
+    batched = {
+        "exp": m.exp(p, m.log(p, q)),
+        "log": m.log(p, q),
+        "dist": m.dist(p, q),
+        "geodesic": m.geodesic(p, q, t),
+        "inner": m.inner(p, m.log(p, q), m.log(p, q)),
+    }
     for i in range(6):
         np.testing.assert_allclose(m.log(p[i], q[i]), batched["log"][i], atol=tol(m, 1e-13))
         np.testing.assert_allclose(m.exp(p[i], m.log(p[i], q[i])), batched["exp"][i], atol=tol(m, 1e-13))
         np.testing.assert_allclose(m.dist(p[i], q[i]), batched["dist"][i], atol=tol(m, 1e-13))
         np.testing.assert_allclose(m.geodesic(p[i], q[i], t[i]), batched["geodesic"][i], atol=tol(m, 1e-13))
-        np.testing.assert_allclose(m.inner(p[i], batched["log"][i], batched["log"][i]), batched["inner"][i],
-                                   atol=tol(m, 1e-13))
+        np.testing.assert_allclose(
+            m.inner(p[i], batched["log"][i], batched["log"][i]), batched["inner"][i], atol=tol(m, 1e-13)
+        )
 
 
 def test_broadcasting_of_leading_axes(m, rng):
     p = random_point(m, rng, 4)
-    v = np.stack([random_tangent(m, p, rng, 0.5) for _ in range(3)])      # (3, 4, *shape)
+    v = np.stack([random_tangent(m, p, rng, 0.5) for _ in range(3)])  # (3, 4, *shape)
     out = m.exp(p, v)
     assert out.shape == v.shape
     np.testing.assert_allclose(out[2, 1], m.exp(p[1], v[2, 1]), atol=tol(m, 1e-14))
@@ -100,11 +106,11 @@ def test_small_vectors_stay_finite(m, rng):
 def test_tangent_basis_is_orthonormal(m, rng):
     p = random_point(m, rng, 4)
     b = m.tangent_basis(p)
-    if b is None:          # documented for high-dimensional manifolds (shape space): the fit projects instead
+    if b is None:  # documented for high-dimensional manifolds (shape space): the fit projects instead
         assert m.dim > 100
         return
     assert b.shape == p.shape + (m.dim,)
-    cols = np.moveaxis(b, -1, 1)                                     # (4, dim, *point_shape)
+    cols = np.moveaxis(b, -1, 1)  # (4, dim, *point_shape)
     gram = m.inner(p[:, None, None], cols[:, :, None], cols[:, None, :])
     np.testing.assert_allclose(gram, np.broadcast_to(np.eye(m.dim), gram.shape), atol=tol(m, 1e-12))
     tangent = np.moveaxis(b, -1, 0)
@@ -161,8 +167,7 @@ def test_so3_rotation_by_pi_is_deterministic_and_consistent():
         assert w[np.argmax(np.abs(w))] > 0
         np.testing.assert_allclose(rotation_vector_to_matrix(w), rot, atol=1e-12)
     near = rotation_vector_to_matrix((np.pi - 1e-9) * np.array([1, 2, 2.0]) / 3)
-    np.testing.assert_allclose(matrix_to_rotation_vector(near), (np.pi - 1e-9) * np.array([1, 2, 2.0]) / 3,
-                               atol=1e-7)
+    np.testing.assert_allclose(matrix_to_rotation_vector(near), (np.pi - 1e-9) * np.array([1, 2, 2.0]) / 3, atol=1e-7)
 
 
 def test_so3_rejects_reflection():

@@ -21,7 +21,7 @@ class ScriptedDialogs:
         self.save_path: str | None = None
         self.unsaved_answer = "discard"
         self.unsaved_asked = 0
-        self.export_hook = None   # callable(settings, n_frames, frame_size) -> ExportSettings | None
+        self.export_hook = None  # callable(settings, n_frames, frame_size) -> ExportSettings | None
 
     def open_images(self, parent, folder):
         return list(self.images)
@@ -92,6 +92,8 @@ def make_window(qtbot, qsettings, dialogs, no_threads_left):
 @pytest.fixture
 def wait_for_frames(qtbot):
     """``wait_for_frames(window)``: wait until the morph is fitted and every frame is computed."""
+
     def wait(window, timeout=20000):
         qtbot.waitUntil(lambda: window.session.frames_complete, timeout=timeout)
+
     return wait

@@ -110,7 +110,7 @@ def test_title_marks_unsaved_changes():
 def test_set_time_fills_by_keyframe_and_keeps_a_left_out_one_in_order():
     doc = Document()
     a, b, c, d = doc.add_images(["a.png", "b.png", "c.png", "d.png"])
-    doc.set_time(d.uid, 5.0, fill_times={a.uid: 0.0, c.uid: 2.0, d.uid: 3.0})   # b has no morph time
+    doc.set_time(d.uid, 5.0, fill_times={a.uid: 0.0, c.uid: 2.0, d.uid: 3.0})  # b has no morph time
     assert [k.entry.time for k in doc.keyframes] == [0.0, 1.0, 2.0, 5.0]
 
 
@@ -123,8 +123,8 @@ def test_gui_extraction_equals_batch_extraction_on_a_16_bit_image(tmp_path):
     from shapes_core.project import ExtractionOptions
 
     yy, xx = np.mgrid[0:120, 0:160]
-    grey = np.where((xx - 80) ** 2 / 50 ** 2 + (yy - 60) ** 2 / 30 ** 2 < 1, 9000, 52000)
-    grey = grey + (xx * 7 % 13)                   # 16-bit detail an 8-bit copy would round away
+    grey = np.where((xx - 80) ** 2 / 50**2 + (yy - 60) ** 2 / 30**2 < 1, 9000, 52000)
+    grey = grey + (xx * 7 % 13)  # 16-bit detail an 8-bit copy would round away
     path = tmp_path / "deep.png"
     Image.fromarray(grey.astype(np.uint16)).save(path)
     gui = extract_keyframe(path, ExtractionOptions())

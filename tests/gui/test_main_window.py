@@ -1,6 +1,5 @@
 """End to end: the main window with the sample keyframes and the real morph engine (small and fast settings)."""
 
-
 import numpy as np
 import pytest
 from PIL import Image
@@ -29,9 +28,10 @@ def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window,
     painted = np.asarray(Image.fromarray(_grab_rgb(w.canvas)).convert("L")) < 128
     tr = w.canvas.frame_transform()
     ox, oy = int(round(tr.dx())), int(round(tr.dy()))
-    mask = np.asarray(Image.open(sample_keyframe_paths()[1]).convert("L").resize(
-        (int(round(400 * tr.m11())),) * 2)) < 128
-    crop = painted[oy:oy + mask.shape[0], ox:ox + mask.shape[1]]
+    mask = (
+        np.asarray(Image.open(sample_keyframe_paths()[1]).convert("L").resize((int(round(400 * tr.m11())),) * 2)) < 128
+    )
+    crop = painted[oy : oy + mask.shape[0], ox : ox + mask.shape[1]]
     iou = (crop & mask).sum() / (crop | mask).sum()
     assert iou > 0.9
     # Shift+Left goes back to the first keyframe, End to the last frame
@@ -62,8 +62,7 @@ def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window, wait_for_
     frame = w.player.frame
     assert f"frame {frame + 1} / 13" in w.timeline.position.text()
     np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.cache.get(frame))
-    qtbot.waitUntil(lambda: w.speed_plot.playhead_time() is not None and len(w.speed_plot.times) == 16,
-                    timeout=20000)
+    qtbot.waitUntil(lambda: w.speed_plot.playhead_time() is not None and len(w.speed_plot.times) == 16, timeout=20000)
     w.seek(6)
     assert w.speed_plot.playhead_time() == pytest.approx(w.current_time())
     assert np.all(np.isfinite(w.speed_plot.speed)) and w.speed_plot.speed.max() > 0
@@ -74,10 +73,10 @@ def test_setting_change_recomputes_and_the_old_result_is_never_applied(qtbot, ma
     wait_for_frames(w)
     applied = []
     w.morphApplied.connect(applied.append)
-    w.settings_panel.elastic.setChecked(False)     # user input: a recompute is scheduled
+    w.settings_panel.elastic.setChecked(False)  # user input: a recompute is scheduled
     w.session.start_morph()
     old = w.session.fit_slot.worker
-    w.settings_panel.samples.setValue(100)          # a second change before the first fit is done
+    w.settings_panel.samples.setValue(100)  # a second change before the first fit is done
     w.session.start_morph()
     assert old.is_cancelled
     wait_for_frames(w)
@@ -100,15 +99,16 @@ def test_an_edit_during_a_fit_cancels_it_at_once(qtbot, make_window, wait_for_fr
     w.settings_panel.elastic.setChecked(False)
     w.session.start_morph()
     old = w.session.fit_slot.worker
-    w.settings_panel.samples.setValue(100)          # only scheduled: the running fit is already outdated
+    w.settings_panel.samples.setValue(100)  # only scheduled: the running fit is already outdated
     assert old.is_cancelled and w.session.morph_scheduled
     wait_for_frames(w)
     assert [r.morph.settings.n_samples for r in applied] == [100]
     assert w.session.fit.names == ["rabbit", "turtle", "bottle", "heart"]
 
 
-def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dialogs, tmp_path, qsettings,
-                                                       wait_for_frames):
+def test_export_gif_through_the_dialog_then_export_again(
+    qtbot, make_window, dialogs, tmp_path, qsettings, wait_for_frames
+):
     w = make_window(samples=True)
     wait_for_frames(w)
     target = tmp_path / "morph.gif"
@@ -130,10 +130,10 @@ def test_export_gif_through_the_dialog_then_export_again(qtbot, make_window, dia
     with Image.open(target) as gif:
         assert gif.n_frames == 13 and gif.size == (200, 200)
     assert w.exporter.last.path == str(target)
-    assert "morph.gif" in str(qsettings.value("export/last"))       # remembered in the (temporary) QSettings
+    assert "morph.gif" in str(qsettings.value("export/last"))  # remembered in the (temporary) QSettings
 
     target.unlink()
-    dialogs.export_hook = None                                        # Ctrl+Shift+E must not open the dialog
+    dialogs.export_hook = None  # Ctrl+Shift+E must not open the dialog
     with qtbot.waitSignal(w.exportFinished, timeout=20000) as again:
         w.actions["export_again"].trigger()
     assert again.args == [str(target)] and target.exists()
@@ -194,8 +194,9 @@ def test_dropping_images_adds_keyframes(qtbot, make_window, wait_for_frames):
     w = make_window()
     mime = QMimeData()
     mime.setUrls([QUrl.fromLocalFile(str(p)) for p in sample_keyframe_paths()[:2]])
-    event = QDropEvent(QPointF(20, 20), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
-                       Qt.KeyboardModifier.NoModifier)
+    event = QDropEvent(
+        QPointF(20, 20), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier
+    )
     w.dropEvent(event)
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle"]
     wait_for_frames(w)
@@ -204,7 +205,7 @@ def test_dropping_images_adds_keyframes(qtbot, make_window, wait_for_frames):
 
 def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window, tmp_path, wait_for_frames):
     yy, xx = np.mgrid[:200, :200]
-    faint = np.where((xx - 100) ** 2 + (yy - 100) ** 2 < 60 ** 2, 200, 255).astype(np.uint8)  # light grey disk
+    faint = np.where((xx - 100) ** 2 + (yy - 100) ** 2 < 60**2, 200, 255).astype(np.uint8)  # light grey disk
     Image.fromarray(faint).save(tmp_path / "faint.png")
     w = make_window()
     w.files.add_images(sample_keyframe_paths()[:3] + [tmp_path / "faint.png"])
@@ -212,14 +213,14 @@ def test_bad_extraction_options_mark_the_keyframe_but_keep_it(qtbot, make_window
     disk = w.doc.keyframes[3]
     assert disk.status == "ok"
     w.keyframe_panel.select(disk.uid)
-    w.keyframe_panel.auto_threshold.setChecked(False)      # the user moves to a manual threshold of 0.5:
-    w.keyframe_panel.threshold_slider.setValue(50)           # nothing is that dark
+    w.keyframe_panel.auto_threshold.setChecked(False)  # the user moves to a manual threshold of 0.5:
+    w.keyframe_panel.threshold_slider.setValue(50)  # nothing is that dark
     w.keyframe_panel.invert_combo.setCurrentIndex(1)
     qtbot.waitUntil(lambda: disk.status == "error", timeout=10000)
     assert disk in w.doc.keyframes and disk.error
     assert "not used" in w.keyframe_panel.list.item(3).text()
     wait_for_frames(w)
-    assert len(w.session.morph.keyframe_outlines) == 3               # the morph goes on without it
+    assert len(w.session.morph.keyframe_outlines) == 3  # the morph goes on without it
     w.keyframe_panel.select(disk.uid)
     w.keyframe_panel.auto_threshold.setChecked(True)
     w.keyframe_panel.invert_combo.setCurrentIndex(0)
@@ -254,9 +255,19 @@ def test_window_state_and_overlays_persist(qtbot, make_window, qsettings):
 
 def test_menus_list_the_shortcuts_of_the_design(make_window):
     w = make_window()
-    expected = {"play": "Space", "prev": "Left", "next": "Right", "prev_key": "Shift+Left",
-                "next_key": "Shift+Right", "first": "Home", "last": "End", "open_images": "Ctrl+O",
-                "save": "Ctrl+S", "export": "Ctrl+E", "export_again": "Ctrl+Shift+E"}
+    expected = {
+        "play": "Space",
+        "prev": "Left",
+        "next": "Right",
+        "prev_key": "Shift+Left",
+        "next_key": "Shift+Right",
+        "first": "Home",
+        "last": "End",
+        "open_images": "Ctrl+O",
+        "save": "Ctrl+S",
+        "export": "Ctrl+E",
+        "export_again": "Ctrl+Shift+E",
+    }
     for key, shortcut in expected.items():
         assert w.actions[key].shortcut().toString() == shortcut, key
     menu_actions = {a for m in w.menuBar().findChildren(type(w.menuBar().actions()[0].menu())) for a in m.actions()}
@@ -297,8 +308,10 @@ def test_loop_and_explicit_times_from_the_panels(qtbot, make_window, wait_for_fr
     assert w.session.morph.times == pytest.approx([0, 1.5, 2, 3])
     # explicit times with a loop close after the mean spacing
     w.settings_panel.loop.setChecked(True)
-    qtbot.waitUntil(lambda: w.session.morph_error is not None
-                    or (w.session.morph is not None and w.session.morph.settings.loop), timeout=10000)
+    qtbot.waitUntil(
+        lambda: w.session.morph_error is not None or (w.session.morph is not None and w.session.morph.settings.loop),
+        timeout=10000,
+    )
     assert w.session.morph_error is None, w.session.morph_error
     wait_for_frames(w)
     assert w.session.morph.times == pytest.approx([0, 1.5, 2, 3, 4])
@@ -346,13 +359,13 @@ def test_a_new_export_ends_the_running_one_visibly(qtbot, make_window, tmp_path)
     first, second = tmp_path / "first.mp4", tmp_path / "second.gif"
     w.exporter.start(ExportSettings(format="mp4", path=str(first), start=0, stop=40, width=400, height=400))
     old = w.exporter.slot.worker
-    w.progress_bar.setValue(700)                  # as if the first export had got this far
+    w.progress_bar.setValue(700)  # as if the first export had got this far
     w.exporter.start(ExportSettings(format="gif", path=str(second), start=0, stop=5, width=100, height=100))
     assert old.is_cancelled
-    assert ended == [""]                          # the first export ended, as cancelled
+    assert ended == [""]  # the first export ended, as cancelled
     assert "export cancelled" in w.statusBar().currentMessage().lower()
     assert "first.mp4" in w.statusBar().currentMessage()
-    assert w.progress_bar.value() == 0            # the progress shown is the new export's
+    assert w.progress_bar.value() == 0  # the progress shown is the new export's
     qtbot.waitUntil(lambda: len(ended) == 2, timeout=20000)
     assert ended[1] == str(second) and second.exists()
     qtbot.waitUntil(old.done.is_set, timeout=20000)
@@ -364,11 +377,11 @@ def test_a_new_export_ends_the_running_one_visibly(qtbot, make_window, tmp_path)
 def test_frame_count_updates_the_ruler_before_any_morph(qtbot, make_window):
     w = make_window(frames=13)
     assert w.session.fit is None and w.timeline.ruler.n_frames == 13
-    w.timeline.frames_spin.setValue(30)            # user input
+    w.timeline.frames_spin.setValue(30)  # user input
     assert w.doc.output.frames == 30
     assert w.timeline.ruler.n_frames == 30 and len(w.timeline.ruler.ready) == 30
     assert "/ 30" in w.timeline.position.text()
-    w.doc.set_output(frames=7)                     # model change
+    w.doc.set_output(frames=7)  # model change
     assert w.timeline.ruler.n_frames == 7 and "/ 7" in w.timeline.position.text()
     w.actions["last"].trigger()
     assert w.player.frame == 6 and w.timeline.ruler.current == 6
@@ -381,18 +394,18 @@ def test_editing_a_time_keeps_the_others_when_a_keyframe_failed(qtbot, make_wind
     w.doc.set_settings(loop=loop)
     wait_for_frames(w)
     rabbit, turtle, bottle, heart = w.doc.keyframes
-    w.doc.set_extraction_error(turtle.uid, "no shape found")      # left out of the morph
+    w.doc.set_extraction_error(turtle.uid, "no shape found")  # left out of the morph
     wait_for_frames(w)
     assert w.session.fit.names == ["rabbit", "bottle", "heart"]
     before = dict(zip(w.session.fit.names, w.session.morph.times))
     w.keyframe_panel.select(bottle.uid)
     new = (before["bottle"] + before["heart"]) / 2
-    w.keyframe_panel.time_spin.setValue(new)                      # user input
+    w.keyframe_panel.time_spin.setValue(new)  # user input
     assert w.doc.settings.timing == "explicit"
     assert rabbit.entry.time == pytest.approx(before["rabbit"])
     assert bottle.entry.time == pytest.approx(new)
     assert heart.entry.time == pytest.approx(before["heart"])
-    assert before["rabbit"] < turtle.entry.time < before["bottle"]   # in order, should it be extracted again
+    assert before["rabbit"] < turtle.entry.time < before["bottle"]  # in order, should it be extracted again
 
 
 def test_closing_waits_briefly_then_closes_when_the_jobs_have_ended(qtbot, make_window):
@@ -408,17 +421,17 @@ def test_closing_waits_briefly_then_closes_when_the_jobs_have_ended(qtbot, make_
     qtbot.waitExposed(w)
     w.close_wait_ms = 300
     release = threading.Event()
-    worker = w.session.speed_slot.start(lambda ctx: release.wait(30))     # slow to notice the cancel
+    worker = w.session.speed_slot.start(lambda ctx: release.wait(30))  # slow to notice the cancel
     try:
         qtbot.waitUntil(lambda: w.pool.activeThreadCount() == 1, timeout=5000)
         start = time.monotonic()
         w.close()
         held = time.monotonic() - start
         assert held < 2.0
-        assert w.isVisible()                                          # not gone while a job thread runs
+        assert w.isVisible()  # not gone while a job thread runs
         message = w.statusBar().currentMessage()
         assert "speed" in message and "finish" in message
     finally:
         release.set()
-    qtbot.waitUntil(lambda: not w.isVisible(), timeout=5000)         # closes by itself once the job ended
+    qtbot.waitUntil(lambda: not w.isVisible(), timeout=5000)  # closes by itself once the job ended
     assert worker.done.is_set() and w.pool.activeThreadCount() == 0

@@ -46,12 +46,12 @@ def test_timeline_draws_red_ticks_at_the_frames_that_cross(qtbot):
     assert ruler.crossing_count == 2 and np.array_equal(ruler.crossing, flags)
     assert "2 of 11 frames have an outline that crosses itself: 4-5" in ruler.toolTip()
     image = ruler.grab().toImage()
-    y = ruler.height() - 14 + 4                              # in the ready strip
+    y = ruler.height() - 14 + 4  # in the ready strip
     red = CROSSING_COLOUR.name()
     assert QColor(image.pixel(QPoint(int(ruler._x(3)), y))).name() == red
     assert QColor(image.pixel(QPoint(int(ruler._x(4)), y))).name() == red
     assert QColor(image.pixel(QPoint(int(ruler._x(8)), y))).name() != red
-    ruler.set_frames(11, np.ones(11, bool))                  # a new morph: no flags until its frames are checked
+    ruler.set_frames(11, np.ones(11, bool))  # a new morph: no flags until its frames are checked
     assert ruler.crossing_count == 0 and "crosses" not in ruler.toolTip()
     image = ruler.grab().toImage()
     assert QColor(image.pixel(QPoint(int(ruler._x(3)), y))).name() != red
@@ -71,7 +71,7 @@ def test_keyframe_panel_mirror_box_and_hint_badge(qtbot, tmp_path):
     assert not panel.mirror_check.isChecked()
     panel.mirror_check.setChecked(True)
     assert doc.item(b.uid).entry.extraction.mirror is True and doc.dirty
-    assert ("keyframe", {"uid": b.uid}) in events                 # re-extracted like any extraction change
+    assert ("keyframe", {"uid": b.uid}) in events  # re-extracted like any extraction change
     assert doc.to_project().keyframes[1].extraction.mirror is True
 
     hint = MirrorHint(1, "b", 0.4, 0.1, 0.75)
@@ -82,22 +82,25 @@ def test_keyframe_panel_mirror_box_and_hint_badge(qtbot, tmp_path):
     panel.select(b.uid)
     assert "faces the other way from keyframe 1" in panel.message.text()
     badge = item.icon().pixmap(72, 72).toImage().pixelColor(10, 6)
-    assert badge.blue() > 150 and badge.red() < 100                # the blue badge, top left
+    assert badge.blue() > 150 and badge.red() < 100  # the blue badge, top left
     plain = panel.list.item(0).icon().pixmap(72, 72).toImage().pixelColor(10, 6)
     assert plain.red() > 200
-    doc.set_extraction(a.uid, smoothing=2.0)                       # the keyframes changed: hints dropped
+    doc.set_extraction(a.uid, smoothing=2.0)  # the keyframes changed: hints dropped
     assert doc.item(b.uid).mirror_message is None
     assert "faces the other way" not in panel.list.item(1).text()
 
 
-@pytest.mark.parametrize("change", [
-    lambda doc, a, b: doc.reorder([b.uid, a.uid]),
-    lambda doc, a, b: doc.remove(a.uid),
-    lambda doc, a, b: doc.add_images(["c.png"]),
-    lambda doc, a, b: doc.set_extraction(b.uid, mirror=True),
-    lambda doc, a, b: doc.set_extraction_result(b.uid, SQUARE, info(), None),
-    lambda doc, a, b: doc.set_extraction_error(b.uid, "no object"),
-])
+@pytest.mark.parametrize(
+    "change",
+    [
+        lambda doc, a, b: doc.reorder([b.uid, a.uid]),
+        lambda doc, a, b: doc.remove(a.uid),
+        lambda doc, a, b: doc.add_images(["c.png"]),
+        lambda doc, a, b: doc.set_extraction(b.uid, mirror=True),
+        lambda doc, a, b: doc.set_extraction_result(b.uid, SQUARE, info(), None),
+        lambda doc, a, b: doc.set_extraction_error(b.uid, "no object"),
+    ],
+)
 def test_hints_are_dropped_when_the_keyframes_change(change):
     doc = Document()
     a, b = doc.add_images(["a.png", "b.png"])
@@ -138,8 +141,14 @@ class FakeHandle:
 
 def test_compute_frames_reports_crossing_chunk_by_chunk():
     chunks = []
-    n = compute.compute_frames(FakeHandle({2, 5}), np.arange(7.0), np.arange(7),
-                               lambda i, o, c: chunks.append((i.copy(), c.copy())), chunk=3, crossing=True)
+    n = compute.compute_frames(
+        FakeHandle({2, 5}),
+        np.arange(7.0),
+        np.arange(7),
+        lambda i, o, c: chunks.append((i.copy(), c.copy())),
+        chunk=3,
+        crossing=True,
+    )
     assert n == 7 and len(chunks) == 3
     flags = np.zeros(7, bool)
     for idx, c in chunks:
@@ -148,7 +157,7 @@ def test_compute_frames_reports_crossing_chunk_by_chunk():
     assert np.flatnonzero(flags).tolist() == [2, 5]
     plain = []
     compute.compute_frames(FakeHandle({2}), np.arange(3.0), np.arange(3), lambda i, o: plain.append(i))
-    assert len(plain) == 1                                     # without crossing: the two-argument form
+    assert len(plain) == 1  # without crossing: the two-argument form
 
 
 def test_frame_cache_keeps_the_crossing_flags():
@@ -165,7 +174,8 @@ def test_frame_cache_keeps_the_crossing_flags():
 
 # ---------------------------------------------------------------------------------------------- the window
 def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_it(
-        qtbot, make_window, wait_for_frames, tmp_path, dialogs, monkeypatch):
+    qtbot, make_window, wait_for_frames, tmp_path, dialogs, monkeypatch
+):
     threads = []
     real = compute.compute_mirror_hints
 
@@ -180,7 +190,7 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     w.files.add_images([left, right])
     wait_for_frames(w)
     qtbot.waitUntil(lambda: bool(w.doc.keyframes[1].mirror_message), timeout=20000)
-    assert threads and threading.main_thread() not in threads          # computed in a worker
+    assert threads and threading.main_thread() not in threads  # computed in a worker
     first, second = w.doc.keyframes
     assert first.mirror_message is None
     assert second.mirror_message.startswith("keyframe 2 (p-right) faces the other way from keyframe 1")
@@ -189,30 +199,29 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     assert "faces the other way" in panel.list.item(1).text()
 
     panel.select(second.uid)
-    panel.mirror_check.setChecked(True)                                 # the fix
-    assert second.mirror_message is None                                # dropped at once
+    panel.mirror_check.setChecked(True)  # the fix
+    assert second.mirror_message is None  # dropped at once
     qtbot.waitUntil(lambda: second.image_mirrored, timeout=20000)
     wait_for_frames(w)
     qtbot.waitUntil(lambda: not w.session.hints_slot.busy, timeout=20000)
     qtbot.wait(50)
     assert second.mirror_message is None and "faces the other way" not in panel.list.item(1).text()
     shown = np.asarray(Image.open(right).convert("RGBA"))
-    np.testing.assert_array_equal(second.image, shown[:, ::-1])         # the displayed image flipped too
+    np.testing.assert_array_equal(second.image, shown[:, ::-1])  # the displayed image flipped too
     np.testing.assert_allclose(second.outline, extract_outline(load_image(right), ExtractionOptions(mirror=True)))
     dialogs.save_path = str(tmp_path / "m.smproj")
     w.actions["save"].trigger()
     data = json.loads((tmp_path / "m.smproj").read_text())
     assert [k["extraction"]["mirror"] for k in data["keyframes"]] == [False, True]
 
-    other = make_window(frames=5)                                       # and it loads mirrored
+    other = make_window(frames=5)  # and it loads mirrored
     assert other.files.open_project_file(tmp_path / "m.smproj")
     wait_for_frames(other)
     assert other.doc.keyframes[1].entry.extraction.mirror and other.doc.keyframes[1].image_mirrored
     np.testing.assert_allclose(other.doc.keyframes[1].outline, second.outline)
 
 
-def test_the_timeline_marks_the_frames_whose_outline_crosses_itself(qtbot, make_window, wait_for_frames,
-                                                                     monkeypatch):
+def test_the_timeline_marks_the_frames_whose_outline_crosses_itself(qtbot, make_window, wait_for_frames, monkeypatch):
     import shapes_core.polygon as polygon
 
     threads = []
@@ -227,7 +236,7 @@ def test_the_timeline_marks_the_frames_whose_outline_crosses_itself(qtbot, make_
     w.doc.set_settings(elastic=False)
     w.files.add_images([SAMPLE_DIR / "hand.png", SAMPLE_DIR / "star.png"])
     wait_for_frames(w)
-    assert threads and threading.main_thread() not in threads          # checked in the frame worker
+    assert threads and threading.main_thread() not in threads  # checked in the frame worker
     expected = real(w.session.cache.outlines)
     np.testing.assert_array_equal(w.session.cache.crossing, expected)
     np.testing.assert_array_equal(w.timeline.ruler.crossing, expected)

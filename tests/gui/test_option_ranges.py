@@ -45,6 +45,7 @@ def test_export_settings_validate_with_the_table_and_forget_bad_stored_values():
     stored = ExportSettings(fps=12.0, width=300).to_dict()
     assert ExportSettings.from_dict(stored) == ExportSettings(fps=12.0, width=300)
     # QSettings may give text back; an out-of-range value from an older version is dropped, not fatal
-    assert ExportSettings.from_dict({"fps": "12.0", "width": "300", "ping_pong": "true"}) == \
-        ExportSettings(fps=12.0, width=300, ping_pong=True)
+    assert ExportSettings.from_dict({"fps": "12.0", "width": "300", "ping_pong": "true"}) == ExportSettings(
+        fps=12.0, width=300, ping_pong=True
+    )
     assert ExportSettings.from_dict({"fps": 0.01, "gif_loop": 70000, "fill": "blue"}) == ExportSettings()

@@ -93,9 +93,11 @@ def shape_image(path, kind, size=120):
     image = Image.new("L", (size, size), 255)
     draw = ImageDraw.Draw(image)
     box = (30, 30, 90, 90)
-    {"disk": lambda: draw.ellipse(box, fill=0),
-     "square": lambda: draw.rectangle(box, fill=0),
-     "triangle": lambda: draw.polygon([(60, 25), (95, 90), (25, 90)], fill=0)}[kind]()
+    {
+        "disk": lambda: draw.ellipse(box, fill=0),
+        "square": lambda: draw.rectangle(box, fill=0),
+        "triangle": lambda: draw.polygon([(60, 25), (95, 90), (25, 90)], fill=0),
+    }[kind]()
     image.save(path)
     return path
 
@@ -116,13 +118,16 @@ def make_session(monkeypatch):
         session.speed_samples = 8
         session.set_output(frames=9)
         return session, runner, factory, listener
+
     return make
 
 
 # ---------------------------------------------------------------------------------------------- session
 def test_the_session_modules_import_no_qt():
-    code = ("import sys, app.gui.session, app.gui.export_controller, app.gui.extractions, app.gui.jobs; "
-            "print(sorted(m for m in sys.modules if m.startswith('PySide6')))")
+    code = (
+        "import sys, app.gui.session, app.gui.export_controller, app.gui.extractions, app.gui.jobs; "
+        "print(sorted(m for m in sys.modules if m.startswith('PySide6')))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
 
@@ -133,7 +138,10 @@ def test_added_images_are_extracted_then_fitted_once_and_every_frame_computed(ma
     runner.run_until_idle()
     assert [k.status for k in session.doc.keyframes] == ["ok"] * 3
     assert sorted(n for n in runner.started if n.startswith("extract")) == [
-        "extract disk", "extract square", "extract triangle"]
+        "extract disk",
+        "extract square",
+        "extract triangle",
+    ]
     assert [names for names, _ in factory.calls] == [["disk", "square", "triangle"]]
     assert session.frames_complete and len(session.cache) == 9
     assert len(called(listener, "morph_installed")) == 1 and len(called(listener, "frames_done")) == 1
@@ -178,8 +186,8 @@ def test_a_new_request_cancels_the_fit_in_progress_and_its_result_is_never_appli
     runner.run_until_idle()
     listener.calls.clear()
     session.set_settings(n_samples=80)
-    session.start_morph()                   # a fit is queued ...
-    session.set_settings(n_samples=90)       # ... and outdated before it ran
+    session.start_morph()  # a fit is queued ...
+    session.set_settings(n_samples=90)  # ... and outdated before it ran
     runner.run_until_idle()
     installed = called(listener, "morph_installed")
     assert [fit.morph.settings.n_samples for fit, _ in installed] == [90]
@@ -329,7 +337,7 @@ def test_export_writes_the_file_and_remembers_the_settings(fitted, tmp_path):
     assert called(listener, "export_finished") == [(target,)] and target.exists(), listener.calls
     assert not exporter.running
     assert json.loads(store["export/last"])["path"] == str(target) and store["folders/export"] == str(target.parent)
-    assert session.doc.output.fill == "#ff0000"                      # what was exported is saved with the project
+    assert session.doc.output.fill == "#ff0000"  # what was exported is saved with the project
     again = ExportController(session, runner, store).again_settings()  # remembered across controllers (runs)
     assert again.path == str(target) and (again.start, again.stop) == (0, 9)
     session.set_output(frames=5)
@@ -342,7 +350,7 @@ def test_an_export_that_cannot_start_changes_nothing(fitted, tmp_path, make_sess
     store, listener = Store(), recorder(ExportListener)
     exporter = ExportController(session, runner, store, listener)
     bad = ExportSettings(path=str(tmp_path / "x.gif"), stop=9)
-    object.__setattr__(bad, "fill", "not a colour")     # ExportSettings refuses it; the controller checks again
+    object.__setattr__(bad, "fill", "not a colour")  # ExportSettings refuses it; the controller checks again
     assert not exporter.start(bad)
     assert called(listener, "error")[0][0] == "Cannot export" and "export/last" not in store
     assert exporter.last is None and exporter.again_settings() is None
@@ -388,11 +396,11 @@ def test_a_mirror_hint_goes_to_the_document_and_is_told_once(make_session, image
     assert session.mirror_hint_messages() == [square.mirror_message]
     assert square.mirror_message.startswith("keyframe 2 (square) faces the other way from keyframe 1")
     assert (square.mirror_message, 12000) in called(listener, "notice")
-    session.set_output(frames=5)                  # the keyframes did not change: no new check
+    session.set_output(frames=5)  # the keyframes did not change: no new check
     session.set_settings(pose="normalize")
     runner.run_until_idle()
     assert len(checked) == 1 and session.mirror_hint_messages()
-    session.set_extraction(square.uid, mirror=True)   # they did: the hint goes at once, the check runs again
+    session.set_extraction(square.uid, mirror=True)  # they did: the hint goes at once, the check runs again
     assert square.mirror_message is None
     runner.run_until_idle()
     assert len(checked) == 2

@@ -96,7 +96,7 @@ def test_settings_panel_binds_both_ways(qtbot):
     assert doc.settings.max_rotation == 180.0
     doc.set_settings(max_rotation=30.0)
     assert panel.max_rotation.value() == 30
-    assert not panel.max_rotation.isEnabled()        # the pose was set to "normalize" above
+    assert not panel.max_rotation.isEnabled()  # the pose was set to "normalize" above
     doc.set_settings(pose="keep")
     assert panel.max_rotation.isEnabled()
 
@@ -108,8 +108,9 @@ def test_keyframe_panel_shows_keyframes_and_edits_extraction(qtbot, tmp_path):
     a, b = doc.add_images([tmp_path / "a.png", tmp_path / "b.png"])
     assert panel.list.count() == 2 and panel.list.item(0).text().startswith("1. a")
     image = np.full((40, 40, 4), 255, np.uint8)
-    doc.set_extraction_result(a.uid, SQUARE / 10, type("Info", (), {"warnings": ["2 pieces"], "threshold": 0.3})(),
-                              image)
+    doc.set_extraction_result(
+        a.uid, SQUARE / 10, type("Info", (), {"warnings": ["2 pieces"], "threshold": 0.3})(), image
+    )
     assert "⚠" in panel.list.item(0).text()
     panel.select(a.uid)
     assert "2 pieces" in panel.message.text()
@@ -143,8 +144,20 @@ def test_keyframe_list_drag_reorders_the_document(qtbot, tmp_path):
 
 
 def test_export_dialog_round_trip_and_duration(qtbot, tmp_path):
-    s = ExportSettings(format="gif", path=str(tmp_path / "out.gif"), start=2, stop=10, width=200, height=200,
-                       fps=10, gif_loop=3, background=None, fill="#112233", outline="#445566", ping_pong=True)
+    s = ExportSettings(
+        format="gif",
+        path=str(tmp_path / "out.gif"),
+        start=2,
+        stop=10,
+        width=200,
+        height=200,
+        fps=10,
+        gif_loop=3,
+        background=None,
+        fill="#112233",
+        outline="#445566",
+        ping_pong=True,
+    )
     dialog = ExportDialog(s, n_frames=12, frame_size=(400, 400))
     qtbot.addWidget(dialog)
     assert dialog.export_settings() == s
@@ -155,7 +168,7 @@ def test_export_dialog_round_trip_and_duration(qtbot, tmp_path):
     dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("mp4"))
     out = dialog.export_settings()
     assert out.path.endswith("out.mp4")
-    assert out.background is not None                    # MP4 cannot be transparent
+    assert out.background is not None  # MP4 cannot be transparent
     assert not dialog.loop_spin.isEnabled()
     dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("png"))
     assert dialog.export_settings().path == str(tmp_path / "out")
@@ -186,10 +199,10 @@ def test_keyframe_thumbnails_are_drawn_again_only_when_the_keyframe_changes(qtbo
     real = kp.thumbnail
     monkeypatch.setattr(kp, "thumbnail", lambda *args, **kw: drawn.append(args[2]) or real(*args, **kw))
     panel.select(a.uid)
-    panel.smoothing_spin.setValue(2.0)             # a document change that leaves image and outline alone
+    panel.smoothing_spin.setValue(2.0)  # a document change that leaves image and outline alone
     panel.refresh()
     assert drawn == []
-    doc.set_extraction_result(a.uid, SQUARE / 5, info, image)     # a new outline: drawn again
+    doc.set_extraction_result(a.uid, SQUARE / 5, info, image)  # a new outline: drawn again
     assert sorted(set(drawn)) == sorted({kp.THUMB, kp.PREVIEW})
 
 
@@ -207,23 +220,24 @@ def test_speed_plot_fills_in_without_rebuilding_or_redrawing_every_chunk(qtbot):
     v = 1.0 + np.sin(2 * t) ** 2
     keys, names = [0.0, 1.0, 2.0, 3.0], ["a", "b", "c", "d"]
     draws = []
-    plot.canvas.mpl_connect("draw_event", lambda event: draws.append(len(plot._curve.get_xdata())
-                                                                     if plot._curve is not None else 0))
+    plot.canvas.mpl_connect(
+        "draw_event", lambda event: draws.append(len(plot._curve.get_xdata()) if plot._curve is not None else 0)
+    )
     plot.set_data(t[:8], v[:8], keys, names, span=(0.0, 3.0))
     curve = plot._curve
-    for k in range(16, 97, 8):                   # 11 more chunks, one every 20 ms, as compute_speed sends them
+    for k in range(16, 97, 8):  # 11 more chunks, one every 20 ms, as compute_speed sends them
         qtbot.wait(20)
         plot.set_data(t[:k], v[:k], keys, names, span=(0.0, 3.0))
         plot.set_time(float(t[k // 2]))
-    assert plot._curve is curve                 # the line's data changed; the axes were not rebuilt
-    assert len(draws) <= 4                      # ~240 ms of chunks: not one full redraw per chunk
-    qtbot.waitUntil(lambda: draws and draws[-1] == 96, timeout=2000)   # the final redraw shows the whole curve
+    assert plot._curve is curve  # the line's data changed; the axes were not rebuilt
+    assert len(draws) <= 4  # ~240 ms of chunks: not one full redraw per chunk
+    qtbot.waitUntil(lambda: draws and draws[-1] == 96, timeout=2000)  # the final redraw shows the whole curve
     np.testing.assert_allclose(curve.get_ydata(), v)
     assert plot.axes.get_ylim() == pytest.approx((0.0, v.max() * 1.15))
     assert plot.axes.get_xlim() == pytest.approx((0.0, 3.0))
     n = len(draws)
-    plot.set_time(1.25)                          # the playhead is blitted: no full redraw
+    plot.set_time(1.25)  # the playhead is blitted: no full redraw
     qtbot.wait(50)
     assert plot.playhead_time() == pytest.approx(1.25) and len(draws) == n
-    plot.set_data(t, v, [0.0, 1.5, 3.0], ["a", "b", "c"], span=(0.0, 3.0))   # another morph: new ticks
+    plot.set_data(t, v, [0.0, 1.5, 3.0], ["a", "b", "c"], span=(0.0, 3.0))  # another morph: new ticks
     assert plot._curve is not curve

@@ -80,7 +80,7 @@ def test_new_job_cancels_the_old_and_a_stale_result_is_never_applied(qtbot, pool
     applied = []
     release = threading.Event()
 
-    def slow(ctx):   # ignores the cancel flag on purpose: returns a result after being cancelled
+    def slow(ctx):  # ignores the cancel flag on purpose: returns a result after being cancelled
         release.wait(5)
         return "old"
 
@@ -107,13 +107,16 @@ def test_frame_cache_tracks_ready_frames():
         cache.put([0], np.ones((2, 4, 2)))
 
 
-@pytest.mark.parametrize("args, expected", [
-    ((3, 1, 5, True, False), (4, 1, True)),
-    ((4, 1, 5, True, False), (0, 1, True)),      # loop wraps
-    ((4, 1, 5, False, False), (4, 1, False)),    # stops at the end
-    ((4, 1, 5, True, True), (3, -1, True)),      # ping-pong turns around
-    ((0, -1, 5, True, True), (1, 1, True)),
-    ((0, -1, 5, False, True), (0, 1, False)),    # ping-pong once: forward, back, stop
-])
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        ((3, 1, 5, True, False), (4, 1, True)),
+        ((4, 1, 5, True, False), (0, 1, True)),  # loop wraps
+        ((4, 1, 5, False, False), (4, 1, False)),  # stops at the end
+        ((4, 1, 5, True, True), (3, -1, True)),  # ping-pong turns around
+        ((0, -1, 5, True, True), (1, 1, True)),
+        ((0, -1, 5, False, True), (0, 1, False)),  # ping-pong once: forward, back, stop
+    ],
+)
 def test_next_frame(args, expected):
     assert next_frame(*args) == expected

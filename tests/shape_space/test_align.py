@@ -2,11 +2,15 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from shapes_core.polygon import sample_closed
 from shapes_core.shape_space.align import (
-    align_outline, best_rotation_shift, optimal_rotation, reparametrize_dp, rotation_shift_correlation,
+    align_outline,
+    best_rotation_shift,
+    optimal_rotation,
+    reparametrize_dp,
+    rotation_shift_correlation,
     srv_of_outline,
 )
-from shapes_core.polygon import sample_closed
 from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, srv_from_curve
 from tests.shape_space.curves import blob, star
 
@@ -37,13 +41,13 @@ def test_fft_rotation_and_shift_equal_brute_force(seed, n):
     np.testing.assert_allclose(l2_inner(q0, rotate(np.roll(q1, -tau, axis=0), theta)), value, rtol=1e-12)
     second_best = np.sort(np.abs(rotation_shift_correlation(q0, q1)))[-2]
     if value - second_best > 1e-6:
-        assert tau == tau_bf                                    # a unique best shift
+        assert tau == tau_bf  # a unique best shift
         assert abs(np.angle(np.exp(1j * (theta - theta_bf)))) < 2e-3
 
 
 def test_sign_convention_recovers_a_known_rotation_and_shift():
     q0 = srv_of_outline(prepare_outline(blob(5)), 64)
-    q1 = rotate(np.roll(q0, 7, axis=0), -0.8)       # q1(. + 7) = R(-0.8) q0
+    q1 = rotate(np.roll(q0, 7, axis=0), -0.8)  # q1(. + 7) = R(-0.8) q0
     tau, theta, value = best_rotation_shift(q0, q1)
     assert tau == 7
     np.testing.assert_allclose(theta, 0.8, atol=1e-12)
@@ -72,7 +76,7 @@ def test_dp_undoes_a_reparametrisation():
     u = np.arange(n) / n
     q0 = srv_from_curve(sample_closed(poly, u))
     q0 /= np.sqrt(l2_inner(q0, q0))
-    warp = u + 0.08 * np.sin(2 * np.pi * u)                       # increasing, fixes 0 and 1
+    warp = u + 0.08 * np.sin(2 * np.pi * u)  # increasing, fixes 0 and 1
     q1 = srv_from_curve(sample_closed(poly, warp))
     q1 /= np.sqrt(l2_inner(q1, q1))
     gamma = reparametrize_dp(q0, q1)

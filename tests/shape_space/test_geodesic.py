@@ -4,7 +4,12 @@ import pytest
 from shapes_core.shape_space.align import align_outline, srv_of_outline
 from shapes_core.shape_space.closed import closure_residual, project_tangent
 from shapes_core.shape_space.geodesic import (
-    evaluate_path, exp_shoot, great_circle_path, path_energy, path_length, path_straightening,
+    evaluate_path,
+    exp_shoot,
+    great_circle_path,
+    path_energy,
+    path_length,
+    path_straightening,
 )
 from shapes_core.shape_space.srv import l2_inner, l2_norm, prepare_outline, quarter_turn, rotate
 from tests.shape_space.curves import blob, ellipse, star
@@ -31,7 +36,7 @@ def result(pair):
 def test_converges_and_every_curve_of_the_path_is_closed(result):
     assert result.converged and result.gradient_norm < 1e-9
     assert result.closure < 1e-8
-    res = np.linalg.norm(closure_residual(result.path), axis=-1)      # gap / length (unit-length curves)
+    res = np.linalg.norm(closure_residual(result.path), axis=-1)  # gap / length (unit-length curves)
     assert np.all(res < 1e-8)
     np.testing.assert_allclose(l2_inner(result.path, result.path), 1.0, atol=1e-13)
 
@@ -43,13 +48,13 @@ def test_energy_decreases_and_length_never_exceeds_the_great_circle(pair, result
     gc = great_circle_path(*pair)
     assert result.energy <= path_energy(gc)
     assert result.length <= path_length(gc) + 1e-12
-    assert result.energy < path_energy(gc) - 1e-9                     # the projection bends the great circle
+    assert result.energy < path_energy(gc) - 1e-9  # the projection bends the great circle
 
 
 def test_geodesic_between_points_on_a_great_circle_in_c_stays_on_it():
     q0 = _q(ellipse(a=2.0, b=1.0))
     theta = 1.1
-    q1 = rotate(q0, theta)                                  # R(s) q0 = cos s q0 + sin s J q0 is a great circle in C
+    q1 = rotate(q0, theta)  # R(s) q0 = cos s q0 + sin s J q0 is a great circle in C
     res = path_straightening(q0, q1, n_path=10)
     s = theta * np.arange(11) / 10
     np.testing.assert_allclose(res.path, rotate(np.broadcast_to(q0, (11, N, 2)), s), atol=1e-10)
@@ -90,7 +95,7 @@ def test_log_is_horizontal_when_the_rotation_is_optimised(pair):
     q0, q1 = pair
     misaligned = rotate(q1, 0.3)
     plain = path_straightening(q0, misaligned)
-    assert abs(l2_inner(plain.log(), quarter_turn(q0))) > 0.1          # the check can fail
+    assert abs(l2_inner(plain.log(), quarter_turn(q0))) > 0.1  # the check can fail
     res = path_straightening(q0, misaligned, optimize_rotation=True)
     assert abs(l2_inner(res.log(), quarter_turn(q0))) < 1e-8 * res.length
     assert res.length < plain.length

@@ -2,11 +2,10 @@ import numpy as np
 import pytest
 
 from shapes_core.errors import DegenerateShapeError, InvalidInputError, TooFewPointsError
+from shapes_core.polygon import area_centroid, polygon_length, sample_closed
 from shapes_core.shape_space import ShapeSpace, align_chain, compose_pose, outline_pose, resample_closed
 from shapes_core.shape_space.pose import Pose
-from shapes_core.polygon import area_centroid, polygon_length, sample_closed
-from shapes_core.shape_space.srv import curve_from_srv, l2_inner
-from shapes_core.shape_space.srv import prepare_outline
+from shapes_core.shape_space.srv import curve_from_srv, l2_inner, prepare_outline
 from tests.shape_space.curves import blob, ellipse, star
 
 N = 120
@@ -14,10 +13,12 @@ N = 120
 
 @pytest.fixture(scope="module")
 def keyframes():
-    return [star(k=3, n=900, scale=40.0, shift=(100.0, 80.0)),
-            blob(2, n=700, rot=2.5, start=1.3, scale=55.0, shift=(300.0, 90.0)),
-            ellipse(n=500, rot=-2.9, scale=30.0, shift=(220.0, 260.0)),
-            blob(8, n=1100, rot=0.8, scale=45.0, shift=(60.0, 240.0))]
+    return [
+        star(k=3, n=900, scale=40.0, shift=(100.0, 80.0)),
+        blob(2, n=700, rot=2.5, start=1.3, scale=55.0, shift=(300.0, 90.0)),
+        ellipse(n=500, rot=-2.9, scale=30.0, shift=(220.0, 260.0)),
+        blob(8, n=1100, rot=0.8, scale=45.0, shift=(60.0, 240.0)),
+    ]
 
 
 def _rel(a, b):
@@ -51,7 +52,7 @@ def test_chain_reproduces_the_sampled_outlines_and_aligns_neighbours(keyframes, 
 
 
 def test_angles_are_unwrapped_across_a_full_turn():
-    frames = [star(k=3, amp=0.3, n=600, rot=0.9 * i) for i in range(9)]       # rotating by 0.9 rad each
+    frames = [star(k=3, amp=0.3, n=600, rot=0.9 * i) for i in range(9)]  # rotating by 0.9 rad each
     chain = align_chain(frames, 64, elastic=False)
     steps = np.diff(chain.angles)
     # the 3-fold star may also match one third of a turn away: each step is 0.9 modulo 2 pi / 3
@@ -69,7 +70,7 @@ def test_outline_pose_and_compose():
     back = Pose.from_vector(vec)
     unit = np.array([[1.0, 0.0], [0.0, 1.0]])
     c, s, length = np.cos(0.4), np.sin(0.4), np.exp(vec[2])
-    expected = np.array([5.0, -2.0]) + length * np.array([[c, s], [-s, c]])     # R(0.4) e_1, R(0.4) e_2
+    expected = np.array([5.0, -2.0]) + length * np.array([[c, s], [-s, c]])  # R(0.4) e_1, R(0.4) e_2
     np.testing.assert_allclose(compose_pose(unit, back), expected, atol=1e-12)
 
 

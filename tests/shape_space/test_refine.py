@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 from scipy.optimize import approx_fprime
 
+from shapes_core.polygon import sample_closed
 from shapes_core.shape_space.align import align_outline, optimal_rotation, reparametrize_dp, srv_of_outline
 from shapes_core.shape_space.refine import _WarpObjective, refine_warp
-from shapes_core.polygon import sample_closed
 from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, srv_from_curve
 from tests.shape_space.curves import blob, star
 
@@ -44,7 +44,7 @@ def test_refinement_improves_on_the_dynamic_programme_and_recovers_a_known_warp(
     q1 = srv_from_curve(sample_closed(poly, warp))
     q1 /= np.sqrt(l2_inner(q1, q1))
     gamma = reparametrize_dp(q0, q1)
-    u_dp = np.interp(gamma[:-1], np.append(t, 1.0), np.append(warp, 1.0))      # the DP's warp of poly
+    u_dp = np.interp(gamma[:-1], np.append(t, 1.0), np.append(warp, 1.0))  # the DP's warp of poly
     dp_gap = 1.0 - _value(q0, poly, u_dp, 0.0)
     u, value = refine_warp(q0, poly, u_dp, theta=0.0)
     assert value == pytest.approx(_value(q0, poly, u, 0.0), abs=1e-12)

@@ -5,9 +5,9 @@ from hypothesis import strategies as st
 
 from shapes_core.errors import DegenerateShapeError, InvalidInputError, NotOnManifoldError
 from shapes_core.manifolds import Manifold
+from shapes_core.polygon import polygon_length, resample_closed, sample_closed
 from shapes_core.shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace
 from shapes_core.shape_space.closed import closure_residual
-from shapes_core.polygon import polygon_length, resample_closed, sample_closed
 from shapes_core.shape_space.srv import l2_inner, quarter_turn
 from tests.shape_space.curves import blob, ellipse, smooth_warp, star
 
@@ -64,7 +64,7 @@ def test_distance_is_invariant_to_pose_start_point_and_sampling(space, elastic, 
         far = s.distance(xy, other)
         assert far > 0.05
         assert s.distance(xy, moved) < 1e-3 * far
-    warped = make(n=3000, warp=smooth_warp)                    # a smooth reparametrisation of the same outline
+    warped = make(n=3000, warp=smooth_warp)  # a smooth reparametrisation of the same outline
     assert elastic.distance(xy, warped) < 1e-3 * elastic.distance(xy, other)
 
 
@@ -106,7 +106,8 @@ def test_exp_log_inverse_and_dist(points, realign):
     if realign:
         q = q.copy()
         from shapes_core.shape_space.srv import rotate
-        q = rotate(q, np.array([0.2, -0.1, 0.0, 0.05]))           # representatives not aligned in rotation
+
+        q = rotate(q, np.array([0.2, -0.1, 0.0, 0.05]))  # representatives not aligned in rotation
     v = m.log(p, q)
     np.testing.assert_allclose(m.project_tangent(p, v), v, atol=1e-12)
     np.testing.assert_allclose(m.exp(p, v), q, atol=1e-7)
@@ -120,12 +121,13 @@ def test_exp_log_inverse_and_dist(points, realign):
 def test_log_horizontal_part_and_rotation_part(points):
     m = ShapeSpace(N, realign=True)
     from shapes_core.shape_space.srv import rotate
+
     p, q = points[0], rotate(points[1], 0.4)
     v = m.log(p, q)
     jp = quarter_turn(p)
     rot = m.inner(p, v, jp)
     np.testing.assert_allclose(rot, -m.geodesic_result(p, q).theta, atol=1e-12)
-    assert abs(rot - 0.4) < 0.05                                    # log points to q: rotated by +0.4
+    assert abs(rot - 0.4) < 0.05  # log points to q: rotated by +0.4
     horizontal = v - rot * jp
     assert abs(m.inner(p, horizontal, jp)) < 1e-8 * m.norm(p, horizontal)
     # for aligned representatives log itself is horizontal
@@ -200,7 +202,7 @@ def test_warm_starts_leave_the_space_unchanged(points):
     m = ShapeSpace(N)
     before = dict(vars(m))
     cache = GeodesicCache()
-    for f in range(2):
+    for _ in range(2):
         cache.next_batch()
         m.geodesic(points[:-1], points[1:], 0.5, cache=cache)
         WarmStartedSpace(m, cache).dist(points[:-1], points[1:])

@@ -4,15 +4,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from shapes_core.errors import DegenerateShapeError, InvalidInputError
-from shapes_core.shape_space.closed import closure_residual
 from shapes_core.polygon import area_centroid, polygon_length, resample_closed, signed_area
+from shapes_core.shape_space.closed import closure_residual
 from shapes_core.shape_space.srv import curve_from_srv, l2_inner, prepare_outline, srv_from_curve
 from tests.shape_space.curves import blob, ellipse, star
 
 
 def test_resample_square_is_uniform_and_exact():
     sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
-    sq = np.vstack([np.linspace(sq[i], sq[(i + 1) % 4], 3, endpoint=False) for i in range(4)])   # 12 points
+    sq = np.vstack([np.linspace(sq[i], sq[(i + 1) % 4], 3, endpoint=False) for i in range(4)])  # 12 points
     beta = resample_closed(sq, 40)
     assert beta.shape == (40, 2)
     edges = np.linalg.norm(np.roll(beta, -1, 0) - beta, axis=1)
@@ -78,14 +78,14 @@ def test_wrong_shape_is_rejected():
 
 
 def test_too_few_distinct_points():
-    xy = np.repeat(ellipse(n=7), 5, axis=0)                   # 35 points, 7 distinct
+    xy = np.repeat(ellipse(n=7), 5, axis=0)  # 35 points, 7 distinct
     with pytest.raises(DegenerateShapeError, match="7 distinct points.*at least 8"):
         prepare_outline(xy)
 
 
 def test_zero_area_is_rejected():
     out = np.arange(20.0)
-    back = np.arange(19.5, 0.0, -1.0)                        # same line, interleaved points: no repeats
+    back = np.arange(19.5, 0.0, -1.0)  # same line, interleaved points: no repeats
     x = np.concatenate([out, back])
     back_and_forth = np.stack([x, 2.0 * x], axis=1)
     with pytest.raises(DegenerateShapeError, match="zero area"):
@@ -100,8 +100,9 @@ def test_outline_traced_twice_is_rejected():
 
 def test_area_centroid_of_a_zero_area_figure_eight_is_finite():
     from shapes_core.polygon import area_centroid
+
     t = np.linspace(0, 2 * np.pi, 200, endpoint=False)
-    eight = np.column_stack([np.sin(t), np.sin(t) * np.cos(t)]) + [3.0, -1.0]   # lobes of opposite sign
+    eight = np.column_stack([np.sin(t), np.sin(t) * np.cos(t)]) + [3.0, -1.0]  # lobes of opposite sign
     np.testing.assert_allclose(area_centroid(eight), eight.mean(axis=0), atol=1e-12)
     square = np.array([[0.0, 0], [2, 0], [2, 2], [0, 2]])
     np.testing.assert_allclose(area_centroid(square), [1.0, 1.0], atol=1e-15)
