@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
-from .export import export
+from .export import check_export_memory, export, format_entry_for_path
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .polygon import crossing_frames
@@ -253,6 +253,10 @@ def render_project(
             (warn or _noop)(message)
     stage("fitting the path")
     morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
+    n_written = opts.frames + max(0, opts.frames - 2) if opts.ping_pong and opts.frames > 2 else opts.frames
+    check_export_memory(
+        format_entry_for_path(out), n_written, output_size(morph, opts.size), len(morph.keyframe_outlines[0])
+    )  # before the frames are computed
     stage("computing frames")
     times = morph.frame_times(opts.frames)
     outlines = morph.outlines(times, progress=progress, should_stop=should_stop)

@@ -33,6 +33,7 @@ from __future__ import annotations
 from .checked import CheckedExport
 from .entry import export
 from .gif import GIF_MAX_FPS, gif_durations, write_gif
+from .memory import check_export_memory, export_memory
 from .mp4 import (
     _mp4_codec_failed,  # noqa: F401  (tests reset the codec probe through this name)
     write_mp4,
@@ -45,6 +46,7 @@ from .registry import (
     describe_targets,
     export_format,
     file_extensions,
+    format_entry_for_path,
     format_for_path,
     path_formats,
 )
@@ -55,10 +57,13 @@ __all__ = [
     "GIF_MAX_FPS",
     "CheckedExport",
     "ExportFormat",
+    "check_export_memory",
     "describe_targets",
     "export",
+    "export_memory",
     "export_format",
     "file_extensions",
+    "format_entry_for_path",
     "format_for_path",
     "gif_durations",
     "load_outlines",

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike
 from ..render import RenderStyle
 from ._common import ProgressFn, StopFn
 from .checked import check_export
+from .memory import check_export_memory
 from .registry import format_entry_for_path
 
 
@@ -73,7 +74,9 @@ def export(
     InvalidInputError
         On bad arguments.
     ExportError
-        On an unsupported extension or a failed write (an existing target is then left untouched).
+        On an unsupported extension, an export that would need more memory than
+        :attr:`shapes_core.limits.Limits.export_bytes` (:mod:`.memory`), or a failed write (an existing target
+        is then left untouched).
     Cancelled
         When ``should_stop()`` returns True.
     """
@@ -81,6 +84,8 @@ def export(
     checked = check_export(
         outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=frames, ping_pong=ping_pong
     )
+    n_frames, n_points = checked.outlines.shape[:2]
+    check_export_memory(fmt, n_frames, checked.size, n_points)
     target = fmt.target(Path(path))
     fmt.writer(target, checked, progress, should_stop)
     return target

@@ -57,6 +57,9 @@ class ExportFormat:
         It stores each frame's morph time.
     max_fps : float or None
         The fastest frame rate it can play, if it has a limit.
+    holds_frames : bool
+        The writer holds every rendered frame in memory at once (GIF: one palette for all frames); the others
+        render and write one frame at a time.
     svg_mode : str or None
         The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
     writer : callable
@@ -76,6 +79,7 @@ class ExportFormat:
     writer: Writer
     max_fps: float | None = None
     svg_mode: str | None = None
+    holds_frames: bool = False
 
     @property
     def suffix(self) -> str:
@@ -107,6 +111,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         times=False,
         writer=gif.write_checked,
         max_fps=gif.GIF_MAX_FPS,
+        holds_frames=True,
     ),
     ExportFormat(
         "png",
