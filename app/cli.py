@@ -2,15 +2,19 @@
 
 ``main(argv) -> int`` so tests call it directly. One error boundary: a :class:`ShapeMorphError` prints
 one line on stderr and exits 1, bad usage exits 2, Ctrl-C exits 130; a traceback appears only with
-``--verbose``. Anything else is a bug: its traceback is printed and the exit code is 70, so a script can tell
-a crash from a refused input. This module never imports Qt: the GUI is imported lazily by the ``gui`` subcommand.
+``--verbose``. SIGTERM and SIGHUP interrupt like Ctrl-C (exit 143, 129). Anything else is a bug: its
+traceback is printed and the exit code is 70, so a script can tell a crash from a refused input. This module
+never imports Qt: the GUI is imported lazily by the ``gui`` subcommand.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
+import threading
 import time
 import traceback
 from pathlib import Path
@@ -578,7 +582,8 @@ def main(argv=None) -> int:
     except SystemExit as exc:  # argparse already printed the usage message
         return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
     try:
-        return COMMANDS[args.command](args)
+        with _signals_interrupt():
+            return COMMANDS[args.command](args)
     except UsageError as exc:
         print(f"shapemorph {args.command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_USAGE
@@ -591,9 +596,10 @@ def main(argv=None) -> int:
         _silence_stdout()
         print("shapemorph: error: the output pipe was closed early", file=sys.stderr)
         return EXIT_ERROR
-    except KeyboardInterrupt:
-        print("\nshapemorph: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"\nshapemorph: interrupted ({signal.Signals(signum).name})", file=sys.stderr)
+        return 128 + int(signum)
     except Exception:  # a bug, not the user's doing: the traceback is what a report needs
         traceback.print_exc()
         print(
@@ -602,6 +608,33 @@ def main(argv=None) -> int:
             file=sys.stderr,
         )
         return EXIT_CRASH
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised like Ctrl-C so that every temporary file is removed on the way out."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+@contextlib.contextmanager
+def _signals_interrupt():
+    """While a command runs, SIGTERM and SIGHUP interrupt it as SIGINT does (exit 128 + the signal's number:
+    143, 129); outside the main thread (a test's worker) nothing is changed."""
+    previous = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in (signal.SIGTERM, signal.SIGHUP):
+
+            def interrupt(n, _frame):
+                raise Interrupted(n)
+
+            previous[signum] = signal.signal(signum, interrupt)
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 def _usable_stderr() -> None:

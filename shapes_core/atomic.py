@@ -21,11 +21,15 @@ job (``ExportError``, ``ProjectFileError``, ...), as the right message depends o
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import errno
 import os
 import re
 import secrets
 import shutil
+import signal
+import sys
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -34,7 +38,9 @@ from .cancel import StopFn, check_stop
 __all__ = [
     "atomic_dir",
     "atomic_file",
+    "deferred_signals",
     "remove_path",
+    "remove_stale_temporaries",
     "temp_name",
     "write_bytes_atomic",
     "write_text_atomic",
@@ -42,9 +48,51 @@ __all__ = [
 
 
 def temp_name(path: str | os.PathLike[str], suffix: str = "") -> Path:
-    """A fresh temporary name next to ``path``: ``<folder>/.<name>.<8 hex digits>.part<suffix>``."""
+    """A fresh temporary name next to ``path``: ``<folder>/.<name>.<pid>-<8 hex digits>.part<suffix>``.
+
+    The writer's process id in the name lets a later run tell its own stale temporaries (left by a process
+    that was killed, e.g. by SIGKILL) from those of a writer still at work (:func:`remove_stale_temporaries`).
+    """
     path = Path(path)
-    return path.parent / f".{path.name}.{secrets.token_hex(4)}.part{suffix}"
+    return path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.part{suffix}"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, ValueError):
+        return True  # someone else's process, or not a pid we can test: keep
+    return True
+
+
+def remove_stale_temporaries(path: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporaries of earlier writers of ``path`` that died before finishing; returns them.
+
+    Only names :func:`temp_name` gives for this very ``path`` are considered, and only those whose writer
+    process no longer runs, so a concurrent writer's temporary and anybody else's files are never touched.
+    A stale backup of a folder (``...part.old``, left between the two renames of the fallback commit) is put
+    back when the folder itself is missing.
+    """
+    path = Path(path)
+    pattern = re.compile(rf"\.{re.escape(path.name)}\.(\d+)-[0-9a-f]{{8}}\.part(.*)")
+    removed: list[Path] = []
+    try:
+        entries = list(path.parent.iterdir())
+    except OSError:
+        return removed
+    for entry in entries:
+        match = pattern.fullmatch(entry.name)
+        if match is None or _alive(int(match.group(1))):
+            continue
+        if match.group(2).endswith(".old") and not path.exists():
+            with contextlib.suppress(OSError):
+                os.rename(entry, path)  # the fallback commit was interrupted: restore the old one
+                continue
+        remove_path(entry)
+        removed.append(entry)
+    return removed
 
 
 def remove_path(p: str | os.PathLike[str]) -> None:
@@ -90,13 +138,15 @@ def atomic_file(
     path = Path(path)
     if path.is_dir():
         raise IsADirectoryError(errno.EISDIR, "it is a folder", str(path))
+    remove_stale_temporaries(path)
     tmp = temp_name(path, path.suffix if suffix is None else suffix)
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # the umask applies, as for any new file
     os.close(fd)
     try:
         yield tmp
         _check_stop(should_stop, path)
-        os.replace(tmp, path)
+        with deferred_signals():
+            os.replace(tmp, path)
     except BaseException:
         remove_path(tmp)
         raise
@@ -136,55 +186,122 @@ def atomic_dir(
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise NotADirectoryError(errno.ENOTDIR, "it exists and is not a folder", str(path))
-    existing = path.is_dir()
-    tmp = temp_name(path / "frames") if existing else temp_name(path)
+    remove_stale_temporaries(path)
+    pattern = re.compile(replace) if isinstance(replace, str) else replace
+    tmp = temp_name(path)
     os.mkdir(tmp)
     try:
         yield tmp
         _check_stop(should_stop, path)
-        if existing:
-            pattern = re.compile(replace) if isinstance(replace, str) else replace
-            _swap_files(tmp, path, pattern)
-            os.rmdir(tmp)
-        else:
-            os.rename(tmp, path)
+        _commit_dir(tmp, path, pattern)
     except BaseException:
         remove_path(tmp)
         raise
 
 
-def _swap_files(src: Path, dst: Path, pattern: re.Pattern | None) -> None:
-    """Move every file of ``src`` into ``dst``, replacing ``dst``'s files that match ``pattern``.
+def _commit_dir(tmp: Path, path: Path, pattern: re.Pattern[str] | None) -> None:
+    """Make the finished folder ``tmp`` the folder ``path``, in one atomic step where the system allows it.
 
-    With ``pattern=None`` the replaced files are those with the names of the new ones.
+    A new ``path`` is one rename. An existing one (also one that another writer created meanwhile) first has
+    the files it keeps hard-linked into ``tmp`` (those the new files do not replace), then the two folders
+    are exchanged with one ``renameat2(RENAME_EXCHANGE)`` and the old one, now at ``tmp``, is removed: at
+    every moment ``path`` is either the whole old folder or the whole new one, and the last writer to finish
+    wins. Without ``renameat2`` (not Linux) the old folder is renamed aside and the new one into place, with
+    signals deferred in between; a crash in that gap is repaired by :func:`remove_stale_temporaries`.
     """
-    new_names = {p.name for p in src.iterdir()}
-    backup = temp_name(dst / "old")
-    os.mkdir(backup)
-    old = [
-        p
-        for p in dst.iterdir()
-        if p.is_file() and (p.name in new_names if pattern is None else pattern.fullmatch(p.name))
-    ]
-    moved_old: list[Path] = []
-    moved_new: list[Path] = []
+    if not path.is_dir():
+        try:
+            with deferred_signals():
+                os.rename(tmp, path)
+            return
+        except OSError as exc:
+            if exc.errno not in (errno.EEXIST, errno.ENOTEMPTY) or not path.is_dir():
+                raise  # not "another writer made it meanwhile"
+    _carry_over(path, tmp, pattern)
+    with deferred_signals():
+        if not _exchange(tmp, path):
+            backup = temp_name(path, ".old")
+            os.rename(path, backup)
+            os.rename(tmp, path)
+            tmp = backup
+    remove_path(tmp)  # the old folder
+
+
+def _carry_over(old: Path, new: Path, pattern: re.Pattern[str] | None) -> None:
+    """Give ``new`` the entries of ``old`` that stay: those not replaced (``pattern``, or the new names).
+
+    Files are hard-linked (copied where links are not possible), so this costs no copy of their data;
+    sub-folders are moved, and moved back if the commit fails (they are not frames).
+    """
+    new_names = {p.name for p in new.iterdir()}
+    for entry in old.iterdir():
+        replaced = entry.name in new_names if pattern is None else bool(pattern.fullmatch(entry.name))
+        if replaced or entry.name in new_names or _is_own_temporary(entry, old):
+            continue
+        target = new / entry.name
+        if entry.is_symlink():
+            os.symlink(os.readlink(entry), target)
+        elif entry.is_dir():
+            shutil.copytree(entry, target, symlinks=True)
+        else:
+            try:
+                os.link(entry, target)
+            except OSError:
+                shutil.copy2(entry, target)
+
+
+def _is_own_temporary(entry: Path, folder: Path) -> bool:
+    return entry.name.startswith(".") and ".part" in entry.name and entry.parent == folder
+
+
+def _load_renameat2():
     try:
-        for p in old:
-            os.rename(p, backup / p.name)
-            moved_old.append(p)
-        for p in sorted(src.iterdir()):
-            os.rename(p, dst / p.name)
-            moved_new.append(dst / p.name)
-    except BaseException:
-        for p in moved_new:
-            with contextlib.suppress(OSError):
-                os.rename(p, src / p.name)
-        for p in moved_old:
-            with contextlib.suppress(OSError):
-                os.rename(backup / p.name, p)
-        remove_path(backup)
-        raise
-    remove_path(backup)
+        libc = ctypes.CDLL(None, use_errno=True)
+        fn = libc.renameat2
+    except (OSError, AttributeError):
+        return None
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
+    fn.restype = ctypes.c_int
+    return fn
+
+
+_RENAMEAT2 = _load_renameat2() if sys.platform.startswith("linux") else None
+_AT_FDCWD, _RENAME_EXCHANGE = -100, 2
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap the names ``a`` and ``b`` atomically (Linux ``renameat2``); False where that is not available."""
+    if _RENAMEAT2 is None:
+        return False
+    if _RENAMEAT2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.EOPNOTSUPP):
+        return False  # old kernel, or a filesystem that cannot exchange
+    raise OSError(err, os.strerror(err), str(b))
+
+
+@contextlib.contextmanager
+def deferred_signals(signums=(signal.SIGINT, signal.SIGTERM, signal.SIGHUP)) -> Iterator[None]:
+    """Hold back SIGINT, SIGTERM and SIGHUP during a commit; a signal that arrived is delivered afterwards.
+
+    Only the main thread can set signal handlers; elsewhere (a GUI worker) the block runs as it is.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = {}
+    for signum in signums:
+        with contextlib.suppress(ValueError, OSError):
+            previous[signum] = signal.signal(signum, lambda n, _frame: caught.append(n))
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+        for signum in caught[:1]:
+            signal.raise_signal(signum)
 
 
 def write_bytes_atomic(path: str | os.PathLike[str], data: bytes, *, fsync: bool = True) -> Path:

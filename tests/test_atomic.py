@@ -13,7 +13,7 @@ from shapes_core import atomic
 from shapes_core.atomic import atomic_dir, atomic_file, write_bytes_atomic, write_text_atomic
 from shapes_core.errors import Cancelled
 
-TEMP_NAME = re.compile(r"\.out\.json\.[0-9a-f]{8}\.part\.json")
+TEMP_NAME = re.compile(r"\.out\.json\.\d+-[0-9a-f]{8}\.part\.json")
 
 
 @contextlib.contextmanager
@@ -145,7 +145,7 @@ def test_existing_folder_swaps_matching_files_only(tmp_path):
     for name in ("frame-1.png", "frame-2.png", "frame-3.png", "notes.txt"):
         (target / name).write_bytes(b"old")
     with atomic_dir(target, replace=r"frame-\d+\.png") as tmp:
-        assert tmp.parent == target and tmp.name.startswith(".frames.")
+        assert tmp.parent == tmp_path and tmp.name.startswith(".seq.")  # a sibling: one exchange commits it
         (tmp / "frame-1.png").write_bytes(b"new")
         (tmp / "frame-2.png").write_bytes(b"new")
     assert {p.name: p.read_bytes() for p in target.iterdir()} == {
@@ -179,24 +179,20 @@ def test_failure_keeps_an_existing_folder(tmp_path, error):
 
 
 def test_failed_swap_restores_the_old_files(tmp_path, monkeypatch):
+    """The commit is one exchange of two folders: when it fails, the old folder is whole and nothing is left."""
     target = tmp_path / "seq"
     target.mkdir()
     for k in (1, 2):
         (target / f"frame-{k}.png").write_bytes(b"old")
-    real_rename = os.rename
-    calls = []
 
-    def rename(src, dst):
-        calls.append(1)
-        if len(calls) == 4:  # 2 old frames moved to the backup, 1 new frame moved in, then the disk fills
-            raise OSError(28, "No space left on device")
-        real_rename(src, dst)
+    def exchange(a, b):
+        raise OSError(28, "No space left on device")
 
     with pytest.raises(OSError, match="No space left"):
         with atomic_dir(target, replace=r"frame-\d+\.png") as tmp:
             (tmp / "frame-1.png").write_bytes(b"new")
             (tmp / "frame-2.png").write_bytes(b"new")
-            monkeypatch.setattr(atomic.os, "rename", rename)
+            monkeypatch.setattr(atomic, "_exchange", exchange)
     monkeypatch.undo()
     assert {p.name: p.read_bytes() for p in target.iterdir()} == {"frame-1.png": b"old", "frame-2.png": b"old"}
     assert os.listdir(tmp_path) == ["seq"]
