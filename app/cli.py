@@ -335,24 +335,28 @@ def build_parser() -> argparse.ArgumentParser:
 
 # ---------------------------------------------------------------------------------------------- progress
 class ProgressBar:
-    """Progress on stderr: a redrawn bar on a terminal, one line per finished stage otherwise (logs).
+    """Progress on stderr: a redrawn bar on a terminal; otherwise (a log, a pipe) a line every ``period``
+    seconds while a stage runs and one when it ends, so a long job is never silent for minutes.
 
     ``quiet`` silences it. :meth:`stage` starts a named stage; calling the object reports a fraction.
     """
 
-    def __init__(self, quiet=False, stream=None, width=30):
+    def __init__(self, quiet=False, stream=None, width=30, period=5.0, clock=time.monotonic):
         self.quiet = quiet
         self.stream = stream or sys.stderr
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.width = width
+        self.period, self.clock = period, clock
         self.label = ""
         self._last = -1.0
+        self._printed = clock()
 
     def stage(self, label):
         """Finish the current stage and start a new one."""
         self._finish()
         self.label = label
         self._last = -1.0
+        self._printed = self.clock()
         self(0.0)
 
     def __call__(self, fraction):
@@ -365,6 +369,10 @@ class ProgressBar:
         if self.tty:
             filled = int(round(fraction * self.width))
             self.stream.write(f"\r{self.label:<22} [{'#' * filled}{'.' * (self.width - filled)}] {fraction:4.0%}")
+            self.stream.flush()
+        elif fraction < 1.0 and self.clock() - self._printed >= self.period:
+            self._printed = self.clock()
+            self.stream.write(f"{self.label}: {fraction:.0%}\n")
             self.stream.flush()
 
     def _finish(self):

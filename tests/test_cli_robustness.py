@@ -123,3 +123,28 @@ def test_figures_into_an_existing_file_is_one_line(tmp_path, capsys):
     f.write_text("mine")
     assert main(["figures", "-o", str(f), "--only", "fig2"]) == 2
     assert "is a file" in capsys.readouterr().err and f.read_text() == "mine"
+
+
+def test_progress_in_a_log_is_a_line_every_few_seconds():
+    import io
+
+    from app.cli import ProgressBar
+
+    now = [0.0]
+    log = io.StringIO()
+    bar = ProgressBar(stream=log, period=5.0, clock=lambda: now[0])
+    bar.stage("computing frames")
+    for k in range(1, 100):
+        now[0] = k * 0.5                        # 0.5 s per percent: 49.5 s in all
+        bar(k / 100)
+    bar(1.0)
+    bar.done()
+    lines = log.getvalue().splitlines()
+    assert lines[-1] == "computing frames: 100%"
+    assert 8 <= len(lines) - 1 <= 10 and all(line.startswith("computing frames: ") for line in lines)
+    quiet = io.StringIO()
+    bar = ProgressBar(quiet=True, stream=quiet, clock=lambda: now[0])
+    bar.stage("x")
+    now[0] += 100
+    bar(0.5)
+    assert quiet.getvalue() == ""
