@@ -229,6 +229,73 @@ def _add_morph_options(p):
     )
 
 
+def _positive(kind, what):
+    """An argparse type for a limit: a positive ``kind`` (int or float)."""
+
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            value = None
+        if value is None or not 0 < value < float("inf"):
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+        return value
+
+    parse.__name__ = what
+    return parse
+
+
+def _add_limit_options(p, batch=False):
+    from shapes_core.limits import DEFAULT_LIMITS as d
+
+    g = p.add_argument_group("resource limits (for power users; the defaults protect against hostile input)")
+    g.add_argument(
+        "--max-image-pixels",
+        type=_positive(int, "a positive integer"),
+        default=None,
+        metavar="N",
+        help=f"largest keyframe image, width x height (default {d.image_pixels:,})",
+    )
+    if batch:
+        g.add_argument(
+            "--max-keyframes",
+            type=_positive(int, "a positive integer"),
+            default=None,
+            metavar="N",
+            help=f"most keyframes (default {d.keyframes:,})",
+        )
+        g.add_argument(
+            "--max-project-mib",
+            type=_positive(float, "a positive number"),
+            default=None,
+            metavar="MIB",
+            help=f"largest project file in MiB (default {d.project_bytes / 2**20:g})",
+        )
+        g.add_argument(
+            "--max-export-gib",
+            type=_positive(float, "a positive number"),
+            default=None,
+            metavar="GIB",
+            help=f"most memory an export may need, in GiB (default {d.export_bytes / 2**30:g})",
+        )
+
+
+def _limits(args):
+    """The :class:`~shapes_core.limits.Limits` the command line asks for (the defaults where not given)."""
+    from dataclasses import replace
+
+    from shapes_core.limits import DEFAULT_LIMITS
+
+    changes = {
+        "image_pixels": getattr(args, "max_image_pixels", None),
+        "keyframes": getattr(args, "max_keyframes", None),
+    }
+    mib, gib = getattr(args, "max_project_mib", None), getattr(args, "max_export_gib", None)
+    changes["project_bytes"] = None if mib is None else int(mib * 2**20)
+    changes["export_bytes"] = None if gib is None else int(gib * 2**30)
+    return replace(DEFAULT_LIMITS, **{k: v for k, v in changes.items() if v is not None})
+
+
 def _add_output_options(p):
     g = p.add_argument_group("output")
     g.add_argument(
@@ -316,6 +383,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_morph_options(batch)
     _add_output_options(batch)
     _add_extraction_options(batch, keyframes=True)
+    _add_limit_options(batch, batch=True)
 
     contour = sub.add_parser(
         "contour",
@@ -326,6 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     contour.add_argument("image", type=Path)
     contour.add_argument("-o", "--output", type=_output, required=True, metavar="OUT")
     _add_extraction_options(contour)
+    _add_limit_options(contour)
 
     figures = sub.add_parser("figures", help="reproduce the seed paper's figures as PNGs")
     figures.add_argument("-o", "--output", type=_output, required=True, metavar="DIR", help="output folder")
@@ -395,7 +464,7 @@ def cmd_contour(args) -> int:
     from shapes_core.contours import extract_contour, load_image, save_contour
 
     _check_not_an_input(args.output, [args.image])
-    image = load_image(args.image)
+    image = load_image(args.image, max_pixels=_limits(args).image_pixels)
     xy, info = extract_contour(
         image,
         threshold=args.threshold,
@@ -440,7 +509,9 @@ def cmd_batch(args) -> int:
 
     started = time.perf_counter()
     try:
-        result = pipeline.render_project(project, args.output, stage=bar.stage, progress=bar, report=report, warn=warn)
+        result = pipeline.render_project(
+            project, args.output, stage=bar.stage, progress=bar, report=report, warn=warn, limits=_limits(args)
+        )
     finally:
         bar.done()
     if report.crossing is not None:
@@ -456,20 +527,19 @@ def cmd_batch(args) -> int:
 
 def _project_from_args(args):
     """The project ``batch`` renders: the images, the samples or ``--project``, with the options given."""
-    from shapes_core.limits import DEFAULT_LIMITS
     from shapes_core.project import KeyframeEntry, Project, load_project
 
+    limits = _limits(args)
     sources = [bool(args.images), args.project is not None, args.use_samples]
     if sum(sources) != 1:
         raise UsageError("give keyframe IMAGES, or --project FILE, or --sample-keyframes (exactly one of them)")
     if args.project is not None:
-        project = load_project(args.project)
+        project = load_project(args.project, limits)
     else:
         images = sample_keyframe_paths() if args.use_samples else list(args.images)
-        if len(images) > DEFAULT_LIMITS.keyframes:
+        if len(images) > limits.keyframes:
             raise UsageError(
-                f"{len(images)} keyframe images given; a morph may have at most "
-                f"{DEFAULT_LIMITS.keyframes} (shapes_core.limits)"
+                f"{len(images)} keyframe images given; a morph may have at most {limits.keyframes} (--max-keyframes)"
             )
         project = Project([KeyframeEntry(Path(p)) for p in images])
     _apply_extraction_options(project, args)

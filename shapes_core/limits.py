@@ -86,7 +86,7 @@ def read_bounded(path: Path, limit: int, what: str) -> bytes:
     with open(path, "rb") as fh:
         data = fh.read(limit + 1)
     if len(data) > limit:
-        raise InvalidInputError(f"{path} is larger than the {limit / 1024**2:g} MiB a {what} may have")
+        raise InvalidInputError(f"{path} is larger than a {what} may be ({limit:,} bytes, {limit / 1024**2:.3g} MiB)")
     return data
 
 

@@ -24,6 +24,7 @@ from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import check_export_memory, export, format_entry_for_path
+from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .polygon import crossing_frames
@@ -75,7 +76,9 @@ def extract_outline(
     )
 
 
-def keyframes_from_project(project: Project, progress: ProgressFn = None, should_stop: StopFn = None) -> list[Keyframe]:
+def keyframes_from_project(
+    project: Project, progress: ProgressFn = None, should_stop: StopFn = None, limits: Limits = DEFAULT_LIMITS
+) -> list[Keyframe]:
     """Extract the outline of every keyframe image of ``project``.
 
     Raises
@@ -89,7 +92,7 @@ def keyframes_from_project(project: Project, progress: ProgressFn = None, should
         check_stop(should_stop, "cancelled while reading keyframes")
         ex = entry.extraction
         try:
-            image = load_image(entry.image)
+            image = load_image(entry.image, max_pixels=limits.image_pixels)
             xy = extract_outline(image, ex)
         except ContourError as exc:
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
@@ -222,6 +225,7 @@ def render_project(
     *,
     report: RenderReport | None = None,
     warn: Callable[[str], None] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> Path:
     """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
 
@@ -234,6 +238,8 @@ def render_project(
         are computed, the path at the end (so what was found survives a later failure).
     warn : callable, optional
         ``warn(message)`` once per mirror hint, right after extraction (before the long steps).
+    limits : Limits, optional
+        Resource limits (:mod:`shapes_core.limits`): image pixels, export memory.
 
     Returns
     -------
@@ -245,7 +251,7 @@ def render_project(
     report = RenderReport() if report is None else report
     opts = project.output
     stage("reading keyframes")
-    keyframes = keyframes_from_project(project, progress, should_stop)
+    keyframes = keyframes_from_project(project, progress, should_stop, limits)
     if len(keyframes) >= 2:
         stage("comparing keyframes")
         report.mirror_hints, report.mirror_messages = project_mirror_hints(project, keyframes, should_stop, progress)
@@ -255,7 +261,11 @@ def render_project(
     morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
     n_written = opts.frames + max(0, opts.frames - 2) if opts.ping_pong and opts.frames > 2 else opts.frames
     check_export_memory(
-        format_entry_for_path(out), n_written, output_size(morph, opts.size), len(morph.keyframe_outlines[0])
+        format_entry_for_path(out),
+        n_written,
+        output_size(morph, opts.size),
+        len(morph.keyframe_outlines[0]),
+        limits.export_bytes,
     )  # before the frames are computed
     stage("computing frames")
     times = morph.frame_times(opts.frames)
@@ -281,5 +291,6 @@ def render_project(
         ping_pong=opts.ping_pong,
         progress=progress,
         should_stop=should_stop,
+        memory_limit=limits.export_bytes,
     )
     return report.path

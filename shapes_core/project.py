@@ -293,7 +293,7 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options)
 
 
-def load_project(path: str | os.PathLike[str]) -> Project:
+def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:
     """Read and validate a project file; every problem is a :class:`ProjectFileError` naming the field.
 
     The values are checked by the option objects themselves (:class:`ExtractionOptions`,
@@ -303,15 +303,13 @@ def load_project(path: str | os.PathLike[str]) -> Project:
     read here (a missing image is reported when the morph is built).
     """
     path = Path(path)
-    data = _read_json(path)
+    data = _read_json(path, limits)
     _check_header(path, data)
     entries = data.get("keyframes")
     if not isinstance(entries, list):
         raise _bad(path, "keyframes", f"must be a list, got {_json(entries)}")
-    if len(entries) > DEFAULT_LIMITS.keyframes:
-        raise _bad(
-            path, "keyframes", f"has {len(entries)} keyframes; a morph may have at most {DEFAULT_LIMITS.keyframes}"
-        )
+    if len(entries) > limits.keyframes:
+        raise _bad(path, "keyframes", f"has {len(entries)} keyframes; a morph may have at most {limits.keyframes}")
     keyframes = [_keyframe(path, i, entry) for i, entry in enumerate(entries)]
     settings_data = _object(path, data.get("settings"), "settings.")
     settings = _build(path, "settings.", lambda: MorphSettings.from_dict(settings_data))

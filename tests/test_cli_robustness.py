@@ -135,7 +135,7 @@ def test_progress_in_a_log_is_a_line_every_few_seconds():
     bar = ProgressBar(stream=log, period=5.0, clock=lambda: now[0])
     bar.stage("computing frames")
     for k in range(1, 100):
-        now[0] = k * 0.5                        # 0.5 s per percent: 49.5 s in all
+        now[0] = k * 0.5  # 0.5 s per percent: 49.5 s in all
         bar(k / 100)
     bar(1.0)
     bar.done()

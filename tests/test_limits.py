@@ -83,7 +83,7 @@ def test_an_oversized_project_file_is_refused_without_reading_it_all(tmp_path):
     path = tmp_path / "big.json"
     with open(path, "wb") as fh:
         fh.truncate(DEFAULT_LIMITS.project_bytes + 1)
-    with pytest.raises(ProjectFileError, match="larger than the 4 MiB"):
+    with pytest.raises(ProjectFileError, match=r"larger than a project file may be \(4,194,304 bytes, 4 MiB\)"):
         load_project(path)
 
 
@@ -241,3 +241,26 @@ def test_the_memory_estimate_counts_held_frames_and_streamed_ones():
     check_export_memory(png, 100_000, (4000, 4000), 10)  # PNG frames stream: fine
     with pytest.raises(ExportError, match="GIF animation would need"):
         check_export_memory(gif, 120, (4000, 4000), 2000)
+
+
+def test_power_users_raise_or_lower_the_limits_from_the_command_line(tmp_path, capsys):
+    out = tmp_path / "m.npz"
+    assert main(["batch", str(RABBIT), str(HEART), "-o", str(out), "--frames", "3", "--max-image-pixels", "1000"]) == 1
+    assert "over the limit of 1,000" in capsys.readouterr().err and not out.exists()
+    assert main(["batch", str(RABBIT), str(HEART), str(RABBIT), "-o", str(out), "--max-keyframes", "2"]) == 2
+    assert "at most 2 (--max-keyframes)" in capsys.readouterr().err
+    gif = tmp_path / "big.gif"
+    args = ["batch", str(RABBIT), str(HEART), "-o", str(gif), "--frames", "40", "--size", "600x600"]
+    assert main([*args, "--max-export-gib", "0.01"]) == 1  # 40 x 600 x 600 x 5 B = 69 MiB
+    assert "limit is 0.01 GiB" in capsys.readouterr().err
+    assert main([*args, "--quiet"]) == 0 and gif.exists()
+    project = tmp_path / "p.json"
+    project.write_text(
+        json.dumps(
+            {"format": "shapemorph-project", "version": 1, "keyframes": [{"image": str(RABBIT)}, {"image": str(HEART)}]}
+        )
+        + " " * 2000
+    )
+    assert main(["batch", "--project", str(project), "-o", str(out), "--max-project-mib", "0.001"]) == 1
+    assert "larger than a project file may be (1,048 bytes" in capsys.readouterr().err
+    assert main(["batch", "--max-keyframes", "0", str(RABBIT), "-o", str(out)]) == 2

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from numpy.typing import ArrayLike
 
+from ..limits import DEFAULT_LIMITS
 from ..render import RenderStyle
 from ._common import ProgressFn, StopFn
 from .checked import check_export
@@ -28,6 +29,7 @@ def export(
     svg_mode: str = "animated",
     progress: ProgressFn = None,
     should_stop: StopFn = None,
+    memory_limit: int = DEFAULT_LIMITS.export_bytes,
 ) -> Path:
     """Export a morph, in the format the path's extension picks.
 
@@ -63,6 +65,8 @@ def export(
         Called with the fraction done.
     should_stop : callable () -> bool, optional
         Polled during the export; returning True raises :class:`Cancelled` and leaves nothing behind.
+    memory_limit : int, optional
+        Most bytes the export may need (:mod:`.memory`); default :attr:`shapes_core.limits.Limits.export_bytes`.
 
     Returns
     -------
@@ -85,7 +89,7 @@ def export(
         outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=frames, ping_pong=ping_pong
     )
     n_frames, n_points = checked.outlines.shape[:2]
-    check_export_memory(fmt, n_frames, checked.size, n_points)
+    check_export_memory(fmt, n_frames, checked.size, n_points, memory_limit)
     target = fmt.target(Path(path))
     fmt.writer(target, checked, progress, should_stop)
     return target
