@@ -221,9 +221,9 @@ def test_a_png_with_a_lying_header_is_refused_before_decoding(tmp_path):
 def test_an_export_that_would_exhaust_memory_is_refused_before_any_frame_is_computed(tmp_path, capsys):
     started = time.monotonic()
     out = tmp_path / "big.gif"
-    assert main(["batch", str(RABBIT), str(HEART), "-o", str(out), "--frames", "120", "--size", "4000x4000"]) == 1
+    assert main(["batch", str(RABBIT), str(HEART), "-o", str(out), "--frames", "300", "--size", "4000x4000"]) == 1
     err = capsys.readouterr().err
-    assert "would need about 8.9 GiB" in err and "PNG frames or MP4" in err and "computing frames" not in err
+    assert "would need about 4.8 GiB" in err and "PNG frames or MP4" in err and "computing frames" not in err
     assert not out.exists() and time.monotonic() - started < 60
     # outlines formats hold points, not pixels: the frame count is what matters
     assert main(["batch", str(RABBIT), str(HEART), "-o", str(tmp_path / "m.npz"), "--frames", "100000"]) == 1
@@ -235,12 +235,14 @@ def test_the_memory_estimate_counts_held_frames_and_streamed_ones():
     from shapes_core.export import check_export_memory, export_format, export_memory
 
     gif, png, npz = export_format("gif"), export_format("png"), export_format("npz")
-    assert export_memory(gif, 10, (100, 50), 200) == 3 * 10 * 200 * 16 + 5 * 10 * 100 * 50
+    frame = 100 * 50
+    assert export_memory(gif, 10, (100, 50), 200) == 3 * 10 * 200 * 16 + 8_000_000 + 4 * frame + 10 * frame + 16 * frame
     assert export_memory(png, 10, (100, 50), 200) == 3 * 10 * 200 * 16 + 16 * 100 * 50  # one frame at a time
     assert export_memory(npz, 10, (100, 50), 200) == 3 * 10 * 200 * 16
     check_export_memory(png, 100_000, (4000, 4000), 10)  # PNG frames stream: fine
     with pytest.raises(ExportError, match="GIF animation would need"):
-        check_export_memory(gif, 120, (4000, 4000), 2000)
+        check_export_memory(gif, 300, (4000, 4000), 2000)
+    check_export_memory(gif, 120, (1000, 1000), 2000)  # 0.1 GiB: fine
 
 
 def test_power_users_raise_or_lower_the_limits_from_the_command_line(tmp_path, capsys):
@@ -251,7 +253,7 @@ def test_power_users_raise_or_lower_the_limits_from_the_command_line(tmp_path, c
     assert "at most 2 (--max-keyframes)" in capsys.readouterr().err
     gif = tmp_path / "big.gif"
     args = ["batch", str(RABBIT), str(HEART), "-o", str(gif), "--frames", "40", "--size", "600x600"]
-    assert main([*args, "--max-export-gib", "0.01"]) == 1  # 40 x 600 x 600 x 5 B = 69 MiB
+    assert main([*args, "--max-export-gib", "0.01"]) == 1  # 40 x 600 x 600 x 1 B + the sample: 24 MiB
     assert "limit is 0.01 GiB" in capsys.readouterr().err
     assert main([*args, "--quiet"]) == 0 and gif.exists()
     project = tmp_path / "p.json"

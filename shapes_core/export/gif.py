@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -135,29 +136,33 @@ def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = Non
     if not transparent:
         style = opaque_style(style)  # GIF has no partial transparency: a translucent background is made opaque
     with export_file(path, should_stop) as tmp:
-        stack = np.empty((arr.shape[0], size[1], size[0], 4), np.uint8)
-        for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
-            stack[k] = frame
-            report(progress, 0.8 * (k + 1) / len(durations))
-        images = _indexed_frames(stack, size, transparent, should_stop)
-        options = dict(save_all=True, append_images=images[1:], duration=durations, optimize=False)
+        palette = _sample_palette(arr, size, style, transparent, should_stop)
+        report(progress, 0.1)
+        images = _indexed_frames(arr, size, style, transparent, palette, should_stop, progress)
+        first = next(images)
+        options = dict(save_all=True, append_images=images, duration=durations, optimize=False)
         if checked.loop != 1:
             options["loop"] = 0 if checked.loop == 0 else checked.loop - 1
         if transparent:
             options.update(transparency=0, disposal=2)
         else:
             options.update(disposal=1)
-        images[0].save(tmp, format="GIF", **options)
+        first.save(tmp, format="GIF", **options)
         report(progress, 1.0)
     return path
 
 
-def _indexed_frames(
-    stack: np.ndarray, size: tuple[int, int], transparent: bool, should_stop: StopFn
-) -> list[Image.Image]:
-    """The RGBA frames ``stack`` (F, H, W, 4) as palette images sharing one palette (index 0 transparent)."""
-    step = max(1, int(np.ceil(stack[..., 0].size / 2_000_000)))  # palette from <= ~2 Mpixel of frames
-    sampled = stack[::step]
+#: the shared palette is computed from at most about this many pixels of evenly spaced frames
+PALETTE_SAMPLE_PIXELS = 2_000_000
+
+
+def _sample_palette(
+    arr: np.ndarray, size: tuple[int, int], style: RenderStyle, transparent: bool, should_stop: StopFn
+) -> np.ndarray:
+    """The shared palette (index 0 transparent when ``transparent``) of every ``step``-th rendered frame."""
+    width, height = size
+    step = max(1, int(np.ceil(arr.shape[0] * width * height / PALETTE_SAMPLE_PIXELS)))
+    sampled = np.stack(list(iter_checked_frames(arr[::step], size, style, should_stop)))
     if transparent:
         sample = sampled[..., :3][sampled[..., 3] >= 128]
     else:  # every pixel is opaque
@@ -167,16 +172,29 @@ def _indexed_frames(
     palette = gif_palette(sample, 255 if transparent else 256)
     if transparent:
         palette = np.concatenate([np.zeros((1, 3), np.uint8), palette])  # index 0 is transparent
+    return palette
+
+
+def _indexed_frames(
+    arr: np.ndarray,
+    size: tuple[int, int],
+    style: RenderStyle,
+    transparent: bool,
+    palette: np.ndarray,
+    should_stop: StopFn,
+    progress: ProgressFn,
+) -> Iterator[Image.Image]:
+    """The frames as palette images sharing ``palette``, rendered and quantised one at a time as the encoder
+    asks for them (no stack of RGBA frames is held)."""
     flat_palette = np.zeros((256, 3), np.uint8)
     flat_palette[: len(palette)] = palette
     nearest = PaletteIndex(palette[1:], offset=1) if transparent else PaletteIndex(palette)
-    images = []
-    for frame in stack:
+    for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
         check_stop(should_stop)
         index = nearest(pack(frame[..., :3]))
         if transparent:
             index = np.where(frame[..., 3] >= 128, index, 0)
         im = Image.frombytes("P", size, index.astype(np.uint8).tobytes())
         im.putpalette(flat_palette.ravel().tolist())
-        images.append(im)
-    return images
+        report(progress, 0.1 + 0.85 * (k + 1) / arr.shape[0])
+        yield im

@@ -1,8 +1,10 @@
 """The memory an export needs, estimated before it starts, against :attr:`shapes_core.limits.Limits.export_bytes`.
 
 A morph's frames are computed as outlines (``F x P`` points, float64, held a few times over: the morph's
-frames, their output-pixel copy, the checked copy), and rendered either one at a time or, for a format that
-:attr:`~.registry.ExportFormat.holds_frames` (GIF: an RGBA stack plus a palette image per frame), all at once.
+frames, their output-pixel copy, the checked copy), and rendered one at a time; a format that
+:attr:`~.registry.ExportFormat.holds_frames` keeps something of every frame until the end (GIF: Pillow's encoder
+keeps each frame's palette image, one byte a pixel, to write the frames as differences), plus its palette
+sample (:data:`~.gif.PALETTE_SAMPLE_PIXELS` rendered pixels).
 An export over the limit is refused with one line that says what to lower, before any work is done.
 """
 
@@ -14,8 +16,10 @@ from .registry import ExportFormat
 
 #: copies of the frames' outlines alive at the peak (morph frames, output pixels, checked export input)
 OUTLINE_COPIES = 3
-#: bytes per pixel per frame of a format that holds every frame (RGBA stack + palette index)
-HELD_PIXEL_BYTES = 5
+#: bytes per pixel per frame of a format that holds every frame (GIF: the palette index of each frame)
+HELD_PIXEL_BYTES = 1
+#: bytes of the rendered frames a held format samples first (GIF's palette: about 2 Mpixel of RGBA)
+HELD_SAMPLE_BYTES = 4 * 2_000_000
 #: frame buffers of a format that renders one frame at a time (RGBA frame, its encoder's copies)
 STREAMED_BUFFERS = 4
 
@@ -43,7 +47,8 @@ def export_memory(fmt: ExportFormat, n_frames: int, size: tuple[int, int], n_poi
     if not fmt.colours:  # outlines only: no pixels
         return outlines
     if fmt.holds_frames:
-        return outlines + HELD_PIXEL_BYTES * n_frames * width * height
+        sample = HELD_SAMPLE_BYTES + 4 * width * height  # at least one whole frame is sampled
+        return outlines + sample + HELD_PIXEL_BYTES * n_frames * width * height + STREAMED_BUFFERS * 4 * width * height
     return outlines + STREAMED_BUFFERS * 4 * width * height
 
 
