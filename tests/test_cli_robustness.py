@@ -148,3 +148,37 @@ def test_progress_in_a_log_is_a_line_every_few_seconds():
     now[0] += 100
     bar(0.5)
     assert quiet.getvalue() == ""
+
+
+@pytest.mark.parametrize(
+    ("extra", "code", "message"),
+    [
+        (["--fps", "0.001"], 2, "--fps: expected a number in 0.5..240"),
+        (["--fps", "1e-300"], 2, "--fps: expected a number in 0.5..240"),
+        (["--gif-loop", "65537"], 2, "--gif-loop: expected an integer in 0..65535"),
+        (["--gif-loop", "1e20"], 2, "--gif-loop: expected an integer in 0..65535"),
+        (["--frames", "1e9"], 2, "--frames: expected an integer in 1..100000"),
+        (["--threshold", "0"], 2, "--threshold: expected a number strictly between 0 and 1"),
+        (["--smoothing", "nan"], 2, "--smoothing: expected a number in 0..50"),
+        (["--smoothing", "-1"], 2, "--smoothing: expected a number in 0..50"),
+        (["--fill", "red"], 2, "--fill: expected a colour"),
+    ],
+)
+def test_values_the_core_would_refuse_are_bad_usage_in_one_line(images, tmp_path, capsys, extra, code, message):
+    a, b = images
+    assert main(["batch", str(a), str(b), "-o", str(tmp_path / "m.gif"), *extra]) == code
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and not (tmp_path / "m.gif").exists()
+
+
+@pytest.mark.parametrize("time_text", ["1" + "0" * 400, "1e400", "-1e400"])
+def test_a_project_time_beyond_any_float_is_one_line(images, tmp_path, capsys, time_text):
+    p = tmp_path / "p.json"
+    entries = ", ".join(f'{{"image": "{x}", "time": {t}}}' for x, t in zip(images, (time_text, "1")))
+    p.write_text(
+        f'{{"format": "shapemorph-project", "version": 1, "keyframes": [{entries}], '
+        f'"settings": {{"timing": "explicit"}}}}'
+    )
+    assert main(["batch", "--project", str(p), "-o", str(tmp_path / "m.npz")]) == 1
+    err = capsys.readouterr().err
+    assert "keyframes[0].time' must be a number in -1000000..1000000" in err and len(err.splitlines()) == 1
