@@ -702,7 +702,7 @@ def _signals_interrupt():
     143, 129); outside the main thread (a test's worker) nothing is changed."""
     previous = {}
     if threading.current_thread() is threading.main_thread():
-        for signum in (signal.SIGTERM, signal.SIGHUP):
+        for signum in (getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n)):
 
             def interrupt(n, _frame):
                 raise Interrupted(n)

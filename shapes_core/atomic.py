@@ -266,6 +266,8 @@ def _load_renameat2():
 
 
 _RENAMEAT2 = _load_renameat2() if sys.platform.startswith("linux") else None
+#: the signals a commit holds back (SIGHUP does not exist on Windows)
+DEFERRED_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 _AT_FDCWD, _RENAME_EXCHANGE = -100, 2
 
 
@@ -282,7 +284,7 @@ def _exchange(a: Path, b: Path) -> bool:
 
 
 @contextlib.contextmanager
-def deferred_signals(signums=(signal.SIGINT, signal.SIGTERM, signal.SIGHUP)) -> Iterator[None]:
+def deferred_signals(signums: tuple[int, ...] = DEFERRED_SIGNALS) -> Iterator[None]:
     """Hold back SIGINT, SIGTERM and SIGHUP during a commit; a signal that arrived is delivered afterwards.
 
     Only the main thread can set signal handlers; elsewhere (a GUI worker) the block runs as it is.
