@@ -28,10 +28,11 @@ Events sent to observers, as ``callback(event, **data)``:
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import dataclasses
 import itertools
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -105,6 +106,19 @@ class KeyframeItem:
         return (int(self.image.shape[1]), int(self.image.shape[0]))
 
 
+@dataclass(frozen=True)
+class Snapshot:
+    """What undo puts back: the keyframes (the items themselves, so their extracted outlines come back with
+    them, and a copy of each entry), the morph settings and the output options."""
+
+    keyframes: tuple[tuple[KeyframeItem, KeyframeEntry], ...]
+    settings: MorphSettings
+    output: OutputOptions
+
+
+EditListener = Callable[[str, Snapshot, Snapshot], None]
+
+
 @dataclass
 class Document:
     """The project being edited, observable.
@@ -121,6 +135,8 @@ class Document:
     path: Path | None = None
     dirty: bool = False
     _observers: list[Observer] = field(default_factory=list, repr=False)
+    #: ``on_edit(label, before, after)`` after every edit the user made (the undo stack records it)
+    on_edit: EditListener | None = field(default=None, repr=False)
 
     # ------------------------------------------------------------------------------------------ observers
     def subscribe(self, callback: Observer) -> Callable[[], None]:
@@ -155,6 +171,44 @@ class Document:
             item.mirror_hint, item.mirror_message = hints.get(item.uid, (None, None))
         self._emit("hints")
 
+    @contextlib.contextmanager
+    def _edit(self, label: str) -> Iterator[None]:
+        """Wrap one user edit: :attr:`on_edit` hears its name and the document before and after it."""
+        before = self.snapshot() if self.on_edit is not None else None
+        yield
+        if before is not None and self.on_edit is not None:
+            self.on_edit(label, before, self.snapshot())
+
+    def snapshot(self) -> Snapshot:
+        """The document's editable state now (for undo)."""
+        return Snapshot(tuple((k, copy.deepcopy(k.entry)) for k in self.keyframes), self.settings, self.output)
+
+    def restore(self, snap: Snapshot) -> None:
+        """Put the document back as it was in ``snap`` (undo and redo); it becomes dirty.
+
+        Keyframes come back with the outlines they had, so nothing is extracted again, except a keyframe whose
+        extraction options differ from the ones its outline was extracted with (it hears ``"keyframe"``).
+        Observers hear ``"keyframes"``, ``"settings"`` and ``"output"`` (the fields that changed).
+        """
+        again = [item.uid for item, entry in snap.keyframes if item.entry.extraction != entry.extraction]
+        for item, entry in snap.keyframes:
+            item.entry = copy.deepcopy(entry)
+        self.keyframes = [item for item, _ in snap.keyframes]
+        changed = {
+            f.name
+            for f in dataclasses.fields(OutputOptions)
+            if getattr(self.output, f.name) != getattr(snap.output, f.name)
+        }
+        self.settings, self.output = snap.settings, snap.output
+        self._clear_hints()
+        self._touch()
+        self._emit("keyframes")
+        self._emit("settings")
+        if changed:
+            self._emit("output", fields=changed)
+        for uid in again:
+            self._emit("keyframe", uid=uid)
+
     def _touch(self) -> None:
         if not self.dirty:
             self.dirty = True
@@ -182,18 +236,21 @@ class Document:
         if not new:
             return []
         at = len(self.keyframes) if index is None else max(0, min(index, len(self.keyframes)))
-        self.keyframes[at:at] = new
-        self._clear_hints()
-        self._touch()
-        self._emit("keyframes")
+        with self._edit("Add keyframe" if len(new) == 1 else f"Add {len(new)} keyframes"):
+            self.keyframes[at:at] = new
+            self._clear_hints()
+            self._touch()
+            self._emit("keyframes")
         return new
 
     def remove(self, uid: int) -> None:
         """Remove keyframe ``uid``."""
-        self.keyframes.remove(self.item(uid))
-        self._clear_hints()
-        self._touch()
-        self._emit("keyframes")
+        item = self.item(uid)
+        with self._edit(f"Remove keyframe {item.name}"):
+            self.keyframes.remove(item)
+            self._clear_hints()
+            self._touch()
+            self._emit("keyframes")
 
     def move(self, uid: int, new_index: int) -> None:
         """Move keyframe ``uid`` to position ``new_index`` in morph order."""
@@ -202,11 +259,12 @@ class Document:
         new_index = max(0, min(new_index, len(self.keyframes) - 1))
         if old == new_index:
             return
-        self.keyframes.pop(old)
-        self.keyframes.insert(new_index, item)
-        self._clear_hints()
-        self._touch()
-        self._emit("keyframes")
+        with self._edit(f"Move keyframe {item.name}"):
+            self.keyframes.pop(old)
+            self.keyframes.insert(new_index, item)
+            self._clear_hints()
+            self._touch()
+            self._emit("keyframes")
 
     def reorder(self, uids: list[int]) -> None:
         """Put the keyframes in the order of ``uids`` (a permutation of the current identities)."""
@@ -215,10 +273,11 @@ class Document:
         if uids == [k.uid for k in self.keyframes]:
             return
         by_uid = {k.uid: k for k in self.keyframes}
-        self.keyframes = [by_uid[u] for u in uids]
-        self._clear_hints()
-        self._touch()
-        self._emit("keyframes")
+        with self._edit("Reorder keyframes"):
+            self.keyframes = [by_uid[u] for u in uids]
+            self._clear_hints()
+            self._touch()
+            self._emit("keyframes")
 
     def set_extraction(self, uid: int, **changes) -> None:
         """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``, ``mirror``)."""
@@ -226,10 +285,12 @@ class Document:
         new = dataclasses.replace(item.entry.extraction, **changes)
         if new == item.entry.extraction:
             return
-        item.entry.extraction = new
-        self._clear_hints()
-        self._touch()
-        self._emit("keyframe", uid=uid)
+        label = ("Mirror" if new.mirror else "Unmirror") if set(changes) == {"mirror"} else "Change extraction of"
+        with self._edit(f"{label} keyframe {item.name}"):
+            item.entry.extraction = new
+            self._clear_hints()
+            self._touch()
+            self._emit("keyframe", uid=uid)
 
     def set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None = None) -> None:
         """Give keyframe ``uid`` an explicit time; switches the timing to ``"explicit"``.
@@ -244,6 +305,10 @@ class Document:
             they were. A keyframe still without a time (one the morph left out) gets a time between its
             neighbours', by its position, so that the times stay in order.
         """
+        with self._edit(f"Change time of keyframe {self.item(uid).name}"):
+            self._set_time(uid, time, fill_times)
+
+    def _set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None) -> None:
         fills = dict(fill_times) if fill_times is not None else {}
         explicit = self.settings.timing == "explicit"
         missing = []
@@ -304,13 +369,14 @@ class Document:
         new = self.settings.with_(**changes)
         if new == self.settings:
             return
-        if new.timing == "explicit" and self.settings.timing != "explicit":
-            for i, item in enumerate(self.keyframes):
-                if item.entry.time is None:
-                    item.entry.time = float(i)
-        self.settings = new
-        self._touch()
-        self._emit("settings")
+        with self._edit("Change " + ", ".join(name.replace("_", " ") for name in sorted(changes))):
+            if new.timing == "explicit" and self.settings.timing != "explicit":
+                for i, item in enumerate(self.keyframes):
+                    if item.entry.time is None:
+                        item.entry.time = float(i)
+            self.settings = new
+            self._touch()
+            self._emit("settings")
 
     def set_output(self, **changes) -> None:
         """Change output options (frame count, fps, size, colours, GIF loop, ping-pong).
@@ -324,9 +390,11 @@ class Document:
         changed = {k for k, v in changes.items() if getattr(self.output, k) != v}
         if not changed:
             return
-        self.output = self.output.with_(**{k: changes[k] for k in changed})
-        self._touch()
-        self._emit("output", fields=changed)
+        new = self.output.with_(**{k: changes[k] for k in changed})
+        with self._edit("Change " + ", ".join(name.replace("_", " ") for name in sorted(changed))):
+            self.output = new
+            self._touch()
+            self._emit("output", fields=changed)
 
     # ------------------------------------------------------------------------------------------ morph input
     def morph_items(self) -> list[KeyframeItem]:

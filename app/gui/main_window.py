@@ -33,6 +33,7 @@ from .session_view import SessionView
 from .settings_panel import SettingsPanel
 from .speed_plot import SpeedPlot
 from .timeline import TimelinePanel
+from .undo import attach_undo_stack
 from .workers import QtJobRunner
 
 __all__ = ["Dialogs", "MainWindow", "run_gui"]
@@ -89,6 +90,8 @@ class MainWindow(QMainWindow):
         )
         self.session = Session(runner, morph_factory=morph_factory, current_frame=lambda: self.player.frame)
         self.doc = self.session.doc
+        self.undo_stack = attach_undo_stack(self.doc, self)
+        self.session.on_replaced = self.undo_stack.clear
         self.files = ProjectFiles(self, self.session, self.dialogs, self.qsettings, self._status)
         self.export_progress = ExportProgress(
             status=self._status, notice=self._notice, error=self._error, finished=self.exportFinished.emit
@@ -226,6 +229,7 @@ class MainWindow(QMainWindow):
             return action
 
         file_menu = bar.addMenu("&File")
+        add(file_menu, "new_project", "&New project", self.files.new_project, "Ctrl+N")
         add(file_menu, "open_images", "&Add keyframe images…", self.files.open_images, "Ctrl+O")
         add(file_menu, "open_project", "&Open project…", self.files.open_project, "Ctrl+Shift+O")
         file_menu.addSeparator()
@@ -245,6 +249,14 @@ class MainWindow(QMainWindow):
         add(file_menu, "quit", "&Quit", self.close, "Ctrl+Q")
 
         edit_menu = bar.addMenu("&Edit")
+        for key, action, shortcut in (
+            ("undo", self.undo_stack.createUndoAction(self, "&Undo"), QKeySequence.StandardKey.Undo),
+            ("redo", self.undo_stack.createRedoAction(self, "&Redo"), QKeySequence("Ctrl+Shift+Z")),
+        ):
+            action.setShortcut(shortcut)
+            edit_menu.addAction(action)
+            self.actions[key] = action
+        edit_menu.addSeparator()
         add(edit_menu, "remove", "&Remove keyframe", self.keyframe_panel.remove_selected, "Delete")
 
         view_menu = bar.addMenu("&View")

@@ -76,6 +76,12 @@ class ProjectFiles:
             return self.save()
         return answer == "discard"
 
+    def new_project(self) -> None:
+        """Start an empty project (Ctrl+N), asking first about unsaved changes."""
+        if self.maybe_save():
+            self.session.new_project()
+            self._status("New project")
+
     def open_project(self) -> None:
         """Ask for a project file and open it (asking first about unsaved changes)."""
         if not self.maybe_save():

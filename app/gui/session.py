@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shapes_core.project import load_project, save_project
+from shapes_core.project import Project, load_project, save_project
 
 from . import compute
 from .document import Document, KeyframeItem
@@ -138,6 +138,8 @@ class Session:
         self.cache: FrameCache | None = None
         self.morph_error: str | None = None
         self.speed_samples = compute.SPEED_SAMPLES
+        #: called after the document was replaced by another project (the undo history ends there)
+        self.on_replaced: Callable[[], None] | None = None
         self.doc.subscribe(self._on_doc)
 
     # ------------------------------------------------------------------------------------------ state
@@ -255,9 +257,18 @@ class Session:
         """
         path = Path(path)
         project = load_project(path)
+        self._replace(project, path)
+
+    def new_project(self) -> None:
+        """Start an empty, clean, untitled project (File ▸ New)."""
+        self._replace(Project(), None)
+
+    def _replace(self, project: Project, path: Path | None) -> None:
         self.extractions.forget()
         self.listener.project_replacing()
         self.doc.replace_with_project(project, path)
+        if self.on_replaced is not None:
+            self.on_replaced()  # a new document: the undo history of the old one is gone
 
     def save_project(self, path=None) -> Path:
         """Write the project to ``path`` (default: where it was opened or last saved); the document is then

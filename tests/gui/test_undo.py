@@ -1,0 +1,110 @@
+"""Undo and redo of every document edit (QUndoStack, Ctrl+Z / Ctrl+Shift+Z, the Edit menu names the action)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6")
+
+from app.gui.document import Document  # noqa: E402
+
+SAMPLES = ["rabbit", "turtle", "bottle", "heart"]
+
+
+def names(w):
+    return [k.name for k in w.doc.keyframes]
+
+
+def test_undo_brings_a_deleted_keyframe_back_with_its_outline_and_redo_deletes_it_again(
+    qtbot, make_window, wait_for_frames
+):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    turtle = w.doc.keyframes[1]
+    outline = turtle.outline.copy()
+    w.keyframe_panel.select(turtle.uid)
+    w.actions["remove"].trigger()  # Delete stays immediate
+    assert names(w) == ["rabbit", "bottle", "heart"]
+    assert w.actions["undo"].text() == "&Undo Remove keyframe turtle"
+    extracting = []
+    w.doc.subscribe(lambda event, **data: extracting.append(data.get("uid")) if event == "keyframe" else None)
+    w.actions["undo"].trigger()
+    assert names(w) == SAMPLES and w.doc.keyframes[1] is turtle
+    np.testing.assert_array_equal(w.doc.keyframes[1].outline, outline)
+    assert extracting == []  # nothing extracted again
+    wait_for_frames(w)
+    assert len(w.session.morph.keyframe_outlines) == 4
+    assert w.actions["redo"].text() == "&Redo Remove keyframe turtle"
+    w.actions["redo"].trigger()
+    assert names(w) == ["rabbit", "bottle", "heart"]
+    assert w.actions["undo"].shortcut().toString() == "Ctrl+Z"
+    assert w.actions["redo"].shortcut().toString() == "Ctrl+Shift+Z"
+
+
+def test_every_kind_of_edit_is_undone_in_order(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    s = w.session
+    start = w.doc.snapshot()
+    uid = w.doc.keyframes[2].uid
+    s.set_settings(elastic=False)
+    s.set_output(fps=12.0)
+    s.set_extraction(uid, mirror=True)
+    s.move_keyframe(uid, 0)
+    s.set_time(uid, 0.5)
+    labels = [w.undo_stack.text(i) for i in range(w.undo_stack.count())][-5:]
+    assert labels == [
+        "Change elastic",
+        "Change fps",
+        "Mirror keyframe bottle",
+        "Move keyframe bottle",
+        "Change time of keyframe bottle",
+    ]
+    for _ in range(5):
+        w.undo_stack.undo()
+    assert w.doc.snapshot().settings == start.settings and w.doc.output == start.output
+    assert names(w) == SAMPLES and w.doc.item(uid).entry.extraction.mirror is False
+    assert [k.entry.time for k in w.doc.keyframes] == [e.time for _, e in start.keyframes]
+    for _ in range(5):
+        w.undo_stack.redo()
+    assert names(w)[0] == "bottle" and w.doc.item(uid).entry.extraction.mirror is True
+    assert w.doc.settings.timing == "explicit" and w.doc.item(uid).entry.time == 0.5 and w.doc.output.fps == 12.0
+
+
+def test_undoing_an_extraction_option_extracts_that_keyframe_again(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    uid = w.doc.keyframes[0].uid
+    w.session.set_extraction(uid, smoothing=4.0)
+    qtbot.waitUntil(lambda: w.doc.item(uid).status == "ok" and not w.doc.pending(), timeout=10000)
+    again = []
+    w.doc.subscribe(lambda event, **data: again.append(data.get("uid")) if event == "keyframe" else None)
+    w.undo_stack.undo()
+    assert again == [uid] and w.doc.item(uid).entry.extraction.smoothing == 1.0
+
+
+def test_new_project_and_opening_one_start_a_fresh_history(qtbot, make_window, dialogs, tmp_path):
+    w = make_window(samples=True)
+    assert w.undo_stack.count() > 0
+    dialogs.unsaved_answer = "discard"
+    w.actions["new_project"].trigger()
+    assert w.doc.keyframes == [] and not w.doc.dirty and w.doc.path is None
+    assert w.undo_stack.count() == 0 and not w.actions["undo"].isEnabled()
+    assert w.actions["new_project"].shortcut().toString() == "Ctrl+N"
+
+
+def test_the_document_restores_a_snapshot_without_qt():
+    doc = Document()
+    edits = []
+    doc.on_edit = lambda label, before, after: edits.append((label, before, after))
+    doc.add_images(["a.png", "b.png"])
+    doc.set_settings(loop=True)
+    doc.remove(doc.keyframes[0].uid)
+    assert [e[0] for e in edits] == ["Add 2 keyframes", "Change loop", "Remove keyframe a"]
+    doc.restore(edits[1][1])  # before "Change loop"
+    assert [k.name for k in doc.keyframes] == ["a", "b"] and doc.settings.loop is False and doc.dirty
+    assert len(edits) == 3  # a restore is not itself an edit
+    doc.set_output(frames=7)  # a no-op edit records nothing
+    doc.set_output(frames=7)
+    assert [e[0] for e in edits][-1] == "Change frames" and len(edits) == 4
