@@ -631,6 +631,16 @@ def cmd_gui(args) -> int:
             file=sys.stderr,
         )
         return EXIT_ERROR
+    from app.display_libs import missing_xcb_packages
+
+    missing = missing_xcb_packages()
+    if missing:
+        print(
+            "shapemorph: the desktop app needs these system libraries for its window: "
+            f"{' '.join(missing)}; install them with `sudo apt-get install {' '.join(missing)}` (or run `make run`)",
+            file=sys.stderr,
+        )
+        return EXIT_ERROR
     from app.gui.main_window import run_gui
 
     images = list(args.images)

@@ -182,3 +182,24 @@ def test_a_project_time_beyond_any_float_is_one_line(images, tmp_path, capsys, t
     assert main(["batch", "--project", str(p), "-o", str(tmp_path / "m.npz")]) == 1
     err = capsys.readouterr().err
     assert "keyframes[0].time' must be a number in -1000000..1000000" in err and len(err.splitlines()) == 1
+
+
+def test_gui_without_the_x11_libraries_names_the_packages_in_one_line(monkeypatch, capsys):
+    from app import display_libs
+
+    monkeypatch.setattr(display_libs, "uses_xcb", lambda: True)
+    monkeypatch.setattr(display_libs, "_loadable", lambda name: name != "libxcb-cursor.so.0")
+    monkeypatch.setenv("DISPLAY", ":0")
+    monkeypatch.delenv("QT_QPA_PLATFORM", raising=False)
+    assert display_libs.missing_xcb_packages(display_libs._loadable) == ["libxcb-cursor0"]
+    monkeypatch.setattr(display_libs, "missing_xcb_packages", lambda: ["libxcb-cursor0"])
+    assert main(["gui"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "sudo apt-get install libxcb-cursor0" in err
+
+
+def test_the_x11_check_stays_quiet_where_qt_uses_another_platform(monkeypatch):
+    from app import display_libs
+
+    monkeypatch.setenv("QT_QPA_PLATFORM", "offscreen")
+    assert display_libs.missing_xcb_packages(lambda name: False) == []

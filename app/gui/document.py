@@ -439,6 +439,12 @@ class Document:
             self.dirty = False
             self._emit("dirty")
 
+    def mark_clean(self) -> None:
+        """Record that nothing needs saving (the state the app started with)."""
+        if self.dirty:
+            self.dirty = False
+            self._emit("dirty")
+
     def title(self) -> str:
         """Window title: the project name with ``*`` when there are unsaved changes."""
         name = self.path.name if self.path else "Untitled"

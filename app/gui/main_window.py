@@ -17,9 +17,20 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from PySide6.QtCore import QByteArray, QSettings, Qt, QThreadPool, QTimer, Signal
+from PySide6.QtCore import QByteArray, QSettings, QSize, Qt, QThreadPool, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import QApplication, QDockWidget, QLabel, QMainWindow, QSplitter, QToolBar, QVBoxLayout, QWidget
+from PySide6.QtWidgets import (
+    QApplication,
+    QDockWidget,
+    QFrame,
+    QLabel,
+    QMainWindow,
+    QScrollArea,
+    QSplitter,
+    QToolBar,
+    QVBoxLayout,
+    QWidget,
+)
 
 from .canvas import MorphCanvas
 from .dialogs import Dialogs
@@ -37,6 +48,32 @@ from .undo import attach_undo_stack
 from .workers import QtJobRunner
 
 __all__ = ["Dialogs", "MainWindow", "run_gui"]
+
+
+#: narrowest a side panel's dock gets (its contents scroll beyond that)
+DOCK_MIN_WIDTH = 190
+
+
+class _PanelScroll(QScrollArea):
+    """A scroll area as wide as its panel would like, that may shrink to :data:`DOCK_MIN_WIDTH`."""
+
+    def sizeHint(self) -> QSize:  # noqa: N802 - Qt
+        inner = self.widget().sizeHint()
+        return QSize(inner.width() + self.verticalScrollBar().sizeHint().width(), inner.height())
+
+    def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt
+        return QSize(DOCK_MIN_WIDTH, 80)
+
+
+def _scrolling(panel: QWidget) -> QScrollArea:
+    """``panel`` in a scroll area, so that its dock can be narrower and shorter than the panel likes (the
+    window fits a 1024 x 700 screen) and scrolls instead of pushing the window off the screen."""
+    area = _PanelScroll()
+    area.setWidget(panel)
+    area.setWidgetResizable(True)
+    area.setFrameShape(QFrame.Shape.NoFrame)
+    area.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAsNeeded)
+    return area
 
 
 class MainWindow(QMainWindow):
@@ -125,6 +162,12 @@ class MainWindow(QMainWindow):
         self.setAcceptDrops(True)
         self.view.show_frame(0)
 
+    def start_clean(self) -> None:
+        """What the window opened with (images given on the command line, a project) is the saved state: the
+        title is not marked unsaved and there is nothing to undo."""
+        self.doc.mark_clean()
+        self.undo_stack.clear()
+
     # ------------------------------------------------------------------------------------------ layout
     @staticmethod
     def _default_size():
@@ -141,7 +184,7 @@ class MainWindow(QMainWindow):
         self.keyframe_panel.addRequested.connect(self.files.open_images)
         left = QDockWidget("Keyframes", self)
         left.setObjectName("keyframes")
-        left.setWidget(self.keyframe_panel)
+        left.setWidget(_scrolling(self.keyframe_panel))
         left.setFeatures(
             QDockWidget.DockWidgetFeature.DockWidgetMovable | QDockWidget.DockWidgetFeature.DockWidgetFloatable
         )
@@ -151,7 +194,7 @@ class MainWindow(QMainWindow):
         self.settings_panel.error_handler = lambda msg: self.statusBar().showMessage(msg, 8000)
         right = QDockWidget("Settings", self)
         right.setObjectName("settings")
-        right.setWidget(self.settings_panel)
+        right.setWidget(_scrolling(self.settings_panel))
         right.setFeatures(left.features())
         self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, right)
 
@@ -447,6 +490,7 @@ def run_gui(images=(), project=None) -> int:
         window.files.open_project_file(project)
     if images:
         window.files.add_images(images)
+    window.start_clean()
     window.show()
     code = app.exec()
     window.shutdown(-1)  # should the loop end another way: no job thread runs into interpreter shutdown

@@ -78,7 +78,7 @@ class SettingsPanel(QWidget):
         combo = QComboBox()
         combo.setToolTip(TOOLTIPS[name])
         combo.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
-        combo.setMinimumContentsLength(12)
+        combo.setMinimumContentsLength(8)  # the panel fits a narrow dock (a 1024 px wide window)
         for label, value in choices:
             combo.addItem(label, value)
         combo.currentIndexChanged.connect(lambda i: self._set(**{name: combo.itemData(i)}))

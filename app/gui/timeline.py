@@ -222,10 +222,11 @@ class TimelinePanel(QWidget):
             bar.addWidget(b)
             self.buttons[key] = b
         self.position = QLabel("frame 1 / 1   t = 0.000")
-        self.position.setMinimumWidth(200)
+        # shown whole when there is room; on a narrow window it gives way to the controls
+        self.position.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
+        self.position.setMinimumWidth(60)
         bar.addSpacing(8)
-        bar.addWidget(self.position)
-        bar.addStretch(1)
+        bar.addWidget(self.position, 1)
         self.loop_check = QCheckBox("Loop")
         self.loop_check.setToolTip("Playback starts again at the end")
         self.loop_check.setChecked(True)

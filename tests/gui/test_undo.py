@@ -108,3 +108,9 @@ def test_the_document_restores_a_snapshot_without_qt():
     doc.set_output(frames=7)  # a no-op edit records nothing
     doc.set_output(frames=7)
     assert [e[0] for e in edits][-1] == "Change frames" and len(edits) == 4
+
+
+def test_the_window_starts_clean_with_the_keyframes_it_opened_with(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    w.start_clean()
+    assert not w.doc.dirty and "*" not in w.windowTitle() and w.undo_stack.count() == 0
