@@ -17,13 +17,15 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from PySide6.QtCore import QByteArray, QSettings, QSize, Qt, QThreadPool, QTimer, Signal
+from PySide6.QtCore import QByteArray, QEvent, QObject, QSettings, QSize, Qt, QThreadPool, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (
+    QAbstractSpinBox,
     QApplication,
     QDockWidget,
     QFrame,
     QLabel,
+    QLineEdit,
     QMainWindow,
     QScrollArea,
     QSplitter,
@@ -52,6 +54,20 @@ __all__ = ["Dialogs", "MainWindow", "run_gui"]
 
 #: narrowest a side panel's dock gets (its contents scroll beyond that)
 DOCK_MIN_WIDTH = 190
+
+
+class _FieldKeys(QObject):
+    """Escape in a field gives the keyboard back to ``target``."""
+
+    def __init__(self, target: QWidget, parent: QObject):
+        super().__init__(parent)
+        self.target = target
+
+    def eventFilter(self, watched, event) -> bool:  # noqa: N802 - Qt
+        if event.type() == QEvent.Type.KeyPress and event.key() == Qt.Key.Key_Escape:
+            self.target.setFocus(Qt.FocusReason.OtherFocusReason)
+            return True
+        return False
 
 
 class _PanelScroll(QScrollArea):
@@ -161,6 +177,23 @@ class MainWindow(QMainWindow):
         self._restore_state()
         self.setAcceptDrops(True)
         self.view.show_frame(0)
+        self._give_shortcuts_back()
+
+    def _give_shortcuts_back(self) -> None:
+        """After a number or text field is edited (Enter, or Escape to leave it), the keyboard goes back to
+        the canvas, so Space and the arrows play and step again instead of staying in the field; a click on
+        the canvas takes the keyboard too."""
+        self.canvas.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
+        self._field_keys = _FieldKeys(self.canvas, self)
+        for field in self.findChildren(QAbstractSpinBox) + self.findChildren(QLineEdit):
+            if isinstance(field, QLineEdit) and isinstance(field.parent(), QAbstractSpinBox):
+                continue  # a spin box's own line edit: the spin box handles it
+            field.editingFinished.connect(lambda f=field: self._field_done(f))
+            field.installEventFilter(self._field_keys)
+
+    def _field_done(self, field) -> None:
+        if field.hasFocus():
+            self.canvas.setFocus(Qt.FocusReason.OtherFocusReason)
 
     def start_clean(self) -> None:
         """What the window opened with (images given on the command line, a project) is the saved state: the

@@ -114,3 +114,23 @@ def test_the_window_starts_clean_with_the_keyframes_it_opened_with(qtbot, make_w
     w = make_window(samples=True)
     w.start_clean()
     assert not w.doc.dirty and "*" not in w.windowTitle() and w.undo_stack.count() == 0
+
+
+def test_enter_or_escape_in_a_number_field_gives_space_and_the_arrows_back(qtbot, make_window, wait_for_frames):
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QApplication
+
+    w = make_window(samples=True)
+    w.show()
+    qtbot.waitExposed(w)
+    wait_for_frames(w)
+    fps = w.timeline.fps_spin
+    for key in (Qt.Key.Key_Return, Qt.Key.Key_Escape):
+        fps.setFocus()
+        qtbot.waitUntil(fps.hasFocus, timeout=2000)
+        qtbot.keyClick(fps.lineEdit(), Qt.Key.Key_Up)  # an edit in the field
+        qtbot.keyClick(fps.lineEdit(), key)
+        assert QApplication.focusWidget() is w.canvas, key
+    frame = w.player.frame
+    qtbot.keyClick(w.canvas, Qt.Key.Key_Right)  # the arrows step again
+    assert w.player.frame == frame + 1
