@@ -19,19 +19,14 @@ import time
 import traceback
 from pathlib import Path
 
+from app.samples import SAMPLE_DIR, SAMPLE_KEYFRAMES, sample_keyframe_paths
 from shapes_core import __version__
 from shapes_core.errors import ShapeMorphError
 
 #: exit codes: success, a user-facing error, bad usage, an unexpected crash (a bug: EX_SOFTWARE of sysexits.h),
 #: interrupted
 EXIT_OK, EXIT_ERROR, EXIT_USAGE, EXIT_CRASH, EXIT_INTERRUPTED = 0, 1, 2, 70, 130
-SAMPLE_DIR = Path(__file__).resolve().parent.parent / "sample_contours"
-SAMPLE_KEYFRAMES = ("rabbit", "turtle", "bottle", "heart")
-
-
-def sample_keyframe_paths():
-    """The paper's four sample keyframe images (rabbit, turtle, bottle, heart) shipped in sample_contours/."""
-    return [SAMPLE_DIR / f"{name}.png" for name in SAMPLE_KEYFRAMES]
+__all__ = ["SAMPLE_DIR", "SAMPLE_KEYFRAMES", "build_parser", "main", "sample_keyframe_paths"]
 
 
 class UsageError(Exception):

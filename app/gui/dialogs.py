@@ -50,6 +50,21 @@ class Dialogs:
             QMessageBox.StandardButton(answer), "cancel"
         )
 
+    def ask_overwrite(self, parent, path: str) -> bool:
+        """Whether an existing export target may be replaced."""
+        answer = QMessageBox.question(
+            parent,
+            "Replace the existing file?",
+            f"{path} already exists. Replace it? (It is replaced only once the new export is complete.)",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+            QMessageBox.StandardButton.No,
+        )
+        return answer == QMessageBox.StandardButton.Yes
+
+    def show_text(self, parent, title: str, text: str) -> None:
+        """Show some information (the keyboard shortcuts, About)."""
+        QMessageBox.information(parent, title, text)
+
     def error(self, parent, title: str, text: str) -> None:
         """Tell the user something went wrong (and what to do about it)."""
         QMessageBox.warning(parent, title, text)

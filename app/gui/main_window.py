@@ -34,6 +34,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from shapes_core import __version__
+
 from .canvas import MorphCanvas
 from .dialogs import Dialogs
 from .export_controller import NOTHING_TO_EXPORT, ExportController
@@ -308,6 +310,9 @@ class MainWindow(QMainWindow):
         add(file_menu, "new_project", "&New project", self.files.new_project, "Ctrl+N")
         add(file_menu, "open_images", "&Add keyframe images…", self.files.open_images, "Ctrl+O")
         add(file_menu, "open_project", "&Open project…", self.files.open_project, "Ctrl+Shift+O")
+        self.recent_menu = file_menu.addMenu("Open &recent")
+        self.recent_menu.aboutToShow.connect(self._fill_recent_menu)
+        add(file_menu, "open_sample", "Open the &sample project", self.files.open_sample_project)
         file_menu.addSeparator()
         add(file_menu, "save", "&Save project", self.files.save, "Ctrl+S")
         add(file_menu, "save_as", "Save project &as…", self.files.save_as, "Ctrl+Shift+S")
@@ -347,6 +352,42 @@ class MainWindow(QMainWindow):
         add(play_menu, "next_key", "Next keyframe", lambda: self.step_keyframe(1), "Shift+Right")
         add(play_menu, "first", "First frame", lambda: self.seek(0), "Home")
         add(play_menu, "last", "Last frame", lambda: self.seek(self.n_frames - 1), "End")
+
+        help_menu = bar.addMenu("&Help")
+        add(help_menu, "shortcuts", "&Keyboard shortcuts", self.show_shortcuts, "F1")
+        add(help_menu, "about", "&About shapemorph", self.show_about)
+
+    def _fill_recent_menu(self) -> None:
+        self.recent_menu.clear()
+        recent = self.files.recent()
+        for path in recent:
+            action = self.recent_menu.addAction(path.name)
+            action.setToolTip(str(path))
+            action.triggered.connect(lambda _checked=False, p=path: self.files.open_recent(p))
+        if not recent:
+            self.recent_menu.addAction("(none yet)").setEnabled(False)
+
+    def shortcuts_text(self) -> str:
+        """Every menu action that has a shortcut, one per line: ``Ctrl+Z  Undo``."""
+        lines = []
+        for action in self.actions.values():
+            keys = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
+            if keys:
+                lines.append(f"{keys:<16} {action.text().replace('&', '').rstrip('…')}")
+        return "\n".join(lines)
+
+    def show_shortcuts(self) -> None:
+        """Help ▸ Keyboard shortcuts."""
+        self.dialogs.show_text(self, "Keyboard shortcuts", self.shortcuts_text())
+
+    def show_about(self) -> None:
+        """Help ▸ About."""
+        self.dialogs.show_text(
+            self,
+            "About shapemorph",
+            f"shapemorph {__version__}\n\nSmooth C1 morphs of 2D shapes through keyframes in the elastic shape "
+            "space of closed curves (Gousenbourger, Samir and Absil, ICPR 2014).",
+        )
 
     # ------------------------------------------------------------------------------------------ state
     @property
@@ -416,8 +457,11 @@ class MainWindow(QMainWindow):
         chosen = self.dialogs.export(
             self, self.exporter.default_settings(), self.n_frames, self.session.morph.frame_size
         )
-        if chosen is not None:
-            self.exporter.start(chosen)
+        if chosen is None:
+            return
+        if Path(chosen.path).exists() and not self.dialogs.ask_overwrite(self, chosen.path):
+            return  # a typed path that exists: asked first
+        self.exporter.start(chosen)
 
     def export_again(self) -> None:
         """Export with the last export's settings, without the dialog (Ctrl+Shift+E)."""

@@ -11,11 +11,16 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from app.samples import sample_keyframe_paths
 from shapes_core.errors import ShapeMorphError
 
 from .session import Session
 
 PROJECT_SUFFIXES = {".smproj", ".json"}
+
+
+#: how many projects File ▸ Recent projects lists
+RECENT_COUNT = 8
 
 
 class ProjectFiles:
@@ -100,8 +105,34 @@ class ProjectFiles:
             self._status(str(exc))
             return False
         self.store.setValue("folders/project", str(path.parent))
+        self.remember(path)
         self._status(f"Opened {path.name}")
         return True
+
+    def recent(self) -> list[Path]:
+        """The projects opened or saved last, newest first (those that still exist)."""
+        stored = self.store.value("recent_projects", [])
+        names = [stored] if isinstance(stored, str) else list(stored or [])
+        return [Path(n) for n in names if Path(n).is_file()]
+
+    def remember(self, path) -> None:
+        """Put ``path`` first in :meth:`recent` (at most :data:`RECENT_COUNT`)."""
+        path = Path(path).resolve()
+        names = [str(path)] + [str(p) for p in self.recent() if p.resolve() != path]
+        self.store.setValue("recent_projects", names[:RECENT_COUNT])
+
+    def open_recent(self, path) -> None:
+        """Open a recent project (asking first about unsaved changes)."""
+        if self.maybe_save():
+            self.open_project_file(path)
+
+    def open_sample_project(self) -> None:
+        """A new project with the four sample keyframes (File ▸ Open the sample project)."""
+        if self.maybe_save():
+            self.session.new_project()
+            self.add_images(sample_keyframe_paths())
+            self.session.doc.mark_clean()
+            self._status("The sample project: rabbit, turtle, bottle, heart")
 
     def save(self) -> bool:
         """Save the project (Ctrl+S); asks for a file the first time. True when saved."""
@@ -123,5 +154,6 @@ class ProjectFiles:
             self.dialogs.error(self.parent, "Cannot save project", str(exc))
             return False
         self.store.setValue("folders/project", str(path.parent))
+        self.remember(path)
         self._status(f"Saved {path}")
         return True

@@ -21,6 +21,9 @@ class ScriptedDialogs:
         self.save_path: str | None = None
         self.unsaved_answer = "discard"
         self.unsaved_asked = 0
+        self.overwrite_answer = True
+        self.overwrite_asked: list[str] = []
+        self.texts: list[tuple[str, str]] = []
         self.export_hook = None  # callable(settings, n_frames, frame_size) -> ExportSettings | None
 
     def open_images(self, parent, folder):
@@ -35,6 +38,13 @@ class ScriptedDialogs:
     def ask_unsaved(self, parent):
         self.unsaved_asked += 1
         return self.unsaved_answer
+
+    def ask_overwrite(self, parent, path):
+        self.overwrite_asked.append(path)
+        return self.overwrite_answer
+
+    def show_text(self, parent, title, text):
+        self.texts.append((title, text))
 
     def error(self, parent, title, text):
         self.errors.append((title, text))

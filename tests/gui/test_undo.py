@@ -134,3 +134,32 @@ def test_enter_or_escape_in_a_number_field_gives_space_and_the_arrows_back(qtbot
     frame = w.player.frame
     qtbot.keyClick(w.canvas, Qt.Key.Key_Right)  # the arrows step again
     assert w.player.frame == frame + 1
+
+
+def test_help_recent_projects_sample_project_and_overwrite_question(
+    qtbot, make_window, dialogs, tmp_path, wait_for_frames
+):
+    from shapes_core import __version__
+
+    w = make_window()
+    w.actions["shortcuts"].trigger()
+    title, text = dialogs.texts[-1]
+    assert title == "Keyboard shortcuts" and "Ctrl+Z" in text and "Undo" in text and "Space" in text
+    w.actions["about"].trigger()
+    assert __version__ in dialogs.texts[-1][1]
+    w.actions["open_sample"].trigger()
+    assert names(w) == SAMPLES and not w.doc.dirty
+    wait_for_frames(w)
+    saved = tmp_path / "a.smproj"
+    dialogs.save_path = str(saved)
+    w.actions["save"].trigger()
+    assert w.files.recent()[0] == saved.resolve()
+    w._fill_recent_menu()
+    assert [a.text() for a in w.recent_menu.actions()] == ["a.smproj"]
+    # exporting to a typed path that exists asks first, and "no" writes nothing
+    target = tmp_path / "out.gif"
+    target.write_bytes(b"mine")
+    dialogs.export_hook = lambda s, n, size: s.__class__(**{**s.to_dict(), "format": "gif", "path": str(target)})
+    dialogs.overwrite_answer = False
+    w.actions["export"].trigger()
+    assert dialogs.overwrite_asked == [str(target)] and target.read_bytes() == b"mine"
