@@ -6,7 +6,11 @@ correspondence (the outline drawn as a band coloured by point index around the h
 which point of one shape goes to which point of the next).
 
 Coordinates: outlines are in the morph's frame pixel coordinates (x right, y down) over a frame of
-``frame_size``; :meth:`MorphCanvas.frame_transform` maps them into the widget.
+``frame_size``; :meth:`MorphCanvas.frame_transform` maps them into the widget: the frame fitted to the widget,
+then the view's zoom (mouse wheel, about the cursor) and pan (drag with the middle or the left button).
+:meth:`MorphCanvas.fit` (F) goes back to the fitted view, :meth:`MorphCanvas.actual_size` (1) shows one frame
+pixel per screen pixel. The output frame is drawn as a box and nothing is clipped to it, so a keyframe larger
+than the frame is seen (and seen to stick out), not silently cut.
 """
 
 from __future__ import annotations
@@ -22,6 +26,10 @@ PAST_COLOUR = QColor(220, 60, 40)  # onion skin: frames before the playhead
 FUTURE_COLOUR = QColor(30, 150, 70)  # onion skin: frames after the playhead
 KEYFRAME_COLOUR = QColor(90, 90, 90)
 CONTROL_COLOUR = QColor(240, 140, 0)
+FRAME_BOX_COLOUR = QColor(150, 150, 150)
+#: zoom factor of one wheel step, and the smallest and largest zoom (relative to the fitted view)
+WHEEL_ZOOM = 1.15
+ZOOM_RANGE = (0.1, 64.0)
 
 
 class MorphCanvas(QWidget):
@@ -51,6 +59,53 @@ class MorphCanvas(QWidget):
         self.fill = QColor("#1f4e9c")
         self.outline_colour: QColor | None = None
         self.background: QColor | None = QColor("#ffffff")
+        self.zoom = 1.0  # relative to the fitted view
+        self.pan = QPointF(0.0, 0.0)  # widget pixels
+        self._drag_from: QPointF | None = None
+
+    # ------------------------------------------------------------------------------------------ view
+    def fit(self) -> None:
+        """The whole frame fitted to the widget (F)."""
+        self.zoom, self.pan = 1.0, QPointF(0.0, 0.0)
+        self.update()
+
+    def actual_size(self) -> None:
+        """One frame pixel per screen pixel, the frame centred (1)."""
+        self.zoom, self.pan = 1.0 / self._fit_scale(), QPointF(0.0, 0.0)
+        self.update()
+
+    def zoom_by(self, factor: float, about: QPointF | None = None) -> None:
+        """Zoom by ``factor``, keeping the widget point ``about`` (default the centre) where it is."""
+        about = QPointF(self.width() / 2, self.height() / 2) if about is None else about
+        new_zoom = min(ZOOM_RANGE[1], max(ZOOM_RANGE[0], self.zoom * factor))
+        ratio = new_zoom / self.zoom
+        centre = QPointF(self.width() / 2, self.height() / 2)
+        # the point under ``about`` stays put: pan' = (pan + centre - about) * ratio - centre + about
+        self.pan = (self.pan + centre - about) * ratio - centre + about
+        self.zoom = new_zoom
+        self.update()
+
+    def wheelEvent(self, event):  # noqa: D102, N802 - Qt API
+        steps = event.angleDelta().y() / 120.0
+        if steps:
+            self.zoom_by(WHEEL_ZOOM**steps, event.position())
+        event.accept()
+
+    def mousePressEvent(self, event):  # noqa: D102, N802 - Qt API
+        if event.button() in (Qt.MouseButton.MiddleButton, Qt.MouseButton.LeftButton):
+            self._drag_from = event.position()
+            self.setCursor(Qt.CursorShape.ClosedHandCursor)
+        super().mousePressEvent(event)
+
+    def mouseMoveEvent(self, event):  # noqa: D102, N802 - Qt API
+        if self._drag_from is not None:
+            self.pan += event.position() - self._drag_from
+            self._drag_from = event.position()
+            self.update()
+
+    def mouseReleaseEvent(self, event):  # noqa: D102, N802 - Qt API
+        self._drag_from = None
+        self.unsetCursor()
 
     # ------------------------------------------------------------------------------------------ input
     def set_frame_size(self, size) -> None:
@@ -106,14 +161,19 @@ class MorphCanvas(QWidget):
         """The outline of the current frame as drawn (frame coordinates), or None when nothing is."""
         return None if self._outline is None else self._outline.copy()
 
-    def frame_transform(self) -> QTransform:
-        """Frame pixel coordinates -> widget coordinates (uniform scale, centred, small margin)."""
+    def _fit_scale(self) -> float:
         w, h = self.frame_size
         margin = 12
         avail_w, avail_h = max(1, self.width() - 2 * margin), max(1, self.height() - 2 * margin)
-        s = min(avail_w / w, avail_h / h)
-        ox = (self.width() - w * s) / 2
-        oy = (self.height() - h * s) / 2
+        return min(avail_w / w, avail_h / h)
+
+    def frame_transform(self) -> QTransform:
+        """Frame pixel coordinates -> widget coordinates: fitted (uniform scale, centred, small margin), then
+        the view's zoom about the widget centre and its pan."""
+        w, h = self.frame_size
+        s = self._fit_scale() * self.zoom
+        ox = (self.width() - w * s) / 2 + self.pan.x()
+        oy = (self.height() - h * s) / 2 + self.pan.y()
         return QTransform(s, 0, 0, s, ox, oy)
 
     # ------------------------------------------------------------------------------------------ painting
@@ -125,7 +185,6 @@ class MorphCanvas(QWidget):
         frame_rect = tr.mapRect(QRectF(0, 0, *self.frame_size))
         self._paint_background(p, frame_rect)
         p.save()
-        p.setClipRect(frame_rect)
         if self.show_keyframes:
             self._paint_outlines(p, tr, self._keyframes, KEYFRAME_COLOUR, Qt.PenStyle.DashLine, 1.3)
         if self.show_controls:
@@ -135,6 +194,11 @@ class MorphCanvas(QWidget):
         if self._outline is not None:
             self._paint_frame(p, tr)
         p.restore()
+        frame_pen = QPen(FRAME_BOX_COLOUR, 1.0, Qt.PenStyle.DashLine)
+        frame_pen.setCosmetic(True)
+        p.setPen(frame_pen)
+        p.setBrush(Qt.BrushStyle.NoBrush)
+        p.drawRect(frame_rect)  # the output frame: what sticks out of it is not exported
         if self.message:
             self._paint_message(p)
         p.end()

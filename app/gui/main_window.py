@@ -343,6 +343,11 @@ class MainWindow(QMainWindow):
         view_menu = bar.addMenu("&View")
         for action in self.overlay_actions.values():
             view_menu.addAction(action)
+        view_menu.addSeparator()
+        add(view_menu, "fit", "&Fit the frame", self.canvas.fit, "F")
+        add(view_menu, "actual_size", "&Actual size (100 %)", self.canvas.actual_size, "1")
+        add(view_menu, "zoom_in", "Zoom &in", lambda: self.canvas.zoom_by(1.25), "Ctrl++")
+        add(view_menu, "zoom_out", "Zoom &out", lambda: self.canvas.zoom_by(0.8), "Ctrl+-")
 
         play_menu = bar.addMenu("&Playback")
         add(play_menu, "play", "&Play / pause", self.toggle_play, "Space")
