@@ -17,15 +17,13 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from PySide6.QtCore import QByteArray, QEvent, QObject, QSettings, QSize, Qt, QThreadPool, QTimer, Signal
+from PySide6.QtCore import QByteArray, QSettings, QSize, Qt, QThreadPool, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QApplication,
     QDockWidget,
     QFrame,
     QLabel,
-    QLineEdit,
     QMainWindow,
     QScrollArea,
     QSplitter,
@@ -34,12 +32,12 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from shapes_core import __version__
-
 from .canvas import MorphCanvas
 from .dialogs import Dialogs
 from .export_controller import NOTHING_TO_EXPORT, ExportController
 from .export_progress import ExportProgress
+from .focus import give_keyboard_back
+from .help_texts import ABOUT_TEXT, shortcuts_text
 from .keyframe_panel import KeyframePanel
 from .playback import Player, keyframe_step
 from .project_files import ProjectFiles
@@ -56,20 +54,6 @@ __all__ = ["Dialogs", "MainWindow", "run_gui"]
 
 #: narrowest a side panel's dock gets (its contents scroll beyond that)
 DOCK_MIN_WIDTH = 190
-
-
-class _FieldKeys(QObject):
-    """Escape in a field gives the keyboard back to ``target``."""
-
-    def __init__(self, target: QWidget, parent: QObject):
-        super().__init__(parent)
-        self.target = target
-
-    def eventFilter(self, watched, event) -> bool:  # noqa: N802 - Qt
-        if event.type() == QEvent.Type.KeyPress and event.key() == Qt.Key.Key_Escape:
-            self.target.setFocus(Qt.FocusReason.OtherFocusReason)
-            return True
-        return False
 
 
 class _PanelScroll(QScrollArea):
@@ -182,20 +166,8 @@ class MainWindow(QMainWindow):
         self._give_shortcuts_back()
 
     def _give_shortcuts_back(self) -> None:
-        """After a number or text field is edited (Enter, or Escape to leave it), the keyboard goes back to
-        the canvas, so Space and the arrows play and step again instead of staying in the field; a click on
-        the canvas takes the keyboard too."""
-        self.canvas.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
-        self._field_keys = _FieldKeys(self.canvas, self)
-        for field in self.findChildren(QAbstractSpinBox) + self.findChildren(QLineEdit):
-            if isinstance(field, QLineEdit) and isinstance(field.parent(), QAbstractSpinBox):
-                continue  # a spin box's own line edit: the spin box handles it
-            field.editingFinished.connect(lambda f=field: self._field_done(f))
-            field.installEventFilter(self._field_keys)
-
-    def _field_done(self, field) -> None:
-        if field.hasFocus():
-            self.canvas.setFocus(Qt.FocusReason.OtherFocusReason)
+        """After a field is edited the keyboard goes back to the canvas (:func:`.focus.give_keyboard_back`)."""
+        self._field_keys = give_keyboard_back(self, self.canvas)
 
     def start_clean(self) -> None:
         """What the window opened with (images given on the command line, a project) is the saved state: the
@@ -363,36 +335,15 @@ class MainWindow(QMainWindow):
         add(help_menu, "about", "&About shapemorph", self.show_about)
 
     def _fill_recent_menu(self) -> None:
-        self.recent_menu.clear()
-        recent = self.files.recent()
-        for path in recent:
-            action = self.recent_menu.addAction(path.name)
-            action.setToolTip(str(path))
-            action.triggered.connect(lambda _checked=False, p=path: self.files.open_recent(p))
-        if not recent:
-            self.recent_menu.addAction("(none yet)").setEnabled(False)
-
-    def shortcuts_text(self) -> str:
-        """Every menu action that has a shortcut, one per line: ``Ctrl+Z  Undo``."""
-        lines = []
-        for action in self.actions.values():
-            keys = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
-            if keys:
-                lines.append(f"{keys:<16} {action.text().replace('&', '').rstrip('…')}")
-        return "\n".join(lines)
+        self.files.fill_recent_menu(self.recent_menu)
 
     def show_shortcuts(self) -> None:
         """Help ▸ Keyboard shortcuts."""
-        self.dialogs.show_text(self, "Keyboard shortcuts", self.shortcuts_text())
+        self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text(self.actions.values()))
 
     def show_about(self) -> None:
         """Help ▸ About."""
-        self.dialogs.show_text(
-            self,
-            "About shapemorph",
-            f"shapemorph {__version__}\n\nSmooth C1 morphs of 2D shapes through keyframes in the elastic shape "
-            "space of closed curves (Gousenbourger, Samir and Absil, ICPR 2014).",
-        )
+        self.dialogs.show_text(self, "About shapemorph", ABOUT_TEXT)
 
     # ------------------------------------------------------------------------------------------ state
     @property

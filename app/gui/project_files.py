@@ -121,6 +121,17 @@ class ProjectFiles:
         names = [str(path)] + [str(p) for p in self.recent() if p.resolve() != path]
         self.store.setValue("recent_projects", names[:RECENT_COUNT])
 
+    def fill_recent_menu(self, menu) -> None:
+        """List :meth:`recent` in ``menu`` (a ``QMenu``), each entry opening its project."""
+        menu.clear()
+        recent = self.recent()
+        for path in recent:
+            action = menu.addAction(path.name)
+            action.setToolTip(str(path))
+            action.triggered.connect(lambda _checked=False, p=path: self.open_recent(p))
+        if not recent:
+            menu.addAction("(none yet)").setEnabled(False)
+
     def open_recent(self, path) -> None:
         """Open a recent project (asking first about unsaved changes)."""
         if self.maybe_save():
