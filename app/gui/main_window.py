@@ -228,9 +228,11 @@ class MainWindow(QMainWindow):
         box_layout.addWidget(self.canvas, 1)
 
         self.speed_plot = SpeedPlot()
+        self.speed_plot.timeRequested.connect(lambda t: self.seek(self.session.frame_at(t)))
         self.timeline = TimelinePanel()
         self.speed_plot.set_axis_margins(*self.timeline.axis_margins())  # times line up with the ruler
         self.timeline.frameRequested.connect(self.seek)
+        self.timeline.ruler.keyframeMoved.connect(lambda k, pos: self.session.move_keyframe_in_time(k, pos))
         self.timeline.stepRequested.connect(self.step)
         self.timeline.keyframeStepRequested.connect(self.step_keyframe)
         self.timeline.playToggled.connect(self.toggle_play)

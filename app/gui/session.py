@@ -135,6 +135,7 @@ class Session:
         self.extractions = Extractions(self.doc, runner, lambda: self.listener)
         self._hints_key = None  # what the current mirror hints were computed from
         self.fit: compute.FitResult | None = None
+        self.fit_uids: list[int] = []  # the keyframes the fitted morph went through, in its order
         self.cache: FrameCache | None = None
         self.morph_error: str | None = None
         self.speed_samples = compute.SPEED_SAMPLES
@@ -192,6 +193,29 @@ class Session:
         if m.settings.loop:
             return list((times[:-1] - m.t_start) / span * n)
         return list((times - m.t_start) / span * (n - 1))
+
+    def position_time(self, position: float) -> float | None:
+        """The morph time at a (fractional) timeline position: the inverse of :meth:`key_frame_positions`."""
+        if self.fit is None:
+            return None
+        m, n = self.fit.morph, self.n_frames
+        span = m.t_end - m.t_start
+        return float(m.t_start + span * position / (n if m.settings.loop else max(1, n - 1)))
+
+    def frame_at(self, time: float) -> int:
+        """The frame whose time is nearest ``time`` (0 without frames)."""
+        if self.cache is None or not len(self.cache):
+            return 0
+        return int(np.argmin(np.abs(np.asarray(self.cache.times, float) - time)))
+
+    def move_keyframe_in_time(self, k: int, position: float) -> None:
+        """Give the current morph's ``k``-th keyframe the time at timeline ``position`` (a dragged ruler tick);
+        the others keep the times they have in the morph (the timing becomes explicit)."""
+        t = self.position_time(position)
+        if t is None or not 0 <= k < len(self.fit_uids):
+            return
+        times = dict(zip(self.fit_uids, (float(x) for x in self.fit.morph.times)))
+        self.doc.set_time(self.fit_uids[k], round(t, 6), fill_times=times)
 
     def mirror_hint_messages(self) -> list[str]:
         """The mirror hints shown now, in keyframe order."""
@@ -358,7 +382,7 @@ class Session:
         self.listener.notice(f"Morph: {message}", 15000)
 
     def _morph_ready(self, result: compute.FitResult, uids: list[int]) -> None:
-        self.fit = result
+        self.fit, self.fit_uids = result, list(uids)
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()

@@ -19,7 +19,7 @@ import time
 import numpy as np
 from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
 from matplotlib.figure import Figure
-from PySide6.QtCore import QTimer
+from PySide6.QtCore import QTimer, Signal
 from PySide6.QtWidgets import QSizePolicy, QVBoxLayout, QWidget
 
 #: At most one full redraw of the figure per this many milliseconds while data arrives.
@@ -27,7 +27,12 @@ REDRAW_INTERVAL_MS = 200
 
 
 class SpeedPlot(QWidget):
-    """Speed against time with a playhead line; :meth:`set_data` once per morph, :meth:`set_time` per frame."""
+    """Speed against time with a playhead line; :meth:`set_data` once per morph, :meth:`set_time` per frame.
+
+    A click or a drag in the plot asks for that time: ``timeRequested(float)``.
+    """
+
+    timeRequested = Signal(float)
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -50,8 +55,14 @@ class SpeedPlot(QWidget):
         self._redraw_timer.timeout.connect(self.canvas.draw_idle)
         self.margins = (44, 16)  # left, right in pixels; bottom and top are fixed below
         self.canvas.mpl_connect("draw_event", self._on_draw)
+        self.canvas.mpl_connect("button_press_event", self._on_mouse)
+        self.canvas.mpl_connect("motion_notify_event", self._on_mouse)
         self.canvas.mpl_connect("resize_event", lambda event: self._apply_margins())
         self.set_data(None, None, [], [])
+
+    def _on_mouse(self, event) -> None:
+        if event.inaxes is self.axes and event.xdata is not None and event.button == 1 and self.times.size:
+            self.timeRequested.emit(float(event.xdata))
 
     def set_axis_margins(self, left: int, right: int) -> None:
         """Pixels between the widget's edges and the ends of the time axis."""

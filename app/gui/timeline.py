@@ -32,10 +32,16 @@ RULER_TIP = "Click or drag to scrub; green: frames computed"
 MARGIN_LEFT, MARGIN_RIGHT = 40, 12
 
 
+#: a press this close (pixels) to a keyframe tick drags the keyframe instead of scrubbing
+TICK_GRAB_PX = 6
+
+
 class TimelineRuler(QWidget):
-    """Frame ruler; click or drag to scrub. Emits ``frameRequested(int)``."""
+    """Frame ruler; click or drag to scrub (``frameRequested(int)``). Dragging a keyframe tick moves that
+    keyframe in time: ``keyframeMoved(k, position)`` on release, with ``position`` in fractional frames."""
 
     frameRequested = Signal(int)
+    keyframeMoved = Signal(int, float)
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -45,6 +51,7 @@ class TimelineRuler(QWidget):
         self.crossing = np.zeros(1, bool)  # frames whose outline crosses itself (red ticks on the strip)
         self.key_frames: list[float] = []  # keyframe positions in (fractional) frame units
         self.key_names: list[str] = []
+        self.dragging: int | None = None  # the keyframe tick being dragged
         self.setMinimumHeight(54)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
         self.setMouseTracking(False)
@@ -101,13 +108,42 @@ class TimelineRuler(QWidget):
         f = (x - left) / max(1, right - left) * (self.n_frames - 1)
         return int(max(0, min(self.n_frames - 1, round(f))))
 
+    def position_at(self, x: float) -> float:
+        """The fractional frame under the widget x coordinate ``x`` (clamped to the ruler)."""
+        left, right = MARGIN_LEFT, self.width() - MARGIN_RIGHT
+        f = (x - left) / max(1, right - left) * (self.n_frames - 1)
+        return float(max(0.0, min(self.n_frames - 1.0, f)))
+
+    def tick_at(self, x: float) -> int | None:
+        """The keyframe whose tick is within :data:`TICK_GRAB_PX` of ``x`` (the nearest), or None."""
+        if not self.key_frames:
+            return None
+        gaps = [abs(self._x(p) - x) for p in self.key_frames]
+        k = int(np.argmin(gaps))
+        return k if gaps[k] <= TICK_GRAB_PX else None
+
     def mousePressEvent(self, event):  # noqa: D102
         if event.button() == Qt.MouseButton.LeftButton:
-            self.frameRequested.emit(self.frame_at(event.position().x()))
+            self.dragging = self.tick_at(event.position().x())
+            if self.dragging is None:
+                self.frameRequested.emit(self.frame_at(event.position().x()))
+            else:
+                self.setCursor(Qt.CursorShape.SizeHorCursor)
 
     def mouseMoveEvent(self, event):  # noqa: D102
-        if event.buttons() & Qt.MouseButton.LeftButton:
+        if not event.buttons() & Qt.MouseButton.LeftButton:
+            return
+        if self.dragging is None:
             self.frameRequested.emit(self.frame_at(event.position().x()))
+        else:
+            self.key_frames[self.dragging] = self.position_at(event.position().x())  # the tick follows
+            self.update()
+
+    def mouseReleaseEvent(self, event):  # noqa: D102
+        if self.dragging is not None and event.button() == Qt.MouseButton.LeftButton:
+            k, self.dragging = self.dragging, None
+            self.unsetCursor()
+            self.keyframeMoved.emit(k, self.position_at(event.position().x()))
 
     def paintEvent(self, event):  # noqa: D102
         p = QPainter(self)

@@ -163,3 +163,34 @@ def test_help_recent_projects_sample_project_and_overwrite_question(
     dialogs.overwrite_answer = False
     w.actions["export"].trigger()
     assert dialogs.overwrite_asked == [str(target)] and target.read_bytes() == b"mine"
+
+
+def test_dragging_a_keyframe_tick_changes_its_time_and_the_speed_plot_seeks(qtbot, make_window, wait_for_frames):
+    from PySide6.QtCore import QPoint, Qt
+
+    w = make_window(samples=True)
+    w.show()
+    qtbot.waitExposed(w)
+    wait_for_frames(w)
+    ruler = w.timeline.ruler
+    turtle = w.doc.keyframes[1]
+    x0 = int(round(ruler._x(ruler.key_frames[1])))
+    x1 = int(round(ruler._x(ruler.key_frames[1] + 2.0)))  # two frames later
+    qtbot.mousePress(ruler, Qt.MouseButton.LeftButton, pos=QPoint(x0, 20))
+    qtbot.mouseMove(ruler, QPoint(x1, 20))
+    qtbot.mouseRelease(ruler, Qt.MouseButton.LeftButton, pos=QPoint(x1, 20))
+    assert w.doc.settings.timing == "explicit"
+    step = 3.0 / (w.n_frames - 1)  # 13 frames over [0, 3]
+    assert turtle.entry.time == pytest.approx(1.0 + 2 * step, abs=step / 2)
+    assert [k.entry.time for k in w.doc.keyframes if k is not turtle] == [0.0, 2.0, 3.0]
+    assert w.undo_stack.text(w.undo_stack.index() - 1) == "Change time of keyframe turtle"
+    wait_for_frames(w)
+    # a click in the speed plot seeks to that time
+    from matplotlib.backend_bases import MouseEvent
+
+    plot = w.speed_plot
+    qtbot.waitUntil(lambda: plot.times.size > 0, timeout=10000)
+    plot.canvas.draw()
+    x, y = plot.axes.transData.transform((2.0, float(np.mean(plot.axes.get_ylim()))))
+    plot.canvas.callbacks.process("button_press_event", MouseEvent("button_press_event", plot.canvas, x, y, button=1))
+    assert w.player.frame == w.session.frame_at(2.0) and abs(w.session.frame_time(w.player.frame) - 2.0) < step
