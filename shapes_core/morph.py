@@ -55,18 +55,39 @@ TENSION_ROUNDS = 3
 
 @dataclass
 class Keyframe:
-    """One keyframe: an outline (pixel coordinates), an optional time, a name and its image size."""
+    """One keyframe: an outline (pixel coordinates), an optional time, a name, its image size, and its timing.
+
+    ``hold`` is how long (in morph time) the shape stays still at this keyframe; ``ease`` scales the path's
+    velocity at it (1: the C1 fit's own, 0: it slows to rest there). A held keyframe is reached and left at
+    rest, so the path stays C1 across the hold.
+    """
 
     outline: np.ndarray
     time: float | None = None
     name: str = ""
     image_size: tuple[int, int] | None = None
+    hold: float = 0.0
+    ease: float = 1.0
 
 
 #: shape distances below this count as zero (identical keyframes: the alignment's own noise is ~1e-3)
 SAME_SHAPE_DISTANCE = 1e-2
 #: with distance timing, the shortest segment lasts at least this share of the mean segment
 MIN_SEGMENT_SHARE = 0.05
+
+
+def _checked_hold(keyframe: Keyframe, i: int) -> float:
+    h = keyframe.hold
+    if isinstance(h, bool) or not isinstance(h, (int, float)) or not np.isfinite(h) or h < 0:
+        raise InvalidInputError(f"keyframe {i + 1}'s hold must be a time >= 0, got {h!r}")
+    return float(h)
+
+
+def _checked_ease(keyframe: Keyframe, i: int) -> float:
+    e = keyframe.ease
+    if isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 <= e <= 1:
+        raise InvalidInputError(f"keyframe {i + 1}'s ease must be a number in 0..1, got {e!r}")
+    return float(e)
 
 
 def _distance_times(distances: np.ndarray) -> np.ndarray:
@@ -166,7 +187,7 @@ class Morph:
         ends = np.roll(q, -1, axis=0) if settings.loop else q[1:]
         starts = q if settings.loop else q[:-1]
         self.distances = np.asarray(self.space.dist(starts, ends))
-        self.times = self._keyframe_times(self.distances)
+        self._set_times(self._keyframe_times(self.distances))
         self.timings["distances"] = clock() - started - self.timings["alignment"]
         progress(0.6)
 
@@ -184,11 +205,17 @@ class Morph:
             turns = np.round((pose_points[-1, 3] - pose_points[0, 3]) / (2 * np.pi))
             shift = np.array([0.0, 0.0, 0.0, 2 * np.pi * turns])
         self.pose_curve: PiecewiseBezier = fit_c1(
-            self.pose_space, pose_points, self.times, settings.directions, periodic=settings.loop, period_shift=shift
+            self.pose_space,
+            pose_points,
+            self._path_times,
+            settings.directions,
+            periodic=settings.loop,
+            period_shift=shift,
+            velocity_scale=self._ease,
         )
         self.frame_size = self._frame_size()
         self._normal_scale, self._normal_centre = self._normalisation()
-        kf_times = self.times[: len(q)]
+        kf_times = self._path_times[: len(q)]
         self.keyframe_outlines = list(self._dense(self._place(self.space.to_curve(q), kf_times), kf_times))
         self.timings["fit"] = clock() - started - self.timings["alignment"] - self.timings["distances"]
         progress(1.0)
@@ -208,15 +235,17 @@ class Morph:
         """
         settings = self.settings
         n_pts = q.shape[0]
-        scale = np.ones(n_pts)
-        curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop)
+        scale = self._ease.copy()  # the keyframes' own ease (and rest at a hold), before any untangling
+        curve = fit_c1(
+            self.space, q, self._path_times, settings.directions, periodic=settings.loop, velocity_scale=scale
+        )
         self.velocity_scale = scale  # updated in place below
         if n_pts + settings.loop < 3:  # a single geodesic: nothing to overshoot
             return curve
         n_seg = curve.n_segments
         idx = np.repeat(np.arange(n_seg), TANGLE_CHECKS.size)
         s = np.tile(TANGLE_CHECKS, n_seg)
-        ts = self.times[idx] + s * (self.times[idx + 1] - self.times[idx])
+        ts = self._path_times[idx] + s * (self._path_times[idx + 1] - self._path_times[idx])
         geodesic = self.space.geodesic(q[idx], q[(idx + 1) % n_pts], s)
         geodesic_tangled = self._tangled(geodesic, ts)
         for round_ in range(TENSION_ROUNDS + 1):
@@ -229,7 +258,9 @@ class Morph:
             for k in bad:
                 scale[k] *= factor
                 scale[(k + 1) % n_pts] *= factor
-            curve = fit_c1(self.space, q, self.times, settings.directions, periodic=settings.loop, velocity_scale=scale)
+            curve = fit_c1(
+                self.space, q, self._path_times, settings.directions, periodic=settings.loop, velocity_scale=scale
+            )
         return curve
 
     def _tangled(self, shapes, ts):
@@ -301,7 +332,7 @@ class Morph:
         """Dense outlines: the N-sample frames ``coarse`` (F, N, 2) with the keyframes' detail blended at ``ts``."""
         if self.detail is None:
             return coarse
-        weights = blend_weights(self.times, ts, len(self.keyframes), self.settings.loop)
+        weights = blend_weights(self._path_times, ts, len(self.keyframes), self.settings.loop)
         dense = self.detail.apply(coarse, weights)
         if normalise and self.settings.pose == "normalize":  # centred, one size: as the N-sample frames are
             centre = area_centroid(dense)[..., None, :]
@@ -314,6 +345,57 @@ class Morph:
         if self.settings.pose == "normalize":
             return self._normal_centre + self._normal_scale * shapes
         return compose_pose(shapes, self._pose_at(ts))
+
+    # ------------------------------------------------------------------ holds: user time <-> path time
+    def _set_times(self, path_times: np.ndarray) -> None:
+        """Keyframe times of the path (``path_times``) and of the user (:attr:`times`: each hold adds its
+        duration to every later time), and the keyframes' velocity factors (0 where a keyframe is held)."""
+        n = len(self.keyframes)
+        holds = np.array([_checked_hold(k, i) for i, k in enumerate(self.keyframes)])
+        self._ease = np.array(
+            [0.0 if h > 0 else _checked_ease(k, i) for i, (k, h) in enumerate(zip(self.keyframes, holds))]
+        )
+        if self.settings.timing == "explicit" and np.any(holds):
+            path_times = self._explicit_path_times(path_times, holds)
+        self._path_times = np.asarray(path_times, dtype=float)
+        before = np.concatenate([[0.0], np.cumsum(holds)])  # hold time before keyframe k (and before the wrap)
+        extra = len(self._path_times) - n  # 1 for a loop: the wrap back to the first keyframe
+        self._hold_starts = self._path_times[:n] + before[:n]
+        self._holds = holds
+        self.times = self._path_times + np.concatenate([before[:n], np.full(extra, before[n])])
+
+    def _explicit_path_times(self, user_times: np.ndarray, holds: np.ndarray) -> np.ndarray:
+        """Path times of explicit (user) keyframe times: every hold must end before the next keyframe."""
+        n = len(self.keyframes)
+        gaps = np.diff(user_times)
+        short = [i for i in range(min(n, len(gaps))) if holds[i] >= gaps[i]]
+        if short:
+            i = short[0]
+            raise InvalidInputError(
+                f"keyframe {i + 1}'s hold of {holds[i]:g} does not end before the next keyframe, "
+                f"{gaps[i]:g} later: shorten the hold or move the next keyframe"
+            )
+        before = np.concatenate([[0.0], np.cumsum(holds)])
+        return user_times - np.concatenate([before[:n], np.full(len(user_times) - n, before[n])])
+
+    def path_time(self, ts: np.ndarray) -> np.ndarray:
+        """The path's time at user times ``ts``: during a keyframe's hold it stays at that keyframe."""
+        ts = np.asarray(ts, dtype=float)
+        if not np.any(self._holds):
+            return ts
+        if self.settings.loop:  # wrap into one period first, where the holds are
+            ts = self.t_start + np.mod(ts - self.t_start, self.t_end - self.t_start)
+        held = np.clip(ts[..., None] - self._hold_starts, 0.0, self._holds)
+        return ts - held.sum(axis=-1)
+
+    def _moving(self, ts: np.ndarray) -> np.ndarray:
+        """1 where the path moves at user times ``ts``, 0 inside a hold (the time map's derivative)."""
+        if not np.any(self._holds):
+            return np.ones(np.shape(ts))
+        if self.settings.loop:
+            ts = self.t_start + np.mod(ts - self.t_start, self.t_end - self.t_start)
+        inside = (ts[..., None] > self._hold_starts) & (ts[..., None] < self._hold_starts + self._holds)
+        return np.where(inside.any(axis=-1), 0.0, 1.0)
 
     # ------------------------------------------------------------------ evaluation
     @property
@@ -350,8 +432,8 @@ class Morph:
         ndarray of shape (T, N, 2)
             Batched and warm-started (module docstring); :meth:`outlines` places them as frames.
         """
-        ts = np.atleast_1d(np.asarray(ts, dtype=float))
-        idx, s = self.shape_curve._local(ts)
+        path = self.path_time(np.atleast_1d(np.asarray(ts, dtype=float)))
+        idx, s = self.shape_curve._local(path)
         return self._evaluate_segments(idx, s, progress, should_stop)
 
     def _evaluate_segments(self, idx, s, progress=None, should_stop=None) -> np.ndarray:
@@ -392,7 +474,8 @@ class Morph:
         """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
         q = self.srvs(ts, progress, should_stop)
-        return self._dense(self._place(self.space.to_curve(q), ts), ts)
+        path = self.path_time(ts)
+        return self._dense(self._place(self.space.to_curve(q), path), path)
 
     def control_outlines(self) -> list[np.ndarray]:
         """Outlines of the intermediate Bézier control points of the shape path, placed like the frames.
@@ -422,10 +505,10 @@ class Morph:
         evaluations are batched and warm-started like :meth:`srvs`.
         """
         ts = np.atleast_1d(np.asarray(ts, dtype=float))
-        idx, s = self.shape_curve._local(ts)
+        idx, s = self.shape_curve._local(self.path_time(ts))
         h = self.shape_curve.times[idx + 1] - self.shape_curve.times[idx]
         both = self._evaluate_segments(
             np.concatenate([idx, idx]), np.concatenate([s + step, s - step]), progress, should_stop
         )
         fwd, bwd = np.split(both, 2)
-        return np.sqrt(self.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2 * step * h)
+        return self._moving(ts) * np.sqrt(self.space.inner(fwd, fwd - bwd, fwd - bwd)) / (2 * step * h)

@@ -122,6 +122,9 @@ BOUNDS: dict[str, Bound] = {
         Bound("smoothing", False, 0, 50, unit="pixels"),
         # a keyframe's explicit time
         Bound("time", False, -1e6, 1e6),
+        # how long a keyframe holds still, and the velocity factor at it
+        Bound("hold", False, 0, 1e6),
+        Bound("ease", False, 0, 1),
     )
 }
 

@@ -98,7 +98,12 @@ def keyframes_from_project(
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
         keyframes.append(
             Keyframe(
-                outline=xy, time=entry.time, name=Path(entry.image).stem, image_size=(image.shape[1], image.shape[0])
+                outline=xy,
+                time=entry.time,
+                name=Path(entry.image).stem,
+                image_size=(image.shape[1], image.shape[0]),
+                hold=entry.hold,
+                ease=entry.ease,
             )
         )
         progress((i + 1) / len(project.keyframes))

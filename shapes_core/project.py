@@ -85,11 +85,15 @@ class ExtractionOptions:
 
 @dataclass
 class KeyframeEntry:
-    """One keyframe of a project: an image file, an optional explicit time, extraction options."""
+    """One keyframe of a project: an image file, an optional explicit time, extraction options, and its timing
+    (``hold``: how long the shape stays still there; ``ease``: the velocity factor at it, 0..1; see
+    :class:`shapes_core.morph.Keyframe`)."""
 
     image: Path
     time: float | None = None
     extraction: ExtractionOptions = field(default_factory=ExtractionOptions)
+    hold: float = 0.0
+    ease: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -190,7 +194,14 @@ class Project:
             "format": FORMAT,
             "version": VERSION,
             "keyframes": [
-                {"image": rel(k.image), "time": k.time, "extraction": k.extraction.to_dict()} for k in self.keyframes
+                {
+                    "image": rel(k.image),
+                    "time": k.time,
+                    "hold": k.hold,
+                    "ease": k.ease,
+                    "extraction": k.extraction.to_dict(),
+                }
+                for k in self.keyframes
             ],
             "settings": self.settings.to_dict(),
             "output": self.output.to_dict(),
@@ -280,7 +291,7 @@ def _json(value) -> str:
 
 def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pre = f"keyframes[{i}]."
-    entry = _object(path, entry, pre, ["image", "time", "extraction"])
+    entry = _object(path, entry, pre, ["image", "time", "hold", "ease", "extraction"])
     image = entry.get("image")
     if not isinstance(image, str) or not image.strip():
         raise _bad(path, pre + "image", f"must be a file name, got {_json(image)}")
@@ -289,8 +300,10 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
         time = _build(path, pre, lambda: BOUNDS["time"].check(time))
     extraction = _object(path, entry.get("extraction"), pre + "extraction.")
     options = _build(path, pre + "extraction.", lambda: ExtractionOptions.from_dict(extraction))
+    hold = _build(path, pre, lambda: BOUNDS["hold"].check(entry.get("hold", 0.0), "hold"))
+    ease = _build(path, pre, lambda: BOUNDS["ease"].check(entry.get("ease", 1.0), "ease"))
     img = Path(image)
-    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options)
+    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options, hold, ease)
 
 
 def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:

@@ -238,7 +238,15 @@ def _default_morph_factory(keyframes, settings, progress, should_stop):
     from shapes_core.morph import Keyframe, Morph
 
     kfs = [
-        Keyframe(outline=k["outline"], time=k["time"], name=k["name"], image_size=k["image_size"]) for k in keyframes
+        Keyframe(
+            outline=k["outline"],
+            time=k["time"],
+            name=k["name"],
+            image_size=k["image_size"],
+            hold=k.get("hold", 0.0),
+            ease=k.get("ease", 1.0),
+        )
+        for k in keyframes
     ]
     return Morph(kfs, settings, progress=progress, should_stop=should_stop)
 

@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shapes_core.options import BOUNDS
 from shapes_core.project import KeyframeEntry, OutputOptions, Project
 from shapes_core.settings import MorphSettings
 
@@ -307,6 +308,22 @@ class Document:
         """
         with self._edit(f"Change time of keyframe {self.item(uid).name}"):
             self._set_time(uid, time, fill_times)
+
+    def set_timing(self, uid: int, *, hold: float | None = None, ease: float | None = None) -> None:
+        """Change how long keyframe ``uid`` holds still (``hold``) and its velocity factor (``ease``, 0..1).
+
+        Validated with :data:`shapes_core.options.BOUNDS`; observers hear ``"settings"`` (the morph is refitted).
+        """
+        item = self.item(uid)
+        new_hold = item.entry.hold if hold is None else BOUNDS["hold"].check(hold)
+        new_ease = item.entry.ease if ease is None else BOUNDS["ease"].check(ease)
+        if (new_hold, new_ease) == (item.entry.hold, item.entry.ease):
+            return
+        what = "hold" if new_hold != item.entry.hold else "ease"
+        with self._edit(f"Change {what} of keyframe {item.name}"):
+            item.entry.hold, item.entry.ease = new_hold, new_ease
+            self._touch()
+            self._emit("settings")
 
     def _set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None) -> None:
         fills = dict(fill_times) if fill_times is not None else {}

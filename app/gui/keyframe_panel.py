@@ -134,6 +134,29 @@ class KeyframePanel(QWidget):
         self.time_spin.valueChanged.connect(self._time_edited)
         form.addRow("Time", self.time_spin)
 
+        timing_row = QHBoxLayout()
+        self.hold_spin = QDoubleSpinBox()
+        self.hold_spin.setDecimals(2)
+        set_range(self.hold_spin, "hold")
+        self.hold_spin.setSingleStep(0.25)
+        self.hold_spin.setKeyboardTracking(False)
+        self.hold_spin.setToolTip(
+            "How long the shape stays still at this keyframe (morph time); it arrives and "
+            "leaves at rest, so the path stays smooth"
+        )
+        self.hold_spin.valueChanged.connect(lambda v: self._timing_edited(hold=v))
+        self.ease_spin = QDoubleSpinBox()
+        self.ease_spin.setDecimals(2)
+        set_range(self.ease_spin, "ease")
+        self.ease_spin.setSingleStep(0.1)
+        self.ease_spin.setKeyboardTracking(False)
+        self.ease_spin.setToolTip("Velocity at this keyframe: 1 the smooth path's own, 0 it slows to rest there")
+        self.ease_spin.valueChanged.connect(lambda v: self._timing_edited(ease=v))
+        timing_row.addWidget(self.hold_spin)
+        timing_row.addWidget(QLabel("ease"))
+        timing_row.addWidget(self.ease_spin)
+        form.addRow("Hold", timing_row)
+
         thr_row = QHBoxLayout()
         self.auto_threshold = QCheckBox("Auto")
         self.auto_threshold.setToolTip("Otsu's threshold, decided from the image")
@@ -269,6 +292,8 @@ class KeyframePanel(QWidget):
             QSignalBlocker(w)
             for w in (
                 self.time_spin,
+                self.hold_spin,
+                self.ease_spin,
                 self.auto_threshold,
                 self.threshold_slider,
                 self.invert_combo,
@@ -278,6 +303,8 @@ class KeyframePanel(QWidget):
         ]
         t = self._time_of(self.doc.index_of(uid), k)
         self.time_spin.setValue(t if t is not None else float(self.doc.index_of(uid)))
+        self.hold_spin.setValue(k.entry.hold)
+        self.ease_spin.setValue(k.entry.ease)
         self.auto_threshold.setChecked(ex.threshold is None)
         shown = ex.threshold if ex.threshold is not None else getattr(k.info, "threshold", 0.5)
         self.threshold_slider.setValue(int(round(100 * min(max(shown, 0.01), 0.99))))
@@ -336,6 +363,11 @@ class KeyframePanel(QWidget):
         uid = self.selected_uid()
         if uid:
             self.doc.set_time(uid, value, fill_times=self.morph_times)
+
+    def _timing_edited(self, **changes):
+        uid = self.selected_uid()
+        if uid:
+            self.doc.set_timing(uid, **changes)
 
     def _threshold_edited(self, *args):
         uid = self.selected_uid()

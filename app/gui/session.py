@@ -363,7 +363,14 @@ class Session:
         self._start_hints(items)
         explicit = self.doc.settings.timing == "explicit"
         keyframes = [
-            dict(outline=k.outline, time=k.entry.time if explicit else None, name=k.name, image_size=k.image_size)
+            dict(
+                outline=k.outline,
+                time=k.entry.time if explicit else None,
+                name=k.name,
+                image_size=k.image_size,
+                hold=k.entry.hold,
+                ease=k.entry.ease,
+            )
             for k in items
         ]
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]

@@ -194,3 +194,19 @@ def test_dragging_a_keyframe_tick_changes_its_time_and_the_speed_plot_seeks(qtbo
     x, y = plot.axes.transData.transform((2.0, float(np.mean(plot.axes.get_ylim()))))
     plot.canvas.callbacks.process("button_press_event", MouseEvent("button_press_event", plot.canvas, x, y, button=1))
     assert w.player.frame == w.session.frame_at(2.0) and abs(w.session.frame_time(w.player.frame) - 2.0) < step
+
+
+def test_hold_and_ease_from_the_keyframe_panel_are_undoable(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    turtle = w.doc.keyframes[1]
+    w.keyframe_panel.select(turtle.uid)
+    w.keyframe_panel.hold_spin.setValue(0.5)
+    assert turtle.entry.hold == 0.5 and w.undo_stack.text(w.undo_stack.index() - 1) == "Change hold of keyframe turtle"
+    wait_for_frames(w)
+    assert w.session.morph.times[2] == pytest.approx(2.5)
+    w.keyframe_panel.ease_spin.setValue(0.0)
+    assert turtle.entry.ease == 0.0
+    w.undo_stack.undo()
+    w.undo_stack.undo()
+    assert (turtle.entry.hold, turtle.entry.ease) == (0.0, 1.0)
