@@ -64,10 +64,20 @@ def main(out_dir) -> int:
             time.sleep(0.02)
         dialog.grab().save(str(out / "screenshot-export.png"))
         dialog.close()
+        for w, h in SCREEN_SIZES:  # the window on a small laptop screen and on a large one
+            window.resize(w, h)
+            for _ in range(30):
+                app.processEvents()
+                time.sleep(0.02)
+            window.grab().save(str(out / f"screenshot-{w}x{h}.png"))
         window.doc.dirty = False
         window.close()
-    print(f"wrote {out / 'screenshot-main.png'} and {out / 'screenshot-export.png'}")
+    print(f"wrote the screenshots into {out}")
     return 0
+
+
+#: window sizes shown in the README besides the main screenshot
+SCREEN_SIZES = ((1024, 700), (1600, 1000))
 
 
 if __name__ == "__main__":
