@@ -1,0 +1,127 @@
+"""How fast the desktop app answers (issue 9's targets), measured here; run by hand, prints a table.
+
+* start: a new process imports the GUI, opens the window with the four sample keyframes (offscreen) and
+  paints its first frame -- the window itself, and the morph's first frame on the canvas;
+* edit -> first frame: with the Qt-free compute functions the GUI's workers run, the time from an edit
+  (a threshold change re-extracts one keyframe; a time change refits without extracting) to the current
+  frame's outline;
+* playback: frames shown per second while the rest of the timeline is still being computed.
+
+Targets: window <= 2 s, first new frame <= 0.3 s after an edit (4 keyframes, N=200), playback at the chosen
+fps (24).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+START = r"""
+import time, sys
+t0 = time.perf_counter()
+from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QSettings
+app = QApplication(sys.argv[:1])
+from app.gui.main_window import MainWindow
+from app.samples import sample_keyframe_paths
+import tempfile, os
+w = MainWindow(settings=QSettings(os.path.join(tempfile.mkdtemp(), "s.ini"), QSettings.Format.IniFormat))
+w.files.add_images(sample_keyframe_paths())
+w.show(); app.processEvents()
+t_window = time.perf_counter() - t0
+while w.session.cache is None or w.session.cache.get(0) is None:
+    app.processEvents(); time.sleep(0.002)
+t_frame = time.perf_counter() - t0
+print(f"{t_window:.3f} {t_frame:.3f}")
+w.doc.dirty = False; w.close()
+"""
+
+
+def measure_start() -> tuple[float, float]:
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "PYTHONPATH": str(ROOT)}
+    out = subprocess.run([sys.executable, "-c", START], cwd=ROOT, env=env, capture_output=True, text=True, check=True)
+    window, frame = (float(x) for x in out.stdout.split()[-2:])
+    return window, frame
+
+
+def measure_edits() -> dict[str, float]:
+    from app.gui import compute
+    from app.samples import sample_keyframe_paths
+    from shapes_core.project import ExtractionOptions
+    from shapes_core.settings import MorphSettings
+
+    paths = sample_keyframe_paths()
+    extracted = [compute.extract_keyframe(p, ExtractionOptions()) for p in paths]
+
+    def keyframes(times=None):
+        return [
+            dict(outline=e.outline, time=None if times is None else times[i], name=p.stem, image_size=None)
+            for i, (e, p) in enumerate(zip(extracted, paths))
+        ]
+
+    settings = MorphSettings()
+    out = {}
+    t0 = time.perf_counter()
+    again = compute.extract_keyframe(paths[1], ExtractionOptions(threshold=0.4), extracted[1].image)
+    extracted[1] = again
+    fit = compute.fit_morph(keyframes(), settings)
+    fit.handle.outlines(fit.morph.frame_times(120)[55:56])
+    out["threshold edit -> first frame"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    fit = compute.fit_morph(keyframes([0.0, 1.3, 2.0, 3.0]), settings.with_(timing="explicit"))
+    fit.handle.outlines(fit.morph.frame_times(120)[55:56])
+    out["time edit -> first frame"] = time.perf_counter() - t0
+    return out
+
+
+PLAY = r"""
+import time, sys, os, tempfile
+from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QSettings
+app = QApplication(sys.argv[:1])
+from app.gui.main_window import MainWindow
+from app.samples import sample_keyframe_paths
+w = MainWindow(settings=QSettings(os.path.join(tempfile.mkdtemp(), "s.ini"), QSettings.Format.IniFormat))
+w.files.add_images(sample_keyframe_paths())
+w.show()
+while w.session.cache is None or w.session.cache.get(0) is None:
+    app.processEvents(); time.sleep(0.002)
+shown = []
+w.player.frameChanged.connect(lambda f: shown.append(time.perf_counter()))
+complete_at_start = w.session.frames_complete
+w.toggle_play()
+t0 = time.perf_counter()
+while time.perf_counter() - t0 < 3.0:
+    app.processEvents(); time.sleep(0.001)
+w.toggle_play()
+print(f"{len(shown) / 3.0:.1f} {int(complete_at_start)}")
+w.doc.dirty = False; w.close()
+"""
+
+
+def measure_playback() -> float:
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "PYTHONPATH": str(ROOT)}
+    out = subprocess.run([sys.executable, "-c", PLAY], cwd=ROOT, env=env, capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[-2])
+
+
+def main() -> int:
+    window, frame = measure_start()
+    rows = [("start: window shown", window, 2.0), ("start: first morph frame on the canvas", frame, None)]
+    rows += [(name, t, 0.3) for name, t in measure_edits().items()]
+    fps = measure_playback()
+    print(f"{'what':<42} {'measured':>10} {'target':>10}")
+    for name, value, target in rows:
+        print(f"{name:<42} {value:>9.3f}s {'' if target is None else f'<= {target:g} s':>10}")
+    print(f"{'playback while frames compute (fps)':<42} {fps:>10.1f} {'24':>10}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
