@@ -236,7 +236,7 @@ def _carry_over(old: Path, new: Path, pattern: re.Pattern[str] | None) -> None:
     new_names = {p.name for p in new.iterdir()}
     for entry in old.iterdir():
         replaced = entry.name in new_names if pattern is None else bool(pattern.fullmatch(entry.name))
-        if replaced or entry.name in new_names or _is_own_temporary(entry, old):
+        if replaced or entry.name in new_names or _is_temporary(entry):
             continue
         target = new / entry.name
         if entry.is_symlink():
@@ -250,8 +250,9 @@ def _carry_over(old: Path, new: Path, pattern: re.Pattern[str] | None) -> None:
                 shutil.copy2(entry, target)
 
 
-def _is_own_temporary(entry: Path, folder: Path) -> bool:
-    return entry.name.startswith(".") and ".part" in entry.name and entry.parent == folder
+def _is_temporary(entry: Path) -> bool:
+    """A writer's temporary (also one an older version left inside the folder): not carried over."""
+    return entry.name.startswith(".") and ".part" in entry.name
 
 
 def _load_renameat2():

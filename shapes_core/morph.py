@@ -383,17 +383,21 @@ class Morph:
         ts = np.asarray(ts, dtype=float)
         if not np.any(self._holds):
             return ts
-        if self.settings.loop:  # wrap into one period first, where the holds are
-            ts = self.t_start + np.mod(ts - self.t_start, self.t_end - self.t_start)
+        ts = self._one_period(ts)
         held = np.clip(ts[..., None] - self._hold_starts, 0.0, self._holds)
         return ts - held.sum(axis=-1)
+
+    def _one_period(self, ts: np.ndarray) -> np.ndarray:
+        """A loop's user times wrapped into its first period, where the holds are (others unchanged)."""
+        if not self.settings.loop:
+            return ts
+        return self.t_start + np.mod(ts - self.t_start, self.t_end - self.t_start)
 
     def _moving(self, ts: np.ndarray) -> np.ndarray:
         """1 where the path moves at user times ``ts``, 0 inside a hold (the time map's derivative)."""
         if not np.any(self._holds):
             return np.ones(np.shape(ts))
-        if self.settings.loop:
-            ts = self.t_start + np.mod(ts - self.t_start, self.t_end - self.t_start)
+        ts = self._one_period(ts)
         inside = (ts[..., None] > self._hold_starts) & (ts[..., None] < self._hold_starts + self._holds)
         return np.where(inside.any(axis=-1), 0.0, 1.0)
 
