@@ -82,7 +82,9 @@ def test_format_for_path(tmp_path):
     assert format_for_path(tmp_path / "seq") == "png"
     assert format_for_path(tmp_path / "a.GIF") == "gif"
     assert format_for_path(tmp_path / "a.svg", "per-frame") == "svg-frames"
-    with pytest.raises(ExportError, match=r"unsupported extension '\.bmp'.*\.gif, \.mp4, \.svg, \.json, \.npz"):
+    with pytest.raises(
+        ExportError, match=r"unsupported extension '\.bmp'.*\.gif, \.apng, \.webp, \.mp4, \.svg, \.json, \.npz"
+    ):
         format_for_path(tmp_path / "a.bmp")
     with pytest.raises(InvalidInputError, match="svg_mode"):
         format_for_path(tmp_path / "a.svg", "frames")

@@ -78,7 +78,7 @@ def test_each_path_selects_one_format_by_default(tmp_path):
     by_default = {format_for_path(tmp_path / f"a{ext}") for ext in file_extensions()}
     by_default.add(format_for_path(tmp_path / "seq"))
     assert by_default == {f.key for f in path_formats()}
-    assert [f.key for f in path_formats()] == ["gif", "png", "mp4", "svg", "json", "npz"]
+    assert [f.key for f in path_formats()] == ["gif", "apng", "webp", "png", "mp4", "svg", "json", "npz"]
 
 
 def test_unsupported_extension_lists_the_registry(tmp_path):
@@ -86,16 +86,16 @@ def test_unsupported_extension_lists_the_registry(tmp_path):
         format_for_path(tmp_path / "a.bmp")
     assert describe_targets() in str(info.value)
     assert describe_targets() == (
-        ".gif, .mp4, .svg, .json, .npz, or a folder (a path without extension) for a PNG sequence"
+        ".gif, .apng, .webp, .mp4, .svg, .json, .npz, or a folder (a path without extension) for a PNG sequence"
     )
 
 
 def test_a_new_format_is_added_in_one_place(tmp_path, monkeypatch):
     gif = export_format("gif")
-    extra = dataclasses.replace(gif, key="webp", label="WebP animation", extensions=(".webp",), svg_mode=None)
+    extra = dataclasses.replace(gif, key="avif", label="AVIF animation", extensions=(".avif",), svg_mode=None)
     monkeypatch.setattr(registry, "EXPORT_FORMATS", (*EXPORT_FORMATS, extra))
-    assert format_for_path(tmp_path / "a.webp") == "webp"
-    assert ".webp" in describe_targets() and ".webp" in _batch_texts()[0]
+    assert format_for_path(tmp_path / "a.avif") == "avif"
+    assert ".avif" in describe_targets() and ".avif" in _batch_texts()[0]
 
 
 # ---------------------------------------------------------------------------------------------- the flags

@@ -16,8 +16,6 @@ from .registry import ExportFormat
 
 #: copies of the frames' outlines alive at the peak (morph frames, output pixels, checked export input)
 OUTLINE_COPIES = 3
-#: bytes per pixel per frame of a format that holds every frame (GIF: the palette index of each frame)
-HELD_PIXEL_BYTES = 1
 #: bytes of the rendered frames a held format samples first (GIF's palette: about 2 Mpixel of RGBA)
 HELD_SAMPLE_BYTES = 4 * 2_000_000
 #: frame buffers of a format that renders one frame at a time (RGBA frame, its encoder's copies)
@@ -48,7 +46,8 @@ def export_memory(fmt: ExportFormat, n_frames: int, size: tuple[int, int], n_poi
         return outlines
     if fmt.holds_frames:
         sample = HELD_SAMPLE_BYTES + 4 * width * height  # at least one whole frame is sampled
-        return outlines + sample + HELD_PIXEL_BYTES * n_frames * width * height + STREAMED_BUFFERS * 4 * width * height
+        held = fmt.held_bytes_per_pixel * n_frames * width * height
+        return outlines + sample + held + STREAMED_BUFFERS * 4 * width * height
     return outlines + STREAMED_BUFFERS * 4 * width * height
 
 

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ExportError, InvalidInputError
-from . import gif, mp4, outlines, png, svg
+from . import animated, gif, mp4, outlines, png, svg
 from ._common import ProgressFn, StopFn
 from .checked import CheckedExport
 
@@ -57,9 +57,10 @@ class ExportFormat:
         It stores each frame's morph time.
     max_fps : float or None
         The fastest frame rate it can play, if it has a limit.
-    holds_frames : bool
-        The writer holds every rendered frame in memory at once (GIF: one palette for all frames); the others
-        render and write one frame at a time.
+    held_bytes_per_pixel : int
+        Bytes per pixel of every frame the encoder keeps until the end (GIF: a palette index, to write frames
+        as differences; APNG and WebP: the RGBA frames Pillow collects); 0 where frames are written one at a
+        time.
     svg_mode : str or None
         The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
     writer : callable
@@ -79,7 +80,12 @@ class ExportFormat:
     writer: Writer
     max_fps: float | None = None
     svg_mode: str | None = None
-    holds_frames: bool = False
+    held_bytes_per_pixel: int = 0
+
+    @property
+    def holds_frames(self) -> bool:
+        """Whether the encoder keeps something of every frame until the end (:attr:`held_bytes_per_pixel`)."""
+        return self.held_bytes_per_pixel > 0
 
     @property
     def suffix(self) -> str:
@@ -111,7 +117,35 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         times=False,
         writer=gif.write_checked,
         max_fps=gif.GIF_MAX_FPS,
-        holds_frames=True,
+        held_bytes_per_pixel=1,
+    ),
+    ExportFormat(
+        "apng",
+        "Animated PNG",
+        (".apng",),
+        folder=False,
+        transparency=True,
+        partial_alpha=True,
+        loops=True,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=animated.write_checked_apng,
+        held_bytes_per_pixel=4,
+    ),
+    ExportFormat(
+        "webp",
+        "Animated WebP",
+        (".webp",),
+        folder=False,
+        transparency=True,
+        partial_alpha=True,
+        loops=True,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=animated.write_checked_webp,
+        held_bytes_per_pixel=4,
     ),
     ExportFormat(
         "png",
