@@ -74,7 +74,10 @@ def measure_edits() -> dict[str, float]:
     fit.handle.outlines(fit.morph.frame_times(120)[55:56])
     out["threshold edit -> first frame"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    fit = compute.fit_morph(keyframes([0.0, 1.3, 2.0, 3.0]), settings.with_(timing="explicit"))
+    # a time edit refits without aligning again (the session hands the last fit's alignment back)
+    fit = compute.fit_morph(
+        keyframes([0.0, 1.3, 2.0, 3.0]), settings.with_(timing="explicit"), alignment=fit.morph.chain
+    )
     fit.handle.outlines(fit.morph.frame_times(120)[55:56])
     out["time edit -> first frame"] = time.perf_counter() - t0
     return out

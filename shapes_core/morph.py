@@ -41,7 +41,7 @@ from .manifolds import Euclidean
 from .polygon import area_centroid, crossing_frames, polygon_length
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
-from .shape_space.pose import Pose, compose_pose
+from .shape_space.pose import ChainAlignment, Pose, compose_pose
 
 #: frames evaluated together in one batched de Casteljau call
 BATCH = 16
@@ -116,11 +116,18 @@ class Morph:
         ``progress(fraction)`` during the fit.
     should_stop : callable, optional
         Polled between steps; when it returns True, :class:`~shapes_core.errors.Cancelled` is raised.
+    alignment : ChainAlignment, optional
+        The :attr:`chain` of an earlier morph of the same outlines with the same ``n_samples``, ``elastic``,
+        ``max_rotation`` and ``pose``: reused instead of aligning again (an editor refits after a time, hold
+        or ease change without re-aligning). Ignored when its shape does not fit.
 
     Attributes
     ----------
+    chain : ChainAlignment
+        The aligned keyframes (see ``alignment``).
     times : ndarray of shape (n,) or (n + 1,)
-        Keyframe times; with ``settings.loop`` one more value, the end of the period (back at keyframe 0).
+        Keyframe times (a hold moves the later ones later); with ``settings.loop`` one more value, the end of
+        the period (back at keyframe 0).
     t_start, t_end : float
     space : ShapeSpace
     shape_curve : PiecewiseBezier
@@ -154,6 +161,7 @@ class Morph:
         settings: MorphSettings | None = None,
         progress: ProgressFn = None,
         should_stop: StopFn = None,
+        alignment: ChainAlignment | None = None,
     ):
         settings = MorphSettings() if settings is None else settings
         if not isinstance(settings, MorphSettings):
@@ -174,12 +182,15 @@ class Morph:
         limited = settings.max_rotation < 180.0 and settings.pose == "keep"
         # with a rotation limit the geodesics must not re-optimise the rotation either (realign=False)
         self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=not limited)
-        self.chain = align_chain(
-            [k.outline for k in keyframes],
-            n_samples=settings.n_samples,
-            elastic=settings.elastic,
-            max_rotation=np.radians(settings.max_rotation) if limited else None,
-        )
+        if alignment is not None and alignment.q.shape[:2] == (len(keyframes), settings.n_samples):
+            self.chain = alignment  # the caller's earlier alignment of these very outlines (a time edit)
+        else:
+            self.chain = align_chain(
+                [k.outline for k in keyframes],
+                n_samples=settings.n_samples,
+                elastic=settings.elastic,
+                max_rotation=np.radians(settings.max_rotation) if limited else None,
+            )
         self.timings["alignment"] = clock() - started
         progress(0.4)
         check_stop(should_stop, "cancelled while measuring shape distances")

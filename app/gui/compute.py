@@ -174,7 +174,12 @@ class FitResult:
 
 
 def fit_morph(
-    keyframes: list[dict], settings, progress: ProgressFn = None, should_stop: StopFn = None, morph_factory=None
+    keyframes: list[dict],
+    settings,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    morph_factory=None,
+    alignment=None,
 ) -> FitResult:
     """Fit the morph through the keyframes.
 
@@ -187,6 +192,8 @@ def fit_morph(
     morph_factory : callable, optional
         ``(keyframes, settings, progress, should_stop) -> Morph``; default builds a
         :class:`shapes_core.morph.Morph` from :class:`shapes_core.morph.Keyframe` objects.
+    alignment : ChainAlignment, optional
+        An earlier morph's alignment of the same outlines, reused by the default factory (no re-alignment).
 
     Returns
     -------
@@ -198,8 +205,9 @@ def fit_morph(
         From the engine (too few keyframes, non-increasing times, ...); Cancelled when stopped.
     """
     if morph_factory is None:
-        morph_factory = _default_morph_factory
-    morph = morph_factory(keyframes, settings, progress, should_stop)
+        morph = _default_morph_factory(keyframes, settings, progress, should_stop, alignment)
+    else:
+        morph = morph_factory(keyframes, settings, progress, should_stop)
     _stop(should_stop)
     result = FitResult(
         MorphHandle(morph),
@@ -234,7 +242,7 @@ def compute_speed(
     return out
 
 
-def _default_morph_factory(keyframes, settings, progress, should_stop):
+def _default_morph_factory(keyframes, settings, progress, should_stop, alignment=None):
     from shapes_core.morph import Keyframe, Morph
 
     kfs = [
@@ -248,7 +256,7 @@ def _default_morph_factory(keyframes, settings, progress, should_stop):
         )
         for k in keyframes
     ]
-    return Morph(kfs, settings, progress=progress, should_stop=should_stop)
+    return Morph(kfs, settings, progress=progress, should_stop=should_stop, alignment=alignment)
 
 
 def compute_frames(

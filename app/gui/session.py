@@ -136,6 +136,7 @@ class Session:
         self._hints_key = None  # what the current mirror hints were computed from
         self.fit: compute.FitResult | None = None
         self.fit_uids: list[int] = []  # the keyframes the fitted morph went through, in its order
+        self._alignment = None  # (outline arrays, alignment settings, ChainAlignment) of the last fit
         self.cache: FrameCache | None = None
         self.morph_error: str | None = None
         self.speed_samples = compute.SPEED_SAMPLES
@@ -374,10 +375,12 @@ class Session:
             for k in items
         ]
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
+        outlines = [k.outline for k in items]
+        alignment = self._reusable_alignment(outlines, settings)
         self.listener.fit_started()
         self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
         self.fit_slot.start(
-            lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory),
+            lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory, alignment),
             on_result=lambda r: self._morph_ready(r, uids),
             on_error=self._morph_failed,
         )
@@ -388,8 +391,26 @@ class Session:
         self.listener.status(f"Morph: {message}")
         self.listener.notice(f"Morph: {message}", 15000)
 
+    @staticmethod
+    def _alignment_key(settings) -> tuple:
+        """The settings an alignment depends on (times, holds, ease, timing, loop and directions do not)."""
+        return settings.n_samples, settings.elastic, settings.max_rotation, settings.pose
+
+    def _reusable_alignment(self, outlines: list, settings):
+        """The last fit's alignment if it was of these very outline arrays with the same alignment settings."""
+        if self._alignment is None:
+            return None
+        old_outlines, key, chain = self._alignment
+        same = len(old_outlines) == len(outlines) and all(a is b for a, b in zip(old_outlines, outlines))
+        return chain if same and key == self._alignment_key(settings) else None
+
     def _morph_ready(self, result: compute.FitResult, uids: list[int]) -> None:
         self.fit, self.fit_uids = result, list(uids)
+        chain = getattr(result.morph, "chain", None)
+        if chain is not None:
+            items = {k.uid: k for k in self.doc.keyframes}
+            if all(u in items for u in uids):
+                self._alignment = ([items[u].outline for u in uids], self._alignment_key(result.morph.settings), chain)
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()

@@ -210,3 +210,37 @@ def test_hold_and_ease_from_the_keyframe_panel_are_undoable(qtbot, make_window, 
     w.undo_stack.undo()
     w.undo_stack.undo()
     assert (turtle.entry.hold, turtle.entry.ease) == (0.0, 1.0)
+
+
+def test_a_time_edit_refits_without_aligning_again_an_outline_edit_aligns(
+    qtbot, make_window, wait_for_frames, monkeypatch
+):
+    import shapes_core.morph as morph_module
+
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    calls = []
+    real = morph_module.align_chain
+    monkeypatch.setattr(morph_module, "align_chain", lambda *a, **k: calls.append(1) or real(*a, **k))
+    turtle = w.doc.keyframes[1]
+    w.session.set_time(turtle.uid, 1.2, fill_times={k.uid: float(i) for i, k in enumerate(w.doc.keyframes)})
+    qtbot.waitUntil(
+        lambda: w.session.morph is not None and w.session.morph.times[1] == pytest.approx(1.2), timeout=20000
+    )
+    assert calls == []  # the alignment was reused
+    w.session.set_extraction(turtle.uid, smoothing=3.0)  # a new outline: aligned again
+    qtbot.waitUntil(lambda: bool(calls) and w.session.frames_complete, timeout=20000)
+    assert calls == [1]
+
+
+def test_reusing_an_alignment_gives_the_same_morph():
+    from shapes_core.morph import Keyframe, Morph
+    from shapes_core.sample_shapes import SAMPLE_SHAPES
+    from shapes_core.settings import MorphSettings
+
+    kf = [Keyframe(SAMPLE_SHAPES[n]() * 100 + 200) for n in ("rabbit", "turtle", "heart")]
+    settings = MorphSettings(n_samples=64)
+    first = Morph(kf, settings)
+    again = Morph(kf, settings, alignment=first.chain)
+    ts = first.frame_times(7)
+    np.testing.assert_array_equal(again.outlines(ts), first.outlines(ts))
