@@ -366,7 +366,26 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"output file or folder: {describe_targets(' ')}",
     )
     batch.add_argument(
-        "--project", type=Path, metavar="FILE", help="render this project file (options below override it)"
+        "--project",
+        type=Path,
+        action="append",
+        metavar="FILE",
+        help="render this project file (options below override it); repeat it, or give a folder of project "
+        "files, to render several in parallel into the folder OUT (see --jobs, --format)",
+    )
+    batch.add_argument(
+        "--jobs",
+        type=_positive(int, "a positive integer"),
+        default=None,
+        metavar="N",
+        help="with several projects: how many to render at once (default: the number of cores)",
+    )
+    batch.add_argument(
+        "--format",
+        dest="out_format",
+        default="gif",
+        metavar="EXT",
+        help="with several projects: the output format of each, by extension (default gif; 'png' for frames)",
     )
     batch.add_argument(
         "--sample-keyframes",
@@ -489,6 +508,15 @@ def cmd_figures(args) -> int:
 def cmd_batch(args) -> int:
     from shapes_core import pipeline
 
+    if args.project:
+        projects = _expand_projects(args.project)
+        if len(projects) > 1:
+            from app.batch_many import render_projects
+
+            return render_projects(args, projects)
+        args.project = projects[0]
+    else:
+        args.project = None
     project = _project_from_args(args)
     out = project.output
     _check_output_early(args.output, out)
@@ -518,6 +546,20 @@ def cmd_batch(args) -> int:
     if not args.quiet:
         print(f"wrote {result} ({out.frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     return EXIT_OK
+
+
+def _expand_projects(given: list[Path]) -> list[Path]:
+    """The project files named by ``--project``: files as given, folders by their ``*.smproj`` / ``*.json``."""
+    out: list[Path] = []
+    for path in given:
+        if path.is_dir():
+            found = sorted(p for p in path.iterdir() if p.suffix.lower() in (".smproj", ".json") and p.is_file())
+            if not found:
+                raise UsageError(f"the folder {quoted(path)} holds no project files (*.smproj, *.json)")
+            out += found
+        else:
+            out.append(path)
+    return out
 
 
 def _project_from_args(args):
@@ -664,6 +706,7 @@ def main(argv=None) -> int:
         args = parser.parse_args(argv if argv and argv != ["--verbose"] else argv + ["gui"])
     except SystemExit as exc:  # argparse already printed the usage message
         return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
+    args.argv = argv  # several projects: each is rendered with the same options
     try:
         with _signals_interrupt():
             return COMMANDS[args.command](args)
