@@ -329,27 +329,8 @@ def _add_output_options(p):
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``shapemorph``."""
-    parser = argparse.ArgumentParser(
-        prog="shapemorph", description="Smooth C1 morphs of 2D shapes through keyframe images (elastic shape space)."
-    )
-    parser.add_argument("--verbose", action="store_true", help="show tracebacks of errors")
-    parser.add_argument("--version", action="version", version=f"shapemorph {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-
-    gui = sub.add_parser("gui", help="open the desktop app (the default command)")
-    gui.add_argument("images", nargs="*", type=Path, help="keyframe images to load")
-    gui.add_argument("--project", type=Path, metavar="FILE", help="project file to open")
-    gui.add_argument(
-        "--sample-keyframes",
-        dest="samples",
-        action="store_true",
-        help="load the sample keyframes (rabbit, turtle, bottle, heart)",
-    )
-
-    from shapes_core.export import describe_targets  # the export format registry's list
-
+def _add_batch_parser(sub, describe_targets) -> None:
+    """The ``batch`` subcommand and its options."""
     batch = sub.add_parser(
         "batch",
         help="render a morph headless",
@@ -398,6 +379,30 @@ def build_parser() -> argparse.ArgumentParser:
     _add_output_options(batch)
     _add_extraction_options(batch, keyframes=True)
     _add_limit_options(batch, batch=True)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``shapemorph``."""
+    parser = argparse.ArgumentParser(
+        prog="shapemorph", description="Smooth C1 morphs of 2D shapes through keyframe images (elastic shape space)."
+    )
+    parser.add_argument("--verbose", action="store_true", help="show tracebacks of errors")
+    parser.add_argument("--version", action="version", version=f"shapemorph {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    gui = sub.add_parser("gui", help="open the desktop app (the default command)")
+    gui.add_argument("images", nargs="*", type=Path, help="keyframe images to load")
+    gui.add_argument("--project", type=Path, metavar="FILE", help="project file to open")
+    gui.add_argument(
+        "--sample-keyframes",
+        dest="samples",
+        action="store_true",
+        help="load the sample keyframes (rabbit, turtle, bottle, heart)",
+    )
+
+    from shapes_core.export import describe_targets  # the export format registry's list
+
+    _add_batch_parser(sub, describe_targets)
 
     contour = sub.add_parser(
         "contour",
