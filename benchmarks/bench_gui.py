@@ -7,8 +7,10 @@
   frame's outline;
 * playback: frames shown per second while the rest of the timeline is still being computed.
 
+* quit: closing the window while the morph is being computed (the jobs are cancelled).
+
 Targets: window <= 2 s, first new frame <= 0.3 s after an edit (4 keyframes, N=200), playback at the chosen
-fps (24).
+fps (24), quitting <= 1 s.
 """
 
 from __future__ import annotations
@@ -108,6 +110,34 @@ w.doc.dirty = False; w.close()
 """
 
 
+QUIT = r"""
+import time, sys, os, tempfile
+from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QSettings
+app = QApplication(sys.argv[:1])
+from app.gui.main_window import MainWindow
+from app.samples import sample_keyframe_paths
+w = MainWindow(settings=QSettings(os.path.join(tempfile.mkdtemp(), "s.ini"), QSettings.Format.IniFormat))
+w.files.add_images(sample_keyframe_paths())
+w.show()
+t0 = time.perf_counter()
+while time.perf_counter() - t0 < 1.0:  # the fit and the frames are being computed
+    app.processEvents(); time.sleep(0.005)
+w.doc.dirty = False
+t0 = time.perf_counter()
+w.close()
+while w.isVisible() or w.pool.activeThreadCount():
+    app.processEvents(); time.sleep(0.005)
+print(f"{time.perf_counter() - t0:.3f}")
+"""
+
+
+def measure_quit() -> float:
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "PYTHONPATH": str(ROOT)}
+    out = subprocess.run([sys.executable, "-c", QUIT], cwd=ROOT, env=env, capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[-1])
+
+
 def measure_playback() -> float:
     env = {**os.environ, "QT_QPA_PLATFORM": "offscreen", "PYTHONPATH": str(ROOT)}
     out = subprocess.run([sys.executable, "-c", PLAY], cwd=ROOT, env=env, capture_output=True, text=True, check=True)
@@ -118,6 +148,7 @@ def main() -> int:
     window, frame = measure_start()
     rows = [("start: window shown", window, 2.0), ("start: first morph frame on the canvas", frame, None)]
     rows += [(name, t, 0.3) for name, t in measure_edits().items()]
+    rows.append(("quit while the morph computes", measure_quit(), 1.0))
     fps = measure_playback()
     print(f"{'what':<42} {'measured':>10} {'target':>10}")
     for name, value, target in rows:

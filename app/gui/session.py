@@ -137,6 +137,7 @@ class Session:
         self.fit: compute.FitResult | None = None
         self.fit_uids: list[int] = []  # the keyframes the fitted morph went through, in its order
         self._alignment = None  # (outline arrays, alignment settings, ChainAlignment) of the last fit
+        self.ready_text = ""  # the status line of a finished morph
         self.cache: FrameCache | None = None
         self.morph_error: str | None = None
         self.speed_samples = compute.SPEED_SAMPLES
@@ -488,9 +489,14 @@ class Session:
             from shapes_core.pipeline import crossing_summary
 
             text += f"; {crossing_summary(cache.crossing)} (red on the timeline)"
-        self.listener.status(text)
+        self.ready_text = text
+        self.listener.status(text + "; the speed plot is still filling")
         self.listener.frames_done(cache)
         self._start_speed()
+
+    def _speed_done(self) -> None:
+        self.listener.status(self.ready_text)
+        self.listener.speed_done()
 
     def _start_speed(self) -> None:
         """Sample the speed over the timeline's time span (for a loop: one period less the wrap, as the ruler)."""
@@ -504,5 +510,5 @@ class Session:
                 handle, ts, lambda t, v: ctx.partial((t, v)), should_stop=ctx.should_stop
             ),
             on_partial=lambda tv: self.listener.speed_arrived(tv[0], tv[1], key_times, names, span),
-            on_result=lambda v: self.listener.speed_done(),
+            on_result=lambda v: self._speed_done(),
         )

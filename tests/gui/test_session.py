@@ -148,7 +148,9 @@ def test_added_images_are_extracted_then_fitted_once_and_every_frame_computed(ma
     np.testing.assert_allclose(session.cache.get(4), session.morph.keyframe_outlines[1])
     assert session.key_frame_positions() == pytest.approx([0, 4, 8])
     assert called(listener, "speed_arrived")[-1][1].tolist() == [1.0] * 8
-    assert called(listener, "status")[-1][0].startswith("Ready: 9 frames")
+    statuses = [c[0] for c in called(listener, "status")]
+    assert statuses[-1].startswith("Ready: 9 frames") and "still filling" not in statuses[-1]
+    assert any(t.startswith("Ready: 9 frames") and t.endswith("the speed plot is still filling") for t in statuses)
 
 
 def test_editing_extraction_options_re_extracts_only_that_keyframe_and_refits(make_session, images):
