@@ -79,6 +79,19 @@ def _frame_range(frames: tuple[int, int], n_frames: int) -> tuple[int, int]:
     return start, stop
 
 
+def check_writer_args(
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    *,
+    fps: float = 24.0,
+    style: RenderStyle | None = None,
+    loop: int = 0,
+    times: ArrayLike | None = None,
+) -> CheckedExport:
+    """:func:`check_export` for a public ``write_*`` function: every frame, in order (no range, no ping-pong)."""
+    return check_export(outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=None, ping_pong=False)
+
+
 def check_export(
     outlines: ArrayLike,
     *,

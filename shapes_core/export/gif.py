@@ -14,13 +14,10 @@ from ..errors import InvalidInputError
 from ..render import (
     RenderStyle,
     iter_checked_frames,
-    validate_outlines,
-    validate_size,
-    validate_style,
 )
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, check_stop, opaque_style, report
-from .checked import CheckedExport, validate_fps, validate_loop
+from .checked import CheckedExport, check_writer_args, validate_fps
 from .gif_palette import PaletteIndex, gif_palette, pack
 
 #: GIF delays are in 1/100 s and browsers slow down delays under 20 ms, so GIF cannot go faster than this.
@@ -104,15 +101,12 @@ def write_gif(
     -----
     One adaptive palette (exact when the frames have at most 255 colours, else the 16 most frequent colours
     exactly plus a median cut of the blends) is shared by all frames and applied without dithering, so flat
-    fills are noise-free and colours do not flicker between frames. All frames are rendered in memory first.
+    fills are noise-free and colours do not flicker between frames. The palette comes from a rendered sample of
+    the frames; then each frame is rendered and quantised as the encoder asks for it.
     Pillow merges a frame identical to the previous one into it (adding their delays), so such frames are
     not counted twice by readers; the total duration is unchanged.
     """
-    arr = validate_outlines(outlines)
-    size = validate_size(size)
-    style = validate_style(style)
-    loop = validate_loop(loop)
-    checked = CheckedExport(outlines=arr, size=size, style=style, fps=validate_fps(fps), loop=loop)
+    checked = check_writer_args(outlines, size, fps=fps, style=style, loop=loop)
     return write_checked(Path(path), checked, progress, should_stop)
 
 

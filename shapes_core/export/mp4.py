@@ -15,13 +15,10 @@ from ..errors import ExportError
 from ..render import (
     RenderStyle,
     iter_checked_frames,
-    validate_outlines,
-    validate_size,
-    validate_style,
 )
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, opaque_style, report
-from .checked import CheckedExport, validate_fps
+from .checked import CheckedExport, check_writer_args
 
 #: MP4 codecs found not to open in this process (probed once: 'avc1' is tried first, then 'mp4v').
 _mp4_codec_failed: set[str] = set()
@@ -104,11 +101,7 @@ def write_mp4(
     ExportError
         When no encoder opens, or the file read back has the wrong frame count or size.
     """
-    arr = validate_outlines(outlines)
-    size = validate_size(size)
-    fps = validate_fps(fps)
-    checked = CheckedExport(outlines=arr, size=size, style=validate_style(style), fps=fps)
-    return _write(Path(path), checked, progress, should_stop)
+    return _write(Path(path), check_writer_args(outlines, size, fps=fps, style=style), progress, should_stop)
 
 
 def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None) -> Path:

@@ -14,14 +14,7 @@ from ..errors import ExportError, ShapeMorphError
 from ..render import validate_outlines, validate_size
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, check_stop, report
-from .checked import CheckedExport, validate_fps, validate_times
-
-
-def _checked(outlines: ArrayLike, size: tuple[int, int], fps: float, times: ArrayLike | None) -> CheckedExport:
-    arr = validate_outlines(outlines)
-    size = validate_size(size)
-    fps = validate_fps(fps)
-    return CheckedExport(outlines=arr, size=size, fps=fps, times=validate_times(times, arr.shape[0], fps))
+from .checked import CheckedExport, check_writer_args, validate_fps, validate_times
 
 
 class LoadedOutlines(TypedDict):
@@ -68,7 +61,9 @@ def write_outlines_json(
     -------
     pathlib.Path
     """
-    return write_checked_json(Path(path), _checked(outlines, size, fps, times), progress, should_stop)
+    return write_checked_json(
+        Path(path), check_writer_args(outlines, size, fps=fps, times=times), progress, should_stop
+    )
 
 
 def write_checked_json(
@@ -139,7 +134,7 @@ def write_outlines_npz(
     -------
     pathlib.Path
     """
-    return write_checked_npz(Path(path), _checked(outlines, size, fps, times), progress, should_stop)
+    return write_checked_npz(Path(path), check_writer_args(outlines, size, fps=fps, times=times), progress, should_stop)
 
 
 def write_checked_npz(

@@ -11,13 +11,10 @@ from PIL import Image
 from ..render import (
     RenderStyle,
     iter_checked_frames,
-    validate_outlines,
-    validate_size,
-    validate_style,
 )
 from ._atomic import export_dir
 from ._common import ProgressFn, StopFn, frame_names, report
-from .checked import CheckedExport
+from .checked import CheckedExport, check_writer_args
 
 
 def write_png_sequence(
@@ -51,7 +48,7 @@ def write_png_sequence(
     list of pathlib.Path
         The F files written.
     """
-    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size), style=validate_style(style))
+    checked = check_writer_args(outlines, size, style=style)
     return write_checked(Path(folder), checked, progress, should_stop)
 
 

@@ -14,13 +14,10 @@ from ..render import (
     RGBA,
     RenderStyle,
     color_to_hex,
-    validate_outlines,
-    validate_size,
-    validate_style,
 )
 from ._atomic import export_dir, export_file
 from ._common import ProgressFn, StopFn, check_stop, frame_names, report
-from .checked import CheckedExport, validate_fps, validate_loop
+from .checked import CheckedExport, check_writer_args
 
 _SVG_NS = "http://www.w3.org/2000/svg"
 _CALC_MODES = ("linear", "discrete")
@@ -102,14 +99,9 @@ def write_svg(
     -------
     pathlib.Path
     """
-    arr = validate_outlines(outlines)
-    size = validate_size(size)
-    fps = validate_fps(fps)
-    style = validate_style(style)
-    loop = validate_loop(loop)
+    checked = check_writer_args(outlines, size, fps=fps, style=style, loop=loop)
     if calc_mode not in _CALC_MODES:
         raise InvalidInputError(f"calc_mode must be 'linear' or 'discrete'; got {calc_mode!r}")
-    checked = CheckedExport(outlines=arr, size=size, style=style, fps=fps, loop=loop)
     return write_checked_animated(Path(path), checked, progress, should_stop, calc_mode=calc_mode)
 
 
@@ -192,7 +184,7 @@ def write_svg_frames(
     list of pathlib.Path
         The F files written.
     """
-    checked = CheckedExport(outlines=validate_outlines(outlines), size=validate_size(size), style=validate_style(style))
+    checked = check_writer_args(outlines, size, style=style)
     return write_checked_frames(Path(folder), checked, progress, should_stop)
 
 
