@@ -38,6 +38,7 @@ from .cancel import ProgressFn, StopFn, check_stop
 from .detail import DetailLayer, blend_weights
 from .errors import InvalidInputError, TooFewPointsError
 from .manifolds import Euclidean
+from .options import BOUNDS
 from .polygon import area_centroid, crossing_frames, polygon_length
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
@@ -77,17 +78,11 @@ MIN_SEGMENT_SHARE = 0.05
 
 
 def _checked_hold(keyframe: Keyframe, i: int) -> float:
-    h = keyframe.hold
-    if isinstance(h, bool) or not isinstance(h, (int, float)) or not np.isfinite(h) or h < 0:
-        raise InvalidInputError(f"keyframe {i + 1}'s hold must be a time >= 0, got {h!r}")
-    return float(h)
+    return float(BOUNDS["hold"].check(keyframe.hold, f"keyframe {i + 1}'s hold"))
 
 
 def _checked_ease(keyframe: Keyframe, i: int) -> float:
-    e = keyframe.ease
-    if isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 <= e <= 1:
-        raise InvalidInputError(f"keyframe {i + 1}'s ease must be a number in 0..1, got {e!r}")
-    return float(e)
+    return float(BOUNDS["ease"].check(keyframe.ease, f"keyframe {i + 1}'s ease"))
 
 
 def _distance_times(distances: np.ndarray) -> np.ndarray:
