@@ -30,7 +30,13 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .polygon import arc_fractions, polygon_length, sample_closed
+from .polygon import (
+    arc_fractions,
+    morph_parameter_to_outline,
+    outline_to_morph_parameter,
+    polygon_length,
+    sample_closed,
+)
 
 #: vertices of a keyframe outline within this fraction of its perimeter of the chord between their neighbours
 #: are dropped before the dense parameters are collected (0.2 px for a 2,000 px outline)
@@ -62,29 +68,6 @@ def simplified_vertices(poly: np.ndarray, tolerance: float = SIMPLIFY_TOLERANCE)
     key = pts.view(np.complex64).ravel()
     idx = np.flatnonzero(np.isin(key, kept.view(np.complex64).ravel()))
     return idx if idx.size >= 3 else np.arange(len(poly))
-
-
-def _extended(params):
-    """``params`` of shape (N,) with the wrap-around value ``params[0] + 1`` appended."""
-    return np.append(params, params[0] + 1.0)
-
-
-def outline_to_morph_parameter(fractions: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """Morph parameters ``tau`` in ``[0, N)`` of points at arc-length ``fractions`` of a keyframe outline.
-
-    ``params`` (shape (N,), increasing, less than one turn) are the arc-length fractions of the keyframe's
-    N samples; the map from ``tau`` to arc length is linear between samples.
-    """
-    n = params.shape[0]
-    ext = _extended(params)
-    x = np.mod(fractions - params[0], 1.0) + params[0]
-    return np.clip(np.interp(x, ext, np.arange(n + 1.0)), 0.0, np.nextafter(float(n), 0.0))
-
-
-def morph_parameter_to_outline(tau: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """Arc-length fractions on a keyframe outline of morph parameters ``tau`` (inverse of the map above)."""
-    n = params.shape[0]
-    return np.interp(tau, np.arange(n + 1.0), _extended(params))
 
 
 def blend_weights(knot_times: np.ndarray, ts: np.ndarray, n_keyframes: int, loop: bool = False) -> np.ndarray:

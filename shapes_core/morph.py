@@ -42,6 +42,7 @@ from .options import BOUNDS
 from .polygon import area_centroid, crossing_frames, polygon_length
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
+from .shape_space.pins import PinError
 from .shape_space.pose import ChainAlignment, Pose, compose_pose
 
 #: frames evaluated together in one batched de Casteljau call
@@ -56,11 +57,18 @@ TENSION_ROUNDS = 3
 
 @dataclass
 class Keyframe:
-    """One keyframe: an outline (pixel coordinates), an optional time, a name, its image size, and its timing.
+    """One keyframe: an outline (pixel coordinates), an optional time, a name, its image size, its timing, and
+    its correspondence pins to the next keyframe.
 
     ``hold`` is how long (in morph time) the shape stays still at this keyframe; ``ease`` scales the path's
     velocity at it (1: the C1 fit's own, 0: it slows to rest there). A held keyframe is reached and left at
     rest, so the path stays C1 across the hold.
+
+    ``pins`` (shape (m, 2, 2), or None) pair points of this outline with points of the next keyframe's
+    outline, in the outlines' coordinates: ``pins[k] = ((x, y) here, (x, y) on the next)``. The matching of
+    the two passes through every pair (:func:`~shapes_core.shape_space.pins.align_through_pins`). The last
+    keyframe has no next one (and a loop's return to the first keyframe cannot be pinned): its pins must be
+    empty.
     """
 
     outline: np.ndarray
@@ -69,6 +77,7 @@ class Keyframe:
     image_size: tuple[int, int] | None = None
     hold: float = 0.0
     ease: float = 1.0
+    pins: ArrayLike | None = None
 
 
 #: shape distances below this count as zero (identical keyframes: the alignment's own noise is ~1e-3)
@@ -83,6 +92,15 @@ def _checked_hold(keyframe: Keyframe, i: int) -> float:
 
 def _checked_ease(keyframe: Keyframe, i: int) -> float:
     return float(BOUNDS["ease"].check(keyframe.ease, f"keyframe {i + 1}'s ease"))
+
+
+def _chain_pins(keyframes: Sequence[Keyframe], loop: bool) -> list:
+    """The keyframes' pins for :func:`~shapes_core.shape_space.align_chain`; the last keyframe must have none."""
+    last = keyframes[-1].pins
+    if last is not None and np.size(last):
+        where = "back to the first keyframe (a loop's return cannot be pinned)" if loop else "but no next keyframe"
+        raise PinError(f"keyframe {len(keyframes)} has correspondence pins {where}; remove them")
+    return [k.pins for k in keyframes[:-1]]
 
 
 def _distance_times(distances: np.ndarray) -> np.ndarray:
@@ -112,9 +130,9 @@ class Morph:
     should_stop : callable, optional
         Polled between steps; when it returns True, :class:`~shapes_core.errors.Cancelled` is raised.
     alignment : ChainAlignment, optional
-        The :attr:`chain` of an earlier morph of the same outlines with the same ``n_samples``, ``elastic``,
-        ``max_rotation`` and ``pose``: reused instead of aligning again (an editor refits after a time, hold
-        or ease change without re-aligning). Ignored when its shape does not fit.
+        The :attr:`chain` of an earlier morph of the same outlines and pins with the same ``n_samples``,
+        ``elastic``, ``max_rotation`` and ``pose``: reused instead of aligning again (an editor refits after a
+        time, hold or ease change without re-aligning). Ignored when its shape does not fit.
 
     Attributes
     ----------
@@ -185,6 +203,7 @@ class Morph:
                 n_samples=settings.n_samples,
                 elastic=settings.elastic,
                 max_rotation=np.radians(settings.max_rotation) if limited else None,
+                pins=_chain_pins(keyframes, settings.loop),
             )
         self.timings["alignment"] = clock() - started
         progress(0.4)

@@ -104,6 +104,7 @@ def keyframes_from_project(
                 image_size=(image.shape[1], image.shape[0]),
                 hold=entry.hold,
                 ease=entry.ease,
+                pins=entry.pin_array(),
             )
         )
         progress((i + 1) / len(project.keyframes))

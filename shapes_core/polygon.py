@@ -70,6 +70,9 @@ __all__ = [
     "polygon_length",
     "arc_fractions",
     "sample_closed",
+    "nearest_fractions",
+    "outline_to_morph_parameter",
+    "morph_parameter_to_outline",
     "resample_closed",
     "self_intersections",
     "is_simple",
@@ -179,6 +182,59 @@ def sample_closed(poly: np.ndarray, u: np.ndarray) -> np.ndarray:
     # zero-length edges never get picked as idx by searchsorted(side="right"), except a trailing one
     frac = np.where(seg[idx] > 0, (target - s[idx]) / np.where(seg[idx] > 0, seg[idx], 1.0), 0.0)
     return closed[idx] + frac[..., None] * (closed[idx + 1] - closed[idx])
+
+
+def nearest_fractions(poly: np.ndarray, points: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Arc-length fractions of the points of a closed polygon nearest to ``points``, and their distances.
+
+    Parameters
+    ----------
+    poly : ndarray of shape (M, 2)
+        Closed polygon (trusted).
+    points : array_like of shape (P, 2)
+
+    Returns
+    -------
+    fractions : ndarray of shape (P,)
+        In ``[0, 1)``: ``sample_closed(poly, fractions)`` are the nearest points.
+    distances : ndarray of shape (P,)
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    a = poly
+    edge = np.roll(poly, -1, axis=0) - a
+    seg = np.linalg.norm(edge, axis=1)
+    start = np.concatenate([[0.0], np.cumsum(seg[:-1])])
+    edge_sq = np.where(seg > 0, seg * seg, 1.0)
+    rel = pts[:, None, :] - a[None]  # (P, M, 2)
+    w = np.clip(np.einsum("pmk,mk->pm", rel, edge) / edge_sq, 0.0, 1.0)
+    gap = np.linalg.norm(rel - w[..., None] * edge[None], axis=2)
+    best = np.argmin(gap, axis=1)
+    rows = np.arange(len(pts))
+    fractions = (start[best] + w[rows, best] * seg[best]) / seg.sum()
+    return np.mod(fractions, 1.0), gap[rows, best]
+
+
+def _extended(params):
+    """``params`` of shape (N,) with the wrap-around value ``params[0] + 1`` appended."""
+    return np.append(params, params[0] + 1.0)
+
+
+def outline_to_morph_parameter(fractions: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """Morph parameters ``tau`` in ``[0, N)`` of points at arc-length ``fractions`` of a keyframe outline.
+
+    ``params`` (shape (N,), increasing, less than one turn) are the arc-length fractions of the keyframe's
+    N samples; the map from ``tau`` to arc length is linear between samples.
+    """
+    n = params.shape[0]
+    ext = _extended(params)
+    x = np.mod(fractions - params[0], 1.0) + params[0]
+    return np.clip(np.interp(x, ext, np.arange(n + 1.0)), 0.0, np.nextafter(float(n), 0.0))
+
+
+def morph_parameter_to_outline(tau: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """Arc-length fractions on a keyframe outline of morph parameters ``tau`` (inverse of the map above)."""
+    n = params.shape[0]
+    return np.interp(tau, np.arange(n + 1.0), _extended(params))
 
 
 def resample_closed(xy: ArrayLike, n_points: int) -> np.ndarray:

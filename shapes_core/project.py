@@ -7,7 +7,8 @@ Format (version 1)::
       "version": 1,
       "keyframes": [
         {"image": "rabbit.png", "time": 0.0,
-         "extraction": {"threshold": null, "invert": null, "smoothing": 1.0, "mirror": false}},
+         "extraction": {"threshold": null, "invert": null, "smoothing": 1.0, "mirror": false},
+         "pins": [[[112.0, 40.5], [98.0, 51.0]]]},
         ...
       ],
       "settings": {"n_samples": 200, "elastic": true, "pose": "keep", "directions": "bisector",
@@ -20,6 +21,9 @@ Image paths are stored relative to the project file's folder when possible, so a
 moved. ``time`` is used when ``settings.timing`` is ``"explicit"`` (null otherwise allowed).
 ``extraction.mirror`` (default false, so files written before it existed load unchanged) flips the keyframe
 image left-right before its outline is extracted (see :mod:`shapes_core.mirror`).
+``pins`` (default none) are correspondence pins to the next keyframe: pairs ``[[x, y], [x, y]]`` of a point
+of this keyframe's image and its partner in the next keyframe's image, in pixels of the images as extracted
+(after ``mirror``); the morph's matching passes through them (:mod:`shapes_core.shape_space.pins`).
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ import os
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .atomic import write_text_atomic
 from .errors import InvalidInputError, InvalidOptionError, ProjectFileError, shown
@@ -87,13 +93,22 @@ class ExtractionOptions:
 class KeyframeEntry:
     """One keyframe of a project: an image file, an optional explicit time, extraction options, and its timing
     (``hold``: how long the shape stays still there; ``ease``: the velocity factor at it, 0..1; see
-    :class:`shapes_core.morph.Keyframe`)."""
+    :class:`shapes_core.morph.Keyframe`), and its correspondence pins to the next keyframe (``pins``: a tuple
+    of ``((x, y), (x, y))`` pairs, see the module docstring)."""
 
     image: Path
     time: float | None = None
     extraction: ExtractionOptions = field(default_factory=ExtractionOptions)
     hold: float = 0.0
     ease: float = 1.0
+    pins: tuple = ()
+
+    def __post_init__(self):
+        self.pins = checked_pins(self.pins, "pins")
+
+    def pin_array(self) -> np.ndarray | None:
+        """The pins as an array of shape (m, 2, 2) (None without pins), for :class:`shapes_core.morph.Keyframe`."""
+        return np.array(self.pins, dtype=float).reshape(-1, 2, 2) if self.pins else None
 
 
 @dataclass(frozen=True)
@@ -161,6 +176,35 @@ class OutputOptions:
         return replace(self, **changes)
 
 
+#: most correspondence pins between two keyframes
+MAX_PINS = 200
+
+
+def checked_pins(pins: Any, where: str) -> tuple:
+    """``pins`` as a tuple of ``((x, y), (x, y))`` float pairs, at most :data:`MAX_PINS`.
+
+    Raises
+    ------
+    InvalidOptionError
+        Not a list of pairs of points of finite numbers, or too many.
+    """
+    expected = "a list of pin pairs [[x, y], [x, y]] of numbers"
+    if isinstance(pins, (str, bytes, dict)) or not hasattr(pins, "__len__"):
+        raise InvalidOptionError(where, expected, pins)
+    if len(pins) > MAX_PINS:
+        raise InvalidOptionError(where, problem=f"has {len(pins)} pins; at most {MAX_PINS} are allowed")
+    out = []
+    for pair in pins:
+        try:
+            arr = np.asarray(pair, dtype=float)
+        except (TypeError, ValueError):
+            raise InvalidOptionError(where, expected, pair) from None
+        if arr.shape != (2, 2) or not np.all(np.isfinite(arr)) or np.any(np.abs(arr) > BOUNDS["width"].high):
+            raise InvalidOptionError(where, expected + " within the image size limit", pair)
+        out.append((tuple(arr[0].tolist()), tuple(arr[1].tolist())))
+    return tuple(out)
+
+
 def _known_fields(cls, data: dict) -> dict:
     """``data`` if every key is a field of dataclass ``cls``; else :class:`InvalidOptionError` on the first other."""
     known = [f.name for f in fields(cls)]
@@ -200,6 +244,7 @@ class Project:
                     "hold": k.hold,
                     "ease": k.ease,
                     "extraction": k.extraction.to_dict(),
+                    **({"pins": [[list(a), list(b)] for a, b in k.pins]} if k.pins else {}),
                 }
                 for k in self.keyframes
             ],
@@ -291,7 +336,7 @@ def _json(value) -> str:
 
 def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pre = f"keyframes[{i}]."
-    entry = _object(path, entry, pre, ["image", "time", "hold", "ease", "extraction"])
+    entry = _object(path, entry, pre, ["image", "time", "hold", "ease", "extraction", "pins"])
     image = entry.get("image")
     if not isinstance(image, str) or not image.strip():
         raise _bad(path, pre + "image", f"must be a file name, got {_json(image)}")
@@ -302,8 +347,9 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     options = _build(path, pre + "extraction.", lambda: ExtractionOptions.from_dict(extraction))
     hold = _build(path, pre, lambda: BOUNDS["hold"].check(entry.get("hold", 0.0), "hold"))
     ease = _build(path, pre, lambda: BOUNDS["ease"].check(entry.get("ease", 1.0), "ease"))
+    pins = _build(path, pre, lambda: checked_pins(entry.get("pins") or [], "pins"))
     img = Path(image)
-    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options, hold, ease)
+    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options, hold, ease, pins)
 
 
 def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:

@@ -117,7 +117,7 @@ def _dp_steps(neighbourhood):
     return [(di, dj) for di in range(1, neighbourhood + 1) for dj in range(1, neighbourhood + 1) if gcd(di, dj) == 1]
 
 
-def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> np.ndarray:
+def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True) -> np.ndarray:
     """Optimal reparametrisation ``gamma`` of ``q1`` onto ``q0`` by dynamic programming (Srivastava 2011, s. 3).
 
     Maximises ``<q0, (q1 o gamma) sqrt(gamma')>`` over piecewise-linear increasing ``gamma`` with
@@ -132,6 +132,9 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> 
         The SRV function(s) to reparametrise; a batch is solved in one pass (one row loop for all).
     neighbourhood : int
         Largest step ``di`` or ``dj`` on the grid.
+    closed : bool
+        ``q1`` is periodic (a closed curve). With False (a piece of a curve) it is held constant beyond its
+        first and last edge midpoints instead of wrapping around.
 
     Returns
     -------
@@ -149,7 +152,8 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4) -> 
     batch, n = q1b.shape[0], q0.shape[0]
     steps = _dp_steps(neighbourhood)
     mid = np.arange(-1, n + 2) + 0.5  # midpoints of q1's edges, one extra each side
-    q1ext = q1b[:, np.arange(-1, n + 2) % n]  # (B, N + 3, 2)
+    ext = np.arange(-1, n + 2)
+    q1ext = q1b[:, ext % n if closed else np.clip(ext, 0, n - 1)]  # (B, N + 3, 2)
     costs = []
     for di, dj in steps:
         m = dj / di

@@ -19,8 +19,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, TooFewPointsError
-from ..polygon import area_centroid, polygon_length, sample_closed
+from ..polygon import area_centroid, outline_to_morph_parameter, polygon_length, sample_closed
 from .align import align_to_reference, srv_of_outline, wrap_angle
+from .pins import align_through_pins, check_pin_array, pin_fractions
 from .srv import check_n_samples, prepare_outline, rotate
 
 
@@ -139,12 +140,27 @@ class ChainAlignment:
         return Pose(self.centroids[i], self.log_lengths[i], self.angles[i])
 
 
+def _checked_pins(pins, n: int) -> list[np.ndarray]:
+    """One (m, 2, 2) array per consecutive pair (empty without pins)."""
+    if pins is None:
+        pins = []
+    pins = list(pins)
+    if len(pins) > max(n - 1, 0):
+        raise InvalidInputError(f"pins are given for {len(pins)} keyframe pairs; {n} keyframes have {n - 1} pairs")
+    out = [
+        np.zeros((0, 2, 2)) if p is None else check_pin_array(p, f"pins between keyframes {i + 1} and {i + 2}")
+        for i, p in enumerate(pins)
+    ]
+    return out + [np.zeros((0, 2, 2))] * (max(n - 1, 0) - len(out))
+
+
 def align_chain(
     outlines: Sequence[ArrayLike],
     n_samples: int = 200,
     elastic: bool = True,
     subsample: bool = True,
     max_rotation: float | None = None,
+    pins: Sequence[ArrayLike | None] | None = None,
 ) -> ChainAlignment:
     """Align each keyframe outline to the previous aligned one and record its pose.
 
@@ -165,6 +181,12 @@ def align_chain(
         rotations within that range of keeping its image orientation (the start point and the elastic
         matching adapt). Default: any rotation, the best match (the keyframes may then appear to spin when
         dissimilar shapes match best turned around).
+    pins : sequence of array_like of shape (m, 2, 2) or None, optional
+        Correspondence pins between consecutive keyframes: ``pins[i][k] = (point near outline i, point near
+        outline i + 1)``, in the outlines' coordinates (each point is moved to its outline's nearest point).
+        Keyframe i + 1 is then aligned through them (:func:`~.pins.align_through_pins`): sample
+        ``j`` of keyframe i nearest the first point corresponds exactly to the second point. At most
+        ``len(outlines) - 1`` entries; None or empty: no pins for that pair.
 
     Returns
     -------
@@ -177,6 +199,8 @@ def align_chain(
         No outlines.
     InvalidInputError, DegenerateShapeError
         A bad outline (the message names its index), or a negative or NaN ``max_rotation``.
+    PinError
+        Pins that cannot be honoured (they cross, or two fall on one sample); the message names the keyframes.
     """
     n_samples = check_n_samples(n_samples)
     if max_rotation is not None:
@@ -190,6 +214,7 @@ def align_chain(
         raise TooFewPointsError("align_chain needs at least one keyframe outline, got none")
     polys = [prepare_outline(xy, f"outline {i}") for i, xy in enumerate(outlines)]
     n = len(polys)
+    pin_arrays = _checked_pins(pins, n)
     q = np.empty((n, n_samples, 2))
     params = np.empty((n, n_samples))
     thetas = np.zeros(n)
@@ -200,16 +225,21 @@ def align_chain(
     for i in range(1, n):
         # pose angle phi_i = -theta_i; limiting |phi_i - phi_{i-1}| means theta_i near -phi_{i-1}
         limit = None if max_rotation is None else (-angles[i - 1], float(max_rotation))
-        reference = sample_closed(polys[i - 1], params[i - 1])
-        al = align_to_reference(
-            q[i - 1],
-            reference,
-            polys[i],
-            elastic=elastic,
-            subsample=subsample,
-            rotation_range=limit,
-            ref_theta=thetas[i - 1],
-        )
+        if len(pin_arrays[i - 1]):
+            where = f"pins between keyframes {i} and {i + 1}"
+            fa, fb = pin_fractions(polys[i - 1], polys[i], pin_arrays[i - 1], where)
+            positions = outline_to_morph_parameter(fa, params[i - 1])
+            al = align_through_pins(q[i - 1], polys[i], positions, fb, elastic, limit, where=where)
+        else:
+            al = align_to_reference(
+                q[i - 1],
+                sample_closed(polys[i - 1], params[i - 1]),
+                polys[i],
+                elastic=elastic,
+                subsample=subsample,
+                rotation_range=limit,
+                ref_theta=thetas[i - 1],
+            )
         q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
         angles[i] = angles[i - 1] + wrap_angle(-thetas[i] - angles[i - 1])
     curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
