@@ -253,6 +253,7 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
             image_size=k["image_size"],
             hold=k.get("hold", 0.0),
             ease=k.get("ease", 1.0),
+            pins=k.get("pins"),
         )
         for k in keyframes
     ]

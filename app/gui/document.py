@@ -13,6 +13,8 @@ Events sent to observers, as ``callback(event, **data)``:
     one keyframe's extraction options changed; its outline must be extracted again.
 ``"time"`` (``uid``)
     a keyframe's explicit time changed.
+``"pins"`` (``uid``)
+    the correspondence pins from keyframe ``uid`` to the next one changed (the morph must be aligned again).
 ``"extracted"`` (``uid``)
     an extraction result (outline or error) arrived for one keyframe; nothing the user edited changed.
 ``"hints"``
@@ -39,7 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from shapes_core.options import BOUNDS
-from shapes_core.project import KeyframeEntry, OutputOptions, Project
+from shapes_core.project import KeyframeEntry, OutputOptions, Project, checked_pins
 from shapes_core.settings import MorphSettings
 
 Observer = Callable[..., None]
@@ -238,7 +240,9 @@ class Document:
             return []
         at = len(self.keyframes) if index is None else max(0, min(index, len(self.keyframes)))
         with self._edit("Add keyframe" if len(new) == 1 else f"Add {len(new)} keyframes"):
+            nexts = self._next_uids()
             self.keyframes[at:at] = new
+            self._drop_unpaired_pins(nexts)
             self._clear_hints()
             self._touch()
             self._emit("keyframes")
@@ -248,7 +252,9 @@ class Document:
         """Remove keyframe ``uid``."""
         item = self.item(uid)
         with self._edit(f"Remove keyframe {item.name}"):
+            nexts = self._next_uids()
             self.keyframes.remove(item)
+            self._drop_unpaired_pins(nexts)
             self._clear_hints()
             self._touch()
             self._emit("keyframes")
@@ -261,8 +267,10 @@ class Document:
         if old == new_index:
             return
         with self._edit(f"Move keyframe {item.name}"):
+            nexts = self._next_uids()
             self.keyframes.pop(old)
             self.keyframes.insert(new_index, item)
+            self._drop_unpaired_pins(nexts)
             self._clear_hints()
             self._touch()
             self._emit("keyframes")
@@ -275,23 +283,89 @@ class Document:
             return
         by_uid = {k.uid: k for k in self.keyframes}
         with self._edit("Reorder keyframes"):
+            nexts = self._next_uids()
             self.keyframes = [by_uid[u] for u in uids]
+            self._drop_unpaired_pins(nexts)
             self._clear_hints()
             self._touch()
             self._emit("keyframes")
 
     def set_extraction(self, uid: int, **changes) -> None:
-        """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``, ``mirror``)."""
+        """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``, ``mirror``).
+
+        Mirroring flips the keyframe's pin points with the image (or drops them while its size is unknown).
+        """
         item = self.item(uid)
         new = dataclasses.replace(item.entry.extraction, **changes)
         if new == item.entry.extraction:
             return
         label = ("Mirror" if new.mirror else "Unmirror") if set(changes) == {"mirror"} else "Change extraction of"
         with self._edit(f"{label} keyframe {item.name}"):
+            if new.mirror != item.entry.extraction.mirror:
+                self._mirror_pins(item)
             item.entry.extraction = new
             self._clear_hints()
             self._touch()
             self._emit("keyframe", uid=uid)
+
+    # ------------------------------------------------------------------------------------------ pins
+    def next_item(self, uid: int) -> KeyframeItem | None:
+        """The keyframe after ``uid`` in morph order (None for the last)."""
+        i = self.index_of(uid)
+        return self.keyframes[i + 1] if i + 1 < len(self.keyframes) else None
+
+    def set_pins(self, uid: int, pins, label: str = "Change pins") -> None:
+        """Set the correspondence pins from keyframe ``uid`` to the next one: pairs ``((x, y), (x, y))`` in
+        the two images' pixels (validated by :func:`shapes_core.project.checked_pins`). ``label`` names the
+        edit for undo ("Add pin 3"). Observers hear ``"pins"``.
+
+        Raises
+        ------
+        ValueError
+            ``uid`` is the last keyframe (it has no next one to pin to).
+        """
+        item = self.item(uid)
+        new = checked_pins(pins, "pins")
+        if new == item.entry.pins:
+            return
+        if new and self.next_item(uid) is None:
+            raise ValueError("the last keyframe has no next keyframe to pin to")
+        with self._edit(label):
+            item.entry.pins = new
+            self._touch()
+            self._emit("pins", uid=uid)
+
+    def _next_uids(self) -> dict[int, int | None]:
+        return {k.uid: (n.uid if n else None) for k, n in zip(self.keyframes, [*self.keyframes[1:], None])}
+
+    def _drop_unpaired_pins(self, before: dict[int, int | None]) -> None:
+        """Pins of keyframes whose next keyframe is no longer the one they were placed for are dropped."""
+        now = self._next_uids()
+        for item in self.keyframes:
+            if item.entry.pins and now[item.uid] != before.get(item.uid):
+                item.entry.pins = ()
+
+    def _mirror_pins(self, item: KeyframeItem) -> None:
+        """Flip the pin points on ``item``'s image left-right (``x -> width - 1 - x``, as the image flips)."""
+        size = item.image_size
+        i = self.keyframes.index(item)
+        previous = self.keyframes[i - 1] if i > 0 else None
+        changed = []
+        for owner, end in ((item, 0), (previous, 1)):
+            if owner is None or not owner.entry.pins:
+                continue
+            changed.append(owner.uid)
+            if size is None:
+                owner.entry.pins = ()
+                continue
+            flipped = []
+            for pair in owner.entry.pins:
+                ends = list(pair)
+                ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
+                flipped.append(tuple(ends))
+            owner.entry.pins = tuple(flipped)
+        for uid in changed:
+            self._emit("pins", uid=uid)
 
     def set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None = None) -> None:
         """Give keyframe ``uid`` an explicit time; switches the timing to ``"explicit"``.

@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (
     QMainWindow,
     QScrollArea,
     QSplitter,
+    QStackedWidget,
     QToolBar,
     QVBoxLayout,
     QWidget,
@@ -39,6 +40,7 @@ from .export_progress import ExportProgress
 from .focus import give_keyboard_back
 from .help_texts import ABOUT_TEXT, shortcuts_text
 from .keyframe_panel import KeyframePanel
+from .pin_editor import PinEditor
 from .playback import Player, keyframe_step
 from .project_files import ProjectFiles
 from .session import Session
@@ -220,12 +222,23 @@ class MainWindow(QMainWindow):
             action.toggled.connect(lambda on, key=key: self.set_overlay(key, on))
             self.overlay_bar.addAction(action)
             self.overlay_actions[key] = action
+        self.pin_editor = PinEditor(self.doc, self.session.matched_pair, lambda text: self._notice(text, 8000))
+        self.pins_action = QAction("Pins", self, checkable=True)
+        self.pins_action.setToolTip("Edit the correspondence pins between two keyframes (P)")
+        self.pins_action.setShortcut(QKeySequence("P"))
+        self.pins_action.toggled.connect(self.show_pins)
+        self.overlay_bar.addSeparator()
+        self.overlay_bar.addAction(self.pins_action)
+        self.morphApplied.connect(lambda _: self.pin_editor.refresh())
+        self.views = QStackedWidget()
+        self.views.addWidget(self.canvas)
+        self.views.addWidget(self.pin_editor)
         canvas_box = QWidget()
         box_layout = QVBoxLayout(canvas_box)
         box_layout.setContentsMargins(0, 0, 0, 0)
         box_layout.setSpacing(0)
         box_layout.addWidget(self.overlay_bar)
-        box_layout.addWidget(self.canvas, 1)
+        box_layout.addWidget(self.views, 1)
 
         self.speed_plot = SpeedPlot()
         self.speed_plot.timeRequested.connect(lambda t: self.seek(self.session.frame_at(t)))
@@ -405,6 +418,15 @@ class MainWindow(QMainWindow):
         if action.isChecked() != on:
             action.setChecked(on)
         self.qsettings.setValue(f"view/{key}", bool(on))
+
+    def show_pins(self, on: bool) -> None:
+        """Show the pin editor (for the selected keyframe and the next) instead of the morph (P)."""
+        if on:
+            self.pin_editor.refresh()
+            self.pin_editor.set_pair(self.keyframe_panel.selected_uid())
+        self.views.setCurrentWidget(self.pin_editor if on else self.canvas)
+        if self.pins_action.isChecked() != on:
+            self.pins_action.setChecked(on)
 
     # ------------------------------------------------------------------------------------------ export
     def export_dialog(self) -> None:

@@ -219,6 +219,19 @@ class Session:
         times = dict(zip(self.fit_uids, (float(x) for x in self.fit.morph.times)))
         self.doc.set_time(self.fit_uids[k], round(t, 6), fill_times=times)
 
+    def matched_pair(self, uid_a: int, uid_b: int):
+        """Keyframes ``uid_a`` and ``uid_b`` as the fitted morph samples and matches them (sample k of one to
+        sample k of the other): two arrays of shape (N, 2) in image pixels, or None when the current morph
+        does not go from one straight to the other."""
+        chain = getattr(self.morph, "chain", None)
+        uids = self.fit_uids
+        if chain is None or uid_a not in uids:
+            return None
+        i = uids.index(uid_a)
+        if i + 1 >= len(uids) or uids[i + 1] != uid_b:
+            return None
+        return chain.curves[i], chain.curves[i + 1]
+
     def mirror_hint_messages(self) -> list[str]:
         """The mirror hints shown now, in keyframe order."""
         return [k.mirror_message for k in self.doc.keyframes if k.mirror_message]
@@ -326,7 +339,7 @@ class Session:
         elif event == "extracted":
             self._drop_hints()
             self.schedule_morph()
-        elif event in ("settings", "time"):
+        elif event in ("settings", "time", "pins"):
             self.schedule_morph()
         elif event == "output":
             fields = data.get("fields", set())
@@ -372,17 +385,19 @@ class Session:
                 image_size=k.image_size,
                 hold=k.entry.hold,
                 ease=k.entry.ease,
+                pins=k.entry.pin_array() if nxt is not None and self.doc.next_item(k.uid) is nxt else None,
             )
-            for k in items
+            for k, nxt in zip(items, [*items[1:], None])
         ]
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
         outlines = [k.outline for k in items]
-        alignment = self._reusable_alignment(outlines, settings)
+        pins = [kf["pins"] for kf in keyframes]
+        alignment = self._reusable_alignment(outlines, settings, pins)
         self.listener.fit_started()
         self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
         self.fit_slot.start(
             lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory, alignment),
-            on_result=lambda r: self._morph_ready(r, uids),
+            on_result=lambda r: self._morph_ready(r, uids, pins),
             on_error=self._morph_failed,
         )
 
@@ -393,25 +408,29 @@ class Session:
         self.listener.notice(f"Morph: {message}", 15000)
 
     @staticmethod
-    def _alignment_key(settings) -> tuple:
-        """The settings an alignment depends on (times, holds, ease, timing, loop and directions do not)."""
-        return settings.n_samples, settings.elastic, settings.max_rotation, settings.pose
+    def _alignment_key(settings, pins: list) -> tuple:
+        """What an alignment depends on besides the outlines: some settings (times, holds, ease, timing, loop
+        and directions do not count) and the pins."""
+        pin_key = tuple(None if p is None else np.asarray(p).tobytes() for p in pins)
+        return settings.n_samples, settings.elastic, settings.max_rotation, settings.pose, pin_key
 
-    def _reusable_alignment(self, outlines: list, settings):
-        """The last fit's alignment if it was of these very outline arrays with the same alignment settings."""
+    def _reusable_alignment(self, outlines: list, settings, pins: list):
+        """The last fit's alignment if it was of these very outline arrays with the same pins and alignment
+        settings."""
         if self._alignment is None:
             return None
         old_outlines, key, chain = self._alignment
         same = len(old_outlines) == len(outlines) and all(a is b for a, b in zip(old_outlines, outlines))
-        return chain if same and key == self._alignment_key(settings) else None
+        return chain if same and key == self._alignment_key(settings, pins) else None
 
-    def _morph_ready(self, result: compute.FitResult, uids: list[int]) -> None:
+    def _morph_ready(self, result: compute.FitResult, uids: list[int], pins: list) -> None:
         self.fit, self.fit_uids = result, list(uids)
         chain = getattr(result.morph, "chain", None)
         if chain is not None:
             items = {k.uid: k for k in self.doc.keyframes}
             if all(u in items for u in uids):
-                self._alignment = ([items[u].outline for u in uids], self._alignment_key(result.morph.settings), chain)
+                key = self._alignment_key(result.morph.settings, pins)
+                self._alignment = ([items[u].outline for u in uids], key, chain)
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()

@@ -24,7 +24,7 @@ from ..errors import InvalidInputError
 from ..polygon import nearest_fractions, sample_closed
 from .align import Alignment, _rotated_onto, _unit_srv, _unroll, reparametrize_dp
 from .closed import project_to_closed
-from .srv import rotate
+from .srv import prepare_outline, rotate
 
 #: DP / rotation rounds of a pinned matching (the value stops improving after two or three)
 PIN_ROUNDS = 3
@@ -98,6 +98,28 @@ def pin_fractions(poly_a: np.ndarray, poly_b: np.ndarray, pins: np.ndarray, wher
     if problem:
         raise PinError(f"{where}: {problem}")
     return fa, fb
+
+
+def pins_problem(outline_a: ArrayLike, outline_b: ArrayLike, pins: ArrayLike) -> str | None:
+    """Why ``pins`` between two keyframe outlines cannot be honoured (they cross or coincide), or None.
+
+    What an editor asks before it accepts a pin; the morph itself refuses the same pins with
+    :class:`PinError`. (Two pins falling on one sample is only known once the chain is aligned.)
+    """
+    pa, pb = prepare_outline(outline_a, "outline A"), prepare_outline(outline_b, "outline B")
+    arr = check_pin_array(pins, "pins")
+    if len(arr) == 0:
+        return None
+    fa, _ = nearest_fractions(pa, arr[:, 0])
+    fb, _ = nearest_fractions(pb, arr[:, 1])
+    return pin_order_problem(fa, fb)
+
+
+def snap_to_outline(outline: ArrayLike, point: ArrayLike) -> tuple[np.ndarray, float]:
+    """The point of a closed outline nearest ``point`` (shape (2,)), and its distance."""
+    poly = np.asarray(outline, dtype=float)
+    fraction, distance = nearest_fractions(poly, np.asarray(point, float).reshape(1, 2))
+    return sample_closed(poly, fraction)[0], float(distance[0])
 
 
 def _pinned_samples(sample_positions: np.ndarray, n: int, where: str) -> np.ndarray:
@@ -211,4 +233,13 @@ def align_through_pins(
     return best
 
 
-__all__ = ["PIN_ROUNDS", "PinError", "align_through_pins", "check_pin_array", "pin_fractions", "pin_order_problem"]
+__all__ = [
+    "PIN_ROUNDS",
+    "PinError",
+    "align_through_pins",
+    "check_pin_array",
+    "pin_fractions",
+    "pin_order_problem",
+    "pins_problem",
+    "snap_to_outline",
+]

@@ -1,0 +1,390 @@
+"""The pin editor: correspondence pins between two consecutive keyframes, placed with the mouse.
+
+Keyframe A (left) and the next keyframe B (right) are drawn side by side over their images. When the morph
+is fitted through both, their outlines are drawn as the correspondence band (coloured by sample index: equal
+colours are matched points), so the effect of every pin is seen after the refit.
+
+* click on A's outline, then on B's: a pin (numbered, on both);
+* drag a pin's end along its outline to move it;
+* right-click a pin, or select it and press Delete, to remove it; Escape drops a half-placed pin.
+
+A pin that would cross another (the matching cannot run backwards) is refused with a message, using
+:func:`shapes_core.shape_space.pins.pins_problem`; the morph itself lives in ``shapes_core``: this widget only
+edits :meth:`app.gui.document.Document.set_pins`, which is undoable.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
+from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
+
+from shapes_core.shape_space.pins import pins_problem, snap_to_outline
+
+from .document import Document
+from .qt_draw import OUTLINE_COLOUR, hue_colours, outline_path, rgba_to_qimage
+
+#: a click within this many screen pixels of an outline snaps to it; of a pin's end, grabs that pin
+SNAP_PX = 24.0
+GRAB_PX = 9.0
+PIN_COLOUR = QColor(20, 20, 20)
+SELECTED_COLOUR = QColor(255, 200, 0)
+PENDING_COLOUR = QColor(0, 150, 255)
+MARGIN = 14.0
+
+Pin = tuple[tuple[float, float], tuple[float, float]]
+
+
+class PinCanvas(QWidget):
+    """Keyframe A on the left, B on the right, with the pins between them (see the module docstring).
+
+    ``editor`` is told about finished gestures: ``add(a, b)``, ``move(index, pins)``, ``remove(index)``,
+    ``say(text)``.
+    """
+
+    def __init__(self, editor: PinEditor):
+        super().__init__()
+        self.editor = editor
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setMinimumSize(240, 200)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setMouseTracking(False)
+        self.sides: list[dict | None] = [None, None]  # per side: outline, image, band
+        self.pins: list[Pin] = []
+        self.pending: tuple[float, float] | None = None
+        self.selected: int | None = None
+        self._drag: tuple[int, int] | None = None  # (pin, side) being dragged
+        self._drag_pins: list[Pin] | None = None
+
+    # ------------------------------------------------------------------------------------------ geometry
+    def panel(self, side: int) -> QRectF:
+        """The widget rectangle of side 0 (A) or 1 (B)."""
+        half = self.width() / 2.0
+        return QRectF(side * half + MARGIN, MARGIN, half - 2 * MARGIN, self.height() - 2 * MARGIN)
+
+    def transform(self, side: int) -> QTransform:
+        """Image pixels of that side's keyframe to widget coordinates (the image fitted into its panel)."""
+        data = self.sides[side]
+        rect = self.panel(side)
+        if data is None:
+            return QTransform()
+        if data["image"] is not None:
+            h, w = data["image"].shape[:2]
+            box = QRectF(0, 0, w, h)
+        else:
+            lo, hi = data["outline"].min(axis=0), data["outline"].max(axis=0)
+            box = QRectF(lo[0], lo[1], max(hi[0] - lo[0], 1.0), max(hi[1] - lo[1], 1.0))
+        scale = min(rect.width() / box.width(), rect.height() / box.height())
+        tr = QTransform()
+        tr.translate(rect.center().x(), rect.center().y())
+        tr.scale(scale, scale)
+        tr.translate(-box.center().x(), -box.center().y())
+        return tr
+
+    def to_image(self, side: int, pos: QPointF) -> np.ndarray:
+        inverse, _ = self.transform(side).inverted()
+        p = inverse.map(pos)
+        return np.array([p.x(), p.y()])
+
+    def side_at(self, pos: QPointF) -> int:
+        return 0 if pos.x() < self.width() / 2.0 else 1
+
+    def _screen_scale(self, side: int) -> float:
+        return float(self.transform(side).m11())
+
+    def pin_at(self, side: int, pos: QPointF) -> int | None:
+        """The pin whose end on ``side`` is within :data:`GRAB_PX` of ``pos``."""
+        tr = self.transform(side)
+        best, best_d = None, GRAB_PX
+        for k, pin in enumerate(self.pins):
+            q = tr.map(QPointF(*pin[side]))
+            d = float(np.hypot(q.x() - pos.x(), q.y() - pos.y()))
+            if d <= best_d:
+                best, best_d = k, d
+        return best
+
+    def snapped(self, side: int, pos: QPointF) -> tuple[float, float] | None:
+        """The nearest outline point on ``side`` if the click is within :data:`SNAP_PX` of it."""
+        data = self.sides[side]
+        if data is None:
+            return None
+        point, distance = snap_to_outline(data["outline"], self.to_image(side, pos))
+        if distance * self._screen_scale(side) > SNAP_PX:
+            return None
+        return float(point[0]), float(point[1])
+
+    # ------------------------------------------------------------------------------------------ gestures
+    def mousePressEvent(self, event):  # noqa: D102, N802 - Qt API
+        self.setFocus()
+        pos = event.position()
+        side = self.side_at(pos)
+        hit = self.pin_at(side, pos)
+        if event.button() == Qt.MouseButton.RightButton:
+            if hit is not None:
+                self.editor.remove(hit)
+            return
+        if event.button() != Qt.MouseButton.LeftButton:
+            return
+        if hit is not None:
+            self.selected, self._drag, self._drag_pins = hit, (hit, side), list(self.pins)
+            self.update()
+            return
+        point = self.snapped(side, pos)
+        if point is None:
+            self.editor.say("Click on an outline (closer to the line)")
+            return
+        if side == 0:
+            self.pending = point
+            self.editor.say("Now click the matching point on the right keyframe (Escape cancels)")
+        elif self.pending is None:
+            self.editor.say("Click on the left keyframe's outline first, then on its partner on the right")
+        else:
+            a, self.pending = self.pending, None
+            self.editor.add(a, point)
+        self.update()
+
+    def mouseMoveEvent(self, event):  # noqa: D102, N802 - Qt API
+        if self._drag is None or self._drag_pins is None:
+            return
+        k, side = self._drag
+        data = self.sides[side]
+        if data is None:
+            return
+        point, _ = snap_to_outline(data["outline"], self.to_image(side, event.position()))
+        ends = list(self._drag_pins[k])
+        ends[side] = (float(point[0]), float(point[1]))
+        self._drag_pins[k] = (ends[0], ends[1])
+        self.update()
+
+    def mouseReleaseEvent(self, event):  # noqa: D102, N802 - Qt API
+        if self._drag is not None and self._drag_pins is not None and self._drag_pins != self.pins:
+            self.editor.move(self._drag[0], self._drag_pins)
+        self._drag = self._drag_pins = None
+        self.update()
+
+    def event(self, e):  # noqa: D102 - Qt API
+        # Delete and Escape act on the pins here, not as the window's shortcuts (Delete removes a keyframe)
+        keys = (Qt.Key.Key_Delete, Qt.Key.Key_Backspace, Qt.Key.Key_Escape)
+        if e.type() == QEvent.Type.ShortcutOverride and e.key() in keys:
+            if self.selected is not None or self.pending is not None:
+                e.accept()
+                return True
+        return super().event(e)
+
+    def keyPressEvent(self, event):  # noqa: D102, N802 - Qt API
+        if event.key() == Qt.Key.Key_Escape and self.pending is not None:
+            self.pending = None
+            self.editor.say("Pin cancelled")
+            self.update()
+        elif event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) and self.selected is not None:
+            self.editor.remove(self.selected)
+        else:
+            super().keyPressEvent(event)
+
+    # ------------------------------------------------------------------------------------------ drawing
+    def paintEvent(self, event):  # noqa: D102, N802 - Qt API
+        p = QPainter(self)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.fillRect(self.rect(), QColor(238, 238, 238))
+        pins = self._drag_pins if self._drag_pins is not None else self.pins
+        for side in (0, 1):
+            self._paint_side(p, side, pins)
+        p.setPen(QPen(QColor(170, 170, 170), 1))
+        p.drawLine(QPointF(self.width() / 2.0, MARGIN), QPointF(self.width() / 2.0, self.height() - MARGIN))
+        p.end()
+
+    def _paint_side(self, p: QPainter, side: int, pins: list[Pin]) -> None:
+        data = self.sides[side]
+        rect = self.panel(side)
+        if data is None:
+            p.setPen(QColor(90, 90, 90))
+            p.drawText(rect, Qt.AlignmentFlag.AlignCenter, "No outline yet")
+            return
+        tr = self.transform(side)
+        p.save()
+        p.setTransform(tr)
+        if data["image"] is not None:
+            p.setOpacity(0.35)
+            p.drawImage(QPointF(0, 0), rgba_to_qimage(data["image"]))
+            p.setOpacity(1.0)
+        p.restore()
+        band = data.get("band")
+        if band is not None:
+            pts = [tr.map(QPointF(x, y)) for x, y in band]
+            for i, colour in enumerate(hue_colours(len(pts))):
+                pen = QPen(colour, 4.0)
+                pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+                p.setPen(pen)
+                p.drawLine(pts[i], pts[(i + 1) % len(pts)])
+        else:
+            p.setPen(QPen(OUTLINE_COLOUR, 2.0))
+            p.drawPath(outline_path(data["outline"], tr))
+        font = QFont(p.font())
+        font.setBold(True)
+        p.setFont(font)
+        for k, pin in enumerate(pins):
+            self._paint_pin(p, tr.map(QPointF(*pin[side])), str(k + 1), k == self.selected)
+        if side == 0 and self.pending is not None:
+            q = tr.map(QPointF(*self.pending))
+            p.setPen(QPen(PENDING_COLOUR, 2.5))
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawEllipse(q, 8.0, 8.0)
+        p.setPen(QColor(60, 60, 60))
+        p.drawText(rect.adjusted(4, 2, 0, 0), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop, data["title"])
+
+    @staticmethod
+    def _paint_pin(p: QPainter, q: QPointF, label: str, selected: bool) -> None:
+        p.setPen(QPen(QColor("white"), 1.5))
+        p.setBrush(SELECTED_COLOUR if selected else PIN_COLOUR)
+        p.drawEllipse(q, 6.5, 6.5)
+        box = QRectF(q.x() + 6, q.y() - 22, 30, 18)
+        p.setPen(QColor("black") if selected else QColor(20, 20, 20))
+        p.drawText(box, Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter, label)
+
+
+class PinEditor(QWidget):
+    """The pair chooser, a hint line and the :class:`PinCanvas`, editing one pair's pins in ``doc``.
+
+    Parameters
+    ----------
+    doc : Document
+    correspondence : callable
+        ``correspondence(uid_a, uid_b)`` -> the two keyframes' sampled outlines as the fitted morph matches
+        them (``(curve_a, curve_b)``, arrays of shape (N, 2)), or None when no fitted morph has that pair.
+    notice : callable
+        ``notice(text)``: a refusal, also shown in the status bar.
+    """
+
+    def __init__(self, doc: Document, correspondence: Callable, notice: Callable[[str], None]):
+        super().__init__()
+        self.doc, self.correspondence, self.notice = doc, correspondence, notice
+        self.pair = QComboBox()
+        self.pair.setToolTip("The two consecutive keyframes whose matching the pins steer")
+        self.pair.currentIndexChanged.connect(lambda _: self.refresh())
+        self.clear_button = QPushButton("Clear pins")
+        self.clear_button.clicked.connect(self.clear)
+        self.hint = QLabel()
+        self.hint.setWordWrap(True)
+        bar = QHBoxLayout()
+        bar.setContentsMargins(6, 4, 6, 0)
+        bar.addWidget(QLabel("Pins between"))
+        bar.addWidget(self.pair, 1)
+        bar.addWidget(self.clear_button)
+        self.canvas = PinCanvas(self)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addLayout(bar)
+        layout.addWidget(self.hint)
+        layout.addWidget(self.canvas, 1)
+        doc.subscribe(self._on_doc)
+        self.refresh()
+
+    # ------------------------------------------------------------------------------------------ state
+    def uid(self) -> int | None:
+        """Keyframe A of the pair being edited."""
+        uid = self.pair.currentData()
+        return None if uid is None else int(uid)
+
+    def set_pair(self, uid: int | None) -> None:
+        """Edit the pins from keyframe ``uid`` to the next (the last keyframe: the pair before it)."""
+        if uid is None:
+            return
+        index = self.pair.findData(uid)
+        if index < 0 and self.doc.keyframes and self.doc.keyframes[-1].uid == uid and len(self.doc.keyframes) > 1:
+            index = self.pair.findData(self.doc.keyframes[-2].uid)
+        if index >= 0:
+            self.pair.setCurrentIndex(index)
+
+    def _on_doc(self, event, **data):
+        if event in ("keyframes", "extracted", "pins", "keyframe"):
+            self.refresh()
+
+    def refresh(self) -> None:
+        """Rebuild the pair list and the canvas from the document (and the fitted morph)."""
+        keep = self.uid()
+        ks = self.doc.keyframes
+        self.pair.blockSignals(True)
+        self.pair.clear()
+        for i, (a, b) in enumerate(zip(ks, ks[1:])):
+            self.pair.addItem(f"{i + 1} {a.name}  →  {i + 2} {b.name}", a.uid)
+        index = self.pair.findData(keep) if keep is not None else -1
+        self.pair.setCurrentIndex(max(index, 0) if self.pair.count() else -1)
+        self.pair.blockSignals(False)
+        uid = self.uid()
+        canvas = self.canvas
+        if uid is None:
+            canvas.sides, canvas.pins = [None, None], []
+            self.say("Pins need two keyframes")
+        else:
+            a, b = self.doc.item(uid), self.doc.next_item(uid)
+            matched = self.correspondence(a.uid, b.uid) if b is not None else None
+            canvas.sides = [self._side(a, "A", matched, 0), self._side(b, "B", matched, 1)]
+            if list(a.entry.pins) != canvas.pins:
+                canvas.selected = None
+            canvas.pins = list(a.entry.pins)
+            self.clear_button.setEnabled(bool(canvas.pins))
+            if not self.hint.text():
+                self.say("Click a point on the left outline, then its partner on the right")
+        canvas.update()
+
+    @staticmethod
+    def _side(item, letter, matched, index) -> dict | None:
+        if item is None or item.outline is None:
+            return None
+        band = None if matched is None else matched[index]
+        return {"outline": item.outline, "image": item.image, "band": band, "title": f"{letter}: {item.name}"}
+
+    def say(self, text: str, refused: bool = False) -> None:
+        colour = "#b41e1e" if refused else "#444444"
+        self.hint.setText(f"<span style='color:{colour}'>{text}</span>")
+
+    # ------------------------------------------------------------------------------------------ edits
+    def _outlines(self):
+        uid = self.uid()
+        a = self.doc.item(uid) if uid is not None else None
+        b = self.doc.next_item(uid) if uid is not None else None
+        if a is None or b is None or a.outline is None or b.outline is None:
+            return None
+        return a.outline, b.outline
+
+    def _apply(self, pins: list[Pin], label: str) -> bool:
+        outlines = self._outlines()
+        uid = self.uid()
+        if outlines is None or uid is None:
+            return False
+        problem = pins_problem(outlines[0], outlines[1], np.array(pins, float).reshape(-1, 2, 2))
+        if problem:
+            message = f"Pin refused: {problem}"
+            self.say(message, refused=True)
+            self.notice(message)
+            self.canvas.update()
+            return False
+        self.doc.set_pins(uid, pins, label)
+        return True
+
+    def add(self, a, b) -> None:
+        """A new pin from ``a`` on A to ``b`` on B (image pixels, on the outlines)."""
+        pins = [*self.canvas.pins, (tuple(a), tuple(b))]
+        if self._apply(pins, f"Add pin {len(pins)}"):
+            self.canvas.selected = len(pins) - 1
+            self.say(f"Pin {len(pins)} placed; the morph is aligned through it")
+
+    def move(self, index: int, pins: list[Pin]) -> None:
+        """Pin ``index`` dragged: ``pins`` is the whole new list."""
+        if self._apply(pins, f"Move pin {index + 1}"):
+            self.say(f"Pin {index + 1} moved")
+
+    def remove(self, index: int) -> None:
+        """Remove pin ``index`` (the others are renumbered)."""
+        pins = [p for k, p in enumerate(self.canvas.pins) if k != index]
+        self.canvas.selected = None
+        if self._apply(pins, f"Remove pin {index + 1}"):
+            self.say(f"Pin {index + 1} removed")
+
+    def clear(self) -> None:
+        """Remove every pin of the pair."""
+        if self.canvas.pins and self._apply([], "Clear pins"):
+            self.say("Pins cleared")
