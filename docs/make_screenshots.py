@@ -13,6 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QApplication
 
@@ -70,10 +71,28 @@ def main(out_dir) -> int:
                 app.processEvents()
                 time.sleep(0.02)
             window.grab().save(str(out / f"screenshot-{w}x{h}.png"))
+        pin_screenshot(app, window, out / "screenshot-pins.png")
         window.doc.dirty = False
         window.close()
     print(f"wrote the screenshots into {out}")
     return 0
+
+
+def pin_screenshot(app, window, path) -> None:
+    """The pin editor with two pins (rabbit's ear tip to the turtle's head, its tail to the turtle's tail)."""
+    window.resize(1400, 900)
+    rabbit, turtle = window.doc.keyframes[:2]
+    window.keyframe_panel.select(rabbit.uid)
+    window.show_pins(True)
+    a, b = rabbit.outline, turtle.outline
+    window.pin_editor.add(tuple(a[np.argmin(a[:, 1])]), tuple(b[np.argmin(b[:, 1])]))
+    window.pin_editor.add(tuple(a[np.argmin(a[:, 0])]), tuple(b[np.argmax(b[:, 1])]))
+    wait(app, lambda: window.session.frames_complete and window.session.matched_pair(rabbit.uid, turtle.uid))
+    for _ in range(20):
+        app.processEvents()
+        time.sleep(0.02)
+    window.grab().save(str(path))
+    window.show_pins(False)
 
 
 #: window sizes shown in the README besides the main screenshot
