@@ -294,7 +294,11 @@ def _limits(args):
 def _add_output_options(p):
     g = p.add_argument_group("output")
     g.add_argument(
-        "--frames", type=_bounded("frames"), default=None, metavar="N", help="number of frames, 1..100000 (default 120)"
+        "--frames",
+        type=_bounded("frames"),
+        default=None,
+        metavar="N",
+        help="number of frames, 1..100000 (default: 40 per keyframe segment, every keyframe on a frame)",
     )
     g.add_argument(
         "--fps",
@@ -549,7 +553,7 @@ def cmd_batch(args) -> int:
         elif not args.quiet:
             print(report.crossing_summary, file=sys.stderr)
     if not args.quiet:
-        print(f"wrote {result} ({out.frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
+        print(f"wrote {result} ({report.n_frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     return EXIT_OK
 
 

@@ -33,6 +33,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike
 
+from . import frame_placement
 from .bezier import PiecewiseBezier, check_increasing_times, fit_c1
 from .cancel import ProgressFn, StopFn, check_stop
 from .detail import DetailLayer, blend_weights
@@ -436,7 +437,10 @@ class Morph:
         return float(self.times[-1])
 
     def frame_times(self, n_frames: int) -> np.ndarray:
-        """``n_frames`` evenly spaced times: both ends included, or, for a loop, one period without the wrap."""
+        """``n_frames`` evenly spaced times: both ends included, or, for a loop, one period without the wrap.
+
+        :meth:`default_frame_times` instead puts a frame on every keyframe whatever the timing.
+        """
         if isinstance(n_frames, bool) or int(n_frames) != n_frames or n_frames < 1:
             raise InvalidInputError(f"n_frames must be a positive integer, got {n_frames!r}")
         n_frames = int(n_frames)
@@ -445,6 +449,19 @@ class Morph:
         if n_frames == 1:
             return np.array([self.t_start])
         return np.linspace(self.t_start, self.t_end, n_frames)
+
+    def default_frame_times(self) -> np.ndarray:
+        """:meth:`default_frame_count` times with a frame exactly at every keyframe and at the end of every
+        hold (:mod:`shapes_core.frame_placement`; with uniform timing, :meth:`frame_times` of that count)."""
+        return frame_placement.frames_on_knots(self._knots(), self.default_frame_count(), self.settings.loop)
+
+    def default_frame_count(self) -> int:
+        """40 frame steps per mean keyframe segment (:func:`shapes_core.frame_placement.default_frame_count`):
+        121 frames for 4 uniformly timed keyframes, every keyframe on a frame."""
+        return frame_placement.default_frame_count(self._path_times, self._knots(), self.settings.loop)
+
+    def _knots(self) -> np.ndarray:
+        return frame_placement.knots(self.times, self._holds, self.t_start, self.t_end)
 
     def srvs(self, ts: ArrayLike, progress: ProgressFn = None, should_stop: StopFn = None) -> np.ndarray:
         """SRV points ``q(t)`` of the shape path (points of the shape space, not outlines).

@@ -147,12 +147,15 @@ class RenderReport:
         Which computed frames have an outline that crosses itself (None until the frames are computed).
     path : Path or None
         What was written.
+    n_frames : int or None
+        How many frames were computed (the project's count, or the morph's default one).
     """
 
     mirror_hints: list[MirrorHint] = field(default_factory=list)
     mirror_messages: list[str] = field(default_factory=list)
     crossing: np.ndarray | None = None
     path: Path | None = None
+    n_frames: int | None = None
 
     @property
     def crossing_summary(self) -> str | None:
@@ -265,7 +268,9 @@ def render_project(
             (warn or _noop)(message)
     stage("fitting the path")
     morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
-    n_written = opts.frames + max(0, opts.frames - 2) if opts.ping_pong and opts.frames > 2 else opts.frames
+    times = opts.frame_times(morph)
+    n_frames = report.n_frames = len(times)
+    n_written = n_frames + max(0, n_frames - 2) if opts.ping_pong and n_frames > 2 else n_frames
     check_export_memory(
         format_entry_for_path(out),
         n_written,
@@ -274,7 +279,6 @@ def render_project(
         limits.export_bytes,
     )  # before the frames are computed
     stage("computing frames")
-    times = morph.frame_times(opts.frames)
     outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
     report.crossing = crossing_frames(outlines)
     size = output_size(morph, opts.size)

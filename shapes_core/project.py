@@ -13,7 +13,7 @@ Format (version 1)::
       ],
       "settings": {"n_samples": 200, "elastic": true, "pose": "keep", "directions": "bisector",
                    "timing": "uniform", "loop": false, "max_rotation": 45.0},
-      "output": {"frames": 120, "fps": 24.0, "size": null, "fill": "#1f4e9c", "outline": null,
+      "output": {"frames": null, "fps": 24.0, "size": null, "fill": "#1f4e9c", "outline": null,
                  "background": "#ffffff", "gif_loop": 0, "ping_pong": false}
     }
 
@@ -117,8 +117,10 @@ class OutputOptions:
 
     Attributes
     ----------
-    frames : int
-        Number of frames (``BOUNDS["frames"]``).
+    frames : int or None
+        Number of frames (``BOUNDS["frames"]``); None (the default): the morph's
+        :meth:`~shapes_core.morph.Morph.default_frame_count`, 40 frame steps per keyframe segment, so that
+        every keyframe is on a frame and the segments have equal frame counts (121 frames for 4 keyframes).
     fps : float
         Frames per second (``BOUNDS["fps"]``; a GIF plays at most 50).
     size : tuple of int or None
@@ -131,7 +133,7 @@ class OutputOptions:
         Play forward then backward.
     """
 
-    frames: int = 120
+    frames: int | None = None
     fps: float = 24.0
     size: tuple[int, int] | None = None
     fill: str = DEFAULT_FILL
@@ -141,7 +143,8 @@ class OutputOptions:
     ping_pong: bool = False
 
     def __post_init__(self):
-        object.__setattr__(self, "frames", BOUNDS["frames"].check(self.frames))
+        if self.frames is not None:
+            object.__setattr__(self, "frames", BOUNDS["frames"].check(self.frames))
         object.__setattr__(self, "fps", BOUNDS["fps"].check(self.fps))
         if self.size is not None:
             if isinstance(self.size, (str, bytes)) or not hasattr(self.size, "__len__") or len(self.size) != 2:
@@ -159,6 +162,12 @@ class OutputOptions:
         check_colour(self.background, "background", allow_none=True)
         object.__setattr__(self, "gif_loop", BOUNDS["gif_loop"].check(self.gif_loop))
         check_bool(self.ping_pong, "ping_pong")
+
+    def frame_times(self, morph: Any) -> np.ndarray:
+        """The times of the frames to render of ``morph``: :attr:`frames` evenly spaced
+        (:meth:`~shapes_core.morph.Morph.frame_times`), or by default one on every keyframe
+        (:meth:`~shapes_core.morph.Morph.default_frame_times`)."""
+        return morph.frame_times(self.frames) if self.frames is not None else morph.default_frame_times()
 
     def to_dict(self) -> dict:
         """Plain dict (for JSON project files; the size as a list)."""

@@ -150,7 +150,7 @@ def test_the_value_objects_validate_themselves_with_the_table():
     assert out.size == (320, 240)
     with pytest.raises(dataclasses.FrozenInstanceError):
         out.frames = 3  # frozen: change with with_()
-    assert out.with_(frames=3).frames == 3 and out.frames == 120
+    assert out.with_(frames=3).frames == 3 and out.frames is None  # None: the morph's default count
     assert OutputOptions.from_dict(out.to_dict()) == out
     assert ExtractionOptions.from_dict(ExtractionOptions(0.3, True, 2.0, True).to_dict()) == ExtractionOptions(
         0.3, True, 2.0, True

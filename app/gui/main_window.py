@@ -252,7 +252,7 @@ class MainWindow(QMainWindow):
         self.timeline.loopChanged.connect(lambda on: setattr(self.player, "loop", bool(on)))
         self.timeline.pingPongChanged.connect(lambda v: self.session.set_output(ping_pong=bool(v)))
         self.timeline.fpsChanged.connect(lambda v: self.session.set_output(fps=float(v)))
-        self.timeline.framesChanged.connect(lambda v: self.session.set_output(frames=int(v)))
+        self.timeline.framesChanged.connect(lambda v: self.session.set_output(frames=int(v) or None))
         self.player.playingChanged.connect(self.timeline.set_playing)
 
         self.splitter = QSplitter(Qt.Orientation.Vertical)

@@ -25,7 +25,8 @@ import numpy as np
 
 from shapes_core.project import Project, load_project, save_project
 
-from . import compute
+from . import compute, timeline_positions
+from .alignment_memo import AlignmentMemo
 from .document import Document, KeyframeItem
 from .extractions import Extractions
 from .frame_cache import FrameCache
@@ -136,7 +137,7 @@ class Session:
         self._hints_key = None  # what the current mirror hints were computed from
         self.fit: compute.FitResult | None = None
         self.fit_uids: list[int] = []  # the keyframes the fitted morph went through, in its order
-        self._alignment = None  # (outline arrays, alignment settings, ChainAlignment) of the last fit
+        self.alignments = AlignmentMemo()  # the last fit's alignment, reused by a time edit
         self.ready_text = ""  # the status line of a finished morph
         self.cache: FrameCache | None = None
         self.morph_error: str | None = None
@@ -153,8 +154,10 @@ class Session:
 
     @property
     def n_frames(self) -> int:
-        """Frames in the timeline (the output frame count)."""
-        return int(self.doc.output.frames)
+        """Frames in the timeline (:func:`.timeline_positions.frame_count`: the output's count, or auto)."""
+        return timeline_positions.frame_count(
+            self.morph, self.doc.output.frames, len(self.doc.keyframes), self.doc.settings.loop
+        )
 
     @property
     def fitting(self) -> bool:
@@ -184,25 +187,16 @@ class Session:
         return float(self.cache.times[min(frame, len(self.cache) - 1)])
 
     def key_frame_positions(self) -> list[float]:
-        """The keyframes' positions on the timeline, in (fractional) frames."""
-        if self.fit is None:
-            return []
-        m, n = self.fit.morph, self.n_frames
-        times = np.asarray(m.times, float)
-        span = m.t_end - m.t_start
-        if span <= 0:
-            return [0.0] * len(times)
-        if m.settings.loop:
-            return list((times[:-1] - m.t_start) / span * n)
-        return list((times - m.t_start) / span * (n - 1))
+        """The keyframes' positions on the timeline, in (fractional) frames (each keyframe is on a frame)."""
+        return [] if self.fit is None else timeline_positions.keyframe_positions(self.morph, self.frame_times())
+
+    def frame_times(self) -> np.ndarray:
+        """The times of the fitted morph's frames (one on every keyframe with the default count)."""
+        return timeline_positions.frame_times(self.morph, self.doc.output.frames, self.n_frames)
 
     def position_time(self, position: float) -> float | None:
         """The morph time at a (fractional) timeline position: the inverse of :meth:`key_frame_positions`."""
-        if self.fit is None:
-            return None
-        m, n = self.fit.morph, self.n_frames
-        span = m.t_end - m.t_start
-        return float(m.t_start + span * position / (n if m.settings.loop else max(1, n - 1)))
+        return None if self.fit is None else timeline_positions.time_at(self.morph, self.frame_times(), position)
 
     def frame_at(self, time: float) -> int:
         """The frame whose time is nearest ``time`` (0 without frames)."""
@@ -392,7 +386,7 @@ class Session:
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
         outlines = [k.outline for k in items]
         pins = [kf["pins"] for kf in keyframes]
-        alignment = self._reusable_alignment(outlines, settings, pins)
+        alignment = self.alignments.reusable(outlines, settings, pins)
         self.listener.fit_started()
         self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
         self.fit_slot.start(
@@ -407,30 +401,13 @@ class Session:
         self.listener.status(f"Morph: {message}")
         self.listener.notice(f"Morph: {message}", 15000)
 
-    @staticmethod
-    def _alignment_key(settings, pins: list) -> tuple:
-        """What an alignment depends on besides the outlines: some settings (times, holds, ease, timing, loop
-        and directions do not count) and the pins."""
-        pin_key = tuple(None if p is None else np.asarray(p).tobytes() for p in pins)
-        return settings.n_samples, settings.elastic, settings.max_rotation, settings.pose, pin_key
-
-    def _reusable_alignment(self, outlines: list, settings, pins: list):
-        """The last fit's alignment if it was of these very outline arrays with the same pins and alignment
-        settings."""
-        if self._alignment is None:
-            return None
-        old_outlines, key, chain = self._alignment
-        same = len(old_outlines) == len(outlines) and all(a is b for a, b in zip(old_outlines, outlines))
-        return chain if same and key == self._alignment_key(settings, pins) else None
-
     def _morph_ready(self, result: compute.FitResult, uids: list[int], pins: list) -> None:
         self.fit, self.fit_uids = result, list(uids)
         chain = getattr(result.morph, "chain", None)
         if chain is not None:
             items = {k.uid: k for k in self.doc.keyframes}
             if all(u in items for u in uids):
-                key = self._alignment_key(result.morph.settings, pins)
-                self._alignment = ([items[u].outline for u in uids], key, chain)
+                self.alignments.remember([items[u].outline for u in uids], result.morph.settings, pins, chain)
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()
@@ -474,7 +451,7 @@ class Session:
 
     # ------------------------------------------------------------------------------------------ frames
     def _start_frames(self) -> None:
-        cache = self.cache = FrameCache(self.fit.morph.frame_times(self.n_frames), self.fit_slot.generation)
+        cache = self.cache = FrameCache(self.frame_times(), self.fit_slot.generation)
         self.listener.frames_started(cache)
         handle = self.fit.handle
         order = cache.missing(self.current_frame())

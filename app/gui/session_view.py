@@ -76,10 +76,10 @@ class SessionView(SessionListener):
     def sync_output(self) -> None:
         """Show the document's output options (fps, frame count, ping-pong, colours)."""
         out = self.session.doc.output
-        self.timeline.set_values(fps=out.fps, frames=out.frames, ping_pong=out.ping_pong)
+        self.timeline.set_values(fps=out.fps, frames=out.frames or 0, ping_pong=out.ping_pong)
         self.player.set_fps(out.fps)
         self.player.ping_pong = out.ping_pong
-        self.player.set_frame_count(out.frames)
+        self.player.set_frame_count(self.session.n_frames)
         self.canvas.set_style(out.fill, out.outline, out.background)
 
     def output_changed(self, fields):  # noqa: D102 - SessionListener

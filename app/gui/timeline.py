@@ -209,7 +209,7 @@ class TimelinePanel(QWidget):
         One frame back (-1) or forward (+1).
     keyframeStepRequested(int)
         Previous (-1) or next (+1) keyframe.
-    loopChanged(bool), pingPongChanged(bool), fpsChanged(float), framesChanged(int)
+    loopChanged(bool), pingPongChanged(bool), fpsChanged(float), framesChanged(int) (0: auto)
     """
 
     frameRequested = Signal(int)
@@ -278,6 +278,11 @@ class TimelinePanel(QWidget):
         self.fps_spin.valueChanged.connect(self.fpsChanged)
         self.frames_spin = QSpinBox()
         set_range(self.frames_spin, "frames")
+        self.frames_spin.setMinimum(0)  # 0 reads "auto": the morph's default count
+        self.frames_spin.setSpecialValueText("auto frames")
+        self.frames_spin.setToolTip(
+            "Number of frames; the lowest value, auto, gives 40 per keyframe segment with every keyframe on a frame"
+        )
         self.frames_spin.setSuffix(" frames")
         self.frames_spin.setKeyboardTracking(False)
         self.frames_spin.valueChanged.connect(self.framesChanged)

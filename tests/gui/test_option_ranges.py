@@ -28,7 +28,10 @@ def test_every_spin_box_has_the_table_s_range(qtbot):
     assert_range(keyframes.smoothing_spin, "smoothing")
     assert_range(keyframes.time_spin, "time")
     assert_range(timeline.fps_spin, "fps")
-    assert_range(timeline.frames_spin, "frames")
+    # the frame count's lowest value, one below the table's, reads "auto" (the morph's default count)
+    frames = BOUNDS["frames"]
+    assert (timeline.frames_spin.minimum(), timeline.frames_spin.maximum()) == (frames.low - 1, frames.high)
+    assert timeline.frames_spin.specialValueText() == "auto frames"
     assert_range(dialog.fps_spin, "fps")
     assert_range(dialog.width_spin, "width")
     assert_range(dialog.height_spin, "height")

@@ -1,0 +1,36 @@
+"""The last fit's keyframe alignment, kept so that an edit that does not change it refits without aligning.
+
+A time, hold, ease, timing, loop or directions edit leaves the alignment of the keyframes as it was; an
+outline, a pin or an alignment setting (samples, elastic, max rotation, pose) changes it. The memo hands the
+last :class:`~shapes_core.shape_space.pose.ChainAlignment` back only when none of those changed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def alignment_key(settings, pins: list) -> tuple:
+    """What an alignment depends on besides the outlines: some settings and the pins (arrays or None)."""
+    pin_key = tuple(None if p is None else np.asarray(p).tobytes() for p in pins)
+    return settings.n_samples, settings.elastic, settings.max_rotation, settings.pose, pin_key
+
+
+class AlignmentMemo:
+    """The outline arrays, alignment key and chain of the last fit (nothing until :meth:`remember`)."""
+
+    def __init__(self):
+        self._last: tuple | None = None
+
+    def remember(self, outlines: list, settings, pins: list, chain) -> None:
+        """Record the alignment ``chain`` of these outline arrays (compared by identity) with these pins."""
+        self._last = (list(outlines), alignment_key(settings, pins), chain)
+
+    def reusable(self, outlines: list, settings, pins: list):
+        """The remembered chain if it was of these very outline arrays with the same pins and alignment
+        settings, else None."""
+        if self._last is None:
+            return None
+        old_outlines, key, chain = self._last
+        same = len(old_outlines) == len(outlines) and all(a is b for a, b in zip(old_outlines, outlines))
+        return chain if same and key == alignment_key(settings, pins) else None
