@@ -7,7 +7,8 @@ which point of one shape goes to which point of the next).
 
 Coordinates: outlines are in the morph's frame pixel coordinates (x right, y down) over a frame of
 ``frame_size``; :meth:`MorphCanvas.frame_transform` maps them into the widget: the frame fitted to the widget,
-then the view's zoom (mouse wheel, about the cursor) and pan (drag with the middle or the left button).
+then the view's zoom (mouse wheel, about the cursor) and pan (drag with the middle or the left button, or with
+Space held: a tap of Space without a drag still plays and pauses).
 :meth:`MorphCanvas.fit` (F) goes back to the fitted view, :meth:`MorphCanvas.actual_size` (1) shows one frame
 pixel per screen pixel. The output frame is drawn as a box and nothing is clipped to it, so a keyframe larger
 than the frame is seen (and seen to stick out), not silently cut.
@@ -15,8 +16,10 @@ than the frame is seen (and seen to stick out), not silently cut.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
@@ -62,6 +65,10 @@ class MorphCanvas(QWidget):
         self.zoom = 1.0  # relative to the fitted view
         self.pan = QPointF(0.0, 0.0)  # widget pixels
         self._drag_from: QPointF | None = None
+        #: called when Space is tapped over the canvas without dragging (the window plays / pauses)
+        self.space_tapped: Callable[[], None] = lambda: None
+        self._space_down = False
+        self._space_panned = False
 
     # ------------------------------------------------------------------------------------------ view
     def fit(self) -> None:
@@ -101,7 +108,32 @@ class MorphCanvas(QWidget):
         if self._drag_from is not None:
             self.pan += event.position() - self._drag_from
             self._drag_from = event.position()
+            self._space_panned = self._space_down
             self.update()
+
+    def event(self, e):  # noqa: D102 - Qt API
+        # Space held over the focused canvas pans with a drag; a tap still plays (on release, see below)
+        if e.type() == QEvent.Type.ShortcutOverride and e.key() == Qt.Key.Key_Space and not e.modifiers():
+            e.accept()
+            return True
+        return super().event(e)
+
+    def keyPressEvent(self, event):  # noqa: D102, N802 - Qt API
+        if event.key() == Qt.Key.Key_Space and not event.modifiers():
+            if not event.isAutoRepeat():
+                self._space_down, self._space_panned = True, False
+                self.setCursor(Qt.CursorShape.OpenHandCursor)
+            return
+        super().keyPressEvent(event)
+
+    def keyReleaseEvent(self, event):  # noqa: D102, N802 - Qt API
+        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat() and self._space_down:
+            self._space_down = False
+            self.unsetCursor()
+            if not self._space_panned:
+                self.space_tapped()
+            return
+        super().keyReleaseEvent(event)
 
     def mouseReleaseEvent(self, event):  # noqa: D102, N802 - Qt API
         self._drag_from = None

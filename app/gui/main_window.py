@@ -208,6 +208,7 @@ class MainWindow(QMainWindow):
         self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, right)
 
         self.canvas = MorphCanvas()
+        self.canvas.space_tapped = self.toggle_play
         self.overlay_bar = QToolBar("Overlays")
         self.overlay_actions = {}
         for key, text, tip, shortcut in (

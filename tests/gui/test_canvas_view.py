@@ -66,3 +66,34 @@ def test_the_view_menu_has_the_zoom_shortcuts(make_window):
     w.canvas.zoom_by(3.0)
     w.actions["fit"].trigger()
     assert w.canvas.zoom == 1.0
+
+
+def test_space_drag_pans_and_a_space_tap_still_plays(qtbot, canvas):
+    taps = []
+    canvas.space_tapped = lambda: taps.append(1)
+    canvas.show()
+    qtbot.waitExposed(canvas)
+    canvas.setFocus()
+    before = canvas.frame_transform().map(QPointF(0, 0))
+    qtbot.keyPress(canvas, Qt.Key.Key_Space)
+    qtbot.mousePress(canvas, Qt.MouseButton.LeftButton, pos=QPoint(100, 100))
+    qtbot.mouseMove(canvas, QPoint(140, 80))
+    qtbot.mouseRelease(canvas, Qt.MouseButton.LeftButton, pos=QPoint(140, 80))
+    qtbot.keyRelease(canvas, Qt.Key.Key_Space)
+    after = canvas.frame_transform().map(QPointF(0, 0))
+    assert (after.x() - before.x(), after.y() - before.y()) == pytest.approx((40.0, -20.0))
+    assert taps == []  # a Space-drag is not a play
+    qtbot.keyClick(canvas, Qt.Key.Key_Space)
+    assert taps == [1]
+
+
+def test_space_on_the_focused_canvas_plays_in_the_window(qtbot, make_window, wait_for_frames):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    w.show()
+    qtbot.waitExposed(w)
+    w.canvas.setFocus()
+    qtbot.keyClick(w.canvas, Qt.Key.Key_Space)
+    assert w.player.playing
+    qtbot.keyClick(w.canvas, Qt.Key.Key_Space)
+    assert not w.player.playing
