@@ -2,9 +2,11 @@
 
 * start: a new process imports the GUI, opens the window with the four sample keyframes (offscreen) and
   paints its first frame -- the window itself, and the morph's first frame on the canvas;
-* edit -> first frame: with the Qt-free compute functions the GUI's workers run, the time from an edit
-  (a threshold change re-extracts one keyframe; a time change refits without extracting) to the current
-  frame's outline;
+* edit -> first frame: with the Qt-free compute functions the GUI's workers run, the time from an edit to
+  the current frame's outline. A threshold change re-extracts one keyframe; the preview (drawn dimmed) aligns
+  that keyframe and the next and carries the rest over, without untangling; the exact frame re-aligns from
+  the edited keyframe on (the keyframes before it keep their alignment). A time change refits without
+  aligning;
 * playback: frames shown per second while the rest of the timeline is still being computed.
 
 * quit: closing the window while the morph is being computed (the jobs are cancelled).
@@ -69,18 +71,23 @@ def measure_edits() -> dict[str, float]:
 
     settings = MorphSettings()
     out = {}
-    t0 = time.perf_counter()
-    again = compute.extract_keyframe(paths[1], ExtractionOptions(threshold=0.4), extracted[1].image)
-    extracted[1] = again
-    fit = compute.fit_morph(keyframes(), settings)
-    fit.handle.outlines(fit.morph.frame_times(120)[55:56])
-    out["threshold edit -> first frame"] = time.perf_counter() - t0
+    before = compute.fit_morph(keyframes(), settings).morph.chain
+    for k, name in ((1, "turtle"), (3, "heart")):
+        t0 = time.perf_counter()
+        again = compute.extract_keyframe(paths[k], ExtractionOptions(threshold=0.4), extracted[k].image)
+        edited = list(extracted)
+        edited[k] = again
+        kfs = [dict(kf, outline=e.outline) for kf, e in zip(keyframes(), edited)]
+        compute.preview_frame(kfs, settings, compute.ChainReuse(before, k, quick=True), 55, None)
+        out[f"threshold edit ({name}) -> preview frame"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        fit = compute.fit_morph(kfs, settings, alignment=compute.ChainReuse(before, k))
+        fit.handle.outlines(fit.morph.default_frame_times()[55:56])
+        out[f"threshold edit ({name}) -> exact frame"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     # a time edit refits without aligning again (the session hands the last fit's alignment back)
-    fit = compute.fit_morph(
-        keyframes([0.0, 1.3, 2.0, 3.0]), settings.with_(timing="explicit"), alignment=fit.morph.chain
-    )
-    fit.handle.outlines(fit.morph.frame_times(120)[55:56])
+    fit = compute.fit_morph(keyframes([0.0, 1.3, 2.0, 3.0]), settings.with_(timing="explicit"), alignment=before)
+    fit.handle.outlines(fit.morph.default_frame_times()[55:56])
     out["time edit -> first frame"] = time.perf_counter() - t0
     return out
 
@@ -147,7 +154,7 @@ def measure_playback() -> float:
 def main() -> int:
     window, frame = measure_start()
     rows = [("start: window shown", window, 2.0), ("start: first morph frame on the canvas", frame, None)]
-    rows += [(name, t, 0.3) for name, t in measure_edits().items()]
+    rows += [(name, t, None if "exact" in name else 0.3) for name, t in measure_edits().items()]
     rows.append(("quit while the morph computes", measure_quit(), 1.0))
     fps = measure_playback()
     print(f"{'what':<42} {'measured':>10} {'target':>10}")

@@ -44,7 +44,7 @@ from .polygon import area_centroid, crossing_frames, polygon_length
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
 from .shape_space.pins import PinError
-from .shape_space.pose import ChainAlignment, Pose, compose_pose
+from .shape_space.pose import ChainAlignment, Pose, carried_chain, compose_pose
 
 #: frames evaluated together in one batched de Casteljau call
 BATCH = 16
@@ -95,6 +95,37 @@ def _checked_ease(keyframe: Keyframe, i: int) -> float:
     return float(BOUNDS["ease"].check(keyframe.ease, f"keyframe {i + 1}'s ease"))
 
 
+def align_keyframes(
+    keyframes: Sequence[Keyframe],
+    settings: MorphSettings,
+    reuse: tuple[ChainAlignment, int] | None = None,
+    quick: bool = False,
+) -> ChainAlignment:
+    """The alignment chain :class:`Morph` computes for ``keyframes`` with ``settings`` (its :attr:`~Morph.chain`).
+
+    Parameters
+    ----------
+    keyframes : sequence of Keyframe
+    settings : MorphSettings
+    reuse : tuple (ChainAlignment, int), optional
+        ``(chain, k)``: ``chain`` is this function's result for keyframes whose first ``k`` outlines (and
+        pins) were these, with the same settings; only keyframes ``k`` and later are aligned again, with the
+        same result as aligning them all (:func:`~shapes_core.shape_space.align_chain`).
+    quick : bool
+        With ``reuse``, keyframe ``k`` is the only one that changed: align it and the next one, and carry the
+        rest over from ``chain`` (:func:`~shapes_core.shape_space.pose.carried_chain`): an approximation, for
+        an editor's preview.
+    """
+    limited = settings.max_rotation < 180.0 and settings.pose == "keep"
+    max_rotation = float(np.radians(settings.max_rotation)) if limited else None
+    pins = _chain_pins(keyframes, settings.loop)
+    outlines = [k.outline for k in keyframes]
+    n, elastic = settings.n_samples, settings.elastic
+    if quick and reuse is not None:
+        return carried_chain(reuse[0], outlines, reuse[1], n, elastic, max_rotation=max_rotation, pins=pins)
+    return align_chain(outlines, n, elastic, max_rotation=max_rotation, pins=pins, reuse=reuse)
+
+
 def _chain_pins(keyframes: Sequence[Keyframe], loop: bool) -> list:
     """The keyframes' pins for :func:`~shapes_core.shape_space.align_chain`; the last keyframe must have none."""
     last = keyframes[-1].pins
@@ -134,6 +165,9 @@ class Morph:
         The :attr:`chain` of an earlier morph of the same outlines and pins with the same ``n_samples``,
         ``elastic``, ``max_rotation`` and ``pose``: reused instead of aligning again (an editor refits after a
         time, hold or ease change without re-aligning). Ignored when its shape does not fit.
+    untangle : bool
+        Take the velocity out where the C1 fit would tangle an outline that the geodesics do not (the
+        default). False skips that check (about half the fit's time): for an editor's quick preview.
 
     Attributes
     ----------
@@ -176,6 +210,7 @@ class Morph:
         progress: ProgressFn = None,
         should_stop: StopFn = None,
         alignment: ChainAlignment | None = None,
+        untangle: bool = True,
     ):
         settings = MorphSettings() if settings is None else settings
         if not isinstance(settings, MorphSettings):
@@ -199,13 +234,7 @@ class Morph:
         if alignment is not None and alignment.q.shape[:2] == (len(keyframes), settings.n_samples):
             self.chain = alignment  # the caller's earlier alignment of these very outlines (a time edit)
         else:
-            self.chain = align_chain(
-                [k.outline for k in keyframes],
-                n_samples=settings.n_samples,
-                elastic=settings.elastic,
-                max_rotation=np.radians(settings.max_rotation) if limited else None,
-                pins=_chain_pins(keyframes, settings.loop),
-            )
+            self.chain = align_keyframes(keyframes, settings)
         self.timings["alignment"] = clock() - started
         progress(0.4)
         check_stop(should_stop, "cancelled while measuring shape distances")
@@ -221,7 +250,7 @@ class Morph:
         self.detail = (
             DetailLayer.build(self.chain.outlines, self.chain.params, self.chain.curves) if settings.detail else None
         )
-        self.shape_curve: PiecewiseBezier = self._untangled_fit(q, should_stop)
+        self.shape_curve: PiecewiseBezier = self._untangled_fit(q, should_stop, untangle)
         progress(0.9)
         self._unit = float(np.exp(self.chain.log_lengths[0]))
         self.pose_space = Euclidean(4)
@@ -247,7 +276,7 @@ class Morph:
         progress(1.0)
 
     # ------------------------------------------------------------------ construction helpers
-    def _untangled_fit(self, q, should_stop=None):
+    def _untangled_fit(self, q, should_stop=None, untangle=True):
         """The C1 fit of the shape path, with the velocity taken out where it would tangle an outline.
 
         The Bézier segments overshoot the geodesic between their keyframes, and in shape space an overshoot
@@ -266,7 +295,7 @@ class Morph:
             self.space, q, self._path_times, settings.directions, periodic=settings.loop, velocity_scale=scale
         )
         self.velocity_scale = scale  # updated in place below
-        if n_pts + settings.loop < 3:  # a single geodesic: nothing to overshoot
+        if n_pts + settings.loop < 3 or not untangle:  # a single geodesic: nothing to overshoot
             return curve
         n_seg = curve.n_segments
         idx = np.repeat(np.arange(n_seg), TANGLE_CHECKS.size)

@@ -1,8 +1,10 @@
-"""The last fit's keyframe alignment, kept so that an edit that does not change it refits without aligning.
+"""The last fit's keyframe alignment, kept so that an edit aligns again only what it changed.
 
 A time, hold, ease, timing, loop or directions edit leaves the alignment of the keyframes as it was; an
 outline, a pin or an alignment setting (samples, elastic, max rotation, pose) changes it. The memo hands the
-last :class:`~shapes_core.shape_space.pose.ChainAlignment` back only when none of those changed.
+last :class:`~shapes_core.shape_space.pose.ChainAlignment` back whole when none of those changed
+(:meth:`AlignmentMemo.reusable`), and with the index of the first changed outline when only outlines from
+there on changed (:meth:`AlignmentMemo.prefix`): the keyframes before it need no new alignment.
 """
 
 from __future__ import annotations
@@ -34,3 +36,18 @@ class AlignmentMemo:
         old_outlines, key, chain = self._last
         same = len(old_outlines) == len(outlines) and all(a is b for a, b in zip(old_outlines, outlines))
         return chain if same and key == alignment_key(settings, pins) else None
+
+    def prefix(self, outlines: list, settings, pins: list) -> tuple | None:
+        """``(chain, k, only_k)`` when the same settings and pins had the same number of outlines, the first
+        ``k`` of them these very arrays (``only_k``: every other one too, only outline ``k`` is new); else
+        None."""
+        if self._last is None:
+            return None
+        old_outlines, key, chain = self._last
+        if len(old_outlines) != len(outlines) or key != alignment_key(settings, pins):
+            return None
+        same = [a is b for a, b in zip(old_outlines, outlines)]
+        if all(same):
+            return None
+        k = same.index(False)
+        return chain, k, same.count(False) == 1

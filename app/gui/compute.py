@@ -192,8 +192,9 @@ def fit_morph(
     morph_factory : callable, optional
         ``(keyframes, settings, progress, should_stop) -> Morph``; default builds a
         :class:`shapes_core.morph.Morph` from :class:`shapes_core.morph.Keyframe` objects.
-    alignment : ChainAlignment, optional
-        An earlier morph's alignment of the same outlines, reused by the default factory (no re-alignment).
+    alignment : ChainAlignment or ChainReuse, optional
+        An earlier morph's alignment of the same outlines, reused by the default factory (no re-alignment),
+        or the part of one to reuse (:class:`ChainReuse`).
 
     Returns
     -------
@@ -242,8 +243,18 @@ def compute_speed(
     return out
 
 
+@dataclass(frozen=True)
+class ChainReuse:
+    """Align again only from keyframe ``changed`` on, reusing ``chain`` before it
+    (:func:`shapes_core.morph.align_keyframes`); ``quick``: the preview's approximation, without untangling."""
+
+    chain: object
+    changed: int
+    quick: bool = False
+
+
 def _default_morph_factory(keyframes, settings, progress, should_stop, alignment=None):
-    from shapes_core.morph import Keyframe, Morph
+    from shapes_core.morph import Keyframe, Morph, align_keyframes
 
     kfs = [
         Keyframe(
@@ -257,7 +268,24 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
         )
         for k in keyframes
     ]
-    return Morph(kfs, settings, progress=progress, should_stop=should_stop, alignment=alignment)
+    untangle = True
+    if isinstance(alignment, ChainReuse):
+        untangle = not alignment.quick
+        alignment = align_keyframes(kfs, settings, (alignment.chain, alignment.changed), alignment.quick)
+    return Morph(kfs, settings, progress=progress, should_stop=should_stop, alignment=alignment, untangle=untangle)
+
+
+def preview_frame(
+    keyframes: list[dict], settings, reuse: ChainReuse, frame: int, frames, should_stop: StopFn = None
+) -> np.ndarray:
+    """The outline of timeline frame ``frame`` of a quick morph (``reuse`` with ``quick``: the edited keyframe
+    and the next aligned, the rest carried over, no untangling): what an editor shows at once after an
+    outline edit, before the exact morph is fitted. ``frames`` is the output's frame count (None: auto)."""
+    from .timeline_positions import frame_count, frame_times
+
+    morph = _default_morph_factory(keyframes, settings, None, should_stop, reuse)
+    times = frame_times(morph, frames, frame_count(morph, frames, len(keyframes), settings.loop))
+    return np.asarray(morph.outlines(times[min(max(frame, 0), len(times) - 1) :][:1]), float)[0]
 
 
 def compute_frames(

@@ -67,6 +67,9 @@ class SessionListener:
     def morph_failed(self, message: str) -> None:
         """The fit failed (the last good morph stays current)."""
 
+    def preview_frame(self, outline: np.ndarray) -> None:
+        """A quick approximation of the playhead's frame after an outline edit, while the exact fit runs."""
+
     def frames_started(self, cache: FrameCache) -> None:
         """A new frame cache is current; its frames arrive through :meth:`frames_arrived`."""
 
@@ -132,6 +135,7 @@ class Session:
         self.frames_slot = runner.slot("frames")
         self.speed_slot = runner.slot("speed")
         self.hints_slot = runner.slot("mirror check")
+        self.preview_slot = runner.slot("preview")
         self.morph_timer = runner.timer(MORPH_DELAY_MS, self.start_morph)
         self.extractions = Extractions(self.doc, runner, lambda: self.listener)
         self._hints_key = None  # what the current mirror hints were computed from
@@ -232,7 +236,8 @@ class Session:
 
     def jobs(self) -> list[JobSlotLike]:
         """Every slot of the session."""
-        return [self.fit_slot, self.frames_slot, self.speed_slot, self.hints_slot, *self.extractions.slots.values()]
+        slots = [self.fit_slot, self.preview_slot, self.frames_slot, self.speed_slot, self.hints_slot]
+        return [*slots, *self.extractions.slots.values()]
 
     def cancel_all(self) -> None:
         """Stop the timers and cancel every job (for shutdown); nothing is applied afterwards."""
@@ -387,6 +392,8 @@ class Session:
         outlines = [k.outline for k in items]
         pins = [kf["pins"] for kf in keyframes]
         alignment = self.alignments.reusable(outlines, settings, pins)
+        if alignment is None and factory is None:
+            alignment = self._start_preview(keyframes, settings, self.alignments.prefix(outlines, settings, pins))
         self.listener.fit_started()
         self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
         self.fit_slot.start(
@@ -394,6 +401,23 @@ class Session:
             on_result=lambda r: self._morph_ready(r, uids, pins),
             on_error=self._morph_failed,
         )
+
+    def _start_preview(self, keyframes, settings, prefix) -> compute.ChainReuse | None:
+        """With only some outlines new since the last fit, the part of its alignment to reuse; with only one, a
+        quick preview of the playhead's frame starts too (shown until the exact fit is in)."""
+        self.preview_slot.cancel()
+        if prefix is None:
+            return None
+        chain, k, only_k = prefix
+        if only_k and self.fit is not None:
+            frame, frames = self.current_frame(), self.doc.output.frames
+            quick = compute.ChainReuse(chain, k, quick=True)
+            self.preview_slot.start(
+                lambda ctx: compute.preview_frame(keyframes, settings, quick, frame, frames, ctx.should_stop),
+                on_result=lambda outline: self.fit_slot.busy and self.listener.preview_frame(outline),
+                on_error=lambda message: None,  # the exact fit reports any problem
+            )
+        return compute.ChainReuse(chain, k)
 
     def _morph_failed(self, message: str) -> None:
         self.morph_error = message

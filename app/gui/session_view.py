@@ -109,6 +109,9 @@ class SessionView(SessionListener):
         self.speed_plot.set_data(None, None, [], [])
         self._on_morph(fit)
 
+    def preview_frame(self, outline):  # noqa: D102 - SessionListener
+        self.canvas.set_frame(outline, stale=True)
+
     def morph_cleared(self):  # noqa: D102 - SessionListener
         self.canvas.set_keyframe_outlines([])
         self.canvas.set_control_outlines([])

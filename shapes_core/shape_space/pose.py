@@ -20,7 +20,10 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, TooFewPointsError
 from ..polygon import area_centroid, outline_to_morph_parameter, polygon_length, sample_closed
+from .align import _rotated_onto as rotated_onto
+from .align import _unit_srv as unit_srv
 from .align import align_to_reference, srv_of_outline, wrap_angle
+from .closed import project_to_closed
 from .pins import align_through_pins, check_pin_array, pin_fractions
 from .srv import check_n_samples, prepare_outline, rotate
 
@@ -161,6 +164,7 @@ def align_chain(
     subsample: bool = True,
     max_rotation: float | None = None,
     pins: Sequence[ArrayLike | None] | None = None,
+    reuse: tuple[ChainAlignment, int] | None = None,
 ) -> ChainAlignment:
     """Align each keyframe outline to the previous aligned one and record its pose.
 
@@ -187,6 +191,11 @@ def align_chain(
         Keyframe i + 1 is then aligned through them (:func:`~.pins.align_through_pins`): sample
         ``j`` of keyframe i nearest the first point corresponds exactly to the second point. At most
         ``len(outlines) - 1`` entries; None or empty: no pins for that pair.
+    reuse : tuple (ChainAlignment, int), optional
+        ``(chain, k)``: the first ``k`` keyframes are taken from ``chain``, an alignment of the same first
+        ``k`` outlines (and pins between them) with the same settings, and only the later ones are aligned:
+        the result is the same as aligning them all (each keyframe depends only on the ones before it). An
+        editor passes its last chain and the first keyframe that changed.
 
     Returns
     -------
@@ -203,56 +212,159 @@ def align_chain(
         Pins that cannot be honoured (they cross, or two fall on one sample); the message names the keyframes.
     """
     n_samples = check_n_samples(n_samples)
-    if max_rotation is not None:
-        try:
-            ok = float(max_rotation) >= 0.0  # False for NaN
-        except (TypeError, ValueError):
-            ok = False
-        if not ok:
-            raise InvalidInputError(f"max_rotation must be None or an angle >= 0 in radians, got {max_rotation!r}")
+    max_rotation = _checked_max_rotation(max_rotation)
     if len(outlines) == 0:
         raise TooFewPointsError("align_chain needs at least one keyframe outline, got none")
     polys = [prepare_outline(xy, f"outline {i}") for i, xy in enumerate(outlines)]
-    n = len(polys)
-    pin_arrays = _checked_pins(pins, n)
-    q = np.empty((n, n_samples, 2))
-    params = np.empty((n, n_samples))
-    thetas = np.zeros(n)
-    values = np.ones(n)
-    params[0] = np.arange(n_samples) / n_samples
-    q[0] = srv_of_outline(polys[0], n_samples)
-    angles = np.zeros(n)
-    for i in range(1, n):
+    pin_arrays = _checked_pins(pins, len(polys))
+    chain = _Chain(polys, n_samples)
+    keep = 0
+    if reuse is not None and reuse[0].q.shape[1] == n_samples:
+        keep = max(0, min(int(reuse[1]), len(polys), reuse[0].q.shape[0]))
+        chain.copy_from(reuse[0], keep)
+    for i in range(max(keep, 1), len(polys)):
+        chain.align(i, pin_arrays[i - 1], elastic, subsample, max_rotation)
+    return chain.result()
+
+
+def carried_chain(
+    chain: ChainAlignment,
+    outlines: Sequence[ArrayLike],
+    changed: int,
+    n_samples: int = 200,
+    elastic: bool = True,
+    subsample: bool = True,
+    max_rotation: float | None = None,
+    pins: Sequence[ArrayLike | None] | None = None,
+) -> ChainAlignment:
+    """A quick approximation of :func:`align_chain` after one outline changed: for an editor's preview.
+
+    Keyframes before ``changed`` are taken from ``chain`` (exactly what :func:`align_chain` gives), keyframes
+    ``changed`` and ``changed + 1`` are aligned as :func:`align_chain` does, and every later keyframe keeps
+    the correspondence ``chain`` had with the keyframe before it, carried over to that keyframe's new samples
+    (and the best rotation for it). The result is close to the full alignment but depends on ``chain``: use
+    it to show something at once, then the exact alignment.
+
+    Parameters
+    ----------
+    chain : ChainAlignment
+        The alignment before the change (same number of keyframes and samples).
+    outlines : sequence of array_like
+        All keyframe outlines, the changed one included.
+    changed : int
+        Index of the keyframe whose outline changed.
+    n_samples, elastic, subsample, max_rotation, pins
+        As for :func:`align_chain`.
+    """
+    n_samples = check_n_samples(n_samples)
+    max_rotation = _checked_max_rotation(max_rotation)
+    polys = [prepare_outline(xy, f"outline {i}") for i, xy in enumerate(outlines)]
+    if chain.q.shape[:2] != (len(polys), n_samples) or not 0 <= changed < len(polys):
+        raise InvalidInputError("carried_chain needs the chain of the same keyframes and samples, and a keyframe index")
+    pin_arrays = _checked_pins(pins, len(polys))
+    out = _Chain(polys, n_samples)
+    out.copy_from(chain, changed)
+    for i in range(1, len(polys)):
+        if i < changed:
+            continue
+        if i <= changed + 1:
+            out.align(i, pin_arrays[i - 1], elastic, subsample, max_rotation)
+        else:
+            out.carry(i, chain, max_rotation)
+    return out.result()
+
+
+def _rotated(q0, poly, u, limit):
+    """``(q, u, theta, value)``: the outline sampled at ``u``, best rotated onto ``q0`` (within ``limit``)."""
+    al = rotated_onto(q0, limit, u, *unit_srv(poly, u))
+    return project_to_closed(al.q), u, al.theta, al.value
+
+
+def _checked_max_rotation(max_rotation):
+    if max_rotation is None:
+        return None
+    try:
+        ok = float(max_rotation) >= 0.0  # False for NaN
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise InvalidInputError(f"max_rotation must be None or an angle >= 0 in radians, got {max_rotation!r}")
+    return float(max_rotation)
+
+
+class _Chain:
+    """The arrays of a chain alignment being built, keyframe by keyframe."""
+
+    def __init__(self, polys, n_samples):
+        n = len(polys)
+        self.polys = polys
+        self.q = np.empty((n, n_samples, 2))
+        self.params = np.empty((n, n_samples))
+        self.thetas = np.zeros(n)
+        self.values = np.ones(n)
+        self.angles = np.zeros(n)
+        self.params[0] = np.arange(n_samples) / n_samples
+        self.q[0] = srv_of_outline(polys[0], n_samples)
+
+    def copy_from(self, chain: ChainAlignment, count: int) -> None:
+        """Keyframes ``0 .. count - 1`` as in ``chain`` (of the same outlines and settings)."""
+        self.q[:count], self.params[:count] = chain.q[:count], chain.params[:count]
+        self.values[:count], self.angles[:count] = chain.values[:count], chain.angles[:count]
+        self.thetas[:count] = -chain.angles[:count]
+
+    def _limit(self, i, max_rotation):
         # pose angle phi_i = -theta_i; limiting |phi_i - phi_{i-1}| means theta_i near -phi_{i-1}
-        limit = None if max_rotation is None else (-angles[i - 1], float(max_rotation))
-        if len(pin_arrays[i - 1]):
+        return None if max_rotation is None else (-self.angles[i - 1], max_rotation)
+
+    def align(self, i, pins, elastic, subsample, max_rotation) -> None:
+        """Keyframe ``i`` aligned to keyframe ``i - 1`` (through ``pins`` when there are any)."""
+        limit = self._limit(i, max_rotation)
+        polys, params = self.polys, self.params
+        if len(pins):
             where = f"pins between keyframes {i} and {i + 1}"
-            fa, fb = pin_fractions(polys[i - 1], polys[i], pin_arrays[i - 1], where)
+            fa, fb = pin_fractions(polys[i - 1], polys[i], pins, where)
             positions = outline_to_morph_parameter(fa, params[i - 1])
-            al = align_through_pins(q[i - 1], polys[i], positions, fb, elastic, limit, where=where)
+            al = align_through_pins(self.q[i - 1], polys[i], positions, fb, elastic, limit, where=where)
         else:
             al = align_to_reference(
-                q[i - 1],
+                self.q[i - 1],
                 sample_closed(polys[i - 1], params[i - 1]),
                 polys[i],
                 elastic=elastic,
                 subsample=subsample,
                 rotation_range=limit,
-                ref_theta=thetas[i - 1],
+                ref_theta=self.thetas[i - 1],
             )
-        q[i], params[i], thetas[i], values[i] = al.q, al.u, al.theta, al.value
-        angles[i] = angles[i - 1] + wrap_angle(-thetas[i] - angles[i - 1])
-    curves = np.stack([sample_closed(p, u) for p, u in zip(polys, params)])
-    return ChainAlignment(
-        q=q,
-        angles=angles,
-        centroids=area_centroid(curves),
-        log_lengths=np.log(polygon_length(curves)),
-        params=params,
-        curves=curves,
-        values=values,
-        outlines=polys,
-    )
+        self.set(i, al.q, al.u, al.theta, al.value)
+
+    def carry(self, i, old: ChainAlignment, max_rotation) -> None:
+        """Keyframe ``i`` matched to keyframe ``i - 1`` as in ``old`` (the correspondence between the two
+        outlines carried over to ``i - 1``'s new samples), with the best rotation for it."""
+        prev_old = np.append(old.params[i - 1], old.params[i - 1][0] + 1.0)
+        this_old = np.append(old.params[i], old.params[i][0] + 1.0)
+        x = np.mod(self.params[i - 1] - prev_old[0], 1.0) + prev_old[0]  # new samples of i - 1, in old's turn
+        u = np.interp(x, prev_old, this_old)
+        wrap = np.flatnonzero(np.diff(x) < 0)
+        if wrap.size:  # the samples after the old start point are one turn on
+            u[wrap[0] + 1 :] += 1.0
+        self.set(i, *_rotated(self.q[i - 1], self.polys[i], u, self._limit(i, max_rotation)))
+
+    def set(self, i, q, u, theta, value) -> None:
+        self.q[i], self.params[i], self.thetas[i], self.values[i] = q, u, theta, value
+        self.angles[i] = self.angles[i - 1] + wrap_angle(-theta - self.angles[i - 1])
+
+    def result(self) -> ChainAlignment:
+        curves = np.stack([sample_closed(p, u) for p, u in zip(self.polys, self.params)])
+        return ChainAlignment(
+            q=self.q,
+            angles=self.angles,
+            centroids=area_centroid(curves),
+            log_lengths=np.log(polygon_length(curves)),
+            params=self.params,
+            curves=curves,
+            values=self.values,
+            outlines=self.polys,
+        )
 
 
-__all__ = ["ChainAlignment", "Pose", "align_chain", "compose_pose", "outline_pose"]
+__all__ = ["ChainAlignment", "Pose", "align_chain", "carried_chain", "compose_pose", "outline_pose"]
