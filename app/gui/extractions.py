@@ -17,7 +17,7 @@ from .document import Document, KeyframeItem
 from .jobs import JobRunner, JobSlotLike, TimerLike
 
 #: Delay before a keyframe is extracted again after an option change.
-EXTRACT_DELAY_MS = 120
+EXTRACT_DELAY_MS = 50
 
 
 class Extractions:

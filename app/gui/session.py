@@ -34,6 +34,8 @@ from .jobs import JobRunner, JobSlotLike
 
 #: Delay before a fit starts, so that a burst of edits starts one fit.
 MORPH_DELAY_MS = 250
+#: after an extraction result (already debounced by the extraction's own delay) the fit starts almost at once
+EXTRACTED_DELAY_MS = 15
 
 
 class SessionListener:
@@ -137,6 +139,8 @@ class Session:
         self.hints_slot = runner.slot("mirror check")
         self.preview_slot = runner.slot("preview")
         self.morph_timer = runner.timer(MORPH_DELAY_MS, self.start_morph)
+        self.extracted_timer = runner.timer(EXTRACTED_DELAY_MS, self.start_morph)
+        self._hints_after_fit: list[KeyframeItem] = []
         self.extractions = Extractions(self.doc, runner, lambda: self.listener)
         self._hints_key = None  # what the current mirror hints were computed from
         self.fit: compute.FitResult | None = None
@@ -165,13 +169,13 @@ class Session:
 
     @property
     def fitting(self) -> bool:
-        """True while a fit runs (its result not yet applied)."""
-        return self.fit_slot.busy
+        """True while a fit runs (its result not yet applied), its preview included."""
+        return self.fit_slot.busy or self.preview_slot.busy
 
     @property
     def morph_scheduled(self) -> bool:
         """True while a fit waits to start (edits in quick succession start one)."""
-        return self.morph_timer.active
+        return self.morph_timer.active or self.extracted_timer.active
 
     @property
     def frames_complete(self) -> bool:
@@ -337,7 +341,7 @@ class Session:
             self.extractions.schedule(data["uid"])
         elif event == "extracted":
             self._drop_hints()
-            self.schedule_morph()
+            self.schedule_morph(soon=not self.morph_timer.active)
         elif event in ("settings", "time", "pins"):
             self.schedule_morph()
         elif event == "output":
@@ -347,17 +351,24 @@ class Session:
                 self._start_frames()
 
     # ------------------------------------------------------------------------------------------ morph
-    def schedule_morph(self) -> None:
-        """Fit the morph again shortly (changes in quick succession start one fit).
+    def schedule_morph(self, soon: bool = False) -> None:
+        """Fit the morph again shortly (changes in quick succession start one fit); ``soon``: after
+        :data:`EXTRACTED_DELAY_MS` instead of :data:`MORPH_DELAY_MS` (a new outline, already debounced).
 
         A fit in progress is cancelled now: its input is outdated, so its result must not be applied.
         """
         self.fit_slot.cancel()
-        self.morph_timer.start()
+        self.preview_slot.cancel()
+        (self.extracted_timer if soon else self.morph_timer).start()
 
     def start_morph(self) -> None:
-        """Fit the morph now (cancelling the fit, frames and speed in progress); waits for extractions."""
+        """Fit the morph now (cancelling the fit, frames and speed in progress); waits for extractions.
+
+        After an outline edit a quick preview of the playhead's frame comes first (:meth:`_start_preview`),
+        then the exact fit; the mirror check runs after the fit (it matters less than the frame on screen).
+        """
         self.morph_timer.stop()
+        self.extracted_timer.stop()
         if self.doc.pending():
             self.listener.status("Extracting outlines…")
             return
@@ -374,7 +385,7 @@ class Session:
                 + (f"; {bad} keyframe(s) could not be used" if bad else "")
             )
             return
-        self._start_hints(items)
+        self._hints_after_fit = items
         explicit = self.doc.settings.timing == "explicit"
         keyframes = [
             dict(
@@ -392,34 +403,43 @@ class Session:
         outlines = [k.outline for k in items]
         pins = [kf["pins"] for kf in keyframes]
         alignment = self.alignments.reusable(outlines, settings, pins)
-        if alignment is None and factory is None:
-            alignment = self._start_preview(keyframes, settings, self.alignments.prefix(outlines, settings, pins))
+        prefix = self.alignments.prefix(outlines, settings, pins) if alignment is None and factory is None else None
+        if prefix is not None:
+            alignment = compute.ChainReuse(prefix[0], prefix[1])
+
+        def start_exact():
+            self.fit_slot.start(
+                lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory, alignment),
+                on_result=lambda r: self._morph_ready(r, uids, pins),
+                on_error=self._morph_failed,
+            )
+
         self.listener.fit_started()
         self.listener.status(f"Fitting the morph through {len(items)} keyframes…")
-        self.fit_slot.start(
-            lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory, alignment),
-            on_result=lambda r: self._morph_ready(r, uids, pins),
-            on_error=self._morph_failed,
+        self.preview_slot.cancel()
+        if prefix is not None and prefix[2] and self.fit is not None:
+            self._start_preview(keyframes, settings, prefix, start_exact)
+        else:
+            start_exact()
+
+    def _start_preview(self, keyframes, settings, prefix, then: Callable[[], None]) -> None:
+        """Only outline ``prefix[1]`` is new since the last fit: compute a quick approximation of the
+        playhead's frame (:func:`app.gui.compute.preview_frame`), show it, then call ``then`` (the exact fit)."""
+        frame, frames = self.current_frame(), self.doc.output.frames
+        quick = compute.ChainReuse(prefix[0], prefix[1], quick=True)
+
+        def shown(outline):
+            self.listener.preview_frame(outline)
+            then()
+
+        self.preview_slot.start(
+            lambda ctx: compute.preview_frame(keyframes, settings, quick, frame, frames, ctx.should_stop),
+            on_result=shown,
+            on_error=lambda message: then(),  # the exact fit reports any problem
         )
 
-    def _start_preview(self, keyframes, settings, prefix) -> compute.ChainReuse | None:
-        """With only some outlines new since the last fit, the part of its alignment to reuse; with only one, a
-        quick preview of the playhead's frame starts too (shown until the exact fit is in)."""
-        self.preview_slot.cancel()
-        if prefix is None:
-            return None
-        chain, k, only_k = prefix
-        if only_k and self.fit is not None:
-            frame, frames = self.current_frame(), self.doc.output.frames
-            quick = compute.ChainReuse(chain, k, quick=True)
-            self.preview_slot.start(
-                lambda ctx: compute.preview_frame(keyframes, settings, quick, frame, frames, ctx.should_stop),
-                on_result=lambda outline: self.fit_slot.busy and self.listener.preview_frame(outline),
-                on_error=lambda message: None,  # the exact fit reports any problem
-            )
-        return compute.ChainReuse(chain, k)
-
     def _morph_failed(self, message: str) -> None:
+        self._start_hints(self._hints_after_fit)
         self.morph_error = message
         self.listener.morph_failed(message)
         self.listener.status(f"Morph: {message}")
@@ -435,6 +455,7 @@ class Session:
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()
+        self._start_hints(self._hints_after_fit)
 
     # ------------------------------------------------------------------------------------------ mirror hints
     def _drop_hints(self) -> None:
@@ -443,11 +464,13 @@ class Session:
         self._hints_key = None
 
     def _start_hints(self, items: list[KeyframeItem]) -> None:
-        """Check whether a keyframe matches the one before it clearly better mirrored.
+        """Check whether a keyframe matches the one before it clearly better mirrored (two or more ``items``).
 
         Runs again only when the outlines or the samples/elastic settings changed; the result goes to the
         document (:meth:`Document.set_mirror_hints`), which drops it whenever the keyframes change.
         """
+        if len(items) < 2:
+            return
         settings = self.doc.settings
         key = (tuple((k.uid, id(k.outline)) for k in items), settings.n_samples, settings.elastic)
         if key == self._hints_key:
