@@ -197,6 +197,23 @@ class TimelineRuler(QWidget):
         p.end()
 
 
+class _FittingLabel(QLabel):
+    """A label with a long and a short text: the long one when it fits, else the short one (a narrow window)."""
+
+    def set_texts(self, full: str, short: str) -> None:
+        self._full, self._short = full, short
+        self._choose()
+
+    def _choose(self) -> None:
+        fits = self.fontMetrics().horizontalAdvance(self._full) <= self.width()
+        self.setText(self._full if fits else self._short)
+        self.setToolTip(self._full)
+
+    def resizeEvent(self, event):  # noqa: D102, N802 - Qt API
+        super().resizeEvent(event)
+        self._choose()
+
+
 class TimelinePanel(QWidget):
     """The ruler plus the transport bar.
 
@@ -257,7 +274,8 @@ class TimelinePanel(QWidget):
             b.clicked.connect(slot)
             bar.addWidget(b)
             self.buttons[key] = b
-        self.position = QLabel("frame 1 / 1   t = 0.000")
+        self.position = _FittingLabel()
+        self.position.set_texts("frame 1 / 1   t = 0.000", "1/1")
         # shown whole when there is room; on a narrow window it gives way to the controls
         self.position.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         self.position.setMinimumWidth(60)
@@ -315,7 +333,7 @@ class TimelinePanel(QWidget):
         """Update the playhead and the frame/time label."""
         self.ruler.set_current(frame)
         time = f"t = {t:.3f}" if t is not None else "t = –"
-        self.position.setText(f"frame {frame + 1} / {n_frames}   {time}")
+        self.position.set_texts(f"frame {frame + 1} / {n_frames}   {time}", f"{frame + 1}/{n_frames}")
 
     def set_playing(self, playing: bool) -> None:
         """Show the play or the pause icon on the play button."""

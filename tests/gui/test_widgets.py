@@ -75,7 +75,18 @@ def test_timeline_click_and_drag_scrub(qtbot):
     assert requested[-1] == 5
     assert ruler.frame_at(ruler._x(10) + 30) == 10 and ruler.frame_at(-5) == 0
     panel.set_position(5, 11, 0.5)
-    assert "frame 6 / 11" in panel.position.text()
+    assert "frame 6 / 11" in panel.position.toolTip()
+    # the whole line when it fits, the short form when the window is too narrow for it
+    label = panel.position
+    assert label.text() == (
+        "frame 6 / 11   t = 0.500"
+        if label.fontMetrics().horizontalAdvance(label.toolTip()) <= label.width()
+        else "6/11"
+    )
+    label.resize(20, label.height())
+    assert label.text() == "6/11"
+    label.resize(400, label.height())
+    assert label.text() == "frame 6 / 11   t = 0.500"
 
 
 def test_settings_panel_binds_both_ways(qtbot):
