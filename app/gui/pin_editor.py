@@ -22,8 +22,6 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
-from shapes_core.shape_space.pins import pins_problem, snap_to_outline
-
 from .document import Document
 from .qt_draw import OUTLINE_COLOUR, hue_colours, outline_path, rgba_to_qimage
 
@@ -36,6 +34,12 @@ PENDING_COLOUR = QColor(0, 150, 255)
 MARGIN = 14.0
 
 Pin = tuple[tuple[float, float], tuple[float, float]]
+
+
+def _snap(outline, point):
+    from shapes_core.shape_space.pins import snap_to_outline  # the shape space loads slowly: not at start
+
+    return snap_to_outline(outline, point)
 
 
 class PinCanvas(QWidget):
@@ -111,7 +115,7 @@ class PinCanvas(QWidget):
         data = self.sides[side]
         if data is None:
             return None
-        point, distance = snap_to_outline(data["outline"], self.to_image(side, pos))
+        point, distance = _snap(data["outline"], self.to_image(side, pos))
         if distance * self._screen_scale(side) > SNAP_PX:
             return None
         return float(point[0]), float(point[1])
@@ -153,7 +157,7 @@ class PinCanvas(QWidget):
         data = self.sides[side]
         if data is None:
             return
-        point, _ = snap_to_outline(data["outline"], self.to_image(side, event.position()))
+        point, _ = _snap(data["outline"], self.to_image(side, event.position()))
         ends = list(self._drag_pins[k])
         ends[side] = (float(point[0]), float(point[1]))
         self._drag_pins[k] = (ends[0], ends[1])
@@ -355,6 +359,8 @@ class PinEditor(QWidget):
         uid = self.uid()
         if outlines is None or uid is None:
             return False
+        from shapes_core.shape_space.pins import pins_problem  # the shape space loads slowly: not at start
+
         problem = pins_problem(outlines[0], outlines[1], np.array(pins, float).reshape(-1, 2, 2))
         if problem:
             message = f"Pin refused: {problem}"

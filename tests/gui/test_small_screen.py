@@ -25,3 +25,17 @@ def test_the_window_works_at_1024_by_700(qtbot, make_window, wait_for_frames):
         bottom_right = widget.mapTo(w, widget.rect().bottomRight())
         assert top_left.x() >= 0 and bottom_right.x() < 1024 and bottom_right.y() < 700, widget
     assert w.canvas.width() >= 300 and w.canvas.height() >= 200  # the canvas shrank but stays usable
+
+
+def test_the_window_module_does_not_load_the_shape_space_at_start():
+    """The window shows within 2 s: the shape space (scipy.optimize, about 0.5 s to import) loads in the
+    background jobs, not when the window is built."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, app.gui.main_window; "
+        "print(sorted(m for m in ('shapes_core.shape_space', 'scipy.optimize') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
