@@ -31,6 +31,7 @@ from .document import Document, KeyframeItem
 from .extractions import Extractions
 from .frame_cache import FrameCache
 from .jobs import JobRunner, JobSlotLike
+from .mirror_checks import MirrorChecks
 
 #: Delay before a fit starts, so that a burst of edits starts one fit.
 MORPH_DELAY_MS = 250
@@ -136,13 +137,13 @@ class Session:
         self.fit_slot = runner.slot("morph fit")
         self.frames_slot = runner.slot("frames")
         self.speed_slot = runner.slot("speed")
-        self.hints_slot = runner.slot("mirror check")
         self.preview_slot = runner.slot("preview")
         self.morph_timer = runner.timer(MORPH_DELAY_MS, self.start_morph)
         self.extracted_timer = runner.timer(EXTRACTED_DELAY_MS, self.start_morph)
         self._hints_after_fit: list[KeyframeItem] = []
         self.extractions = Extractions(self.doc, runner, lambda: self.listener)
-        self._hints_key = None  # what the current mirror hints were computed from
+        self.mirror_checks = MirrorChecks(self.doc, runner, lambda: self.listener)
+        self.hints_slot = self.mirror_checks.slot
         self.fit: compute.FitResult | None = None
         self.fit_uids: list[int] = []  # the keyframes the fitted morph went through, in its order
         self.alignments = AlignmentMemo()  # the last fit's alignment, reused by a time edit
@@ -335,12 +336,12 @@ class Session:
         if event == "keyframes":
             self.extractions.sync()
             self.schedule_morph()
-            self._drop_hints()
+            self.mirror_checks.drop()
         elif event == "keyframe":
-            self._drop_hints()
+            self.mirror_checks.drop()
             self.extractions.schedule(data["uid"])
         elif event == "extracted":
-            self._drop_hints()
+            self.mirror_checks.drop()
             self.schedule_morph(soon=not self.morph_timer.active)
         elif event in ("settings", "time", "pins"):
             self.schedule_morph()
@@ -439,7 +440,7 @@ class Session:
         )
 
     def _morph_failed(self, message: str) -> None:
-        self._start_hints(self._hints_after_fit)
+        self.mirror_checks.start(self._hints_after_fit)
         self.morph_error = message
         self.listener.morph_failed(message)
         self.listener.status(f"Morph: {message}")
@@ -455,46 +456,7 @@ class Session:
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()
-        self._start_hints(self._hints_after_fit)
-
-    # ------------------------------------------------------------------------------------------ mirror hints
-    def _drop_hints(self) -> None:
-        """The keyframes changed: the running mirror check is outdated (the document dropped the hints)."""
-        self.hints_slot.cancel()
-        self._hints_key = None
-
-    def _start_hints(self, items: list[KeyframeItem]) -> None:
-        """Check whether a keyframe matches the one before it clearly better mirrored (two or more ``items``).
-
-        Runs again only when the outlines or the samples/elastic settings changed; the result goes to the
-        document (:meth:`Document.set_mirror_hints`), which drops it whenever the keyframes change.
-        """
-        if len(items) < 2:
-            return
-        settings = self.doc.settings
-        key = (tuple((k.uid, id(k.outline)) for k in items), settings.n_samples, settings.elastic)
-        if key == self._hints_key:
-            return
-        self._hints_key = key
-        outlines, names, uids = [k.outline for k in items], [k.name for k in items], [k.uid for k in items]
-        self.hints_slot.start(
-            lambda ctx: compute.compute_mirror_hints(outlines, names, settings, ctx.progress, ctx.should_stop),
-            on_result=lambda hints: self._hints_ready(hints, uids),
-            on_error=lambda message: self.listener.status(f"Mirror check: {message}"),
-        )
-
-    def _hints_ready(self, hints, uids: list[int]) -> None:
-        shown = {}
-        for h in hints:
-            try:
-                item, before = self.doc.item(uids[h.index]), self.doc.item(uids[h.index - 1])
-                number, previous = self.doc.index_of(item.uid) + 1, self.doc.index_of(before.uid) + 1
-            except (KeyError, IndexError):
-                return  # the keyframes changed meanwhile (then this result is stale)
-            shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror))
-        self.doc.set_mirror_hints(shown)
-        for _, message in list(shown.values())[:1]:
-            self.listener.notice(message, 12000)
+        self.mirror_checks.start(self._hints_after_fit)
 
     # ------------------------------------------------------------------------------------------ frames
     def _start_frames(self) -> None:
