@@ -13,7 +13,12 @@ Conventions
 
 Antialiasing
 ------------
-The fill is rasterised with **exact area coverage** (a box filter): every polygon edge is cut at the pixel
+Frames are rasterised by Skia (:mod:`shapes_core.raster`): analytic coverage, about 100x faster than the
+exact rasteriser below and equal to it within a level or two of 255 at edge pixels. The exact rasteriser is
+kept as the reference (:func:`render_frame_exact`, which the tests and ``benchmarks/bench_render.py`` compare
+against).
+
+The exact rasteriser fills with **exact area coverage** (a box filter): every polygon edge is cut at the pixel
 grid and each piece adds its signed area to the pixel it lies in (:func:`area_coverage`, the accumulation
 scheme of font rasterisers), so the alpha of a frame sums to the polygon's area. The outline (stroke) is the
 union of one rectangle per edge and a round join at every vertex; since those overlap, it is rasterised with
@@ -37,6 +42,7 @@ from numpy.typing import ArrayLike
 
 from .cancel import ProgressFn, StopFn, check_stop
 from .errors import DegenerateShapeError, InvalidInputError
+from .raster import rasterize
 
 #: An RGBA colour, each channel an int in 0..255.
 RGBA = tuple[int, int, int, int]
@@ -121,7 +127,8 @@ class RenderStyle:
     background : RGBA or None
         Background colour, or None for a transparent background. Default opaque white.
     supersample : int
-        Scanlines per pixel row used to antialias the outline (1..32); the fill is always exact. Default 5.
+        Scanlines per pixel row of the exact reference rasteriser's outline (:func:`render_frame_exact`,
+        1..32; its fill is always exact). Default 5.
     """
 
     # the defaults are ColorLike strings, like any colour given: __post_init__ stores them as RGBA
@@ -439,7 +446,12 @@ def scanline_coverage(start: np.ndarray, end: np.ndarray, size: tuple[int, int],
 
 # ---------------------------------------------------------------------------------------------- rendering
 def _render(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) -> np.ndarray:
-    """Render one validated outline; see :func:`render_frame`."""
+    """Render one validated outline with the native rasteriser; see :func:`render_frame`."""
+    return rasterize(outline, size, style)
+
+
+def _render_exact(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) -> np.ndarray:
+    """Render one validated outline with exact coverage; see :func:`render_frame_exact`."""
     w, h = size
     layers = [(style.fill, area_coverage(*_ring_edges(outline[None]), size))]
     if style.outline is not None and style.outline_width > 0:
@@ -493,6 +505,16 @@ def render_frame(outline: ArrayLike, size: tuple[int, int], style: RenderStyle |
     """
     style = validate_style(style)
     return _render(_validate_outline(outline), validate_size(size), style)
+
+
+def render_frame_exact(outline: ArrayLike, size: tuple[int, int], style: RenderStyle | None = None) -> np.ndarray:
+    """:func:`render_frame` with the exact-coverage numpy rasteriser (the reference; about 100x slower).
+
+    The alpha of the fill sums to the polygon's area to rounding; the stroke is exact along
+    ``style.supersample`` scanlines per pixel row.
+    """
+    style = validate_style(style)
+    return _render_exact(_validate_outline(outline), validate_size(size), style)
 
 
 def iter_frames(

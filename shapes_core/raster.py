@@ -1,0 +1,78 @@
+"""The native rasteriser of the frames: Skia (skia-python), with analytic antialiasing.
+
+Why Skia (measured side by side, ``benchmarks/bench_render.py``): at 1920x1080 it fills and strokes an outline in
+about 1.5 ms against 160-200 ms for the exact-coverage numpy rasteriser of :mod:`shapes_core.render`, and its
+analytic coverage agrees with the exact one: the alpha sum of a shape is its area to 0.1 % even at 40 px, a
+straight edge at a sub-pixel offset ``f`` gives a pixel of coverage ``1 - f``, and a 0.2 px sliver gives 0.2.
+OpenCV's antialiased ``fillPoly``, as fast, draws a band about one pixel wide *outside* the polygon: 16 % too
+much area at 40 px, 3 % at 200 px, a 0.2 px sliver four times too heavy. Qt's ``QPainter`` must stay out of
+``shapes_core``; pycairo has no wheels with its library for Linux.
+
+Same conventions as :mod:`shapes_core.render`: pixel ``(i, j)`` covers ``[j, j + 1] x [i, i + 1]``, nonzero
+winding fill, the stroke centred on the outline with round joins, painted over the fill, the *over* operator in
+sRGB, straight alpha out.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import skia
+
+if TYPE_CHECKING:
+    from .render import RenderStyle
+
+
+def _colour(rgba) -> int:
+    r, g, b, a = (int(c) for c in rgba)
+    return skia.Color(r, g, b, a)
+
+
+def _path(outline: np.ndarray) -> skia.Path:
+    return skia.Path.Polygon([skia.Point(x, y) for x, y in outline.tolist()], True)
+
+
+def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) -> np.ndarray:
+    """One frame: ``outline`` (N, 2) filled and optionally stroked over the background, as straight RGBA.
+
+    Parameters
+    ----------
+    outline : ndarray of shape (N, 2)
+        A closed polygon in output pixels (trusted: validated by the caller).
+    size : tuple of int
+        ``(W, H)``.
+    style : RenderStyle
+        Validated.
+
+    Returns
+    -------
+    ndarray of shape (H, W, 4), uint8
+    """
+    w, h = size
+    premul = np.empty((h, w, 4), np.uint8)
+    info = skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, skia.AlphaType.kPremul_AlphaType)
+    surface = skia.Surface.MakeRasterDirect(info, premul)
+    canvas = surface.getCanvas()
+    canvas.clear(skia.ColorTRANSPARENT if style.background is None else _colour(style.background))
+    path = _path(outline)
+    canvas.drawPath(path, skia.Paint(AntiAlias=True, Color=_colour(style.fill)))
+    if style.outline is not None and style.outline_width > 0:
+        stroke = skia.Paint(
+            AntiAlias=True,
+            Color=_colour(style.outline),
+            Style=skia.Paint.kStroke_Style,
+            StrokeWidth=float(style.outline_width),
+            StrokeJoin=skia.Paint.kRound_Join,
+        )
+        canvas.drawPath(path, stroke)
+    if style.background is not None and style.background[3] == 255:
+        return premul  # opaque: premultiplied and straight alpha are the same
+    straight = np.empty_like(premul)
+    unpremul = skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, skia.AlphaType.kUnpremul_AlphaType)
+    surface.readPixels(unpremul, straight, 0, 0)
+    straight[straight[..., 3] == 0] = 0  # RGB is 0 where nothing is drawn
+    return straight
+
+
+__all__ = ["rasterize"]

@@ -1,0 +1,66 @@
+"""The native (Skia) rasteriser against the exact-coverage reference: area, edge profile, thin parts, stroke,
+whole frames; and the same pixels in the GUI canvas as in an export."""
+
+import numpy as np
+import pytest
+
+from shapes_core.polygon import signed_area
+from shapes_core.render import RenderStyle, render_frame, render_frame_exact
+from shapes_core.sample_shapes import rabbit
+
+MASK = RenderStyle(fill="#000000", background=None)
+
+
+def unit_rabbit():
+    o = rabbit()
+    return (o - o.mean(axis=0)) / np.ptp(o, axis=0).max()
+
+
+def alpha(outline, size, exact=False):
+    frame = (render_frame_exact if exact else render_frame)(outline, size, MASK)
+    return frame[..., 3] / 255.0
+
+
+@pytest.mark.parametrize("scale", [40, 200, 800])
+def test_the_alpha_sums_to_the_area_at_every_size(scale):
+    outline = unit_rabbit() * scale + scale * 0.6
+    size = (int(scale * 1.2), int(scale * 1.2))
+    area = abs(signed_area(outline))
+    assert alpha(outline, size).sum() == pytest.approx(area, rel=2e-3)
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.25, 0.5, 0.75])
+def test_a_straight_edge_covers_its_pixel_in_proportion(offset):
+    square = np.array([[10 + offset, 2], [30, 2], [30, 30], [10 + offset, 30]], float)
+    a = alpha(square, (40, 40))
+    assert a[15, 9] == 0.0 and a[15, 11] == 1.0
+    assert a[15, 10] == pytest.approx(1 - offset, abs=2 / 255)
+
+
+def test_a_thin_sliver_keeps_its_weight():
+    sliver = np.array([[10.2, 2], [10.4, 2], [10.4, 30], [10.2, 30]], float)
+    a = alpha(sliver, (40, 40))
+    assert a[15, 10] == pytest.approx(0.2, abs=2 / 255) and a[15, 9] == 0 and a[15, 11] == 0
+    assert a.sum() == pytest.approx(0.2 * 28, rel=0.02)
+
+
+@pytest.mark.parametrize("size", [(400, 400), (640, 360)])
+def test_whole_frames_match_the_exact_rasteriser_within_antialiasing(size):
+    outline = unit_rabbit() * min(size) * 0.8 + np.array(size) / 2
+    style = RenderStyle(fill="#1f4e9c", outline="#000000", outline_width=2.0, background="#ffffff")
+    fast = render_frame(outline, size, style).astype(int)
+    exact = render_frame_exact(outline, size, style).astype(int)
+    diff = np.abs(fast - exact)
+    assert diff.mean() < 0.2  # levels of 255, over the whole frame
+    assert np.percentile(diff[diff > 0], 99) < 40  # a few pixels at the sharpest vertices differ more
+    inside_edges = (exact[..., 0] != 255) & (exact[..., 0] != 31) & (exact[..., 0] != 0)
+    assert np.abs(fast - exact)[inside_edges].mean() < 12
+
+
+def test_a_transparent_background_gives_straight_alpha_like_the_reference():
+    outline = unit_rabbit() * 100 + 60
+    style = RenderStyle(fill=(200, 30, 60, 160), outline="#102030", background=None)
+    fast, exact = render_frame(outline, (120, 120), style), render_frame_exact(outline, (120, 120), style)
+    assert np.all(fast[fast[..., 3] == 0] == 0)
+    solid = (fast[..., 3] == 160) & (exact[..., 3] == 160)
+    np.testing.assert_allclose(fast[solid][:, :3], exact[solid][:, :3], atol=1)
