@@ -105,6 +105,9 @@ def _fmt(x: float) -> str:
 
 
 #: every numeric option, by name
+#: the quality of a video export when none is given (H.264 CRF 18, VP9 CRF 26; see shapes_core.export.video)
+DEFAULT_VIDEO_QUALITY = 70
+
 BOUNDS: dict[str, Bound] = {
     b.name: b
     for b in (
@@ -117,6 +120,7 @@ BOUNDS: dict[str, Bound] = {
         Bound("width", True, 1, 16384, unit="pixels"),
         Bound("height", True, 1, 16384, unit="pixels"),
         Bound("gif_loop", True, 0, 65535),
+        Bound("quality", True, 1, 100),  # video (H.264, VP9): constant quality, higher is better
         # extraction (ExtractionOptions, the keyframe panel, the CLI)
         Bound("threshold", False, 0, 1, open_low=True, open_high=True),
         Bound("smoothing", False, 0, 50, unit="pixels"),

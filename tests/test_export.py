@@ -21,6 +21,7 @@ from shapes_core.export import (
     mp4,
     png,
     svg,
+    video,
     write_gif,
     write_mp4,
     write_svg,
@@ -83,7 +84,7 @@ def test_format_for_path(tmp_path):
     assert format_for_path(tmp_path / "a.GIF") == "gif"
     assert format_for_path(tmp_path / "a.svg", "per-frame") == "svg-frames"
     with pytest.raises(
-        ExportError, match=r"unsupported extension '\.bmp'.*\.gif, \.apng, \.webp, \.mp4, \.svg, \.json, \.npz"
+        ExportError, match=r"unsupported extension '\.bmp'.*\.gif, \.apng, \.webp, \.mp4, \.webm, \.svg, \.json, \.npz"
     ):
         format_for_path(tmp_path / "a.bmp")
     with pytest.raises(InvalidInputError, match="svg_mode"):
@@ -374,7 +375,7 @@ def _fail_after_two_frames(monkeypatch):
                 _disk_full()
             yield frame
 
-    for module in (gif, mp4, png):  # the raster writers
+    for module in (gif, mp4, png, video):  # the raster writers
         monkeypatch.setattr(module, "iter_checked_frames", failing)
 
 

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
+from ..options import BOUNDS, DEFAULT_VIDEO_QUALITY
 from ..render import RenderStyle, validate_outlines, validate_size, validate_style
 
 
@@ -33,6 +34,8 @@ class CheckedExport:
         Number of plays, >= 0 (0 = forever).
     times : ndarray of shape (F,), or None
         Morph time of each frame; None where the writer does not store times.
+    quality : int
+        Video quality 1..100 (``BOUNDS["quality"]``; the H.264 and VP9 writers).
     """
 
     outlines: np.ndarray
@@ -41,6 +44,7 @@ class CheckedExport:
     fps: float = 24.0
     loop: int = 0
     times: np.ndarray | None = None
+    quality: int = DEFAULT_VIDEO_QUALITY
 
 
 def validate_fps(fps: float) -> float:
@@ -102,6 +106,7 @@ def check_export(
     loop: int,
     frames: tuple[int, int] | None,
     ping_pong: bool,
+    quality: int = DEFAULT_VIDEO_QUALITY,
 ) -> CheckedExport:
     """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
 
@@ -122,6 +127,7 @@ def check_export(
     size = validate_size(size)
     style = validate_style(style)
     loop = validate_loop(loop)
+    quality = int(BOUNDS["quality"].check(quality, "quality"))
     all_times = validate_times(times, arr.shape[0], fps)
     if frames is not None:
         start, stop = _frame_range(frames, arr.shape[0])
@@ -129,4 +135,4 @@ def check_export(
     if ping_pong and arr.shape[0] > 2:
         arr = np.concatenate([arr, arr[-2:0:-1]])
         all_times = np.concatenate([all_times, all_times[-2:0:-1]])
-    return CheckedExport(outlines=arr, size=size, style=style, fps=fps, loop=loop, times=all_times)
+    return CheckedExport(outlines=arr, size=size, style=style, fps=fps, loop=loop, times=all_times, quality=quality)

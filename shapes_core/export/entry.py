@@ -8,6 +8,7 @@ from pathlib import Path
 from numpy.typing import ArrayLike
 
 from ..limits import DEFAULT_LIMITS
+from ..options import DEFAULT_VIDEO_QUALITY
 from ..render import RenderStyle
 from ._common import ProgressFn, StopFn
 from .checked import check_export
@@ -27,6 +28,7 @@ def export(
     ping_pong: bool = False,
     frames: tuple[int, int] | None = None,
     svg_mode: str = "animated",
+    quality: int = DEFAULT_VIDEO_QUALITY,
     progress: ProgressFn = None,
     should_stop: StopFn = None,
     memory_limit: int = DEFAULT_LIMITS.export_bytes,
@@ -39,9 +41,9 @@ def export(
     Parameters
     ----------
     path : str or PathLike
-        ``.gif``, ``.mp4``, ``.svg``, ``.json``, ``.npz``, or a folder (an existing one, or a path without
-        extension) for a PNG sequence ``frame-0001.png``, ... With ``svg_mode='per-frame'``, ``x.svg`` writes
-        the folder ``x`` with ``frame-0001.svg``, ...
+        ``.gif``, ``.apng``, ``.webp``, ``.mp4`` (H.264), ``.webm`` (VP9), ``.svg``, ``.json``, ``.npz``, or a
+        folder (an existing one, or a path without extension) for a PNG sequence ``frame-0001.png``, ... With
+        ``svg_mode='per-frame'``, ``x.svg`` writes the folder ``x`` with ``frame-0001.svg``, ...
     outlines : array_like of shape (F, N, 2)
         One closed polygon per frame, output-pixel coordinates.
     times : array_like of shape (F,), optional
@@ -61,6 +63,9 @@ def export(
         ``(start, stop)``: export frames ``start <= k < stop`` only (Python slice convention).
     svg_mode : {'animated', 'per-frame'}, optional
         One SMIL-animated SVG, or a folder of one SVG per frame.
+    quality : int, optional
+        Video quality 1..100, higher is better (MP4 and WebM; :func:`shapes_core.export.video.crf`).
+        Default :data:`shapes_core.options.DEFAULT_VIDEO_QUALITY`.
     progress : callable (float) -> None, optional
         Called with the fraction done.
     should_stop : callable () -> bool, optional
@@ -86,7 +91,15 @@ def export(
     """
     fmt = format_entry_for_path(path, svg_mode)
     checked = check_export(
-        outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=frames, ping_pong=ping_pong
+        outlines,
+        times=times,
+        size=size,
+        fps=fps,
+        style=style,
+        loop=loop,
+        frames=frames,
+        ping_pong=ping_pong,
+        quality=quality,
     )
     n_frames, n_points = checked.outlines.shape[:2]
     check_export_memory(fmt, n_frames, checked.size, n_points, memory_limit)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ExportError, InvalidInputError
-from . import animated, gif, mp4, outlines, png, svg
+from . import animated, gif, outlines, png, svg, video
 from ._common import ProgressFn, StopFn
 from .checked import CheckedExport
 
@@ -63,6 +63,8 @@ class ExportFormat:
         time.
     svg_mode : str or None
         The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
+    quality : bool
+        It takes a quality setting (``quality``: the video encoders).
     writer : callable
         ``writer(path, checked, progress, should_stop)`` (:data:`Writer`); it trusts ``checked``.
     """
@@ -81,6 +83,7 @@ class ExportFormat:
     max_fps: float | None = None
     svg_mode: str | None = None
     held_bytes_per_pixel: int = 0
+    quality: bool = False
 
     @property
     def holds_frames(self) -> bool:
@@ -162,7 +165,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
     ),
     ExportFormat(
         "mp4",
-        "MP4 video",
+        "MP4 video (H.264)",
         (".mp4",),
         folder=False,
         transparency=False,
@@ -171,7 +174,22 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         fps=True,
         colours=True,
         times=False,
-        writer=mp4.write_checked,
+        writer=video.write_checked_h264,
+        quality=True,
+    ),
+    ExportFormat(
+        "webm",
+        "WebM video (VP9)",
+        (".webm",),
+        folder=False,
+        transparency=False,
+        partial_alpha=False,
+        loops=False,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=video.write_checked_webm,
+        quality=True,
     ),
     ExportFormat(
         "svg",

@@ -1,0 +1,141 @@
+"""H.264 MP4 and VP9 WebM video through PyAV (FFmpeg's libraries, bundled in its wheels: no system FFmpeg).
+
+Both are yuv420p (what every player and browser decodes), at constant quality: ``quality`` 1..100 (default
+:data:`DEFAULT_QUALITY`) maps to x264's CRF 35..10 and libvpx-vp9's CRF 50..15 (:func:`crf`). Frames are
+rendered (:mod:`shapes_core.raster`), converted to YUV 4:2:0 with OpenCV (BT.601 limited range, as
+FFmpeg's own conversion: twice as fast) and streamed to the encoder one at a time, so memory stays flat with
+the frame count. The codecs need even dimensions: an odd width or height gets one more column or row of
+background on the right or bottom. The file is checked by reading it back (frame count and size).
+
+Where PyAV cannot be imported, MP4 falls back to OpenCV's MPEG-4 Part 2 (``mp4v``, which browsers refuse)
+with a warning; WebM needs PyAV.
+"""
+
+from __future__ import annotations
+
+import warnings
+from fractions import Fraction
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from ..errors import ExportError
+from ..render import iter_checked_frames
+from . import mp4
+from ._atomic import export_file
+from ._common import ProgressFn, StopFn, opaque_style, report
+from .checked import CheckedExport
+
+#: the quality of a video export when none is given (x264 CRF 18, VP9 CRF 26)
+DEFAULT_QUALITY = 70
+
+#: container, encoder, CRF at quality 1 and at quality 100, and the encoder's fixed options
+_CODECS = {
+    "mp4": ("mp4", "libx264", 35.0, 10.0, {"preset": "superfast", "tune": "animation"}),
+    "webm": ("webm", "libvpx-vp9", 50.0, 15.0, {"b": "0", "deadline": "realtime", "cpu-used": "8", "row-mt": "1"}),
+}
+#: muxer options: no random IDs or dates (the same morph writes the same bytes); MP4's index first (web playback)
+_CONTAINER_OPTIONS = {"mp4": {"fflags": "+bitexact", "movflags": "+faststart"}, "webm": {"fflags": "+bitexact"}}
+
+
+class VideoFallbackWarning(UserWarning):
+    """An MP4 was written as MPEG-4 Part 2 (mp4v) because PyAV (H.264) is not available."""
+
+
+def crf(kind: str, quality: int) -> int:
+    """The encoder's constant-rate factor for ``quality`` 1..100 (higher is better): linear between the ends."""
+    _, _, worst, best, _ = _CODECS[kind]
+    return int(round(worst + (best - worst) * (quality - 1) / 99.0))
+
+
+def _av():
+    try:
+        import av
+    except ImportError:
+        return None
+    return av
+
+
+def write_checked_h264(
+    path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
+    """H.264 MP4 of inputs already checked (uses ``outlines``, ``size``, ``style``, ``fps``, ``quality``)."""
+    if _av() is None:
+        warnings.warn(
+            "PyAV is not installed: writing MPEG-4 Part 2 (mp4v), which browsers do not play; pip install av",
+            VideoFallbackWarning,
+            stacklevel=2,
+        )
+        return mp4.write_checked(path, checked, progress, should_stop)
+    _write(path, checked, "mp4", progress, should_stop)
+    return path
+
+
+def write_checked_webm(
+    path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
+    """VP9 WebM of inputs already checked (uses ``outlines``, ``size``, ``style``, ``fps``, ``quality``)."""
+    if _av() is None:
+        raise ExportError(f"cannot write {path}: WebM needs PyAV (pip install av)")
+    _write(path, checked, "webm", progress, should_stop)
+    return path
+
+
+def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, should_stop: StopFn) -> None:
+    av = _av()
+    container_format, encoder, _, _, options = _CODECS[kind]
+    arr, (w, h) = checked.outlines, checked.size
+    style = opaque_style(checked.style)
+    assert style.background is not None  # opaque_style always sets an opaque background
+    even = (w + w % 2, h + h % 2)
+    canvas = np.empty((even[1], even[0], 4), np.uint8)
+    canvas[:] = np.asarray(style.background, np.uint8)
+    with export_file(path, should_stop) as tmp:
+        try:
+            container = av.open(str(tmp), mode="w", format=container_format, options=_CONTAINER_OPTIONS[kind])
+        except (av.FFmpegError, OSError) as exc:
+            raise ExportError(f"cannot write {path}: {exc}") from None
+        try:
+            stream = container.add_stream(encoder, rate=Fraction(checked.fps).limit_denominator(1001))
+            stream.width, stream.height = even
+            stream.pix_fmt = "yuv420p"
+            stream.options = {**options, "crf": str(crf(kind, checked.quality))}
+            for k, frame in enumerate(iter_checked_frames(arr, (w, h), style, should_stop)):
+                canvas[:h, :w] = frame
+                yuv = cv2.cvtColor(canvas, cv2.COLOR_RGBA2YUV_I420)
+                for packet in stream.encode(av.VideoFrame.from_ndarray(yuv, format="yuv420p")):
+                    container.mux(packet)
+                report(progress, 0.95 * (k + 1) / arr.shape[0])
+            for packet in stream.encode():
+                container.mux(packet)
+        except av.FFmpegError as exc:
+            raise ExportError(f"cannot write {path}: the {encoder} encoder failed: {exc}") from None
+        finally:
+            container.close()
+        _verify(av, tmp, path, arr.shape[0], even)
+        report(progress, 1.0)
+
+
+def _verify(av, tmp: Path, path: Path, n_frames: int, size: tuple[int, int]) -> None:
+    """The file read back: ``n_frames`` video packets, the first of them a frame of ``size``."""
+    try:
+        with av.open(str(tmp)) as container:
+            stream = container.streams.video[0]
+            count, first = 0, None
+            for packet in container.demux(stream):
+                count += packet.size > 0
+                if first is None:  # the decoder may hold the first frames back (B-frames) until more arrive
+                    decoded = packet.decode()
+                    first = decoded[0] if decoded else None
+    except (av.FFmpegError, IndexError) as exc:
+        raise ExportError(f"cannot write {path}: the video does not read back ({exc})") from None
+    got = None if first is None else (first.width, first.height)
+    if count != n_frames or got != size:
+        raise ExportError(
+            f"cannot write {path}: the video read back has {count} frames of {got}, "
+            f"expected {n_frames} frames of {size[0]}x{size[1]}"
+        )
+
+
+__all__ = ["DEFAULT_QUALITY", "VideoFallbackWarning", "crf", "write_checked_h264", "write_checked_webm"]
