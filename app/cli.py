@@ -48,6 +48,12 @@ def quoted(path) -> str:
 
 
 # ---------------------------------------------------------------------------------------------- parsing
+def _default_quality() -> int:
+    from shapes_core.options import DEFAULT_VIDEO_QUALITY
+
+    return DEFAULT_VIDEO_QUALITY
+
+
 def _bounded(name):
     """An argparse type for the option ``name`` of :data:`shapes_core.options.BOUNDS` (the project file's bounds)."""
     from shapes_core.options import BOUNDS
@@ -331,6 +337,13 @@ def _add_output_options(p):
         help="GIF loop count, 0..65535 (0 = forever, the default)",
     )
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
+    g.add_argument(
+        "--quality",
+        type=_bounded("quality"),
+        default=None,
+        metavar="Q",
+        help=f"video quality (MP4, WebM), 1..100, higher is better (default {_default_quality()})",
+    )
 
 
 def _add_batch_parser(sub, describe_targets) -> None:
@@ -592,7 +605,7 @@ def _project_from_args(args):
     _apply_settings(project, args)
     changes = {
         name: getattr(args, name)
-        for name in ("frames", "fps", "size", "fill", "outline", "background", "gif_loop", "ping_pong")
+        for name in ("frames", "fps", "size", "fill", "outline", "background", "gif_loop", "ping_pong", "quality")
         if getattr(args, name) is not None
     }
     for name in ("outline", "background"):

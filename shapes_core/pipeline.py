@@ -298,6 +298,7 @@ def render_project(
         fps=opts.fps,
         style=style,
         loop=opts.gif_loop,
+        quality=opts.quality,
         ping_pong=opts.ping_pong,
         progress=progress,
         should_stop=should_stop,

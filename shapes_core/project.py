@@ -14,7 +14,7 @@ Format (version 1)::
       "settings": {"n_samples": 200, "elastic": true, "pose": "keep", "directions": "bisector",
                    "timing": "uniform", "loop": false, "max_rotation": 45.0},
       "output": {"frames": null, "fps": 24.0, "size": null, "fill": "#1f4e9c", "outline": null,
-                 "background": "#ffffff", "gif_loop": 0, "ping_pong": false}
+                 "background": "#ffffff", "gif_loop": 0, "ping_pong": false, "quality": 70}
     }
 
 Image paths are stored relative to the project file's folder when possible, so a project folder can be
@@ -39,7 +39,7 @@ import numpy as np
 from .atomic import write_text_atomic
 from .errors import InvalidInputError, InvalidOptionError, ProjectFileError, shown
 from .limits import DEFAULT_LIMITS, Limits, check_regular_file, read_bounded
-from .options import BOUNDS, check_bool, check_colour
+from .options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
 from .render import DEFAULT_FILL
 from .settings import MorphSettings
 
@@ -131,6 +131,8 @@ class OutputOptions:
         GIF loop count, 0 = forever.
     ping_pong : bool
         Play forward then backward.
+    quality : int
+        Video quality 1..100, higher is better (MP4 and WebM; ``BOUNDS["quality"]``).
     """
 
     frames: int | None = None
@@ -141,6 +143,7 @@ class OutputOptions:
     background: str | None = "#ffffff"
     gif_loop: int = 0
     ping_pong: bool = False
+    quality: int = DEFAULT_VIDEO_QUALITY
 
     def __post_init__(self):
         if self.frames is not None:
@@ -162,6 +165,7 @@ class OutputOptions:
         check_colour(self.background, "background", allow_none=True)
         object.__setattr__(self, "gif_loop", BOUNDS["gif_loop"].check(self.gif_loop))
         check_bool(self.ping_pong, "ping_pong")
+        object.__setattr__(self, "quality", BOUNDS["quality"].check(self.quality))
 
     def frame_times(self, morph: Any) -> np.ndarray:
         """The times of the frames to render of ``morph``: :attr:`frames` evenly spaced

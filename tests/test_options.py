@@ -26,6 +26,7 @@ SHARED = {
     "frames": ("--frames", ("output", "frames")),
     "fps": ("--fps", ("output", "fps")),
     "gif_loop": ("--gif-loop", ("output", "gif_loop")),
+    "quality": ("--quality", ("output", "quality")),
     "threshold": ("--threshold", ("extraction", "threshold")),
     "smoothing": ("--smoothing", ("extraction", "smoothing")),
 }

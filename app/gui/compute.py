@@ -354,6 +354,7 @@ class ExportJob:
     ping_pong: bool
     frames: tuple  # (start, stop), Python slice convention
     svg_mode: str = "animated"
+    quality: int = 70  # video quality 1..100 (shapes_core.options.DEFAULT_VIDEO_QUALITY)
 
     @classmethod
     def from_settings(cls, settings, times) -> ExportJob:
@@ -383,6 +384,7 @@ class ExportJob:
             loop=int(s.gif_loop),
             ping_pong=bool(s.ping_pong),
             frames=(s.start, s.stop),
+            quality=int(s.quality),
         )
 
 
@@ -451,6 +453,7 @@ def run_export(
         loop=job.loop,
         ping_pong=job.ping_pong,
         svg_mode=job.svg_mode,
+        quality=job.quality,
         progress=export_progress,
         should_stop=should_stop,
     )

@@ -120,6 +120,7 @@ class ExportController:
             fill=out.fill,
             outline=out.outline,
             ping_pong=out.ping_pong,
+            quality=out.quality,
         )
 
     def again_settings(self) -> ExportSettings | None:
@@ -150,6 +151,7 @@ class ExportController:
         session.set_output(
             fps=float(s.fps),
             gif_loop=int(s.gif_loop),
+            quality=int(s.quality),
             background=s.background,
             fill=s.fill,
             outline=s.outline,

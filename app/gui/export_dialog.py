@@ -167,6 +167,11 @@ class ExportDialog(QDialog):
         self.loop_spin.setToolTip("How many times the animation plays; 0 = forever")
         self.loop_spin.setMaximumWidth(160)
         form.addRow("Plays", self.loop_spin)
+        self.quality_spin = QSpinBox()
+        set_range(self.quality_spin, "quality")
+        self.quality_spin.setToolTip("Video quality (MP4, WebM): higher is sharper and larger; 70 is the default")
+        self.quality_spin.setMaximumWidth(160)
+        form.addRow("Quality", self.quality_spin)
         self.ping_pong = QCheckBox("Ping-pong (forward, then backward) baked in")
         self.ping_pong.toggled.connect(self._update_state)
         form.addRow(self.ping_pong)
@@ -219,6 +224,7 @@ class ExportDialog(QDialog):
         self._size_changed("w", keep=False)
         self.fps_spin.setValue(s.fps)
         self.loop_spin.setValue(s.gif_loop)
+        self.quality_spin.setValue(s.quality)
         self.ping_pong.setChecked(s.ping_pong)
         self.transparent.setChecked(s.background is None)
         if s.background:
@@ -243,6 +249,7 @@ class ExportDialog(QDialog):
             height=self.height_spin.value(),
             fps=self.fps_spin.value(),
             gif_loop=self.loop_spin.value(),
+            quality=self.quality_spin.value(),
             background=None
             if self.transparent.isChecked() and FORMAT_BY_KEY[fmt].transparency
             else self.background_button.colour(),
@@ -283,6 +290,7 @@ class ExportDialog(QDialog):
     def _update_state(self, *args):
         fmt = FORMAT_BY_KEY[self.format_combo.currentData()]
         self.loop_spin.setEnabled(fmt.loops)
+        self.quality_spin.setEnabled(fmt.quality)
         self.transparent.setEnabled(fmt.transparency)
         for w in (self.background_button, self.fill_button, self.outline_check, self.outline_button):
             w.setEnabled(fmt.colours)

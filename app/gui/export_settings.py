@@ -8,7 +8,7 @@ from pathlib import Path
 
 from shapes_core.errors import InvalidInputError, InvalidOptionError
 from shapes_core.export import ExportFormat, path_formats
-from shapes_core.options import BOUNDS, check_bool, check_colour
+from shapes_core.options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
 from shapes_core.render import DEFAULT_FILL
 
 #: The dialog's formats by key: the formats of the export registry that a path selects
@@ -55,6 +55,8 @@ class ExportSettings:
     fill : str
     outline : str or None
     ping_pong : bool
+    quality : int
+        Video quality 1..100 (MP4, WebM).
     """
 
     format: str = "gif"
@@ -69,6 +71,7 @@ class ExportSettings:
     fill: str = DEFAULT_FILL
     outline: str | None = None
     ping_pong: bool = False
+    quality: int = DEFAULT_VIDEO_QUALITY
 
     def __post_init__(self):
         frames = BOUNDS["frames"]
@@ -76,7 +79,7 @@ class ExportSettings:
         stop = _check(frames.check, self.stop, "stop")
         if start >= stop:
             raise InvalidOptionError("start", f"before stop ({stop})", start)
-        for name in ("width", "height", "fps", "gif_loop"):
+        for name in ("width", "height", "fps", "gif_loop", "quality"):
             object.__setattr__(self, name, BOUNDS[name].check(getattr(self, name)))
         object.__setattr__(self, "start", start)
         object.__setattr__(self, "stop", stop)

@@ -33,7 +33,7 @@ DEFAULT_QUALITY = 70
 #: container, encoder, CRF at quality 1 and at quality 100, and the encoder's fixed options
 _CODECS = {
     "mp4": ("mp4", "libx264", 35.0, 10.0, {"preset": "superfast", "tune": "animation"}),
-    "webm": ("webm", "libvpx-vp9", 50.0, 15.0, {"b": "0", "deadline": "realtime", "cpu-used": "8", "row-mt": "1"}),
+    "webm": ("webm", "libvpx-vp9", 50.0, 15.0, {"b": "0", "deadline": "realtime", "cpu-used": "6", "row-mt": "1"}),
 }
 #: muxer options: no random IDs or dates (the same morph writes the same bytes); MP4's index first (web playback)
 _CONTAINER_OPTIONS = {"mp4": {"fflags": "+bitexact", "movflags": "+faststart"}, "webm": {"fflags": "+bitexact"}}

@@ -36,6 +36,13 @@ def test_every_spin_box_has_the_table_s_range(qtbot):
     assert_range(dialog.width_spin, "width")
     assert_range(dialog.height_spin, "height")
     assert_range(dialog.loop_spin, "gif_loop")
+    assert_range(dialog.quality_spin, "quality")
+    # the quality applies to the video formats only
+    for key, video in (("gif", False), ("mp4", True), ("webm", True), ("png", False)):
+        dialog.format_combo.setCurrentIndex(dialog.format_combo.findData(key))
+        assert dialog.quality_spin.isEnabled() == video, key
+    dialog.quality_spin.setValue(35)
+    assert dialog.export_settings().quality == 35
     # the threshold is strictly between 0 and 1: the slider (in percent) stops one step inside
     assert (keyframes.threshold_slider.minimum(), keyframes.threshold_slider.maximum()) == (1, 99)
 
