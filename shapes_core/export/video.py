@@ -2,10 +2,13 @@
 
 Both are yuv420p (what every player and browser decodes), at constant quality: ``quality`` 1..100 (default
 :data:`DEFAULT_QUALITY`) maps to x264's CRF 35..10 and libvpx-vp9's CRF 50..15 (:func:`crf`). Frames are
-rendered (:mod:`shapes_core.raster`), converted to YUV 4:2:0 with OpenCV (BT.601 limited range, as
-FFmpeg's own conversion: twice as fast) and streamed to the encoder one at a time, so memory stays flat with
-the frame count. The codecs need even dimensions: an odd width or height gets one more column or row of
-background on the right or bottom. The file is checked by reading it back (frame count and size).
+rendered (:mod:`shapes_core.raster`) and converted to YUV 4:2:0 with OpenCV (BT.601 limited range, as
+FFmpeg's own conversion: twice as fast) on a second thread while the encoder works (:mod:`.prefetch`), and
+streamed to the encoder, so memory stays flat with the frame count. x264 runs its fastest preset
+(``ultrafast``): flat-coloured shapes compress well anyway, and the CRF keeps the quality. The codecs need
+even dimensions: an odd width or height gets one more column or row of background on the right or bottom.
+The file is checked by reading it back (frame count and size); the muxers write no random IDs or dates, so
+the same morph gives the same bytes.
 
 Where PyAV cannot be imported, MP4 falls back to OpenCV's MPEG-4 Part 2 (``mp4v``, which browsers refuse)
 with a warning; WebM needs PyAV.
@@ -26,13 +29,14 @@ from . import mp4
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, opaque_style, report
 from .checked import CheckedExport
+from .prefetch import prefetched
 
 #: the quality of a video export when none is given (x264 CRF 18, VP9 CRF 26)
 DEFAULT_QUALITY = 70
 
 #: container, encoder, CRF at quality 1 and at quality 100, and the encoder's fixed options
 _CODECS = {
-    "mp4": ("mp4", "libx264", 35.0, 10.0, {"preset": "superfast", "tune": "animation"}),
+    "mp4": ("mp4", "libx264", 35.0, 10.0, {"preset": "ultrafast", "tune": "animation"}),
     "webm": ("webm", "libvpx-vp9", 50.0, 15.0, {"b": "0", "deadline": "realtime", "cpu-used": "6", "row-mt": "1"}),
 }
 #: muxer options: no random IDs or dates (the same morph writes the same bytes); MP4's index first (web playback)
@@ -89,8 +93,6 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
     style = opaque_style(checked.style)
     assert style.background is not None  # opaque_style always sets an opaque background
     even = (w + w % 2, h + h % 2)
-    canvas = np.empty((even[1], even[0], 4), np.uint8)
-    canvas[:] = np.asarray(style.background, np.uint8)
     with export_file(path, should_stop) as tmp:
         try:
             container = av.open(str(tmp), mode="w", format=container_format, options=_CONTAINER_OPTIONS[kind])
@@ -101,9 +103,7 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
             stream.width, stream.height = even
             stream.pix_fmt = "yuv420p"
             stream.options = {**options, "crf": str(crf(kind, checked.quality))}
-            for k, frame in enumerate(iter_checked_frames(arr, (w, h), style, should_stop)):
-                canvas[:h, :w] = frame
-                yuv = cv2.cvtColor(canvas, cv2.COLOR_RGBA2YUV_I420)
+            for k, yuv in enumerate(prefetched(_yuv_frames(arr, (w, h), even, style, should_stop))):
                 for packet in stream.encode(av.VideoFrame.from_ndarray(yuv, format="yuv420p")):
                     container.mux(packet)
                 report(progress, 0.95 * (k + 1) / arr.shape[0])
@@ -115,6 +115,16 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
             container.close()
         _verify(av, tmp, path, arr.shape[0], even)
         report(progress, 1.0)
+
+
+def _yuv_frames(arr, size, even, style, should_stop):
+    """The frames rendered and converted to YUV 4:2:0 (a new array each: they are queued), padded to ``even``."""
+    w, h = size
+    canvas = np.empty((even[1], even[0], 4), np.uint8)
+    canvas[:] = np.asarray(style.background, np.uint8)
+    for frame in iter_checked_frames(arr, (w, h), style, should_stop):
+        canvas[:h, :w] = frame
+        yield cv2.cvtColor(canvas, cv2.COLOR_RGBA2YUV_I420)
 
 
 def _verify(av, tmp: Path, path: Path, n_frames: int, size: tuple[int, int]) -> None:
