@@ -15,6 +15,7 @@ sRGB, straight alpha out.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -31,6 +32,32 @@ def _colour(rgba) -> int:
 
 def _path(outline: np.ndarray) -> skia.Path:
     return skia.Path.Polygon([skia.Point(x, y) for x, y in outline.tolist()], True)
+
+
+@lru_cache(maxsize=32)
+def _paints(style: RenderStyle) -> tuple[skia.Paint, skia.Paint | None]:
+    """The fill paint and the stroke paint (None without an outline) of a style, made once per style."""
+    fill = skia.Paint(AntiAlias=True, Color=_colour(style.fill))
+    if style.outline is None or style.outline_width <= 0:
+        return fill, None
+    stroke = skia.Paint(
+        AntiAlias=True,
+        Color=_colour(style.outline),
+        Style=skia.Paint.kStroke_Style,
+        StrokeWidth=float(style.outline_width),
+        StrokeJoin=skia.Paint.kRound_Join,
+    )
+    return fill, stroke
+
+
+@lru_cache(maxsize=32)
+def _infos(w: int, h: int) -> tuple[skia.ImageInfo, skia.ImageInfo]:
+    """Premultiplied (drawing) and straight (reading back) RGBA image infos of a ``w`` x ``h`` frame."""
+    rgba = skia.ColorType.kRGBA_8888_ColorType
+    return (
+        skia.ImageInfo.Make(w, h, rgba, skia.AlphaType.kPremul_AlphaType),
+        skia.ImageInfo.Make(w, h, rgba, skia.AlphaType.kUnpremul_AlphaType),
+    )
 
 
 def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) -> np.ndarray:
@@ -50,27 +77,20 @@ def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) ->
     ndarray of shape (H, W, 4), uint8
     """
     w, h = size
+    premul_info, straight_info = _infos(w, h)
     premul = np.empty((h, w, 4), np.uint8)
-    info = skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, skia.AlphaType.kPremul_AlphaType)
-    surface = skia.Surface.MakeRasterDirect(info, premul)
+    surface = skia.Surface.MakeRasterDirect(premul_info, premul)
     canvas = surface.getCanvas()
     canvas.clear(skia.ColorTRANSPARENT if style.background is None else _colour(style.background))
     path = _path(outline)
-    canvas.drawPath(path, skia.Paint(AntiAlias=True, Color=_colour(style.fill)))
-    if style.outline is not None and style.outline_width > 0:
-        stroke = skia.Paint(
-            AntiAlias=True,
-            Color=_colour(style.outline),
-            Style=skia.Paint.kStroke_Style,
-            StrokeWidth=float(style.outline_width),
-            StrokeJoin=skia.Paint.kRound_Join,
-        )
+    fill, stroke = _paints(style)
+    canvas.drawPath(path, fill)
+    if stroke is not None:
         canvas.drawPath(path, stroke)
     if style.background is not None and style.background[3] == 255:
         return premul  # opaque: premultiplied and straight alpha are the same
     straight = np.empty_like(premul)
-    unpremul = skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, skia.AlphaType.kUnpremul_AlphaType)
-    surface.readPixels(unpremul, straight, 0, 0)
+    surface.readPixels(straight_info, straight, 0, 0)
     straight[straight[..., 3] == 0] = 0  # RGB is 0 where nothing is drawn
     return straight
 

@@ -64,3 +64,30 @@ def test_a_transparent_background_gives_straight_alpha_like_the_reference():
     assert np.all(fast[fast[..., 3] == 0] == 0)
     solid = (fast[..., 3] == 160) & (exact[..., 3] == 160)
     np.testing.assert_allclose(fast[solid][:, :3], exact[solid][:, :3], atol=1)
+
+
+def test_the_gui_canvas_shows_the_exported_pixels_within_antialiasing(qtbot):
+    pytest.importorskip("PySide6")
+    from app.gui.canvas import MorphCanvas
+
+    canvas = MorphCanvas()
+    qtbot.addWidget(canvas)
+    canvas.resize(500, 500)
+    canvas.set_frame_size((400, 400))
+    canvas.set_style("#1f4e9c", "#000000", "#ffffff")
+    outline = unit_rabbit() * 300 + 200
+    canvas.set_frame(outline)
+    canvas.actual_size()  # one frame pixel per screen pixel
+    tr = canvas.frame_transform()
+    assert tr.m11() == 1.0 and float(tr.dx()).is_integer() and float(tr.dy()).is_integer()
+    grabbed = canvas.grab().toImage()
+    image = grabbed.convertToFormat(grabbed.Format.Format_RGB888)
+    shown = np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), image.bytesPerLine())
+    shown = shown[:, : 3 * image.width()].reshape(image.height(), image.width(), 3).astype(int)
+    x0, y0 = int(tr.dx()), int(tr.dy())
+    shown = shown[y0 + 4 : y0 + 396, x0 + 4 : x0 + 396]  # inside the frame box
+    exported = render_frame(outline, (400, 400), RenderStyle(fill="#1f4e9c", outline="#000000", background="#ffffff"))
+    exported = exported[4:396, 4:396, :3].astype(int)
+    diff = np.abs(shown - exported)
+    assert diff.mean() < 0.3 and np.percentile(diff, 99.5) < 20  # the same picture; edge pixels differ a little
+    assert np.mean(diff.max(axis=2) == 0) > 0.95  # (measured: 98 % of the pixels identical, mean 0.09 levels)
