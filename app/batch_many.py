@@ -1,4 +1,5 @@
-"""``shapemorph batch`` over several projects: rendered in parallel on the local cores, each into the folder OUT.
+"""``shapemorph batch`` over several projects: rendered in parallel on the local cores, each into the folder OUT
+(or on a Dask cluster with ``--scheduler``: :mod:`app.batch_dask`).
 
 Every project runs as its own ``shapemorph batch --project P -o OUT/<name><ext>`` with the other options of the
 command line, in a process pool (``--jobs N``, default one per core). A line reports each project as it ends;
@@ -18,11 +19,11 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 #: options of the whole run that each project's own command line must not repeat (they take a value)
-_RUN_OPTIONS = ("--project", "-o", "--output", "--jobs", "--format")
+_RUN_OPTIONS = ("--project", "-o", "--output", "--jobs", "--format", "--scheduler")
 
 
-def _project_argv(argv: list[str], project: Path, output: Path) -> list[str]:
-    """The command line of one project: the run's options, less those of the run itself."""
+def shared_options(argv: list[str]) -> list[str]:
+    """The run's command line less the options of the run itself (projects, output, jobs, format, scheduler)."""
     kept, skip = [], False
     for arg in argv:
         if skip:
@@ -33,7 +34,12 @@ def _project_argv(argv: list[str], project: Path, output: Path) -> list[str]:
             skip = "=" not in arg
             continue
         kept.append(arg)
-    return [*kept, "--project", str(project), "-o", str(output), "--quiet"]
+    return kept
+
+
+def _project_argv(argv: list[str], project: Path, output: Path) -> list[str]:
+    """The command line of one project: the run's options, less those of the run itself."""
+    return [*shared_options(argv), "--project", str(project), "-o", str(output), "--quiet"]
 
 
 def _render_one(argv: list[str]) -> tuple[int, str, float]:
@@ -70,6 +76,10 @@ def render_projects(args, projects: list[Path]) -> int:
     if len(set(stems)) != len(stems):
         raise UsageError("several projects have the same name; their outputs would overwrite each other")
     out_dir.mkdir(parents=True, exist_ok=True)
+    if getattr(args, "scheduler", None):
+        from app.batch_dask import render_on_cluster
+
+        return render_on_cluster(args, projects, [_target(out_dir, p, ext) for p in projects])
     jobs = min(len(projects), args.jobs or os.cpu_count() or 1)
     argv = list(getattr(args, "argv", []))
     failed: list[tuple[Path, str]] = []

@@ -372,6 +372,13 @@ def _add_batch_parser(sub, describe_targets) -> None:
         "files, to render several in parallel into the folder OUT (see --jobs, --format)",
     )
     batch.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="render the projects on a Dask cluster: 'local' starts one of --jobs worker processes, or give a "
+        "scheduler address such as tcp://host:8786 (needs the dask extra: pip install 'shapemorph[dask]')",
+    )
+    batch.add_argument(
         "--jobs",
         type=_positive(int, "a positive integer"),
         default=None,
@@ -532,7 +539,7 @@ def cmd_batch(args) -> int:
 
     if args.project:
         projects = _expand_projects(args.project)
-        if len(projects) > 1:
+        if len(projects) > 1 or args.scheduler:
             from app.batch_many import render_projects
 
             return render_projects(args, projects)

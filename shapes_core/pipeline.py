@@ -258,6 +258,33 @@ def render_project(
     stage = stage or _noop
     progress = progress or _noop
     report = RenderReport() if report is None else report
+    morph, times = fit_project(project, out, stage, progress, should_stop, report=report, warn=warn, limits=limits)
+    stage("computing frames")
+    outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
+    stage("rendering and writing")
+    return write_project(project, morph, times, outlines, out, progress, should_stop, report=report, limits=limits)
+
+
+def fit_project(
+    project: Project,
+    out: os.PathLike[str] | str,
+    stage: Callable[[str], None] | None = None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    *,
+    report: RenderReport | None = None,
+    warn: Callable[[str], None] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> tuple[Morph, np.ndarray]:
+    """The first steps of :func:`render_project`: extract, check for mirrored keyframes, fit, and check that
+    the export to ``out`` fits in memory. Returns the morph and the times of its frames.
+
+    With :func:`write_project`, and the frames evaluated in between (in chunks, possibly elsewhere:
+    ``morph.outlines(times[a:b])``; a :class:`~shapes_core.morph.Morph` pickles), this is
+    :func:`render_project` split for a distributed run.
+    """
+    stage = stage or _noop
+    report = RenderReport() if report is None else report
     opts = project.output
     stage("reading keyframes")
     keyframes = keyframes_from_project(project, progress, should_stop, limits)
@@ -278,12 +305,28 @@ def render_project(
         len(morph.keyframe_outlines[0]),
         limits.export_bytes,
     )  # before the frames are computed
-    stage("computing frames")
-    outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
+    return morph, times
+
+
+def write_project(
+    project: Project,
+    morph: Morph,
+    times: np.ndarray,
+    outlines: np.ndarray,
+    out: os.PathLike[str] | str,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    *,
+    report: RenderReport | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> Path:
+    """The last step of :func:`render_project`: check the frames ``outlines`` (at ``times``) for crossings,
+    place them in the output frame and export them to ``out`` (atomically). Returns what was written."""
+    report = RenderReport() if report is None else report
+    opts = project.output
     report.crossing = crossing_frames(outlines)
     size = output_size(morph, opts.size)
     pixels = to_output_pixels(morph, outlines, size)
-    stage("rendering and writing")
     out = Path(out)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
