@@ -42,3 +42,39 @@ def test_a_consumer_that_stops_stops_the_worker_at_once():
     time.sleep(0.05)
     assert len(made) <= 3 + 2 + 2  # at most the queue's depth (and one in hand) beyond what was taken
     assert threading.active_count() == before  # the worker has ended
+
+
+def test_in_parallel_runs_every_call_and_raises_an_error_at_the_end_of_the_block():
+    from shapes_core.export.prefetch import in_parallel
+
+    done = []
+    with in_parallel(lambda k: done.append(k), workers=2) as submit:
+        for k in range(50):
+            submit(k)
+    assert sorted(done) == list(range(50))
+
+    def fails(k):
+        if k == 7:
+            raise OSError(28, "No space left on device")
+
+    with pytest.raises(OSError, match="No space left"):
+        with in_parallel(fails, workers=2) as submit:
+            for k in range(20):
+                submit(k)
+
+
+def test_a_cancel_in_the_block_drops_the_calls_not_started():
+    from shapes_core.export.prefetch import in_parallel
+
+    started = []
+
+    def slow(k):
+        started.append(k)
+        time.sleep(0.05)
+
+    with pytest.raises(Cancelled):
+        with in_parallel(slow, workers=1) as submit:
+            submit(0)
+            submit(1)
+            raise Cancelled("export cancelled")
+    assert started == [0]  # the call in flight finished; the queued one never ran

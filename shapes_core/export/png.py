@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
 from numpy.typing import ArrayLike
 from PIL import Image
 
@@ -15,6 +16,7 @@ from ..render import (
 from ._atomic import export_dir
 from ._common import ProgressFn, StopFn, frame_names, report
 from .checked import CheckedExport, check_writer_args
+from .prefetch import in_parallel
 
 
 def write_png_sequence(
@@ -72,8 +74,14 @@ def write_checked(
     arr, size, style = checked.outlines, checked.size, checked.style
     names = frame_names(arr.shape[0], "png")
     opaque = style.background is not None and style.background[3] == 255
+
+    def save(frame: np.ndarray, name: str) -> None:
+        Image.fromarray(frame[..., :3] if opaque else frame).save(name, format="PNG")
+
     with export_dir(folder, r"frame-\d+\.png", should_stop) as tmp:
-        for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
-            Image.fromarray(frame[..., :3] if opaque else frame).save(tmp / names[k], format="PNG")
-            report(progress, (k + 1) / len(names))
+        # zlib compresses without the GIL: the frames are compressed on every core while the next are drawn
+        with in_parallel(save) as submit:
+            for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
+                submit(frame, str(tmp / names[k]))
+                report(progress, (k + 1) / len(names))
     return [folder / n for n in names]

@@ -1,4 +1,5 @@
-"""Frames made ahead on a second thread while the encoder works on the previous ones.
+"""Frames made ahead on a second thread while the encoder works on the previous ones, and frames encoded on a
+pool of threads (:func:`in_parallel`, for encoders that work frame by frame without the GIL: PNG).
 
 The video encoders spend their time in native code without the GIL (FFmpeg's x264 and libvpx); rendering the
 next frames (Skia, the YUV conversion) meanwhile on another thread keeps both cores busy: a 120-frame 1080p
@@ -8,9 +9,13 @@ and a cancel or an error on either side stops both at once.
 
 from __future__ import annotations
 
+import collections
+import contextlib
+import os
 import queue
 import threading
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
 
 T = TypeVar("T")
@@ -64,4 +69,31 @@ def prefetched(items: Iterable[T], depth: int = DEPTH) -> Iterator[T]:
         worker.join()
 
 
-__all__ = ["DEPTH", "prefetched"]
+@contextlib.contextmanager
+def in_parallel(work: Callable[..., object], workers: int | None = None) -> Iterator[Callable[..., None]]:
+    """A ``submit(*args)`` that runs ``work(*args)`` on a pool of threads (default one per core), with at most
+    two calls a worker in flight (memory stays flat).
+
+    Leaving the block waits for every call; an error of one is raised there (or at the next ``submit``). When
+    the block itself raises (a cancel), the calls not started are dropped and the running ones waited for.
+    """
+    workers = workers or os.cpu_count() or 1
+    pending: collections.deque = collections.deque()
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="export") as pool:
+
+        def submit(*args) -> None:
+            while len(pending) >= 2 * workers:
+                pending.popleft().result()
+            pending.append(pool.submit(work, *args))
+
+        try:
+            yield submit
+            while pending:
+                pending.popleft().result()
+        except BaseException:
+            for future in pending:
+                future.cancel()
+            raise
+
+
+__all__ = ["DEPTH", "in_parallel", "prefetched"]
