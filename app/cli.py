@@ -70,13 +70,16 @@ def _bounded(name):
     return parse
 
 
-def _colour(allow_none):
-    """An argparse type for a colour (``none``/``transparent`` too with ``allow_none``: no colour)."""
+def _colour(allow_none, image=False):
+    """An argparse type for a colour (``none``/``transparent`` too with ``allow_none``: no colour; ``image``
+    with ``image``: the picture fill)."""
     from shapes_core.options import check_colour
 
     def parse(text):
         if allow_none and text.lower() in ("none", "transparent"):
             return "none"
+        if image and text.lower() == "image":
+            return "image"
         try:
             return check_colour(text, "colour")
         except ShapeMorphError:
@@ -317,7 +320,11 @@ def _add_output_options(p):
         "--size", type=_size, default=None, metavar="WxH", help="frame size WxH (default: first keyframe image)"
     )
     g.add_argument(
-        "--fill", type=_colour(False), default=None, metavar="COLOUR", help="fill colour, e.g. '#1f4e9c' (the default)"
+        "--fill",
+        type=_colour(False, image=True),
+        default=None,
+        metavar="COLOUR",
+        help="fill colour, e.g. '#1f4e9c' (the default), or 'image': the keyframes' pictures warped and blended",
     )
     g.add_argument(
         "--outline", type=_colour(True), default=None, metavar="COLOUR", help="outline colour (default: none)"

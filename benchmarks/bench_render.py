@@ -72,6 +72,37 @@ def render_table():
         print(f"{name:<12} {old:>15.2f} ms {new:>9.2f} ms {bare:>9.2f} ms {new / bare:>12.1f}x")
 
 
+def picture_table():
+    """The picture morph (fill "image"): ms per frame at 400x400 and 800x600, four textured sample keyframes."""
+    from PIL import Image
+
+    from app.cli import sample_keyframe_paths
+    from shapes_core.contours import load_image
+    from shapes_core.pipeline import fit_project, keyframe_picture, to_output_pixels
+    from shapes_core.project import KeyframeEntry, Project
+    from shapes_core.texture import texture_painter
+
+    with tempfile.TemporaryDirectory() as tmp:
+        entries = []
+        for i, path in enumerate(sample_keyframe_paths()):
+            grey = load_image(path)
+            mask = (grey if grey.ndim == 2 else grey[..., 0]) < 0.5
+            yy, xx = np.mgrid[0 : mask.shape[0], 0 : mask.shape[1]]
+            tex = np.stack([127 + 120 * np.sin(xx / 9.0), 127 + 120 * np.sin(yy / 13.0 + i), (xx // 20) % 2 * 200], -1)
+            out = np.full(mask.shape + (3,), 255, np.uint8)
+            out[mask] = tex[mask].astype(np.uint8)
+            Image.fromarray(out).save(Path(tmp) / f"k{i}.png")
+            entries.append(KeyframeEntry(Path(tmp) / f"k{i}.png"))
+        project = Project(entries)
+        morph, times = fit_project(project, Path(tmp) / "x.gif")
+        images = [keyframe_picture(e) for e in entries]
+    print(f"\n{'picture morph (4 keyframes)':<32} {'ms/frame':>9}")
+    for size in ((400, 400), (800, 600)):
+        painter = texture_painter(morph, images, times[50:56], lambda o: to_output_pixels(morph, o, size), size, None)
+        ms = per_frame_ms(lambda: painter.frame(0), 5)
+        print(f"{f'{size[0]}x{size[1]}':<32} {ms:>6.1f} ms")
+
+
 def export_table():
     from app.cli import sample_keyframe_paths
     from shapes_core.export import export
@@ -136,6 +167,7 @@ def main() -> int:
     parser.add_argument("--long", type=int, default=10000, help="frames of the long memory run")
     args = parser.parse_args()
     render_table()
+    picture_table()
     export_table()
     if not args.quick:
         rss_table(args.long)

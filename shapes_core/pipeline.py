@@ -28,8 +28,9 @@ from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .polygon import crossing_frames
-from .project import ExtractionOptions, Project
-from .render import RenderStyle
+from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, Project
+from .render import DEFAULT_FILL, RenderStyle
+from .texture import texture_painter
 
 
 def _noop(*_args: object) -> None:
@@ -109,6 +110,18 @@ def keyframes_from_project(
         )
         progress((i + 1) / len(project.keyframes))
     return keyframes
+
+
+def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
+    """A keyframe's image as RGB uint8 (H, W, 3), flipped like its outline when it is mirrored (the picture
+    morph's source)."""
+    image = load_image(entry.image, max_pixels=limits.image_pixels)
+    if image.ndim == 2:
+        image = image[..., None]
+    rgb = image[..., :3] if image.shape[2] >= 3 else np.repeat(image[..., :1], 3, axis=2)
+    if entry.extraction.mirror:
+        rgb = rgb[:, ::-1]
+    return np.ascontiguousarray(np.clip(np.rint(rgb * 255), 0, 255).astype(np.uint8))
 
 
 def output_size(morph: Morph, size: Sequence[int] | None = None) -> tuple[int, int]:
@@ -332,7 +345,15 @@ def write_project(
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ExportError(f"cannot create the folder {out.parent}: {exc.strerror or exc}") from None
-    style = RenderStyle(fill=opts.fill, outline=opts.outline, background=opts.background)
+    picture = opts.fill == IMAGE_FILL
+    style = RenderStyle(fill=DEFAULT_FILL if picture else opts.fill, outline=opts.outline, background=opts.background)
+    painter = None
+    if picture:
+        images = [keyframe_picture(entry, limits) for entry in project.keyframes]
+        texture = texture_painter(
+            morph, images, times, lambda o: to_output_pixels(morph, o, size), size, style.background
+        )
+        painter = texture.frames_at
     report.path = export(
         out,
         pixels,
@@ -343,6 +364,7 @@ def write_project(
         loop=opts.gif_loop,
         quality=opts.quality,
         ping_pong=opts.ping_pong,
+        painter=painter,
         progress=progress,
         should_stop=should_stop,
         memory_limit=limits.export_bytes,

@@ -44,6 +44,8 @@ from .render import DEFAULT_FILL
 from .settings import MorphSettings
 
 FORMAT = "shapemorph-project"
+#: the ``fill`` that paints the keyframes' pictures instead of a flat colour
+IMAGE_FILL = "image"
 VERSION = 1
 
 
@@ -126,7 +128,9 @@ class OutputOptions:
     size : tuple of int or None
         ``(width, height)`` in pixels; None: the union of the keyframe images' rectangles.
     fill, outline, background : str or None
-        Colours ``"#rrggbb"`` / ``"#rrggbbaa"``; no outline, and a transparent background, are None.
+        Colours ``"#rrggbb"`` / ``"#rrggbbaa"``; no outline, and a transparent background, are None. A fill
+        of ``"image"`` (:data:`IMAGE_FILL`) fills every frame with the keyframes' pictures, warped along the
+        correspondence and blended (:mod:`shapes_core.texture`; raster formats).
     gif_loop : int
         GIF loop count, 0 = forever.
     ping_pong : bool
@@ -160,7 +164,8 @@ class OutputOptions:
                     BOUNDS["height"].check(self.size[1], "size height"),
                 ),
             )
-        check_colour(self.fill, "fill")
+        if self.fill != IMAGE_FILL:
+            check_colour(self.fill, "fill")
         check_colour(self.outline, "outline", allow_none=True)
         check_colour(self.background, "background", allow_none=True)
         object.__setattr__(self, "gif_loop", BOUNDS["gif_loop"].check(self.gif_loop))

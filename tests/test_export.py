@@ -12,16 +12,13 @@ import pytest
 from PIL import Image
 
 from shapes_core.errors import Cancelled, ExportError, InvalidInputError
+from shapes_core.export import checked as checked_module
 from shapes_core.export import (
     export,
     format_for_path,
-    gif,
     gif_durations,
     load_outlines,
-    mp4,
-    png,
     svg,
-    video,
     write_gif,
     write_mp4,
     write_svg,
@@ -367,7 +364,7 @@ def _disk_full(*args, **kwargs):
 
 
 def _fail_after_two_frames(monkeypatch):
-    real = gif.iter_checked_frames
+    real = checked_module.iter_checked_frames
 
     def failing(*args, **kwargs):
         for k, frame in enumerate(real(*args, **kwargs)):
@@ -375,8 +372,7 @@ def _fail_after_two_frames(monkeypatch):
                 _disk_full()
             yield frame
 
-    for module in (gif, mp4, png, video):  # the raster writers
-        monkeypatch.setattr(module, "iter_checked_frames", failing)
+    monkeypatch.setattr(checked_module, "iter_checked_frames", failing)  # where every raster writer gets frames
 
 
 @pytest.mark.parametrize("name", ALL_TARGETS)

@@ -3,12 +3,19 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from .. import cancel
 from ..cancel import ProgressFn, StopFn
 from ..render import RenderStyle
 
-__all__ = ["ProgressFn", "StopFn", "check_stop", "frame_names", "opaque_style", "report"]
+if TYPE_CHECKING:
+    from .checked import CheckedExport
+
+__all__ = ["ProgressFn", "StopFn", "check_stop", "frame_names", "opaque_frames", "opaque_style", "report"]
 
 
 def check_stop(should_stop: StopFn) -> None:
@@ -35,3 +42,17 @@ def opaque_style(style: RenderStyle) -> RenderStyle:
     r, g, b, a = style.background if style.background is not None else (255, 255, 255, 0)
     r, g, b = (round(c * a / 255 + 255 * (1 - a / 255)) for c in (r, g, b))
     return dataclasses.replace(style, background=(r, g, b, 255))
+
+
+def opaque_frames(checked: CheckedExport, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
+    """``checked.frames`` for a format without transparency: rendered over the style's background made opaque
+    (:func:`opaque_style`); a painter's frames are composited over it."""
+    style = opaque_style(checked.style)
+    assert style.background is not None
+    background = np.asarray(style.background[:3], np.float32)
+    for frame in dataclasses.replace(checked, style=style).frames(should_stop, step):
+        if checked.painter is not None and frame[..., 3].min() < 255:
+            alpha = frame[..., 3:].astype(np.float32) / 255.0
+            rgb = frame[..., :3] * alpha + background * (1 - alpha)
+            frame = np.concatenate([np.rint(rgb).astype(np.uint8), np.full_like(frame[..., 3:], 255)], axis=-1)
+        yield frame

@@ -14,7 +14,6 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from ..render import iter_checked_frames
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, report
 from .checked import CheckedExport
@@ -29,7 +28,7 @@ def frame_durations_ms(n_frames: int, fps: float) -> list[int]:
 def _frames(checked: CheckedExport, progress: ProgressFn, should_stop: StopFn) -> Iterator[Image.Image]:
     opaque = checked.style.background is not None and checked.style.background[3] == 255
     n = checked.outlines.shape[0]
-    for k, frame in enumerate(iter_checked_frames(checked.outlines, checked.size, checked.style, should_stop)):
+    for k, frame in enumerate(checked.frames(should_stop)):
         report(progress, 0.9 * (k + 1) / n)
         yield Image.fromarray(frame[..., :3] if opaque else frame)
 

@@ -7,14 +7,19 @@ functions) trust it and check nothing again.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..cancel import StopFn, check_stop
 from ..errors import InvalidInputError
 from ..options import BOUNDS, DEFAULT_VIDEO_QUALITY
-from ..render import RenderStyle, validate_outlines, validate_size, validate_style
+from ..render import RenderStyle, iter_checked_frames, validate_outlines, validate_size, validate_style
+
+#: ``painter(indices)``: the RGBA frames (H, W, 4) uint8 of those frame indices, one at a time
+Painter = Callable[[np.ndarray], Iterator[np.ndarray]]
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,6 +41,11 @@ class CheckedExport:
         Morph time of each frame; None where the writer does not store times.
     quality : int
         Video quality 1..100 (``BOUNDS["quality"]``; the H.264 and VP9 writers).
+    painter : callable or None
+        ``painter(indices)`` yields the RGBA frames of the given original frame indices, drawn by someone
+        else (the picture morph, :mod:`shapes_core.texture`); None: the outlines are rendered with ``style``.
+    source : ndarray of int, shape (F,), or None
+        For each frame written, its index among the frames given (frame range and ping-pong applied).
     """
 
     outlines: np.ndarray
@@ -45,6 +55,18 @@ class CheckedExport:
     loop: int = 0
     times: np.ndarray | None = None
     quality: int = DEFAULT_VIDEO_QUALITY
+    painter: Painter | None = None
+    source: np.ndarray | None = None
+
+    def frames(self, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
+        """Every ``step``-th frame to write, as straight RGBA uint8 (H, W, 4), one at a time."""
+        if self.painter is None:
+            yield from iter_checked_frames(self.outlines[::step], self.size, self.style, should_stop)
+            return
+        source = np.arange(self.outlines.shape[0]) if self.source is None else self.source
+        for frame in self.painter(source[::step]):
+            check_stop(should_stop, "export cancelled")
+            yield frame
 
 
 def validate_fps(fps: float) -> float:
@@ -107,6 +129,7 @@ def check_export(
     frames: tuple[int, int] | None,
     ping_pong: bool,
     quality: int = DEFAULT_VIDEO_QUALITY,
+    painter: Painter | None = None,
 ) -> CheckedExport:
     """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
 
@@ -129,10 +152,22 @@ def check_export(
     loop = validate_loop(loop)
     quality = int(BOUNDS["quality"].check(quality, "quality"))
     all_times = validate_times(times, arr.shape[0], fps)
+    source = np.arange(arr.shape[0])
     if frames is not None:
         start, stop = _frame_range(frames, arr.shape[0])
-        arr, all_times = arr[start:stop], all_times[start:stop]
+        arr, all_times, source = arr[start:stop], all_times[start:stop], source[start:stop]
     if ping_pong and arr.shape[0] > 2:
         arr = np.concatenate([arr, arr[-2:0:-1]])
         all_times = np.concatenate([all_times, all_times[-2:0:-1]])
-    return CheckedExport(outlines=arr, size=size, style=style, fps=fps, loop=loop, times=all_times, quality=quality)
+        source = np.concatenate([source, source[-2:0:-1]])
+    return CheckedExport(
+        outlines=arr,
+        size=size,
+        style=style,
+        fps=fps,
+        loop=loop,
+        times=all_times,
+        quality=quality,
+        painter=painter,
+        source=source,
+    )

@@ -11,7 +11,7 @@ from ..limits import DEFAULT_LIMITS
 from ..options import DEFAULT_VIDEO_QUALITY
 from ..render import RenderStyle
 from ._common import ProgressFn, StopFn
-from .checked import check_export
+from .checked import Painter, check_export
 from .memory import check_export_memory
 from .registry import format_entry_for_path
 
@@ -29,6 +29,7 @@ def export(
     frames: tuple[int, int] | None = None,
     svg_mode: str = "animated",
     quality: int = DEFAULT_VIDEO_QUALITY,
+    painter: Painter | None = None,
     progress: ProgressFn = None,
     should_stop: StopFn = None,
     memory_limit: int = DEFAULT_LIMITS.export_bytes,
@@ -66,6 +67,9 @@ def export(
     quality : int, optional
         Video quality 1..100, higher is better (MP4 and WebM; :func:`shapes_core.export.video.crf`).
         Default :data:`shapes_core.options.DEFAULT_VIDEO_QUALITY`.
+    painter : callable, optional
+        ``painter(indices)`` yields the RGBA frames of those frame indices instead of rendering the outlines
+        with ``style`` (the picture morph: :func:`shapes_core.texture.texture_painter`). Raster formats only.
     progress : callable (float) -> None, optional
         Called with the fraction done.
     should_stop : callable () -> bool, optional
@@ -100,6 +104,7 @@ def export(
         frames=frames,
         ping_pong=ping_pong,
         quality=quality,
+        painter=painter,
     )
     n_frames, n_points = checked.outlines.shape[:2]
     check_export_memory(fmt, n_frames, checked.size, n_points, memory_limit)

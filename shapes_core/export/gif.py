@@ -13,10 +13,9 @@ from PIL import Image
 from ..errors import InvalidInputError
 from ..render import (
     RenderStyle,
-    iter_checked_frames,
 )
 from ._atomic import export_file
-from ._common import ProgressFn, StopFn, check_stop, opaque_style, report
+from ._common import ProgressFn, StopFn, check_stop, opaque_frames, report
 from .checked import CheckedExport, check_writer_args, validate_fps
 from .gif_palette import PaletteIndex, gif_palette, pack
 
@@ -127,12 +126,14 @@ def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = Non
     arr, size, style = checked.outlines, checked.size, checked.style
     durations = _durations(arr.shape[0], checked.fps)
     transparent = style.background is None
-    if not transparent:
-        style = opaque_style(style)  # GIF has no partial transparency: a translucent background is made opaque
+
+    def frames(step=1):  # GIF has no partial transparency: a translucent background is made opaque
+        return checked.frames(should_stop, step) if transparent else opaque_frames(checked, should_stop, step)
+
     with export_file(path, should_stop) as tmp:
-        palette = _sample_palette(arr, size, style, transparent, should_stop)
+        palette = _sample_palette(frames, arr.shape[0], size, transparent)
         report(progress, 0.1)
-        images = _indexed_frames(arr, size, style, transparent, palette, should_stop, progress)
+        images = _indexed_frames(frames(), arr.shape[0], size, transparent, palette, should_stop, progress)
         first = next(images)
         options = dict(save_all=True, append_images=images, duration=durations, optimize=False)
         if checked.loop != 1:
@@ -150,13 +151,12 @@ def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = Non
 PALETTE_SAMPLE_PIXELS = 2_000_000
 
 
-def _sample_palette(
-    arr: np.ndarray, size: tuple[int, int], style: RenderStyle, transparent: bool, should_stop: StopFn
-) -> np.ndarray:
-    """The shared palette (index 0 transparent when ``transparent``) of every ``step``-th rendered frame."""
+def _sample_palette(frames, n_frames: int, size: tuple[int, int], transparent: bool) -> np.ndarray:
+    """The shared palette (index 0 transparent when ``transparent``) of every ``step``-th frame
+    (``frames(step)`` yields them)."""
     width, height = size
-    step = max(1, int(np.ceil(arr.shape[0] * width * height / PALETTE_SAMPLE_PIXELS)))
-    sampled = np.stack(list(iter_checked_frames(arr[::step], size, style, should_stop)))
+    step = max(1, int(np.ceil(n_frames * width * height / PALETTE_SAMPLE_PIXELS)))
+    sampled = np.stack(list(frames(step)))
     if transparent:
         sample = sampled[..., :3][sampled[..., 3] >= 128]
     else:  # every pixel is opaque
@@ -170,9 +170,9 @@ def _sample_palette(
 
 
 def _indexed_frames(
-    arr: np.ndarray,
+    frames: Iterator[np.ndarray],
+    n_frames: int,
     size: tuple[int, int],
-    style: RenderStyle,
     transparent: bool,
     palette: np.ndarray,
     should_stop: StopFn,
@@ -183,12 +183,12 @@ def _indexed_frames(
     flat_palette = np.zeros((256, 3), np.uint8)
     flat_palette[: len(palette)] = palette
     nearest = PaletteIndex(palette[1:], offset=1) if transparent else PaletteIndex(palette)
-    for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
+    for k, frame in enumerate(frames):
         check_stop(should_stop)
         index = nearest(pack(frame[..., :3]))
         if transparent:
             index = np.where(frame[..., 3] >= 128, index, 0)
         im = Image.frombytes("P", size, index.astype(np.uint8).tobytes())
         im.putpalette(flat_palette.ravel().tolist())
-        report(progress, 0.1 + 0.85 * (k + 1) / arr.shape[0])
+        report(progress, 0.1 + 0.85 * (k + 1) / n_frames)
         yield im

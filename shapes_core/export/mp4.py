@@ -14,10 +14,9 @@ from numpy.typing import ArrayLike
 from ..errors import ExportError
 from ..render import (
     RenderStyle,
-    iter_checked_frames,
 )
 from ._atomic import export_file
-from ._common import ProgressFn, StopFn, opaque_style, report
+from ._common import ProgressFn, StopFn, opaque_frames, opaque_style, report
 from .checked import CheckedExport, check_writer_args
 
 #: MP4 codecs found not to open in this process (probed once: 'avc1' is tried first, then 'mp4v').
@@ -134,7 +133,7 @@ def _write(path: Path, checked: CheckedExport, progress: ProgressFn, should_stop
         try:
             canvas = np.empty((even[1], even[0], 3), np.uint8)
             canvas[:] = background
-            for k, frame in enumerate(iter_checked_frames(arr, (w, h), style, should_stop)):
+            for k, frame in enumerate(opaque_frames(checked, should_stop)):
                 canvas[:h, :w] = frame[..., 2::-1]  # RGB -> BGR
                 writer.write(canvas)
                 report(progress, 0.95 * (k + 1) / arr.shape[0])

@@ -11,7 +11,6 @@ from PIL import Image
 
 from ..render import (
     RenderStyle,
-    iter_checked_frames,
 )
 from ._atomic import export_dir
 from ._common import ProgressFn, StopFn, frame_names, report
@@ -71,7 +70,7 @@ def write_checked(
     list of pathlib.Path
         The F files written.
     """
-    arr, size, style = checked.outlines, checked.size, checked.style
+    arr, style = checked.outlines, checked.style
     names = frame_names(arr.shape[0], "png")
     opaque = style.background is not None and style.background[3] == 255
 
@@ -81,7 +80,7 @@ def write_checked(
     with export_dir(folder, r"frame-\d+\.png", should_stop) as tmp:
         # zlib compresses without the GIL: the frames are compressed on every core while the next are drawn
         with in_parallel(save) as submit:
-            for k, frame in enumerate(iter_checked_frames(arr, size, style, should_stop)):
+            for k, frame in enumerate(checked.frames(should_stop)):
                 submit(frame, str(tmp / names[k]))
                 report(progress, (k + 1) / len(names))
     return [folder / n for n in names]

@@ -24,10 +24,9 @@ import cv2
 import numpy as np
 
 from ..errors import ExportError
-from ..render import iter_checked_frames
 from . import mp4
 from ._atomic import export_file
-from ._common import ProgressFn, StopFn, opaque_style, report
+from ._common import ProgressFn, StopFn, opaque_frames, opaque_style, report
 from .checked import CheckedExport
 from .prefetch import prefetched
 
@@ -103,7 +102,8 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
             stream.width, stream.height = even
             stream.pix_fmt = "yuv420p"
             stream.options = {**options, "crf": str(crf(kind, checked.quality))}
-            for k, yuv in enumerate(prefetched(_yuv_frames(arr, (w, h), even, style, should_stop))):
+            frames = _yuv_frames(opaque_frames(checked, should_stop), (w, h), even, style.background)
+            for k, yuv in enumerate(prefetched(frames)):
                 for packet in stream.encode(av.VideoFrame.from_ndarray(yuv, format="yuv420p")):
                     container.mux(packet)
                 report(progress, 0.95 * (k + 1) / arr.shape[0])
@@ -117,12 +117,12 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
         report(progress, 1.0)
 
 
-def _yuv_frames(arr, size, even, style, should_stop):
-    """The frames rendered and converted to YUV 4:2:0 (a new array each: they are queued), padded to ``even``."""
+def _yuv_frames(frames, size, even, background):
+    """The frames converted to YUV 4:2:0 (a new array each: they are queued), padded to ``even``."""
     w, h = size
     canvas = np.empty((even[1], even[0], 4), np.uint8)
-    canvas[:] = np.asarray(style.background, np.uint8)
-    for frame in iter_checked_frames(arr, (w, h), style, should_stop):
+    canvas[:] = np.asarray(background, np.uint8)
+    for frame in frames:
         canvas[:h, :w] = frame
         yield cv2.cvtColor(canvas, cv2.COLOR_RGBA2YUV_I420)
 
