@@ -165,7 +165,7 @@ class TexturePainter:
             rgb[y0:y1, x0:x1] = colour
         return _over(rgb, alpha, self.background)
 
-    def frames_at(self, indices: Sequence[int]) -> Iterator[np.ndarray]:
+    def frames_at(self, indices: np.ndarray) -> Iterator[np.ndarray]:
         """The frames ``indices``, one at a time."""
         for k in indices:
             yield self.frame(int(k))
