@@ -13,6 +13,8 @@ import json
 from pathlib import Path
 
 from shapes_core.errors import ShapeMorphError
+from shapes_core.project import IMAGE_FILL
+from shapes_core.render import DEFAULT_FILL
 
 from . import compute
 from .export_settings import ExportSettings
@@ -117,7 +119,7 @@ class ExportController:
             fps=out.fps,
             gif_loop=out.gif_loop,
             background=out.background,
-            fill=out.fill,
+            fill=DEFAULT_FILL if out.fill == IMAGE_FILL else out.fill,  # the dialog has no picture fill yet
             outline=out.outline,
             ping_pong=out.ping_pong,
             quality=out.quality,

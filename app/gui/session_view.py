@@ -13,6 +13,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from shapes_core.project import IMAGE_FILL
+from shapes_core.render import DEFAULT_FILL
+
 from .session import Session, SessionListener
 
 #: Onion skin: ghosts shown before and after the current frame.
@@ -80,7 +83,9 @@ class SessionView(SessionListener):
         self.player.set_fps(out.fps)
         self.player.ping_pong = out.ping_pong
         self.player.set_frame_count(self.session.n_frames)
-        self.canvas.set_style(out.fill, out.outline, out.background)
+        # the picture fill is not drawn in the canvas yet: its silhouettes show in the default colour
+        fill = DEFAULT_FILL if out.fill == IMAGE_FILL else out.fill
+        self.canvas.set_style(fill, out.outline, out.background)
 
     def output_changed(self, fields):  # noqa: D102 - SessionListener
         self.sync_output()
