@@ -23,6 +23,11 @@ from numpy.typing import ArrayLike
 from .cancel import ProgressFn, StopFn, check_stop
 from .errors import InvalidInputError
 
+#: The pairs are first compared at this many samples (about ten times cheaper); only a pair whose mirror image is
+#: within :data:`SCREEN_MARGIN` of a hint there is compared again at the morph's samples, which decide.
+SCREEN_SAMPLES = 64
+#: how far below the threshold the coarse comparison's gain may be and the pair still be compared in full
+SCREEN_MARGIN = 0.1
 #: Default relative improvement of the shape distance above which a mirrored keyframe is suggested.
 DEFAULT_THRESHOLD = 0.15
 #: Default absolute improvement (radians of shape distance) a hint needs as well: a nearly symmetric shape
@@ -117,7 +122,9 @@ def mirror_hints(
 
     For each ``i >= 1`` the shape distance ``d = ShapeSpace(n_samples, elastic).distance(outlines[i-1],
     outlines[i])`` is compared with ``d_m``, the distance to ``outlines[i]`` mirrored (x -> -x; the distance
-    ignores translation, so any vertical axis gives the same). Where ``1 - d_m / d >= threshold`` and
+    ignores translation, so any vertical axis gives the same). A pair whose mirror image is no better by a
+    wide margin at :data:`SCREEN_SAMPLES` samples (its gain below ``threshold - SCREEN_MARGIN``) is not
+    compared at ``n_samples``: the costly comparison is made only where a hint is possible. Where ``1 - d_m / d >= threshold`` and
     ``d - d_m >= min_difference`` a hint names keyframe ``i``. The outlines are used as given, so a keyframe
     the user mirrored already is compared mirrored.
 
@@ -188,9 +195,23 @@ def mirror_hints(
         check_stop(should_stop, "cancelled while comparing keyframes")
         return space.distance(a, b)
 
+    screen = ShapeSpace(n_samples=min(SCREEN_SAMPLES, n_samples), elastic=bool(elastic))
+
+    def clearly_not_mirrored(a, b) -> bool:
+        """At :data:`SCREEN_SAMPLES` samples the mirror image is no better by a wide margin: no hint."""
+        if screen.n_samples >= n_samples:
+            return False
+        check_stop(should_stop, "cancelled while comparing keyframes")
+        d, d_m = screen.distance(a, b), screen.distance(a, mirror_outline(b))
+        return d <= 0 or 1.0 - d_m / d < threshold - SCREEN_MARGIN
+
     hints = []
     pairs = len(arrays) - 1
     for i in range(1, len(arrays)):
+        if clearly_not_mirrored(arrays[i - 1], arrays[i]):
+            if progress is not None:
+                progress(i / pairs)
+            continue
         d = distance(arrays[i - 1], arrays[i])
         d_m = distance(arrays[i - 1], mirror_outline(arrays[i]))
         gain = 1.0 - d_m / d if d > 0 else 0.0

@@ -199,3 +199,23 @@ def test_mirror_image_flips_columns_and_mirror_outline_negates_x():
     assert flipped.flags.c_contiguous and np.array_equal(flipped, img[:, ::-1])
     assert np.array_equal(mirror_image(img[..., 0]), img[:, ::-1, 0])
     np.testing.assert_array_equal(mirror_outline([[1.0, 2.0], [3.0, 4.0]]), [[-1.0, 2.0], [-3.0, 4.0]])
+
+
+def test_the_coarse_screen_changes_no_verdict(monkeypatch):
+    """With the morph's 120 samples, pairs whose mirror is clearly no better at 64 samples are not compared at
+    120: the hints are exactly those of comparing every pair in full, mirrored keyframes included."""
+    from shapes_core import mirror
+
+    sequence = [
+        quadruped(),
+        mirror_outline(deform(rotate(quadruped(), 8))),  # faces the other way: a hint
+        deform(rotate(mirror_outline(quadruped()), -5), 3.0),  # faces as the one before: none
+        letter_p(),
+        mirror_outline(deform(letter_p())),  # a hint
+        vase(),  # symmetric: none
+        deform(vase()),
+    ]
+    screened = [h.index for h in mirror.mirror_hints(sequence, n_samples=120)]
+    monkeypatch.setattr(mirror, "SCREEN_SAMPLES", 10**6)  # no screen: every pair compared at 120 samples
+    full = [h.index for h in mirror.mirror_hints(sequence, n_samples=120)]
+    assert screened == full and 1 in full and 4 in full
