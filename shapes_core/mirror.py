@@ -125,8 +125,8 @@ def mirror_hints(
     ignores translation, so any vertical axis gives the same). A pair whose mirror image is no better by a
     wide margin at :data:`SCREEN_SAMPLES` samples (its gain below ``threshold - SCREEN_MARGIN``) is not
     compared at ``n_samples``: the costly comparison is made only where a hint is possible. Where
-    ``1 - d_m / d >= threshold`` and ``d - d_m >= min_difference`` a hint names keyframe ``i``. The outlines are used as given, so a keyframe
-    the user mirrored already is compared mirrored.
+    ``1 - d_m / d >= threshold`` and ``d - d_m >= min_difference`` a hint names keyframe ``i``. The outlines
+    are used as given, so a keyframe the user mirrored already is compared mirrored.
 
     Parameters
     ----------
