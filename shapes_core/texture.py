@@ -80,16 +80,34 @@ def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarra
     return coords
 
 
-def warp_maps(frame_outline: np.ndarray, source_outline: np.ndarray, size: tuple[int, int], box: tuple) -> tuple:
+def warp_maps(
+    frame_outline: np.ndarray,
+    source_outline: np.ndarray,
+    size: tuple[int, int],
+    box: tuple,
+    needed: np.ndarray | None = None,
+) -> tuple:
     """``cv2.remap`` maps over ``box`` = ``(x0, y0, x1, y1)`` (output pixels) sending ``frame_outline`` onto
-    ``source_outline`` (both (N, 2), in correspondence): float32 arrays of shape (y1 - y0, x1 - x0)."""
+    ``source_outline`` (both (N, 2), in correspondence): float32 arrays of shape (y1 - y0, x1 - x0).
+
+    ``needed`` (bool, the box's shape): only the pixels whose map matters (inside the frame's silhouette);
+    the coordinates are then computed only on the grid cells around them (elsewhere the map is left as the
+    identity)."""
     x0, y0, x1, y1 = box
     gx = np.arange(x0, x1 + GRID_STEP, GRID_STEP, dtype=float)
     gy = np.arange(y0, y1 + GRID_STEP, GRID_STEP, dtype=float)
     grid = np.stack(np.meshgrid(gx + 0.5, gy + 0.5), axis=-1).reshape(-1, 2)  # pixel centres
-    mapped = np.empty_like(grid)
-    for lo in range(0, len(grid), BLOCK):
-        mapped[lo : lo + BLOCK] = mean_value_coordinates(grid[lo : lo + BLOCK], frame_outline) @ source_outline
+    mapped = grid.copy()
+    todo = np.arange(len(grid))
+    if needed is not None:
+        # a grid point matters when a needed pixel lies in one of the four cells around it
+        near = cv2.dilate(needed.astype(np.uint8), np.ones((2 * GRID_STEP + 1, 2 * GRID_STEP + 1), np.uint8))
+        iy = np.clip((gy - y0).astype(int), 0, near.shape[0] - 1)
+        ix = np.clip((gx - x0).astype(int), 0, near.shape[1] - 1)
+        todo = np.flatnonzero(near[np.ix_(iy, ix)].ravel())
+    for lo in range(0, len(todo), BLOCK):
+        rows = todo[lo : lo + BLOCK]
+        mapped[rows] = mean_value_coordinates(grid[rows], frame_outline) @ source_outline
     coarse = (mapped - 0.5).reshape(len(gy), len(gx), 2).astype(np.float32)  # to OpenCV's pixel-centre indices
     # bilinear up-sampling of the coarse map: pixel (x, y) of the box lies at (x - x0) / GRID_STEP on the grid
     fx = (np.arange(x1 - x0, dtype=np.float32)) / GRID_STEP
@@ -151,12 +169,13 @@ class TexturePainter:
         x0, y0 = max(int(lo[0]), 0), max(int(lo[1]), 0)
         x1, y1 = min(int(hi[0]), w), min(int(hi[1]), h)
         if x1 > x0 and y1 > y0:
+            needed = alpha[y0:y1, x0:x1] > 0
             colour = np.zeros((y1 - y0, x1 - x0, 3), np.float32)
             cover = np.zeros((y1 - y0, x1 - x0), np.float32)
             every = max(1, int(np.ceil(self.frames.shape[1] / WARP_POINTS)))
             for i in np.flatnonzero(self.weights[k] > 1e-9).tolist():
                 frame, source = self.frames[k][::every], self.sources[i][::every]
-                map_x, map_y = warp_maps(frame, source, self.size, (x0, y0, x1, y1))
+                map_x, map_y = warp_maps(frame, source, self.size, (x0, y0, x1, y1), needed)
                 weight = float(self.weights[k, i])
                 colour += weight * cv2.remap(self.premultiplied[i], map_x, map_y, cv2.INTER_LINEAR)
                 cover += weight * cv2.remap(self.masks[i], map_x, map_y, cv2.INTER_LINEAR)
