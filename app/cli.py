@@ -694,6 +694,10 @@ def _check_output_early(path, out):
         raise UsageError(
             f"{fmt.key.upper()} cannot play at {out.fps:g} fps (at most {fmt.max_fps:g}); use a lower --fps, or MP4"
         )
+    if out.fill == "image" and not fmt.raster:
+        raise UsageError(
+            f"--fill image needs a raster format (GIF, APNG, WebP, PNG frames, MP4, WebM); {fmt.label} stores outlines"
+        )
 
 
 def cmd_gui(args) -> int:

@@ -148,3 +148,20 @@ def test_fill_image_in_a_project_and_in_video(tmp_path):
     project.write_text(json.dumps(data))
     assert load_project(project).output.fill == "image"
     assert main(["batch", "--project", str(project), "-o", str(tmp_path / "p.gif"), "--quiet"]) == 0
+
+
+@pytest.mark.parametrize("ext", ["svg", "json", "npz"])
+def test_the_picture_fill_is_refused_for_outline_formats_before_any_work(tmp_path, capsys, ext):
+    keys = textured_keyframes(tmp_path / "keys")
+    code = main(["batch", *map(str, keys[:2]), "-o", str(tmp_path / f"a.{ext}"), "--fill", "image"])
+    assert code == 2 and "raster format" in capsys.readouterr().err
+    assert not (tmp_path / f"a.{ext}").exists()
+
+
+def test_the_library_refuses_a_painter_for_an_outline_format(tmp_path):
+    from shapes_core.errors import ExportError
+    from shapes_core.export import export
+
+    outline = np.array([[10, 10], [30, 10], [30, 30], [10, 30]], float)
+    with pytest.raises(ExportError, match="cannot show the picture fill"):
+        export(tmp_path / "a.svg", outline[None], size=(40, 40), painter=lambda idx: iter([]))

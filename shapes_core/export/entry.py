@@ -7,6 +7,7 @@ from pathlib import Path
 
 from numpy.typing import ArrayLike
 
+from ..errors import ExportError
 from ..limits import DEFAULT_LIMITS
 from ..options import DEFAULT_VIDEO_QUALITY
 from ..render import RenderStyle
@@ -94,6 +95,11 @@ def export(
         When ``should_stop()`` returns True.
     """
     fmt = format_entry_for_path(path, svg_mode)
+    if painter is not None and not fmt.raster:
+        raise ExportError(
+            f"cannot export to {path}: {fmt.label} stores outlines, not pixels, so it cannot show the picture "
+            "fill; use a raster format (GIF, APNG, WebP, PNG frames, MP4, WebM) or a flat fill colour"
+        )
     checked = check_export(
         outlines,
         times=times,

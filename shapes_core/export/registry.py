@@ -65,6 +65,8 @@ class ExportFormat:
         The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
     quality : bool
         It takes a quality setting (``quality``: the video encoders).
+    raster : bool
+        It writes pixels (so it can show the picture fill, ``painter``); False for SVG and the outlines.
     writer : callable
         ``writer(path, checked, progress, should_stop)`` (:data:`Writer`); it trusts ``checked``.
     """
@@ -84,6 +86,7 @@ class ExportFormat:
     svg_mode: str | None = None
     held_bytes_per_pixel: int = 0
     quality: bool = False
+    raster: bool = True
 
     @property
     def holds_frames(self) -> bool:
@@ -203,6 +206,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=True,
         times=False,
         writer=svg.write_checked_animated,
+        raster=False,
         svg_mode="animated",
     ),
     ExportFormat(
@@ -217,6 +221,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=True,
         times=False,
         writer=svg.write_checked_frames,
+        raster=False,
         svg_mode="per-frame",
     ),
     ExportFormat(
@@ -231,6 +236,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=False,
         times=True,
         writer=outlines.write_checked_json,
+        raster=False,
     ),
     ExportFormat(
         "npz",
@@ -244,6 +250,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=False,
         times=True,
         writer=outlines.write_checked_npz,
+        raster=False,
     ),
 )
 _BY_KEY = {f.key: f for f in EXPORT_FORMATS}
