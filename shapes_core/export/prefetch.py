@@ -5,6 +5,12 @@ The video encoders spend their time in native code without the GIL (FFmpeg's x26
 next frames (Skia, the YUV conversion) meanwhile on another thread keeps both cores busy: a 120-frame 1080p
 H.264 export takes 0.8 s instead of 1.5 s. The queue is bounded (:data:`DEPTH` frames), so memory stays flat,
 and a cancel or an error on either side stops both at once.
+
+Waiting on another thread (a queue, a future) takes locks inside ``with`` statements; a signal handler that
+raises (the command line turns SIGTERM into an exception, as Ctrl-C) between a lock's acquisition and the
+``with`` taking charge of it leaves the lock held, and the other thread then waits for it for ever (measured:
+a SIGTERM mid-export hung). So these waits hold the signals back (:func:`shapes_core.atomic.deferred_signals`)
+and the signal is delivered, as an exception, right after the wait, at most one frame later.
 """
 
 from __future__ import annotations
@@ -17,6 +23,8 @@ import threading
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
+
+from ..atomic import deferred_signals
 
 T = TypeVar("T")
 
@@ -58,7 +66,8 @@ def prefetched(items: Iterable[T], depth: int = DEPTH) -> Iterator[T]:
     worker.start()
     try:
         while True:
-            item, error = out.get()
+            with deferred_signals():  # see the module docstring
+                item, error = out.get()
             if item is _DONE:
                 if error is not None:
                     raise error
@@ -82,14 +91,16 @@ def in_parallel(work: Callable[..., object], workers: int | None = None) -> Iter
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="export") as pool:
 
         def submit(*args) -> None:
-            while len(pending) >= 2 * workers:
-                pending.popleft().result()
-            pending.append(pool.submit(work, *args))
+            with deferred_signals():  # see the module docstring
+                while len(pending) >= 2 * workers:
+                    pending.popleft().result()
+                pending.append(pool.submit(work, *args))
 
         try:
             yield submit
-            while pending:
-                pending.popleft().result()
+            with deferred_signals():
+                while pending:
+                    pending.popleft().result()
         except BaseException:
             for future in pending:
                 future.cancel()
