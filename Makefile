@@ -39,6 +39,7 @@ samples: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_shape_space.py
 	$(PY) benchmarks/bench_morph.py
+	$(PY) benchmarks/bench_render.py --quick
 
 clean:
 	rm -rf $(VENV) out build *.egg-info
