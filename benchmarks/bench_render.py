@@ -98,7 +98,8 @@ def picture_table():
         images = [keyframe_picture(e) for e in entries]
     print(f"\n{'picture morph (4 keyframes)':<32} {'ms/frame':>9}")
     for size in ((400, 400), (800, 600)):
-        painter = texture_painter(morph, images, times[50:56], lambda o: to_output_pixels(morph, o, size), size, None)
+        frames = to_output_pixels(morph, morph.outlines(times[50:56]), size)
+        painter = texture_painter(morph, images, times[50:56], frames, size, None)
         ms = per_frame_ms(lambda: painter.frame(0), 5)
         print(f"{f'{size[0]}x{size[1]}':<32} {ms:>6.1f} ms")
 

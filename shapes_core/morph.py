@@ -552,6 +552,16 @@ class Morph:
         path = self.path_time(ts)
         return self._dense(self._place(self.space.to_curve(q), path), path)
 
+    def keyframe_weights(self, ts: ArrayLike) -> np.ndarray:
+        """Each keyframe's weight in the frames at ``ts``, shape (T, n): the C1 partition of unity the detail
+        and the picture morph blend the keyframes with (one-hot at a keyframe's time)."""
+        path = self.path_time(np.atleast_1d(np.asarray(ts, dtype=float)))
+        return blend_weights(self._path_times, path, len(self.keyframes), self.settings.loop)
+
+    def keyframe_image_outlines(self) -> np.ndarray:
+        """Each keyframe's outline in its own image's pixels at the points of the frames: shape (n, P, 2)."""
+        return self._dense(self.chain.curves, self._path_times[: len(self.keyframes)], normalise=False)
+
     def control_outlines(self) -> list[np.ndarray]:
         """Outlines of the intermediate Bézier control points of the shape path, placed like the frames.
 

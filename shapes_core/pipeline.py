@@ -350,9 +350,7 @@ def write_project(
     painter = None
     if picture:
         images = [keyframe_picture(entry, limits) for entry in project.keyframes]
-        texture = texture_painter(
-            morph, images, times, lambda o: to_output_pixels(morph, o, size), size, style.background
-        )
+        texture = texture_painter(morph, images, times, pixels, size, style.background)
         painter = texture.frames_at
     report.path = export(
         out,

@@ -22,13 +22,12 @@ image's): the map is the identity.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 
-from .detail import blend_weights
 from .raster import rasterize
 from .render import RenderStyle
 
@@ -81,11 +80,7 @@ def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarra
 
 
 def warp_maps(
-    frame_outline: np.ndarray,
-    source_outline: np.ndarray,
-    size: tuple[int, int],
-    box: tuple,
-    needed: np.ndarray | None = None,
+    frame_outline: np.ndarray, source_outline: np.ndarray, box: tuple, needed: np.ndarray | None = None
 ) -> tuple:
     """``cv2.remap`` maps over ``box`` = ``(x0, y0, x1, y1)`` (output pixels) sending ``frame_outline`` onto
     ``source_outline`` (both (N, 2), in correspondence): float32 arrays of shape (y1 - y0, x1 - x0).
@@ -130,9 +125,8 @@ class TexturePainter:
     masks : sequence of ndarray (H_i, W_i) float32
         Each keyframe's silhouette coverage in its image (0..1).
     frames : ndarray (F, P, 2)
-        The frames' outlines in output pixels, in correspondence with ``sources``.
-    dense : ndarray (F, P, 2)
-        The frames' outlines as drawn (output pixels): the picture's alpha.
+        The frames' outlines as drawn, in output pixels (their silhouettes are the picture's alpha), in
+        correspondence with ``sources``.
     weights : ndarray (F, n)
         Keyframe weights per frame (:func:`~shapes_core.detail.blend_weights`).
     size : tuple of int
@@ -147,7 +141,6 @@ class TexturePainter:
         sources: Sequence[np.ndarray],
         masks: Sequence[np.ndarray],
         frames: np.ndarray,
-        dense: np.ndarray,
         weights: np.ndarray,
         size: tuple[int, int],
         background: tuple[int, int, int, int] | None,
@@ -155,17 +148,17 @@ class TexturePainter:
         self.images = [np.asarray(im, np.float32) for im in images]
         self.premultiplied = [im * m[..., None] for im, m in zip(self.images, masks)]
         self.masks = [np.asarray(m, np.float32) for m in masks]
-        self.sources, self.frames, self.dense = sources, frames, dense
+        self.sources, self.frames = sources, frames
         self.weights, self.size, self.background = weights, size, background
 
     def frame(self, k: int) -> np.ndarray:
         """Frame ``k`` as straight RGBA uint8 (H, W, 4)."""
         w, h = self.size
         cover_style = RenderStyle(fill="#000000", background=None)
-        alpha = rasterize(self.dense[k], (w, h), cover_style)[..., 3].astype(np.float32) / 255.0
+        alpha = rasterize(self.frames[k], (w, h), cover_style)[..., 3].astype(np.float32) / 255.0
         rgb = np.zeros((h, w, 3), np.float32)
-        lo = np.floor(self.dense[k].min(axis=0)).astype(int) - 2
-        hi = np.ceil(self.dense[k].max(axis=0)).astype(int) + 2
+        lo = np.floor(self.frames[k].min(axis=0)).astype(int) - 2
+        hi = np.ceil(self.frames[k].max(axis=0)).astype(int) + 2
         x0, y0 = max(int(lo[0]), 0), max(int(lo[1]), 0)
         x1, y1 = min(int(hi[0]), w), min(int(hi[1]), h)
         if x1 > x0 and y1 > y0:
@@ -175,7 +168,7 @@ class TexturePainter:
             every = max(1, int(np.ceil(self.frames.shape[1] / WARP_POINTS)))
             for i in np.flatnonzero(self.weights[k] > 1e-9).tolist():
                 frame, source = self.frames[k][::every], self.sources[i][::every]
-                map_x, map_y = warp_maps(frame, source, self.size, (x0, y0, x1, y1), needed)
+                map_x, map_y = warp_maps(frame, source, (x0, y0, x1, y1), needed)
                 weight = float(self.weights[k, i])
                 colour += weight * cv2.remap(self.premultiplied[i], map_x, map_y, cv2.INTER_LINEAR)
                 cover += weight * cv2.remap(self.masks[i], map_x, map_y, cv2.INTER_LINEAR)
@@ -212,30 +205,23 @@ def texture_painter(
     morph: Morph,
     images: Sequence[np.ndarray],
     times: np.ndarray,
-    to_output: Callable[[np.ndarray], np.ndarray],
+    frames: np.ndarray,
     size: tuple[int, int],
     background: tuple[int, int, int, int] | None,
 ) -> TexturePainter:
     """A :class:`TexturePainter` for ``morph``'s frames at ``times``.
 
-    ``to_output(outlines)`` maps frame coordinates to output pixels (the mapping the outlines get:
-    :func:`shapes_core.pipeline.to_output_pixels`); ``images`` are the keyframes' images (H, W, 3) uint8.
+    ``frames`` are those frames' outlines as the export draws them (``morph.outlines(times)`` mapped to output
+    pixels by :func:`shapes_core.pipeline.to_output_pixels`); ``images`` are the keyframes' images (H, W, 3)
+    uint8.
     """
-    chain = morph.chain
-    path = morph.path_time(times)
-    coarse = morph._place(morph.space.to_curve(morph.srvs(times)), path)
-    dense = morph._dense(coarse, path)
-    n = len(morph.keyframes)
-    weights = blend_weights(morph._path_times, path, n, morph.settings.loop)
-    # each keyframe's outline in its own image at the frames' dense points (the frames' correspondence)
-    sources = morph._dense(chain.curves, morph._path_times[:n], normalise=False)
     cover_style = RenderStyle(fill="#000000", background=None)
     masks = [
         rasterize(outline, (im.shape[1], im.shape[0]), cover_style)[..., 3].astype(np.float32) / 255.0
-        for outline, im in zip(chain.outlines, images)
+        for outline, im in zip(morph.chain.outlines, images)
     ]
-    out = to_output(dense)
-    return TexturePainter(images, list(sources), masks, out, out, weights, size, background)
+    sources = list(morph.keyframe_image_outlines())
+    return TexturePainter(images, sources, masks, frames, morph.keyframe_weights(times), size, background)
 
 
 __all__ = ["WARP_POINTS", "GRID_STEP", "TexturePainter", "mean_value_coordinates", "texture_painter", "warp_maps"]

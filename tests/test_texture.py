@@ -43,7 +43,7 @@ def test_an_affine_deformation_is_undone_exactly():
     a = np.array([[1.1, 0.2], [-0.15, 0.9]])
     frame = (source - 200) @ a.T + [210, 190]
     box = (100, 80, 320, 300)
-    map_x, map_y = warp_maps(frame, source, (400, 400), box)
+    map_x, map_y = warp_maps(frame, source, box)
     ys, xs = np.mgrid[box[1] : box[3], box[0] : box[2]] + 0.5
     back = np.linalg.solve(a, np.stack([xs.ravel() - 210, ys.ravel() - 190])).T + 200
     got = np.stack([map_x.ravel(), map_y.ravel()], axis=1) + 0.5  # OpenCV indices -> pixel coordinates
@@ -58,7 +58,7 @@ def test_a_smooth_bend_is_warped_back_to_within_a_pixel():
 
     frame = bend(source)
     box = (90, 90, 310, 310)
-    map_x, map_y = warp_maps(frame, source, (400, 400), box)
+    map_x, map_y = warp_maps(frame, source, box)
     from matplotlib.path import Path as MplPath
 
     inside_source = source + (source.mean(axis=0) - source) * 0.15  # well inside
