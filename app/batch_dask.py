@@ -37,23 +37,24 @@ def _fit(argv: list[str], path: Path, out: Path):
     from shapes_core.pipeline import RenderReport, fit_project
 
     report = RenderReport()
-    morph, times = fit_project(_project(argv, path), out, report=report)
-    return morph, times, report.mirror_messages
+    project = _project(argv, path)
+    morph, times = fit_project(project, out, report=report)
+    return project, morph, times, report.mirror_messages
 
 
 def _frames(fitted, lo: int, hi: int):
-    morph, times, _ = fitted
+    _, morph, times, _ = fitted
     return morph.outlines(times[lo:hi])
 
 
-def _write(argv: list[str], path: Path, out: Path, fitted, *chunks):
+def _write(out: Path, fitted, *chunks):
     import numpy as np
 
     from shapes_core.pipeline import RenderReport, write_project
 
-    morph, times, messages = fitted
+    project, morph, times, messages = fitted  # the project as the fit read it: not read and parsed again
     report = RenderReport()
-    written = write_project(_project(argv, path), morph, times, np.concatenate(chunks), out, report=report)
+    written = write_project(project, morph, times, np.concatenate(chunks), out, report=report)
     return str(written), report.crossing_summary, messages
 
 
@@ -72,12 +73,12 @@ def _client(address: str, jobs: int | None):
     return Client(address, timeout="20s"), None
 
 
-def _submit_frames(client, argv, path: Path, out: Path, fitted, n_frames: int):
+def _submit_frames(client, out: Path, fitted, n_frames: int):
     """The frame-chunk tasks and the write task of a fitted project; returns the write task's future."""
     chunks = [
         client.submit(_frames, fitted, lo, min(lo + CHUNK, n_frames), pure=False) for lo in range(0, n_frames, CHUNK)
     ]
-    return client.submit(_write, argv, path, out, fitted, *chunks, pure=False)
+    return client.submit(_write, out, fitted, *chunks, pure=False)
 
 
 def render_on_cluster(args, projects: list[Path], targets: list[Path]) -> int:
@@ -108,12 +109,12 @@ def render_on_cluster(args, projects: list[Path], targets: list[Path]) -> int:
             if future in fits:
                 path, out = fits[future]
                 try:
-                    n_frames = len(future.result()[1])
+                    n_frames = len(future.result()[2])
                 except Exception as exc:  # noqa: BLE001 - reported, the others go on
                     done += 1
                     fail(path, exc)
                     continue
-                write = _submit_frames(client, argv, path, out, future, n_frames)
+                write = _submit_frames(client, out, future, n_frames)
                 writes[write] = path
                 running.add(write)
                 continue
