@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shapes_core.frame_placement import FRAMES_PER_SEGMENT
+from shapes_core import frame_placement
 
 
 def frame_count(morph, frames: int | None, n_keyframes: int, loop: bool) -> int:
@@ -21,8 +21,8 @@ def frame_count(morph, frames: int | None, n_keyframes: int, loop: bool) -> int:
     default = getattr(morph, "default_frame_count", None)
     if callable(default):
         return int(default())
-    segments = max(n_keyframes - (0 if loop else 1), 1)
-    return FRAMES_PER_SEGMENT * segments + (0 if loop else 1)
+    uniform = np.arange(max(n_keyframes - (0 if loop else 1), 1) + 1, dtype=float)  # uniform timing's knots
+    return frame_placement.default_frame_count(uniform, uniform, loop)
 
 
 def frame_times(morph, frames: int | None, n_frames: int) -> np.ndarray:

@@ -20,9 +20,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, TooFewPointsError
 from ..polygon import area_centroid, outline_to_morph_parameter, polygon_length, sample_closed
-from .align import _rotated_onto as rotated_onto
-from .align import _unit_srv as unit_srv
-from .align import align_to_reference, srv_of_outline, wrap_angle
+from .align import _rotated_onto, _unit_srv, align_to_reference, srv_of_outline, wrap_angle
 from .closed import project_to_closed
 from .pins import align_through_pins, check_pin_array, pin_fractions
 from .srv import check_n_samples, prepare_outline, rotate
@@ -276,7 +274,7 @@ def carried_chain(
 
 def _rotated(q0, poly, u, limit):
     """``(q, u, theta, value)``: the outline sampled at ``u``, best rotated onto ``q0`` (within ``limit``)."""
-    al = rotated_onto(q0, limit, u, *unit_srv(poly, u))
+    al = _rotated_onto(q0, limit, u, *_unit_srv(poly, u))
     return project_to_closed(al.q), u, al.theta, al.value
 
 
