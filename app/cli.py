@@ -569,7 +569,14 @@ def cmd_batch(args) -> int:
     started = time.perf_counter()
     try:
         result = pipeline.render_project(
-            project, args.output, stage=bar.stage, progress=bar, report=report, warn=warn, limits=_limits(args)
+            project,
+            args.output,
+            stage=bar.stage,
+            progress=bar,
+            report=report,
+            warn=warn,
+            limits=_limits(args),
+            compare_beside=(os.cpu_count() or 1) > 1,
         )
     finally:
         bar.done()

@@ -20,6 +20,7 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .beside import beside
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
@@ -201,6 +202,14 @@ def project_mirror_hints(
     return hints, messages
 
 
+def _report_mirror_hints(
+    report: RenderReport, found: tuple[list[MirrorHint], list[str]], warn: Callable[[str], None] | None
+) -> None:
+    report.mirror_hints, report.mirror_messages = found
+    for message in report.mirror_messages:
+        (warn or _noop)(message)
+
+
 def frame_ranges(frames: Iterable[int], limit: int = 10) -> str:
     """1-based frame numbers as compressed ranges: ``[17, 18, 19, 20, 25]`` -> ``"17-20, 25"``.
 
@@ -248,6 +257,7 @@ def render_project(
     report: RenderReport | None = None,
     warn: Callable[[str], None] | None = None,
     limits: Limits = DEFAULT_LIMITS,
+    compare_beside: bool = False,
 ) -> Path:
     """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
 
@@ -262,6 +272,9 @@ def render_project(
         ``warn(message)`` once per mirror hint, right after extraction (before the long steps).
     limits : Limits, optional
         Resource limits (:mod:`shapes_core.limits`): image pixels, export memory.
+    compare_beside : bool, optional
+        Compare the keyframes with their mirror images in a forked process while the path is fitted (the
+        hints then come after the fit); for a caller that has a core to spare. See :func:`fit_project`.
 
     Returns
     -------
@@ -271,7 +284,17 @@ def render_project(
     stage = stage or _noop
     progress = progress or _noop
     report = RenderReport() if report is None else report
-    morph, times = fit_project(project, out, stage, progress, should_stop, report=report, warn=warn, limits=limits)
+    morph, times = fit_project(
+        project,
+        out,
+        stage,
+        progress,
+        should_stop,
+        report=report,
+        warn=warn,
+        limits=limits,
+        compare_beside=compare_beside,
+    )
     stage("computing frames")
     outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
     stage("rendering and writing")
@@ -288,9 +311,14 @@ def fit_project(
     report: RenderReport | None = None,
     warn: Callable[[str], None] | None = None,
     limits: Limits = DEFAULT_LIMITS,
+    compare_beside: bool = False,
 ) -> tuple[Morph, np.ndarray]:
     """The first steps of :func:`render_project`: extract, check for mirrored keyframes, fit, and check that
     the export to ``out`` fits in memory. Returns the morph and the times of its frames.
+
+    With ``compare_beside`` the mirror check runs in a forked process while the path is fitted
+    (:mod:`shapes_core.beside`; where no process can be forked, before the fit as without it), and its
+    warnings come after the fit.
 
     With :func:`write_project`, and the frames evaluated in between (in chunks, possibly elsewhere:
     ``morph.outlines(times[a:b])``; a :class:`~shapes_core.morph.Morph` pickles), this is
@@ -301,13 +329,14 @@ def fit_project(
     opts = project.output
     stage("reading keyframes")
     keyframes = keyframes_from_project(project, progress, should_stop, limits)
-    if len(keyframes) >= 2:
+    if len(keyframes) >= 2 and not compare_beside:
         stage("comparing keyframes")
-        report.mirror_hints, report.mirror_messages = project_mirror_hints(project, keyframes, should_stop, progress)
-        for message in report.mirror_messages:
-            (warn or _noop)(message)
+        _report_mirror_hints(report, project_mirror_hints(project, keyframes, should_stop, progress), warn)
     stage("fitting the path")
-    morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
+    with beside(project_mirror_hints, project, keyframes, enabled=compare_beside and len(keyframes) >= 2) as hints:
+        morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
+        if compare_beside and len(keyframes) >= 2:
+            _report_mirror_hints(report, hints.result(), warn)
     times = opts.frame_times(morph)
     n_frames = report.n_frames = len(times)
     n_written = n_frames + max(0, n_frames - 2) if opts.ping_pong and n_frames > 2 else n_frames

@@ -91,3 +91,17 @@ def test_the_gui_canvas_shows_the_exported_pixels_within_antialiasing(qtbot):
     diff = np.abs(shown - exported)
     assert diff.mean() < 0.3 and np.percentile(diff, 99.5) < 20  # the same picture; edge pixels differ a little
     assert np.mean(diff.max(axis=2) == 0) > 0.95  # (measured: 98 % of the pixels identical, mean 0.09 levels)
+
+
+def test_the_path_built_from_bytes_is_the_polygon():
+    """The fast path build (Skia's serialisation written by numpy) holds on this Skia and gives the same path,
+    point for point, as the list-of-points build, at every length (the verb bytes' padding changes with it)."""
+    from shapes_core import raster
+
+    assert raster._path is raster._path_from_bytes
+    rng = np.random.default_rng(3)
+    for n in (3, 4, 5, 6, 200, 2501):
+        outline = rng.uniform(-50, 450, (n, 2))
+        fast, slow = raster._path_from_bytes(outline), raster._path_from_points(outline)
+        assert fast.countPoints() == n and fast.countVerbs() == n + 1
+        assert bytes(fast.serialize()) == bytes(slow.serialize())

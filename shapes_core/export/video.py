@@ -16,6 +16,7 @@ with a warning; WebM needs PyAV.
 
 from __future__ import annotations
 
+import os
 import warnings
 from fractions import Fraction
 from pathlib import Path
@@ -40,6 +41,10 @@ _CODECS = {
 }
 #: muxer options: no random IDs or dates (the same morph writes the same bytes); MP4's index first (web playback)
 _CONTAINER_OPTIONS = {"mp4": {"fflags": "+bitexact", "movflags": "+faststart"}, "webm": {"fflags": "+bitexact"}}
+
+
+#: x264 threads at most: the bytes depend on the count (x264 records it), so machines with 4 or more cores agree
+_MAX_ENCODER_THREADS = 4
 
 
 class VideoFallbackWarning(UserWarning):
@@ -102,6 +107,9 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
             stream.width, stream.height = even
             stream.pix_fmt = "yuv420p"
             stream.options = {**options, "crf": str(crf(kind, checked.quality))}
+            if kind == "mp4":  # x264's frame threads: 120 frames at 1080p 0.58 -> 0.32-0.49 s on 2 cores
+                stream.codec_context.thread_type = "FRAME"
+                stream.codec_context.thread_count = min(os.cpu_count() or 1, _MAX_ENCODER_THREADS)
             frames = _yuv_frames(opaque_frames(checked, should_stop), (w, h), even, style.background)
             for k, yuv in enumerate(prefetched(frames)):
                 for packet in stream.encode(av.VideoFrame.from_ndarray(yuv, format="yuv420p")):
