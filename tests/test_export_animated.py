@@ -3,6 +3,8 @@ frame equal to the PNG-sequence export of the same frames (both are lossless).""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from PIL import Image
@@ -63,9 +65,54 @@ def test_the_new_formats_are_in_the_registry_the_cli_and_the_dialog():
         a.description or "" for a in build_parser()._subparsers._group_actions[0].choices.values()
     )
     assert ".apng" in help_text and ".webp" in help_text
-    assert export_format("webp").held_bytes_per_pixel == 4 and export_format("gif").held_bytes_per_pixel == 1
+    # APNG and WebP stream their frames (nothing of every frame is held), GIF keeps one palette index a pixel
+    assert export_format("webp").held_bytes_per_pixel == export_format("apng").held_bytes_per_pixel == 0
+    assert export_format("gif").held_bytes_per_pixel == 1
 
 
 def test_millisecond_durations_never_drift():
     d = frame_durations_ms(240, 24.0)
     assert sum(d) == 10_000 and set(d) <= {41, 42}
+
+
+PEAK_RSS_SCRIPT = """
+import resource, sys
+from pathlib import Path
+
+import numpy as np
+from shapes_core.export import export
+from shapes_core.sample_shapes import rabbit
+n, path = int(sys.argv[1]), sys.argv[2]
+o = rabbit()
+o = (o - o.mean(axis=0)) / np.ptp(o, axis=0).max() * 600 + 400
+shift = np.linspace(-150, 150, n)[:, None, None] * np.array([1.0, 0.0])
+export(path, o[None] + shift, size=(800, 800), fps=24)
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("ext", [".apng", ".webp"])
+def test_memory_stays_flat_with_the_frame_count(tmp_path, ext):
+    """Peak RSS of an 800x800 export of 10 and of 150 frames (each in a fresh process): holding every frame
+    would add 140 x 2.5 MB = 350 MB; streaming adds only the outlines and the compressed file."""
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parent.parent
+
+    def peak_mb(n):
+        out = subprocess.run(
+            [sys.executable, "-c", PEAK_RSS_SCRIPT, str(n), str(tmp_path / f"m{n}{ext}")],
+            capture_output=True,
+            text=True,
+            cwd=root,
+            timeout=300,
+            check=True,
+        )
+        return int(out.stdout.split()[-1]) / 1024
+
+    few, many = peak_mb(10), peak_mb(150)
+    assert many - few < 60, (few, many)
+    with Image.open(tmp_path / f"m150{ext}") as im:
+        assert im.n_frames == 150

@@ -1,9 +1,13 @@
-"""Animated PNG (APNG) and animated WebP with Pillow: true alpha, millisecond timing, a loop count.
+"""Animated WebP with Pillow (true alpha, millisecond timing, a loop count), frame by frame; and the
+millisecond frame delays it shares with the animated PNG (:mod:`.apng`).
 
-Both keep full-colour frames (no palette, unlike GIF) and their alpha channel, so antialiased edges stay
-smooth against any page. WebP is written lossless (silhouettes have flat colours: lossless is small and
-exact). Pillow's encoders take the frames all at once, so every rendered frame is kept until the file is
-written (the memory estimate counts them: :attr:`~.registry.ExportFormat.held_bytes_per_pixel`).
+WebP keeps full-colour frames (no palette, unlike GIF) and their alpha channel, so antialiased edges stay
+smooth against any page. It is written lossless (silhouettes have flat colours: lossless is small and exact).
+
+Pillow's WebP writer takes the frames as a list of images, but adds every frame of a multi-frame image to
+libwebp's encoder one after the other (``n_frames`` and ``seek``): the frames after the first are handed to it
+as one such image, :class:`_FrameStream`, which draws each frame when Pillow seeks it. So only the frame being
+added is in memory (and libwebp's compressed frames), not every rendered frame.
 """
 
 from __future__ import annotations
@@ -25,38 +29,55 @@ def frame_durations_ms(n_frames: int, fps: float) -> list[int]:
     return np.diff(np.concatenate([[0], ends])).tolist()
 
 
-def _frames(checked: CheckedExport, progress: ProgressFn, should_stop: StopFn) -> Iterator[Image.Image]:
+class _FrameStream(Image.Image):
+    """``n_frames`` images drawn one by one as they are sought, in order (a forward-only multi-frame image)."""
+
+    def __init__(self, images: Iterator[Image.Image], n_frames: int):
+        super().__init__()
+        self._images, self.n_frames, self._index = images, n_frames, -1
+        self.seek(0)
+
+    def seek(self, frame: int) -> None:
+        if frame == self._index:
+            return
+        if frame != self._index + 1 or frame >= self.n_frames:
+            raise EOFError(f"frame {frame} of a stream at frame {self._index} (it only goes forward)")
+        image = next(self._images)
+        self.im, self._mode, self._size = image.im, image.mode, image.size
+        self._index = frame
+
+    def tell(self) -> int:
+        return self._index
+
+
+def _images(checked: CheckedExport, progress: ProgressFn, should_stop: StopFn) -> Iterator[Image.Image]:
     opaque = checked.style.background is not None and checked.style.background[3] == 255
     n = checked.outlines.shape[0]
     for k, frame in enumerate(checked.frames(should_stop)):
-        report(progress, 0.9 * (k + 1) / n)
         yield Image.fromarray(frame[..., :3] if opaque else frame)
-
-
-def _write(path: Path, checked: CheckedExport, fmt: str, options: dict, progress, should_stop) -> Path:
-    # Pillow's APNG writer needs the frames as a list (it reads them twice), and its WebP writer makes one
-    first, *rest = _frames(checked, progress, should_stop)
-    durations = frame_durations_ms(checked.outlines.shape[0], checked.fps)
-    with export_file(path, should_stop) as tmp:
-        first.save(tmp, format=fmt, save_all=True, append_images=rest, duration=durations, **options)
-        report(progress, 1.0)
-    return path
-
-
-def write_checked_apng(
-    path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
-) -> Path:
-    """An animated PNG of inputs already checked: each frame replaces the last (no blending), ``loop`` plays."""
-    options = {"loop": checked.loop, "disposal": 0, "blend": 0, "default_image": False}
-    return _write(path, checked, "PNG", options, progress, should_stop)
+        report(progress, 0.95 * (k + 1) / n)
 
 
 def write_checked_webp(
     path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
 ) -> Path:
     """A lossless animated WebP of inputs already checked, ``loop`` plays (0 = forever)."""
+    n = checked.outlines.shape[0]
+    images = _images(checked, progress, should_stop)
+    first = next(images)
+    rest = [_FrameStream(images, n - 1)] if n > 1 else []
     options = {"loop": checked.loop, "lossless": True, "quality": 80, "method": 4}
-    return _write(path, checked, "WEBP", options, progress, should_stop)
+    with export_file(path, should_stop) as tmp:
+        first.save(
+            tmp,
+            format="WEBP",
+            save_all=True,
+            append_images=rest,
+            duration=frame_durations_ms(n, checked.fps),
+            **options,
+        )
+        report(progress, 1.0)
+    return path
 
 
-__all__ = ["frame_durations_ms", "write_checked_apng", "write_checked_webp"]
+__all__ = ["frame_durations_ms", "write_checked_webp"]

@@ -1,5 +1,6 @@
 """Frames made ahead on a second thread while the encoder works on the previous ones, and frames encoded on a
-pool of threads (:func:`in_parallel`, for encoders that work frame by frame without the GIL: PNG).
+pool of threads (:func:`in_parallel`, and :func:`ordered_in_parallel` where the results are written in order,
+for encoders that work frame by frame without the GIL: PNG, APNG).
 
 The video encoders spend their time in native code without the GIL (FFmpeg's x264 and libvpx); rendering the
 next frames (Skia, the YUV conversion) meanwhile on another thread keeps both cores busy: a 120-frame 1080p
@@ -27,6 +28,7 @@ from typing import TypeVar
 from ..atomic import deferred_signals
 
 T = TypeVar("T")
+R = TypeVar("R")
 
 #: frames made ahead at most
 DEPTH = 6
@@ -107,4 +109,31 @@ def in_parallel(work: Callable[..., object], workers: int | None = None) -> Iter
             raise
 
 
-__all__ = ["DEPTH", "in_parallel", "prefetched"]
+def ordered_in_parallel(work: Callable[[T], R], items: Iterable[T], workers: int | None = None) -> Iterator[R]:
+    """``work(item)`` for each of ``items`` on a pool of threads (default one per core), yielded in order.
+
+    ``items`` is iterated here (in the consumer's thread), at most two calls a worker ahead of what was
+    yielded (memory stays flat). An error of a call is raised when its turn comes; when the consumer stops
+    early, the calls not started are dropped and the running ones waited for.
+    """
+    workers = workers or os.cpu_count() or 1
+    pending: collections.deque = collections.deque()
+
+    def next_result():
+        with deferred_signals():  # see the module docstring
+            return pending.popleft().result()
+
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="export") as pool:
+        try:
+            for item in items:
+                pending.append(pool.submit(work, item))
+                if len(pending) >= 2 * workers:
+                    yield next_result()
+            while pending:
+                yield next_result()
+        finally:
+            for future in pending:
+                future.cancel()
+
+
+__all__ = ["DEPTH", "in_parallel", "ordered_in_parallel", "prefetched"]

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ExportError, InvalidInputError
-from . import animated, gif, outlines, png, svg, video
+from . import animated, apng, gif, outlines, png, svg, video
 from ._common import ProgressFn, StopFn
 from .checked import CheckedExport
 
@@ -136,8 +136,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         fps=True,
         colours=True,
         times=False,
-        writer=animated.write_checked_apng,
-        held_bytes_per_pixel=4,
+        writer=apng.write_checked_apng,
     ),
     ExportFormat(
         "webp",
@@ -151,7 +150,6 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=True,
         times=False,
         writer=animated.write_checked_webp,
-        held_bytes_per_pixel=4,
     ),
     ExportFormat(
         "png",
