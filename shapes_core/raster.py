@@ -129,4 +129,20 @@ def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) ->
     return straight
 
 
-__all__ = ["rasterize"]
+def coverage(outline: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """How much of each pixel the polygon ``outline`` (N, 2) covers, antialiased: uint8 (H, W), 255 = all.
+
+    The alpha channel of :func:`rasterize` with an opaque fill over no background, drawn straight into a
+    one-channel buffer."""
+    w, h = size
+    alpha = np.zeros((h, w), np.uint8)
+    info = skia.ImageInfo.Make(w, h, skia.ColorType.kAlpha_8_ColorType, skia.AlphaType.kPremul_AlphaType)
+    surface = skia.Surface.MakeRasterDirect(info, alpha)
+    surface.getCanvas().drawPath(_path(outline), _COVERAGE_PAINT)
+    return alpha
+
+
+_COVERAGE_PAINT = skia.Paint(AntiAlias=True, Color=skia.ColorBLACK)
+
+
+__all__ = ["coverage", "rasterize"]

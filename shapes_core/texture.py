@@ -4,42 +4,48 @@ For a frame at time t with outline ``F`` (output pixels, the dense outline the f
 i with outline ``S_i`` (its own image's pixels, at the same points: point k of ``F`` corresponds to point k of
 ``S_i``; :mod:`shapes_core.detail`):
 
-* **Warp.** Each output pixel ``x`` inside the frame gets mean-value coordinates ``lambda_k(x)`` with respect to
-  ``F`` (Floater 2003: smooth inside any simple polygon, linear on its edges, and with linear precision), and is
-  sent to ``sum_k lambda_k(x) S_i[k]`` in keyframe i's image, which ``cv2.remap`` samples. The coordinates
-  are computed on a coarse grid (:data:`GRID_STEP` pixels), for at most :data:`WARP_POINTS` of the outline's
-  points, and interpolated bilinearly: the map is smooth inside, and where it is affine (a keyframe frame:
-  the identity) the interpolation is exact.
-* **Blend.** The warped images are mixed with :func:`~shapes_core.detail.blend_weights` (a C1 partition of
-  unity: exactly keyframe i at its own time, no jump in rate of change at a keyframe), each premultiplied by
-  its own silhouette's coverage and the mix divided by the mixed coverage, so the background of a keyframe
-  image never bleeds in. The frame's own silhouette (the dense outline, antialiased) is the alpha that puts
+* **Warp.** A mesh covers keyframe i's silhouette: the corners of a grid of :data:`GRID_STEP`-pixel cells
+  (those within a cell of the silhouette), two triangles a cell. Each corner ``g`` has mean-value
+  coordinates ``lambda_k(g)`` with respect to ``S_i`` (Floater 2003: smooth inside any simple polygon, linear
+  on its edges, with linear precision), computed once per keyframe for at most :data:`WARP_POINTS` of the
+  outline's points; in a frame the corner goes to ``sum_k lambda_k(g) F[k]`` (a matrix product), and Skia
+  draws the mesh textured with the keyframe image (piecewise-affine texture mapping, bilinear sampling). Where
+  the map is affine (a keyframe frame: the identity) the mesh reproduces it exactly.
+* **Blend.** The warped images are added with :func:`~shapes_core.detail.blend_weights` (a C1 partition of
+  unity: exactly keyframe i at its own time, no jump in rate of change at a keyframe) as their alpha, each
+  premultiplied by its own silhouette's coverage, in floating point, and the sum is divided by the summed
+  coverage, so the background of a keyframe image never bleeds in (and where two triangles of a folded map
+  overlap they average). The frame's own silhouette (the dense outline, antialiased) is the alpha that puts
   the picture over the background.
 
 At a keyframe's time the frame is that keyframe's image inside its silhouette (pose "keep", output size the
-image's): the map is the identity.
+image's): the mesh is the identity.
+
+Speed (``benchmarks/bench_render.py``, four textured sample keyframes, two of them in a frame): 800x600 in
+5-7 ms. The mean-value coordinates were first computed per frame on a grid of the *frame* and sent back
+through ``cv2.remap`` (78-104 ms at 800x600): most of that time was the coordinates, which depend on the
+frame's outline; on the keyframe's side they are computed once.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
+import skia
 
-from .raster import rasterize
-from .render import RenderStyle
+from .raster import coverage
 
 if TYPE_CHECKING:
     from .morph import Morph
 
-#: spacing in output pixels of the grid on which the mean-value coordinates are computed
+#: spacing in keyframe-image pixels of the mesh's grid
 GRID_STEP = 8
-#: at most this many of the outline's points define the warp (every k-th: the cost is grid points x these)
+#: at most this many of the outline's points define the warp (every k-th: the cost is mesh corners x these)
 WARP_POINTS = 256
-#: grid points whose coordinates are computed in one vectorised block (bounds the memory: points x samples)
-BLOCK = 4096
 
 
 def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
@@ -79,38 +85,108 @@ def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarra
     return coords
 
 
-def warp_maps(
-    frame_outline: np.ndarray, source_outline: np.ndarray, box: tuple, needed: np.ndarray | None = None
-) -> tuple:
-    """``cv2.remap`` maps over ``box`` = ``(x0, y0, x1, y1)`` (output pixels) sending ``frame_outline`` onto
-    ``source_outline`` (both (N, 2), in correspondence): float32 arrays of shape (y1 - y0, x1 - x0).
+@dataclass(frozen=True)
+class SourceMesh:
+    """A keyframe's mesh (see the module docstring): corners in its image's pixels, their mean-value
+    coordinates with respect to its (thinned) outline, and the triangles as corner indices."""
 
-    ``needed`` (bool, the box's shape): only the pixels whose map matters (inside the frame's silhouette);
-    the coordinates are then computed only on the grid cells around them (elsewhere the map is left as the
-    identity)."""
-    x0, y0, x1, y1 = box
-    gx = np.arange(x0, x1 + GRID_STEP, GRID_STEP, dtype=float)
-    gy = np.arange(y0, y1 + GRID_STEP, GRID_STEP, dtype=float)
-    grid = np.stack(np.meshgrid(gx + 0.5, gy + 0.5), axis=-1).reshape(-1, 2)  # pixel centres
-    mapped = grid.copy()
-    todo = np.arange(len(grid))
-    if needed is not None:
-        # a grid point matters when a needed pixel lies in one of the four cells around it
-        near = cv2.dilate(needed.astype(np.uint8), np.ones((2 * GRID_STEP + 1, 2 * GRID_STEP + 1), np.uint8))
-        iy = np.clip((gy - y0).astype(int), 0, near.shape[0] - 1)
-        ix = np.clip((gx - x0).astype(int), 0, near.shape[1] - 1)
-        todo = np.flatnonzero(near[np.ix_(iy, ix)].ravel())
-    for lo in range(0, len(todo), BLOCK):
-        rows = todo[lo : lo + BLOCK]
-        mapped[rows] = mean_value_coordinates(grid[rows], frame_outline) @ source_outline
-    coarse = (mapped - 0.5).reshape(len(gy), len(gx), 2).astype(np.float32)  # to OpenCV's pixel-centre indices
-    # bilinear up-sampling of the coarse map: pixel (x, y) of the box lies at (x - x0) / GRID_STEP on the grid
-    fx = (np.arange(x1 - x0, dtype=np.float32)) / GRID_STEP
-    fy = (np.arange(y1 - y0, dtype=np.float32)) / GRID_STEP
-    map_gx, map_gy = np.meshgrid(fx, fy)
-    map_x = cv2.remap(coarse[..., 0], map_gx, map_gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    map_y = cv2.remap(coarse[..., 1], map_gx, map_gy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    return map_x, map_y
+    corners: np.ndarray  # (G, 2) float64
+    coords: np.ndarray  # (G, M) float32, rows sum to one
+    triangles: np.ndarray  # (T * 3,) int32
+    every: int  # the outline's every-th point defines the warp
+
+    def corners_in(self, frame_outline: np.ndarray) -> np.ndarray:
+        """Where the corners go in a frame whose outline (P, 2) corresponds to the keyframe's: (G, 2)."""
+        return self.coords @ np.asarray(frame_outline[:: self.every], np.float32)
+
+
+def source_mesh(outline: np.ndarray, shape: tuple[int, int], step: int = GRID_STEP) -> SourceMesh:
+    """The mesh of a keyframe whose outline (P, 2) lies in an image of ``shape`` ``(H, W)``: every grid cell of
+    ``step`` pixels within one cell of the outline's silhouette."""
+    h, w = shape
+    every = max(1, int(np.ceil(len(outline) / WARP_POINTS)))
+    nx, ny = int(np.ceil(w / step)) + 1, int(np.ceil(h / step)) + 1
+    inside = coverage(np.asarray(outline, float), (w, h)) > 0
+    touched = np.zeros((ny - 1, nx - 1), np.uint8)
+    ys, xs = np.nonzero(inside)
+    touched[ys // step, xs // step] = 1
+    cy, cx = np.nonzero(cv2.dilate(touched, np.ones((3, 3), np.uint8)))
+    a = cy * nx + cx
+    quads = np.stack([a, a + 1, a + nx + 1, a, a + nx + 1, a + nx], axis=1).reshape(-1)
+    used, triangles = np.unique(quads, return_inverse=True)
+    corners = np.stack([used % nx, used // nx], axis=1).astype(float) * step
+    coords = mean_value_coordinates(corners, np.asarray(outline, float)[::every]).astype(np.float32)
+    return SourceMesh(corners, coords, triangles.astype(np.int32), every)
+
+
+def _points(xy: np.ndarray) -> list:
+    return [skia.Point(x, y) for x, y in xy.tolist()]
+
+
+def premultiplied_texture(image: np.ndarray, mask: np.ndarray) -> skia.Image:
+    """A Skia image of ``image`` (H, W, 3) uint8 with alpha ``mask`` (H, W) in 0..1, premultiplied, in 32-bit
+    floats (so that dividing by the summed coverage gives the colours back)."""
+    a = np.asarray(mask, np.float32)[..., None]
+    rgba = np.concatenate([np.asarray(image, np.float32) / 255.0 * a, a], axis=2)
+    return skia.Image.fromarray(
+        np.ascontiguousarray(rgba),
+        colorType=skia.ColorType.kRGBA_F32_ColorType,
+        alphaType=skia.AlphaType.kPremul_AlphaType,
+    )
+
+
+_SAMPLING = skia.SamplingOptions(skia.FilterMode.kLinear)
+
+
+def _shader(texture: skia.Image) -> skia.Shader:
+    return texture.makeShader(skia.TileMode.kDecal, skia.TileMode.kDecal, _SAMPLING)
+
+
+class _WarpedTexture:
+    """A texture with its mesh (and the mesh's texture coordinates), drawn warped onto a frame's outline."""
+
+    def __init__(self, mesh: SourceMesh, texture: skia.Image):
+        self.mesh, self.shader = mesh, _shader(texture)
+        self.texture_coords = _points(mesh.corners)
+        self.indices = mesh.triangles.tolist()
+
+    def draw(self, canvas: skia.Canvas, frame_outline: np.ndarray, weight: float) -> None:
+        """Add the texture warped onto ``frame_outline``, times ``weight``, to ``canvas``."""
+        vertices = skia.Vertices.MakeCopy(
+            skia.Vertices.kTriangles_VertexMode,
+            _points(self.mesh.corners_in(frame_outline)),
+            self.texture_coords,
+            None,
+            self.indices,
+        )
+        paint = skia.Paint(Shader=self.shader)
+        paint.setAlphaf(weight)
+        paint.setBlendMode(skia.BlendMode.kPlus)
+        canvas.drawVertices(vertices, paint)
+
+
+def warp_texture(
+    texture: np.ndarray, source_outline: np.ndarray, frame_outline: np.ndarray, size: tuple[int, int]
+) -> np.ndarray:
+    """``texture`` (H, W, 4) float32, premultiplied, warped by the mesh of ``source_outline`` onto
+    ``frame_outline`` (in correspondence) in a frame of ``size`` ``(W, H)``: float32 (H, W, 4), zero where no
+    triangle of the mesh lands. The painter's warp, for any values (a texture of its own pixel coordinates
+    shows the map)."""
+    image = skia.Image.fromarray(
+        np.ascontiguousarray(texture, np.float32),
+        colorType=skia.ColorType.kRGBA_F32_ColorType,
+        alphaType=skia.AlphaType.kPremul_AlphaType,
+    )
+    warped = _WarpedTexture(source_mesh(source_outline, texture.shape[:2]), image)
+    w, h = size
+    out = np.zeros((h, w, 4), np.float32)
+    surface = skia.Surface.MakeRasterDirect(_f32_info(w, h, skia.AlphaType.kPremul_AlphaType), out)
+    warped.draw(surface.getCanvas(), np.asarray(frame_outline, float), 1.0)
+    return out
+
+
+def _f32_info(w: int, h: int, alpha_type) -> skia.ImageInfo:
+    return skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_F32_ColorType, alpha_type)
 
 
 class TexturePainter:
@@ -145,37 +221,44 @@ class TexturePainter:
         size: tuple[int, int],
         background: tuple[int, int, int, int] | None,
     ):
-        self.images = [np.asarray(im, np.float32) for im in images]
-        self.premultiplied = [im * m[..., None] for im, m in zip(self.images, masks)]
-        self.masks = [np.asarray(m, np.float32) for m in masks]
-        self.sources, self.frames = sources, frames
-        self.weights, self.size, self.background = weights, size, background
+        self.keyframes = [
+            _WarpedTexture(source_mesh(s, m.shape), premultiplied_texture(im, m))
+            for im, m, s in zip(images, masks, sources)
+        ]
+        self.frames, self.weights, self.size, self.background = frames, weights, size, background
 
     def frame(self, k: int) -> np.ndarray:
         """Frame ``k`` as straight RGBA uint8 (H, W, 4)."""
         w, h = self.size
-        cover_style = RenderStyle(fill="#000000", background=None)
-        alpha = rasterize(self.frames[k], (w, h), cover_style)[..., 3].astype(np.float32) / 255.0
-        rgb = np.zeros((h, w, 3), np.float32)
-        lo = np.floor(self.frames[k].min(axis=0)).astype(int) - 2
-        hi = np.ceil(self.frames[k].max(axis=0)).astype(int) + 2
-        x0, y0 = max(int(lo[0]), 0), max(int(lo[1]), 0)
-        x1, y1 = min(int(hi[0]), w), min(int(hi[1]), h)
-        if x1 > x0 and y1 > y0:
-            needed = alpha[y0:y1, x0:x1] > 0
-            colour = np.zeros((y1 - y0, x1 - x0, 3), np.float32)
-            cover = np.zeros((y1 - y0, x1 - x0), np.float32)
-            every = max(1, int(np.ceil(self.frames.shape[1] / WARP_POINTS)))
-            for i in np.flatnonzero(self.weights[k] > 1e-9).tolist():
-                frame, source = self.frames[k][::every], self.sources[i][::every]
-                map_x, map_y = warp_maps(frame, source, (x0, y0, x1, y1), needed)
-                weight = float(self.weights[k, i])
-                colour += weight * cv2.remap(self.premultiplied[i], map_x, map_y, cv2.INTER_LINEAR)
-                cover += weight * cv2.remap(self.masks[i], map_x, map_y, cv2.INTER_LINEAR)
-            inside = cover > 1e-4
-            colour[inside] /= cover[inside][:, None]
-            rgb[y0:y1, x0:x1] = colour
-        return _over(rgb, alpha, self.background)
+        outline = self.frames[k]
+        out = np.empty((h, w, 4), np.uint8)
+        surface = skia.Surface.MakeRasterDirect(_info_8888(w, h, skia.AlphaType.kPremul_AlphaType), out)
+        canvas = surface.getCanvas()
+        canvas.clear(skia.ColorTRANSPARENT if self.background is None else skia.Color(*self.background))
+        lo = np.maximum(np.floor(outline.min(axis=0)).astype(int) - 1, 0)
+        hi = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + 1, (w, h))
+        (x0, y0), (bw, bh) = lo.tolist(), (hi - lo).tolist()
+        if bw > 0 and bh > 0:
+            canvas.drawImage(self._picture(k, x0, y0, bw, bh), x0, y0)
+        if self.background is not None and self.background[3] == 255:
+            return out  # opaque: premultiplied and straight alpha are the same
+        straight = np.empty_like(out)  # (a premultiplied pixel of alpha 0 is all 0, so is its straight one)
+        surface.readPixels(_info_8888(w, h, skia.AlphaType.kUnpremul_AlphaType), straight, 0, 0)
+        return straight
+
+    def _picture(self, k: int, x0: int, y0: int, bw: int, bh: int) -> skia.Image:
+        """Frame ``k``'s blended warped pictures over the box ``(x0, y0, bw, bh)``, its silhouette as alpha."""
+        outline = self.frames[k]
+        mix = np.zeros((bh, bw, 4), np.float32)
+        surface = skia.Surface.MakeRasterDirect(_f32_info(bw, bh, skia.AlphaType.kPremul_AlphaType), mix)
+        canvas = surface.getCanvas()
+        canvas.translate(-x0, -y0)
+        for i in np.flatnonzero(self.weights[k] > 1e-9).tolist():
+            self.keyframes[i].draw(canvas, outline, float(self.weights[k, i]))
+        colour = np.empty((bh, bw, 4), np.uint8)  # the mix divided by its coverage (Skia unpremultiplies)
+        surface.readPixels(_info_8888(bw, bh, skia.AlphaType.kUnpremul_AlphaType), colour, 0, 0)
+        colour[..., 3] = coverage(outline - (x0, y0), (bw, bh))
+        return skia.Image.fromarray(colour, colorType=skia.ColorType.kRGBA_8888_ColorType)
 
     def frames_at(self, indices: np.ndarray) -> Iterator[np.ndarray]:
         """The frames ``indices``, one at a time."""
@@ -183,22 +266,8 @@ class TexturePainter:
             yield self.frame(int(k))
 
 
-def _over(rgb: np.ndarray, alpha: np.ndarray, background) -> np.ndarray:
-    """The picture ``rgb`` with coverage ``alpha`` over ``background`` (RGBA or None), straight RGBA uint8."""
-    h, w = alpha.shape
-    a = alpha[..., None]
-    if background is None:
-        out_rgb, out_a = rgb, a
-    else:
-        bg = np.asarray(background, np.float32)
-        bg_a = bg[3] / 255.0
-        out_a = a + bg_a * (1 - a)
-        out_rgb = (rgb * a + bg[:3] * bg_a * (1 - a)) / np.maximum(out_a, 1e-6)
-    out = np.empty((h, w, 4), np.uint8)
-    out[..., :3] = np.clip(np.rint(out_rgb), 0, 255)
-    out[..., 3] = np.clip(np.rint(out_a[..., 0] * 255), 0, 255)
-    out[out[..., 3] == 0] = 0
-    return out
+def _info_8888(w: int, h: int, alpha_type) -> skia.ImageInfo:
+    return skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, alpha_type)
 
 
 def texture_painter(
@@ -215,13 +284,22 @@ def texture_painter(
     pixels by :func:`shapes_core.pipeline.to_output_pixels`); ``images`` are the keyframes' images (H, W, 3)
     uint8.
     """
-    cover_style = RenderStyle(fill="#000000", background=None)
     masks = [
-        rasterize(outline, (im.shape[1], im.shape[0]), cover_style)[..., 3].astype(np.float32) / 255.0
+        coverage(outline, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0
         for outline, im in zip(morph.chain.outlines, images)
     ]
     sources = list(morph.keyframe_image_outlines())
     return TexturePainter(images, sources, masks, frames, morph.keyframe_weights(times), size, background)
 
 
-__all__ = ["WARP_POINTS", "GRID_STEP", "TexturePainter", "mean_value_coordinates", "texture_painter", "warp_maps"]
+__all__ = [
+    "GRID_STEP",
+    "WARP_POINTS",
+    "SourceMesh",
+    "TexturePainter",
+    "mean_value_coordinates",
+    "premultiplied_texture",
+    "source_mesh",
+    "texture_painter",
+    "warp_texture",
+]

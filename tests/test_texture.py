@@ -14,7 +14,7 @@ from shapes_core.detail import blend_weights
 from shapes_core.project import OutputOptions, load_project
 from shapes_core.render import RenderStyle, render_frame
 from shapes_core.sample_shapes import rabbit
-from shapes_core.texture import mean_value_coordinates, warp_maps
+from shapes_core.texture import mean_value_coordinates, warp_texture
 
 
 def concave():
@@ -38,40 +38,68 @@ def test_mean_value_coordinates_sum_to_one_and_reproduce_points_inside_a_concave
     np.testing.assert_allclose(at_vertex[0], np.eye(len(poly))[5])
 
 
+def coordinate_texture(size=(400, 400)):
+    """A texture whose pixels hold their own centre's coordinates (x / W, y / H: colours stay within the alpha,
+    1) and alpha 1: warped, it shows the map."""
+    w, h = size
+    ys, xs = np.mgrid[0:h, 0:w] + 0.5
+    return np.stack([xs / w, ys / h, np.zeros_like(xs), np.ones_like(xs)], axis=-1).astype(np.float32)
+
+
+def well_inside(polygon, size, margin):
+    """Pixel centres (K, 2) inside ``polygon`` and at least ``margin`` pixels from its outline."""
+    from matplotlib.path import Path as MplPath
+
+    w, h = size
+    ys, xs = np.mgrid[0:h, 0:w] + 0.5
+    centres = np.stack([xs.ravel(), ys.ravel()], axis=1)
+    path = MplPath(polygon)
+    keep = path.contains_points(centres, radius=-2 * margin) & path.contains_points(centres, radius=2 * margin)
+    return centres[keep]
+
+
+def warped_values(source, frame, size=(400, 400)):
+    """The map the warp applies: (H, W, 3), per frame pixel the source point (x, y) it shows and the alpha."""
+    out = warp_texture(coordinate_texture(size), source, frame, size)
+    return np.concatenate([out[..., :2] * np.array(size, np.float32), out[..., 3:]], axis=2)
+
+
 def test_an_affine_deformation_is_undone_exactly():
+    """The mesh of an affinely deformed outline is the affine image of the keyframe's grid: each frame pixel
+    shows the texture at its affine preimage (to float32 rounding)."""
     source = concave()
     a = np.array([[1.1, 0.2], [-0.15, 0.9]])
     frame = (source - 200) @ a.T + [210, 190]
-    box = (100, 80, 320, 300)
-    map_x, map_y = warp_maps(frame, source, box)
-    ys, xs = np.mgrid[box[1] : box[3], box[0] : box[2]] + 0.5
-    back = np.linalg.solve(a, np.stack([xs.ravel() - 210, ys.ravel() - 190])).T + 200
-    got = np.stack([map_x.ravel(), map_y.ravel()], axis=1) + 0.5  # OpenCV indices -> pixel coordinates
-    np.testing.assert_allclose(got, back, atol=1e-3)
+    out = warped_values(source, frame)
+    centres = well_inside(frame, (400, 400), 1.5)
+    assert len(centres) > 20000
+    back = np.linalg.solve(a, (centres - [210, 190]).T).T + 200
+    ix, iy = centres.astype(int).T
+    np.testing.assert_allclose(out[iy, ix, 2], 1.0, atol=1e-5)
+    np.testing.assert_allclose(out[iy, ix, :2], back, atol=1e-3)
 
 
 def test_a_smooth_bend_is_warped_back_to_within_a_pixel():
+    """Outline bent by a known smooth deformation: inside, each frame pixel shows the texture at the bend's
+    preimage of its centre, within a pixel."""
     source = concave()
 
     def bend(p):
         return p + np.stack([6 * np.sin(p[:, 1] / 70.0), 4 * np.cos(p[:, 0] / 90.0)], axis=1)
 
     frame = bend(source)
-    box = (90, 90, 310, 310)
-    map_x, map_y = warp_maps(frame, source, box)
-    from matplotlib.path import Path as MplPath
-
-    inside_source = source + (source.mean(axis=0) - source) * 0.15  # well inside
+    out = warped_values(source, frame)
+    # near the outline (15 % of the way to the centre), where the boundary correspondence decides the warp
+    # (deep inside, an interpolant of the boundary correspondence is not this bend: it is not harmonic)
+    inside_source = source + (source.mean(axis=0) - source) * 0.15
     pts = bend(inside_source)  # where those points are in the frame
-    ix, iy = np.floor(pts[:, 0]).astype(int) - box[0], np.floor(pts[:, 1]).astype(int) - box[1]
-    ok = (ix >= 0) & (iy >= 0) & (ix < box[2] - box[0]) & (iy < box[3] - box[1])
-    ok &= MplPath(frame).contains_points(pts)
-    got = np.stack([map_x[iy[ok], ix[ok]], map_y[iy[ok], ix[ok]]], axis=1) + 0.5
-    # the pixel centre of the frame pixel holding each point, sent back, lands within a pixel of the point
-    centre = np.stack([np.floor(pts[ok, 0]) + 0.5, np.floor(pts[ok, 1]) + 0.5], axis=1)
-    expected = inside_source[ok] + (centre - pts[ok])  # to first order the bend is near identity locally
-    assert ok.sum() > 50
-    assert np.median(np.hypot(*(got - expected).T)) < 1.0
+    ix, iy = np.floor(pts).astype(int).T
+    got = out[iy, ix, :2]
+    centre = np.floor(pts) + 0.5
+    expected = inside_source + (centre - pts)  # to first order the bend is near identity locally
+    assert len(pts) == len(source)
+    error = np.hypot(*(got - expected).T)
+    assert np.median(error) < 1.0 and error.max() < 2.0, (np.median(error), error.max())
 
 
 def test_the_blend_weights_are_c1_across_a_keyframe():
