@@ -189,8 +189,8 @@ def _f32_info(w: int, h: int, alpha_type) -> skia.ImageInfo:
     return skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_F32_ColorType, alpha_type)
 
 
-class TexturePainter:
-    """Frames of a morph filled with its keyframes' pictures (see the module docstring).
+class KeyframePictures:
+    """The keyframes' pictures, ready to be warped onto any frame outline (meshes and textures made once).
 
     Parameters
     ----------
@@ -200,9 +200,64 @@ class TexturePainter:
         Each keyframe's outline in its image's pixels, at the frames' points.
     masks : sequence of ndarray (H_i, W_i) float32
         Each keyframe's silhouette coverage in its image (0..1).
+    """
+
+    def __init__(self, images: Sequence[np.ndarray], sources: Sequence[np.ndarray], masks: Sequence[np.ndarray]):
+        self.keyframes = [
+            _WarpedTexture(source_mesh(s, m.shape), premultiplied_texture(im, m))
+            for im, m, s in zip(images, masks, sources)
+        ]
+
+    def paint(
+        self,
+        outline: np.ndarray,
+        weights: np.ndarray,
+        size: tuple[int, int],
+        background: tuple[int, int, int, int] | None,
+    ) -> np.ndarray:
+        """The frame whose outline is ``outline`` (P, 2) in pixels of a ``size`` ``(W, H)`` frame, filled with
+        the keyframes' pictures mixed by ``weights`` (n,), over ``background`` (RGBA, None: transparent):
+        straight RGBA uint8 (H, W, 4)."""
+        w, h = size
+        out = np.empty((h, w, 4), np.uint8)
+        surface = skia.Surface.MakeRasterDirect(_info_8888(w, h, skia.AlphaType.kPremul_AlphaType), out)
+        canvas = surface.getCanvas()
+        canvas.clear(skia.ColorTRANSPARENT if background is None else skia.Color(*background))
+        lo = np.maximum(np.floor(outline.min(axis=0)).astype(int) - 1, 0)
+        hi = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + 1, (w, h))
+        (x0, y0), (bw, bh) = lo.tolist(), (hi - lo).tolist()
+        if bw > 0 and bh > 0:
+            canvas.drawImage(self._picture(outline, weights, x0, y0, bw, bh), x0, y0)
+        if background is not None and background[3] == 255:
+            return out  # opaque: premultiplied and straight alpha are the same
+        straight = np.empty_like(out)  # (a premultiplied pixel of alpha 0 is all 0, so is its straight one)
+        surface.readPixels(_info_8888(w, h, skia.AlphaType.kUnpremul_AlphaType), straight, 0, 0)
+        return straight
+
+    def _picture(self, outline: np.ndarray, weights: np.ndarray, x0: int, y0: int, bw: int, bh: int) -> skia.Image:
+        """The blended warped pictures over the box ``(x0, y0, bw, bh)``, the frame's silhouette as alpha."""
+        mix = np.zeros((bh, bw, 4), np.float32)
+        surface = skia.Surface.MakeRasterDirect(_f32_info(bw, bh, skia.AlphaType.kPremul_AlphaType), mix)
+        canvas = surface.getCanvas()
+        canvas.translate(-x0, -y0)
+        for i in np.flatnonzero(weights > 1e-9).tolist():
+            self.keyframes[i].draw(canvas, outline, float(weights[i]))
+        colour = np.empty((bh, bw, 4), np.uint8)  # the mix divided by its coverage (Skia unpremultiplies)
+        surface.readPixels(_info_8888(bw, bh, skia.AlphaType.kUnpremul_AlphaType), colour, 0, 0)
+        colour[..., 3] = coverage(outline - (x0, y0), (bw, bh))
+        return skia.Image.fromarray(colour, colorType=skia.ColorType.kRGBA_8888_ColorType)
+
+
+class TexturePainter:
+    """Frames of a morph filled with its keyframes' pictures (see the module docstring): the painter of the
+    exports (``CheckedExport.painter``).
+
+    Parameters
+    ----------
+    pictures : KeyframePictures
     frames : ndarray (F, P, 2)
         The frames' outlines as drawn, in output pixels (their silhouettes are the picture's alpha), in
-        correspondence with ``sources``.
+        correspondence with the pictures' sources.
     weights : ndarray (F, n)
         Keyframe weights per frame (:func:`~shapes_core.detail.blend_weights`).
     size : tuple of int
@@ -213,52 +268,23 @@ class TexturePainter:
 
     def __init__(
         self,
-        images: Sequence[np.ndarray],
-        sources: Sequence[np.ndarray],
-        masks: Sequence[np.ndarray],
+        pictures: KeyframePictures,
         frames: np.ndarray,
         weights: np.ndarray,
         size: tuple[int, int],
         background: tuple[int, int, int, int] | None,
     ):
-        self.keyframes = [
-            _WarpedTexture(source_mesh(s, m.shape), premultiplied_texture(im, m))
-            for im, m, s in zip(images, masks, sources)
-        ]
-        self.frames, self.weights, self.size, self.background = frames, weights, size, background
+        self.pictures, self.frames, self.weights, self.size, self.background = (
+            pictures,
+            frames,
+            weights,
+            size,
+            background,
+        )
 
     def frame(self, k: int) -> np.ndarray:
         """Frame ``k`` as straight RGBA uint8 (H, W, 4)."""
-        w, h = self.size
-        outline = self.frames[k]
-        out = np.empty((h, w, 4), np.uint8)
-        surface = skia.Surface.MakeRasterDirect(_info_8888(w, h, skia.AlphaType.kPremul_AlphaType), out)
-        canvas = surface.getCanvas()
-        canvas.clear(skia.ColorTRANSPARENT if self.background is None else skia.Color(*self.background))
-        lo = np.maximum(np.floor(outline.min(axis=0)).astype(int) - 1, 0)
-        hi = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + 1, (w, h))
-        (x0, y0), (bw, bh) = lo.tolist(), (hi - lo).tolist()
-        if bw > 0 and bh > 0:
-            canvas.drawImage(self._picture(k, x0, y0, bw, bh), x0, y0)
-        if self.background is not None and self.background[3] == 255:
-            return out  # opaque: premultiplied and straight alpha are the same
-        straight = np.empty_like(out)  # (a premultiplied pixel of alpha 0 is all 0, so is its straight one)
-        surface.readPixels(_info_8888(w, h, skia.AlphaType.kUnpremul_AlphaType), straight, 0, 0)
-        return straight
-
-    def _picture(self, k: int, x0: int, y0: int, bw: int, bh: int) -> skia.Image:
-        """Frame ``k``'s blended warped pictures over the box ``(x0, y0, bw, bh)``, its silhouette as alpha."""
-        outline = self.frames[k]
-        mix = np.zeros((bh, bw, 4), np.float32)
-        surface = skia.Surface.MakeRasterDirect(_f32_info(bw, bh, skia.AlphaType.kPremul_AlphaType), mix)
-        canvas = surface.getCanvas()
-        canvas.translate(-x0, -y0)
-        for i in np.flatnonzero(self.weights[k] > 1e-9).tolist():
-            self.keyframes[i].draw(canvas, outline, float(self.weights[k, i]))
-        colour = np.empty((bh, bw, 4), np.uint8)  # the mix divided by its coverage (Skia unpremultiplies)
-        surface.readPixels(_info_8888(bw, bh, skia.AlphaType.kUnpremul_AlphaType), colour, 0, 0)
-        colour[..., 3] = coverage(outline - (x0, y0), (bw, bh))
-        return skia.Image.fromarray(colour, colorType=skia.ColorType.kRGBA_8888_ColorType)
+        return self.pictures.paint(self.frames[k], self.weights[k], self.size, self.background)
 
     def frames_at(self, indices: np.ndarray) -> Iterator[np.ndarray]:
         """The frames ``indices``, one at a time."""
@@ -268,6 +294,16 @@ class TexturePainter:
 
 def _info_8888(w: int, h: int, alpha_type) -> skia.ImageInfo:
     return skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, alpha_type)
+
+
+def keyframe_pictures(morph: Morph, images: Sequence[np.ndarray]) -> KeyframePictures:
+    """The :class:`KeyframePictures` of ``morph``'s keyframes, whose images (H, W, 3) uint8 are ``images``
+    (in the morph's keyframe order; mirrored keyframes' images mirrored)."""
+    masks = [
+        coverage(outline, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0
+        for outline, im in zip(morph.chain.outlines, images)
+    ]
+    return KeyframePictures(images, list(morph.keyframe_image_outlines()), masks)
 
 
 def texture_painter(
@@ -284,19 +320,16 @@ def texture_painter(
     pixels by :func:`shapes_core.pipeline.to_output_pixels`); ``images`` are the keyframes' images (H, W, 3)
     uint8.
     """
-    masks = [
-        coverage(outline, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0
-        for outline, im in zip(morph.chain.outlines, images)
-    ]
-    sources = list(morph.keyframe_image_outlines())
-    return TexturePainter(images, sources, masks, frames, morph.keyframe_weights(times), size, background)
+    return TexturePainter(keyframe_pictures(morph, images), frames, morph.keyframe_weights(times), size, background)
 
 
 __all__ = [
     "GRID_STEP",
     "WARP_POINTS",
+    "KeyframePictures",
     "SourceMesh",
     "TexturePainter",
+    "keyframe_pictures",
     "mean_value_coordinates",
     "premultiplied_texture",
     "source_mesh",
