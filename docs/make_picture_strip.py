@@ -21,12 +21,11 @@ from app.cli import sample_keyframe_paths  # noqa: E402
 
 
 def textured(path: Path, out: Path) -> Path:
-    """The sample keyframe at ``path`` with its silhouette filled by a colour pattern, on white."""
+    """The sample keyframe at ``path`` with its silhouette filled by a colour pattern (none of it near white,
+    which the extraction would take for background), on white."""
     grey = np.asarray(Image.open(path).convert("L"))
     yy, xx = np.mgrid[0 : grey.shape[0], 0 : grey.shape[1]]
-    pattern = np.stack(
-        [127 + 120 * np.sin(xx / 7.0), 127 + 120 * np.sin(yy / 7.0), 127 + 120 * np.sin((xx + yy) / 11.0)], -1
-    )
+    pattern = np.stack([80 + 75 * np.sin(xx / 7.0), 80 + 75 * np.sin(yy / 7.0), 80 + 75 * np.sin((xx + yy) / 11.0)], -1)
     image = np.full(grey.shape + (3,), 255, np.uint8)
     image[grey < 128] = pattern[grey < 128].astype(np.uint8)
     Image.fromarray(image).save(out)

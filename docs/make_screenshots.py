@@ -2,7 +2,8 @@
 
 Opens the main window with the sample keyframes (settings in a temporary file, not the user's), waits for
 the morph, its frames and the speed curve, moves the playhead between two keyframes and saves
-``screenshot-main.png``; then opens the export dialog and saves ``screenshot-export.png``. Works on a real
+``screenshot-main.png``; then opens the export dialog and saves ``screenshot-export.png``; then the window
+at two screen sizes, the pin editor, and the picture fill of textured keyframes (``screenshot-picture.png``). Works on a real
 display, under Xvfb, or with ``QT_QPA_PLATFORM=offscreen``.
 """
 
@@ -19,6 +20,7 @@ from PySide6.QtWidgets import QApplication
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "docs"))
 
 from app.cli import sample_keyframe_paths  # noqa: E402
 from app.gui.export_dialog import ExportDialog  # noqa: E402
@@ -74,6 +76,7 @@ def main(out_dir) -> int:
         pin_screenshot(app, window, out / "screenshot-pins.png")
         window.doc.dirty = False
         window.close()
+        picture_screenshot(app, settings, Path(tmp), out / "screenshot-picture.png")
     print(f"wrote the screenshots into {out}")
     return 0
 
@@ -93,6 +96,27 @@ def pin_screenshot(app, window, path) -> None:
         time.sleep(0.02)
     window.grab().save(str(path))
     window.show_pins(False)
+
+
+def picture_screenshot(app, settings, tmp: Path, path) -> None:
+    """The picture fill: the sample keyframes filled with a colour pattern, an in-between frame."""
+    from make_picture_strip import textured
+
+    window = MainWindow(settings=settings)
+    window.resize(1400, 900)
+    window.show()
+    window.files.add_images([textured(p, tmp / f"key{i}.png") for i, p in enumerate(sample_keyframe_paths())])
+    wait(app, lambda: window.session.frames_complete)
+    window.set_overlay("onion", False)
+    window.set_overlay("correspondence", False)
+    window.picture_action.setChecked(True)
+    window.seek(int(window.n_frames * 0.2))
+    for _ in range(20):
+        app.processEvents()
+        time.sleep(0.02)
+    window.grab().save(str(path))
+    window.doc.dirty = False
+    window.close()
 
 
 #: window sizes shown in the README besides the main screenshot

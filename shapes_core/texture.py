@@ -46,6 +46,11 @@ if TYPE_CHECKING:
 GRID_STEP = 8
 #: at most this many of the outline's points define the warp (every k-th: the cost is mesh corners x these)
 WARP_POINTS = 256
+#: pixels the keyframe's colours are carried out beyond its silhouette (within the mesh, which reaches a cell
+#: beyond), so that a frame pixel the warp sends just outside the silhouette still gets the object's colour
+PAD = GRID_STEP - 2
+#: summed weight below which a frame pixel has no picture (black): a pixel no keyframe's padded picture reaches
+MIN_COVER = 1e-3
 
 
 def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
@@ -123,11 +128,33 @@ def _points(xy: np.ndarray) -> list:
     return [skia.Point(x, y) for x, y in xy.tolist()]
 
 
-def premultiplied_texture(image: np.ndarray, mask: np.ndarray) -> skia.Image:
-    """A Skia image of ``image`` (H, W, 3) uint8 with alpha ``mask`` (H, W) in 0..1, premultiplied, in 32-bit
-    floats (so that dividing by the summed coverage gives the colours back)."""
-    a = np.asarray(mask, np.float32)[..., None]
-    rgba = np.concatenate([np.asarray(image, np.float32) / 255.0 * a, a], axis=2)
+def padded_colours(image: np.ndarray, mask: np.ndarray, pad: int = PAD) -> tuple[np.ndarray, np.ndarray]:
+    """The colours of ``image`` (H, W, 3) uint8 where ``mask`` (H, W, 0..1) covers its pixel whole, carried
+    ``pad`` pixels outward (each ring the mean of its covered neighbours), and where they are: RGB float32 in
+    0..1 and a bool (H, W).
+
+    The silhouette's own edge pixels are replaced too: in the image they mix the object with its background,
+    and the frame's antialiased edge does that itself (over the output's background)."""
+    colour = np.asarray(image, np.float32) / 255.0
+    known = np.asarray(mask) >= 0.999
+    colour = colour * known[..., None]
+    kernel = np.ones((3, 3), np.float32)
+    for _ in range(pad):
+        weight = cv2.filter2D(known.astype(np.float32), -1, kernel, borderType=cv2.BORDER_CONSTANT)
+        ring = (weight > 0) & ~known
+        if not ring.any():
+            break
+        total = cv2.filter2D(colour, -1, kernel, borderType=cv2.BORDER_CONSTANT)
+        colour[ring] = total[ring] / weight[ring, None]
+        known = known | ring
+    return colour, known
+
+
+def premultiplied_texture(image: np.ndarray, mask: np.ndarray, pad: int = PAD) -> skia.Image:
+    """A Skia image of ``image`` (H, W, 3) uint8 over its silhouette ``mask`` (H, W, 0..1): the
+    :func:`padded_colours`, alpha 1 where they are and 0 elsewhere, in 32-bit floats (premultiplied)."""
+    colour, known = padded_colours(image, mask, pad)
+    rgba = np.concatenate([colour, known[..., None].astype(np.float32)], axis=2)
     return skia.Image.fromarray(
         np.ascontiguousarray(rgba),
         colorType=skia.ColorType.kRGBA_F32_ColorType,
@@ -244,6 +271,7 @@ class KeyframePictures:
             self.keyframes[i].draw(canvas, outline, float(weights[i]))
         colour = np.empty((bh, bw, 4), np.uint8)  # the mix divided by its coverage (Skia unpremultiplies)
         surface.readPixels(_info_8888(bw, bh, skia.AlphaType.kUnpremul_AlphaType), colour, 0, 0)
+        colour[mix[..., 3] < MIN_COVER] = 0  # no keyframe's picture reaches there: no colour, not rounding noise
         colour[..., 3] = coverage(outline - (x0, y0), (bw, bh))
         return skia.Image.fromarray(colour, colorType=skia.ColorType.kRGBA_8888_ColorType)
 
@@ -299,11 +327,9 @@ def _info_8888(w: int, h: int, alpha_type) -> skia.ImageInfo:
 def keyframe_pictures(morph: Morph, images: Sequence[np.ndarray]) -> KeyframePictures:
     """The :class:`KeyframePictures` of ``morph``'s keyframes, whose images (H, W, 3) uint8 are ``images``
     (in the morph's keyframe order; mirrored keyframes' images mirrored)."""
-    masks = [
-        coverage(outline, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0
-        for outline, im in zip(morph.chain.outlines, images)
-    ]
-    return KeyframePictures(images, list(morph.keyframe_image_outlines()), masks)
+    sources = list(morph.keyframe_image_outlines())  # the dense outlines the frames are drawn with
+    masks = [coverage(s, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0 for s, im in zip(sources, images)]
+    return KeyframePictures(images, sources, masks)
 
 
 def texture_painter(

@@ -20,10 +20,10 @@ from collections.abc import Callable
 
 import numpy as np
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
-from PySide6.QtGui import QBrush, QColor, QPainter, QPen, QTransform
+from PySide6.QtGui import QBrush, QColor, QImage, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from .qt_draw import hue_colours, outline_path
+from .qt_draw import hue_colours, outline_path, rgba_to_qimage
 
 PAST_COLOUR = QColor(220, 60, 40)  # onion skin: frames before the playhead
 FUTURE_COLOUR = QColor(30, 150, 70)  # onion skin: frames after the playhead
@@ -49,6 +49,7 @@ class MorphCanvas(QWidget):
         self.setMinimumSize(240, 200)
         self.frame_size: tuple[int, int] = (400, 400)
         self._outline: np.ndarray | None = None
+        self._picture: QImage | None = None  # the frame filled with the keyframes' pictures, when it is
         self._past: list[np.ndarray] = []
         self._future: list[np.ndarray] = []
         self._keyframes: list[np.ndarray] = []
@@ -65,6 +66,8 @@ class MorphCanvas(QWidget):
         self.zoom = 1.0  # relative to the fitted view
         self.pan = QPointF(0.0, 0.0)  # widget pixels
         self._drag_from: QPointF | None = None
+        #: called after the zoom changed (a picture fill is repainted at the new resolution)
+        self.zoomed: Callable[[], None] = lambda: None
         #: called when Space is tapped over the canvas without dragging (the window plays / pauses)
         self.space_tapped: Callable[[], None] = lambda: None
         self._space_down = False
@@ -75,11 +78,13 @@ class MorphCanvas(QWidget):
         """The whole frame fitted to the widget (F)."""
         self.zoom, self.pan = 1.0, QPointF(0.0, 0.0)
         self.update()
+        self.zoomed()
 
     def actual_size(self) -> None:
         """One frame pixel per screen pixel, the frame centred (1)."""
         self.zoom, self.pan = 1.0 / self._fit_scale(), QPointF(0.0, 0.0)
         self.update()
+        self.zoomed()
 
     def zoom_by(self, factor: float, about: QPointF | None = None) -> None:
         """Zoom by ``factor``, keeping the widget point ``about`` (default the centre) where it is."""
@@ -91,6 +96,7 @@ class MorphCanvas(QWidget):
         self.pan = (self.pan + centre - about) * ratio - centre + about
         self.zoom = new_zoom
         self.update()
+        self.zoomed()
 
     def wheelEvent(self, event):  # noqa: D102, N802 - Qt API
         steps = event.angleDelta().y() / 120.0
@@ -145,11 +151,24 @@ class MorphCanvas(QWidget):
         self.frame_size = (max(1, int(size[0])), max(1, int(size[1])))
         self.update()
 
-    def set_frame(self, outline, stale: bool = False) -> None:
-        """Show ``outline`` (N, 2), or nothing (None). ``stale`` dims it (frames of an outdated morph)."""
+    def set_frame(self, outline, stale: bool = False, picture: np.ndarray | None = None) -> None:
+        """Show ``outline`` (N, 2), or nothing (None). ``stale`` dims it (frames of an outdated morph).
+
+        ``picture``: the frame filled with the keyframes' pictures (RGBA uint8 over the whole frame, at any
+        resolution), drawn instead of the flat fill."""
         self._outline = None if outline is None else np.asarray(outline, float)
+        self._picture = None if picture is None or outline is None else rgba_to_qimage(picture)
         self.stale = stale
         self.update()
+
+    def display_scale(self) -> float:
+        """Device pixels per frame pixel at the current view (what a picture needs to look sharp)."""
+        return self._fit_scale() * self.zoom * self.devicePixelRatioF()
+
+    @property
+    def shows_picture(self) -> bool:
+        """Whether the current frame is drawn with a picture fill."""
+        return self._picture is not None
 
     def set_ghosts(self, past, future) -> None:
         """Onion-skin outlines: ``past`` and ``future`` lists, nearest to the current frame first."""
@@ -274,16 +293,23 @@ class MorphCanvas(QWidget):
                 p.drawPath(outline_path(o, tr))
 
     def _paint_frame(self, p, tr):
-        fill = QColor(self.fill)
-        if self.stale:
-            fill.setAlpha(110)
-        if self.show_correspondence:
-            fill.setAlpha(min(fill.alpha(), 150))
-        p.setPen(Qt.PenStyle.NoPen)
-        p.setBrush(fill)
         path = outline_path(self._outline, tr)
         path.setFillRule(Qt.FillRule.WindingFill)
-        p.drawPath(path)
+        if self._picture is not None:
+            p.save()
+            p.setOpacity(0.43 if self.stale else 0.6 if self.show_correspondence else 1.0)
+            p.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform)
+            p.drawImage(tr.mapRect(QRectF(0, 0, *self.frame_size)), self._picture)
+            p.restore()
+        else:
+            fill = QColor(self.fill)
+            if self.stale:
+                fill.setAlpha(110)
+            if self.show_correspondence:
+                fill.setAlpha(min(fill.alpha(), 150))
+            p.setPen(Qt.PenStyle.NoPen)
+            p.setBrush(fill)
+            p.drawPath(path)
         if self.outline_colour is not None and not self.show_correspondence:
             pen = QPen(self.outline_colour, 2.0)
             pen.setCosmetic(True)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from shapes_core.cancel import ProgressFn, StopFn, check_stop
-from shapes_core.project import ExtractionOptions
+from shapes_core.project import IMAGE_FILL, ExtractionOptions
 
 #: Frames evaluated per call of ``Morph.outlines`` by :func:`compute_frames`.
 CHUNK = 8
@@ -355,9 +355,10 @@ class ExportJob:
     frames: tuple  # (start, stop), Python slice convention
     svg_mode: str = "animated"
     quality: int = 70  # video quality 1..100 (shapes_core.options.DEFAULT_VIDEO_QUALITY)
+    pictures: list | None = None  # the keyframe images (RGB uint8, morph order): the picture fill
 
     @classmethod
-    def from_settings(cls, settings, times) -> ExportJob:
+    def from_settings(cls, settings, times, pictures=None) -> ExportJob:
         """The export the dialog's :class:`~app.gui.export_settings.ExportSettings` ask for.
 
         Parameters
@@ -365,16 +366,19 @@ class ExportJob:
         settings : ExportSettings
         times : array_like of shape (F,)
             Frame times of the whole timeline (copied).
+        pictures : list of ndarray, optional
+            The keyframe images (H, W, 3) uint8 in the morph's order, needed when ``settings.picture``.
 
         Raises
         ------
         ShapeMorphError
             When the colours make no :class:`~shapes_core.render.RenderStyle`.
         """
-        from shapes_core.render import RenderStyle
+        from shapes_core.render import DEFAULT_FILL, RenderStyle
 
         s = settings
-        style = RenderStyle(fill=s.fill, outline=s.outline, background=s.background)
+        fill = DEFAULT_FILL if s.fill == IMAGE_FILL else s.fill  # outline formats keep a flat colour
+        style = RenderStyle(fill=fill, outline=s.outline, background=s.background)
         return cls(
             path=Path(s.path),
             times=np.array(times, float),
@@ -385,6 +389,7 @@ class ExportJob:
             ping_pong=bool(s.ping_pong),
             frames=(s.start, s.stop),
             quality=int(s.quality),
+            pictures=list(pictures) if s.picture else None,
         )
 
 
@@ -443,6 +448,12 @@ def run_export(
     base = 0.5 if len(todo) else 0.0
     scaled = to_output_pixels(handle.morph, outlines, tuple(job.size))
     export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
+    painter = None
+    if job.pictures is not None:
+        from shapes_core.texture import texture_painter
+
+        background = job.style.background
+        painter = texture_painter(handle.morph, job.pictures, times[start:stop], scaled, tuple(job.size), background)
     return export(
         job.path,
         scaled,
@@ -454,6 +465,7 @@ def run_export(
         ping_pong=job.ping_pong,
         svg_mode=job.svg_mode,
         quality=job.quality,
+        painter=None if painter is None else painter.frames_at,
         progress=export_progress,
         should_stop=should_stop,
     )

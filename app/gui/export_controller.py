@@ -13,12 +13,11 @@ import json
 from pathlib import Path
 
 from shapes_core.errors import ShapeMorphError
-from shapes_core.project import IMAGE_FILL
-from shapes_core.render import DEFAULT_FILL
 
 from . import compute
 from .export_settings import ExportSettings
 from .jobs import JobRunner
+from .picture_fill import keyframe_images
 from .session import Session
 
 NOTHING_TO_EXPORT = ("Nothing to export", "Add at least two keyframes and wait for the morph.")
@@ -119,7 +118,7 @@ class ExportController:
             fps=out.fps,
             gif_loop=out.gif_loop,
             background=out.background,
-            fill=DEFAULT_FILL if out.fill == IMAGE_FILL else out.fill,  # the dialog has no picture fill yet
+            fill=out.fill,
             outline=out.outline,
             ping_pong=out.ping_pong,
             quality=out.quality,
@@ -142,8 +141,12 @@ class ExportController:
         if session.fit is None or session.cache is None:
             self.listener.error(*NOTHING_TO_EXPORT)
             return False
+        images = keyframe_images(session) if settings.picture else None
+        if settings.picture and images is None:
+            self.listener.error("Cannot export", "The keyframe images are not all read yet; try again.")
+            return False
         try:
-            job = compute.ExportJob.from_settings(settings, session.cache.times)
+            job = compute.ExportJob.from_settings(settings, session.cache.times, images)
         except ShapeMorphError as exc:  # before anything is remembered: bad colours change nothing
             self.listener.error("Cannot export", str(exc))
             return False

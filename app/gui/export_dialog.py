@@ -28,6 +28,8 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
+from shapes_core.project import IMAGE_FILL
+
 from .export_settings import FORMAT_BY_KEY, ExportSettings, format_label, path_for_format
 from .option_ranges import set_range
 
@@ -184,8 +186,17 @@ class ExportDialog(QDialog):
         bg_row.addWidget(self.transparent)
         bg_row.addStretch(1)
         form.addRow("Background", bg_row)
+        self.fill_kind = QComboBox()
+        self.fill_kind.addItem("Colour", "colour")
+        self.fill_kind.addItem("Image", IMAGE_FILL)
+        self.fill_kind.setToolTip(
+            "Image: every frame shows the keyframes' pictures, warped along the outlines' correspondence "
+            "and blended (raster formats)"
+        )
+        self.fill_kind.currentIndexChanged.connect(self._update_state)
         self.fill_button = ColourButton("#1f4e9c")
         fill_row = QHBoxLayout()
+        fill_row.addWidget(self.fill_kind)
         fill_row.addWidget(self.fill_button)
         fill_row.addStretch(1)
         form.addRow("Fill", fill_row)
@@ -229,7 +240,10 @@ class ExportDialog(QDialog):
         self.transparent.setChecked(s.background is None)
         if s.background:
             self.background_button.set_colour(s.background)
-        self.fill_button.set_colour(s.fill)
+        picture = s.fill == IMAGE_FILL
+        self.fill_kind.setCurrentIndex(self.fill_kind.findData(IMAGE_FILL if picture else "colour"))
+        if not picture:
+            self.fill_button.set_colour(s.fill)
         self.outline_check.setChecked(s.outline is not None)
         if s.outline:
             self.outline_button.set_colour(s.outline)
@@ -253,10 +267,13 @@ class ExportDialog(QDialog):
             background=None
             if self.transparent.isChecked() and FORMAT_BY_KEY[fmt].transparency
             else self.background_button.colour(),
-            fill=self.fill_button.colour(),
+            fill=IMAGE_FILL if self._picture_chosen(fmt) else self.fill_button.colour(),
             outline=self.outline_button.colour() if self.outline_check.isChecked() else None,
             ping_pong=self.ping_pong.isChecked(),
         )
+
+    def _picture_chosen(self, key: str) -> bool:
+        return self.fill_kind.currentData() == IMAGE_FILL and FORMAT_BY_KEY[key].raster
 
     # ------------------------------------------------------------------------------------------ behaviour
     def _format_changed(self, index):
@@ -294,6 +311,8 @@ class ExportDialog(QDialog):
         self.transparent.setEnabled(fmt.transparency)
         for w in (self.background_button, self.fill_button, self.outline_check, self.outline_button):
             w.setEnabled(fmt.colours)
+        self.fill_kind.setEnabled(fmt.colours)
+        self.fill_button.setEnabled(fmt.colours and not self._picture_chosen(fmt.key))
         self.background_button.setEnabled(fmt.colours and not (fmt.transparency and self.transparent.isChecked()))
         self.outline_button.setEnabled(fmt.colours and self.outline_check.isChecked())
         s = self.export_settings()
@@ -308,6 +327,8 @@ class ExportDialog(QDialog):
             notes.append(f"{name} transparency is 1-bit: edges are not antialiased against the page.")
         if fmt.colours and not fmt.transparency and self.transparent.isChecked():
             notes.append(f"{name} has no transparency: the background will be white.")
+        if self.fill_kind.currentData() == IMAGE_FILL and not fmt.raster:
+            notes.append(f"{name} stores outlines, not pixels: its frames are filled with the colour.")
         if not in_order:
             notes.append("The range ends before it starts.")
         if not s.path:

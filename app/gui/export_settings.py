@@ -9,6 +9,7 @@ from pathlib import Path
 from shapes_core.errors import InvalidInputError, InvalidOptionError
 from shapes_core.export import ExportFormat, path_formats
 from shapes_core.options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
+from shapes_core.project import IMAGE_FILL
 from shapes_core.render import DEFAULT_FILL
 
 #: The dialog's formats by key: the formats of the export registry that a path selects
@@ -53,6 +54,8 @@ class ExportSettings:
     background : str or None
         ``'#rrggbb'``, or None for transparent.
     fill : str
+        ``'#rrggbb'``, or ``'image'`` (:data:`~shapes_core.project.IMAGE_FILL`): the keyframes' pictures, for the
+        raster formats.
     outline : str or None
     ping_pong : bool
     quality : int
@@ -83,10 +86,16 @@ class ExportSettings:
             object.__setattr__(self, name, BOUNDS[name].check(getattr(self, name)))
         object.__setattr__(self, "start", start)
         object.__setattr__(self, "stop", stop)
-        check_colour(self.fill, "fill")
+        if self.fill != IMAGE_FILL:
+            check_colour(self.fill, "fill")
         check_colour(self.outline, "outline", allow_none=True)
         check_colour(self.background, "background", allow_none=True)
         check_bool(self.ping_pong, "ping_pong")
+
+    @property
+    def picture(self) -> bool:
+        """Whether the frames are filled with the keyframes' pictures (and the format draws pixels)."""
+        return self.fill == IMAGE_FILL and FORMAT_BY_KEY[self.format].raster
 
     @property
     def n_frames(self) -> int:

@@ -40,6 +40,7 @@ from .export_progress import ExportProgress
 from .focus import give_keyboard_back
 from .help_texts import ABOUT_TEXT, shortcuts_text
 from .keyframe_panel import KeyframePanel
+from .picture_fill import picture_fill_action
 from .pin_editor import PinEditor
 from .playback import Player, keyframe_step
 from .project_files import ProjectFiles
@@ -228,7 +229,9 @@ class MainWindow(QMainWindow):
         self.pins_action.setToolTip("Edit the correspondence pins between two keyframes (P)")
         self.pins_action.setShortcut(QKeySequence("P"))
         self.pins_action.toggled.connect(self.show_pins)
+        self.picture_action = picture_fill_action(self, self.session)
         self.overlay_bar.addSeparator()
+        self.overlay_bar.addAction(self.picture_action)
         self.overlay_bar.addAction(self.pins_action)
         self.morphApplied.connect(lambda _: self.pin_editor.refresh())
         self.views = QStackedWidget()
@@ -331,6 +334,7 @@ class MainWindow(QMainWindow):
         view_menu = bar.addMenu("&View")
         for action in self.overlay_actions.values():
             view_menu.addAction(action)
+        view_menu.addAction(self.picture_action)
         view_menu.addSeparator()
         add(view_menu, "fit", "&Fit the frame", self.canvas.fit, "F")
         add(view_menu, "actual_size", "&Actual size (100 %)", self.canvas.actual_size, "1")

@@ -16,6 +16,7 @@ import numpy as np
 from shapes_core.project import IMAGE_FILL
 from shapes_core.render import DEFAULT_FILL
 
+from .picture_fill import CanvasPictures
 from .session import Session, SessionListener
 
 #: Onion skin: ghosts shown before and after the current frame.
@@ -64,6 +65,8 @@ class SessionView(SessionListener):
         self._on_morph = on_morph or (lambda fit: None)
         self._on_frames_complete = on_frames_complete or (lambda: None)
         self._last_outline = None  # the last frame drawn, shown greyed while the current one is computed
+        self.pictures = CanvasPictures(session)
+        canvas.zoomed = self._zoomed
 
     # ------------------------------------------------------------------------------------------ messages
     def status(self, text):  # noqa: D102 - SessionListener
@@ -83,7 +86,7 @@ class SessionView(SessionListener):
         self.player.set_fps(out.fps)
         self.player.ping_pong = out.ping_pong
         self.player.set_frame_count(self.session.n_frames)
-        # the picture fill is not drawn in the canvas yet: its silhouettes show in the default colour
+        # with the picture fill, frames not yet computed (stale, previews) show in the default colour
         fill = DEFAULT_FILL if out.fill == IMAGE_FILL else out.fill
         self.canvas.set_style(fill, out.outline, out.background)
 
@@ -184,11 +187,21 @@ class SessionView(SessionListener):
             canvas.set_message("Computing this frame…")
         else:
             self._last_outline = outline
-            canvas.set_frame(outline)
+            canvas.set_frame(outline, picture=self._picture(frame, outline))
             if not session.fitting:
                 canvas.set_message("")
         if canvas.show_onion:
             self.show_ghosts(frame)
+
+    def _picture(self, frame: int, outline) -> np.ndarray | None:
+        """The frame filled with the keyframes' pictures at the canvas's resolution, when the fill is "image"."""
+        if self.session.doc.output.fill != IMAGE_FILL:
+            return None
+        return self.pictures.picture(frame, np.asarray(outline, float), self.canvas.display_scale())
+
+    def _zoomed(self) -> None:
+        if self.canvas.shows_picture:  # repainted at the new resolution
+            self.show_frame(self.player.frame)
 
     def show_ghosts(self, frame: int) -> None:
         """Onion skin: the computed frames before and after ``frame``, a thirtieth of the timeline apart."""

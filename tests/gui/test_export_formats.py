@@ -33,16 +33,3 @@ def test_the_dialog_enables_what_the_format_supports(qtbot, fmt):
     assert dialog.loop_spin.isEnabled() == fmt.loops
     assert dialog.transparent.isEnabled() == fmt.transparency
     assert dialog.fill_button.isEnabled() == fmt.colours
-
-
-def test_a_project_with_the_picture_fill_opens_and_the_export_dialog_offers_a_flat_fill(make_window, wait_for_frames):
-    """The GUI has no picture fill yet: such a project opens, its silhouettes show in the default colour, and the
-    export settings start from it (the project keeps "image" until the user exports with a colour)."""
-    from shapes_core.render import DEFAULT_FILL
-
-    w = make_window(samples=True)
-    wait_for_frames(w)
-    w.doc.set_output(fill="image")
-    assert w.canvas.fill.name() == DEFAULT_FILL
-    assert w.exporter.default_settings().fill == DEFAULT_FILL
-    assert w.doc.to_project().output.fill == "image"

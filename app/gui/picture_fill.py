@@ -1,0 +1,109 @@
+"""The picture fill in the app: the keyframe images of the fitted morph, and the canvas's picture of a frame.
+
+The mathematics is :mod:`shapes_core.texture`; here are only which images go in (the fitted keyframes' as the
+document holds them: mirrored ones shown mirrored, as their outlines were extracted) and a small cache, so
+that scrubbing repaints a frame in a few milliseconds: the keyframes' meshes and textures are made once per
+fitted morph (:class:`~shapes_core.texture.KeyframePictures`), a frame is painted when it is shown, at the
+resolution it is shown at (never above the frame's own pixels).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .session import Session
+
+#: the canvas keeps this many painted frames (scrubbing back and forth over them repaints nothing)
+CACHED_FRAMES = 8
+
+
+def keyframe_images(session: Session) -> list[np.ndarray] | None:
+    """The fitted morph's keyframe images as RGB uint8 (H, W, 3), in its keyframe order; None without a fit or
+    while an image is not read."""
+    if session.fit is None:
+        return None
+    items = {item.uid: item for item in session.doc.keyframes}
+    images = []
+    for uid in session.fit_uids:
+        item = items.get(uid)
+        if item is None or item.image is None:
+            return None
+        rgba = np.asarray(item.image)
+        images.append(np.ascontiguousarray(rgba[..., :3] if rgba.ndim == 3 else np.repeat(rgba[..., None], 3, 2)))
+    return images
+
+
+class CanvasPictures:
+    """Pictures of the session's frames for the canvas (see the module docstring)."""
+
+    def __init__(self, session: Session):
+        self.session = session
+        self._fit = None
+        self._pictures = None
+        self._painted: dict[tuple, np.ndarray] = {}
+
+    def picture(self, frame: int, outline: np.ndarray, scale: float) -> np.ndarray | None:
+        """Frame ``frame`` (outline ``outline`` in frame pixels) filled with the keyframes' pictures, at
+        ``scale`` (<= 1) times the frame's size, transparent around: RGBA uint8; None when it cannot be made
+        (no fit, an image not read)."""
+        pictures = self._keyframe_pictures()
+        if pictures is None:
+            return None
+        morph = self.session.fit.morph
+        scale = float(min(1.0, max(scale, 0.02)))
+        w, h = morph.frame_size
+        size = (max(1, round(w * scale)), max(1, round(h * scale)))
+        key = (frame, size, outline.shape, float(outline[0, 0]), float(outline[-1, 1]))
+        painted = self._painted.get(key)
+        if painted is None:
+            t = self.session.frame_time(frame)
+            weights = morph.keyframe_weights([t])[0]
+            painted = pictures.paint(outline * (size[0] / w, size[1] / h), weights, size, None)
+            if len(self._painted) >= CACHED_FRAMES:
+                self._painted.pop(next(iter(self._painted)))
+            self._painted[key] = painted
+        return painted
+
+    def _keyframe_pictures(self):
+        fit = self.session.fit
+        if fit is not self._fit:
+            self._fit, self._pictures, self._painted = fit, None, {}
+        if self._pictures is None and fit is not None:
+            images = keyframe_images(self.session)
+            if images is None:
+                return None
+            from shapes_core.texture import keyframe_pictures
+
+            self._pictures = keyframe_pictures(fit.morph, images)
+        return self._pictures
+
+
+def picture_fill_action(parent, session: Session):
+    """The checkable *Picture fill* action (I): the frames filled with the keyframes' pictures (the output's
+    ``fill`` is ``"image"``) or with the colour the fill had before. It follows the document (undo, opening a
+    project, the export dialog)."""
+    from PySide6.QtGui import QAction, QKeySequence
+
+    from shapes_core.project import IMAGE_FILL
+    from shapes_core.render import DEFAULT_FILL
+
+    action = QAction("Picture fill", parent, checkable=True)
+    action.setToolTip("Fill the frames with the keyframes' pictures, warped and blended (I)")
+    action.setShortcut(QKeySequence("I"))
+    colour = {"fill": DEFAULT_FILL}  # the flat colour to go back to
+
+    def follow(event, **data):
+        fill = session.doc.output.fill
+        if event == "output" and fill != IMAGE_FILL:
+            colour["fill"] = fill
+        if action.isChecked() != (fill == IMAGE_FILL):
+            action.setChecked(fill == IMAGE_FILL)
+
+    def toggled(on):
+        if on != (session.doc.output.fill == IMAGE_FILL):
+            session.set_output(fill=IMAGE_FILL if on else colour["fill"])
+
+    session.doc.subscribe(follow)
+    follow("output")
+    action.toggled.connect(toggled)
+    return action
