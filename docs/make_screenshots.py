@@ -3,8 +3,8 @@
 Opens the main window with the sample keyframes (settings in a temporary file, not the user's), waits for
 the morph, its frames and the speed curve, moves the playhead between two keyframes and saves
 ``screenshot-main.png``; then opens the export dialog and saves ``screenshot-export.png``; then the window
-at two screen sizes, the pin editor, and the picture fill of textured keyframes (``screenshot-picture.png``). Works on a real
-display, under Xvfb, or with ``QT_QPA_PLATFORM=offscreen``.
+at two screen sizes, the pin editor, and the picture fill of textured keyframes (``screenshot-picture.png``).
+Works on a real display, under Xvfb, or with ``QT_QPA_PLATFORM=offscreen``.
 """
 
 from __future__ import annotations

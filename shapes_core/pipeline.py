@@ -379,7 +379,8 @@ def write_project(
     painter = None
     if picture:
         images = [keyframe_picture(entry, limits) for entry in project.keyframes]
-        texture = texture_painter(morph, images, times, pixels, size, style.background)
+        inner = [(i, np.array(e.interior_pins, float)) for i, e in enumerate(project.keyframes) if e.interior_pins]
+        texture = texture_painter(morph, images, times, pixels, size, style.background, inner)
         painter = texture.frames_at
     report.path = export(
         out,

@@ -24,6 +24,9 @@ image left-right before its outline is extracted (see :mod:`shapes_core.mirror`)
 ``pins`` (default none) are correspondence pins to the next keyframe: pairs ``[[x, y], [x, y]]`` of a point
 of this keyframe's image and its partner in the next keyframe's image, in pixels of the images as extracted
 (after ``mirror``); the morph's matching passes through them (:mod:`shapes_core.shape_space.pins`).
+``interior_pins`` (default none) are the same kind of pairs for points *inside* the two silhouettes: the picture
+morph (``fill: "image"``) lands each point of this keyframe's picture and its partner in the next one's on the
+same point of the frames in between (:mod:`shapes_core.texture_pins`); the outlines do not change.
 """
 
 from __future__ import annotations
@@ -104,9 +107,11 @@ class KeyframeEntry:
     hold: float = 0.0
     ease: float = 1.0
     pins: tuple = ()
+    interior_pins: tuple = ()
 
     def __post_init__(self):
         self.pins = checked_pins(self.pins, "pins")
+        self.interior_pins = checked_pins(self.interior_pins, "interior_pins")
 
     def pin_array(self) -> np.ndarray | None:
         """The pins as an array of shape (m, 2, 2) (None without pins), for :class:`shapes_core.morph.Keyframe`."""
@@ -263,6 +268,7 @@ class Project:
                     "ease": k.ease,
                     "extraction": k.extraction.to_dict(),
                     **({"pins": [[list(a), list(b)] for a, b in k.pins]} if k.pins else {}),
+                    **({"interior_pins": [[list(a), list(b)] for a, b in k.interior_pins]} if k.interior_pins else {}),
                 }
                 for k in self.keyframes
             ],
@@ -354,7 +360,7 @@ def _json(value) -> str:
 
 def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pre = f"keyframes[{i}]."
-    entry = _object(path, entry, pre, ["image", "time", "hold", "ease", "extraction", "pins"])
+    entry = _object(path, entry, pre, ["image", "time", "hold", "ease", "extraction", "pins", "interior_pins"])
     image = entry.get("image")
     if not isinstance(image, str) or not image.strip():
         raise _bad(path, pre + "image", f"must be a file name, got {_json(image)}")
@@ -366,8 +372,9 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     hold = _build(path, pre, lambda: BOUNDS["hold"].check(entry.get("hold", 0.0), "hold"))
     ease = _build(path, pre, lambda: BOUNDS["ease"].check(entry.get("ease", 1.0), "ease"))
     pins = _build(path, pre, lambda: checked_pins(entry.get("pins") or [], "pins"))
+    inner = _build(path, pre, lambda: checked_pins(entry.get("interior_pins") or [], "interior_pins"))
     img = Path(image)
-    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options, hold, ease, pins)
+    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options, hold, ease, pins, inner)
 
 
 def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:

@@ -38,6 +38,7 @@ import numpy as np
 import skia
 
 from .raster import coverage
+from .texture_pins import pair_pins
 
 if TYPE_CHECKING:
     from .morph import Morph
@@ -177,11 +178,17 @@ class _WarpedTexture:
         self.texture_coords = _points(mesh.corners)
         self.indices = mesh.triangles.tolist()
 
-    def draw(self, canvas: skia.Canvas, frame_outline: np.ndarray, weight: float) -> None:
-        """Add the texture warped onto ``frame_outline``, times ``weight``, to ``canvas``."""
+    def draw(
+        self, canvas: skia.Canvas, frame_outline: np.ndarray, weight: float, offsets: np.ndarray | None = None
+    ) -> None:
+        """Add the texture warped onto ``frame_outline``, times ``weight``, to ``canvas``; ``offsets`` (G, 2)
+        move the mesh's corners further (interior pins)."""
+        corners = self.mesh.corners_in(frame_outline)
+        if offsets is not None:
+            corners = corners + offsets.astype(np.float32)
         vertices = skia.Vertices.MakeCopy(
             skia.Vertices.kTriangles_VertexMode,
-            _points(self.mesh.corners_in(frame_outline)),
+            _points(corners),
             self.texture_coords,
             None,
             self.indices,
@@ -227,13 +234,49 @@ class KeyframePictures:
         Each keyframe's outline in its image's pixels, at the frames' points.
     masks : sequence of ndarray (H_i, W_i) float32
         Each keyframe's silhouette coverage in its image (0..1).
+    interior_pins : sequence of (int, array_like (m, 2, 2)), optional
+        ``(a, pins)``: points inside keyframe ``a``'s picture and their partners inside keyframe ``a + 1``'s
+        (image pixels), which land on the same frame point in between (:mod:`shapes_core.texture_pins`).
+    names : sequence of str, optional
+        The keyframes' names, for the errors.
+
+    Raises
+    ------
+    InteriorPinError
+        An interior pin outside its keyframe's silhouette, or of a keyframe that has no next one.
     """
 
-    def __init__(self, images: Sequence[np.ndarray], sources: Sequence[np.ndarray], masks: Sequence[np.ndarray]):
+    def __init__(
+        self,
+        images: Sequence[np.ndarray],
+        sources: Sequence[np.ndarray],
+        masks: Sequence[np.ndarray],
+        interior_pins: Sequence[tuple[int, np.ndarray]] = (),
+        names: Sequence[str] | None = None,
+    ):
         self.keyframes = [
             _WarpedTexture(source_mesh(s, m.shape), premultiplied_texture(im, m))
             for im, m, s in zip(images, masks, sources)
         ]
+        self.every = self.keyframes[0].mesh.every if self.keyframes else 1
+        self.pairs = pair_pins(
+            interior_pins,
+            [k.mesh.corners for k in self.keyframes],
+            [np.asarray(s, float)[:: k.mesh.every] for s, k in zip(sources, self.keyframes)],
+            masks,
+            GRID_STEP,
+            names,
+        )
+
+    def _pin_offsets(self, outline: np.ndarray, weights: np.ndarray) -> dict[int, np.ndarray]:
+        """Each keyframe's corner offsets from the interior pins of the pairs in this frame."""
+        offsets: dict[int, np.ndarray] = {}
+        if self.pairs:
+            frame_points = np.asarray(outline, float)[:: self.every]
+            for pair in self.pairs:
+                for k, move in pair.offsets(weights, frame_points).items():
+                    offsets[k] = offsets[k] + move if k in offsets else move
+        return offsets
 
     def paint(
         self,
@@ -267,8 +310,9 @@ class KeyframePictures:
         surface = skia.Surface.MakeRasterDirect(_f32_info(bw, bh, skia.AlphaType.kPremul_AlphaType), mix)
         canvas = surface.getCanvas()
         canvas.translate(-x0, -y0)
+        offsets = self._pin_offsets(outline, weights)
         for i in np.flatnonzero(weights > 1e-9).tolist():
-            self.keyframes[i].draw(canvas, outline, float(weights[i]))
+            self.keyframes[i].draw(canvas, outline, float(weights[i]), offsets.get(i))
         colour = np.empty((bh, bw, 4), np.uint8)  # the mix divided by its coverage (Skia unpremultiplies)
         surface.readPixels(_info_8888(bw, bh, skia.AlphaType.kUnpremul_AlphaType), colour, 0, 0)
         colour[mix[..., 3] < MIN_COVER] = 0  # no keyframe's picture reaches there: no colour, not rounding noise
@@ -324,12 +368,16 @@ def _info_8888(w: int, h: int, alpha_type) -> skia.ImageInfo:
     return skia.ImageInfo.Make(w, h, skia.ColorType.kRGBA_8888_ColorType, alpha_type)
 
 
-def keyframe_pictures(morph: Morph, images: Sequence[np.ndarray]) -> KeyframePictures:
+def keyframe_pictures(
+    morph: Morph, images: Sequence[np.ndarray], interior_pins: Sequence[tuple[int, np.ndarray]] = ()
+) -> KeyframePictures:
     """The :class:`KeyframePictures` of ``morph``'s keyframes, whose images (H, W, 3) uint8 are ``images``
-    (in the morph's keyframe order; mirrored keyframes' images mirrored)."""
+    (in the morph's keyframe order; mirrored keyframes' images mirrored), with ``interior_pins`` (see
+    :class:`KeyframePictures`)."""
     sources = list(morph.keyframe_image_outlines())  # the dense outlines the frames are drawn with
     masks = [coverage(s, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0 for s, im in zip(sources, images)]
-    return KeyframePictures(images, sources, masks)
+    names = [k.name for k in morph.keyframes]
+    return KeyframePictures(images, sources, masks, interior_pins, names)
 
 
 def texture_painter(
@@ -339,14 +387,16 @@ def texture_painter(
     frames: np.ndarray,
     size: tuple[int, int],
     background: tuple[int, int, int, int] | None,
+    interior_pins: Sequence[tuple[int, np.ndarray]] = (),
 ) -> TexturePainter:
     """A :class:`TexturePainter` for ``morph``'s frames at ``times``.
 
     ``frames`` are those frames' outlines as the export draws them (``morph.outlines(times)`` mapped to output
     pixels by :func:`shapes_core.pipeline.to_output_pixels`); ``images`` are the keyframes' images (H, W, 3)
-    uint8.
+    uint8; ``interior_pins`` as :class:`KeyframePictures` takes them.
     """
-    return TexturePainter(keyframe_pictures(morph, images), frames, morph.keyframe_weights(times), size, background)
+    pictures = keyframe_pictures(morph, images, interior_pins)
+    return TexturePainter(pictures, frames, morph.keyframe_weights(times), size, background)
 
 
 __all__ = [

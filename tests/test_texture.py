@@ -193,3 +193,35 @@ def test_the_library_refuses_a_painter_for_an_outline_format(tmp_path):
     outline = np.array([[10, 10], [30, 10], [30, 30], [10, 30]], float)
     with pytest.raises(ExportError, match="cannot show the picture fill"):
         export(tmp_path / "a.svg", outline[None], size=(40, 40), painter=lambda idx: iter([]))
+
+
+def test_a_project_with_interior_pins_renders_them_and_a_pin_outside_is_refused_by_name(tmp_path, capsys):
+    """Batch: a project's interior pins change the in-between pictures (not the keyframe frames); a pin outside
+    its silhouette stops the render with a message naming the keyframe and the pin."""
+    keys = textured_keyframes(tmp_path / "keys")
+    outlines = [extract_contour(load_image(k)) for k in keys[:2]]
+    inside = [o.mean(axis=0) for o in outlines]  # the sample silhouettes hold their centroids
+
+    def render(pins, out):
+        first = {"image": str(keys[0]), **({"interior_pins": pins} if pins else {})}
+        data = {
+            "format": "shapemorph-project",
+            "version": 1,
+            "keyframes": [first, {"image": str(keys[1])}],
+            "output": {"fill": "image", "frames": 5},
+        }
+        (tmp_path / "p.json").write_text(json.dumps(data))
+        return main(["batch", "--project", str(tmp_path / "p.json"), "-o", str(out), "--quiet"])
+
+    assert render(None, tmp_path / "free") == 0
+    pin = [inside[0].tolist(), (inside[1] + [15, -10]).tolist()]
+    assert render([pin], tmp_path / "pinned") == 0
+    read = lambda d, k: np.asarray(Image.open(d / f"frame-{k:04d}.png").convert("RGB")).astype(int)  # noqa: E731
+    assert np.array_equal(read(tmp_path / "free", 1), read(tmp_path / "pinned", 1))  # keyframe frames: the images
+    assert np.array_equal(read(tmp_path / "free", 5), read(tmp_path / "pinned", 5))
+    assert np.abs(read(tmp_path / "free", 3) - read(tmp_path / "pinned", 3)).max() > 40  # in between: moved
+    capsys.readouterr()
+    assert render([[inside[0].tolist(), [2.0, 2.0]]], tmp_path / "bad") != 0
+    err = capsys.readouterr().err
+    assert "keyframe 2" in err and "interior pin 1" in err and "not inside the silhouette" in err, err
+    assert not (tmp_path / "bad").exists()

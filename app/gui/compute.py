@@ -356,9 +356,10 @@ class ExportJob:
     svg_mode: str = "animated"
     quality: int = 70  # video quality 1..100 (shapes_core.options.DEFAULT_VIDEO_QUALITY)
     pictures: list | None = None  # the keyframe images (RGB uint8, morph order): the picture fill
+    interior_pins: list | None = None  # (k, pins (m, 2, 2)) of the picture fill
 
     @classmethod
-    def from_settings(cls, settings, times, pictures=None) -> ExportJob:
+    def from_settings(cls, settings, times, pictures=None, interior_pins=None) -> ExportJob:
         """The export the dialog's :class:`~app.gui.export_settings.ExportSettings` ask for.
 
         Parameters
@@ -368,6 +369,8 @@ class ExportJob:
             Frame times of the whole timeline (copied).
         pictures : list of ndarray, optional
             The keyframe images (H, W, 3) uint8 in the morph's order, needed when ``settings.picture``.
+        interior_pins : list, optional
+            The picture fill's interior pins, ``(k, pins (m, 2, 2))`` in the morph's keyframe order.
 
         Raises
         ------
@@ -390,6 +393,7 @@ class ExportJob:
             frames=(s.start, s.stop),
             quality=int(s.quality),
             pictures=list(pictures) if s.picture else None,
+            interior_pins=list(interior_pins or []) if s.picture else None,
         )
 
 
@@ -453,7 +457,9 @@ def run_export(
         from shapes_core.texture import texture_painter
 
         background = job.style.background
-        painter = texture_painter(handle.morph, job.pictures, times[start:stop], scaled, tuple(job.size), background)
+        painter = texture_painter(
+            handle.morph, job.pictures, times[start:stop], scaled, tuple(job.size), background, job.interior_pins or []
+        )
     return export(
         job.path,
         scaled,

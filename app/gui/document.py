@@ -15,6 +15,8 @@ Events sent to observers, as ``callback(event, **data)``:
     a keyframe's explicit time changed.
 ``"pins"`` (``uid``)
     the correspondence pins from keyframe ``uid`` to the next one changed (the morph must be aligned again).
+``"interior_pins"`` (``uid``)
+    its interior pins changed (only the picture fill changes).
 ``"extracted"`` (``uid``)
     an extraction result (outline or error) arrived for one keyframe; nothing the user edited changed.
 ``"hints"``
@@ -43,6 +45,9 @@ import numpy as np
 from shapes_core.options import BOUNDS
 from shapes_core.project import KeyframeEntry, OutputOptions, Project, checked_pins
 from shapes_core.settings import MorphSettings
+
+#: the two kinds of pins a keyframe has to the next (KeyframeEntry fields, and the events that say they changed)
+PIN_KINDS = ("pins", "interior_pins")
 
 Observer = Callable[..., None]
 _uids = itertools.count(1)
@@ -314,26 +319,30 @@ class Document:
         i = self.index_of(uid)
         return self.keyframes[i + 1] if i + 1 < len(self.keyframes) else None
 
-    def set_pins(self, uid: int, pins, label: str = "Change pins") -> None:
+    def set_pins(self, uid: int, pins, label: str = "Change pins", kind: str = "pins") -> None:
         """Set the correspondence pins from keyframe ``uid`` to the next one: pairs ``((x, y), (x, y))`` in
         the two images' pixels (validated by :func:`shapes_core.project.checked_pins`). ``label`` names the
-        edit for undo ("Add pin 3"). Observers hear ``"pins"``.
+        edit for undo ("Add pin 3"). ``kind``: ``"pins"`` (on the outlines: the matching goes through them)
+        or ``"interior_pins"`` (inside the silhouettes: the picture fill lands them together). Observers hear
+        ``kind``.
 
         Raises
         ------
         ValueError
             ``uid`` is the last keyframe (it has no next one to pin to).
         """
+        if kind not in PIN_KINDS:
+            raise ValueError(f"unknown kind of pins {kind!r}")
         item = self.item(uid)
-        new = checked_pins(pins, "pins")
-        if new == item.entry.pins:
+        new = checked_pins(pins, kind)
+        if new == getattr(item.entry, kind):
             return
         if new and self.next_item(uid) is None:
             raise ValueError("the last keyframe has no next keyframe to pin to")
         with self._edit(label):
-            item.entry.pins = new
+            setattr(item.entry, kind, new)
             self._touch()
-            self._emit("pins", uid=uid)
+            self._emit(kind, uid=uid)
 
     def _next_uids(self) -> dict[int, int | None]:
         return {k.uid: (n.uid if n else None) for k, n in zip(self.keyframes, [*self.keyframes[1:], None])}
@@ -342,8 +351,8 @@ class Document:
         """Pins of keyframes whose next keyframe is no longer the one they were placed for are dropped."""
         now = self._next_uids()
         for item in self.keyframes:
-            if item.entry.pins and now[item.uid] != before.get(item.uid):
-                item.entry.pins = ()
+            if now[item.uid] != before.get(item.uid):
+                item.entry.pins = item.entry.interior_pins = ()
 
     def _mirror_pins(self, item: KeyframeItem) -> None:
         """Flip the pin points on ``item``'s image left-right (``x -> width - 1 - x``, as the image flips)."""
@@ -352,20 +361,18 @@ class Document:
         previous = self.keyframes[i - 1] if i > 0 else None
         changed = []
         for owner, end in ((item, 0), (previous, 1)):
-            if owner is None or not owner.entry.pins:
-                continue
-            changed.append(owner.uid)
-            if size is None:
-                owner.entry.pins = ()
-                continue
-            flipped = []
-            for pair in owner.entry.pins:
-                ends = list(pair)
-                ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
-                flipped.append(tuple(ends))
-            owner.entry.pins = tuple(flipped)
-        for uid in changed:
-            self._emit("pins", uid=uid)
+            for kind in PIN_KINDS:
+                if owner is None or not getattr(owner.entry, kind):
+                    continue
+                changed.append((kind, owner.uid))
+                flipped = []
+                for pair in getattr(owner.entry, kind) if size is not None else ():
+                    ends = list(pair)
+                    ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
+                    flipped.append(tuple(ends))
+                setattr(owner.entry, kind, tuple(flipped))
+        for kind, uid in changed:
+            self._emit(kind, uid=uid)
 
     def set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None = None) -> None:
         """Give keyframe ``uid`` an explicit time; switches the timing to ``"explicit"``.

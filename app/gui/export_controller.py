@@ -17,7 +17,7 @@ from shapes_core.errors import ShapeMorphError
 from . import compute
 from .export_settings import ExportSettings
 from .jobs import JobRunner
-from .picture_fill import keyframe_images
+from .picture_fill import interior_pins, keyframe_images
 from .session import Session
 
 NOTHING_TO_EXPORT = ("Nothing to export", "Add at least two keyframes and wait for the morph.")
@@ -146,7 +146,7 @@ class ExportController:
             self.listener.error("Cannot export", "The keyframe images are not all read yet; try again.")
             return False
         try:
-            job = compute.ExportJob.from_settings(settings, session.cache.times, images)
+            job = compute.ExportJob.from_settings(settings, session.cache.times, images, interior_pins(session))
         except ShapeMorphError as exc:  # before anything is remembered: bad colours change nothing
             self.listener.error("Cannot export", str(exc))
             return False

@@ -33,12 +33,26 @@ def keyframe_images(session: Session) -> list[np.ndarray] | None:
     return images
 
 
+def interior_pins(session: Session) -> list[tuple[int, np.ndarray]]:
+    """The interior pins of the fitted morph's consecutive keyframes: ``(k, pins (m, 2, 2))``, ``k`` in the
+    morph's keyframe order (as :class:`~shapes_core.texture.KeyframePictures` takes them)."""
+    items = {item.uid: item for item in session.doc.keyframes}
+    uids = session.fit_uids
+    out = []
+    for k, (uid, nxt) in enumerate(zip(uids, uids[1:])):
+        item, after = items.get(uid), session.doc.next_item(uid) if uid in items else None
+        if item is not None and after is not None and after.uid == nxt and item.entry.interior_pins:
+            out.append((k, np.array(item.entry.interior_pins, float).reshape(-1, 2, 2)))
+    return out
+
+
 class CanvasPictures:
     """Pictures of the session's frames for the canvas (see the module docstring)."""
 
     def __init__(self, session: Session):
         self.session = session
         self._fit = None
+        self._pins_key: list = []
         self._pictures = None
         self._painted: dict[tuple, np.ndarray] = {}
 
@@ -66,15 +80,21 @@ class CanvasPictures:
 
     def _keyframe_pictures(self):
         fit = self.session.fit
-        if fit is not self._fit:
-            self._fit, self._pictures, self._painted = fit, None, {}
+        pins = interior_pins(self.session) if fit is not None else []
+        pins_key = [(k, p.tobytes()) for k, p in pins]
+        if fit is not self._fit or pins_key != self._pins_key:
+            self._fit, self._pins_key, self._pictures, self._painted = fit, pins_key, None, {}
         if self._pictures is None and fit is not None:
             images = keyframe_images(self.session)
             if images is None:
                 return None
+            from shapes_core.errors import ShapeMorphError
             from shapes_core.texture import keyframe_pictures
 
-            self._pictures = keyframe_pictures(fit.morph, images)
+            try:
+                self._pictures = keyframe_pictures(fit.morph, images, pins)
+            except ShapeMorphError:  # an interior pin outside its silhouette (from a file): without the pins
+                self._pictures = keyframe_pictures(fit.morph, images)
         return self._pictures
 
 

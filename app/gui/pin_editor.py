@@ -5,7 +5,9 @@ is fitted through both, their outlines are drawn as the correspondence band (col
 colours are matched points), so the effect of every pin is seen after the refit.
 
 * click on A's outline, then on B's: a pin (numbered, on both);
-* drag a pin's end along its outline to move it;
+* click inside A's silhouette (away from the outline), then inside B's: an *interior pin* (a square, "i1"):
+  the picture fill lands those two points of the pictures together in between (the outlines do not change);
+* drag a pin's end along its outline (an interior pin's anywhere inside its silhouette) to move it;
 * right-click a pin, or select it and press Delete, to remove it; Escape drops a half-placed pin.
 
 A pin that would cross another (the matching cannot run backwards) is refused with a message, using
@@ -58,8 +60,11 @@ class PinCanvas(QWidget):
         self.setMouseTracking(False)
         self.sides: list[dict | None] = [None, None]  # per side: outline, image, band
         self.pins: list[Pin] = []
+        self.inner: list[Pin] = []  # the interior pins
         self.pending: tuple[float, float] | None = None
+        self.pending_kind = "pins"
         self.selected: int | None = None
+        self.selected_kind = "pins"
         self._drag: tuple[int, int] | None = None  # (pin, side) being dragged
         self._drag_pins: list[Pin] | None = None
 
@@ -99,16 +104,33 @@ class PinCanvas(QWidget):
     def _screen_scale(self, side: int) -> float:
         return float(self.transform(side).m11())
 
-    def pin_at(self, side: int, pos: QPointF) -> int | None:
-        """The pin whose end on ``side`` is within :data:`GRAB_PX` of ``pos``."""
+    def listed(self, kind: str) -> list[Pin]:
+        """The pins of ``kind``: ``"pins"`` (on the outlines) or ``"interior_pins"``."""
+        return self.pins if kind == "pins" else self.inner
+
+    def pin_at(self, side: int, pos: QPointF) -> tuple[str, int] | None:
+        """``(kind, index)`` of the pin whose end on ``side`` is within :data:`GRAB_PX` of ``pos``."""
         tr = self.transform(side)
         best, best_d = None, GRAB_PX
-        for k, pin in enumerate(self.pins):
-            q = tr.map(QPointF(*pin[side]))
-            d = float(np.hypot(q.x() - pos.x(), q.y() - pos.y()))
-            if d <= best_d:
-                best, best_d = k, d
+        for kind in ("pins", "interior_pins"):
+            for k, pin in enumerate(self.listed(kind)):
+                q = tr.map(QPointF(*pin[side]))
+                d = float(np.hypot(q.x() - pos.x(), q.y() - pos.y()))
+                if d <= best_d:
+                    best, best_d = (kind, k), d
         return best
+
+    def inside(self, side: int, pos: QPointF) -> tuple[float, float] | None:
+        """The image point under ``pos`` if it is inside that side's silhouette."""
+        data = self.sides[side]
+        if data is None:
+            return None
+        from matplotlib.path import Path as MplPath
+
+        point = self.to_image(side, pos)
+        if not MplPath(data["outline"]).contains_point(point):
+            return None
+        return float(point[0]), float(point[1])
 
     def snapped(self, side: int, pos: QPointF) -> tuple[float, float] | None:
         """The nearest outline point on ``side`` if the click is within :data:`SNAP_PX` of it."""
@@ -128,27 +150,38 @@ class PinCanvas(QWidget):
         hit = self.pin_at(side, pos)
         if event.button() == Qt.MouseButton.RightButton:
             if hit is not None:
-                self.editor.remove(hit)
+                self.editor.remove(hit[1], hit[0])
             return
         if event.button() != Qt.MouseButton.LeftButton:
             return
         if hit is not None:
-            self.selected, self._drag, self._drag_pins = hit, (hit, side), list(self.pins)
+            kind, k = hit
+            self.selected, self.selected_kind = k, kind
+            self._drag, self._drag_pins = (k, side), list(self.listed(kind))
             self.update()
             return
-        point = self.snapped(side, pos)
+        point, kind = self.snapped(side, pos), "pins"
         if point is None:
-            self.editor.say("Click on an outline (closer to the line)")
+            point, kind = self.inside(side, pos), "interior_pins"
+        if point is None:
+            self.editor.say("Click on an outline (closer to the line), or inside a silhouette for an interior pin")
             return
+        self._place(side, point, kind)
+        self.update()
+
+    def _place(self, side: int, point: tuple[float, float], kind: str) -> None:
+        where = "outline" if kind == "pins" else "silhouette (an interior pin)"
         if side == 0:
-            self.pending = point
-            self.editor.say("Now click the matching point on the right keyframe (Escape cancels)")
+            self.pending, self.pending_kind = point, kind
+            self.editor.say(f"Now click the matching point on the right keyframe's {where} (Escape cancels)")
         elif self.pending is None:
-            self.editor.say("Click on the left keyframe's outline first, then on its partner on the right")
+            self.editor.say("Click on the left keyframe first, then on the partner on the right")
+        elif kind != self.pending_kind:
+            first = "on the outline" if self.pending_kind == "pins" else "inside the silhouette"
+            self.editor.say(f"The left end is {first}: click {first} on the right too")
         else:
             a, self.pending = self.pending, None
-            self.editor.add(a, point)
-        self.update()
+            self.editor.add(a, point, kind)
 
     def mouseMoveEvent(self, event):  # noqa: D102, N802 - Qt API
         if self._drag is None or self._drag_pins is None:
@@ -157,15 +190,19 @@ class PinCanvas(QWidget):
         data = self.sides[side]
         if data is None:
             return
-        point, _ = _snap(data["outline"], self.to_image(side, event.position()))
+        if self.selected_kind == "pins":
+            point, _ = _snap(data["outline"], self.to_image(side, event.position()))
+        else:
+            point = self.to_image(side, event.position())
         ends = list(self._drag_pins[k])
         ends[side] = (float(point[0]), float(point[1]))
         self._drag_pins[k] = (ends[0], ends[1])
         self.update()
 
     def mouseReleaseEvent(self, event):  # noqa: D102, N802 - Qt API
-        if self._drag is not None and self._drag_pins is not None and self._drag_pins != self.pins:
-            self.editor.move(self._drag[0], self._drag_pins)
+        if self._drag is not None and self._drag_pins is not None:
+            if self._drag_pins != self.listed(self.selected_kind):
+                self.editor.move(self._drag[0], self._drag_pins, self.selected_kind)
         self._drag = self._drag_pins = None
         self.update()
 
@@ -184,7 +221,7 @@ class PinCanvas(QWidget):
             self.editor.say("Pin cancelled")
             self.update()
         elif event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) and self.selected is not None:
-            self.editor.remove(self.selected)
+            self.editor.remove(self.selected, self.selected_kind)
         else:
             super().keyPressEvent(event)
 
@@ -193,14 +230,16 @@ class PinCanvas(QWidget):
         p = QPainter(self)
         p.setRenderHint(QPainter.RenderHint.Antialiasing)
         p.fillRect(self.rect(), QColor(238, 238, 238))
-        pins = self._drag_pins if self._drag_pins is not None else self.pins
+        dragging = self._drag_pins is not None
+        pins = self._drag_pins if dragging and self.selected_kind == "pins" else self.pins
+        inner = self._drag_pins if dragging and self.selected_kind == "interior_pins" else self.inner
         for side in (0, 1):
-            self._paint_side(p, side, pins)
+            self._paint_side(p, side, pins or [], inner or [])
         p.setPen(QPen(QColor(170, 170, 170), 1))
         p.drawLine(QPointF(self.width() / 2.0, MARGIN), QPointF(self.width() / 2.0, self.height() - MARGIN))
         p.end()
 
-    def _paint_side(self, p: QPainter, side: int, pins: list[Pin]) -> None:
+    def _paint_side(self, p: QPainter, side: int, pins: list[Pin], inner: list[Pin]) -> None:
         data = self.sides[side]
         rect = self.panel(side)
         if data is None:
@@ -230,7 +269,10 @@ class PinCanvas(QWidget):
         font.setBold(True)
         p.setFont(font)
         for k, pin in enumerate(pins):
-            self._paint_pin(p, tr.map(QPointF(*pin[side])), str(k + 1), k == self.selected)
+            self._paint_pin(p, tr.map(QPointF(*pin[side])), str(k + 1), self._is_selected("pins", k))
+        for k, pin in enumerate(inner):
+            q = tr.map(QPointF(*pin[side]))
+            self._paint_pin(p, q, f"i{k + 1}", self._is_selected("interior_pins", k), square=True)
         if side == 0 and self.pending is not None:
             q = tr.map(QPointF(*self.pending))
             p.setPen(QPen(PENDING_COLOUR, 2.5))
@@ -239,11 +281,17 @@ class PinCanvas(QWidget):
         p.setPen(QColor(60, 60, 60))
         p.drawText(rect.adjusted(4, 2, 0, 0), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignTop, data["title"])
 
+    def _is_selected(self, kind: str, k: int) -> bool:
+        return self.selected == k and self.selected_kind == kind
+
     @staticmethod
-    def _paint_pin(p: QPainter, q: QPointF, label: str, selected: bool) -> None:
+    def _paint_pin(p: QPainter, q: QPointF, label: str, selected: bool, square: bool = False) -> None:
         p.setPen(QPen(QColor("white"), 1.5))
         p.setBrush(SELECTED_COLOUR if selected else PIN_COLOUR)
-        p.drawEllipse(q, 6.5, 6.5)
+        if square:
+            p.drawRect(QRectF(q.x() - 6, q.y() - 6, 12, 12))
+        else:
+            p.drawEllipse(q, 6.5, 6.5)
         box = QRectF(q.x() + 6, q.y() - 22, 30, 18)
         p.setPen(QColor("black") if selected else QColor(20, 20, 20))
         p.drawText(box, Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter, label)
@@ -303,7 +351,7 @@ class PinEditor(QWidget):
             self.pair.setCurrentIndex(index)
 
     def _on_doc(self, event, **data):
-        if event in ("keyframes", "extracted", "pins", "keyframe"):
+        if event in ("keyframes", "extracted", "pins", "interior_pins", "keyframe"):
             self.refresh()
 
     def refresh(self) -> None:
@@ -326,10 +374,10 @@ class PinEditor(QWidget):
             a, b = self.doc.item(uid), self.doc.next_item(uid)
             matched = self.correspondence(a.uid, b.uid) if b is not None else None
             canvas.sides = [self._side(a, "A", matched, 0), self._side(b, "B", matched, 1)]
-            if list(a.entry.pins) != canvas.pins:
+            if list(a.entry.pins) != canvas.pins or list(a.entry.interior_pins) != canvas.inner:
                 canvas.selected = None
-            canvas.pins = list(a.entry.pins)
-            self.clear_button.setEnabled(bool(canvas.pins))
+            canvas.pins, canvas.inner = list(a.entry.pins), list(a.entry.interior_pins)
+            self.clear_button.setEnabled(bool(canvas.pins or canvas.inner))
             if not self.hint.text():
                 self.say("Click a point on the left outline, then its partner on the right")
         canvas.update()
@@ -354,43 +402,72 @@ class PinEditor(QWidget):
             return None
         return a.outline, b.outline
 
-    def _apply(self, pins: list[Pin], label: str) -> bool:
+    def _apply(self, pins: list[Pin], label: str, kind: str = "pins") -> bool:
         outlines = self._outlines()
         uid = self.uid()
         if outlines is None or uid is None:
             return False
-        from shapes_core.shape_space.pins import pins_problem  # the shape space loads slowly: not at start
+        if kind == "pins":
+            from shapes_core.shape_space.pins import pins_problem  # the shape space loads slowly: not at start
 
-        problem = pins_problem(outlines[0], outlines[1], np.array(pins, float).reshape(-1, 2, 2))
+            problem = pins_problem(outlines[0], outlines[1], np.array(pins, float).reshape(-1, 2, 2))
+        else:
+            problem = _outside(outlines, pins)
         if problem:
             message = f"Pin refused: {problem}"
             self.say(message, refused=True)
             self.notice(message)
             self.canvas.update()
             return False
-        self.doc.set_pins(uid, pins, label)
+        self.doc.set_pins(uid, pins, label, kind)
         return True
 
-    def add(self, a, b) -> None:
-        """A new pin from ``a`` on A to ``b`` on B (image pixels, on the outlines)."""
-        pins = [*self.canvas.pins, (tuple(a), tuple(b))]
-        if self._apply(pins, f"Add pin {len(pins)}"):
-            self.canvas.selected = len(pins) - 1
-            self.say(f"Pin {len(pins)} placed; the morph is aligned through it")
+    def add(self, a, b, kind: str = "pins") -> None:
+        """A new pin from ``a`` on A to ``b`` on B (image pixels): on the outlines, or inside the silhouettes
+        (``kind="interior_pins"``)."""
+        pins = [*self.canvas.listed(kind), (tuple(a), tuple(b))]
+        name = _pin_name(kind, len(pins) - 1)
+        if self._apply(pins, f"Add {name}", kind):
+            self.canvas.selected, self.canvas.selected_kind = len(pins) - 1, kind
+            then = "the morph is aligned through it" if kind == "pins" else "the picture fill lands them together"
+            self.say(f"{name[0].upper()}{name[1:]} placed; {then}")
 
-    def move(self, index: int, pins: list[Pin]) -> None:
-        """Pin ``index`` dragged: ``pins`` is the whole new list."""
-        if self._apply(pins, f"Move pin {index + 1}"):
-            self.say(f"Pin {index + 1} moved")
+    def move(self, index: int, pins: list[Pin], kind: str = "pins") -> None:
+        """Pin ``index`` dragged: ``pins`` is the whole new list of that kind."""
+        name = _pin_name(kind, index)
+        if self._apply(pins, f"Move {name}", kind):
+            self.say(f"{name[0].upper()}{name[1:]} moved")
 
-    def remove(self, index: int) -> None:
-        """Remove pin ``index`` (the others are renumbered)."""
-        pins = [p for k, p in enumerate(self.canvas.pins) if k != index]
+    def remove(self, index: int, kind: str = "pins") -> None:
+        """Remove pin ``index`` of ``kind`` (the others are renumbered)."""
+        pins = [p for k, p in enumerate(self.canvas.listed(kind)) if k != index]
         self.canvas.selected = None
-        if self._apply(pins, f"Remove pin {index + 1}"):
-            self.say(f"Pin {index + 1} removed")
+        name = _pin_name(kind, index)
+        if self._apply(pins, f"Remove {name}", kind):
+            self.say(f"{name[0].upper()}{name[1:]} removed")
 
     def clear(self) -> None:
-        """Remove every pin of the pair."""
-        if self.canvas.pins and self._apply([], "Clear pins"):
+        """Remove every pin of the pair (on the outlines and inside)."""
+        cleared = False
+        if self.canvas.inner:
+            cleared = self._apply([], "Clear interior pins", "interior_pins")
+        if self.canvas.pins:
+            cleared = self._apply([], "Clear pins") or cleared
+        if cleared:
             self.say("Pins cleared")
+
+
+def _pin_name(kind: str, index: int) -> str:
+    return f"pin {index + 1}" if kind == "pins" else f"interior pin {index + 1}"
+
+
+def _outside(outlines, pins: list[Pin]) -> str | None:
+    """Why interior ``pins`` cannot be: an end outside its keyframe's silhouette (None when all are inside)."""
+    from matplotlib.path import Path as MplPath
+
+    for side, letter in ((0, "A"), (1, "B")):
+        path = MplPath(outlines[side])
+        for k, pin in enumerate(pins):
+            if not path.contains_point(pin[side]):
+                return f"interior pin {k + 1} is outside {letter}'s silhouette"
+    return None

@@ -67,6 +67,7 @@ class SessionView(SessionListener):
         self._last_outline = None  # the last frame drawn, shown greyed while the current one is computed
         self.pictures = CanvasPictures(session)
         canvas.zoomed = self._zoomed
+        session.doc.subscribe(self._on_doc)
 
     # ------------------------------------------------------------------------------------------ messages
     def status(self, text):  # noqa: D102 - SessionListener
@@ -198,6 +199,10 @@ class SessionView(SessionListener):
         if self.session.doc.output.fill != IMAGE_FILL:
             return None
         return self.pictures.picture(frame, np.asarray(outline, float), self.canvas.display_scale())
+
+    def _on_doc(self, event, **data) -> None:
+        if event == "interior_pins" and self.session.doc.output.fill == IMAGE_FILL:
+            self.show_frame(self.player.frame)  # the picture changes, the outlines do not
 
     def _zoomed(self) -> None:
         if self.canvas.shows_picture:  # repainted at the new resolution

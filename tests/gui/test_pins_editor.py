@@ -161,3 +161,66 @@ def test_the_last_keyframe_cannot_get_pins():
         assert "no next keyframe" in str(exc)
     else:
         raise AssertionError("pins on the last keyframe were accepted")
+
+
+def deep_inside(item):
+    """The point of ``item``'s silhouette farthest from its outline (image pixels)."""
+    import cv2
+
+    from shapes_core.raster import coverage
+
+    h, w = item.image.shape[:2]
+    depth = cv2.distanceTransform((coverage(item.outline, (w, h)) > 127).astype(np.uint8), cv2.DIST_L2, 5)
+    y, x = np.unravel_index(np.argmax(depth), depth.shape)
+    return np.array([x + 0.5, y + 0.5])
+
+
+def test_clicks_inside_the_silhouettes_place_an_interior_pin_that_moves_the_picture(
+    qtbot, make_window, wait_for_frames, tmp_path
+):
+    from test_picture_fill import textured_keyframes
+
+    w = make_window()
+    w.files.add_images(textured_keyframes(tmp_path / "keys"))
+    a, b = open_pins(w, wait_for_frames)
+    w.picture_action.trigger()
+    w.seek(5)  # between the first two keyframes
+    before = w.view.pictures.picture(5, w.session.cache.get(5), 1.0).copy()
+    inside_a, inside_b = deep_inside(a), deep_inside(b)
+    click(w, 0, inside_a)
+    click(w, 1, outline_point(b, 0.3))  # the left end is inside: the right must be too
+    assert a.entry.interior_pins == () and "inside the silhouette" in w.pin_editor.hint.text()
+    click(w, 1, inside_b + (12, -8))
+    assert len(a.entry.interior_pins) == 1 and a.entry.pins == ()
+    assert np.allclose(a.entry.interior_pins[0][0], inside_a, atol=1.0)
+    assert w.actions["undo"].text() == "&Undo Add interior pin 1"
+    after = w.view.pictures.picture(5, w.session.cache.get(5), 1.0)
+    assert np.any(before != after)  # the picture follows the pin; the outline (its alpha) does not change
+    np.testing.assert_array_equal(before[..., 3], after[..., 3])
+    click(w, 0, a.entry.interior_pins[0][0], Qt.MouseButton.RightButton)
+    assert a.entry.interior_pins == () and w.actions["undo"].text() == "&Undo Remove interior pin 1"
+    w.undo_stack.undo()
+    assert len(a.entry.interior_pins) == 1
+
+
+def test_interior_pins_go_to_the_project_file_and_back(tmp_path):
+    from shapes_core.project import Project, load_project, save_project
+
+    project = Project(
+        [KeyframeEntry(tmp_path / "a.png", interior_pins=[[[10, 20], [30, 40]]]), KeyframeEntry(tmp_path / "b.png")]
+    )
+    save_project(project, tmp_path / "p.json")
+    back = load_project(tmp_path / "p.json")
+    assert back.keyframes[0].interior_pins == (((10.0, 20.0), (30.0, 40.0)),)
+
+
+def test_reordering_and_mirroring_treat_interior_pins_as_pins():
+    doc = doc_with(3, pins_on_first=False)
+    a = doc.keyframes[0]
+    a.entry.interior_pins = (((1.0, 2.0), (3.0, 4.0)),)
+    for item in doc.keyframes:
+        item.image = np.zeros((50, 100, 4), np.uint8)
+    doc.set_extraction(a.uid, mirror=True)
+    assert a.entry.interior_pins == (((98.0, 2.0), (3.0, 4.0)),)
+    doc.move(doc.keyframes[2].uid, 1)
+    assert a.entry.interior_pins == ()
