@@ -18,6 +18,10 @@ fps (24), quitting <= 1 s.
 from __future__ import annotations
 
 import os
+
+# one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import subprocess
 import sys
 import time

@@ -21,6 +21,11 @@ Rows
 
 from __future__ import annotations
 
+import os
+
+# one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import sys
 import time

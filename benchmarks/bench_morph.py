@@ -6,6 +6,11 @@ split. Target on the project's 2-core machine: 10 s or less in all at N = 200.
 
 from __future__ import annotations
 
+import os
+
+# one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import sys
 import tempfile
 import time

@@ -36,6 +36,11 @@ the loop, give or take noise (interleaved repeats: 71-92 ms against 67-91 ms).
 
 from __future__ import annotations
 
+import os
+
+# one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import sys
 import time

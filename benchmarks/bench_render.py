@@ -15,8 +15,12 @@ to end; memory flat with the frame count.
 
 from __future__ import annotations
 
-import argparse
 import os
+
+# one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse
 import subprocess
 import sys
 import tempfile

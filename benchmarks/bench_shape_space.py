@@ -7,6 +7,10 @@ Run by hand: ``.venv/bin/python benchmarks/bench_shape_space.py``. Prints tables
 from __future__ import annotations
 
 import os
+
+# one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import sys
 import time
 from pathlib import Path
