@@ -14,11 +14,15 @@ caller's process, so the answer is always the same; only where the time goes dif
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import threading
 from collections.abc import Callable
 from typing import Generic, TypeVar
 
 T = TypeVar("T")
+
+#: seconds a child that has answered gets to exit before it is terminated
+_EXIT_WAIT_S = 2.0
 
 
 class Beside(Generic[T]):
@@ -32,6 +36,7 @@ class Beside(Generic[T]):
         self._fn, self._args = fn, args
         self._process: multiprocessing.process.BaseProcess | None = None
         self._receiver = None
+        self._answered = False
         if fork:
             context = multiprocessing.get_context("fork")
             self._receiver, sender = context.Pipe(duplex=False)
@@ -52,6 +57,7 @@ class Beside(Generic[T]):
         if self._process is not None and self._receiver is not None:
             try:
                 ok, value = self._receiver.recv()
+                self._answered = True
             except (EOFError, OSError):  # the child died without an answer: ask again, here
                 ok, value = None, None
             finally:
@@ -63,9 +69,11 @@ class Beside(Generic[T]):
         return self._fn(*self._args)
 
     def close(self) -> None:
-        """Stop the child (if any) and release its pipe."""
+        """Stop the child (if any) and release its pipe (a child that has answered is let exit on its own)."""
         process, self._process = self._process, None
         if process is not None:
+            if self._answered:
+                process.join(timeout=_EXIT_WAIT_S)
             if process.is_alive():
                 process.terminate()
             process.join()
@@ -82,6 +90,12 @@ class Beside(Generic[T]):
 
 
 def _child(fn, args, sender) -> None:
+    # the parent's handlers (the command line turns SIGTERM and Ctrl-C into exceptions) are not the child's:
+    # the parent stops the child when it must, and Ctrl-C reaches the parent, which then does
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         answer = (True, fn(*args))
     except BaseException as exc:  # noqa: BLE001 - every outcome goes back to the parent
