@@ -20,7 +20,9 @@ from PIL import Image
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from app.cli import main as shapemorph  # noqa: E402
+sys.path.insert(0, str(ROOT / "docs"))
+
+from make_picture_strip import picture_strip  # noqa: E402
 
 SIZE = 320
 
@@ -81,13 +83,7 @@ def main(out: Path = ROOT / "docs" / "photo-morph-strip.png", n_frames: int = 9)
         for i, image in enumerate(poses):
             keys.append(Path(tmp) / f"fish-{i + 1}.png")
             Image.fromarray(image).save(keys[-1])
-        frames = Path(tmp) / "frames"
-        args = ["batch", *map(str, keys), "-o", str(frames), "--fill", "image", "--frames", str(n_frames)]
-        if shapemorph([*args, "--background", "#121212", "--quiet"]) != 0:
-            raise SystemExit("shapemorph batch failed")
-        tiles = [np.asarray(Image.open(p).convert("RGB")) for p in sorted(frames.glob("frame-*.png"))]
-    Image.fromarray(np.concatenate(tiles, axis=1)).save(out)
-    print(f"wrote {out}")
+        picture_strip(keys, out, n_frames, "--background", "#121212")
 
 
 if __name__ == "__main__":

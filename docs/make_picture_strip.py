@@ -32,16 +32,23 @@ def textured(path: Path, out: Path) -> Path:
     return out
 
 
-def main(out: Path = ROOT / "docs" / "picture-morph-strip.png", n_frames: int = 9, tile: int = 200) -> None:
+def picture_strip(keys: list[Path], out: Path, n_frames: int, *options: str) -> None:
+    """``shapemorph batch KEYS --fill image --frames n_frames OPTIONS`` into a temporary folder, its frames
+    side by side in ``out``."""
     with tempfile.TemporaryDirectory() as tmp:
-        keys = [textured(p, Path(tmp) / f"key{i}.png") for i, p in enumerate(sample_keyframe_paths())]
         frames = Path(tmp) / "frames"
         args = ["batch", *map(str, keys), "-o", str(frames), "--fill", "image", "--frames", str(n_frames)]
-        if shapemorph([*args, "--size", f"{tile}x{tile}", "--quiet"]) != 0:
+        if shapemorph([*args, *options, "--quiet"]) != 0:
             raise SystemExit("shapemorph batch failed")
         tiles = [np.asarray(Image.open(p).convert("RGB")) for p in sorted(frames.glob("frame-*.png"))]
     Image.fromarray(np.concatenate(tiles, axis=1)).save(out)
     print(f"wrote {out}")
+
+
+def main(out: Path = ROOT / "docs" / "picture-morph-strip.png", n_frames: int = 9, tile: int = 200) -> None:
+    with tempfile.TemporaryDirectory() as tmp:
+        keys = [textured(p, Path(tmp) / f"key{i}.png") for i, p in enumerate(sample_keyframe_paths())]
+        picture_strip(keys, out, n_frames, "--size", f"{tile}x{tile}")
 
 
 if __name__ == "__main__":

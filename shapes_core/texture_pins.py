@@ -27,10 +27,10 @@ import cv2
 import numpy as np
 from matplotlib.path import Path as MplPath
 
-from .errors import InvalidInputError
+from .shape_space.pins import PinError, check_pin_array
 
 
-class InteriorPinError(InvalidInputError):
+class InteriorPinError(PinError):
     """An interior pin that is not inside its keyframe's silhouette (or pins that are not (m, 2, 2) pairs)."""
 
 
@@ -72,19 +72,6 @@ class PairPins:
             self.a: self.side_a.correction(target, frame_points),
             self.b: self.side_b.correction(target, frame_points),
         }
-
-
-def checked_interior_pins(pins: object, where: str) -> np.ndarray:
-    """``pins`` as a float array (m, 2, 2) of ((x, y) in A, (x, y) in B), finite; else InteriorPinError."""
-    try:
-        arr = np.asarray(pins, dtype=float)
-    except (TypeError, ValueError):
-        raise InteriorPinError(f"{where}: interior pins must be pairs of points [[x, y], [x, y]]") from None
-    if arr.size == 0:
-        return np.zeros((0, 2, 2))
-    if arr.ndim != 3 or arr.shape[1:] != (2, 2) or not np.all(np.isfinite(arr)):
-        raise InteriorPinError(f"{where}: interior pins must be pairs of finite points [[x, y], [x, y]]")
-    return arr
 
 
 def pinned_side(
@@ -148,7 +135,10 @@ def pair_pins(
 
     out = []
     for a, pins in pairs:
-        pins = checked_interior_pins(pins, f"keyframe {a + 1}")
+        try:
+            pins = check_pin_array(pins, f"keyframe {a + 1}: interior pins")
+        except PinError as exc:
+            raise InteriorPinError(str(exc)) from None
         if not len(pins):
             continue
         b = a + 1
@@ -160,4 +150,4 @@ def pair_pins(
     return out
 
 
-__all__ = ["InteriorPinError", "PairPins", "PinnedSide", "checked_interior_pins", "pair_pins", "pinned_side"]
+__all__ = ["InteriorPinError", "PairPins", "PinnedSide", "pair_pins", "pinned_side"]

@@ -83,5 +83,5 @@ def test_bad_interior_pins_are_refused_by_name(pair):
         KeyframePictures(images, [a, b], masks, [(0, np.array([[dot_a, [5.0, 5.0]]]))], names=["ant", "bee"])
     with pytest.raises(InteriorPinError, match="no next keyframe"):
         KeyframePictures(images, [a, b], masks, [(1, np.array([[dot_b, dot_a]]))])
-    with pytest.raises(InteriorPinError, match="pairs of finite points"):
+    with pytest.raises(InteriorPinError, match="keyframe 1: interior pins: a pin has a NaN"):
         KeyframePictures(images, [a, b], masks, [(0, np.array([[dot_a, [np.nan, 1.0]]]))])
