@@ -49,8 +49,10 @@ def interior_pins(session: Session) -> list[tuple[int, np.ndarray]]:
 class CanvasPictures:
     """Pictures of the session's frames for the canvas (see the module docstring)."""
 
-    def __init__(self, session: Session):
+    def __init__(self, session: Session, problem=None):
         self.session = session
+        #: ``problem(text)``: interior pins that cannot be honoured (they are left out, and the user told)
+        self.problem = problem or (lambda text: None)
         self._fit = None
         self._pins_key: list = []
         self._pictures = None
@@ -93,7 +95,8 @@ class CanvasPictures:
 
             try:
                 self._pictures = keyframe_pictures(fit.morph, images, pins)
-            except ShapeMorphError:  # an interior pin outside its silhouette (from a file): without the pins
+            except ShapeMorphError as exc:  # an interior pin outside its silhouette (from a file)
+                self.problem(f"Interior pins left out of the picture: {exc}")
                 self._pictures = keyframe_pictures(fit.morph, images)
         return self._pictures
 

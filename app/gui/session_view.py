@@ -65,7 +65,7 @@ class SessionView(SessionListener):
         self._on_morph = on_morph or (lambda fit: None)
         self._on_frames_complete = on_frames_complete or (lambda: None)
         self._last_outline = None  # the last frame drawn, shown greyed while the current one is computed
-        self.pictures = CanvasPictures(session)
+        self.pictures = CanvasPictures(session, lambda text: self._notice(text, 15000))
         canvas.zoomed = self._zoomed
         session.doc.subscribe(self._on_doc)
 

@@ -116,3 +116,15 @@ def test_a_project_with_the_picture_fill_opens_with_it(make_window, wait_for_fra
     assert w.picture_action.isChecked() and w.canvas.shows_picture
     assert w.exporter.default_settings().fill == IMAGE_FILL
     assert w.doc.to_project().output.fill == "image"
+
+
+def test_an_interior_pin_outside_its_silhouette_is_left_out_and_said(make_window, wait_for_frames):
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    said = []
+    w.view.pictures.problem = said.append
+    a = w.doc.keyframes[0]
+    w.doc.set_pins(a.uid, [[[1.0, 1.0], [200.0, 200.0]]], kind="interior_pins")  # (1, 1): the white corner
+    w.doc.set_output(fill="image")
+    assert w.canvas.shows_picture  # drawn, without that pin
+    assert said and "interior pin 1" in said[0] and "not inside the silhouette" in said[0]
