@@ -5,6 +5,7 @@ i with outline ``S_i`` (its own image's pixels, at the same points: point k of `
 ``S_i``; :mod:`shapes_core.detail`):
 
 * **Warp.** A mesh covers keyframe i's silhouette: the corners of a grid of :data:`GRID_STEP`-pixel cells
+  (larger for large images: :data:`MESH_CELLS` along the longer side)
   (those within a cell of the silhouette), two triangles a cell. Each corner ``g`` has mean-value
   coordinates ``lambda_k(g)`` with respect to ``S_i`` (Floater 2003: smooth inside any simple polygon, linear
   on its edges, with linear precision), computed once per keyframe for at most :data:`WARP_POINTS` of the
@@ -43,8 +44,12 @@ from .texture_pins import pair_pins
 if TYPE_CHECKING:
     from .morph import Morph
 
-#: spacing in keyframe-image pixels of the mesh's grid
+#: spacing in keyframe-image pixels of the mesh's grid (at least)
 GRID_STEP = 8
+#: a large image's mesh has this many cells along its longer side (the cost grows with the cells, not pixels)
+MESH_CELLS = 128
+#: mesh corners whose coordinates are computed in one vectorised block (bounds the memory: corners x points)
+BLOCK = 4096
 #: at most this many of the outline's points define the warp (every k-th: the cost is mesh corners x these)
 WARP_POINTS = 256
 #: pixels the keyframe's colours are carried out beyond its silhouette (within the mesh, which reaches a cell
@@ -100,16 +105,20 @@ class SourceMesh:
     coords: np.ndarray  # (G, M) float32, rows sum to one
     triangles: np.ndarray  # (T * 3,) int32
     every: int  # the outline's every-th point defines the warp
+    step: int  # the grid's cell size in image pixels
 
     def corners_in(self, frame_outline: np.ndarray) -> np.ndarray:
         """Where the corners go in a frame whose outline (P, 2) corresponds to the keyframe's: (G, 2)."""
         return self.coords @ np.asarray(frame_outline[:: self.every], np.float32)
 
 
-def source_mesh(outline: np.ndarray, shape: tuple[int, int], step: int = GRID_STEP) -> SourceMesh:
+def source_mesh(outline: np.ndarray, shape: tuple[int, int], step: int | None = None) -> SourceMesh:
     """The mesh of a keyframe whose outline (P, 2) lies in an image of ``shape`` ``(H, W)``: every grid cell of
-    ``step`` pixels within one cell of the outline's silhouette."""
+    ``step`` pixels within one cell of the outline's silhouette (default :data:`GRID_STEP`, or a
+    :data:`MESH_CELLS`-th of the image's longer side for large images)."""
     h, w = shape
+    if step is None:
+        step = max(GRID_STEP, int(np.ceil(max(h, w) / MESH_CELLS)))
     every = max(1, int(np.ceil(len(outline) / WARP_POINTS)))
     nx, ny = int(np.ceil(w / step)) + 1, int(np.ceil(h / step)) + 1
     inside = coverage(np.asarray(outline, float), (w, h)) > 0
@@ -121,8 +130,11 @@ def source_mesh(outline: np.ndarray, shape: tuple[int, int], step: int = GRID_ST
     quads = np.stack([a, a + 1, a + nx + 1, a, a + nx + 1, a + nx], axis=1).reshape(-1)
     used, triangles = np.unique(quads, return_inverse=True)
     corners = np.stack([used % nx, used // nx], axis=1).astype(float) * step
-    coords = mean_value_coordinates(corners, np.asarray(outline, float)[::every]).astype(np.float32)
-    return SourceMesh(corners, coords, triangles.astype(np.int32), every)
+    warp_outline = np.asarray(outline, float)[::every]
+    coords = np.empty((len(corners), len(warp_outline)), np.float32)
+    for lo in range(0, len(corners), BLOCK):  # blocks bound the temporaries (corners x outline points)
+        coords[lo : lo + BLOCK] = mean_value_coordinates(corners[lo : lo + BLOCK], warp_outline)
+    return SourceMesh(corners, coords, triangles.astype(np.int32), every, step)
 
 
 def _points(xy: np.ndarray) -> list:
@@ -264,7 +276,7 @@ class KeyframePictures:
             [k.mesh.corners for k in self.keyframes],
             [np.asarray(s, float)[:: k.mesh.every] for s, k in zip(sources, self.keyframes)],
             masks,
-            GRID_STEP,
+            [k.mesh.step for k in self.keyframes],
             names,
         )
 

@@ -10,8 +10,8 @@ kept) and moves the pinned point exactly where it must be:
   ``p_a`` and B's to ``p_b``; both must go to ``q = (w_a p_a + w_b p_b) / (w_a + w_b)``;
 * keyframe A's corners move by ``sum_j phi_j(x) c_j``, with ``phi_j`` a bump around pin j (Gaussian of width
   the pin's depth inside the silhouette, at least two mesh cells) that fades to zero at the outline (times
-  ``1 - exp(-d(x) / GRID_STEP)``, ``d`` the distance to the outline), and ``c`` solved so that each pinned
-  point lands on its ``q`` exactly; the same for B.
+  ``1 - exp(-d(x) / step)``, ``d`` the distance to the outline, ``step`` the mesh's cell size), and ``c``
+  solved so that each pinned point lands on its ``q`` exactly; the same for B.
 
 At a keyframe's own time only its weight is not zero, so no pin acts there: the keyframe frame stays its
 image. When the weights move from A to B, ``q`` moves continuously from where A's warp puts the point to where
@@ -124,11 +124,11 @@ def pair_pins(
     corners: Sequence[np.ndarray],
     warp_outlines: Sequence[np.ndarray],
     masks: Sequence[np.ndarray],
-    step: float,
+    steps: Sequence[float],
     names: Sequence[str] | None = None,
 ) -> list[PairPins]:
     """The :class:`PairPins` of interior ``pairs``: ``(a, pins)`` pins (m, 2, 2) from keyframe ``a`` to ``a + 1``,
-    with each keyframe's mesh corners, warp outline points and silhouette coverage."""
+    with each keyframe's mesh corners, warp outline points, silhouette coverage and mesh step."""
 
     def label(k: int) -> str:
         return f"keyframe {k + 1}" + (f" ({names[k]})" if names and names[k] else "")
@@ -144,8 +144,8 @@ def pair_pins(
         b = a + 1
         if b >= len(corners):
             raise InteriorPinError(f"keyframe {a + 1} is the last: its interior pins have no next keyframe")
-        side_a = pinned_side(pins[:, 0], corners[a], warp_outlines[a], masks[a], step, label(a))
-        side_b = pinned_side(pins[:, 1], corners[b], warp_outlines[b], masks[b], step, label(b))
+        side_a = pinned_side(pins[:, 0], corners[a], warp_outlines[a], masks[a], steps[a], label(a))
+        side_b = pinned_side(pins[:, 1], corners[b], warp_outlines[b], masks[b], steps[b], label(b))
         out.append(PairPins(a, b, side_a, side_b))
     return out
 
