@@ -381,15 +381,32 @@ def _info_8888(w: int, h: int, alpha_type) -> skia.ImageInfo:
 
 
 def keyframe_pictures(
-    morph: Morph, images: Sequence[np.ndarray], interior_pins: Sequence[tuple[int, np.ndarray]] = ()
+    morph: Morph,
+    images: Sequence[np.ndarray],
+    interior_pins: Sequence[tuple[int, np.ndarray]] = (),
+    max_side: int | None = None,
 ) -> KeyframePictures:
     """The :class:`KeyframePictures` of ``morph``'s keyframes, whose images (H, W, 3) uint8 are ``images``
     (in the morph's keyframe order; mirrored keyframes' images mirrored), with ``interior_pins`` (see
-    :class:`KeyframePictures`)."""
-    sources = list(morph.keyframe_image_outlines())  # the dense outlines the frames are drawn with
+    :class:`KeyframePictures`).
+
+    ``max_side``: an image larger than that is used scaled down to it (its outline and pins with it), for a
+    preview that is quick to prepare; the frames it paints are in the same frame coordinates."""
+    sources = [np.asarray(s, float) for s in morph.keyframe_image_outlines()]  # the frames' dense outlines
+    images, pins = list(images), [(k, np.asarray(p, float)) for k, p in interior_pins]
+    if max_side is not None:
+        for i, im in enumerate(images):
+            factor = max_side / max(im.shape[:2])
+            if factor < 1:
+                size = (max(1, round(im.shape[1] * factor)), max(1, round(im.shape[0] * factor)))
+                images[i] = cv2.resize(im, size, interpolation=cv2.INTER_AREA)
+                scale = np.array([size[0] / im.shape[1], size[1] / im.shape[0]])
+                sources[i] = sources[i] * scale
+                one = np.ones(2)
+                pins = [(k, p * np.stack([scale if k == i else one, scale if k + 1 == i else one])) for k, p in pins]
     masks = [coverage(s, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0 for s, im in zip(sources, images)]
     names = [k.name for k in morph.keyframes]
-    return KeyframePictures(images, sources, masks, interior_pins, names)
+    return KeyframePictures(images, sources, masks, pins, names)
 
 
 def texture_painter(

@@ -85,3 +85,24 @@ def test_bad_interior_pins_are_refused_by_name(pair):
         KeyframePictures(images, [a, b], masks, [(1, np.array([[dot_b, dot_a]]))])
     with pytest.raises(InteriorPinError, match="keyframe 1: interior pins: a pin has a NaN"):
         KeyframePictures(images, [a, b], masks, [(0, np.array([[dot_a, [np.nan, 1.0]]]))])
+
+
+def test_pictures_prepared_from_smaller_images_paint_nearly_the_same_frames(pair):
+    """``keyframe_pictures(max_side=)``: images, outlines and interior pins scaled down together; the frame is in
+    the same frame coordinates (the dot lands where it did) and close to the full-size picture."""
+    from types import SimpleNamespace
+
+    from shapes_core.texture import keyframe_pictures
+
+    a, b, dot_a, dot_b, images, masks = pair
+    morph = SimpleNamespace(
+        keyframe_image_outlines=lambda: np.stack([a, b]),
+        keyframes=[SimpleNamespace(name="a"), SimpleNamespace(name="b")],
+    )
+    pins = [(0, np.array([[dot_a, dot_b]]))]
+    frame, weights = (a + b) / 2, np.array([0.5, 0.5])
+    full = keyframe_pictures(morph, images, pins).paint(frame, weights, SIZE, (255, 255, 255, 255))
+    small = keyframe_pictures(morph, images, pins, max_side=200).paint(frame, weights, SIZE, (255, 255, 255, 255))
+    (q_full,), (q_small,) = red_blobs(full), red_blobs(small)
+    assert np.hypot(*(q_full - q_small)) < 1.5, (q_full, q_small)
+    assert np.abs(full.astype(int) - small).mean() < 2.0

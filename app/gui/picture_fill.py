@@ -15,6 +15,10 @@ from .session import Session
 
 #: the canvas keeps this many painted frames (scrubbing back and forth over them repaints nothing)
 CACHED_FRAMES = 8
+#: the canvas prepares the pictures from images at most this large: four 2000x1500 photos take 2.1 s to
+#: prepare at full size, 0.41 s at 800 px (on the GUI thread, once per fitted morph); a frame of the canvas
+#: then paints in about 30 ms at 900x675. The export always uses the full images.
+CANVAS_MAX_SIDE = 800
 
 
 def keyframe_images(session: Session) -> list[np.ndarray] | None:
@@ -94,10 +98,10 @@ class CanvasPictures:
             from shapes_core.texture import keyframe_pictures
 
             try:
-                self._pictures = keyframe_pictures(fit.morph, images, pins)
+                self._pictures = keyframe_pictures(fit.morph, images, pins, max_side=CANVAS_MAX_SIDE)
             except ShapeMorphError as exc:  # an interior pin outside its silhouette (from a file)
                 self.problem(f"Interior pins left out of the picture: {exc}")
-                self._pictures = keyframe_pictures(fit.morph, images)
+                self._pictures = keyframe_pictures(fit.morph, images, max_side=CANVAS_MAX_SIDE)
         return self._pictures
 
 
