@@ -111,6 +111,7 @@ def picture_screenshot(app, settings, tmp: Path, path) -> None:
     window.set_overlay("correspondence", False)
     window.picture_action.setChecked(True)
     window.seek(int(window.n_frames * 0.2))
+    wait(app, lambda: window.canvas.shows_picture)  # the pictures are prepared in the background
     for _ in range(20):
         app.processEvents()
         time.sleep(0.02)

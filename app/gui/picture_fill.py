@@ -51,21 +51,28 @@ def interior_pins(session: Session) -> list[tuple[int, np.ndarray]]:
 
 
 class CanvasPictures:
-    """Pictures of the session's frames for the canvas (see the module docstring)."""
+    """Pictures of the session's frames for the canvas (see the module docstring).
 
-    def __init__(self, session: Session, problem=None):
+    The keyframe pictures are prepared in a background job (the session's runner, slot ``"pictures"``) when
+    first asked for after a fit or an interior pin change; until they are in, :meth:`picture` gives None
+    (the canvas draws the flat fill) and ``ready()`` is called when they arrive.
+    """
+
+    def __init__(self, session: Session, problem=None, ready=None):
         self.session = session
         #: ``problem(text)``: interior pins that cannot be honoured (they are left out, and the user told)
         self.problem = problem or (lambda text: None)
-        self._fit = None
-        self._pins_key: list = []
+        #: ``ready()``: the pictures are prepared (the canvas repaints its frame)
+        self.ready = ready or (lambda: None)
+        self.slot = session.runner.slot("pictures")
+        self._key: tuple | None = None  # (fit, interior pins) of the pictures prepared or being prepared
         self._pictures = None
         self._painted: dict[tuple, np.ndarray] = {}
 
     def picture(self, frame: int, outline: np.ndarray, scale: float) -> np.ndarray | None:
         """Frame ``frame`` (outline ``outline`` in frame pixels) filled with the keyframes' pictures, at
-        ``scale`` (<= 1) times the frame's size, transparent around: RGBA uint8; None when it cannot be made
-        (no fit, an image not read)."""
+        ``scale`` (<= 1) times the frame's size, transparent around: RGBA uint8; None while the pictures are
+        prepared or when they cannot be (no fit, an image not read)."""
         pictures = self._keyframe_pictures()
         if pictures is None:
             return None
@@ -86,23 +93,40 @@ class CanvasPictures:
 
     def _keyframe_pictures(self):
         fit = self.session.fit
-        pins = interior_pins(self.session) if fit is not None else []
-        pins_key = [(k, p.tobytes()) for k, p in pins]
-        if fit is not self._fit or pins_key != self._pins_key:
-            self._fit, self._pins_key, self._pictures, self._painted = fit, pins_key, None, {}
-        if self._pictures is None and fit is not None:
-            images = keyframe_images(self.session)
-            if images is None:
-                return None
-            from shapes_core.errors import ShapeMorphError
-            from shapes_core.texture import keyframe_pictures
+        if fit is None:
+            return None
+        pins = interior_pins(self.session)
+        key = (fit, tuple((k, p.tobytes()) for k, p in pins))
+        if self._key is not None and self._key[0] is fit and self._key[1] == key[1]:
+            return self._pictures  # None while the job runs
+        images = keyframe_images(self.session)
+        if images is None:
+            return None
+        self._key, self._pictures, self._painted = key, None, {}
+        morph = fit.morph
+        self.slot.start(lambda ctx: _prepare(morph, images, pins), on_result=lambda r: self._prepared(key, r))
+        return None
 
-            try:
-                self._pictures = keyframe_pictures(fit.morph, images, pins, max_side=CANVAS_MAX_SIDE)
-            except ShapeMorphError as exc:  # an interior pin outside its silhouette (from a file)
-                self.problem(f"Interior pins left out of the picture: {exc}")
-                self._pictures = keyframe_pictures(fit.morph, images, max_side=CANVAS_MAX_SIDE)
-        return self._pictures
+    def _prepared(self, key, result) -> None:
+        pictures, problem = result
+        if key is not self._key:
+            return
+        self._pictures = pictures
+        if problem:
+            self.problem(problem)
+        self.ready()
+
+
+def _prepare(morph, images, pins):
+    """The keyframe pictures for the canvas (a background job): ``(pictures, problem or None)``."""
+    from shapes_core.errors import ShapeMorphError
+    from shapes_core.texture import keyframe_pictures
+
+    try:
+        return keyframe_pictures(morph, images, pins, max_side=CANVAS_MAX_SIDE), None
+    except ShapeMorphError as exc:  # an interior pin outside its silhouette (from a file)
+        problem = f"Interior pins left out of the picture: {exc}"
+        return keyframe_pictures(morph, images, max_side=CANVAS_MAX_SIDE), problem
 
 
 def picture_fill_action(parent, session: Session):

@@ -65,7 +65,9 @@ class SessionView(SessionListener):
         self._on_morph = on_morph or (lambda fit: None)
         self._on_frames_complete = on_frames_complete or (lambda: None)
         self._last_outline = None  # the last frame drawn, shown greyed while the current one is computed
-        self.pictures = CanvasPictures(session, lambda text: self._notice(text, 15000))
+        self.pictures = CanvasPictures(
+            session, problem=lambda text: self._notice(text, 15000), ready=lambda: self.show_frame(self.player.frame)
+        )
         canvas.zoomed = self._zoomed
         session.doc.subscribe(self._on_doc)
 

@@ -50,13 +50,14 @@ def test_the_picture_fill_action_fills_the_canvas_with_the_pictures_and_undo_tak
     w = picture_window
     assert not w.picture_action.isChecked() and not w.canvas.shows_picture
     w.picture_action.trigger()
-    assert w.doc.output.fill == IMAGE_FILL and w.canvas.shows_picture
+    assert w.doc.output.fill == IMAGE_FILL
+    qtbot.waitUntil(lambda: w.canvas.shows_picture)  # the pictures are prepared in the background
     w.seek(4)
     assert w.canvas.shows_picture
     w.undo_stack.undo()
     assert w.doc.output.fill == DEFAULT_FILL and not w.picture_action.isChecked() and not w.canvas.shows_picture
     w.undo_stack.redo()
-    assert w.picture_action.isChecked() and w.canvas.shows_picture
+    assert w.picture_action.isChecked() and w.canvas.shows_picture  # prepared already: at once
     w.picture_action.trigger()  # back to the colour the fill had
     assert w.doc.output.fill == DEFAULT_FILL
 
@@ -66,6 +67,7 @@ def test_the_canvas_at_actual_size_shows_the_pixels_the_export_writes(qtbot, pic
     (the export paints the same frame with the same keyframe pictures: the GUI and the batch agree)."""
     w = picture_window
     w.picture_action.trigger()
+    qtbot.waitUntil(lambda: w.canvas.shows_picture)
     w.canvas.resize(600, 600)
     w.canvas.actual_size()
     w.seek(3)  # an in-between frame
@@ -109,16 +111,17 @@ def test_the_export_dialog_offers_the_image_fill_for_raster_formats(qtbot):
     assert dialog.export_settings().fill == dialog.fill_button.colour() and dialog.fill_button.isEnabled()
 
 
-def test_a_project_with_the_picture_fill_opens_with_it(make_window, wait_for_frames):
+def test_a_project_with_the_picture_fill_opens_with_it(qtbot, make_window, wait_for_frames):
     w = make_window(samples=True)
     wait_for_frames(w)
     w.doc.set_output(fill="image")
-    assert w.picture_action.isChecked() and w.canvas.shows_picture
+    assert w.picture_action.isChecked()
+    qtbot.waitUntil(lambda: w.canvas.shows_picture)
     assert w.exporter.default_settings().fill == IMAGE_FILL
     assert w.doc.to_project().output.fill == "image"
 
 
-def test_an_interior_pin_outside_its_silhouette_is_left_out_and_said(make_window, wait_for_frames):
+def test_an_interior_pin_outside_its_silhouette_is_left_out_and_said(qtbot, make_window, wait_for_frames):
     w = make_window(samples=True)
     wait_for_frames(w)
     said = []
@@ -126,5 +129,5 @@ def test_an_interior_pin_outside_its_silhouette_is_left_out_and_said(make_window
     a = w.doc.keyframes[0]
     w.doc.set_pins(a.uid, [[[1.0, 1.0], [200.0, 200.0]]], kind="interior_pins")  # (1, 1): the white corner
     w.doc.set_output(fill="image")
-    assert w.canvas.shows_picture  # drawn, without that pin
+    qtbot.waitUntil(lambda: w.canvas.shows_picture)  # drawn, without that pin
     assert said and "interior pin 1" in said[0] and "not inside the silhouette" in said[0]
