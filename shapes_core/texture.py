@@ -23,9 +23,9 @@ At a keyframe's time the frame is that keyframe's image inside its silhouette (p
 image's): the mesh is the identity.
 
 Speed (``benchmarks/bench_render.py``, four textured sample keyframes, two of them in a frame): 800x600 in
-10-12 ms (400x400: 6-9 ms). The mean-value coordinates were first computed per frame on a grid of the *frame* and sent back
-through ``cv2.remap`` (78-104 ms at 800x600): most of that time was the coordinates, which depend on the
-frame's outline; on the keyframe's side they are computed once.
+10-12 ms, 400x400 in 6-9 ms. The mean-value coordinates were first computed per frame on a grid of the
+*frame* and sent back through ``cv2.remap`` (78-104 ms at 800x600): most of that time was the coordinates,
+which depend on the frame's outline; on the keyframe's side they are computed once.
 """
 
 from __future__ import annotations
