@@ -20,7 +20,7 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .beside import beside
+from .beside import beside, can_fork
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
@@ -329,13 +329,15 @@ def fit_project(
     opts = project.output
     stage("reading keyframes")
     keyframes = keyframes_from_project(project, progress, should_stop, limits)
-    if len(keyframes) >= 2 and not compare_beside:
+    compare = len(keyframes) >= 2
+    in_parallel = compare and compare_beside and can_fork()
+    if compare and not in_parallel:
         stage("comparing keyframes")
         _report_mirror_hints(report, project_mirror_hints(project, keyframes, should_stop, progress), warn)
     stage("fitting the path")
-    with beside(project_mirror_hints, project, keyframes, enabled=compare_beside and len(keyframes) >= 2) as hints:
+    with beside(project_mirror_hints, project, keyframes, enabled=in_parallel) as hints:
         morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
-        if compare_beside and len(keyframes) >= 2:
+        if in_parallel:
             _report_mirror_hints(report, hints.result(), warn)
     times = opts.frame_times(morph)
     n_frames = report.n_frames = len(times)

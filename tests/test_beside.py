@@ -137,3 +137,31 @@ def test_the_batch_mirror_check_beside_the_fit_gives_the_same_hints_after_the_fi
         assert (warned_at > events.index("fitting the path")) == compare_beside, events
     assert [h.index for h in found[True][0]] == [1]
     assert found[True] == found[False]
+
+
+def test_where_no_fork_is_safe_the_mirror_check_runs_before_the_fit_as_without_it(tmp_path):
+    """fit_project(compare_beside=True) in a process with another thread: the comparison is made first and
+    its warning comes before the fit, as the docstring says (not after it, computed late)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from hard_shapes import letter_p_image
+
+    from shapes_core.pipeline import RenderReport, fit_project
+    from shapes_core.project import KeyframeEntry, Project
+    from shapes_core.settings import MorphSettings
+
+    images = [letter_p_image(tmp_path / "a.png"), letter_p_image(tmp_path / "b.png", flip=True, offset=(25, 10))]
+    project = Project([KeyframeEntry(Path(p)) for p in images], MorphSettings(n_samples=64))
+    stop = threading.Event()
+    worker = threading.Thread(target=stop.wait)
+    worker.start()
+    try:
+        events = []
+        report = RenderReport()
+        fit_project(
+            project, tmp_path / "m.json", stage=events.append, report=report, warn=events.append, compare_beside=True
+        )
+    finally:
+        stop.set()
+        worker.join()
+    assert report.mirror_messages and "comparing keyframes" in events
+    assert events.index(report.mirror_messages[0]) < events.index("fitting the path"), events
