@@ -44,27 +44,25 @@ def test_a_consumer_that_stops_stops_the_worker_at_once():
     assert threading.active_count() == before  # the worker has ended
 
 
-def test_in_parallel_runs_every_call_and_raises_an_error_at_the_end_of_the_block():
-    from shapes_core.export.prefetch import in_parallel
+def test_ordered_in_parallel_runs_every_call_gives_the_results_in_order_and_raises_an_error():
+    from shapes_core.export.prefetch import ordered_in_parallel
 
-    done = []
-    with in_parallel(lambda k: done.append(k), workers=2) as submit:
-        for k in range(50):
-            submit(k)
-    assert sorted(done) == list(range(50))
+    def square(k):
+        time.sleep(0.001 * (k % 3))  # finish out of order
+        return k * k
+
+    assert list(ordered_in_parallel(square, range(50), workers=2)) == [k * k for k in range(50)]
 
     def fails(k):
         if k == 7:
             raise OSError(28, "No space left on device")
 
     with pytest.raises(OSError, match="No space left"):
-        with in_parallel(fails, workers=2) as submit:
-            for k in range(20):
-                submit(k)
+        list(ordered_in_parallel(fails, range(20), workers=2))
 
 
-def test_a_cancel_in_the_block_drops_the_calls_not_started():
-    from shapes_core.export.prefetch import in_parallel
+def test_a_cancel_while_the_items_are_made_drops_the_calls_not_started():
+    from shapes_core.export.prefetch import ordered_in_parallel
 
     started = []
 
@@ -72,9 +70,11 @@ def test_a_cancel_in_the_block_drops_the_calls_not_started():
         started.append(k)
         time.sleep(0.05)
 
+    def items():
+        yield 0
+        yield 1
+        raise Cancelled("export cancelled")
+
     with pytest.raises(Cancelled):
-        with in_parallel(slow, workers=1) as submit:
-            submit(0)
-            submit(1)
-            raise Cancelled("export cancelled")
+        list(ordered_in_parallel(slow, items(), workers=1))
     assert started == [0]  # the call in flight finished; the queued one never ran

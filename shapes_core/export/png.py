@@ -15,7 +15,7 @@ from ..render import (
 from ._atomic import export_dir
 from ._common import ProgressFn, StopFn, frame_names, report
 from .checked import CheckedExport, check_writer_args
-from .prefetch import in_parallel
+from .prefetch import ordered_in_parallel
 
 
 def write_png_sequence(
@@ -74,13 +74,13 @@ def write_checked(
     names = frame_names(arr.shape[0], "png")
     opaque = style.background is not None and style.background[3] == 255
 
-    def save(frame: np.ndarray, name: str) -> None:
+    def save(item: tuple[np.ndarray, str]) -> None:
+        frame, name = item
         Image.fromarray(frame[..., :3] if opaque else frame).save(name, format="PNG")
 
     with export_dir(folder, r"frame-\d+\.png", should_stop) as tmp:
         # zlib compresses without the GIL: the frames are compressed on every core while the next are drawn
-        with in_parallel(save) as submit:
-            for k, frame in enumerate(checked.frames(should_stop)):
-                submit(frame, str(tmp / names[k]))
-                report(progress, (k + 1) / len(names))
+        named = ((frame, str(tmp / names[k])) for k, frame in enumerate(checked.frames(should_stop)))
+        for k, _ in enumerate(ordered_in_parallel(save, named)):
+            report(progress, (k + 1) / len(names))
     return [folder / n for n in names]

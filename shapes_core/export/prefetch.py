@@ -1,6 +1,6 @@
 """Frames made ahead on a second thread while the encoder works on the previous ones, and frames encoded on a
-pool of threads (:func:`in_parallel`, and :func:`ordered_in_parallel` where the results are written in order,
-for encoders that work frame by frame without the GIL: PNG, APNG).
+pool of threads, the results in order (:func:`ordered_in_parallel`, for encoders that work frame by frame
+without the GIL: PNG, APNG).
 
 The video encoders spend their time in native code without the GIL (FFmpeg's x264 and libvpx); rendering the
 next frames (Skia, the YUV conversion) meanwhile on another thread keeps both cores busy: a 120-frame 1080p
@@ -17,7 +17,6 @@ and the signal is delivered, as an exception, right after the wait, at most one 
 from __future__ import annotations
 
 import collections
-import contextlib
 import os
 import queue
 import threading
@@ -80,35 +79,6 @@ def prefetched(items: Iterable[T], depth: int = DEPTH) -> Iterator[T]:
         worker.join()
 
 
-@contextlib.contextmanager
-def in_parallel(work: Callable[..., object], workers: int | None = None) -> Iterator[Callable[..., None]]:
-    """A ``submit(*args)`` that runs ``work(*args)`` on a pool of threads (default one per core), with at most
-    two calls a worker in flight (memory stays flat).
-
-    Leaving the block waits for every call; an error of one is raised there (or at the next ``submit``). When
-    the block itself raises (a cancel), the calls not started are dropped and the running ones waited for.
-    """
-    workers = workers or os.cpu_count() or 1
-    pending: collections.deque = collections.deque()
-    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="export") as pool:
-
-        def submit(*args) -> None:
-            with deferred_signals():  # see the module docstring
-                while len(pending) >= 2 * workers:
-                    pending.popleft().result()
-                pending.append(pool.submit(work, *args))
-
-        try:
-            yield submit
-            with deferred_signals():
-                while pending:
-                    pending.popleft().result()
-        except BaseException:
-            for future in pending:
-                future.cancel()
-            raise
-
-
 def ordered_in_parallel(work: Callable[[T], R], items: Iterable[T], workers: int | None = None) -> Iterator[R]:
     """``work(item)`` for each of ``items`` on a pool of threads (default one per core), yielded in order.
 
@@ -126,9 +96,9 @@ def ordered_in_parallel(work: Callable[[T], R], items: Iterable[T], workers: int
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="export") as pool:
         try:
             for item in items:
-                pending.append(pool.submit(work, item))
                 if len(pending) >= 2 * workers:
                     yield next_result()
+                pending.append(pool.submit(work, item))
             while pending:
                 yield next_result()
         finally:
@@ -136,4 +106,4 @@ def ordered_in_parallel(work: Callable[[T], R], items: Iterable[T], workers: int
                 future.cancel()
 
 
-__all__ = ["DEPTH", "in_parallel", "ordered_in_parallel", "prefetched"]
+__all__ = ["DEPTH", "ordered_in_parallel", "prefetched"]
