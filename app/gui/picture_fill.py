@@ -32,8 +32,7 @@ def keyframe_images(session: Session) -> list[np.ndarray] | None:
         item = items.get(uid)
         if item is None or item.image is None:
             return None
-        rgba = np.asarray(item.image)
-        images.append(np.ascontiguousarray(rgba[..., :3] if rgba.ndim == 3 else np.repeat(rgba[..., None], 3, 2)))
+        images.append(np.ascontiguousarray(np.asarray(item.image)[..., :3]))  # the display copy is RGBA
     return images
 
 
