@@ -37,7 +37,11 @@ def test_the_forking_tests_pass_in_a_fresh_interpreter():
         timeout=300,
         cwd=Path(__file__).resolve().parent.parent,
     )
-    assert done.returncode == 0 and "6 passed, 1 skipped" in done.stdout, done.stdout + done.stderr
+    # every test of this module passed there; only this one skipped (that interpreter can fork)
+    import re
+
+    ran = re.search(r"(\d+) passed, 1 skipped in", done.stdout)
+    assert done.returncode == 0 and ran and int(ran.group(1)) >= 7, done.stdout + done.stderr
 
 
 def pid_and_square(x):
