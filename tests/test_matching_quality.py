@@ -241,11 +241,17 @@ def _open_issue(reason, failing):
 
 
 MIDPOINT_PAIRS = _open_issue(
-    "issue 8, open: the alignment of a geodesic's midpoint misses the correspondence the "
-    "path itself has, or d(a, b) misses the best alignment",
+    "issue 8, open: at N = 200 the geodesic's warped end is 0.06-0.23 away from its own outline (the warp "
+    "compresses parts of it into few samples), so distances measured afresh from the midpoint disagree with "
+    "the path; the slope bound also breaks the triangle inequality (cup-octopus). "
+    "benchmarks/bench_consistency.py; README, Known limitations",
     {"bird-fish", "horse-deer", "cup-octopus", "camel-elephant"},
 )
-ONE_SIDED_PAIRS = _open_issue("issue 8, open: one-sided alignments still differ by up to 5 %", {"bird-fish"})
+ONE_SIDED_PAIRS = _open_issue(
+    "issue 8, open: the two one-sided geodesics end at differently coarsened copies of the outlines (5.4 % at "
+    "N = 200, 1.6 % at N = 400); benchmarks/bench_consistency.py",
+    {"bird-fish"},
+)
 
 
 @functools.cache
