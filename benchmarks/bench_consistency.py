@@ -16,6 +16,12 @@ For each pair ``(a, b)`` and sample count N it prints:
   and a *coarsened* copy of the other outline, and a distance computed afresh from a midpoint cannot agree
   with it: ``d(mid, b)`` is measured against ``b`` itself. This column is the size of that discretisation
   error; it is what the ratio and one-sided rows measure at small N.
+
+A second table gives the floor under any such comparison, the *sampling noise*: the distance between two
+uniform N-gons of the same outline, one started half a sample after the other. No alignment can bring two
+different samplings of one outline closer than that, and a distance computed afresh samples the outlines
+differently from the path it is compared with. At N = 200 it is several times the 2 % targets (2 % of
+``d(a, b)``, about 0.01).
 """
 
 from __future__ import annotations
@@ -32,9 +38,13 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+import numpy as np  # noqa: E402
+
 from shapes_core.contours import extract_contour  # noqa: E402
+from shapes_core.polygon import sample_closed  # noqa: E402
 from shapes_core.sample_shapes import SAMPLE_SHAPES  # noqa: E402
 from shapes_core.shape_space import ShapeSpace  # noqa: E402
+from shapes_core.shape_space.srv import prepare_outline  # noqa: E402
 from tests import hard_shapes  # noqa: E402
 
 HARD_PAIRS = [("bird", "fish"), ("horse", "deer"), ("cup", "octopus"), ("camel", "elephant")]
@@ -50,6 +60,13 @@ def outlines(kind):
         get = {name: SAMPLE_SHAPES[name]() for pair in SAMPLE_PAIRS for name in pair}
         pairs = SAMPLE_PAIRS
     return [(a, get[a], b, get[b]) for a, b in pairs]
+
+
+def sampling_noise(space, xy):
+    """``space.distance`` between the uniform N-gon of ``xy`` and the one started half a sample later."""
+    poly = prepare_outline(xy)
+    n = space.n_samples
+    return space.distance(sample_closed(poly, np.arange(n) / n), sample_closed(poly, (np.arange(n) + 0.5) / n))
 
 
 def measure(space, xy_a, xy_b):
@@ -82,6 +99,13 @@ def main(argv=None):
                 flush=True,
             )
     print("* : a target missed (ratio within 2 % of 1, one-sided <= 2 %)")
+    names = dict.fromkeys(name for a, _, b, _ in pairs for name in (a, b))
+    shapes = {a: xy_a for a, xy_a, _, _ in pairs} | {b: xy_b for _, _, b, xy_b in pairs}
+    print("\nsampling noise: d(uniform N-gon, the same started half a sample later)")
+    print(f"{'N':>5} " + " ".join(f"{name:>8}" for name in names))
+    for n in args.n:
+        space = ShapeSpace(n, elastic=True)
+        print(f"{n:>5} " + " ".join(f"{sampling_noise(space, shapes[name]):8.3f}" for name in names), flush=True)
     return 0
 
 
