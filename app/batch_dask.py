@@ -55,7 +55,8 @@ def _write(out: Path, fitted, *chunks):
     project, morph, times, messages = fitted  # the project as the fit read it: not read and parsed again
     report = RenderReport()
     written = write_project(project, morph, times, np.concatenate(chunks), out, report=report)
-    return str(written), report.crossing_summary, messages
+    notes = [line for line in (report.crossing_summary, report.outside_summary) if line]
+    return str(written), notes, messages
 
 
 def _client(address: str, jobs: int | None):
@@ -120,12 +121,12 @@ def render_on_cluster(args, projects: list[Path], targets: list[Path]) -> int:
                 continue
             path, done = writes[future], done + 1
             try:
-                written, crossing, messages = future.result()
+                written, reports, messages = future.result()
             except Exception as exc:  # noqa: BLE001 - reported, the others go on
                 fail(path, exc)
                 continue
             if not args.quiet:
-                notes = "; ".join([*messages, *([crossing] if crossing else [])])
+                notes = "; ".join([*messages, *reports])
                 line = f"[{done}/{len(projects)}] {path.name}: ok -> {written}" + (f" ({notes})" if notes else "")
                 print(line, file=sys.stderr)
     finally:

@@ -317,7 +317,19 @@ def _add_output_options(p):
         help="frames per second, 0.5..240 (default 24; a GIF plays at most 50)",
     )
     g.add_argument(
-        "--size", type=_size, default=None, metavar="WxH", help="frame size WxH (default: first keyframe image)"
+        "--size",
+        type=_size,
+        default=None,
+        metavar="WxH",
+        help="frame size WxH (default: the union of the keyframe images, grown by --margin)",
+    )
+    g.add_argument(
+        "--margin",
+        type=_bounded("margin"),
+        default=None,
+        metavar="PX",
+        help="pixels added to the frame on every side, for in-between frames that reach outside it, 0..4096 "
+        "(default 0)",
     )
     g.add_argument(
         "--fill",
@@ -586,6 +598,8 @@ def cmd_batch(args) -> int:
             print(f"warning: {report.crossing_summary}", file=sys.stderr)
         elif not args.quiet:
             print(report.crossing_summary, file=sys.stderr)
+    if report.outside_summary is not None:  # frames cut off at the frame's edge: a warning, with the fix
+        print(f"warning: {report.outside_summary} (--margin)", file=sys.stderr)
     if not args.quiet:
         print(f"wrote {result} ({report.n_frames} frames) in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     return EXIT_OK
@@ -603,6 +617,21 @@ def _expand_projects(given: list[Path]) -> list[Path]:
         else:
             out.append(path)
     return out
+
+
+#: the ``batch`` options that set a project's output options (OutputOptions fields of the same names)
+OUTPUT_OPTION_NAMES = (
+    "frames",
+    "fps",
+    "size",
+    "margin",
+    "fill",
+    "outline",
+    "background",
+    "gif_loop",
+    "ping_pong",
+    "quality",
+)
 
 
 def _project_from_args(args):
@@ -624,11 +653,7 @@ def _project_from_args(args):
         project = Project([KeyframeEntry(Path(p)) for p in images])
     _apply_extraction_options(project, args)
     _apply_settings(project, args)
-    changes = {
-        name: getattr(args, name)
-        for name in ("frames", "fps", "size", "fill", "outline", "background", "gif_loop", "ping_pong", "quality")
-        if getattr(args, name) is not None
-    }
+    changes = {name: getattr(args, name) for name in OUTPUT_OPTION_NAMES if getattr(args, name) is not None}
     for name in ("outline", "background"):
         if changes.get(name) == "none":
             changes[name] = None

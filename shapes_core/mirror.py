@@ -107,6 +107,41 @@ def mirror_outline(xy: ArrayLike) -> np.ndarray:
     return xy
 
 
+class _Comparison:
+    """Shape distances of a keyframe and of its mirror image to the previous keyframe, measured at any rotation
+    and, with a turn limit, also as the morph measures them (:func:`~shapes_core.shape_space.align_chain`
+    with that limit, geodesics that keep the aligned rotation)."""
+
+    def __init__(self, n_samples: int, elastic: bool, max_rotation: float | None):
+        from .shape_space import ShapeSpace
+
+        self.n_samples, self.elastic = n_samples, elastic
+        self.ways: list[tuple[object, float | None]] = [(ShapeSpace(n_samples=n_samples, elastic=elastic), None)]
+        if max_rotation is not None:
+            self.ways.append((ShapeSpace(n_samples=n_samples, elastic=elastic, realign=False), max_rotation))
+
+    def _distance(self, space, limit, a, b) -> float:
+        if limit is None:
+            return float(space.distance(a, b))
+        from .shape_space import align_chain
+
+        chain = align_chain([a, b], self.n_samples, self.elastic, max_rotation=limit)
+        return float(space.dist(chain.q[0], chain.q[1]))
+
+    def best(self, a: np.ndarray, b: np.ndarray, should_stop: StopFn = None) -> tuple[float, float]:
+        """``(d, d_m)``: the distances to ``b`` and to ``b`` mirrored, of the way of measuring that favours
+        the mirror most (largest ``1 - d_m / d``)."""
+        found = []
+        for space, limit in self.ways:
+            check_stop(should_stop, "cancelled while comparing keyframes")
+            d = self._distance(space, limit, a, b)
+            check_stop(should_stop, "cancelled while comparing keyframes")
+            d_m = self._distance(space, limit, a, mirror_outline(b))
+            found.append((1.0 - d_m / d if d > 0 else -math.inf, d, d_m))
+        _, d, d_m = max(found)
+        return d, d_m
+
+
 def mirror_hints(
     outlines: Sequence[ArrayLike] | np.ndarray,
     names: Sequence[str | None] | None = None,
@@ -114,6 +149,7 @@ def mirror_hints(
     elastic: bool = True,
     threshold: float = DEFAULT_THRESHOLD,
     *,
+    max_rotation: float | None = None,
     min_difference: float = DEFAULT_MIN_DIFFERENCE,
     should_stop: StopFn = None,
     progress: ProgressFn = None,
@@ -140,6 +176,14 @@ def mirror_hints(
         Elastic matching (as the morph's setting).
     threshold : float in [0, 1)
         Smallest relative improvement reported (default 0.15: the mirror is at least 15 % closer).
+    max_rotation : float, optional
+        The turn limit of the morph, in radians (:attr:`~shapes_core.settings.MorphSettings.rotation_limit`,
+        the morph's default with pose "keep"). The pair is then also compared as the morph measures it
+        (:func:`~shapes_core.shape_space.align_chain` with that limit), and the comparison that favours the
+        mirror more decides: a keyframe facing the other way cannot be matched turned over within the limit,
+        so the morph matches it head to tail even where the best match at any rotation is not much worse
+        than the mirror's (MPEG-7 horse-1 -> deer-1: 9 % at any rotation, 26 % within 45 degrees). Default:
+        any rotation only.
     min_difference : float >= 0
         Smallest absolute improvement ``d - d_m`` reported (default 0.05): a (nearly) left-right symmetric
         shape is as close to its mirror image as the distance can tell, and never gets a hint.
@@ -159,7 +203,7 @@ def mirror_hints(
         A bad outline (naming it), names of the wrong length, a bad ``threshold`` or ``n_samples``;
         :class:`~shapes_core.errors.DegenerateShapeError` for an outline that is no shape.
     """
-    from .shape_space import ShapeSpace, prepare_outline
+    from .shape_space import prepare_outline
 
     if isinstance(outlines, np.ndarray) and outlines.ndim == 3:
         outlines = list(outlines)
@@ -184,25 +228,22 @@ def mirror_hints(
         raise InvalidInputError(f"min_difference must be a finite number >= 0, got {min_difference!r}")
     if not isinstance(elastic, (bool, np.bool_)):
         raise InvalidInputError(f"elastic must be true or false, got {elastic!r}")
-    space = ShapeSpace(n_samples=n_samples, elastic=bool(elastic))
+    if max_rotation is not None and not (isinstance(max_rotation, (int, float)) and 0 <= max_rotation < math.inf):
+        raise InvalidInputError(f"max_rotation must be None or a finite angle >= 0 in radians, got {max_rotation!r}")
+    space = _Comparison(n_samples, bool(elastic), max_rotation)
     # validated once, naming the outline; the distances below then only meet valid shapes
     arrays = [
         prepare_outline(xy, f"outlines[{i}]" + (f" ({n})" if n else ""))
         for i, (xy, n) in enumerate(zip(outlines, names))
     ]
 
-    def distance(a, b):
-        check_stop(should_stop, "cancelled while comparing keyframes")
-        return space.distance(a, b)
-
-    screen = ShapeSpace(n_samples=min(SCREEN_SAMPLES, n_samples), elastic=bool(elastic))
+    screen = _Comparison(min(SCREEN_SAMPLES, n_samples), bool(elastic), max_rotation)
 
     def clearly_not_mirrored(a, b) -> bool:
         """At :data:`SCREEN_SAMPLES` samples the mirror image is no better by a wide margin: no hint."""
         if screen.n_samples >= n_samples:
             return False
-        check_stop(should_stop, "cancelled while comparing keyframes")
-        d, d_m = screen.distance(a, b), screen.distance(a, mirror_outline(b))
+        d, d_m = screen.best(a, b, should_stop)
         return d <= 0 or 1.0 - d_m / d < threshold - SCREEN_MARGIN
 
     hints = []
@@ -212,8 +253,7 @@ def mirror_hints(
             if progress is not None:
                 progress(i / pairs)
             continue
-        d = distance(arrays[i - 1], arrays[i])
-        d_m = distance(arrays[i - 1], mirror_outline(arrays[i]))
+        d, d_m = space.best(arrays[i - 1], arrays[i], should_stop)
         gain = 1.0 - d_m / d if d > 0 else 0.0
         if d > 0 and gain >= threshold and d - d_m >= min_difference:
             hints.append(MirrorHint(i, names[i], float(d), float(d_m), float(gain)))

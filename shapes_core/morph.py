@@ -116,8 +116,7 @@ def align_keyframes(
         rest over from ``chain`` (:func:`~shapes_core.shape_space.pose.carried_chain`): an approximation, for
         an editor's preview.
     """
-    limited = settings.max_rotation < 180.0 and settings.pose == "keep"
-    max_rotation = float(np.radians(settings.max_rotation)) if limited else None
+    max_rotation = settings.rotation_limit
     pins = _chain_pins(keyframes, settings.loop)
     outlines = [k.outline for k in keyframes]
     n, elastic = settings.n_samples, settings.elastic
@@ -228,7 +227,7 @@ class Morph:
         check_stop(should_stop, "cancelled while aligning keyframes")
         # the turn limit keeps keyframes in their own orientation; normalised frames show the aligned shapes,
         # where the free (best) alignment already removes every turn between consecutive keyframes
-        limited = settings.max_rotation < 180.0 and settings.pose == "keep"
+        limited = settings.rotation_limit is not None
         # with a rotation limit the geodesics must not re-optimise the rotation either (realign=False)
         self.space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=not limited)
         if alignment is not None and alignment.q.shape[:2] == (len(keyframes), settings.n_samples):

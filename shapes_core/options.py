@@ -119,6 +119,7 @@ BOUNDS: dict[str, Bound] = {
         Bound("fps", False, 0.5, 240),
         Bound("width", True, 1, 16384, unit="pixels"),
         Bound("height", True, 1, 16384, unit="pixels"),
+        Bound("margin", True, 0, 4096, unit="pixels"),  # grows the output frame on every side
         Bound("gif_loop", True, 0, 65535),
         Bound("quality", True, 1, 100),  # video (H.264, VP9): constant quality, higher is better
         # extraction (ExtractionOptions, the keyframe panel, the CLI)

@@ -125,26 +125,75 @@ def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> n
     return np.ascontiguousarray(np.clip(np.rint(rgb * 255), 0, 255).astype(np.uint8))
 
 
-def output_size(morph: Morph, size: Sequence[int] | None = None) -> tuple[int, int]:
-    """The frame size: ``size`` if given, else the first keyframe image's size."""
-    w, h = size if size is not None else morph.frame_size
-    return w, h
+def output_size(morph: Morph, size: Sequence[int] | None = None, margin: int = 0) -> tuple[int, int]:
+    """The frame size: ``size`` if given, else the morph's frame (the union of the keyframe images'
+    rectangles) grown by ``margin`` pixels on every side."""
+    if size is not None:
+        w, h = size
+        return int(w), int(h)
+    w0, h0 = morph.frame_size
+    return w0 + 2 * margin, h0 + 2 * margin
 
 
-def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int]) -> np.ndarray:
+def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int], margin: int = 0) -> np.ndarray:
     """Map morph outlines into a frame of ``size``.
 
-    The morph's coordinates are the pixels of a frame of ``morph.frame_size`` (the first keyframe image's
-    size), with the keyframes in place (pose "keep") or centred at one size (pose "normalize"). They are
-    scaled uniformly and centred into ``size``, so at the morph's own frame size they are unchanged and an
-    export shows what the GUI's canvas shows.
+    The morph's coordinates are the pixels of a frame of ``morph.frame_size`` (the union of the keyframe
+    images' rectangles), with the keyframes in place (pose "keep") or centred at one size (pose "normalize").
+    That frame grown by ``margin`` pixels on every side (the outlines moved by ``margin`` right and down) is
+    scaled uniformly and centred into ``size``, so at the morph's own frame size with no margin they are
+    unchanged and an export shows what the GUI's canvas shows.
     """
     outlines = np.asarray(outlines, dtype=float)
     w0, h0 = morph.frame_size
+    w0, h0 = w0 + 2 * margin, h0 + 2 * margin
     w, h = size
     scale = min(w / w0, h / h0)
-    offset = np.array([(w - scale * w0) / 2, (h - scale * h0) / 2])
+    offset = np.array([(w - scale * w0) / 2, (h - scale * h0) / 2]) + scale * margin
     return outlines * scale + offset
+
+
+def _output_scale(morph: Morph, size: tuple[int, int], margin: int) -> float:
+    """Output pixels per morph pixel of :func:`to_output_pixels`."""
+    w0, h0 = morph.frame_size
+    return min(size[0] / (w0 + 2 * margin), size[1] / (h0 + 2 * margin))
+
+
+def frames_outside(pixels: ArrayLike, size: tuple[int, int]) -> np.ndarray:
+    """How far each frame's outline reaches outside a frame of ``size``: shape (F,), pixels, 0 when inside.
+
+    ``pixels`` (F, M, 2) are outlines in output pixels (:func:`to_output_pixels`); the largest distance of a
+    point beyond any of the four edges counts.
+    """
+    pts = np.asarray(pixels, dtype=float)
+    w, h = size
+    lo, hi = pts.min(axis=1), pts.max(axis=1)
+    beyond = np.stack([-lo[:, 0], -lo[:, 1], hi[:, 0] - w, hi[:, 1] - h], axis=1)
+    return np.maximum(beyond.max(axis=1), 0.0)
+
+
+def outside_summary(outside: ArrayLike, scale: float = 1.0, margin: int = 0, limit: int = 10) -> str | None:
+    """One line about the frames that reach outside the output frame, or None when every frame is inside.
+
+    ``outside`` is :func:`frames_outside` (output pixels); ``scale`` is the output pixels per morph pixel and
+    ``margin`` the margin already used, so that the line can name the margin that holds every frame:
+    ``"31 of 61 frames reach outside the output frame, by up to 145 px: 2-18, 29-31; margin 146 holds them"``.
+    Less than half a pixel does not count (antialiasing stays inside).
+    """
+    over = np.asarray(outside, dtype=float).reshape(-1)
+    bad = np.flatnonzero(over > OUTSIDE_TOLERANCE)
+    if bad.size == 0:
+        return None
+    worst = float(over.max())
+    needed = margin + int(np.ceil(worst / scale))
+    return (
+        f"{bad.size} of {over.size} frames reach outside the output frame, by up to {int(np.ceil(worst))} px: "
+        f"{frame_ranges(bad + 1, limit)}; margin {needed} holds them"
+    )
+
+
+#: pixels a frame may reach beyond the output frame's edge before it counts as outside
+OUTSIDE_TOLERANCE = 0.5
 
 
 @dataclass
@@ -159,6 +208,10 @@ class RenderReport:
         The user-facing sentence of each hint.
     crossing : ndarray of shape (F,), bool, or None
         Which computed frames have an outline that crosses itself (None until the frames are computed).
+    outside : ndarray of shape (F,) or None
+        How far each frame reaches outside the output frame, in output pixels (:func:`frames_outside`; None
+        until the frames are placed); ``outside_scale`` (output pixels per morph pixel) and ``margin`` (the
+        project's) let :attr:`outside_summary` name the margin that holds every frame.
     path : Path or None
         What was written.
     n_frames : int or None
@@ -170,11 +223,20 @@ class RenderReport:
     crossing: np.ndarray | None = None
     path: Path | None = None
     n_frames: int | None = None
+    outside: np.ndarray | None = None
+    outside_scale: float = 1.0
+    margin: int = 0
 
     @property
     def crossing_summary(self) -> str | None:
         """:func:`crossing_summary` of :attr:`crossing` (None before the frames were computed)."""
         return None if self.crossing is None else crossing_summary(self.crossing)
+
+    @property
+    def outside_summary(self) -> str | None:
+        """:func:`outside_summary` of :attr:`outside`: None before the frames were placed, or when every
+        frame is inside the output frame."""
+        return None if self.outside is None else outside_summary(self.outside, self.outside_scale, self.margin)
 
 
 def project_mirror_hints(
@@ -182,7 +244,7 @@ def project_mirror_hints(
 ) -> tuple[list[MirrorHint], list[str]]:
     """:func:`~shapes_core.mirror.mirror_hints` of a project's extracted keyframes, with their messages.
 
-    Uses the project's ``n_samples`` and ``elastic`` settings; the messages say when the keyframe is mirrored
+    Uses the project's ``n_samples``, ``elastic`` and turn limit (``rotation_limit``); the messages say when the keyframe is mirrored
     already. An outline the comparison cannot use gives no hint (the fit reports it).
     """
     try:
@@ -191,6 +253,7 @@ def project_mirror_hints(
             [k.name for k in keyframes],
             n_samples=project.settings.n_samples,
             elastic=project.settings.elastic,
+            max_rotation=project.settings.rotation_limit,
             should_stop=should_stop,
             progress=progress,
         )
@@ -345,7 +408,7 @@ def fit_project(
     check_export_memory(
         format_entry_for_path(out),
         n_written,
-        output_size(morph, opts.size),
+        output_size(morph, opts.size, opts.margin),
         len(morph.keyframe_outlines[0]),
         limits.export_bytes,
     )  # before the frames are computed
@@ -369,8 +432,11 @@ def write_project(
     report = RenderReport() if report is None else report
     opts = project.output
     report.crossing = crossing_frames(outlines)
-    size = output_size(morph, opts.size)
-    pixels = to_output_pixels(morph, outlines, size)
+    size = output_size(morph, opts.size, opts.margin)
+    pixels = to_output_pixels(morph, outlines, size, opts.margin)
+    report.outside = frames_outside(pixels, size)
+    report.outside_scale = _output_scale(morph, size, opts.margin)
+    report.margin = opts.margin
     out = Path(out)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)

@@ -14,7 +14,7 @@ Format (version 1)::
       "settings": {"n_samples": 200, "elastic": true, "pose": "keep", "directions": "bisector",
                    "timing": "uniform", "loop": false, "max_rotation": 45.0},
       "output": {"frames": null, "fps": 24.0, "size": null, "fill": "#1f4e9c", "outline": null,
-                 "background": "#ffffff", "gif_loop": 0, "ping_pong": false, "quality": 70}
+                 "background": "#ffffff", "gif_loop": 0, "ping_pong": false, "quality": 70, "margin": 0}
     }
 
 Image paths are stored relative to the project file's folder when possible, so a project folder can be
@@ -142,6 +142,10 @@ class OutputOptions:
         Play forward then backward.
     quality : int
         Video quality 1..100, higher is better (MP4 and WebM; ``BOUNDS["quality"]``).
+    margin : int
+        Pixels added to the morph's frame on every side (``BOUNDS["margin"]``; default 0), for in-between
+        frames that reach outside the union of the keyframe images: the content moves by ``margin`` to the
+        right and down. With ``size`` the grown frame is scaled into that size.
     """
 
     frames: int | None = None
@@ -153,6 +157,7 @@ class OutputOptions:
     gif_loop: int = 0
     ping_pong: bool = False
     quality: int = DEFAULT_VIDEO_QUALITY
+    margin: int = 0
 
     def __post_init__(self):
         if self.frames is not None:
@@ -176,6 +181,7 @@ class OutputOptions:
         object.__setattr__(self, "gif_loop", BOUNDS["gif_loop"].check(self.gif_loop))
         check_bool(self.ping_pong, "ping_pong")
         object.__setattr__(self, "quality", BOUNDS["quality"].check(self.quality))
+        object.__setattr__(self, "margin", BOUNDS["margin"].check(self.margin))
 
     def frame_times(self, morph: Any) -> np.ndarray:
         """The times of the frames to render of ``morph``: :attr:`frames` evenly spaced

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
@@ -63,6 +64,14 @@ class MorphSettings:
             check_bool(getattr(self, name), name)
         for name, allowed in (("pose", POSE_MODES), ("directions", DIRECTIONS), ("timing", TIMINGS)):
             check_choice(getattr(self, name), name, allowed)
+
+    @property
+    def rotation_limit(self) -> float | None:
+        """The turn limit the keyframe alignment uses, in radians: :attr:`max_rotation` with pose "keep" below
+        180 degrees, else None (any rotation)."""
+        if self.max_rotation < 180.0 and self.pose == "keep":
+            return math.radians(self.max_rotation)
+        return None
 
     def to_dict(self) -> dict:
         """Plain dict (for JSON project files)."""

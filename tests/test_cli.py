@@ -570,3 +570,27 @@ def test_an_unexpected_crash_exits_70_with_its_traceback_not_1(monkeypatch, caps
     assert main(["figures", "-o", "x"]) == 1
     err = capsys.readouterr().err
     assert err.strip() == "shapemorph: error: no such thing"
+
+
+def test_frames_outside_the_output_frame_get_a_warning_naming_the_margin_that_holds_them(tmp_path, capsys):
+    """Squares at three corners of their images, in a loop: the path bulges past the top edge. The warning
+    (also with --quiet) names the margin; with that --margin the frames fit and the warning is gone."""
+    import cv2
+
+    paths = []
+    for name, (x, y) in {"a": (0, 0), "b": (160, 0), "c": (80, 160)}.items():
+        img = np.zeros((200, 200), np.uint8)
+        cv2.rectangle(img, (x, y), (x + 39, y + 39), 255, -1)
+        cv2.imwrite(str(tmp_path / f"{name}.png"), img)
+        paths.append(str(tmp_path / f"{name}.png"))
+    argv = ["batch", *paths, "--loop", "--frames", "30", "--samples", "64", "--quiet"]
+    code, out, err = run(capsys, *argv, "-o", str(tmp_path / "m.npz"))
+    assert code == 0 and out == ""
+    lines = [line for line in err.splitlines() if "outside the output frame" in line]
+    assert len(lines) == 1 and lines[0].startswith("warning: ") and lines[0].endswith(" holds them (--margin)")
+    margin = lines[0].rsplit("margin ", 1)[1].split()[0]
+    code, _, err = run(capsys, *argv, "-o", str(tmp_path / "m2.npz"), "--margin", margin)
+    assert code == 0 and "outside the output frame" not in err
+    assert tuple(np.load(tmp_path / "m2.npz")["size"]) == (200 + 2 * int(margin),) * 2
+    code, _, err = run(capsys, *argv, "-o", str(tmp_path / "m3.npz"), "--margin", "-1")
+    assert code == 2 and "--margin" in err

@@ -219,3 +219,50 @@ def test_the_coarse_screen_changes_no_verdict(monkeypatch):
     monkeypatch.setattr(mirror, "SCREEN_SAMPLES", 10**6)  # no screen: every pair compared at 120 samples
     full = [h.index for h in mirror.mirror_hints(sequence, n_samples=120)]
     assert screened == full and 1 in full and 4 in full
+
+
+def test_with_the_morph_s_turn_limit_the_hint_also_compares_the_matches_the_morph_makes():
+    """A horse facing left before a deer facing right (the procedural test shapes): at any rotation the
+    mirrored deer is 2.7 % closer, within the morph's 45 degrees 5.5 % (the horse cannot be turned over onto
+    the deer, so the morph matches head to tail). With the limit the larger gain decides, and its distances
+    are the morph's own (``Morph.distances``, an independent path through the keyframe chain)."""
+    import math
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import hard_shapes as hs
+
+    from shapes_core.contours import extract_contour
+    from shapes_core.morph import Keyframe, Morph
+    from shapes_core.settings import MorphSettings
+
+    horse = extract_contour(hs.horse(0.0, "left"))
+    deer = extract_contour(hs.deer(0.15, "right"))
+    settings = MorphSettings(n_samples=N)
+    limit = settings.rotation_limit
+    assert limit == pytest.approx(math.radians(45.0))
+    free = mirror_hints([horse, deer], threshold=0.0, min_difference=0.0)
+    limited = mirror_hints([horse, deer], threshold=0.0, min_difference=0.0, max_rotation=limit)
+    assert len(free) == 1 and len(limited) == 1
+    assert limited[0].gain > free[0].gain + 0.01, (free, limited)
+    morph_d = Morph([Keyframe(horse), Keyframe(deer)], settings).distances[0]
+    morph_d_m = Morph([Keyframe(horse), Keyframe(mirror_outline(deer))], settings).distances[0]
+    assert limited[0].distance == pytest.approx(morph_d, rel=1e-9)
+    assert limited[0].mirrored_distance == pytest.approx(morph_d_m, rel=1e-9)
+    # a threshold between the two gains: only the comparison with the morph's limit gives the hint
+    between = (free[0].gain + limited[0].gain) / 2
+    assert mirror_hints([horse, deer], threshold=between, min_difference=0.0) == []
+    assert [
+        h.index for h in mirror_hints([horse, deer], threshold=between, min_difference=0.0, max_rotation=limit)
+    ] == [1]
+    # same-facing keyframes get no hint either way
+    right = extract_contour(hs.horse(0.0, "right"))
+    assert mirror_hints([right, deer], max_rotation=limit) == []
+
+
+def test_a_bad_max_rotation_is_refused_by_name():
+    square = np.array([[0, 0], [10, 0], [10, 10], [0, 10], [0, 5], [5, 5], [5, 2], [2, 2]], float)
+    for bad in (-0.1, float("nan"), float("inf"), "45"):
+        with pytest.raises(InvalidInputError, match="max_rotation"):
+            mirror_hints([square, square], max_rotation=bad)

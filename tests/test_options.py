@@ -27,6 +27,7 @@ SHARED = {
     "fps": ("--fps", ("output", "fps")),
     "gif_loop": ("--gif-loop", ("output", "gif_loop")),
     "quality": ("--quality", ("output", "quality")),
+    "margin": ("--margin", ("output", "margin")),
     "threshold": ("--threshold", ("extraction", "threshold")),
     "smoothing": ("--smoothing", ("extraction", "smoothing")),
 }

@@ -95,3 +95,78 @@ def test_render_project_fills_the_report_and_returns_the_path(tmp_path):
     render_project(project, tmp_path / "m3.json", report=report)
     assert [h.index for h in report.mirror_hints] == [1]
     assert "mirrored now: take the mirror off" in report.mirror_messages[0]
+
+
+# ------------------------------------------------------------------ frames outside the output frame, margin
+class _FrameOnly:
+    """What the placement functions read of a morph: its frame size."""
+
+    def __init__(self, w, h):
+        self.frame_size = (w, h)
+
+
+def test_a_margin_grows_the_frame_on_every_side_and_moves_the_content():
+    from shapes_core.pipeline import output_size, to_output_pixels
+
+    morph = _FrameOnly(200, 100)
+    square = np.array([[[10.0, 10.0], [50.0, 10.0], [50.0, 50.0], [10.0, 50.0]]])
+    assert output_size(morph) == (200, 100) and output_size(morph, margin=30) == (260, 160)
+    np.testing.assert_allclose(to_output_pixels(morph, square, (260, 160), 30), square + 30)
+    np.testing.assert_allclose(to_output_pixels(morph, square, (200, 100)), square)
+    # a requested size: the grown frame (260 x 160) is scaled into it, centred (scale 0.5 from the width)
+    placed = to_output_pixels(morph, square, (130, 100), 30)
+    np.testing.assert_allclose(placed, (square + 30) * 0.5 + [0.0, (100 - 80) / 2])
+    assert output_size(morph, (130, 100), 30) == (130, 100)
+
+
+def test_frames_outside_measures_the_farthest_point_beyond_any_edge():
+    from shapes_core.pipeline import frames_outside
+
+    inside = np.array([[1.0, 1.0], [99.0, 1.0], [99.0, 49.0], [1.0, 49.0]])
+    frames = np.stack([inside, inside + [-7.0, 0.0], inside + [0.0, 12.5], inside * [1.0, 1.0] + [3.0, -2.0]])
+    np.testing.assert_allclose(frames_outside(frames, (100, 50)), [0.0, 6.0, 11.5, 2.0])
+
+
+def test_outside_summary_names_the_frames_and_the_margin_that_holds_them():
+    from shapes_core.pipeline import outside_summary
+
+    over = np.zeros(61)
+    over[[1, 2, 3, 9]] = [4.0, 12.2, 0.4, 30.0]  # frame 4 (0.4 px, antialiasing) does not count
+    assert outside_summary(over) == (
+        "3 of 61 frames reach outside the output frame, by up to 30 px: 2-3, 10; margin 30 holds them"
+    )
+    # output pixels at scale 2 of morph pixels, with a margin of 5 already: 30 output px are 15 more morph px
+    assert outside_summary(over, scale=2.0, margin=5).endswith("by up to 30 px: 2-3, 10; margin 20 holds them")
+    assert outside_summary(np.full(5, 0.5)) is None
+
+
+def test_the_suggested_margin_holds_every_frame(tmp_path):
+    """Three squares at three corners of their images, in a loop: the C1 path bulges past the top edge. The
+    report's margin, given back as the project's margin, leaves no frame outside (and moves every frame by
+    it)."""
+    import cv2
+
+    from shapes_core.pipeline import frames_outside, outside_summary
+
+    paths = []
+    for name, (x, y) in {"a": (0, 0), "b": (160, 0), "c": (80, 160)}.items():
+        img = np.zeros((200, 200), np.uint8)
+        cv2.rectangle(img, (x, y), (x + 39, y + 39), 255, -1)
+        cv2.imwrite(str(tmp_path / f"{name}.png"), img)
+        paths.append(tmp_path / f"{name}.png")
+    project = Project([KeyframeEntry(p) for p in paths], MorphSettings(n_samples=64, loop=True))
+    project.output = project.output.with_(frames=30)
+    report = RenderReport()
+    render_project(project, tmp_path / "m.npz", report=report)
+    line = report.outside_summary
+    assert line is not None and line.startswith(f"{int((report.outside > 0.5).sum())} of 30 frames")
+    needed = int(line.rsplit("margin ", 1)[1].split()[0])
+    assert needed >= report.outside.max() - 1.0
+    project.output = project.output.with_(margin=needed)
+    again = RenderReport()
+    render_project(project, tmp_path / "m2.npz", report=again)
+    assert again.outside_summary is None and again.outside.max() <= 0.5
+    first, second = np.load(tmp_path / "m.npz"), np.load(tmp_path / "m2.npz")
+    np.testing.assert_allclose(second["outlines"], first["outlines"] + needed, atol=1e-9)
+    assert tuple(second["size"]) == (200 + 2 * needed, 200 + 2 * needed)
+    assert outside_summary(frames_outside(second["outlines"], tuple(second["size"]))) is None

@@ -121,7 +121,8 @@ def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None,
         keyframes mirrored).
     names : list of str
     settings : MorphSettings
-        ``n_samples`` and ``elastic`` are used.
+        ``n_samples``, ``elastic`` and the turn limit (``rotation_limit``) are used, so that the hints compare
+        the matches the morph makes.
 
     Returns
     -------
@@ -135,6 +136,7 @@ def compute_mirror_hints(outlines, names, settings, progress: ProgressFn = None,
         names,
         n_samples=settings.n_samples,
         elastic=settings.elastic,
+        max_rotation=settings.rotation_limit,
         should_stop=should_stop,
         progress=progress,
     )
@@ -357,6 +359,7 @@ class ExportJob:
     quality: int = 70  # video quality 1..100 (shapes_core.options.DEFAULT_VIDEO_QUALITY)
     pictures: list | None = None  # the keyframe images (RGB uint8, morph order): the picture fill
     interior_pins: list | None = None  # (k, pins (m, 2, 2)) of the picture fill
+    margin: int = 0  # pixels added to the morph's frame on every side (shapes_core.pipeline.to_output_pixels)
 
     @classmethod
     def from_settings(cls, settings, times, pictures=None, interior_pins=None) -> ExportJob:
@@ -394,6 +397,7 @@ class ExportJob:
             quality=int(s.quality),
             pictures=list(pictures) if s.picture else None,
             interior_pins=list(interior_pins or []) if s.picture else None,
+            margin=int(s.margin),
         )
 
 
@@ -450,7 +454,7 @@ def run_export(
         if progress is not None:
             progress(0.5 * done / len(todo))
     base = 0.5 if len(todo) else 0.0
-    scaled = to_output_pixels(handle.morph, outlines, tuple(job.size))
+    scaled = to_output_pixels(handle.morph, outlines, tuple(job.size), job.margin)
     export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
     painter = None
     if job.pictures is not None:

@@ -102,7 +102,8 @@ class ExportController:
         """The export dialog's starting values: the last export's, adjusted to this project."""
         doc, n = self.session.doc, self.session.n_frames
         out, morph, last = doc.output, self.session.morph, self.last
-        w, h = out.size or (morph.frame_size if morph is not None else (400, 400))
+        frame = morph.frame_size if morph is not None else (400, 400)
+        w, h = out.size or (frame[0] + 2 * out.margin, frame[1] + 2 * out.margin)
         base = last or ExportSettings(
             path=str(Path(self._folder()) / ((doc.path.stem if doc.path else "morph") + ".gif"))
         )
@@ -122,6 +123,7 @@ class ExportController:
             outline=out.outline,
             ping_pong=out.ping_pong,
             quality=out.quality,
+            margin=out.margin,
         )
 
     def again_settings(self) -> ExportSettings | None:
@@ -152,7 +154,8 @@ class ExportController:
             return False
         self.cancel()  # a new export cancels the running one: reported as Cancel does
         self._remember(settings)
-        s, frame_size = settings, tuple(session.morph.frame_size)
+        s, (w0, h0) = settings, session.morph.frame_size
+        framed = (w0 + 2 * s.margin, h0 + 2 * s.margin)
         session.set_output(
             fps=float(s.fps),
             gif_loop=int(s.gif_loop),
@@ -161,7 +164,8 @@ class ExportController:
             fill=s.fill,
             outline=s.outline,
             ping_pong=bool(s.ping_pong),
-            size=None if (s.width, s.height) == frame_size else (s.width, s.height),
+            size=None if (s.width, s.height) == framed else (s.width, s.height),
+            margin=int(s.margin),
         )
         cache, handle = session.cache, session.fit.handle
         cached = None if cache.outlines is None else cache.outlines.copy()

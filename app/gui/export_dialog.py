@@ -77,7 +77,7 @@ class ExportDialog(QDialog):
     n_frames : int
         Frames in the timeline (the range's upper bound).
     frame_size : tuple of int
-        The morph's frame size, for the scale field.
+        The morph's frame size, for the scale field (100 %: this size grown by the margin).
     """
 
     def __init__(self, settings: ExportSettings, n_frames: int, frame_size, parent=None):
@@ -151,6 +151,16 @@ class ExportDialog(QDialog):
         size_row.addWidget(self.keep_aspect)
         size_row.addStretch(1)
         form.addRow("Size", size_row)
+        self.margin_spin = QSpinBox()
+        set_range(self.margin_spin, "margin")
+        self.margin_spin.setSuffix(" px")
+        self.margin_spin.setToolTip(
+            "Room added around the frame on every side, for in-between frames that reach outside it "
+            "(the scale keeps its value; the size grows)"
+        )
+        self.margin_spin.setMaximumWidth(160)
+        self.margin_spin.valueChanged.connect(lambda v: self._size_changed("scale"))
+        form.addRow("Margin", self.margin_spin)
 
         fps_row = QHBoxLayout()
         self.fps_spin = QDoubleSpinBox()
@@ -229,7 +239,8 @@ class ExportDialog(QDialog):
         stop = min(max(start + 1, s.stop), self.n_frames)
         self.start_spin.setValue(start + 1)
         self.stop_spin.setValue(stop)
-        with QSignalBlocker(self.width_spin), QSignalBlocker(self.height_spin):
+        with QSignalBlocker(self.width_spin), QSignalBlocker(self.height_spin), QSignalBlocker(self.margin_spin):
+            self.margin_spin.setValue(s.margin)
             self.width_spin.setValue(s.width)
             self.height_spin.setValue(s.height)
         self._size_changed("w", keep=False)
@@ -270,6 +281,7 @@ class ExportDialog(QDialog):
             fill=IMAGE_FILL if self._picture_chosen(fmt) else self.fill_button.colour(),
             outline=self.outline_button.colour() if self.outline_check.isChecked() else None,
             ping_pong=self.ping_pong.isChecked(),
+            margin=self.margin_spin.value(),
         )
 
     def _picture_chosen(self, key: str) -> bool:
@@ -286,8 +298,13 @@ class ExportDialog(QDialog):
             self.fps_spin.setValue(fmt.max_fps)
         self._update_state()
 
+    def framed_size(self) -> tuple[int, int]:
+        """The morph's frame grown by the margin on every side: the size at scale 100 %."""
+        m = self.margin_spin.value()
+        return self.frame_size[0] + 2 * m, self.frame_size[1] + 2 * m
+
     def _size_changed(self, which, keep=True):
-        w0, h0 = self.frame_size
+        w0, h0 = self.framed_size()
         widgets = (self.width_spin, self.height_spin, self.scale_spin)
         blockers = [QSignalBlocker(x) for x in widgets]
         if which == "scale":

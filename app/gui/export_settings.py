@@ -60,6 +60,9 @@ class ExportSettings:
     ping_pong : bool
     quality : int
         Video quality 1..100 (MP4, WebM).
+    margin : int
+        Pixels added to the morph's frame on every side before it is scaled to ``width`` x ``height``
+        (:attr:`shapes_core.project.OutputOptions.margin`).
     """
 
     format: str = "gif"
@@ -75,6 +78,7 @@ class ExportSettings:
     outline: str | None = None
     ping_pong: bool = False
     quality: int = DEFAULT_VIDEO_QUALITY
+    margin: int = 0
 
     def __post_init__(self):
         frames = BOUNDS["frames"]
@@ -82,7 +86,7 @@ class ExportSettings:
         stop = _check(frames.check, self.stop, "stop")
         if start >= stop:
             raise InvalidOptionError("start", f"before stop ({stop})", start)
-        for name in ("width", "height", "fps", "gif_loop", "quality"):
+        for name in ("width", "height", "fps", "gif_loop", "quality", "margin"):
             object.__setattr__(self, name, BOUNDS[name].check(getattr(self, name)))
         object.__setattr__(self, "start", start)
         object.__setattr__(self, "stop", stop)

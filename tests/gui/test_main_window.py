@@ -1,5 +1,7 @@
 """End to end: the main window with the sample keyframes and the real morph engine (small and fast settings)."""
 
+import json
+
 import numpy as np
 import pytest
 from PIL import Image
@@ -435,3 +437,37 @@ def test_closing_waits_briefly_then_closes_when_the_jobs_have_ended(qtbot, make_
         release.set()
     qtbot.waitUntil(lambda: not w.isVisible(), timeout=5000)  # closes by itself once the job ended
     assert worker.done.is_set() and w.pool.activeThreadCount() == 0
+
+
+def test_a_margin_in_the_export_dialog_grows_the_frame_and_is_kept_in_the_project(
+    qtbot, make_window, dialogs, tmp_path, wait_for_frames
+):
+    """The margin keeps the scale (100 %: the frame grown on every side), the exported frames move by it,
+    and the project remembers it (the next dialog starts from it)."""
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    fw, fh = w.session.morph.frame_size
+    target = tmp_path / "framed.json"
+
+    def fill_dialog(settings, n_frames, frame_size):
+        dialog = ExportDialog(settings, n_frames, frame_size)
+        qtbot.addWidget(dialog)
+        assert (dialog.width_spin.value(), dialog.height_spin.value()) == (fw, fh)
+        dialog.format_combo.setCurrentIndex(dialog.format_combo.findData("json"))
+        dialog.path_edit.setText(str(target))
+        dialog.margin_spin.setValue(25)
+        assert dialog.scale_spin.value() == 100
+        assert (dialog.width_spin.value(), dialog.height_spin.value()) == (fw + 50, fh + 50)
+        return dialog.export_settings()
+
+    dialogs.export_hook = fill_dialog
+    with qtbot.waitSignal(w.exportFinished, timeout=20000) as finished:
+        w.actions["export"].trigger()
+    assert finished.args == [str(target)], dialogs.errors
+    doc = json.loads(target.read_text())
+    assert doc["size"] == [fw + 50, fh + 50]
+    frames = np.asarray(doc["frames"])
+    np.testing.assert_allclose(frames[0], w.session.morph.keyframe_outlines[0] + 25, atol=1e-6)
+    assert w.doc.output.margin == 25 and w.doc.output.size is None
+    again = w.exporter.default_settings()
+    assert (again.margin, again.width, again.height) == (25, fw + 50, fh + 50)

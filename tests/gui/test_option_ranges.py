@@ -37,6 +37,7 @@ def test_every_spin_box_has_the_table_s_range(qtbot):
     assert_range(dialog.height_spin, "height")
     assert_range(dialog.loop_spin, "gif_loop")
     assert_range(dialog.quality_spin, "quality")
+    assert_range(dialog.margin_spin, "margin")
     # the quality applies to the video formats only
     for key, video in (("gif", False), ("mp4", True), ("webm", True), ("png", False)):
         dialog.format_combo.setCurrentIndex(dialog.format_combo.findData(key))
