@@ -244,8 +244,8 @@ def project_mirror_hints(
 ) -> tuple[list[MirrorHint], list[str]]:
     """:func:`~shapes_core.mirror.mirror_hints` of a project's extracted keyframes, with their messages.
 
-    Uses the project's ``n_samples``, ``elastic`` and turn limit (``rotation_limit``); the messages say when the keyframe is mirrored
-    already. An outline the comparison cannot use gives no hint (the fit reports it).
+    Uses the project's ``n_samples``, ``elastic`` and turn limit (``rotation_limit``); the messages say when
+    the keyframe is mirrored already. An outline the comparison cannot use gives no hint (the fit reports it).
     """
     try:
         hints = mirror_hints(
