@@ -44,7 +44,7 @@ from .polygon import area_centroid, crossing_frames, polygon_length
 from .settings import MorphSettings
 from .shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace, align_chain
 from .shape_space.pins import PinError
-from .shape_space.pose import ChainAlignment, Pose, carried_chain, compose_pose
+from .shape_space.pose import ChainAlignment, Pose, carried_chain, compose_at_size, size_pose_points
 
 #: frames evaluated together in one batched de Casteljau call
 BATCH = 16
@@ -253,7 +253,7 @@ class Morph:
         progress(0.9)
         self._unit = float(np.exp(self.chain.log_lengths[0]))
         self.pose_space = Euclidean(4)
-        pose_points = self._pose_points(self.chain.pose())
+        pose_points = self._pose_points(self.chain.pose(), self.chain.curves)
         shift = None
         if settings.loop:  # back to the first angle + 2 pi k, the one nearest the last angle
             turns = np.round((pose_points[-1, 3] - pose_points[0, 3]) / (2 * np.pi))
@@ -350,11 +350,12 @@ class Morph:
             times = np.append(times, times[-1] + np.mean(np.diff(times)))
         return times
 
-    def _pose_points(self, pose: Pose):
-        """Pose points ``[c / unit, s, phi]`` in R^4."""
-        return np.column_stack([np.asarray(pose.centroid) / self._unit, pose.log_length, pose.angle])
+    def _pose_points(self, pose: Pose, curves: np.ndarray):
+        """Pose points in R^4 (:func:`~shapes_core.shape_space.pose.size_pose_points`)."""
+        return size_pose_points(pose, curves, self._unit)
 
     def _pose_at(self, ts) -> Pose:
+        """The interpolated pose at path times ``ts``; ``log_length`` holds the log radius of gyration."""
         x = self.pose_curve.evaluate(ts)
         return Pose(x[:, :2] * self._unit, x[:, 2], x[:, 3])
 
@@ -398,7 +399,7 @@ class Morph:
         """Place unit shapes at their poses (keep) or in the normalised frame."""
         if self.settings.pose == "normalize":
             return self._normal_centre + self._normal_scale * shapes
-        return compose_pose(shapes, self._pose_at(ts))
+        return compose_at_size(shapes, self._pose_at(ts))
 
     # ------------------------------------------------------------------ holds: user time <-> path time
     def _set_times(self, path_times: np.ndarray) -> None:

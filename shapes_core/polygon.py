@@ -68,6 +68,7 @@ __all__ = [
     "signed_area",
     "area_centroid",
     "polygon_length",
+    "radius_of_gyration",
     "arc_fractions",
     "sample_closed",
     "nearest_fractions",
@@ -148,6 +149,25 @@ def area_centroid(beta: np.ndarray) -> np.ndarray:
 def polygon_length(beta: np.ndarray) -> np.ndarray:
     """Perimeter of closed polygons ``beta`` of shape ``(..., N, 2)``; returns shape ``(...)``."""
     return np.linalg.norm(np.roll(beta, -1, axis=-2) - beta, axis=-1).sum(axis=-1)
+
+
+def radius_of_gyration(beta: np.ndarray) -> np.ndarray:
+    """Root-mean-square distance of the points of closed polygons ``beta`` (shape ``(..., N, 2)``) from their
+    mean, the mean taken over the outline by arc length (not over the vertices): shape ``(...)``.
+
+    A size of an outline that follows its extent: the same for any vertex density along the same polygon,
+    ``r`` for a circle of radius ``r``, ``s / sqrt(3)`` for a square of side ``s``; equivariant to scaling,
+    invariant to translation and rotation, and positive for any polygon of positive length.
+    """
+    a = np.asarray(beta, dtype=float)
+    b = np.roll(a, -1, axis=-2)
+    seg = np.linalg.norm(b - a, axis=-1)
+    total = seg.sum(axis=-1)
+    centre = np.sum(0.5 * (a + b) * seg[..., None], axis=-2) / total[..., None]
+    a, b = a - centre[..., None, :], b - centre[..., None, :]
+    # integral of |p|^2 along a segment from a to b: |b - a| (|a|^2 + a.b + |b|^2) / 3
+    second = np.sum(seg * (np.sum(a * a, -1) + np.sum(a * b, -1) + np.sum(b * b, -1)), axis=-1) / 3.0
+    return np.sqrt(second / total)
 
 
 def arc_fractions(beta: np.ndarray) -> np.ndarray:

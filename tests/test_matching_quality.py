@@ -333,3 +333,18 @@ def test_a_keyframe_facing_the_other_way_gets_a_mirror_hint():
     hints = mirror.mirror_hints([left, right])
     assert [h.index for h in hints] == [1], hints
     assert mirror.mirror_hints([right, outline("horse", 0.25, "right")]) == []
+
+
+# ------------------------------------------------------------------ size in between
+@pytest.mark.parametrize("pair", [("cup", "octopus"), ("elephant", "octopus"), ("bird", "bat")])
+def test_inbetween_frames_keep_a_size_between_the_keyframes(pair):
+    """The apparent size (square root of the filled area) of every frame of a two-keyframe morph stays
+    within 3 % of the range the two keyframes span. An octopus's perimeter is mostly tentacles: scaling the
+    in-between shapes, smoother than it, to the interpolated perimeter made them up to 50 % larger than the
+    cup and the octopus (202 -> 304 -> 177 px); the extent is what is interpolated now."""
+    morph = Morph([keyframe(name) for name in pair], MorphSettings())
+    frames = morph.outlines(morph.frame_times(21))
+    x, y = frames[..., 0], frames[..., 1]
+    size = np.sqrt(0.5 * np.abs(np.sum(x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y, axis=-1)))
+    lo, hi = min(size[0], size[-1]), max(size[0], size[-1])
+    assert 0.97 * lo <= size.min() and size.max() <= 1.03 * hi, size.round(1).tolist()

@@ -152,8 +152,13 @@ def test_two_threads_evaluating_one_morph_get_the_sequential_results(keyframes):
 
 
 def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
+    """The pose path fits (centroid, log radius of gyration, angle) of the sampled keyframes, and each frame
+    is scaled to the interpolated radius of gyration (at a keyframe: to its own length)."""
+    from shapes_core.polygon import polygon_length, radius_of_gyration
+
     pose = morph.chain.pose()
-    flat = np.column_stack([pose.centroid / morph._unit, pose.log_length, pose.angle])
+    log_size = np.log(radius_of_gyration(morph.chain.curves))
+    flat = np.column_stack([pose.centroid / morph._unit, log_size, pose.angle])
     r4 = fit_c1(Euclidean(4), flat, morph.times)
     ts = np.linspace(morph.t_start, morph.t_end, 23)
     ours = morph._pose_at(ts)
@@ -161,6 +166,10 @@ def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
     np.testing.assert_allclose(ours.centroid / morph._unit, ref[:, :2], atol=1e-12)
     np.testing.assert_allclose(ours.log_length, ref[:, 2], atol=1e-12)
     np.testing.assert_allclose(ours.angle, ref[:, 3], atol=1e-12)
+    placed = morph._place(morph.space.to_curve(morph.srvs(ts)), morph.path_time(ts))
+    np.testing.assert_allclose(np.log(radius_of_gyration(placed)), ref[:, 2], atol=1e-9)
+    keys = morph._place(morph.space.to_curve(morph.chain.q), np.asarray(morph.times)[: len(morph.chain.q)])
+    np.testing.assert_allclose(polygon_length(keys), np.exp(pose.log_length), rtol=1e-9)
 
 
 def test_loop_pose_closes_even_when_the_angles_wind_around(keyframes):

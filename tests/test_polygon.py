@@ -427,3 +427,20 @@ def test_signed_area_batched_equals_stacked():
     x, y = xy[..., 0], xy[..., 1]
     direct = 0.5 * np.sum(x * np.roll(y, -1, -1) - np.roll(x, -1, -1) * y, axis=-1)
     assert np.allclose(got, direct, rtol=1e-10, atol=1e-12)
+
+
+def test_radius_of_gyration_known_values_and_invariances():
+    from shapes_core.polygon import radius_of_gyration
+
+    t = np.linspace(0.0, 2 * np.pi, 4000, endpoint=False)
+    circle = np.c_[np.cos(t), np.sin(t)] * 7.0
+    assert radius_of_gyration(circle) == pytest.approx(7.0, rel=1e-6)
+    square = np.array([[0.0, 0.0], [6.0, 0.0], [6.0, 6.0], [0.0, 6.0]])
+    assert radius_of_gyration(square) == pytest.approx(6.0 / np.sqrt(3.0), rel=1e-12)
+    # the same polygon with extra vertices on one side (denser there): the same value, by arc length
+    dense = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [3.0, 0.0], [6.0, 0.0], [6.0, 6.0], [0.0, 6.0]])
+    assert radius_of_gyration(dense) == pytest.approx(radius_of_gyration(square), rel=1e-12)
+    moved = (square - 3.0) @ np.array([[0.6, 0.8], [-0.8, 0.6]]) * 2.5 + [40.0, -9.0]
+    assert radius_of_gyration(moved) == pytest.approx(2.5 * radius_of_gyration(square), rel=1e-12)
+    batch = np.stack([square, moved[::-1]])
+    np.testing.assert_allclose(radius_of_gyration(batch), [radius_of_gyration(square), radius_of_gyration(moved)])

@@ -19,7 +19,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError, TooFewPointsError
-from ..polygon import area_centroid, outline_to_morph_parameter, polygon_length, sample_closed
+from ..polygon import (
+    area_centroid,
+    outline_to_morph_parameter,
+    polygon_length,
+    radius_of_gyration,
+    sample_closed,
+)
 from .align import _rotated_onto, _unit_srv, align_to_reference, srv_of_outline, wrap_angle
 from .closed import project_to_closed
 from .pins import align_through_pins, check_pin_array, pin_fractions
@@ -97,6 +103,29 @@ def compose_pose(curve: np.ndarray, pose: Pose) -> np.ndarray:
     curve = np.asarray(curve, dtype=float)
     scale = np.exp(np.asarray(pose.log_length, dtype=float))[..., None, None]
     return np.asarray(pose.centroid, float)[..., None, :] + scale * rotate(curve, pose.angle)
+
+
+def size_pose_points(pose: Pose, curves: np.ndarray, unit: float) -> np.ndarray:
+    """Pose points ``[c / unit, log r, phi]`` in R^4 that the morph interpolates, for keyframes at ``pose``
+    whose sampled outlines are ``curves`` (n, N, 2): ``r`` is the outline's radius of gyration
+    (:func:`~shapes_core.polygon.radius_of_gyration`), placed by :func:`compose_at_size`.
+
+    The size interpolated is the extent, not the perimeter: a shape between a cup and an octopus of the same
+    extent has the cup's smooth outline, so at the octopus's perimeter (mostly its tentacles) it would be far
+    larger than either and shrink to the octopus at the last moment (MPEG-7 cup-1 -> octopus-1: sqrt(area)
+    262 -> 289 -> 182 px by perimeter, 262 -> 182 steadily by extent).
+    """
+    log_size = np.log(radius_of_gyration(curves))
+    return np.column_stack([np.asarray(pose.centroid) / unit, log_size, pose.angle])
+
+
+def compose_at_size(curve: np.ndarray, pose: Pose) -> np.ndarray:
+    """Place unit-length shape curves (..., N, 2) at ``pose`` whose ``log_length`` holds the log radius of
+    gyration to give them (:func:`size_pose_points`): :func:`compose_pose` with the scale that takes each
+    curve's own radius of gyration to that one. A keyframe's own size gives back its own length."""
+    curve = np.asarray(curve, dtype=float)
+    log_scale = np.asarray(pose.log_length, dtype=float) - np.log(radius_of_gyration(curve))
+    return compose_pose(curve, Pose(pose.centroid, log_scale, pose.angle))
 
 
 @dataclass
@@ -365,4 +394,13 @@ class _Chain:
         )
 
 
-__all__ = ["ChainAlignment", "Pose", "align_chain", "carried_chain", "compose_pose", "outline_pose"]
+__all__ = [
+    "ChainAlignment",
+    "Pose",
+    "align_chain",
+    "carried_chain",
+    "compose_at_size",
+    "compose_pose",
+    "outline_pose",
+    "size_pose_points",
+]
