@@ -145,18 +145,17 @@ def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int], m
     unchanged and an export shows what the GUI's canvas shows.
     """
     outlines = np.asarray(outlines, dtype=float)
-    w0, h0 = morph.frame_size
-    w0, h0 = w0 + 2 * margin, h0 + 2 * margin
+    w0, h0 = output_size(morph, None, margin)
     w, h = size
-    scale = min(w / w0, h / h0)
+    scale = _output_scale(morph, size, margin)
     offset = np.array([(w - scale * w0) / 2, (h - scale * h0) / 2]) + scale * margin
     return outlines * scale + offset
 
 
 def _output_scale(morph: Morph, size: tuple[int, int], margin: int) -> float:
     """Output pixels per morph pixel of :func:`to_output_pixels`."""
-    w0, h0 = morph.frame_size
-    return min(size[0] / (w0 + 2 * margin), size[1] / (h0 + 2 * margin))
+    w0, h0 = output_size(morph, None, margin)
+    return min(size[0] / w0, size[1] / h0)
 
 
 def frames_outside(pixels: ArrayLike, size: tuple[int, int]) -> np.ndarray:
