@@ -253,7 +253,7 @@ class Morph:
         progress(0.9)
         self._unit = float(np.exp(self.chain.log_lengths[0]))
         self.pose_space = Euclidean(4)
-        pose_points = self._pose_points(self.chain.pose(), self.chain.curves)
+        pose_points = size_pose_points(self.chain.pose(), self.chain.curves, self._unit)
         shift = None
         if settings.loop:  # back to the first angle + 2 pi k, the one nearest the last angle
             turns = np.round((pose_points[-1, 3] - pose_points[0, 3]) / (2 * np.pi))
@@ -349,10 +349,6 @@ class Morph:
             # the loop returns to the first keyframe after the mean keyframe spacing
             times = np.append(times, times[-1] + np.mean(np.diff(times)))
         return times
-
-    def _pose_points(self, pose: Pose, curves: np.ndarray):
-        """Pose points in R^4 (:func:`~shapes_core.shape_space.pose.size_pose_points`)."""
-        return size_pose_points(pose, curves, self._unit)
 
     def _pose_at(self, ts) -> Pose:
         """The interpolated pose at path times ``ts``; ``log_length`` holds the log radius of gyration."""

@@ -29,7 +29,7 @@ from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .polygon import crossing_frames
-from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, Project
+from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, Project, framed_size
 from .render import DEFAULT_FILL, RenderStyle
 from .texture import texture_painter
 
@@ -131,8 +131,7 @@ def output_size(morph: Morph, size: Sequence[int] | None = None, margin: int = 0
     if size is not None:
         w, h = size
         return int(w), int(h)
-    w0, h0 = morph.frame_size
-    return w0 + 2 * margin, h0 + 2 * margin
+    return framed_size(morph.frame_size, margin)
 
 
 def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int], margin: int = 0) -> np.ndarray:

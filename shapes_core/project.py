@@ -118,6 +118,11 @@ class KeyframeEntry:
         return np.array(self.pins, dtype=float).reshape(-1, 2, 2) if self.pins else None
 
 
+def framed_size(frame_size: tuple[int, int], margin: int) -> tuple[int, int]:
+    """A morph's frame ``(w, h)`` grown by ``margin`` pixels on every side (:attr:`OutputOptions.margin`)."""
+    return int(frame_size[0]) + 2 * margin, int(frame_size[1]) + 2 * margin
+
+
 @dataclass(frozen=True)
 class OutputOptions:
     """How a project renders, validated: frame count, fps, size, colours, GIF loop count, ping-pong.

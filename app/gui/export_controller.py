@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 
 from shapes_core.errors import ShapeMorphError
+from shapes_core.project import framed_size
 
 from . import compute
 from .export_settings import ExportSettings
@@ -102,8 +103,7 @@ class ExportController:
         """The export dialog's starting values: the last export's, adjusted to this project."""
         doc, n = self.session.doc, self.session.n_frames
         out, morph, last = doc.output, self.session.morph, self.last
-        frame = morph.frame_size if morph is not None else (400, 400)
-        w, h = out.size or (frame[0] + 2 * out.margin, frame[1] + 2 * out.margin)
+        w, h = out.size or framed_size(morph.frame_size if morph is not None else (400, 400), out.margin)
         base = last or ExportSettings(
             path=str(Path(self._folder()) / ((doc.path.stem if doc.path else "morph") + ".gif"))
         )
@@ -154,8 +154,8 @@ class ExportController:
             return False
         self.cancel()  # a new export cancels the running one: reported as Cancel does
         self._remember(settings)
-        s, (w0, h0) = settings, session.morph.frame_size
-        framed = (w0 + 2 * s.margin, h0 + 2 * s.margin)
+        s = settings
+        framed = framed_size(session.morph.frame_size, s.margin)
         session.set_output(
             fps=float(s.fps),
             gif_loop=int(s.gif_loop),

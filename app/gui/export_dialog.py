@@ -28,7 +28,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-from shapes_core.project import IMAGE_FILL
+from shapes_core.project import IMAGE_FILL, framed_size
 
 from .export_settings import FORMAT_BY_KEY, ExportSettings, format_label, path_for_format
 from .option_ranges import set_range
@@ -298,13 +298,8 @@ class ExportDialog(QDialog):
             self.fps_spin.setValue(fmt.max_fps)
         self._update_state()
 
-    def framed_size(self) -> tuple[int, int]:
-        """The morph's frame grown by the margin on every side: the size at scale 100 %."""
-        m = self.margin_spin.value()
-        return self.frame_size[0] + 2 * m, self.frame_size[1] + 2 * m
-
     def _size_changed(self, which, keep=True):
-        w0, h0 = self.framed_size()
+        w0, h0 = framed_size(self.frame_size, self.margin_spin.value())  # the size at scale 100 %
         widgets = (self.width_spin, self.height_spin, self.scale_spin)
         blockers = [QSignalBlocker(x) for x in widgets]
         if which == "scale":
