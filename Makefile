@@ -1,20 +1,39 @@
 # shapemorph: `make run` opens the GUI with the sample keyframes, `make test` runs the linters (ruff: lint and
 # format), the type checker (mypy) and every test.
-# Both create .venv when it is missing or older than pyproject.toml, so they work on a fresh machine.
+# Both create .venv when it is missing or older than pyproject.toml or the lock, so they work on a fresh machine,
+# and install the exact versions of requirements.lock (pip constraints; the build backend too, so nothing unpinned
+# is fetched). `make upgrade` moves the lock to the newest versions pyproject.toml allows and runs the tests.
 
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.stamp-installed
+LOCK   := requirements.lock
+PIP    := $(PY) -m pip --disable-pip-version-check
 
-.PHONY: run test demo figures bench clean samples
+.PHONY: run test upgrade demo figures bench clean samples check-python
 
-$(STAMP): pyproject.toml
+check-python:
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "shapemorph needs Python >= 3.11 (found " + sys.version.split()[0] + ")")'
+
+$(STAMP): pyproject.toml $(LOCK)
+	@$(MAKE) --no-print-directory check-python
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PIP) install --quiet -c $(LOCK) pip setuptools wheel
+	$(PIP) install --quiet --no-build-isolation -c $(LOCK) -e '.[test]'
 	@touch $(STAMP)
+
+# A fresh .venv with the newest versions pyproject.toml allows, the lock rewritten from it (the changes printed),
+# then every test on those versions. If the tests fail, `git checkout requirements.lock && make clean test`
+# goes back to the versions that passed.
+upgrade: check-python
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install --quiet --upgrade pip setuptools wheel
+	$(PIP) install --quiet --upgrade --no-build-isolation -e '.[test]'
+	$(PY) tools/update_lock.py $(LOCK)
+	@touch $(STAMP)
+	$(MAKE) --no-print-directory test
 
 run: $(STAMP)
 	@bash tools/ensure-qt-display-libs.sh
@@ -34,7 +53,7 @@ figures: $(STAMP)
 	$(VENV)/bin/shapemorph figures -o out/figures
 
 samples: $(STAMP)
-	$(PY) sample_contours/make_samples.py
+	$(PY) app/sample_contours/make_samples.py
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_shape_space.py

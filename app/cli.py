@@ -783,12 +783,12 @@ def main(argv=None) -> int:
         with _signals_interrupt():
             return COMMANDS[args.command](args)
     except UsageError as exc:
-        print(f"shapemorph {args.command}: error: {one_line(exc)}", file=sys.stderr)
+        print(f"shapemorph {args.command}: error: {one_line(str(exc))}", file=sys.stderr)
         return EXIT_USAGE
     except ShapeMorphError as exc:
         if args.verbose:
             traceback.print_exc()
-        print(f"shapemorph: error: {one_line(exc)}", file=sys.stderr)
+        print(f"shapemorph: error: {one_line(str(exc))}", file=sys.stderr)
         return EXIT_ERROR
     except BrokenPipeError:  # the reader went away (`... | head -c1`): nothing left to tell it
         _silence_stdout()

@@ -17,7 +17,7 @@ from shapes_core import contours
 from shapes_core.contours import ContourInfo, extract_contour, save_contour
 from shapes_core.errors import ContourError, ExportError
 
-SAMPLES = Path(__file__).resolve().parents[1] / "sample_contours"
+SAMPLES = Path(__file__).resolve().parents[1] / "app" / "sample_contours"
 
 
 # --------------------------------------------------------------------------------------------------------------

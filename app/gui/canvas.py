@@ -321,6 +321,7 @@ class MorphCanvas(QWidget):
             self._paint_band(p, tr)
 
     def _paint_band(self, p, tr):
+        assert self._outline is not None  # only painted from _paint_frame, when there is a frame
         pts = [tr.map(QPointF(x, y)) for x, y in self._outline]
         n = len(pts)
         for i, colour in enumerate(hue_colours(n)):

@@ -11,11 +11,16 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from shapes_core.cancel import ProgressFn, StopFn, check_stop
 from shapes_core.project import IMAGE_FILL, ExtractionOptions
+
+if TYPE_CHECKING:  # the shape space and the renderer load slowly: imported where used, not at start
+    from shapes_core.render import RenderStyle
+    from shapes_core.shape_space.pose import ChainAlignment
 
 #: Frames evaluated per call of ``Morph.outlines`` by :func:`compute_frames`.
 CHUNK = 8
@@ -250,7 +255,7 @@ class ChainReuse:
     """Align again only from keyframe ``changed`` on, reusing ``chain`` before it
     (:func:`shapes_core.morph.align_keyframes`); ``quick``: the preview's approximation, without untangling."""
 
-    chain: object
+    chain: ChainAlignment
     changed: int
     quick: bool = False
 
@@ -351,7 +356,7 @@ class ExportJob:
     times: np.ndarray  # (F,) frame times of the whole timeline
     size: tuple  # (w, h) output size
     fps: float
-    style: object  # RenderStyle
+    style: RenderStyle
     loop: int
     ping_pong: bool
     frames: tuple  # (start, stop), Python slice convention
@@ -454,6 +459,7 @@ def run_export(
         if progress is not None:
             progress(0.5 * done / len(todo))
     base = 0.5 if len(todo) else 0.0
+    assert outlines is not None  # the range is never empty (ExportSettings), so it was cached or computed
     scaled = to_output_pixels(handle.morph, outlines, tuple(job.size), job.margin)
     export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
     painter = None

@@ -366,10 +366,11 @@ class Document:
                     continue
                 changed.append((kind, owner.uid))
                 flipped = []
-                for pair in getattr(owner.entry, kind) if size is not None else ():
-                    ends = list(pair)
-                    ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
-                    flipped.append(tuple(ends))
+                if size is not None:  # without an image size the pins are dropped
+                    for pair in getattr(owner.entry, kind):
+                        ends = list(pair)
+                        ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
+                        flipped.append(tuple(ends))
                 setattr(owner.entry, kind, tuple(flipped))
         for kind, uid in changed:
             self._emit(kind, uid=uid)

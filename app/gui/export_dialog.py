@@ -117,7 +117,12 @@ class ExportDialog(QDialog):
             s.setRange(1, self.n_frames)
             s.valueChanged.connect(self._update_state)
         whole = QPushButton("All")
-        whole.clicked.connect(lambda: (self.start_spin.setValue(1), self.stop_spin.setValue(self.n_frames)))
+
+        def select_all_frames() -> None:
+            self.start_spin.setValue(1)
+            self.stop_spin.setValue(self.n_frames)
+
+        whole.clicked.connect(select_all_frames)
         range_row.addWidget(QLabel("from"))
         range_row.addWidget(self.start_spin)
         range_row.addWidget(QLabel("to"))

@@ -10,11 +10,16 @@ nothing; a keyframe that fails after an option edit stays, marked as failing.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
 
 from . import compute
 from .document import Document, KeyframeItem
 from .jobs import JobRunner, JobSlotLike, TimerLike
+
+if TYPE_CHECKING:
+    from .session import SessionListener  # session.py imports this module
 
 #: Delay before a keyframe is extracted again after an option change.
 EXTRACT_DELAY_MS = 50
@@ -31,7 +36,7 @@ class Extractions:
         The session's current listener (told ``status``, ``notice`` and ``error``).
     """
 
-    def __init__(self, doc: Document, runner: JobRunner, listener: Callable[[], object]):
+    def __init__(self, doc: Document, runner: JobRunner, listener: Callable[[], SessionListener]):
         self.doc, self.runner, self._listener = doc, runner, listener
         self.slots: dict[int, JobSlotLike] = {}
         self.timers: dict[int, TimerLike] = {}
@@ -56,7 +61,7 @@ class Extractions:
         """Extract keyframe ``uid`` again shortly (its options changed)."""
         timer = self.timers.get(uid)
         if timer is None:
-            timer = self.timers[uid] = self.runner.timer(EXTRACT_DELAY_MS, lambda uid=uid: self.start(uid))
+            timer = self.timers[uid] = self.runner.timer(EXTRACT_DELAY_MS, functools.partial(self.start, uid))
         timer.start()
 
     def start(self, uid: int) -> None:

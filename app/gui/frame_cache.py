@@ -56,6 +56,7 @@ class FrameCache:
     def get(self, index: int) -> np.ndarray | None:
         """The outline of frame ``index``, or None while it is not computed."""
         if 0 <= index < len(self.times) and self.ready[index]:
+            assert self.outlines is not None  # allocated by the put() that marked the frame ready
             return self.outlines[index]
         return None
 

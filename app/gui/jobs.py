@@ -206,6 +206,7 @@ class SyncRunner:
         self._queue.append(deliver)
 
     def _run(self, job: _SyncJob) -> None:
+        outcome: tuple[object, ...]
         try:
             outcome = ("result", job.fn(_Context(self, job)))
         except Cancelled:
@@ -229,10 +230,10 @@ class SyncRunner:
         if self._queue:
             self._queue.popleft()()
             return True
-        due = [t for t in self._timers if t.due is not None]
+        due = [(t.due, t) for t in self._timers if t.due is not None]
         if not due:
             return False
-        timer = min(due, key=lambda t: t.due)
+        _, timer = min(due, key=lambda pair: pair[0])
         timer.due = None
         timer.callback()
         return True

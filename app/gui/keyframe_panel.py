@@ -82,7 +82,7 @@ class KeyframePanel(QWidget):
         super().__init__(parent)
         self.doc = document
         self.morph_times: dict[int, float] | None = None  # uid -> time in the current morph, set by the window
-        self._thumbs = {}  # (uid, size) -> ((image, outline, status, warn), pixmap)
+        self._thumbs: dict[tuple[int, int], tuple[tuple[object, ...], QPixmap]] = {}  # (uid, size) -> (state, pixmap)
         self._build()
         self.doc.subscribe(self._on_doc)
         self.refresh()
@@ -330,6 +330,8 @@ class KeyframePanel(QWidget):
         elif k.status == "pending":
             self.message.setText("Extracting the outline…")
         else:
+            # status "ok": the outline was extracted from the image read for it
+            assert k.outline is not None and k.image_size is not None
             self.message.setText(
                 f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px"
                 + (", mirrored" if ex.mirror else "")

@@ -63,7 +63,9 @@ class _PanelScroll(QScrollArea):
     """A scroll area as wide as its panel would like, that may shrink to :data:`DOCK_MIN_WIDTH`."""
 
     def sizeHint(self) -> QSize:  # noqa: N802 - Qt
-        inner = self.widget().sizeHint()
+        panel = self.widget()
+        assert panel is not None  # set by _scrolling, the only maker of these
+        inner = panel.sizeHint()
         return QSize(inner.width() + self.verticalScrollBar().sizeHint().width(), inner.height())
 
     def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt
@@ -284,7 +286,7 @@ class MainWindow(QMainWindow):
 
     def _build_menus(self):
         bar = self.menuBar()
-        self.actions = {}
+        self.actions_by_key: dict[str, QAction] = {}  # not "actions": that would hide QWidget.actions()
 
         def add(menu, key, text, slot, shortcut=None, tip=None):
             action = QAction(text, self)
@@ -294,7 +296,7 @@ class MainWindow(QMainWindow):
                 action.setStatusTip(tip)
             action.triggered.connect(slot)
             menu.addAction(action)
-            self.actions[key] = action
+            self.actions_by_key[key] = action
             return action
 
         file_menu = bar.addMenu("&File")
@@ -327,7 +329,7 @@ class MainWindow(QMainWindow):
         ):
             action.setShortcut(shortcut)
             edit_menu.addAction(action)
-            self.actions[key] = action
+            self.actions_by_key[key] = action
         edit_menu.addSeparator()
         add(edit_menu, "remove", "&Remove keyframe", self.keyframe_panel.remove_selected, "Delete")
 
@@ -359,7 +361,7 @@ class MainWindow(QMainWindow):
 
     def show_shortcuts(self) -> None:
         """Help ▸ Keyboard shortcuts."""
-        self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text(self.actions.values()))
+        self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text(self.actions_by_key.values()))
 
     def show_about(self) -> None:
         """Help ▸ About."""
@@ -513,7 +515,9 @@ class MainWindow(QMainWindow):
         event.accept()
 
     def _wait_for_jobs(self):
-        for widget in (self.menuBar(), self.centralWidget(), *self.findChildren(QDockWidget)):
+        central = self.centralWidget()
+        assert central is not None  # set in _build
+        for widget in (self.menuBar(), central, *self.findChildren(QDockWidget)):
             widget.setEnabled(False)
         for action in self.findChildren(QAction):
             action.setEnabled(False)

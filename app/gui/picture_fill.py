@@ -75,6 +75,7 @@ class CanvasPictures:
         pictures = self._keyframe_pictures()
         if pictures is None:
             return None
+        assert self.session.fit is not None  # there are no pictures without a fit
         morph = self.session.fit.morph
         scale = float(min(1.0, max(scale, 0.02)))
         w, h = morph.frame_size

@@ -47,7 +47,7 @@ def _snap(outline, point):
 class PinCanvas(QWidget):
     """Keyframe A on the left, B on the right, with the pins between them (see the module docstring).
 
-    ``editor`` is told about finished gestures: ``add(a, b)``, ``move(index, pins)``, ``remove(index)``,
+    ``editor`` is told about finished gestures: ``add(a, b)``, ``move_pin(index, pins)``, ``remove(index)``,
     ``say(text)``.
     """
 
@@ -127,10 +127,11 @@ class PinCanvas(QWidget):
             return None
         from matplotlib.path import Path as MplPath
 
-        point = self.to_image(side, pos)
+        x, y = self.to_image(side, pos)
+        point = float(x), float(y)
         if not MplPath(data["outline"]).contains_point(point):
             return None
-        return float(point[0]), float(point[1])
+        return point
 
     def snapped(self, side: int, pos: QPointF) -> tuple[float, float] | None:
         """The nearest outline point on ``side`` if the click is within :data:`SNAP_PX` of it."""
@@ -202,7 +203,7 @@ class PinCanvas(QWidget):
     def mouseReleaseEvent(self, event):  # noqa: D102, N802 - Qt API
         if self._drag is not None and self._drag_pins is not None:
             if self._drag_pins != self.listed(self.selected_kind):
-                self.editor.move(self._drag[0], self._drag_pins, self.selected_kind)
+                self.editor.move_pin(self._drag[0], self._drag_pins, self.selected_kind)
         self._drag = self._drag_pins = None
         self.update()
 
@@ -360,8 +361,8 @@ class PinEditor(QWidget):
         ks = self.doc.keyframes
         self.pair.blockSignals(True)
         self.pair.clear()
-        for i, (a, b) in enumerate(zip(ks, ks[1:])):
-            self.pair.addItem(f"{i + 1} {a.name}  →  {i + 2} {b.name}", a.uid)
+        for i, (first, second) in enumerate(zip(ks, ks[1:])):
+            self.pair.addItem(f"{i + 1} {first.name}  →  {i + 2} {second.name}", first.uid)
         index = self.pair.findData(keep) if keep is not None else -1
         self.pair.setCurrentIndex(max(index, 0) if self.pair.count() else -1)
         self.pair.blockSignals(False)
@@ -432,7 +433,7 @@ class PinEditor(QWidget):
             then = "the morph is aligned through it" if kind == "pins" else "the picture fill lands them together"
             self.say(f"{name[0].upper()}{name[1:]} placed; {then}")
 
-    def move(self, index: int, pins: list[Pin], kind: str = "pins") -> None:
+    def move_pin(self, index: int, pins: list[Pin], kind: str = "pins") -> None:
         """Pin ``index`` dragged: ``pins`` is the whole new list of that kind."""
         name = _pin_name(kind, index)
         if self._apply(pins, f"Move {name}", kind):

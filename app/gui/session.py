@@ -219,6 +219,7 @@ class Session:
         t = self.position_time(position)
         if t is None or not 0 <= k < len(self.fit_uids):
             return
+        assert self.fit is not None  # position_time() is None without a fitted morph
         times = dict(zip(self.fit_uids, (float(x) for x in self.fit.morph.times)))
         self.doc.set_time(self.fit_uids[k], round(t, 6), fill_times=times)
 
@@ -462,6 +463,7 @@ class Session:
     def _start_frames(self) -> None:
         cache = self.cache = FrameCache(self.frame_times(), self.fit_slot.generation)
         self.listener.frames_started(cache)
+        assert self.fit is not None  # frames are only computed for a fitted morph
         handle = self.fit.handle
         order = cache.missing(self.current_frame())
         self.listener.status(f"Computing {len(order)} frames…")
@@ -489,6 +491,7 @@ class Session:
     def _frames_done(self, cache: FrameCache) -> None:
         if cache is not self.cache:
             return
+        assert self.fit is not None  # the current cache holds frames of the current fit
         text = f"Ready: {len(cache)} frames, keyframes at t = " + ", ".join(f"{t:.3g}" for t in self.fit.morph.times)
         if cache.crossing.any():
             from shapes_core.pipeline import crossing_summary
@@ -505,6 +508,7 @@ class Session:
 
     def _start_speed(self) -> None:
         """Sample the speed over the timeline's time span (for a loop: one period less the wrap, as the ruler)."""
+        assert self.fit is not None and self.cache is not None  # started when the fit's frames are all done
         morph, handle = self.fit.morph, self.fit.handle
         span = (float(self.cache.times[0]), float(self.cache.times[-1]))
         ts = np.linspace(*span, self.speed_samples)

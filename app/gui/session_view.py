@@ -64,7 +64,8 @@ class SessionView(SessionListener):
         self._status, self._notice, self._error = status, notice, error
         self._on_morph = on_morph or (lambda fit: None)
         self._on_frames_complete = on_frames_complete or (lambda: None)
-        self._last_outline = None  # the last frame drawn, shown greyed while the current one is computed
+        # the last frame drawn, shown greyed while the current one is computed
+        self._last_outline: np.ndarray | None = None
         self.pictures = CanvasPictures(
             session, problem=lambda text: self._notice(text, 15000), ready=lambda: self.show_frame(self.player.frame)
         )
@@ -144,6 +145,7 @@ class SessionView(SessionListener):
         n = self.session.n_frames
         self.player.set_frame_count(n)
         self.timeline.ruler.set_frames(n, cache.ready, cache.crossing)
+        assert self.session.fit is not None  # frames are only computed for a fitted morph
         self.timeline.ruler.set_keyframes(self.session.key_frame_positions(), self.session.fit.names)
         self.show_frame(self.player.frame)
 

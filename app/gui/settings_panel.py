@@ -6,6 +6,8 @@ update the widgets (under signal blockers, so there is no feedback loop).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from PySide6.QtCore import QSignalBlocker
 from PySide6.QtWidgets import QCheckBox, QComboBox, QFormLayout, QGroupBox, QSpinBox, QVBoxLayout, QWidget
 
@@ -70,7 +72,7 @@ class SettingsPanel(QWidget):
         form.addRow(self.loop)
         layout.addWidget(box)
         layout.addStretch(1)
-        self.error_handler = None  # callable(str) for invalid values; set by the window
+        self.error_handler: Callable[[str], None] | None = None  # for invalid values; set by the window
         self.doc.subscribe(self._on_doc)
         self.refresh()
 

@@ -164,8 +164,8 @@ class TimelineRuler(QWidget):
         if len(self.crossing) == n and self.crossing.any():
             step = (self._x(1) - self._x(0)) if n > 1 else w - MARGIN_LEFT - MARGIN_RIGHT
             width = max(2.0, 0.8 * step)
-            for k in np.flatnonzero(self.crossing):
-                p.fillRect(QRectF(self._x(k) - width / 2, strip_top - 4, width, strip_h + 6), CROSSING_COLOUR)
+            for i in np.flatnonzero(self.crossing):
+                p.fillRect(QRectF(self._x(int(i)) - width / 2, strip_top - 4, width, strip_h + 6), CROSSING_COLOUR)
         # frame ticks
         p.setPen(QPen(QColor(150, 150, 150), 1))
         major = max(1, int(10 ** np.floor(np.log10(max(1, n / 4)))))
@@ -314,7 +314,9 @@ class TimelinePanel(QWidget):
 
         The speed plot above uses them for its time axis, so that a time sits at the same x in both.
         """
-        m = self.layout().contentsMargins()
+        layout = self.layout()
+        assert layout is not None  # set in the constructor
+        m = layout.contentsMargins()
         return m.left() + MARGIN_LEFT, m.right() + MARGIN_RIGHT
 
     def set_values(self, *, fps=None, frames=None, ping_pong=None, loop=None) -> None:

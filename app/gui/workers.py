@@ -77,6 +77,8 @@ class Worker(QRunnable):
         For messages and debugging.
     """
 
+    generation: int  # set by the JobSlot that starts this worker
+
     def __init__(self, fn: Callable[[JobContext], object], name: str = "job"):
         super().__init__()
         self.setAutoDelete(False)

@@ -67,7 +67,7 @@ class Product(Manifold):
 
     def inner(self, p: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Sum of the factors' inner products."""
-        return sum(self._each("inner", p, u, v))
+        return np.sum(self._each("inner", p, u, v), axis=0)
 
     def dist(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``sqrt(sum_i dist_i^2)``."""

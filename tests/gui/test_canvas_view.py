@@ -61,10 +61,10 @@ def test_a_shape_larger_than_the_frame_is_seen_outside_it(canvas):
 
 def test_the_view_menu_has_the_zoom_shortcuts(make_window):
     w = make_window()
-    assert w.actions["fit"].shortcut().toString() == "F"
-    assert w.actions["actual_size"].shortcut().toString() == "1"
+    assert w.actions_by_key["fit"].shortcut().toString() == "F"
+    assert w.actions_by_key["actual_size"].shortcut().toString() == "1"
     w.canvas.zoom_by(3.0)
-    w.actions["fit"].trigger()
+    w.actions_by_key["fit"].trigger()
     assert w.canvas.zoom == 1.0
 
 

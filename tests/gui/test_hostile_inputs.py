@@ -34,7 +34,7 @@ def test_hostile_images_are_refused_one_by_one_and_the_morph_stays(
     wait_for_frames(w)
     dialogs.images = [str(p) for p in hostile_images]
     started = time.monotonic()
-    w.actions["open_images"].trigger()
+    w.actions_by_key["open_images"].trigger()
     qtbot.waitUntil(lambda: len(dialogs.errors) >= len(hostile_images), timeout=20000)
     assert time.monotonic() - started < 20  # nothing blocked on the FIFO
     text = " ".join(t for _, t in dialogs.errors)
@@ -60,7 +60,7 @@ def test_a_hostile_project_is_refused_and_the_open_one_stays(
         path.write_text("[" * 100_000 + "]" * 100_000)
     dialogs.project = str(path)
     started = time.monotonic()
-    w.actions["open_project"].trigger()
+    w.actions_by_key["open_project"].trigger()
     qtbot.waitUntil(lambda: bool(dialogs.errors), timeout=10000)
     assert time.monotonic() - started < 10
     assert [k.name for k in w.doc.keyframes] == SAMPLES

@@ -21,7 +21,7 @@ def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window,
     assert [k.name for k in w.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
     assert w.timeline.ruler.ready.all()
     # Shift+Right: the next keyframe (turtle at t = 1 is frame 4 of 13)
-    w.actions["next_key"].trigger()
+    w.actions_by_key["next_key"].trigger()
     assert w.player.frame == 4 and w.current_time() == pytest.approx(1.0)
     np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.morph.keyframe_outlines[1], atol=1e-6)
     # and what is painted is that silhouette: compare with the turtle image's mask (IoU)
@@ -37,9 +37,9 @@ def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window,
     iou = (crop & mask).sum() / (crop | mask).sum()
     assert iou > 0.9
     # Shift+Left goes back to the first keyframe, End to the last frame
-    w.actions["prev_key"].trigger()
+    w.actions_by_key["prev_key"].trigger()
     assert w.player.frame == 0
-    w.actions["last"].trigger()
+    w.actions_by_key["last"].trigger()
     assert w.player.frame == 12
     np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.morph.keyframe_outlines[3], atol=1e-6)
 
@@ -56,10 +56,10 @@ def test_play_advances_the_playhead_and_speed_plot(qtbot, make_window, wait_for_
     wait_for_frames(w)
     w.seek(0)
     w.doc.set_output(fps=60.0)
-    w.actions["play"].trigger()
+    w.actions_by_key["play"].trigger()
     assert w.player.playing
     qtbot.waitUntil(lambda: w.player.frame >= 3, timeout=5000)
-    w.actions["play"].trigger()
+    w.actions_by_key["play"].trigger()
     assert not w.player.playing
     frame = w.player.frame
     assert f"frame {frame + 1} / 13" in w.timeline.position.text()
@@ -127,7 +127,7 @@ def test_export_gif_through_the_dialog_then_export_again(
 
     dialogs.export_hook = fill_dialog
     with qtbot.waitSignal(w.exportFinished, timeout=20000) as finished:
-        w.actions["export"].trigger()
+        w.actions_by_key["export"].trigger()
     assert finished.args == [str(target)], dialogs.errors
     with Image.open(target) as gif:
         assert gif.n_frames == 13 and gif.size == (200, 200)
@@ -137,7 +137,7 @@ def test_export_gif_through_the_dialog_then_export_again(
     target.unlink()
     dialogs.export_hook = None  # Ctrl+Shift+E must not open the dialog
     with qtbot.waitSignal(w.exportFinished, timeout=20000) as again:
-        w.actions["export_again"].trigger()
+        w.actions_by_key["export_again"].trigger()
     assert again.args == [str(target)] and target.exists()
 
 
@@ -164,13 +164,13 @@ def test_save_and_reopen_gives_the_same_frames(qtbot, make_window, tmp_path, dia
     path = tmp_path / "project.smproj"
     dialogs.save_path = str(path)
     assert w.doc.dirty
-    w.actions["save"].trigger()
+    w.actions_by_key["save"].trigger()
     assert path.exists() and not w.doc.dirty and "project.smproj" in w.windowTitle()
     assert load_project(path).settings.n_samples == 64
 
     other = make_window()
     dialogs.project = str(path)
-    other.actions["open_project"].trigger()
+    other.actions_by_key["open_project"].trigger()
     wait_for_frames(other)
     assert [k.name for k in other.doc.keyframes] == ["rabbit", "turtle", "bottle", "heart"]
     assert not other.doc.dirty
@@ -183,7 +183,7 @@ def test_corrupt_image_is_refused_and_the_rest_stays(qtbot, make_window, dialogs
     bad = tmp_path / "broken.png"
     bad.write_bytes(b"\x89PNG\r\n\x1a\nthis is not a png")
     dialogs.images = [str(bad)]
-    w.actions["open_images"].trigger()
+    w.actions_by_key["open_images"].trigger()
     qtbot.waitUntil(lambda: bool(dialogs.errors), timeout=10000)
     title, text = dialogs.errors[0]
     assert "broken.png" in text
@@ -271,9 +271,9 @@ def test_menus_list_the_shortcuts_of_the_design(make_window):
         "export_again": "Ctrl+Shift+E",
     }
     for key, shortcut in expected.items():
-        assert w.actions[key].shortcut().toString() == shortcut, key
+        assert w.actions_by_key[key].shortcut().toString() == shortcut, key
     menu_actions = {a for m in w.menuBar().findChildren(type(w.menuBar().actions()[0].menu())) for a in m.actions()}
-    assert set(w.actions.values()) <= menu_actions
+    assert set(w.actions_by_key.values()) <= menu_actions
 
 
 def test_keyboard_steps_frames(qtbot, make_window, wait_for_frames):
@@ -385,7 +385,7 @@ def test_frame_count_updates_the_ruler_before_any_morph(qtbot, make_window):
     assert "/ 30" in w.timeline.position.text()
     w.doc.set_output(frames=7)  # model change
     assert w.timeline.ruler.n_frames == 7 and "/ 7" in w.timeline.position.text()
-    w.actions["last"].trigger()
+    w.actions_by_key["last"].trigger()
     assert w.player.frame == 6 and w.timeline.ruler.current == 6
 
 
@@ -462,7 +462,7 @@ def test_a_margin_in_the_export_dialog_grows_the_frame_and_is_kept_in_the_projec
 
     dialogs.export_hook = fill_dialog
     with qtbot.waitSignal(w.exportFinished, timeout=20000) as finished:
-        w.actions["export"].trigger()
+        w.actions_by_key["export"].trigger()
     assert finished.args == [str(target)], dialogs.errors
     doc = json.loads(target.read_text())
     assert doc["size"] == [fw + 50, fh + 50]

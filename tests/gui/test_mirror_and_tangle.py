@@ -210,7 +210,7 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     np.testing.assert_array_equal(second.image, shown[:, ::-1])  # the displayed image flipped too
     np.testing.assert_allclose(second.outline, extract_outline(load_image(right), ExtractionOptions(mirror=True)))
     dialogs.save_path = str(tmp_path / "m.smproj")
-    w.actions["save"].trigger()
+    w.actions_by_key["save"].trigger()
     data = json.loads((tmp_path / "m.smproj").read_text())
     assert [k["extraction"]["mirror"] for k in data["keyframes"]] == [False, True]
 

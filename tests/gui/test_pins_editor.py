@@ -41,7 +41,7 @@ def test_clicked_pins_are_honoured_by_the_fitted_morph_and_undo_removes_them(qtb
     a, b = open_pins(w, wait_for_frames)
     place(w, a, b, 0.1, 0.6)
     place(w, a, b, 0.5, 0.9)
-    assert len(a.entry.pins) == 2 and w.actions["undo"].text() == "&Undo Add pin 2"
+    assert len(a.entry.pins) == 2 and w.actions_by_key["undo"].text() == "&Undo Add pin 2"
     # the clicks snapped onto the outlines (within a pixel of the points clicked)
     for (pa, pb), fa, fb in zip(a.entry.pins, (0.1, 0.5), (0.6, 0.9)):
         assert np.linalg.norm(np.subtract(pa, outline_point(a, fa))) < 1.5
@@ -58,11 +58,11 @@ def test_clicked_pins_are_honoured_by_the_fitted_morph_and_undo_removes_them(qtb
         assert np.linalg.norm(chain.curves[1][j] - target) < 1e-6
     assert w.session.matched_pair(a.uid, b.uid) is not None
     del pa
-    w.actions["undo"].trigger()
+    w.actions_by_key["undo"].trigger()
     assert len(a.entry.pins) == 1
-    w.actions["undo"].trigger()
+    w.actions_by_key["undo"].trigger()
     assert a.entry.pins == ()
-    w.actions["redo"].trigger()
+    w.actions_by_key["redo"].trigger()
     assert len(a.entry.pins) == 1
 
 
@@ -82,7 +82,7 @@ def test_right_click_and_delete_remove_pins_and_escape_drops_a_half_placed_one(q
     place(w, a, b, 0.1, 0.5)
     place(w, a, b, 0.4, 0.75)
     click(w, 1, a.entry.pins[0][1], Qt.MouseButton.RightButton)
-    assert len(a.entry.pins) == 1 and w.actions["undo"].text() == "&Undo Remove pin 1"
+    assert len(a.entry.pins) == 1 and w.actions_by_key["undo"].text() == "&Undo Remove pin 1"
     click(w, 0, a.entry.pins[0][0])  # selects it
     n_keyframes = len(w.doc.keyframes)
     QTest.keyClick(w.pin_editor.canvas, Qt.Key.Key_Delete)
@@ -107,7 +107,7 @@ def test_dragging_a_pin_moves_it_along_the_outline(qtbot, make_window, wait_for_
     QTest.mouseRelease(canvas, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, end)
     moved = a.entry.pins[0][1]
     assert np.linalg.norm(np.subtract(moved, outline_point(b, 0.55))) < 1.5
-    assert w.actions["undo"].text() == "&Undo Move pin 1"
+    assert w.actions_by_key["undo"].text() == "&Undo Move pin 1"
 
 
 def test_the_pin_view_screenshot_shows_numbered_pins(qtbot, make_window, wait_for_frames, tmp_path):
@@ -194,13 +194,13 @@ def test_clicks_inside_the_silhouettes_place_an_interior_pin_that_moves_the_pict
     click(w, 1, inside_b + (12, -8))
     assert len(a.entry.interior_pins) == 1 and a.entry.pins == ()
     assert np.allclose(a.entry.interior_pins[0][0], inside_a, atol=1.0)
-    assert w.actions["undo"].text() == "&Undo Add interior pin 1"
+    assert w.actions_by_key["undo"].text() == "&Undo Add interior pin 1"
     qtbot.waitUntil(lambda: w.view.pictures.picture(5, w.session.cache.get(5), 1.0) is not None)
     after = w.view.pictures.picture(5, w.session.cache.get(5), 1.0)
     assert np.any(before != after)  # the picture follows the pin; the outline (its alpha) does not change
     np.testing.assert_array_equal(before[..., 3], after[..., 3])
     click(w, 0, a.entry.interior_pins[0][0], Qt.MouseButton.RightButton)
-    assert a.entry.interior_pins == () and w.actions["undo"].text() == "&Undo Remove interior pin 1"
+    assert a.entry.interior_pins == () and w.actions_by_key["undo"].text() == "&Undo Remove interior pin 1"
     w.undo_stack.undo()
     assert len(a.entry.interior_pins) == 1
 

@@ -24,22 +24,22 @@ def test_undo_brings_a_deleted_keyframe_back_with_its_outline_and_redo_deletes_i
     turtle = w.doc.keyframes[1]
     outline = turtle.outline.copy()
     w.keyframe_panel.select(turtle.uid)
-    w.actions["remove"].trigger()  # Delete stays immediate
+    w.actions_by_key["remove"].trigger()  # Delete stays immediate
     assert names(w) == ["rabbit", "bottle", "heart"]
-    assert w.actions["undo"].text() == "&Undo Remove keyframe turtle"
+    assert w.actions_by_key["undo"].text() == "&Undo Remove keyframe turtle"
     extracting = []
     w.doc.subscribe(lambda event, **data: extracting.append(data.get("uid")) if event == "keyframe" else None)
-    w.actions["undo"].trigger()
+    w.actions_by_key["undo"].trigger()
     assert names(w) == SAMPLES and w.doc.keyframes[1] is turtle
     np.testing.assert_array_equal(w.doc.keyframes[1].outline, outline)
     assert extracting == []  # nothing extracted again
     wait_for_frames(w)
     assert len(w.session.morph.keyframe_outlines) == 4
-    assert w.actions["redo"].text() == "&Redo Remove keyframe turtle"
-    w.actions["redo"].trigger()
+    assert w.actions_by_key["redo"].text() == "&Redo Remove keyframe turtle"
+    w.actions_by_key["redo"].trigger()
     assert names(w) == ["rabbit", "bottle", "heart"]
-    assert w.actions["undo"].shortcut().toString() == "Ctrl+Z"
-    assert w.actions["redo"].shortcut().toString() == "Ctrl+Shift+Z"
+    assert w.actions_by_key["undo"].shortcut().toString() == "Ctrl+Z"
+    assert w.actions_by_key["redo"].shortcut().toString() == "Ctrl+Shift+Z"
 
 
 def test_every_kind_of_edit_is_undone_in_order(qtbot, make_window, wait_for_frames):
@@ -88,10 +88,10 @@ def test_new_project_and_opening_one_start_a_fresh_history(qtbot, make_window, d
     w = make_window(samples=True)
     assert w.undo_stack.count() > 0
     dialogs.unsaved_answer = "discard"
-    w.actions["new_project"].trigger()
+    w.actions_by_key["new_project"].trigger()
     assert w.doc.keyframes == [] and not w.doc.dirty and w.doc.path is None
-    assert w.undo_stack.count() == 0 and not w.actions["undo"].isEnabled()
-    assert w.actions["new_project"].shortcut().toString() == "Ctrl+N"
+    assert w.undo_stack.count() == 0 and not w.actions_by_key["undo"].isEnabled()
+    assert w.actions_by_key["new_project"].shortcut().toString() == "Ctrl+N"
 
 
 def test_the_document_restores_a_snapshot_without_qt():
@@ -142,17 +142,17 @@ def test_help_recent_projects_sample_project_and_overwrite_question(
     from shapes_core import __version__
 
     w = make_window()
-    w.actions["shortcuts"].trigger()
+    w.actions_by_key["shortcuts"].trigger()
     title, text = dialogs.texts[-1]
     assert title == "Keyboard shortcuts" and "Ctrl+Z" in text and "Undo" in text and "Space" in text
-    w.actions["about"].trigger()
+    w.actions_by_key["about"].trigger()
     assert __version__ in dialogs.texts[-1][1]
-    w.actions["open_sample"].trigger()
+    w.actions_by_key["open_sample"].trigger()
     assert names(w) == SAMPLES and not w.doc.dirty
     wait_for_frames(w)
     saved = tmp_path / "a.smproj"
     dialogs.save_path = str(saved)
-    w.actions["save"].trigger()
+    w.actions_by_key["save"].trigger()
     assert w.files.recent()[0] == saved.resolve()
     w._fill_recent_menu()
     assert [a.text() for a in w.recent_menu.actions()] == ["a.smproj"]
@@ -161,7 +161,7 @@ def test_help_recent_projects_sample_project_and_overwrite_question(
     target.write_bytes(b"mine")
     dialogs.export_hook = lambda s, n, size: s.__class__(**{**s.to_dict(), "format": "gif", "path": str(target)})
     dialogs.overwrite_answer = False
-    w.actions["export"].trigger()
+    w.actions_by_key["export"].trigger()
     assert dialogs.overwrite_asked == [str(target)] and target.read_bytes() == b"mine"
 
 

@@ -1,6 +1,6 @@
 """Write the sample keyframe images (PNG silhouettes) and the outlines they were drawn from.
 
-Run from the repository root: ``python sample_contours/make_samples.py``. The output is deterministic.
+Run from the repository root: ``python app/sample_contours/make_samples.py``. The output is deterministic.
 
 Each image is one shape of :data:`shapes_core.sample_shapes.SAMPLE_SHAPES`, scaled, turned and placed on its own
 canvas (see :data:`SPECS`), drawn antialiased (8 x 8 supersampling, area average), black on white or white on
@@ -23,7 +23,7 @@ import numpy as np
 from PIL import Image
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
+sys.path.insert(0, str(HERE.parents[1]))  # the repository root, for shapes_core
 
 from shapes_core.polygon import signed_area  # noqa: E402
 from shapes_core.sample_shapes import SAMPLE_SHAPES  # noqa: E402
