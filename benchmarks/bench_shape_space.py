@@ -1,7 +1,8 @@
 """Speed of the shape space: distances, geodesics, warm starts; fdasrsf for comparison if it is installed.
 
 Run by hand: ``.venv/bin/python benchmarks/bench_shape_space.py``. Prints tables; asserts nothing.
-``--no-fdasrsf`` (or ``SHAPEMORPH_BENCH_NO_FDASRSF=1``) skips the fdasrsf comparison, which takes minutes.
+``--no-fdasrsf`` (or ``SHAPEMORPH_BENCH_NO_FDASRSF=1``) skips the fdasrsf comparison, which takes minutes;
+``--dp`` prints only the table of the elastic matching's dynamic programme (compiled vs its numpy reference).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import os
 # one OpenBLAS thread, as the app runs (app/__init__.py; README, Performance): read when numpy is first imported
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import contextlib
 import sys
 import time
 from pathlib import Path
@@ -19,7 +21,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from shapes_core.shape_space import ShapeSpace  # noqa: E402
+from shapes_core.contours import extract_contour  # noqa: E402
+from shapes_core.shape_space import ShapeSpace, align, dp  # noqa: E402
 from shapes_core.shape_space.closed import project_tangent  # noqa: E402
 from shapes_core.shape_space.geodesic import exp_shoot, path_straightening  # noqa: E402
 
@@ -78,6 +81,75 @@ def table_ours():
                 f"{1e3 * te:>11.1f} {int(re.iterations):>3} {float(re.length):>8.4f} {1e3 * tdr:>10.1f} "
                 f"{1e3 * tde:>12.1f}"
             )
+
+
+MPEG7 = Path(__file__).resolve().parents[2] / "shared/real-shapes/mpeg7"  # next to the repository, if there
+REAL_PAIRS = (("horse-1", "deer-1"), ("bird-1", "butterfly-1"), ("camel-1", "elephant-1"))
+
+
+def real_pairs():
+    """Outline pairs of real MPEG-7 silhouettes, or of the procedural ones of tests/hard_shapes.py without them."""
+    if MPEG7.is_dir():
+        return {f"{a} / {b}": tuple(extract_contour(MPEG7 / f"{x}.gif") for x in (a, b)) for a, b in REAL_PAIRS}
+    from tests import hard_shapes as hs
+
+    names = (("horse", "deer"), ("bird", "fish"), ("camel", "elephant"))
+    return {f"{a} / {b} (drawn)": tuple(extract_contour(hs.SHAPES[x]()) for x in (a, b)) for a, b in names}
+
+
+@contextlib.contextmanager
+def reference_dp():
+    """The elastic matching on the numpy reference of the DP (the code before numba) instead of the compiled one."""
+    compiled = align.reparametrize_dp
+    align.reparametrize_dp = align.reparametrize_dp_reference
+    try:
+        yield
+    finally:
+        align.reparametrize_dp = compiled
+
+
+def table_dp():
+    """The DP of the elastic matching alone, compiled vs numpy reference, and an elastic distance with each."""
+    rng = np.random.default_rng(0)
+    q0, q1 = rng.normal(size=(200, 2)), rng.normal(size=(200, 2))
+    t0 = time.perf_counter()
+    align.reparametrize_dp(q0, q1)
+    first = time.perf_counter() - t0
+    warm, _ = best_time(lambda: align.reparametrize_dp(q0, q1))
+    print("reparametrize_dp (neighbourhood 4) of a batch of B: cost grid + DP; reference = numpy (cost grid")
+    print("vectorised per step, one Python loop over the rows for the batch), compiled = numba; best of 5, ms")
+    print(f"  first call in this process {1e3 * first:.0f} ms (numba cache load, or compiling), then {1e3 * warm:.1f}")
+    head = (
+        f"{'N':>4} {'B':>2} {'costs ref':>9} {'compiled':>8} {'DP ref':>7} {'compiled':>8} "
+        f"{'total ref':>9} {'compiled':>8} {'speed-up':>8}"
+    )
+    print(head)
+    print("-" * len(head))
+    steps = dp.dp_steps(4)
+    for n in (100, 200, 400):
+        for batch in (1, 3):
+            q0, q1 = rng.normal(size=(n, 2)), rng.normal(size=(batch, n, 2))
+            costs = dp.edge_costs(q0, q1, steps)
+            times = [
+                best_time(lambda: dp.edge_costs_reference(q0, q1, steps))[0],
+                best_time(lambda: dp.edge_costs(q0, q1, steps))[0],
+                best_time(lambda: dp.solve_dp_reference(costs, steps))[0],
+                best_time(lambda: dp.solve_dp(costs, steps))[0],
+            ]
+            t_ref, _ = best_time(lambda: align.reparametrize_dp_reference(q0, q1))
+            t_new, _ = best_time(lambda: align.reparametrize_dp(q0, q1))
+            cells = " ".join(f"{1e3 * t:>{w}.2f}" for t, w in zip(times + [t_ref, t_new], (9, 8, 7, 8, 9, 8)))
+            print(f"{n:>4} {batch:>2} {cells} {t_ref / t_new:>7.1f}x")
+    print("\nShapeSpace(n_samples=200, elastic=True).distance(a, b), best of 3, milliseconds")
+    head = f"{'pair':<26} {'reference DP':>12} {'compiled':>8} {'speed-up':>8} {'same distance':>13}"
+    print(head)
+    print("-" * len(head))
+    s = ShapeSpace(n_samples=200, elastic=True)
+    for name, (a, b) in real_pairs().items():
+        with reference_dp():
+            t_ref, d_ref = best_time(lambda: s.distance(a, b), 3)
+        t_new, d_new = best_time(lambda: s.distance(a, b), 3)
+        print(f"{name:<26} {1e3 * t_ref:>12.0f} {1e3 * t_new:>8.0f} {t_ref / t_new:>7.2f}x {str(d_ref == d_new):>13}")
 
 
 def table_warm(n=200, batch=100, jump=0.01):
@@ -144,6 +216,10 @@ def table_fdasrsf():
 
 
 if __name__ == "__main__":
+    table_dp()  # first: it reports the first DP call of the process
+    if "--dp" in sys.argv[1:]:
+        sys.exit()
+    print()
     table_ours()
     for jump in (0.0, 0.001, 0.01):
         table_warm(jump=jump)

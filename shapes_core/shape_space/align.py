@@ -18,13 +18,13 @@ is ``u -> u + tau / N``; a reparametrisation ``gamma`` is ``u -> U(gamma(k / N))
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import gcd
 from typing import Any
 
 import numpy as np
 
 from ..polygon import arc_fractions, sample_closed
 from .closed import project_to_closed
+from .dp import dp_steps, edge_costs, edge_costs_reference, solve_dp, solve_dp_reference
 from .refine import refine_warp
 from .srv import l2_inner, rotate, srv_from_curve
 
@@ -113,23 +113,20 @@ def _subsample_peak(values, tau):
 
 
 # ------------------------------------------------------------------ elastic reparametrisation
-def _dp_steps(neighbourhood):
-    return [(di, dj) for di in range(1, neighbourhood + 1) for dj in range(1, neighbourhood + 1) if gcd(di, dj) == 1]
-
-
 def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True) -> np.ndarray:
     """Optimal reparametrisation ``gamma`` of ``q1`` onto ``q0`` by dynamic programming (Srivastava 2011, s. 3).
 
     Maximises ``<q0, (q1 o gamma) sqrt(gamma')>`` over piecewise-linear increasing ``gamma`` with
     ``gamma(0) = 0``, ``gamma(1) = 1`` whose pieces join grid nodes ``(i / N, j / N)`` with slopes ``dj / di``,
-    ``1 <= di, dj <= neighbourhood`` (slopes from ``1 / neighbourhood`` to ``neighbourhood``).
+    ``1 <= di, dj <= neighbourhood``, ``gcd(di, dj) = 1`` (slopes from ``1 / neighbourhood`` to
+    ``neighbourhood``).
 
     Parameters
     ----------
     q0 : ndarray of shape (N, 2)
         Reference SRV function, piecewise constant on the edges ``[k / N, (k + 1) / N)``; trusted.
     q1 : ndarray of shape (N, 2) or (B, N, 2)
-        The SRV function(s) to reparametrise; a batch is solved in one pass (one row loop for all).
+        The SRV function(s) to reparametrise; a batch is solved in one call.
     neighbourhood : int
         Largest step ``di`` or ``dj`` on the grid.
     closed : bool
@@ -143,56 +140,28 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, clo
 
     Notes
     -----
-    The cost of every grid edge is computed up front, one matrix product per step and sub-sample; the DP then
-    loops over the N rows with a vectorised update of each whole row (and of the batch), never over cells.
-    ``q1`` between edge midpoints is interpolated linearly (periodically).
+    The cost of every grid step is computed up front (:func:`.dp.edge_costs`), then the recursion over the grid
+    and the backtrack (:func:`.dp.solve_dp`); both are compiled (numba). ``q1`` between edge midpoints is
+    interpolated linearly (periodically).
     """
-    single = q1.ndim == 2
-    q1b = q1[None] if single else q1
-    batch, n = q1b.shape[0], q0.shape[0]
-    steps = _dp_steps(neighbourhood)
-    mid = np.arange(-1, n + 2) + 0.5  # midpoints of q1's edges, one extra each side
-    ext = np.arange(-1, n + 2)
-    q1ext = q1b[:, ext % n if closed else np.clip(ext, 0, n - 1)]  # (B, N + 3, 2)
-    costs = []
-    for di, dj in steps:
-        m = dj / di
-        j0 = np.arange(n + 1 - dj)
-        cost = np.zeros((batch, n + 1 - di, n + 1 - dj))
-        for r in range(di):
-            s = j0 + m * (r + 0.5)
-            pos = np.interp(s, mid, np.arange(mid.size, dtype=float))  # fractional index into q1ext
-            lo = np.minimum(pos.astype(np.intp), mid.size - 2)
-            w = (pos - lo)[None, :, None]
-            q1s = (1.0 - w) * q1ext[:, lo] + w * q1ext[:, lo + 1]  # (B, n + 1 - dj, 2)
-            cost += (q0[r : r + n + 1 - di] @ q1s.reshape(-1, 2).T).reshape(n + 1 - di, batch, -1).transpose(1, 0, 2)
-        costs.append(cost * (np.sqrt(m) / n))
-    energy = np.full((n + 1, batch, n + 1), -np.inf)
-    energy[0, :, 0] = 0.0
-    choice = np.zeros((n + 1, batch, n + 1), dtype=np.intp)
-    cand = np.full((len(steps), batch, n + 1), -np.inf)
-    rows, cols = np.meshgrid(np.arange(batch), np.arange(n + 1), indexing="ij")
-    for i in range(1, n + 1):
-        for s, (di, dj) in enumerate(steps):
-            i0 = i - di
-            if i0 >= 0:
-                np.add(energy[i0, :, : n + 1 - dj], costs[s][:, i0], out=cand[s, :, dj:])
-        arg = np.argmax(cand, axis=0)
-        choice[i] = arg
-        energy[i] = cand[arg, rows, cols]
-    di_of = np.array([d for d, _ in steps])
-    dj_of = np.array([d for _, d in steps])
-    gammas = np.empty((batch, n + 1))
-    for b in range(batch):  # backtrack from (N, N): O(N) steps each
-        path_i, path_j = [n], [n]
-        i = j = n
-        while i > 0:
-            c = choice[i, b, j]
-            i, j = i - di_of[c], j - dj_of[c]
-            path_i.append(i)
-            path_j.append(j)
-        gammas[b] = np.interp(np.arange(n + 1), path_i[::-1], path_j[::-1]) / n
-    return gammas[0] if single else gammas
+    steps = dp_steps(neighbourhood)
+    # one item at a time: a cost grid holds S (N + 1)^2 doubles an item (14 MB at N = 400), better reused
+    gammas = [solve_dp(edge_costs(q0, q[None], steps, closed), steps)[0][0] for q in q1.reshape(-1, *q1.shape[-2:])]
+    return gammas[0] if q1.ndim == 2 else np.stack(gammas)
+
+
+def reparametrize_dp_reference(
+    q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True
+) -> np.ndarray:
+    """:func:`reparametrize_dp` in numpy, the whole batch in one row loop: the code before numba (with the cost
+    products written out elementwise rather than as matrix products, so that they round alike).
+
+    :func:`.dp.edge_costs_reference` and :func:`.dp.solve_dp_reference`; exactly the result of
+    :func:`reparametrize_dp`. For the tests and the benchmark.
+    """
+    steps = dp_steps(neighbourhood)
+    gammas, _ = solve_dp_reference(edge_costs_reference(q0, q1.reshape(-1, *q1.shape[-2:]), steps, closed), steps)
+    return gammas[0] if q1.ndim == 2 else gammas
 
 
 # ------------------------------------------------------------------ aligning an outline to a reference
