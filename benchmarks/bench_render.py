@@ -33,8 +33,9 @@ sys.path.insert(0, str(ROOT))
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 
-from shapes_core.render import RenderStyle, render_frame, render_frame_exact  # noqa: E402
+from shapes_core.render import RenderStyle, render_frame  # noqa: E402
 from shapes_core.sample_shapes import rabbit  # noqa: E402
+from tests.reference_raster import render_frame_exact  # noqa: E402
 
 STYLE = RenderStyle(fill="#1f4e9c", outline="#000000", outline_width=2.0, background="#ffffff")
 
@@ -84,7 +85,7 @@ def picture_table():
     from shapes_core.contours import load_image
     from shapes_core.pipeline import fit_project, keyframe_picture, to_output_pixels
     from shapes_core.project import KeyframeEntry, Project
-    from shapes_core.texture import texture_painter
+    from shapes_core.render import texture_painter
 
     with tempfile.TemporaryDirectory() as tmp:
         entries = []

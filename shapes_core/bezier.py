@@ -351,7 +351,7 @@ def fit_c1(
         two end points of an open curve, which have no velocity, are ignored). 1 is the fit above; 0 puts the
         point's control points on it (zero velocity: the curve stops there, still C1), and with 0 at both ends
         of a segment that segment is the geodesic between its data points. Used to take the tension out of a
-        fit that overshoots (``shapes_core.morph`` does, where the fit would tangle a shape).
+        fit that overshoots (:mod:`shapes_core.morphing.untangle` does, where the fit would tangle a shape).
 
     Returns
     -------

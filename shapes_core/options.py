@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .errors import InvalidInputError, InvalidOptionError, shown
-from .render import parse_color
+from .render.style import parse_color
 
 
 @dataclass(frozen=True)
@@ -151,7 +151,7 @@ def check_choice(value: object, name: str, allowed: Collection[str]) -> str:
 
 
 def check_colour(value: object, name: str, allow_none: bool = False) -> str | None:
-    """A colour string as :func:`~shapes_core.render.parse_color` reads it (``"#rrggbb"`` or ``"#rrggbbaa"``),
+    """A colour string as :func:`~shapes_core.render.style.parse_color` reads it (``"#rrggbb"`` or ``"#rrggbbaa"``),
     returned unchanged; None (no colour: no outline, a transparent background) only with ``allow_none``."""
     if value is None:
         if allow_none:

@@ -30,8 +30,8 @@ from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, Project, framed_size
-from .render import DEFAULT_FILL, RenderStyle
-from .texture import texture_painter
+from .render.style import DEFAULT_FILL, RenderStyle
+from .render.texture import texture_painter
 
 
 def _noop(*_args: object) -> None:

@@ -1,5 +1,5 @@
 """Ground-floor closed-polygon geometry: signed area, area centroid, perimeter, arc-length sampling and
-resampling, and fast self-intersection detection.
+resampling, mean-value coordinates, and fast self-intersection detection.
 
 Conventions
 -----------
@@ -75,6 +75,7 @@ __all__ = [
     "outline_to_morph_parameter",
     "morph_parameter_to_outline",
     "resample_closed",
+    "mean_value_coordinates",
     "self_intersections",
     "is_simple",
     "crossing_frames",
@@ -277,6 +278,58 @@ def resample_closed(xy: ArrayLike, n_points: int) -> np.ndarray:
     if isinstance(n_points, bool) or int(n_points) != n_points or n_points < 3:
         raise InvalidInputError(f"n_points must be an integer >= 3, got {n_points!r}")
     return sample_closed(np.asarray(xy, dtype=float), np.arange(int(n_points)) / int(n_points))
+
+
+# ------------------------------------------------------------------ mean-value coordinates
+def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Mean-value coordinates of points with respect to a closed polygon (Floater 2003).
+
+    The weight of vertex ``k`` is ``(tan(alpha_{k-1} / 2) + tan(alpha_k / 2)) / r_k``, normalised to sum to one,
+    where ``r_k`` is the distance from the point to vertex ``k`` and ``alpha_k`` the signed angle at the point
+    of edge ``k``. They are smooth inside any simple polygon, linear on its edges, and have linear precision.
+
+    Parameters
+    ----------
+    points : ndarray of shape (K, 2)
+        The points (trusted: finite).
+    polygon : ndarray of shape (N, 2)
+        A closed polygon, the closing vertex not repeated.
+
+    Returns
+    -------
+    ndarray of shape (K, N)
+        Rows sum to one and reproduce the point: ``coords @ polygon == points`` (linear precision). A point on
+        an edge gets the edge's linear interpolation, a point on a vertex that vertex's unit row (the formula
+        is singular there: pixel centres do fall on the edges of traced outlines).
+    """
+    d = polygon[None, :, :] - points[:, None, :]  # (K, N, 2)
+    r = np.hypot(d[..., 0], d[..., 1])
+    d_next = np.roll(d, -1, axis=1)
+    r_next = np.roll(r, -1, axis=1)
+    cross = d[..., 0] * d_next[..., 1] - d[..., 1] * d_next[..., 0]
+    dot = (d * d_next).sum(axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tan_half = cross / (r * r_next + dot)  # tan(alpha_k / 2), alpha_k the angle at the point of edge k
+        tan_half = np.where(np.isfinite(tan_half), tan_half, 0.0)
+        w = (np.roll(tan_half, 1, axis=1) + tan_half) / r
+    w = np.where(np.isfinite(w), w, 0.0)
+    total = w.sum(axis=1, keepdims=True)
+    coords = w / np.where(np.abs(total) > 1e-300, total, 1.0)
+    # a point on an edge (an angle of pi: the formula divides by zero) is the edge's linear interpolation
+    scale = r * r_next
+    on_edge = (np.abs(cross) <= 1e-12 * np.maximum(scale, 1e-300)) & (dot < 0)
+    rows, edges = np.nonzero(on_edge)
+    if rows.size:
+        n = polygon.shape[0]
+        coords[rows] = 0.0
+        t = r[rows, edges] / (r[rows, edges] + r_next[rows, edges])
+        coords[rows, edges] = 1.0 - t
+        coords[rows, (edges + 1) % n] = t
+    on_vertex = r < 1e-9
+    hit = np.flatnonzero(on_vertex.any(axis=1))
+    if hit.size:
+        coords[hit] = on_vertex[hit].astype(float)
+    return coords
 
 
 # ------------------------------------------------------------------ self-intersection: the flat core

@@ -26,7 +26,7 @@ of this keyframe's image and its partner in the next keyframe's image, in pixels
 (after ``mirror``); the morph's matching passes through them (:mod:`shapes_core.shape_space.pins`).
 ``interior_pins`` (default none) are the same kind of pairs for points *inside* the two silhouettes: the picture
 morph (``fill: "image"``) lands each point of this keyframe's picture and its partner in the next one's on the
-same point of the frames in between (:mod:`shapes_core.texture_pins`); the outlines do not change.
+same point of the frames in between (:mod:`shapes_core.render.texture_pins`); the outlines do not change.
 """
 
 from __future__ import annotations
@@ -43,7 +43,7 @@ from .atomic import write_text_atomic
 from .errors import InvalidInputError, InvalidOptionError, ProjectFileError, shown
 from .limits import DEFAULT_LIMITS, Limits, check_regular_file, read_bounded
 from .options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
-from .render import DEFAULT_FILL
+from .render.style import DEFAULT_FILL
 from .settings import MorphSettings
 
 FORMAT = "shapemorph-project"
@@ -140,7 +140,7 @@ class OutputOptions:
     fill, outline, background : str or None
         Colours ``"#rrggbb"`` / ``"#rrggbbaa"``; no outline, and a transparent background, are None. A fill
         of ``"image"`` (:data:`IMAGE_FILL`) fills every frame with the keyframes' pictures, warped along the
-        correspondence and blended (:mod:`shapes_core.texture`; raster formats).
+        correspondence and blended (:mod:`shapes_core.render.texture`; raster formats).
     gif_loop : int
         GIF loop count, 0 = forever.
     ping_pong : bool

@@ -308,11 +308,8 @@ def test_normalized_pose_centres_every_exported_frame(tmp_path, capsys):
     assert frames.min() > 0 and frames[..., 0].max() < 300 and frames[..., 1].max() < 200
 
 
-def test_mp4_export_does_not_spill_codec_probe_noise(tmp_path, capfd):
-    """OpenCV's FFmpeg prints its failed H.264 probe to the process's stderr; the user sees none of it."""
-    import shapes_core.export as export
-
-    export._mp4_codec_failed.clear()  # probe again, as a fresh process would
+def test_mp4_export_does_not_spill_encoder_noise(tmp_path, capfd):
+    """FFmpeg's libraries (through PyAV) may log to the process's stderr; an MP4 export shows none of it."""
     assert (
         main(
             [
@@ -553,8 +550,9 @@ def test_version_prints_the_one_version_string(capsys):
 
 def test_an_unexpected_crash_exits_70_with_its_traceback_not_1(monkeypatch, capsys):
     import app.cli as cli
+    from shapes_core.errors import ShapeMorphError
 
-    def broken(args):
+    def broken(args, should_stop):
         raise ZeroDivisionError("a bug")
 
     monkeypatch.setitem(cli.COMMANDS, "figures", broken)
@@ -563,8 +561,8 @@ def test_an_unexpected_crash_exits_70_with_its_traceback_not_1(monkeypatch, caps
     assert "ZeroDivisionError: a bug" in err and "internal error" in err
 
     # a user error still exits 1 with one line and no traceback
-    def refused(args):
-        raise cli.ShapeMorphError("no such thing")
+    def refused(args, should_stop):
+        raise ShapeMorphError("no such thing")
 
     monkeypatch.setitem(cli.COMMANDS, "figures", refused)
     assert main(["figures", "-o", "x"]) == 1

@@ -128,7 +128,7 @@ def test_figures_into_an_existing_file_is_one_line(tmp_path, capsys):
 def test_progress_in_a_log_is_a_line_every_few_seconds():
     import io
 
-    from app.cli import ProgressBar
+    from app.cli.progress import ProgressBar
 
     now = [0.0]
     log = io.StringIO()

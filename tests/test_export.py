@@ -212,9 +212,11 @@ def test_mp4_frames_and_size(tmp_path, outlines):
 
 
 def test_mp4_odd_size_padded_even_and_transparent_on_white(tmp_path, outlines):
-    codec = write_mp4(tmp_path / "odd.mp4", outlines, (65, 49), 24.0, RenderStyle(background=None))
-    assert codec in ("avc1", "mp4v")
-    cap = cv2.VideoCapture(str(tmp_path / "odd.mp4"))
+    path = write_mp4(tmp_path / "odd.mp4", outlines, (65, 49), 24.0, RenderStyle(background=None))
+    assert path == tmp_path / "odd.mp4"
+    same = export(tmp_path / "same.mp4", outlines, size=(65, 49), style=RenderStyle(background=None))
+    assert same.read_bytes() == path.read_bytes()  # the public writer is the one export() uses
+    cap = cv2.VideoCapture(str(path))
     ok, frame = cap.read()
     cap.release()
     assert ok and frame.shape == (50, 66, 3)

@@ -10,7 +10,7 @@ import pytest
 from PIL import Image
 
 from shapes_core.export import export, export_format, path_formats
-from shapes_core.export.animated import frame_durations_ms
+from shapes_core.export._common import frame_durations_ms
 from shapes_core.render import RenderStyle
 
 

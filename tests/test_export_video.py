@@ -1,7 +1,5 @@
 """H.264 MP4 and VP9 WebM: decoded back (codec, pixel format, frame count, size, duration, a frame against the
-PNG export), the quality setting, the even-size padding, determinism, and the fallback without PyAV."""
-
-import warnings
+PNG export), the quality setting, the even-size padding, and determinism."""
 
 import av
 import cv2
@@ -10,7 +8,7 @@ import pytest
 from PIL import Image
 
 from app.cli import main
-from shapes_core.errors import ExportError, InvalidInputError
+from shapes_core.errors import InvalidInputError
 from shapes_core.export import export, video
 from shapes_core.render import RenderStyle
 from shapes_core.sample_shapes import rabbit
@@ -69,19 +67,6 @@ def test_a_bad_quality_is_refused(tmp_path, frames):
     with pytest.raises(InvalidInputError, match="quality must be an integer in 1..100"):
         export(tmp_path / "q.mp4", frames, size=SIZE, quality=0)
     assert not (tmp_path / "q.mp4").exists()
-
-
-def test_without_pyav_mp4_falls_back_to_mpeg4_with_a_warning_and_webm_is_refused(tmp_path, frames, monkeypatch):
-    monkeypatch.setattr(video, "_av", lambda: None)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        path = export(tmp_path / "old.mp4", frames, size=SIZE, style=STYLE)
-    assert any(issubclass(w.category, video.VideoFallbackWarning) for w in caught)
-    (name, _, _), images, _ = decode(path)
-    assert name == "mpeg4" and len(images) == len(frames)
-    with pytest.raises(ExportError, match="WebM needs PyAV"):
-        export(tmp_path / "x.webm", frames, size=SIZE)
-    assert not (tmp_path / "x.webm").exists()
 
 
 def test_the_command_line_writes_webm_with_a_quality(tmp_path, capsys):

@@ -1,7 +1,8 @@
 """An existing output survives anything (issue 12): signals mid-export, a killed writer, concurrent writers.
 
 The folder commit is one ``renameat2(RENAME_EXCHANGE)`` of the finished temporary folder with the target, with
-SIGINT/SIGTERM/SIGHUP deferred around it; SIGTERM and SIGHUP interrupt the command line like Ctrl-C; and the
+SIGINT/SIGTERM/SIGHUP deferred around it; SIGINT, SIGTERM and SIGHUP interrupt the command line cooperatively
+(the handler sets the flag that ``should_stop`` reads, the work stops at its next checkpoint); and the
 temporaries carry their writer's pid, so a later run removes those of a killed writer (and only those).
 """
 
@@ -17,9 +18,13 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import SAMPLE_DIR
+from app.cli import COMMANDS, SAMPLE_DIR, main
+from app.cli.interrupt import Interruption, listening
 from shapes_core import atomic
 from shapes_core.atomic import atomic_dir, atomic_file, deferred_signals, remove_stale_temporaries, temp_name
+from shapes_core.cancel import check_stop
+from shapes_core.errors import Cancelled
+from shapes_core.project import KeyframeEntry, OutputOptions, Project, save_project
 
 ROOT = Path(__file__).resolve().parent.parent
 RABBIT, HEART = SAMPLE_DIR / "rabbit.png", SAMPLE_DIR / "heart.png"
@@ -174,3 +179,65 @@ def test_after_sigkill_the_next_run_cleans_up_the_killed_writer_s_temporaries(tm
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
     assert out.exists() and leftovers(tmp_path) == []
+
+
+# ------------------------------------------------------------------ cooperative interruption
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT])
+def test_the_signal_handler_only_sets_the_flag_that_should_stop_reads(signum):
+    before = signal.getsignal(signum)
+    stop = Interruption()
+    with listening(stop):
+        os.kill(os.getpid(), signum)
+        time.sleep(0.05)  # the handler has run: in no checkpoint, and nothing was raised
+        total = sum(range(100_000))
+        assert stop() and stop.signum == signum and total > 0
+        os.kill(os.getpid(), signal.SIGTERM)  # a second signal changes nothing
+        time.sleep(0.05)
+        assert stop.signum == signum
+        with pytest.raises(Cancelled, match="stopped here"):
+            check_stop(stop, "stopped here")  # the next checkpoint stops the work
+    assert signal.getsignal(signum) is before
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP, signal.SIGINT])
+def test_a_signal_outside_any_checkpoint_ends_the_run_as_interrupted_without_a_traceback(monkeypatch, capsys, signum):
+    ran = []
+
+    def command(args, should_stop):
+        os.kill(os.getpid(), signum)
+        time.sleep(0.05)
+        ran.append(should_stop())  # the work went on to its end: the handler raised nothing
+        return 0
+
+    monkeypatch.setitem(COMMANDS, "figures", command)
+    assert main(["figures", "-o", "x"]) == 128 + signum
+    err = capsys.readouterr().err
+    assert ran == [True] and "Traceback" not in err
+    assert err.strip() == f"shapemorph: interrupted ({signal.Signals(signum).name})"
+
+
+@pytest.mark.slow
+def test_sigterm_during_a_batch_of_projects_exits_143_and_leaves_no_partial_output(tmp_path):
+    folder = tmp_path / "projects"
+    folder.mkdir()
+    for name, pair in (("one", (RABBIT, HEART)), ("two", (HEART, RABBIT))):
+        project = Project([KeyframeEntry(p) for p in pair], output=OutputOptions(frames=600, size=(400, 400)))
+        save_project(project, folder / f"{name}.smproj")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "one.gif").write_bytes(b"old")
+    proc = _start_batch(["--project", str(folder), "-o", str(out), "--format", "gif", "--jobs", "2"], tmp_path)
+    deadline = time.monotonic() + 120
+    while not leftovers(out) and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)  # until the workers write their outputs
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGTERM)
+    signalled = time.monotonic()
+    _, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the exports finished before the signal arrived")
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err and err.strip().endswith("shapemorph: interrupted (SIGTERM)"), err
+    assert time.monotonic() - signalled < 60  # the workers stopped at a checkpoint, they did not finish
+    assert sorted(p.name for p in out.iterdir()) == ["one.gif"] and (out / "one.gif").read_bytes() == b"old"
+    assert leftovers(tmp_path) == []

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from shapes_core.polygon import signed_area
-from shapes_core.render import RenderStyle, render_frame, render_frame_exact
+from shapes_core.render import RenderStyle, render_frame
 from shapes_core.sample_shapes import rabbit
+from tests.reference_raster import render_frame_exact
 
 MASK = RenderStyle(fill="#000000", background=None)
 
@@ -96,7 +97,7 @@ def test_the_gui_canvas_shows_the_exported_pixels_within_antialiasing(qtbot):
 def test_the_path_built_from_bytes_is_the_polygon():
     """The fast path build (Skia's serialisation written by numpy) holds on this Skia and gives the same path,
     point for point, as the list-of-points build, at every length (the verb bytes' padding changes with it)."""
-    from shapes_core import raster
+    from shapes_core.render import raster
 
     assert raster._path is raster._path_from_bytes
     rng = np.random.default_rng(3)

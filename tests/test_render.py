@@ -33,6 +33,21 @@ def blob(cx=32.0, cy=24.0, r=15.0, n=120, phase=0.0) -> np.ndarray:
     return np.stack([cx + rad * np.cos(t), cy + rad * np.sin(t)], axis=1)
 
 
+# ---------------------------------------------------------------------------------------------- the package
+def test_the_public_names_resolve_to_the_objects_of_their_modules():
+    """``shapes_core.render`` imports its modules other than the style's on first use (PEP 562)."""
+    import importlib
+
+    import shapes_core.render as render
+
+    for name in render.__all__:
+        assert name in dir(render) and getattr(render, name) is not None
+    assert render.render_frame is importlib.import_module("shapes_core.render.frames").render_frame
+    assert render.RenderStyle is importlib.import_module("shapes_core.render.style").RenderStyle
+    with pytest.raises(AttributeError, match="has no attribute 'render_frame_exact'"):
+        render.render_frame_exact  # noqa: B018  (the exact reference rasteriser is tests/reference_raster.py)
+
+
 # ---------------------------------------------------------------------------------------------- colours
 @pytest.mark.parametrize(
     "value, expected",

@@ -11,10 +11,10 @@ from PIL import Image
 from app.cli import main, sample_keyframe_paths
 from shapes_core.contours import extract_contour, load_image
 from shapes_core.detail import blend_weights
+from shapes_core.polygon import mean_value_coordinates
 from shapes_core.project import OutputOptions, load_project
-from shapes_core.render import RenderStyle, render_frame
+from shapes_core.render import RenderStyle, render_frame, warp_texture
 from shapes_core.sample_shapes import rabbit
-from shapes_core.texture import mean_value_coordinates, warp_texture
 
 
 def concave():

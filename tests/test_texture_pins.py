@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from shapes_core.raster import coverage
+from shapes_core.polygon import mean_value_coordinates
+from shapes_core.render import InteriorPinError, KeyframePictures
+from shapes_core.render.raster import coverage
 from shapes_core.sample_shapes import rabbit
-from shapes_core.texture import KeyframePictures, mean_value_coordinates
-from shapes_core.texture_pins import InteriorPinError
 
 SIZE = (400, 400)
 
@@ -92,7 +92,7 @@ def test_pictures_prepared_from_smaller_images_paint_nearly_the_same_frames(pair
     the same frame coordinates (the dot lands where it did) and close to the full-size picture."""
     from types import SimpleNamespace
 
-    from shapes_core.texture import keyframe_pictures
+    from shapes_core.render import keyframe_pictures
 
     a, b, dot_a, dot_b, images, masks = pair
     morph = SimpleNamespace(

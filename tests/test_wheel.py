@@ -45,29 +45,33 @@ def installed(tmp_path_factory):
     """``(wheel path, python of a fresh venv with only that wheel installed, clean environment)``."""
     work = tmp_path_factory.mktemp("wheel")
     src = _copy_source(work)
+    # PYTHONPATH would let pip see (and skip installing over) a checkout's metadata, and let the venv import it
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "--no-input"]
     subprocess.run(
         [*pip, "wheel", "--quiet", "--no-deps", "--no-build-isolation", "-w", str(work / "dist"), str(src)],
         check=True,
         capture_output=True,
+        env=env,
     )
     (wheel,) = (work / "dist").glob("shapemorph-*.whl")
     venv = work / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, env=env)
     python = venv / "bin" / "python"
     subprocess.run(
         [*pip, "--python", str(python), "install", "--quiet", "--no-deps", "--no-index", str(wheel)],
         check=True,
         capture_output=True,
+        env=env,
     )
     site = subprocess.run(
         [str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"],
         check=True,
         capture_output=True,
         text=True,
+        env=env,
     ).stdout.strip()
     Path(site, "test-dependencies.pth").write_text(sysconfig.get_path("purelib") + "\n")
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
     env["QT_QPA_PLATFORM"] = "offscreen"
     return wheel, python, env
 
@@ -78,7 +82,7 @@ def test_wheel_holds_the_sample_keyframes(installed):
     for name in SAMPLE_KEYFRAMES:
         assert f"app/sample_contours/{name}.png" in names
     assert "app/sample_contours/outlines.json" in names
-    assert "shapes_core/__init__.py" in names and "app/cli.py" in names
+    assert "shapes_core/__init__.py" in names and "app/cli/__init__.py" in names
 
 
 def test_installed_package_is_the_wheel_not_the_checkout(installed, tmp_path):

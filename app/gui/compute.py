@@ -19,7 +19,7 @@ from shapes_core.cancel import ProgressFn, StopFn, check_stop
 from shapes_core.project import IMAGE_FILL, ExtractionOptions
 
 if TYPE_CHECKING:  # the shape space and the renderer load slowly: imported where used, not at start
-    from shapes_core.render import RenderStyle
+    from shapes_core.render.style import RenderStyle
     from shapes_core.shape_space.pose import ChainAlignment
 
 #: Frames evaluated per call of ``Morph.outlines`` by :func:`compute_frames`.
@@ -383,9 +383,9 @@ class ExportJob:
         Raises
         ------
         ShapeMorphError
-            When the colours make no :class:`~shapes_core.render.RenderStyle`.
+            When the colours make no :class:`~shapes_core.render.style.RenderStyle`.
         """
-        from shapes_core.render import DEFAULT_FILL, RenderStyle
+        from shapes_core.render.style import DEFAULT_FILL, RenderStyle
 
         s = settings
         fill = DEFAULT_FILL if s.fill == IMAGE_FILL else s.fill  # outline formats keep a flat colour
@@ -464,7 +464,7 @@ def run_export(
     export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
     painter = None
     if job.pictures is not None:
-        from shapes_core.texture import texture_painter
+        from shapes_core.render.texture import texture_painter
 
         background = job.style.background
         painter = texture_painter(

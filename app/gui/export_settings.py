@@ -10,7 +10,7 @@ from shapes_core.errors import InvalidInputError, InvalidOptionError
 from shapes_core.export import ExportFormat, path_formats
 from shapes_core.options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
 from shapes_core.project import IMAGE_FILL
-from shapes_core.render import DEFAULT_FILL
+from shapes_core.render.style import DEFAULT_FILL
 
 #: The dialog's formats by key: the formats of the export registry that a path selects
 #: (:func:`shapes_core.export.path_formats`), in the registry's order.

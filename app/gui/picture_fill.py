@@ -1,9 +1,9 @@
 """The picture fill in the app: the keyframe images of the fitted morph, and the canvas's picture of a frame.
 
-The mathematics is :mod:`shapes_core.texture`; here are only which images go in (the fitted keyframes' as the
+The mathematics is :mod:`shapes_core.render.texture`; here are only which images go in (the fitted keyframes' as the
 document holds them: mirrored ones shown mirrored, as their outlines were extracted) and a small cache, so
 that scrubbing repaints a frame in a few milliseconds: the keyframes' meshes and textures are made once per
-fitted morph (:class:`~shapes_core.texture.KeyframePictures`), a frame is painted when it is shown, at the
+fitted morph (:class:`~shapes_core.render.texture.KeyframePictures`), a frame is painted when it is shown, at the
 resolution it is shown at (never above the frame's own pixels).
 """
 
@@ -38,7 +38,7 @@ def keyframe_images(session: Session) -> list[np.ndarray] | None:
 
 def interior_pins(session: Session) -> list[tuple[int, np.ndarray]]:
     """The interior pins of the fitted morph's consecutive keyframes: ``(k, pins (m, 2, 2))``, ``k`` in the
-    morph's keyframe order (as :class:`~shapes_core.texture.KeyframePictures` takes them)."""
+    morph's keyframe order (as :class:`~shapes_core.render.texture.KeyframePictures` takes them)."""
     items = {item.uid: item for item in session.doc.keyframes}
     uids = session.fit_uids
     out = []
@@ -120,7 +120,7 @@ class CanvasPictures:
 def _prepare(morph, images, pins):
     """The keyframe pictures for the canvas (a background job): ``(pictures, problem or None)``."""
     from shapes_core.errors import ShapeMorphError
-    from shapes_core.texture import keyframe_pictures
+    from shapes_core.render.texture import keyframe_pictures
 
     try:
         return keyframe_pictures(morph, images, pins, max_side=CANVAS_MAX_SIDE), None
@@ -136,7 +136,7 @@ def picture_fill_action(parent, session: Session):
     from PySide6.QtGui import QAction, QKeySequence
 
     from shapes_core.project import IMAGE_FILL
-    from shapes_core.render import DEFAULT_FILL
+    from shapes_core.render.style import DEFAULT_FILL
 
     action = QAction("Picture fill", parent, checkable=True)
     action.setToolTip("Fill the frames with the keyframes' pictures, warped and blended (I)")

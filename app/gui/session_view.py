@@ -14,7 +14,7 @@ from collections.abc import Callable
 import numpy as np
 
 from shapes_core.project import IMAGE_FILL
-from shapes_core.render import DEFAULT_FILL
+from shapes_core.render.style import DEFAULT_FILL
 
 from .picture_fill import CanvasPictures
 from .session import Session, SessionListener

@@ -1,13 +1,16 @@
-"""Morph outlines -> files: PNG sequence, GIF, MP4, SVG, JSON / NPZ outlines.
+"""Morph outlines -> files: GIF, animated PNG, animated WebP, PNG sequence, MP4 (H.264), WebM (VP9), SVG
+(animated, or one file per frame), JSON / NPZ outlines.
 
 The formats are declared once, in :data:`EXPORT_FORMATS` (:mod:`.registry`); :func:`export` picks one from
-the path, checks its arguments once (:mod:`.checked`) and calls that format's writer, which trusts them. The
-public ``write_*`` functions check their own arguments and call the same writers.
+the path, checks its arguments once (:mod:`.checked`) and its memory (:mod:`.memory`), and calls that format's
+writer, which trusts them. The public ``write_*`` functions check their own arguments and call the same
+writers.
 
-Modules: :mod:`.entry` (:func:`export`), :mod:`.registry` (the format table, :func:`format_for_path`),
-:mod:`.checked` (argument checks, :class:`CheckedExport`), one module per format (:mod:`.png`, :mod:`.gif`
-with :mod:`.gif_palette`, :mod:`.mp4`, :mod:`.svg`, :mod:`.outlines`), and the helpers they share
-(:mod:`._common`, :mod:`._atomic`).
+Modules: :mod:`.dispatch` (:func:`export`), :mod:`.registry` (the format table, :func:`format_for_path`),
+:mod:`.checked` (argument checks, :class:`CheckedExport`), :mod:`.memory` (the memory an export needs), one
+module per format (:mod:`.gif` with :mod:`.gif_palette`, :mod:`.apng`, :mod:`.webp`, :mod:`.png`,
+:mod:`.video` for MP4 and WebM, :mod:`.svg`, :mod:`.outlines`), :mod:`.prefetch` (frames rendered ahead of the
+encoder), and the helpers they share (:mod:`._common`, :mod:`._atomic`).
 
 Every writer is **atomic** (through :mod:`shapes_core.atomic`): it writes a temporary file (or folder) next
 to the target, named ``.<target name>.<random>.part...``, and moves it into place with :func:`os.replace` only
@@ -23,7 +26,8 @@ Input
 -----
 ``outlines`` is a float array of shape ``(F, N, 2)``: F frames, each a closed polygon of N points (same
 count and order in every frame) in output-pixel coordinates (``x`` right, ``y`` down, pixel ``(row i, column
-j)`` covering ``[j, j + 1] x [i, i + 1]``, so the frame spans ``[0, W] x [0, H]``; see :mod:`shapes_core.render`).
+j)`` covering ``[j, j + 1] x [i, i + 1]``, so the frame spans ``[0, W] x [0, H]``; see
+:mod:`shapes_core.render.frames`).
 That is SVG's own convention, so the SVG exports use ``viewBox="0 0 W H"`` and overlay the raster exports
 exactly, and the JSON/NPZ coordinates are those of :mod:`shapes_core.contours`.
 """
@@ -31,13 +35,9 @@ exactly, and the JSON/NPZ coordinates are those of :mod:`shapes_core.contours`.
 from __future__ import annotations
 
 from .checked import CheckedExport
-from .entry import export
+from .dispatch import export
 from .gif import GIF_MAX_FPS, gif_durations, write_gif
 from .memory import check_export_memory, export_memory
-from .mp4 import (
-    _mp4_codec_failed,  # noqa: F401  (tests reset the codec probe through this name)
-    write_mp4,
-)
 from .outlines import load_outlines, write_outlines_json, write_outlines_npz
 from .png import write_png_sequence
 from .registry import (
@@ -51,6 +51,7 @@ from .registry import (
     path_formats,
 )
 from .svg import write_svg, write_svg_frames
+from .video import write_mp4
 
 __all__ = [
     "EXPORT_FORMATS",

@@ -1,4 +1,5 @@
-"""Helpers every writer shares: progress and cancel checks, frame file names, an opaque background."""
+"""Helpers the writers share: progress and cancel checks, frame file names, millisecond frame delays (APNG and
+WebP), an opaque background (the formats without transparency)."""
 
 from __future__ import annotations
 
@@ -10,12 +11,21 @@ import numpy as np
 
 from .. import cancel
 from ..cancel import ProgressFn, StopFn
-from ..render import RenderStyle
+from ..render.style import RenderStyle
 
 if TYPE_CHECKING:
     from .checked import CheckedExport
 
-__all__ = ["ProgressFn", "StopFn", "check_stop", "frame_names", "opaque_frames", "opaque_style", "report"]
+__all__ = [
+    "ProgressFn",
+    "StopFn",
+    "check_stop",
+    "frame_durations_ms",
+    "frame_names",
+    "opaque_frames",
+    "opaque_style",
+    "report",
+]
 
 
 def check_stop(should_stop: StopFn) -> None:
@@ -33,6 +43,25 @@ def frame_names(count: int, ext: str) -> list[str]:
     """``frame-0001.<ext>`` ... (at least 4 digits, more when there are 10000 frames or more)."""
     digits = max(4, len(str(count)))
     return [f"frame-{k:0{digits}d}.{ext}" for k in range(1, count + 1)]
+
+
+def frame_durations_ms(n_frames: int, fps: float) -> list[int]:
+    """Per-frame delays in whole milliseconds whose running total tracks ``k / fps`` (no drift).
+
+    Parameters
+    ----------
+    n_frames : int
+        Number of frames.
+    fps : float
+        Frames per second (> 0).
+
+    Returns
+    -------
+    list of int
+        ``n_frames`` delays; the first ``k`` of them add up to ``round(1000 k / fps)``.
+    """
+    ends = np.round(1000.0 * np.arange(1, n_frames + 1) / fps).astype(int)
+    return np.diff(np.concatenate([[0], ends])).tolist()
 
 
 def opaque_style(style: RenderStyle) -> RenderStyle:

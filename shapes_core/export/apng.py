@@ -22,8 +22,7 @@ import cv2
 import numpy as np
 
 from ._atomic import export_file
-from ._common import ProgressFn, StopFn, report
-from .animated import frame_durations_ms
+from ._common import ProgressFn, StopFn, frame_durations_ms, report
 from .checked import CheckedExport
 from .prefetch import ordered_in_parallel
 

@@ -16,7 +16,9 @@ from numpy.typing import ArrayLike
 from ..cancel import StopFn, check_stop
 from ..errors import InvalidInputError
 from ..options import BOUNDS, DEFAULT_VIDEO_QUALITY
-from ..render import RenderStyle, iter_checked_frames, validate_outlines, validate_size, validate_style
+from ..render.frames import iter_checked_frames
+from ..render.style import RenderStyle, validate_style
+from ..render.validate import validate_outlines, validate_size
 
 #: ``painter(indices)``: the RGBA frames (H, W, 4) uint8 of those frame indices, one at a time
 Painter = Callable[[np.ndarray], Iterator[np.ndarray]]
@@ -43,7 +45,7 @@ class CheckedExport:
         Video quality 1..100 (``BOUNDS["quality"]``; the H.264 and VP9 writers).
     painter : callable or None
         ``painter(indices)`` yields the RGBA frames of the given original frame indices, drawn by someone
-        else (the picture morph, :mod:`shapes_core.texture`); None: the outlines are rendered with ``style``.
+        else (the picture morph, :mod:`shapes_core.render.texture`); None: the outlines are rendered with ``style``.
     source : ndarray of int, shape (F,), or None
         For each frame written, its index among the frames given (frame range and ping-pong applied).
     """

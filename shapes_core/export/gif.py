@@ -11,9 +11,7 @@ from numpy.typing import ArrayLike
 from PIL import Image
 
 from ..errors import InvalidInputError
-from ..render import (
-    RenderStyle,
-)
+from ..render.style import RenderStyle
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, check_stop, opaque_frames, report
 from .checked import CheckedExport, check_writer_args, validate_fps

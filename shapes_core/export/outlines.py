@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import ExportError, ShapeMorphError
-from ..render import validate_outlines, validate_size
+from ..render.validate import validate_outlines, validate_size
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, check_stop, report
 from .checked import CheckedExport, check_writer_args, validate_fps, validate_times

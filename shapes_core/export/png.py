@@ -9,9 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from PIL import Image
 
-from ..render import (
-    RenderStyle,
-)
+from ..render.style import RenderStyle
 from ._atomic import export_dir
 from ._common import ProgressFn, StopFn, frame_names, report
 from .checked import CheckedExport, check_writer_args

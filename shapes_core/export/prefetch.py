@@ -7,11 +7,10 @@ next frames (Skia, the YUV conversion) meanwhile on another thread keeps both co
 H.264 export takes 0.8 s instead of 1.5 s. The queue is bounded (:data:`DEPTH` frames), so memory stays flat,
 and a cancel or an error on either side stops both at once.
 
-Waiting on another thread (a queue, a future) takes locks inside ``with`` statements; a signal handler that
-raises (the command line turns SIGTERM into an exception, as Ctrl-C) between a lock's acquisition and the
-``with`` taking charge of it leaves the lock held, and the other thread then waits for it for ever (measured:
-a SIGTERM mid-export hung). So these waits hold the signals back (:func:`shapes_core.atomic.deferred_signals`)
-and the signal is delivered, as an exception, right after the wait, at most one frame later.
+Waiting on another thread (a queue, a future) takes locks inside ``with`` statements, so a signal handler that
+raises there could leave a lock held and the other thread waiting for it for ever. The command line's handlers
+do not raise: they set the flag that ``should_stop`` reads (``app/cli/interrupt.py``), and the frames stop at
+the next frame's check, on whichever thread makes it.
 """
 
 from __future__ import annotations
@@ -23,8 +22,6 @@ import threading
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
-
-from ..atomic import deferred_signals
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -67,8 +64,7 @@ def prefetched(items: Iterable[T], depth: int = DEPTH) -> Iterator[T]:
     worker.start()
     try:
         while True:
-            with deferred_signals():  # see the module docstring
-                item, error = out.get()
+            item, error = out.get()
             if item is _DONE:
                 if error is not None:
                     raise error
@@ -90,8 +86,7 @@ def ordered_in_parallel(work: Callable[[T], R], items: Iterable[T], workers: int
     pending: collections.deque = collections.deque()
 
     def next_result():
-        with deferred_signals():  # see the module docstring
-            return pending.popleft().result()
+        return pending.popleft().result()
 
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="export") as pool:
         try:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ExportError, InvalidInputError
-from . import animated, apng, gif, outlines, png, svg, video
+from . import apng, gif, outlines, png, svg, video, webp
 from ._common import ProgressFn, StopFn
 from .checked import CheckedExport
 
@@ -58,9 +58,9 @@ class ExportFormat:
     max_fps : float or None
         The fastest frame rate it can play, if it has a limit.
     held_bytes_per_pixel : int
-        Bytes per pixel of every frame the encoder keeps until the end (GIF: a palette index, to write frames
-        as differences; APNG and WebP: the RGBA frames Pillow collects); 0 where frames are written one at a
-        time.
+        Bytes per pixel of every frame the encoder keeps until the end (GIF: Pillow keeps each frame's palette
+        index image, to write the frames as differences); 0 where frames are written one at a time (every
+        other format: APNG keeps only the previous frame, WebP hands Pillow one frame at a time).
     svg_mode : str or None
         The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
     quality : bool
@@ -149,7 +149,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         fps=True,
         colours=True,
         times=False,
-        writer=animated.write_checked_webp,
+        writer=webp.write_checked_webp,
     ),
     ExportFormat(
         "png",
@@ -306,8 +306,8 @@ def format_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") ->
     Returns
     -------
     str
-        The ``key`` of an entry of :data:`EXPORT_FORMATS`: ``'png'``, ``'gif'``, ``'mp4'``, ``'svg'``,
-        ``'svg-frames'``, ``'json'`` or ``'npz'``.
+        The ``key`` of an entry of :data:`EXPORT_FORMATS`: ``'gif'``, ``'apng'``, ``'webp'``, ``'png'``,
+        ``'mp4'``, ``'webm'``, ``'svg'``, ``'svg-frames'``, ``'json'`` or ``'npz'``.
 
     Raises
     ------

@@ -10,11 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
-from ..render import (
-    RGBA,
-    RenderStyle,
-    color_to_hex,
-)
+from ..render.style import RGBA, RenderStyle, color_to_hex
 from ._atomic import export_dir, export_file
 from ._common import ProgressFn, StopFn, check_stop, frame_names, report
 from .checked import CheckedExport, check_writer_args

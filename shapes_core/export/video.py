@@ -2,33 +2,30 @@
 
 Both are yuv420p (what every player and browser decodes), at constant quality: ``quality`` 1..100 (default
 :data:`DEFAULT_QUALITY`) maps to x264's CRF 35..10 and libvpx-vp9's CRF 50..15 (:func:`crf`). Frames are
-rendered (:mod:`shapes_core.raster`) and converted to YUV 4:2:0 with OpenCV (BT.601 limited range, as
+rendered (:mod:`shapes_core.render.raster`) and converted to YUV 4:2:0 with OpenCV (BT.601 limited range, as
 FFmpeg's own conversion: twice as fast) on a second thread while the encoder works (:mod:`.prefetch`), and
 streamed to the encoder, so memory stays flat with the frame count. x264 runs its fastest preset
 (``ultrafast``): flat-coloured shapes compress well anyway, and the CRF keeps the quality. The codecs need
 even dimensions: an odd width or height gets one more column or row of background on the right or bottom.
 The file is checked by reading it back (frame count and size); the muxers write no random IDs or dates, so
 the same morph gives the same bytes.
-
-Where PyAV cannot be imported, MP4 falls back to OpenCV's MPEG-4 Part 2 (``mp4v``, which browsers refuse)
-with a warning; WebM needs PyAV.
 """
 
 from __future__ import annotations
 
 import os
-import warnings
 from fractions import Fraction
 from pathlib import Path
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import ExportError
-from . import mp4
+from ..render.style import RenderStyle
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, opaque_frames, opaque_style, report
-from .checked import CheckedExport
+from .checked import CheckedExport, check_writer_args
 from .prefetch import prefetched
 
 #: the quality of a video export when none is given (x264 CRF 18, VP9 CRF 26)
@@ -47,35 +44,59 @@ _CONTAINER_OPTIONS = {"mp4": {"fflags": "+bitexact", "movflags": "+faststart"}, 
 _MAX_ENCODER_THREADS = 4
 
 
-class VideoFallbackWarning(UserWarning):
-    """An MP4 was written as MPEG-4 Part 2 (mp4v) because PyAV (H.264) is not available."""
-
-
 def crf(kind: str, quality: int) -> int:
     """The encoder's constant-rate factor for ``quality`` 1..100 (higher is better): linear between the ends."""
     _, _, worst, best, _ = _CODECS[kind]
     return int(round(worst + (best - worst) * (quality - 1) / 99.0))
 
 
-def _av():
-    try:
-        import av
-    except ImportError:
-        return None
-    return av
+def write_mp4(
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    fps: float = 24.0,
+    style: RenderStyle = RenderStyle(),
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+) -> Path:
+    """Write an H.264 MP4 video (atomically), as :func:`shapes_core.export.export` writes a ``.mp4`` path.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target ``.mp4`` file.
+    outlines : array_like of shape (F, N, 2)
+        One closed polygon per frame.
+    size : tuple of int
+        ``(W, H)``. The codec needs even dimensions: an odd width or height gets one more column or row of
+        background on the right or bottom.
+    fps : float, optional
+        Default 24.
+    style : RenderStyle, optional
+        Video has no alpha: a transparent (None) background becomes white, and a translucent one is
+        composited over white.
+    progress, should_stop : callable, optional
+        Progress in [0, 1]; cancellation, polled before every frame.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    InvalidInputError
+        On bad arguments.
+    ExportError
+        When the encoder fails, or the file read back has the wrong frame count or size.
+    """
+    checked = check_writer_args(outlines, size, fps=fps, style=style)
+    return write_checked_h264(Path(path), checked, progress, should_stop)
 
 
 def write_checked_h264(
     path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
 ) -> Path:
     """H.264 MP4 of inputs already checked (uses ``outlines``, ``size``, ``style``, ``fps``, ``quality``)."""
-    if _av() is None:
-        warnings.warn(
-            "PyAV is not installed: writing MPEG-4 Part 2 (mp4v), which browsers do not play; pip install av",
-            VideoFallbackWarning,
-            stacklevel=2,
-        )
-        return mp4.write_checked(path, checked, progress, should_stop)
     _write(path, checked, "mp4", progress, should_stop)
     return path
 
@@ -84,14 +105,13 @@ def write_checked_webm(
     path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
 ) -> Path:
     """VP9 WebM of inputs already checked (uses ``outlines``, ``size``, ``style``, ``fps``, ``quality``)."""
-    if _av() is None:
-        raise ExportError(f"cannot write {path}: WebM needs PyAV (pip install av)")
     _write(path, checked, "webm", progress, should_stop)
     return path
 
 
 def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, should_stop: StopFn) -> None:
-    av = _av()
+    import av  # FFmpeg's libraries take 0.2 s to load: only when a video is written
+
     container_format, encoder, _, _, options = _CODECS[kind]
     arr, (w, h) = checked.outlines, checked.size
     style = opaque_style(checked.style)
@@ -104,6 +124,7 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
             raise ExportError(f"cannot write {path}: {exc}") from None
         try:
             stream = container.add_stream(encoder, rate=Fraction(checked.fps).limit_denominator(1001))
+            assert isinstance(stream, av.video.stream.VideoStream)  # the encoders of _CODECS are video encoders
             stream.width, stream.height = even
             stream.pix_fmt = "yuv420p"
             stream.options = {**options, "crf": str(crf(kind, checked.quality))}
@@ -156,4 +177,4 @@ def _verify(av, tmp: Path, path: Path, n_frames: int, size: tuple[int, int]) -> 
         )
 
 
-__all__ = ["DEFAULT_QUALITY", "VideoFallbackWarning", "crf", "write_checked_h264", "write_checked_webm"]
+__all__ = ["DEFAULT_QUALITY", "crf", "write_checked_h264", "write_checked_webm", "write_mp4"]

@@ -1,9 +1,22 @@
 """The elastic shape space of closed plane curves (design note ``shape-space.md``).
 
-Modules: :mod:`.srv` (resampling, SRV transform), :mod:`.closed` (pre-shape space C), :mod:`.align` (rotation and
-start point by FFT, elastic reparametrisation by DP), :mod:`.geodesic` (path-straightening, shooting),
-:mod:`.space` (the :class:`ShapeSpace` manifold), :mod:`.warm` (warm starts of consecutive frames' geodesics),
-:mod:`.pose` (keyframe poses and the alignment chain), :mod:`.pins` (correspondence pins between keyframes).
+Modules:
+
+- :mod:`.srv`: closed polygons and their SRV functions (edge form), outline validation, the L2 inner product;
+- :mod:`.closed`: the pre-shape space C of closed unit-length SRV functions (projection, tangent space);
+- :mod:`.align`: alignment of SRV functions and outlines: rotation and starting point by FFT (optionally
+  within a turn limit), elastic reparametrisation by dynamic programming, alignment to a reference outline;
+- :mod:`.dp`: the dynamic programme of the elastic reparametrisation, compiled with numba (with numpy
+  references for the tests);
+- :mod:`.refine`: gradient refinement of an elastic alignment, the continuous step after the DP;
+- :mod:`.geodesic`: geodesics in C: path-straightening, discrete shooting (Exp) and Log;
+- :mod:`.space`: :class:`ShapeSpace`, the shape space as a :class:`~shapes_core.manifolds.base.Manifold`;
+- :mod:`.warm`: warm starts of consecutive frames' geodesics (:class:`GeodesicCache`, :class:`WarmStartedSpace`);
+- :mod:`.pose`: keyframe poses and the alignment chain (:func:`align_chain`, :class:`ChainAlignment`);
+- :mod:`.pins`: correspondence pins between consecutive keyframes (:func:`align_through_pins`).
+
+The package exports the names in ``__all__`` (``resample_closed`` and ``sample_closed`` come from
+:mod:`shapes_core.polygon`).
 """
 
 from __future__ import annotations

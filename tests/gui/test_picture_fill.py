@@ -85,7 +85,7 @@ def test_the_canvas_at_actual_size_shows_the_pixels_the_export_writes(qtbot, pic
     assert diff.max() <= 1, diff.max()
     assert len(np.unique(exported[inside], axis=0)) > 500  # a picture, not a flat fill
     # the keyframe frame of the export is the keyframe's image, inside its outline
-    from shapes_core.raster import coverage
+    from shapes_core.render.raster import coverage
 
     first = np.asarray(Image.open(target / "frame-0001.png").convert("RGB")).astype(float)
     key = np.asarray(Image.open(w.doc.keyframes[0].entry.image).convert("RGB")).astype(float)

@@ -167,7 +167,7 @@ def deep_inside(item):
     """The point of ``item``'s silhouette farthest from its outline (image pixels)."""
     import cv2
 
-    from shapes_core.raster import coverage
+    from shapes_core.render.raster import coverage
 
     h, w = item.image.shape[:2]
     depth = cv2.distanceTransform((coverage(item.outline, (w, h)) > 127).astype(np.uint8), cv2.DIST_L2, 5)

@@ -215,7 +215,7 @@ def test_hold_and_ease_from_the_keyframe_panel_are_undoable(qtbot, make_window, 
 def test_a_time_edit_refits_without_aligning_again_an_outline_edit_aligns(
     qtbot, make_window, wait_for_frames, monkeypatch
 ):
-    import shapes_core.morph as morph_module
+    import shapes_core.morphing.keyframes as morph_module
 
     w = make_window(samples=True)
     wait_for_frames(w)

@@ -1,4 +1,5 @@
-"""``export()``: the one entry point that checks its inputs, then hands them to the format's writer."""
+"""``export()``: a morph to the format its path asks for; the inputs checked once, then handed to that format's
+writer."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from numpy.typing import ArrayLike
 from ..errors import ExportError
 from ..limits import DEFAULT_LIMITS
 from ..options import DEFAULT_VIDEO_QUALITY
-from ..render import RenderStyle
+from ..render.style import RenderStyle
 from ._common import ProgressFn, StopFn
 from .checked import Painter, check_export
 from .memory import check_export_memory
@@ -70,7 +71,7 @@ def export(
         Default :data:`shapes_core.options.DEFAULT_VIDEO_QUALITY`.
     painter : callable, optional
         ``painter(indices)`` yields the RGBA frames of those frame indices instead of rendering the outlines
-        with ``style`` (the picture morph: :func:`shapes_core.texture.texture_painter`). Raster formats only.
+        with ``style`` (the picture morph: :func:`shapes_core.render.texture_painter`). Raster formats only.
     progress : callable (float) -> None, optional
         Called with the fraction done.
     should_stop : callable () -> bool, optional

@@ -1,16 +1,16 @@
 """The native rasteriser of the frames: Skia (skia-python), with analytic antialiasing.
 
 Why Skia (measured side by side, ``benchmarks/bench_render.py``): at 1920x1080 it fills and strokes an outline in
-about 1.5 ms against 160-200 ms for the exact-coverage numpy rasteriser of :mod:`shapes_core.render`, and its
-analytic coverage agrees with the exact one: the alpha sum of a shape is its area to 0.1 % even at 40 px, a
-straight edge at a sub-pixel offset ``f`` gives a pixel of coverage ``1 - f``, and a 0.2 px sliver gives 0.2.
+about 1.5 ms against 160-200 ms for the exact-coverage numpy reference rasteriser (``tests/reference_raster.py``),
+and its analytic coverage agrees with the exact one: the alpha sum of a shape is its area to 0.1 % even at 40 px,
+a straight edge at a sub-pixel offset ``f`` gives a pixel of coverage ``1 - f``, and a 0.2 px sliver gives 0.2.
 OpenCV's antialiased ``fillPoly``, as fast, draws a band about one pixel wide *outside* the polygon: 16 % too
 much area at 40 px, 3 % at 200 px, a 0.2 px sliver four times too heavy. Qt's ``QPainter`` must stay out of
 ``shapes_core``; pycairo has no wheels with its library for Linux.
 
-Same conventions as :mod:`shapes_core.render`: pixel ``(i, j)`` covers ``[j, j + 1] x [i, i + 1]``, nonzero
-winding fill, the stroke centred on the outline with round joins, painted over the fill, the *over* operator in
-sRGB, straight alpha out.
+Same conventions as :mod:`shapes_core.render.frames`: pixel ``(i, j)`` covers ``[j, j + 1] x [i, i + 1]``,
+nonzero winding fill, the stroke centred on the outline with round joins, painted over the fill, the *over*
+operator in sRGB, straight alpha out.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import numpy as np
 import skia
 
 if TYPE_CHECKING:
-    from .render import RenderStyle
+    from .style import RenderStyle
 
 
 def _colour(rgba) -> int:
@@ -130,10 +130,23 @@ def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) ->
 
 
 def coverage(outline: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """How much of each pixel the polygon ``outline`` (N, 2) covers, antialiased: uint8 (H, W), 255 = all.
+    """How much of each pixel a polygon covers, antialiased.
 
     The alpha channel of :func:`rasterize` with an opaque fill over no background, drawn straight into a
-    one-channel buffer."""
+    one-channel buffer.
+
+    Parameters
+    ----------
+    outline : ndarray of shape (N, 2)
+        A closed polygon in pixels (trusted).
+    size : tuple of int
+        ``(W, H)``.
+
+    Returns
+    -------
+    ndarray of shape (H, W), uint8
+        255 where a pixel is covered whole.
+    """
     w, h = size
     alpha = np.zeros((h, w), np.uint8)
     info = skia.ImageInfo.Make(w, h, skia.ColorType.kAlpha_8_ColorType, skia.AlphaType.kPremul_AlphaType)

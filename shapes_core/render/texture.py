@@ -4,14 +4,10 @@ For a frame at time t with outline ``F`` (output pixels, the dense outline the f
 i with outline ``S_i`` (its own image's pixels, at the same points: point k of ``F`` corresponds to point k of
 ``S_i``; :mod:`shapes_core.detail`):
 
-* **Warp.** A mesh covers keyframe i's silhouette: the corners of a grid of :data:`GRID_STEP`-pixel cells
-  (larger for large images: :data:`MESH_CELLS` along the longer side)
-  (those within a cell of the silhouette), two triangles a cell. Each corner ``g`` has mean-value
-  coordinates ``lambda_k(g)`` with respect to ``S_i`` (Floater 2003: smooth inside any simple polygon, linear
-  on its edges, with linear precision), computed once per keyframe for at most :data:`WARP_POINTS` of the
-  outline's points; in a frame the corner goes to ``sum_k lambda_k(g) F[k]`` (a matrix product), and Skia
-  draws the mesh textured with the keyframe image (piecewise-affine texture mapping, bilinear sampling). Where
-  the map is affine (a keyframe frame: the identity) the mesh reproduces it exactly.
+* **Warp.** Keyframe i's mesh (:mod:`shapes_core.render.mesh`) has its corners sent to the frame by the
+  mean-value coordinates of ``S_i`` applied to ``F``, and Skia draws the mesh textured with the keyframe image
+  (piecewise-affine texture mapping, bilinear sampling). Interior pins move the corners further
+  (:mod:`shapes_core.render.texture_pins`).
 * **Blend.** The warped images are added with :func:`~shapes_core.detail.blend_weights` (a C1 partition of
   unity: exactly keyframe i at its own time, no jump in rate of change at a keyframe) as their alpha, each
   premultiplied by its own silhouette's coverage, in floating point, and the sum is divided by the summed
@@ -31,27 +27,19 @@ which depend on the frame's outline; on the keyframe's side they are computed on
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
 import skia
 
+from .mesh import GRID_STEP, SourceMesh, source_mesh
 from .raster import coverage
 from .texture_pins import pair_pins
 
 if TYPE_CHECKING:
-    from .morph import Morph
+    from ..morph import Morph
 
-#: spacing in keyframe-image pixels of the mesh's grid (at least)
-GRID_STEP = 8
-#: a large image's mesh has this many cells along its longer side (the cost grows with the cells, not pixels)
-MESH_CELLS = 128
-#: mesh corners whose coordinates are computed in one vectorised block (bounds the memory: corners x points)
-BLOCK = 4096
-#: at most this many of the outline's points define the warp (every k-th: the cost is mesh corners x these)
-WARP_POINTS = 256
 #: pixels the keyframe's colours are carried out beyond its silhouette (within the mesh, which reaches a cell
 #: beyond), so that a frame pixel the warp sends just outside the silhouette still gets the object's colour
 PAD = GRID_STEP - 2
@@ -59,95 +47,33 @@ PAD = GRID_STEP - 2
 MIN_COVER = 1e-3
 
 
-def mean_value_coordinates(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
-    """Mean-value coordinates of ``points`` (K, 2) with respect to a closed ``polygon`` (N, 2): shape (K, N).
-
-    Rows sum to one and reproduce the point: ``coords @ polygon == points`` (linear precision). A point on an
-    edge gets the edge's linear interpolation, a point on a vertex that vertex's unit row (the formula is
-    singular there: pixel centres do fall on the edges of traced outlines).
-    """
-    d = polygon[None, :, :] - points[:, None, :]  # (K, N, 2)
-    r = np.hypot(d[..., 0], d[..., 1])
-    d_next = np.roll(d, -1, axis=1)
-    r_next = np.roll(r, -1, axis=1)
-    cross = d[..., 0] * d_next[..., 1] - d[..., 1] * d_next[..., 0]
-    dot = (d * d_next).sum(axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tan_half = cross / (r * r_next + dot)  # tan(alpha_k / 2), alpha_k the angle at the point of edge k
-        tan_half = np.where(np.isfinite(tan_half), tan_half, 0.0)
-        w = (np.roll(tan_half, 1, axis=1) + tan_half) / r
-    w = np.where(np.isfinite(w), w, 0.0)
-    total = w.sum(axis=1, keepdims=True)
-    coords = w / np.where(np.abs(total) > 1e-300, total, 1.0)
-    # a point on an edge (an angle of pi: the formula divides by zero) is the edge's linear interpolation
-    scale = r * r_next
-    on_edge = (np.abs(cross) <= 1e-12 * np.maximum(scale, 1e-300)) & (dot < 0)
-    rows, edges = np.nonzero(on_edge)
-    if rows.size:
-        n = polygon.shape[0]
-        coords[rows] = 0.0
-        t = r[rows, edges] / (r[rows, edges] + r_next[rows, edges])
-        coords[rows, edges] = 1.0 - t
-        coords[rows, (edges + 1) % n] = t
-    on_vertex = r < 1e-9
-    hit = np.flatnonzero(on_vertex.any(axis=1))
-    if hit.size:
-        coords[hit] = on_vertex[hit].astype(float)
-    return coords
-
-
-@dataclass(frozen=True)
-class SourceMesh:
-    """A keyframe's mesh (see the module docstring): corners in its image's pixels, their mean-value
-    coordinates with respect to its (thinned) outline, and the triangles as corner indices."""
-
-    corners: np.ndarray  # (G, 2) float64
-    coords: np.ndarray  # (G, M) float32, rows sum to one
-    triangles: np.ndarray  # (T * 3,) int32
-    every: int  # the outline's every-th point defines the warp
-    step: int  # the grid's cell size in image pixels
-
-    def corners_in(self, frame_outline: np.ndarray) -> np.ndarray:
-        """Where the corners go in a frame whose outline (P, 2) corresponds to the keyframe's: (G, 2)."""
-        return self.coords @ np.asarray(frame_outline[:: self.every], np.float32)
-
-
-def source_mesh(outline: np.ndarray, shape: tuple[int, int], step: int | None = None) -> SourceMesh:
-    """The mesh of a keyframe whose outline (P, 2) lies in an image of ``shape`` ``(H, W)``: every grid cell of
-    ``step`` pixels within one cell of the outline's silhouette (default :data:`GRID_STEP`, or a
-    :data:`MESH_CELLS`-th of the image's longer side for large images)."""
-    h, w = shape
-    if step is None:
-        step = max(GRID_STEP, int(np.ceil(max(h, w) / MESH_CELLS)))
-    every = max(1, int(np.ceil(len(outline) / WARP_POINTS)))
-    nx, ny = int(np.ceil(w / step)) + 1, int(np.ceil(h / step)) + 1
-    inside = coverage(np.asarray(outline, float), (w, h)) > 0
-    touched = np.zeros((ny - 1, nx - 1), np.uint8)
-    ys, xs = np.nonzero(inside)
-    touched[ys // step, xs // step] = 1
-    cy, cx = np.nonzero(cv2.dilate(touched, np.ones((3, 3), np.uint8)))
-    a = cy * nx + cx
-    quads = np.stack([a, a + 1, a + nx + 1, a, a + nx + 1, a + nx], axis=1).reshape(-1)
-    used, triangles = np.unique(quads, return_inverse=True)
-    corners = np.stack([used % nx, used // nx], axis=1).astype(float) * step
-    warp_outline = np.asarray(outline, float)[::every]
-    coords = np.empty((len(corners), len(warp_outline)), np.float32)
-    for lo in range(0, len(corners), BLOCK):  # blocks bound the temporaries (corners x outline points)
-        coords[lo : lo + BLOCK] = mean_value_coordinates(corners[lo : lo + BLOCK], warp_outline)
-    return SourceMesh(corners, coords, triangles.astype(np.int32), every, step)
-
-
 def _points(xy: np.ndarray) -> list:
     return [skia.Point(x, y) for x, y in xy.tolist()]
 
 
 def padded_colours(image: np.ndarray, mask: np.ndarray, pad: int = PAD) -> tuple[np.ndarray, np.ndarray]:
-    """The colours of ``image`` (H, W, 3) uint8 where ``mask`` (H, W, 0..1) covers its pixel whole, carried
-    ``pad`` pixels outward (each ring the mean of its covered neighbours), and where they are: RGB float32 in
-    0..1 and a bool (H, W).
+    """The colours of a keyframe image inside its silhouette, carried ``pad`` pixels outward.
 
-    The silhouette's own edge pixels are replaced too: in the image they mix the object with its background,
-    and the frame's antialiased edge does that itself (over the output's background)."""
+    Each ring outward is the mean of its covered neighbours. The silhouette's own edge pixels are replaced too:
+    in the image they mix the object with its background, and the frame's antialiased edge does that itself
+    (over the output's background).
+
+    Parameters
+    ----------
+    image : ndarray of shape (H, W, 3), uint8
+        The keyframe image.
+    mask : ndarray of shape (H, W)
+        Its silhouette's coverage, 0..1; a pixel's colour is kept where it is covered whole.
+    pad : int, optional
+        Rings of pixels the colours are carried out by. Default :data:`PAD`.
+
+    Returns
+    -------
+    colour : ndarray of shape (H, W, 3), float32
+        RGB in 0..1 (0 where ``known`` is False).
+    known : ndarray of shape (H, W), bool
+        Where ``colour`` holds a colour.
+    """
     colour = np.asarray(image, np.float32) / 255.0
     known = np.asarray(mask) >= 0.999
     colour = colour * known[..., None]
@@ -164,8 +90,22 @@ def padded_colours(image: np.ndarray, mask: np.ndarray, pad: int = PAD) -> tuple
 
 
 def premultiplied_texture(image: np.ndarray, mask: np.ndarray, pad: int = PAD) -> skia.Image:
-    """A Skia image of ``image`` (H, W, 3) uint8 over its silhouette ``mask`` (H, W, 0..1): the
-    :func:`padded_colours`, alpha 1 where they are and 0 elsewhere, in 32-bit floats (premultiplied)."""
+    """The texture of a keyframe: its :func:`padded_colours`, alpha 1 where they are and 0 elsewhere.
+
+    Parameters
+    ----------
+    image : ndarray of shape (H, W, 3), uint8
+        The keyframe image.
+    mask : ndarray of shape (H, W)
+        Its silhouette's coverage, 0..1.
+    pad : int, optional
+        As :func:`padded_colours` takes it.
+
+    Returns
+    -------
+    skia.Image
+        RGBA in 32-bit floats, premultiplied.
+    """
     colour, known = padded_colours(image, mask, pad)
     rgba = np.concatenate([colour, known[..., None].astype(np.float32)], axis=2)
     return skia.Image.fromarray(
@@ -214,10 +154,26 @@ class _WarpedTexture:
 def warp_texture(
     texture: np.ndarray, source_outline: np.ndarray, frame_outline: np.ndarray, size: tuple[int, int]
 ) -> np.ndarray:
-    """``texture`` (H, W, 4) float32, premultiplied, warped by the mesh of ``source_outline`` onto
-    ``frame_outline`` (in correspondence) in a frame of ``size`` ``(W, H)``: float32 (H, W, 4), zero where no
-    triangle of the mesh lands. The painter's warp, for any values (a texture of its own pixel coordinates
-    shows the map)."""
+    """Warp a texture by the mesh of an outline onto a corresponding outline: the painter's warp, for any values.
+
+    A texture of its own pixel coordinates shows the map.
+
+    Parameters
+    ----------
+    texture : ndarray of shape (H, W, 4), float32
+        Premultiplied values.
+    source_outline : ndarray of shape (P, 2)
+        The outline in the texture's pixels whose mesh (:func:`~shapes_core.render.mesh.source_mesh`) is warped.
+    frame_outline : ndarray of shape (P, 2)
+        Where it goes, point for point, in the frame's pixels.
+    size : tuple of int
+        The frame's ``(W, H)``.
+
+    Returns
+    -------
+    ndarray of shape (H, W, 4), float32
+        The warped texture, zero where no triangle of the mesh lands.
+    """
     image = skia.Image.fromarray(
         np.ascontiguousarray(texture, np.float32),
         colorType=skia.ColorType.kRGBA_F32_ColorType,
@@ -248,7 +204,7 @@ class KeyframePictures:
         Each keyframe's silhouette coverage in its image (0..1).
     interior_pins : sequence of (int, array_like (m, 2, 2)), optional
         ``(a, pins)``: points inside keyframe ``a``'s picture and their partners inside keyframe ``a + 1``'s
-        (image pixels), which land on the same frame point in between (:mod:`shapes_core.texture_pins`).
+        (image pixels), which land on the same frame point in between (:mod:`shapes_core.render.texture_pins`).
     names : sequence of str, optional
         The keyframes' names, for the errors.
 
@@ -386,12 +342,29 @@ def keyframe_pictures(
     interior_pins: Sequence[tuple[int, np.ndarray]] = (),
     max_side: int | None = None,
 ) -> KeyframePictures:
-    """The :class:`KeyframePictures` of ``morph``'s keyframes, whose images (H, W, 3) uint8 are ``images``
-    (in the morph's keyframe order; mirrored keyframes' images mirrored), with ``interior_pins`` (see
-    :class:`KeyframePictures`).
+    """The :class:`KeyframePictures` of a morph's keyframes.
 
-    ``max_side``: an image larger than that is used scaled down to it (its outline and pins with it), for a
-    preview that is quick to prepare; the frames it paints are in the same frame coordinates."""
+    Parameters
+    ----------
+    morph : Morph
+        The fitted morph (its keyframes' outlines in their images' pixels, and their names).
+    images : sequence of ndarray of shape (H_i, W_i, 3), uint8
+        The keyframes' images, in the morph's keyframe order (mirrored keyframes' images mirrored).
+    interior_pins : sequence of (int, array_like of shape (m, 2, 2)), optional
+        As :class:`KeyframePictures` takes them.
+    max_side : int, optional
+        An image larger than that is used scaled down to it (its outline and pins with it), for a preview that
+        is quick to prepare; the frames it paints are in the same frame coordinates.
+
+    Returns
+    -------
+    KeyframePictures
+
+    Raises
+    ------
+    InteriorPinError
+        An interior pin outside its keyframe's silhouette, or of a keyframe that has no next one.
+    """
     sources = [np.asarray(s, float) for s in morph.keyframe_image_outlines()]  # the frames' dense outlines
     images, pins = list(images), [(k, np.asarray(p, float)) for k, p in interior_pins]
     if max_side is not None:
@@ -418,26 +391,45 @@ def texture_painter(
     background: tuple[int, int, int, int] | None,
     interior_pins: Sequence[tuple[int, np.ndarray]] = (),
 ) -> TexturePainter:
-    """A :class:`TexturePainter` for ``morph``'s frames at ``times``.
+    """A :class:`TexturePainter` for a morph's frames at ``times``.
 
-    ``frames`` are those frames' outlines as the export draws them (``morph.outlines(times)`` mapped to output
-    pixels by :func:`shapes_core.pipeline.to_output_pixels`); ``images`` are the keyframes' images (H, W, 3)
-    uint8; ``interior_pins`` as :class:`KeyframePictures` takes them.
+    Parameters
+    ----------
+    morph : Morph
+        The fitted morph.
+    images : sequence of ndarray of shape (H_i, W_i, 3), uint8
+        The keyframes' images, in the morph's keyframe order.
+    times : ndarray of shape (F,)
+        The frames' morph times.
+    frames : ndarray of shape (F, P, 2)
+        Those frames' outlines as the export draws them (``morph.outlines(times)`` mapped to output pixels by
+        :func:`shapes_core.pipeline.to_output_pixels`).
+    size : tuple of int
+        Output ``(W, H)``.
+    background : tuple of 4 int or None
+        RGBA background (None: transparent).
+    interior_pins : sequence of (int, array_like of shape (m, 2, 2)), optional
+        As :class:`KeyframePictures` takes them.
+
+    Returns
+    -------
+    TexturePainter
+
+    Raises
+    ------
+    InteriorPinError
+        An interior pin outside its keyframe's silhouette, or of a keyframe that has no next one.
     """
     pictures = keyframe_pictures(morph, images, interior_pins)
     return TexturePainter(pictures, frames, morph.keyframe_weights(times), size, background)
 
 
 __all__ = [
-    "GRID_STEP",
-    "WARP_POINTS",
     "KeyframePictures",
-    "SourceMesh",
     "TexturePainter",
     "keyframe_pictures",
-    "mean_value_coordinates",
+    "padded_colours",
     "premultiplied_texture",
-    "source_mesh",
     "texture_painter",
     "warp_texture",
 ]

@@ -1,5 +1,4 @@
-"""Animated WebP with Pillow (true alpha, millisecond timing, a loop count), frame by frame; and the
-millisecond frame delays it shares with the animated PNG (:mod:`.apng`).
+"""Animated WebP with Pillow (true alpha, millisecond timing, a loop count), frame by frame.
 
 WebP keeps full-colour frames (no palette, unlike GIF) and their alpha channel, so antialiased edges stay
 smooth against any page. It is written lossless (silhouettes have flat colours: lossless is small and exact).
@@ -15,18 +14,11 @@ from __future__ import annotations
 from collections.abc import Iterator
 from pathlib import Path
 
-import numpy as np
 from PIL import Image
 
 from ._atomic import export_file
-from ._common import ProgressFn, StopFn, report
+from ._common import ProgressFn, StopFn, frame_durations_ms, report
 from .checked import CheckedExport
-
-
-def frame_durations_ms(n_frames: int, fps: float) -> list[int]:
-    """Per-frame delays in whole milliseconds whose running total tracks ``k / fps`` (no drift)."""
-    ends = np.round(1000.0 * np.arange(1, n_frames + 1) / fps).astype(int)
-    return np.diff(np.concatenate([[0], ends])).tolist()
 
 
 class _FrameStream(Image.Image):
@@ -80,4 +72,4 @@ def write_checked_webp(
     return path
 
 
-__all__ = ["frame_durations_ms", "write_checked_webp"]
+__all__ = ["write_checked_webp"]

@@ -1,7 +1,7 @@
 """Interior pins of the picture morph: a point inside keyframe A's picture and its partner inside keyframe B's
 land on the same point of every frame between them (an eye on an eye, a logo on the logo).
 
-The outline correspondence already decides the warp of each picture (:mod:`shapes_core.texture`: the mesh's
+The outline correspondence already decides the warp of each picture (:mod:`shapes_core.render.mesh`: the mesh's
 corners follow the frame's outline). A pin corrects the two warps of its pair near the pin only, by a smooth
 displacement of the mesh corners that is zero on the keyframe's outline (so the outline correspondence is
 kept) and moves the pinned point exactly where it must be:
@@ -27,7 +27,8 @@ import cv2
 import numpy as np
 from matplotlib.path import Path as MplPath
 
-from .shape_space.pins import PinError, check_pin_array
+from ..polygon import mean_value_coordinates
+from ..shape_space.pins import PinError, check_pin_array
 
 
 class InteriorPinError(PinError):
@@ -82,16 +83,32 @@ def pinned_side(
     step: float,
     where: str,
 ) -> PinnedSide:
-    """The :class:`PinnedSide` of pinned ``points`` (m, 2) of a keyframe: its mesh ``corners`` (G, 2), the
-    outline points the warp uses (M, 2), its silhouette coverage ``mask`` (H, W, 0..1) and the mesh step.
+    """The :class:`PinnedSide` of a keyframe's pinned points (see the module docstring).
+
+    Parameters
+    ----------
+    points : ndarray of shape (m, 2)
+        The pinned points, in the keyframe image's pixels.
+    corners : ndarray of shape (G, 2)
+        The keyframe's mesh corners.
+    warp_outline : ndarray of shape (M, 2)
+        The outline points the warp uses.
+    mask : ndarray of shape (H, W)
+        The keyframe's silhouette coverage, 0..1.
+    step : float
+        The mesh's cell size in pixels.
+    where : str
+        The keyframe, as the errors name it.
+
+    Returns
+    -------
+    PinnedSide
 
     Raises
     ------
     InteriorPinError
-        A point outside the keyframe's silhouette (``where`` names the keyframe).
+        A point outside the keyframe's silhouette.
     """
-    from .texture import mean_value_coordinates
-
     inside = MplPath(warp_outline).contains_points(points)
     if not inside.all():
         k = int(np.flatnonzero(~inside)[0])
@@ -127,8 +144,29 @@ def pair_pins(
     steps: Sequence[float],
     names: Sequence[str] | None = None,
 ) -> list[PairPins]:
-    """The :class:`PairPins` of interior ``pairs``: ``(a, pins)`` pins (m, 2, 2) from keyframe ``a`` to ``a + 1``,
-    with each keyframe's mesh corners, warp outline points, silhouette coverage and mesh step."""
+    """The :class:`PairPins` of the interior pins of consecutive keyframes.
+
+    Parameters
+    ----------
+    pairs : sequence of (int, ndarray of shape (m, 2, 2))
+        ``(a, pins)``: pins from keyframe ``a`` (``pins[:, 0]``) to keyframe ``a + 1`` (``pins[:, 1]``).
+    corners, warp_outlines, masks, steps : sequence
+        Per keyframe: its mesh corners (G, 2), the outline points its warp uses (M, 2), its silhouette coverage
+        (H, W, 0..1) and its mesh step.
+    names : sequence of str, optional
+        The keyframes' names, for the errors.
+
+    Returns
+    -------
+    list of PairPins
+        One per pair with at least one pin.
+
+    Raises
+    ------
+    InteriorPinError
+        Pins that are not (m, 2, 2) finite pairs, a pin outside its keyframe's silhouette, or pins of the last
+        keyframe.
+    """
 
     def label(k: int) -> str:
         return f"keyframe {k + 1}" + (f" ({names[k]})" if names and names[k] else "")
