@@ -10,6 +10,8 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.stamp-installed
 LOCK   := requirements.lock
 PIP    := $(PY) -m pip --disable-pip-version-check
+# pytest-xdist workers: one per core (`make test TEST_JOBS=0` runs the suite in one process)
+TEST_JOBS ?= auto
 
 .PHONY: run test upgrade demo figures bench clean samples check-python
 
@@ -43,7 +45,7 @@ test: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 	$(PY) -m mypy
-	QT_QPA_PLATFORM=offscreen $(PY) -m pytest
+	QT_QPA_PLATFORM=offscreen $(PY) -m pytest -n $(TEST_JOBS)
 
 demo: $(STAMP)
 	$(VENV)/bin/shapemorph batch --sample-keyframes -o out/sample-morph.gif
