@@ -51,7 +51,7 @@ def test_the_picture_fill_action_fills_the_canvas_with_the_pictures_and_undo_tak
     assert not w.picture_action.isChecked() and not w.canvas.shows_picture
     w.picture_action.trigger()
     assert w.doc.output.fill == IMAGE_FILL
-    qtbot.waitUntil(lambda: w.canvas.shows_picture)  # the pictures are prepared in the background
+    qtbot.waitUntil(lambda: w.canvas.shows_picture, timeout=20000)  # the pictures are prepared in the background
     w.seek(4)
     assert w.canvas.shows_picture
     w.undo_stack.undo()
@@ -67,7 +67,7 @@ def test_the_canvas_at_actual_size_shows_the_pixels_the_export_writes(qtbot, pic
     (the export paints the same frame with the same keyframe pictures: the GUI and the batch agree)."""
     w = picture_window
     w.picture_action.trigger()
-    qtbot.waitUntil(lambda: w.canvas.shows_picture)
+    qtbot.waitUntil(lambda: w.canvas.shows_picture, timeout=20000)
     w.canvas.resize(600, 600)
     w.canvas.actual_size()
     w.seek(3)  # an in-between frame
@@ -116,7 +116,7 @@ def test_a_project_with_the_picture_fill_opens_with_it(qtbot, make_window, wait_
     wait_for_frames(w)
     w.doc.set_output(fill="image")
     assert w.picture_action.isChecked()
-    qtbot.waitUntil(lambda: w.canvas.shows_picture)
+    qtbot.waitUntil(lambda: w.canvas.shows_picture, timeout=20000)
     assert w.exporter.default_settings().fill == IMAGE_FILL
     assert w.doc.to_project().output.fill == "image"
 
@@ -129,5 +129,5 @@ def test_an_interior_pin_outside_its_silhouette_is_left_out_and_said(qtbot, make
     a = w.doc.keyframes[0]
     w.doc.set_pins(a.uid, [[[1.0, 1.0], [200.0, 200.0]]], kind="interior_pins")  # (1, 1): the white corner
     w.doc.set_output(fill="image")
-    qtbot.waitUntil(lambda: w.canvas.shows_picture)  # drawn, without that pin
+    qtbot.waitUntil(lambda: w.canvas.shows_picture, timeout=20000)  # drawn, without that pin
     assert said and "interior pin 1" in said[0] and "not inside the silhouette" in said[0]

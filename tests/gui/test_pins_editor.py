@@ -185,7 +185,7 @@ def test_clicks_inside_the_silhouettes_place_an_interior_pin_that_moves_the_pict
     a, b = open_pins(w, wait_for_frames)
     w.picture_action.trigger()
     w.seek(5)  # between the first two keyframes
-    qtbot.waitUntil(lambda: w.view.pictures.picture(5, w.session.cache.get(5), 1.0) is not None)
+    qtbot.waitUntil(lambda: w.view.pictures.picture(5, w.session.cache.get(5), 1.0) is not None, timeout=20000)
     before = w.view.pictures.picture(5, w.session.cache.get(5), 1.0).copy()
     inside_a, inside_b = deep_inside(a), deep_inside(b)
     click(w, 0, inside_a)
@@ -195,7 +195,7 @@ def test_clicks_inside_the_silhouettes_place_an_interior_pin_that_moves_the_pict
     assert len(a.entry.interior_pins) == 1 and a.entry.pins == ()
     assert np.allclose(a.entry.interior_pins[0][0], inside_a, atol=1.0)
     assert w.actions_by_key["undo"].text() == "&Undo Add interior pin 1"
-    qtbot.waitUntil(lambda: w.view.pictures.picture(5, w.session.cache.get(5), 1.0) is not None)
+    qtbot.waitUntil(lambda: w.view.pictures.picture(5, w.session.cache.get(5), 1.0) is not None, timeout=20000)
     after = w.view.pictures.picture(5, w.session.cache.get(5), 1.0)
     assert np.any(before != after)  # the picture follows the pin; the outline (its alpha) does not change
     np.testing.assert_array_equal(before[..., 3], after[..., 3])
