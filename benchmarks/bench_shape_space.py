@@ -2,7 +2,8 @@
 
 Run by hand: ``.venv/bin/python benchmarks/bench_shape_space.py``. Prints tables; asserts nothing.
 ``--no-fdasrsf`` (or ``SHAPEMORPH_BENCH_NO_FDASRSF=1``) skips the fdasrsf comparison, which takes minutes;
-``--dp`` prints only the table of the elastic matching's dynamic programme (compiled vs its numpy reference).
+``--dp`` prints only the table of the elastic matching's dynamic programme (compiled vs its numpy reference);
+``--pairs`` only the table of distances and geodesics between real outlines (elastic against rigid, in one run).
 """
 
 from __future__ import annotations
@@ -152,6 +153,45 @@ def table_dp():
         print(f"{name:<26} {1e3 * t_ref:>12.0f} {1e3 * t_new:>8.0f} {t_ref / t_new:>7.2f}x {str(d_ref == d_new):>13}")
 
 
+def best_cpu_and_wall(fn, repeat=5):
+    """Best CPU time (this process) and best wall time of ``repeat`` calls, in seconds."""
+    cpu = wall = np.inf
+    for _ in range(repeat):
+        c0, w0 = time.process_time(), time.perf_counter()
+        fn()
+        cpu, wall = min(cpu, time.process_time() - c0), min(wall, time.perf_counter() - w0)
+    return cpu, wall
+
+
+def table_pairs(n=200):
+    """Elastic against rigid on real outlines, measured in the same run, interleaved pair by pair."""
+    print(f"ShapeSpace({n}) on real outlines: distance() rigid (rotation + start point) and elastic, and the elastic")
+    print("geodesics: shape_geodesic (one-sided) and geodesic_curves(a, b, 9) (the shorter of both sides, as")
+    print("distance); best of 5, CPU ms of this process / wall ms; one BLAS thread")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    head = (
+        f"{'pair':<26} {'rigid':>11} {'elastic':>11} {'ratio':>5} {'shape_geodesic':>14} {'geodesic_curves':>15} "
+        f"{'d elastic':>9}"
+    )
+    print(head)
+    print("-" * len(head))
+    s = ShapeSpace(n)
+    pairs = real_pairs()
+    s.distance(*next(iter(pairs.values())))  # compiled kernels loaded
+    for name, (a, b) in pairs.items():
+        rigid = best_cpu_and_wall(lambda: s.distance(a, b, elastic=False))
+        elastic = best_cpu_and_wall(lambda: s.distance(a, b, elastic=True))
+        one = best_cpu_and_wall(lambda: s.shape_geodesic(a, b, elastic=True))
+        curves = best_cpu_and_wall(lambda: s.geodesic_curves(a, b, 9, elastic=True))
+        cells = " ".join(f"{1e3 * c:>5.0f}/{1e3 * w:<5.0f}" for c, w in (rigid, elastic))
+        print(
+            f"{name:<26} {cells} {elastic[0] / rigid[0]:>5.2f} {1e3 * one[0]:>6.0f}/{1e3 * one[1]:<7.0f} "
+            f"{1e3 * curves[0]:>7.0f}/{1e3 * curves[1]:<7.0f} {s.distance(a, b):>9.4f}"
+        )
+    after = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average (1 min) {load:.2f} before, {after:.2f} after, on {os.cpu_count()} CPUs")
+
+
 def table_warm(n=200, batch=100, jump=0.01):
     """100 geodesics between nearby pairs (the next animation frame): warm vs cold, batched vs one by one."""
     s = ShapeSpace(n, elastic=False)
@@ -216,9 +256,14 @@ def table_fdasrsf():
 
 
 if __name__ == "__main__":
+    if "--pairs" in sys.argv[1:]:
+        table_pairs()
+        sys.exit()
     table_dp()  # first: it reports the first DP call of the process
     if "--dp" in sys.argv[1:]:
         sys.exit()
+    print()
+    table_pairs()
     print()
     table_ours()
     for jump in (0.0, 0.001, 0.01):

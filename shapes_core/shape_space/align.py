@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 
 from ..polygon import arc_fractions, sample_closed
-from .closed import project_to_closed
-from .dp import dp_steps, edge_costs, edge_costs_reference, solve_dp, solve_dp_reference
+from .closed import CLOSURE_TOL, project_to_closed
+from .dp import _jit, dp_steps, edge_costs_reference, solve_dp_reference, solve_dp_srv
 from .refine import refine_warp
 from .srv import l2_inner, rotate, srv_from_curve
 
@@ -113,7 +113,9 @@ def _subsample_peak(values, tau):
 
 
 # ------------------------------------------------------------------ elastic reparametrisation
-def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True) -> np.ndarray:
+def reparametrize_dp(
+    q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True, band: int | None = None
+) -> np.ndarray:
     """Optimal reparametrisation ``gamma`` of ``q1`` onto ``q0`` by dynamic programming (Srivastava 2011, s. 3).
 
     Maximises ``<q0, (q1 o gamma) sqrt(gamma')>`` over piecewise-linear increasing ``gamma`` with
@@ -132,6 +134,11 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, clo
     closed : bool
         ``q1`` is periodic (a closed curve). With False (a piece of a curve) it is held constant beyond its
         first and last edge midpoints instead of wrapping around.
+    band : int, optional
+        For a ``q1`` already close to aligned, whose best warp is near the identity: search first only the
+        warps within ``band`` columns of the diagonal (:func:`.dp.solve_dp_srv`'s ``width``, a fraction of the work),
+        and the whole grid where the best of them runs along the band's edge. The result is the whole grid's
+        wherever its best warp lies inside the band (the same warp, to the last bit).
 
     Returns
     -------
@@ -140,24 +147,33 @@ def reparametrize_dp(q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, clo
 
     Notes
     -----
-    The cost of every grid step is computed up front (:func:`.dp.edge_costs`), then the recursion over the grid
-    and the backtrack (:func:`.dp.solve_dp`); both are compiled (numba). ``q1`` between edge midpoints is
-    interpolated linearly (periodically).
+    The DP of :func:`.dp.edge_costs` and :func:`.dp.solve_dp`, one curve at a time, with each row's step costs
+    computed as the recursion reaches it (:func:`.dp.solve_dp_srv`, compiled with numba: the same warp).
+    ``q1`` between edge midpoints is interpolated linearly (periodically).
     """
     steps = dp_steps(neighbourhood)
-    # one item at a time: a cost grid holds S (N + 1)^2 doubles an item (14 MB at N = 400), better reused
-    gammas = [solve_dp(edge_costs(q0, q[None], steps, closed), steps)[0][0] for q in q1.reshape(-1, *q1.shape[-2:])]
+    n = q0.shape[-2]
+
+    def solve(q):
+        if band is not None and band < n:
+            gamma, _, inside = solve_dp_srv(q0, q, steps, closed, band)
+            if inside:
+                return gamma
+        return solve_dp_srv(q0, q, steps, closed)[0]
+
+    gammas = [solve(q) for q in q1.reshape(-1, *q1.shape[-2:])]
     return gammas[0] if q1.ndim == 2 else np.stack(gammas)
 
 
 def reparametrize_dp_reference(
-    q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True
+    q0: np.ndarray, q1: np.ndarray, neighbourhood: int = 4, closed: bool = True, band: int | None = None
 ) -> np.ndarray:
     """:func:`reparametrize_dp` in numpy, the whole batch in one row loop: the code before numba (with the cost
     products written out elementwise rather than as matrix products, so that they round alike).
 
     :func:`.dp.edge_costs_reference` and :func:`.dp.solve_dp_reference`; exactly the result of
-    :func:`reparametrize_dp`. For the tests and the benchmark.
+    :func:`reparametrize_dp` (``band`` is accepted and the whole grid searched: the banded search returns
+    the same warp wherever the band holds it). For the tests and the benchmark.
     """
     steps = dp_steps(neighbourhood)
     gammas, _ = solve_dp_reference(edge_costs_reference(q0, q1.reshape(-1, *q1.shape[-2:]), steps, closed), steps)
@@ -170,6 +186,13 @@ def reparametrize_dp_reference(
 MAX_SLOPE = 8.0
 #: rotation / start-point seeds (peaks of the FFT correlation) an elastic alignment starts from
 N_SEEDS = 3
+#: half-width of the band around the identity (a fraction of N, at least DP_BAND_MIN columns) that the DP
+#: searches first in the rounds after the first (:func:`reparametrize_dp`'s ``band``; the whole grid where the
+#: best warp in the band runs along its edge). At N = 200 (33 columns) on 16 MPEG-7 and test-silhouette pairs,
+#: the whole grid's warps of those rounds kept within 25 columns of the identity (95 % within 14), those of
+#: the first round up to 58: that round searches the whole grid.
+DP_BAND = 1.0 / 6.0
+DP_BAND_MIN = 8
 
 
 @dataclass
@@ -201,6 +224,86 @@ def _unit_srv(poly, u):
     q = srv_from_curve(sample_closed(poly, u))
     length = l2_inner(q, q)
     return project_to_closed(q), float(length)
+
+
+class _Sampler:
+    """:func:`_unit_srv` of one outline at many parameters: its edge lengths and their running sum computed
+    once (an alignment resamples the same outline a dozen times or more), the rest compiled
+    (:func:`_sampled_srv`); the points of :func:`~shapes_core.polygon.sample_closed`, the SRV of
+    :func:`~.srv.srv_from_curve`, and :func:`~.closed.project_to_closed` where the normalised SRV is not closed
+    to its tolerance."""
+
+    def __init__(self, poly):
+        self.closed = np.ascontiguousarray(np.vstack([poly, poly[:1]]), dtype=float)
+        self.seg = np.linalg.norm(np.diff(self.closed, axis=0), axis=1)
+        self.cum = np.concatenate([[0.0], np.cumsum(self.seg)])
+
+    def unit_srv(self, u):
+        """``(q, length)`` as :func:`_unit_srv` returns them for the parameters ``u`` (shape (N,))."""
+        q = np.empty((len(u), 2))
+        length, residual = _sampled_srv(self.closed, self.seg, self.cum, np.ascontiguousarray(u, dtype=float), q)
+        if not residual <= CLOSURE_TOL:  # not closed to the tolerance after normalising (or zero)
+            q = project_to_closed(q)
+        return q, length
+
+
+@_jit
+def _sampled_srv(closed, seg, cum, u, q):  # pragma: no cover - compiled
+    """The unit SRV of the outline (``closed``: its vertices, the first repeated; ``seg``, ``cum``: edge lengths
+    and their running sum) sampled at the arc-length fractions ``u``, written into ``q`` (shape (N, 2)).
+
+    Returns the length ``<q, q>`` of the sampled polygon and the closure residual ``|G(q)|`` of the normalised
+    SRV (:func:`~.closed.closure_residual`)."""
+    n = u.size
+    total, last = cum[-1], seg.size - 1
+    beta = np.empty((n, 2))
+    for k in range(n):
+        target = (u[k] % 1.0) * total
+        idx = min(max(np.searchsorted(cum, target, side="right") - 1, 0), last)
+        frac = (target - cum[idx]) / seg[idx] if seg[idx] > 0 else 0.0
+        beta[k, 0] = closed[idx, 0] + frac * (closed[idx + 1, 0] - closed[idx, 0])
+        beta[k, 1] = closed[idx, 1] + frac * (closed[idx + 1, 1] - closed[idx, 1])
+    length = 0.0
+    for k in range(n):
+        dx, dy = n * (beta[(k + 1) % n, 0] - beta[k, 0]), n * (beta[(k + 1) % n, 1] - beta[k, 1])
+        speed = np.sqrt(dx * dx + dy * dy)
+        root = np.sqrt(speed) if speed > 0 else 1.0
+        q[k, 0], q[k, 1] = dx / root, dy / root
+        length += q[k, 0] * q[k, 0] + q[k, 1] * q[k, 1]
+    length /= n
+    if length <= 0.0:
+        return length, np.inf
+    size = np.sqrt(length)
+    gx = gy = 0.0
+    for k in range(n):
+        q[k, 0] /= size
+        q[k, 1] /= size
+        speed = np.sqrt(q[k, 0] * q[k, 0] + q[k, 1] * q[k, 1])
+        gx += q[k, 0] * speed
+        gy += q[k, 1] * speed
+    return length, np.sqrt(gx * gx + gy * gy) / n
+
+
+@_jit
+def _correlate(q0, q1):  # pragma: no cover - compiled
+    """``sum_k conj(z0_k) z1_k`` for SRVs of shape (N, 2) read as complex numbers."""
+    re = im = 0.0
+    for k in range(q0.shape[0]):
+        re += q0[k, 0] * q1[k, 0] + q0[k, 1] * q1[k, 1]
+        im += q0[k, 0] * q1[k, 1] - q0[k, 1] * q1[k, 0]
+    return complex(re, im)
+
+
+@_jit
+def _rotate_onto(q0, q1, theta, q):  # pragma: no cover - compiled
+    """``q = R(theta) q1`` (written into ``q``) and ``<q0, q>``."""
+    c, s = np.cos(theta), np.sin(theta)
+    value = 0.0
+    for k in range(q1.shape[0]):
+        q[k, 0] = c * q1[k, 0] - s * q1[k, 1]
+        q[k, 1] = s * q1[k, 0] + c * q1[k, 1]
+        value += q0[k, 0] * q[k, 0] + q0[k, 1] * q[k, 1]
+    return value / q1.shape[0]
 
 
 def _reparametrize_params(u, gamma):
@@ -263,9 +366,11 @@ def _unroll(u, anchor):
 
 def _rotated_onto(q0, rotation_range, u, q1, length):
     """The best rotation (within ``rotation_range``) of the unit SRV ``q1``, sampled at ``u``, onto ``q0``."""
-    theta = float(limited_rotation(np.sum(np.conj(_complex(q0)) * _complex(q1)), rotation_range)[0])
-    q = rotate(q1, theta)
-    return Alignment(q, theta, u, length, float(l2_inner(q0, q)))
+    q0, q1 = np.ascontiguousarray(q0, dtype=float), np.ascontiguousarray(q1, dtype=float)
+    theta = float(limited_rotation(_correlate(q0, q1), rotation_range)[0])
+    q = np.empty_like(q1)
+    value = _rotate_onto(q0, q1, theta, q)
+    return Alignment(q, theta, u, length, float(value))
 
 
 class _Aligner:
@@ -273,12 +378,18 @@ class _Aligner:
 
     def __init__(self, q0, poly, subsample, rotation_range, neighbourhood, max_slope):
         self.q0, self.poly, self.n = q0, poly, q0.shape[0]
+        self.sampler = _Sampler(poly)
+        self.f0 = np.conj(np.fft.fft(_complex(q0)))  # for the correlations of rotation_shift_correlation
         self.subsample, self.rotation_range = subsample, rotation_range
         self.neighbourhood, self.max_slope = neighbourhood, max_slope
 
     def rotate_to(self, u, q1, length):
         """The best rotation of the unit SRV ``q1`` (sampled at ``u``) onto ``q0``: an :class:`Alignment`."""
         return _rotated_onto(self.q0, self.rotation_range, u, q1, length)
+
+    def correlation(self, q1):
+        """:func:`rotation_shift_correlation` of ``q0`` and ``q1``, with the transform of ``q0`` kept."""
+        return np.fft.ifft(self.f0 * np.fft.fft(_complex(q1))) / self.n
 
     def peak_shift(self, value, tau):
         """Start shift in samples at the correlation peak ``tau`` (fractional with ``subsample``), in
@@ -294,19 +405,19 @@ class _Aligner:
         """
         if shift != 0.0:
             u = _reparametrize_params(u, (np.arange(self.n) + shift) / self.n)
-        return self.rotate_to(u, *_unit_srv(self.poly, u))
+        return self.rotate_to(u, *self.sampler.unit_srv(u))
 
     def seeds(self, count):
         """Rigid alignments (rotation and start point) at the ``count`` best peaks of the FFT correlation."""
         u = np.arange(self.n) / self.n
-        q1, _ = _unit_srv(self.poly, u)
-        _, value = limited_rotation(rotation_shift_correlation(self.q0, q1), self.rotation_range)
+        q1, _ = self.sampler.unit_srv(u)
+        _, value = limited_rotation(self.correlation(q1), self.rotation_range)
         return [self.shifted(u, self.peak_shift(value, tau)) for tau in _correlation_peaks(value, count)]
 
     def restart(self, al):
         """Rotation and start point re-optimised for an elastic alignment ``al`` (a fractional start shift)."""
         q1 = rotate(al.q, -al.theta)
-        _, value = limited_rotation(rotation_shift_correlation(self.q0, q1), self.rotation_range)
+        _, value = limited_rotation(self.correlation(q1), self.rotation_range)
         shift = self.peak_shift(value, np.argmax(value))
         return al if abs(shift) < 1e-9 else self.shifted(al.u, shift)
 
@@ -324,15 +435,17 @@ class _Aligner:
                 break
             anchor = (round_ % 2) * (self.n // 2)
             q_ref = np.roll(self.q0, -anchor, axis=0)
+            # after the first round the warp that is left to find is close to the identity
+            band = None if round_ == 0 else max(DP_BAND_MIN, int(DP_BAND * self.n))
             gammas = reparametrize_dp(
-                q_ref, np.stack([np.roll(a.q, -anchor, axis=0) for a in active]), self.neighbourhood
+                q_ref, np.stack([np.roll(a.q, -anchor, axis=0) for a in active]), self.neighbourhood, band=band
             )
             improved = []
             for al, gamma in zip(active, gammas):
                 u = limit_slope(
                     _unroll(_reparametrize_params(_roll_params(al.u, anchor), gamma), anchor), self.max_slope
                 )
-                cand = self.rotate_to(u, *_unit_srv(self.poly, u))
+                cand = self.rotate_to(u, *self.sampler.unit_srv(u))
                 cand = max(cand, self.restart(cand), key=lambda a: a.value)
                 if cand.value > al.value + 1e-9:
                     improved.append(cand)
@@ -348,7 +461,7 @@ class _Aligner:
         theta = None if self.rotation_range is None else al.theta
         u, _ = refine_warp(self.q0, self.poly, al.u, theta)
         u = limit_slope(u, self.max_slope)
-        cand = self.rotate_to(u, *_unit_srv(self.poly, u))
+        cand = self.rotate_to(u, *self.sampler.unit_srv(u))
         return cand if cand.value > al.value else al
 
 
@@ -441,6 +554,12 @@ def align_to_reference(
     can differ by several percent. Both are tried and the one with the higher ``<q0, q>`` is returned, in
     the reference's parametrisation (vertex ``k`` of the result matches vertex ``k`` of ``ref_curve``).
 
+    Each match gets its gradient refinement (:func:`~shapes_core.shape_space.refine.refine_warp`) in its own
+    frame before the two are compared. Refining only the better of the two (unrefined) matches, or the
+    inverted reverse match against ``q0`` instead, was tried for speed: the refinement gains up to 0.03 in
+    value and reorders close candidates (one in ten on the test and MPEG-7 pairs), and the geodesic figures
+    of ``benchmarks/bench_consistency.py`` moved by several percent.
+
     Parameters
     ----------
     q0 : ndarray of shape (N, 2)
@@ -470,7 +589,7 @@ def align_to_reference(
     back = align_outline(q_poly, ref_curve, elastic, subsample, rotation_range=back_range, **options)
     u = _invert_params(back.u, arc_fractions(ref_curve))
     u = limit_slope(u, options.get("max_slope", MAX_SLOPE))
-    reverse = _rotated_onto(q0, rotation_range, u, *_unit_srv(poly, u))
+    reverse = _rotated_onto(q0, rotation_range, u, *_Sampler(poly).unit_srv(u))
     if reverse.value <= forward.value:
         return forward  # align_outline has projected it onto C already
     reverse.q = project_to_closed(reverse.q)

@@ -6,13 +6,22 @@ A warp is a path of grid nodes ``(i, j)`` from ``(0, 0)`` to ``(N, N)`` made of 
 every batch item ``b``: a row recursion over the nodes, then a backtrack from ``(N, N)``. Of several equally
 good steps into a node it keeps the first in the order of :func:`dp_steps` (as ``np.argmax`` does).
 
+:func:`solve_dp_srv` is the same for one curve without the cost grid: each row's costs are computed when the
+recursion reaches it (less memory traffic), optionally only in a band around the diagonal (for curves already
+nearly aligned; the same path wherever the band holds the best one).
+
 The numpy versions :func:`edge_costs_reference` (the same floating-point operations in the same order) and
 :func:`solve_dp_reference` (a Python loop over the rows) are kept for the tests and the benchmark: the compiled
 functions return exactly their costs, paths and energies.
+
+The compiled loops run over array slices that start at 0 rather than over offset indices (``j - dj``): numba
+lets a negative index count from the end, so an index the compiler cannot prove non-negative costs a check
+per element and keeps the loop from vectorising (the row recursion ran 1.8 times slower that way).
 """
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from math import gcd
 
@@ -42,8 +51,13 @@ def dp_steps(neighbourhood: int) -> np.ndarray:
     steps : ndarray of int64, shape (S, 2)
         ``(di, dj)`` rows, ordered by ``di`` then ``dj``: the order that breaks ties between steps.
     """
+    return np.array(_coprime_steps(int(neighbourhood)), dtype=np.int64).reshape(-1, 2)
+
+
+@functools.lru_cache(maxsize=16)
+def _coprime_steps(neighbourhood):
     r = range(1, neighbourhood + 1)
-    return np.array([(di, dj) for di in r for dj in r if gcd(di, dj) == 1], dtype=np.int64).reshape(-1, 2)
+    return tuple((di, dj) for di in r for dj in r if gcd(di, dj) == 1)
 
 
 def _samples(q1, steps, closed):
@@ -65,6 +79,45 @@ def _samples(q1, steps, closed):
     w = (pos - lo)[None, :, :, None]
     q1s = (1.0 - w) * q1ext[:, lo] + w * q1ext[:, lo + 1]  # (B, K, N + 1, 2)
     return np.ascontiguousarray(q1s.transpose(1, 0, 3, 2))
+
+
+@_jit
+def _samples_compiled(q1, steps, closed):  # pragma: no cover - compiled
+    """:func:`_samples`, compiled: the same values (``np.interp`` on the edge midpoints, which are 1 apart,
+    is ``(t - mid[k]) + k`` on the piece ``mid[k] <= t < mid[k + 1]``, and ``fp[-1]`` from the last midpoint
+    on)."""
+    batch, n = q1.shape[0], q1.shape[1]
+    n_sub = 0
+    for s in range(steps.shape[0]):
+        n_sub += steps[s, 0]
+    out = np.empty((n_sub, batch, 2, n + 1))
+    last = n + 2  # index of the last midpoint, mid[k] = k - 1/2
+    k = 0
+    for s in range(steps.shape[0]):
+        di, dj = steps[s, 0], steps[s, 1]
+        for r in range(di):
+            offset = dj / di * (r + 0.5)
+            for j in range(n + 1):
+                t = j + offset
+                if t >= last - 0.5:
+                    pos = float(last)
+                else:
+                    m = min(max(int(np.floor(t + 0.5)), 0), last - 1)
+                    while m > 0 and m - 0.5 > t:
+                        m -= 1
+                    while m < last - 1 and m + 0.5 <= t:
+                        m += 1
+                    pos = (t - (m - 0.5)) + m
+                lo = min(int(pos), last - 1)
+                w = pos - lo
+                # q1ext[m] = q1[(m - 1) mod n] (closed) or q1[clip(m - 1, 0, n - 1)]
+                a = (lo - 1) % n if closed else min(max(lo - 1, 0), n - 1)
+                b = lo % n if closed else min(max(lo, 0), n - 1)
+                for bb in range(batch):
+                    for c in range(2):
+                        out[k, bb, c, j] = (1.0 - w) * q1[bb, a, c] + w * q1[bb, b, c]
+            k += 1
+    return out
 
 
 @_jit
@@ -120,7 +173,7 @@ def edge_costs(q0: np.ndarray, q1: np.ndarray, steps: np.ndarray, closed: bool =
         step would leave the grid.
     """
     q0, q1, steps = _prepare(q0, q1, steps)
-    return _fill_costs(q0, _samples(q1, steps, closed), steps)
+    return _fill_costs(q0, _samples_compiled(np.ascontiguousarray(q1), steps, bool(closed)), steps)
 
 
 def edge_costs_reference(q0: np.ndarray, q1: np.ndarray, steps: np.ndarray, closed: bool = True) -> np.ndarray:
@@ -156,14 +209,59 @@ def _forward(costs, steps):  # pragma: no cover - compiled
             row, arg = energy[b, i], choice[b, i]
             for s in range(n_steps):
                 di, dj = steps[s, 0], steps[s, 1]
-                if di > i:
+                if di > i or dj > n:
                     continue
-                prev, cost = energy[b, i - di], costs[s, b, i - di]
-                for j in range(dj, n + 1):
-                    e = prev[j - dj] + cost[j - dj]
-                    if e > row[j]:
-                        row[j] = e
-                        arg[j] = s
+                # the loop over slices that start at 0: an index the compiler knows is not negative, so that
+                # the loop vectorises (``j - dj`` defeats that)
+                m = n + 1 - dj
+                prev, cost, into, step = energy[b, i - di, :m], costs[s, b, i - di, :m], row[dj:], arg[dj:]
+                for j in range(m):
+                    e = prev[j] + cost[j]
+                    if e > into[j]:
+                        into[j] = e
+                        step[j] = s
+    return energy, choice
+
+
+@_jit
+def _forward_srv(q0, q1s, steps, lo, hi):  # pragma: no cover - compiled
+    """:func:`_forward` of one grid fused with :func:`_fill_costs`: each row's step costs are computed when the
+    recursion needs them (the same products and sums, in the same order: the same energies), and only
+    between nodes of the band ``lo[i] <= j <= hi[i]`` (the whole grid for ``lo = 0``, ``hi = N``)."""
+    n, n_steps = q0.shape[0], steps.shape[0]
+    energy = np.full((1, n + 1, n + 1), -np.inf)
+    choice = np.zeros((1, n + 1, n + 1), dtype=np.int32)
+    energy[0, 0, 0] = 0.0
+    first = np.zeros(n_steps, dtype=np.int64)  # row of q1s where each step's sub-samples start
+    for s in range(1, n_steps):
+        first[s] = first[s - 1] + steps[s - 1, 0]
+    buffer = np.empty(n + 1)
+    for i in range(1, n + 1):
+        row, arg = energy[0, i], choice[0, i]
+        for s in range(n_steps):
+            di, dj = steps[s, 0], steps[s, 1]
+            if di > i:
+                continue
+            i0 = i - di
+            j0 = max(dj, lo[i], lo[i0] + dj)  # the steps (i0, j - dj) -> (i, j), j = j0 .. j0 + m - 1
+            m = min(n, hi[i], hi[i0] + dj) + 1 - j0
+            if m <= 0:
+                continue
+            cost = buffer[:m]  # slices from 0, as in _forward
+            for j in range(m):
+                cost[j] = 0.0
+            for r in range(di):
+                x, y, k = q0[i0 + r, 0], q0[i0 + r, 1], first[s] + r
+                qx, qy = q1s[k, 0, 0, j0 - dj : j0 - dj + m], q1s[k, 0, 1, j0 - dj : j0 - dj + m]
+                for j in range(m):
+                    cost[j] += x * qx[j] + y * qy[j]
+            scale = np.sqrt(dj / di) / n
+            prev, into, step = energy[0, i0, j0 - dj : j0 - dj + m], row[j0 : j0 + m], arg[j0 : j0 + m]
+            for j in range(m):
+                e = prev[j] + cost[j] * scale
+                if e > into[j]:
+                    into[j] = e
+                    step[j] = s
     return energy, choice
 
 
@@ -272,47 +370,12 @@ def solve_dp_reference(costs: np.ndarray, steps: np.ndarray) -> tuple[np.ndarray
     return gammas, best
 
 
-# ------------------------------------------------------------------ the DP in a band of the grid
-@_jit
-def _forward_banded(q0, q1s, steps, lo, hi):  # pragma: no cover - compiled
-    """:func:`_forward` restricted to the nodes ``lo[i] <= j <= hi[i]`` of each row ``i``, one grid, with the
-    step costs computed on the fly (the products and sums of :func:`_fill_costs`, in its order), so that a
-    path inside the band gets exactly the energy it gets in the whole grid. Nodes outside: ``-inf``."""
-    n = q0.shape[0]
-    energy = np.full((1, n + 1, n + 1), -np.inf)
-    choice = np.zeros((1, n + 1, n + 1), dtype=np.int32)
-    energy[0, 0, 0] = 0.0
-    first = np.zeros(steps.shape[0], dtype=np.int64)  # row of q1s where each step's sub-samples start
-    for s in range(1, steps.shape[0]):
-        first[s] = first[s - 1] + steps[s - 1, 0]
-    for i in range(1, n + 1):
-        row, arg = energy[0, i], choice[0, i]
-        for s in range(steps.shape[0]):
-            di, dj = steps[s, 0], steps[s, 1]
-            if di > i:
-                continue
-            i0 = i - di
-            prev = energy[0, i0]
-            scale = np.sqrt(dj / di) / n
-            k = first[s]
-            for j in range(max(lo[i], lo[i0] + dj), min(hi[i], hi[i0] + dj) + 1):
-                before = prev[j - dj]
-                if before == -np.inf:
-                    continue
-                cost = 0.0
-                for r in range(di):
-                    cost += q0[i0 + r, 0] * q1s[k + r, 0, 0, j - dj] + q0[i0 + r, 1] * q1s[k + r, 0, 1, j - dj]
-                e = before + cost * scale
-                if e > row[j]:
-                    row[j] = e
-                    arg[j] = s
-    return energy, choice
-
-
-def solve_dp_banded(
-    q0: np.ndarray, q1: np.ndarray, steps: np.ndarray, lo: np.ndarray, hi: np.ndarray, closed: bool = True
-) -> tuple[np.ndarray, float]:
-    """The best path of the grid of ``edge_costs(q0, q1[None], steps, closed)`` among those inside a band.
+def solve_dp_srv(
+    q0: np.ndarray, q1: np.ndarray, steps: np.ndarray, closed: bool = True, width: int | None = None
+) -> tuple[np.ndarray, float, bool]:
+    """``solve_dp(edge_costs(q0, q1[None], steps, closed), steps)`` for one curve, without the cost grid: the
+    costs of each row are computed as the recursion reaches it (the same warp and energy, to the last bit,
+    in less time and memory); optionally only within ``width`` columns of the diagonal.
 
     Parameters
     ----------
@@ -320,67 +383,43 @@ def solve_dp_banded(
         As in :func:`edge_costs` (one curve ``q1``).
     steps : ndarray of int, shape (S, 2)
         The grid steps (:func:`dp_steps`).
-    lo, hi : ndarray of int, shape (N + 1,)
-        The band: the path may pass node ``(i, j)`` only if ``lo[i] <= j <= hi[i]`` (``(0, 0)`` and ``(N, N)``
-        must be in it).
+    closed : bool
+        As in :func:`edge_costs`.
+    width : int, optional
+        Search only the paths with ``|j - i| <= width`` (1 or more). Where the best path of the whole grid
+        lies inside that band, the result is still that path with its energy, to the last bit.
 
     Returns
     -------
     gamma : ndarray of shape (N + 1,)
-        As :func:`solve_dp` returns it. Where the whole grid's best path lies inside the band, this is that
-        path, with the same energy to the last bit (the costs are summed in the same order).
+        The best path (inside the band) as a warp, as :func:`solve_dp` returns it.
     energy : float
-        Its total; ``-inf`` when no path of the steps stays inside the band (``gamma`` is then meaningless).
+        Its total.
+    inside : bool
+        Whole grid, or the path keeps more than one column away from the band's edges (where they are not
+        the grid's): False says the band may have cut off a better path.
 
     Raises
     ------
     ValueError
-        If the shapes do not match or the band leaves out ``(0, 0)`` or ``(N, N)``.
+        If the shapes do not match, or ``width`` is below 1.
     """
     q0, q1b, steps = _prepare(q0, np.asarray(q1, dtype=float)[None], steps)
+    if steps.size and steps.min() < 1:
+        raise ValueError(f"steps must move forward in both i and j (di, dj >= 1), not {steps.tolist()}")
     n = q0.shape[0]
-    lo = np.ascontiguousarray(lo, dtype=np.int64)
-    hi = np.ascontiguousarray(hi, dtype=np.int64)
-    if lo.shape != (n + 1,) or hi.shape != (n + 1,) or lo[0] > 0 or hi[0] < 0 or lo[n] > n or hi[n] < n:
-        raise ValueError(f"a band of the grid needs lo, hi of shape ({n + 1},) that hold (0, 0) and ({n}, {n})")
-    energy, choice = _forward_banded(q0, _samples(q1b, steps, closed), steps, lo, hi)
-    best = float(energy[0, n, n])
-    if best == -np.inf:
-        return np.linspace(0.0, 1.0, n + 1), best
-    return _backtrack(choice, steps)[0], best
+    lo, hi = np.zeros(n + 1, dtype=np.int64), np.full(n + 1, n, dtype=np.int64)
+    if width is not None:
+        if int(width) < 1:
+            raise ValueError(f"the band needs a half-width of 1 column or more, not {width}")
+        diagonal = np.arange(n + 1)
+        lo, hi = np.maximum(diagonal - int(width), 0), np.minimum(diagonal + int(width), n)
+    energy, choice = _forward_srv(q0, _samples_compiled(np.ascontiguousarray(q1b), steps, bool(closed)), steps, lo, hi)
+    best = float(_reached(energy[:, n, n], steps)[0])
+    gamma = _backtrack(choice, steps)[0]
+    j = gamma * n
+    inside = bool(np.all(((j > lo + 1) | (lo == 0)) & ((j < hi - 1) | (hi == n))))
+    return gamma, best, inside
 
 
-def band_around(gamma: np.ndarray, n: int, width: float) -> tuple[np.ndarray, np.ndarray]:
-    """The band of an ``n x n`` grid within ``width`` columns of a warp: the ``lo, hi`` of :func:`solve_dp_banded`.
-
-    Parameters
-    ----------
-    gamma : ndarray of shape (M + 1,)
-        A warp at ``k / M`` (increasing from 0 to 1), e.g. the solution on a coarser grid.
-    n : int
-        Rows of the grid (``N``).
-    width : float
-        Half-width of the band in columns.
-
-    Returns
-    -------
-    lo, hi : ndarray of int64, shape (N + 1,)
-        In row ``i``, the columns ``j`` with ``|j - N gamma(i / N)| <= width``, within ``0 .. N``.
-    """
-    m = gamma.size - 1
-    centre = n * np.interp(np.arange(n + 1) / n, np.arange(m + 1) / m, gamma)
-    lo = np.clip(np.ceil(centre - width - 1e-9), 0, n).astype(np.int64)
-    hi = np.clip(np.floor(centre + width + 1e-9), 0, n).astype(np.int64)
-    lo[0], hi[-1] = 0, n
-    return lo, hi
-
-
-__all__ = [
-    "band_around",
-    "dp_steps",
-    "edge_costs",
-    "edge_costs_reference",
-    "solve_dp",
-    "solve_dp_banded",
-    "solve_dp_reference",
-]
+__all__ = ["dp_steps", "edge_costs", "edge_costs_reference", "solve_dp", "solve_dp_reference", "solve_dp_srv"]

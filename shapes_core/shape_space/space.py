@@ -381,11 +381,26 @@ class ShapeSpace(Manifold):
 
     def _shape_geodesic(self, poly_a, poly_b, elastic):
         """:meth:`shape_geodesic` between outlines already checked by :func:`prepare_outline`."""
+        q0, al = self._aligned(poly_a, poly_b, elastic)
+        return self._straighten(q0[None], al.q[None])[0], al
+
+    def _aligned(self, poly_a, poly_b, elastic):
+        """The reference SRV of ``poly_a`` and the alignment of ``poly_b`` to it (from both sides)."""
         reference = sample_closed(poly_a, np.arange(self.n_samples) / self.n_samples)
         q0 = srv_of_outline(poly_a, self.n_samples)
-        al = align_to_reference(q0, reference, poly_b, self.elastic if elastic is None else elastic)
-        res = path_straightening(q0, al.q, n_path=self.n_path, optimize_rotation=True, theta=0.0, gtol=self.gtol)
-        return res, al
+        return q0, align_to_reference(q0, reference, poly_b, self.elastic if elastic is None else elastic)
+
+    def _straighten(self, q0, q1):
+        """Path-straightenings from ``q0[i]`` to ``q1[i]`` (shape (B, N, 2)), the rotation refined from 0, in one
+        batched call (the same paths as one call each): a list of B :class:`GeodesicResult`."""
+        res = path_straightening(q0, q1, n_path=self.n_path, optimize_rotation=True, theta=0.0, gtol=self.gtol)
+        fields = ("path", "theta", "length", "energy", "iterations", "converged", "gradient_norm", "closure")
+        return [
+            GeodesicResult(
+                **{name: getattr(res, name)[i, ...] for name in fields}, energy_history=res.energy_history[:, i]
+            )
+            for i in range(q0.shape[0])
+        ]
 
     def distance(self, xy_a: ArrayLike, xy_b: ArrayLike, elastic: bool | None = None) -> float:
         """Elastic shape distance between two outlines (any point counts, poses and start points).
@@ -420,8 +435,8 @@ class ShapeSpace(Manifold):
         Returns ``(result, alignment, reversed)``; with ``reversed`` the path runs from ``poly_b`` to the
         aligned ``poly_a`` (``alignment`` is then that of ``poly_a``).
         """
-        res_ab, al_ab = self._shape_geodesic(poly_a, poly_b, elastic)
-        res_ba, al_ba = self._shape_geodesic(poly_b, poly_a, elastic)
+        (q_a, al_ab), (q_b, al_ba) = self._aligned(poly_a, poly_b, elastic), self._aligned(poly_b, poly_a, elastic)
+        res_ab, res_ba = self._straighten(np.stack([q_a, q_b]), np.stack([al_ab.q, al_ba.q]))
         if res_ba.length < res_ab.length:
             return res_ba, al_ba, True
         return res_ab, al_ab, False

@@ -1,10 +1,14 @@
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from shapes_core.polygon import sample_closed
 from shapes_core.shape_space.align import (
+    _Sampler,
+    _unit_srv,
     align_outline,
+    align_to_reference,
     best_rotation_shift,
     optimal_rotation,
     reparametrize_dp,
@@ -98,3 +102,31 @@ def test_elastic_alignment_improves_on_rigid_alignment():
     for al in (rigid, elastic):
         np.testing.assert_allclose(l2_inner(al.q, al.q), 1.0, atol=1e-13)
         assert np.all(np.diff(al.u) > 0) and al.u[-1] < al.u[0] + 1
+
+
+def test_the_cached_sampler_resamples_as_unit_srv_does():
+    poly = prepare_outline(blob(11, rot=0.7, start=1.0))
+    sampler = _Sampler(poly)
+    rng = np.random.default_rng(5)
+    for u in (np.arange(64) / 64, np.sort(rng.uniform(-0.3, 0.9, 64)), np.arange(64) / 64 + 0.999):
+        q, length = sampler.unit_srv(u)
+        q_ref, length_ref = _unit_srv(poly, u)
+        np.testing.assert_allclose(q, q_ref, rtol=0, atol=1e-14)
+        assert length == pytest.approx(length_ref, rel=1e-14)
+    # an outline with a repeated vertex (a zero-length edge) samples without NaN
+    poly2 = np.insert(poly, 5, poly[5], axis=0)
+    q, _ = _Sampler(poly2).unit_srv(np.arange(64) / 64)
+    np.testing.assert_allclose(q, _unit_srv(poly2, np.arange(64) / 64)[0], rtol=0, atol=1e-14)
+
+
+def test_align_to_reference_keeps_the_better_of_both_sides():
+    n = 64
+    ref_poly = prepare_outline(star(k=3, amp=0.3))
+    ref_curve = sample_closed(ref_poly, np.arange(n) / n)
+    q0 = srv_of_outline(ref_poly, n)
+    poly = prepare_outline(blob(11, rot=0.7, start=1.0))
+    both = align_to_reference(q0, ref_curve, poly, elastic=True)
+    direct = align_outline(q0, poly, elastic=True)
+    assert both.value >= direct.value
+    assert both.value == pytest.approx(float(l2_inner(q0, both.q)), abs=1e-9)
+    np.testing.assert_allclose(l2_inner(both.q, both.q), 1.0, atol=1e-13)

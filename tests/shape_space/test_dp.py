@@ -185,3 +185,102 @@ def test_all_small_grids_agree():
     for n, neighbourhood in itertools.product(range(1, 5), range(1, 5)):
         steps = dp.dp_steps(neighbourhood)
         both(rng.normal(size=(len(steps), 2, n, n + 1)), steps)
+
+
+# ------------------------------------------------------------------ the compiled sub-samples and the band
+@pytest.mark.parametrize("closed", [True, False])
+def test_compiled_sub_samples_are_the_numpy_ones(closed):
+    rng = np.random.default_rng(7)
+    for n, neighbourhood in itertools.product((1, 2, 3, 5, 16, 64, 201), (1, 2, 4, 6)):
+        steps = dp.dp_steps(neighbourhood)
+        q1 = rng.normal(size=(3, n, 2))
+        np.testing.assert_array_equal(dp._samples_compiled(q1, steps, closed), dp._samples(q1, steps, closed))
+
+
+@pytest.mark.parametrize("closed", [True, False])
+@pytest.mark.parametrize("n", [1, 3, 16, 64])
+def test_the_dp_without_a_cost_grid_is_the_dp_of_the_cost_grid(n, closed):
+    rng = np.random.default_rng(n + 1)
+    q0, q1 = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
+    for neighbourhood in range(1, 7):
+        steps = dp.dp_steps(neighbourhood)
+        gamma, energy = dp.solve_dp(dp.edge_costs(q0, q1[None], steps, closed), steps)
+        gamma_srv, energy_srv, inside = dp.solve_dp_srv(q0, q1, steps, closed)
+        np.testing.assert_array_equal(gamma_srv, gamma[0])
+        assert energy_srv == energy[0] and inside
+    for name, other in (("horse", "deer"), ("cup", "octopus")):
+        q0, q1 = silhouette_srv(name, 100), silhouette_srv(other, 100)
+        steps = dp.dp_steps(4)
+        gamma, energy = dp.solve_dp(dp.edge_costs(q0, q1[None], steps, closed), steps)
+        gamma_srv, energy_srv, _ = dp.solve_dp_srv(q0, q1, steps, closed)
+        np.testing.assert_array_equal(gamma_srv, gamma[0])
+        assert energy_srv == energy[0]
+
+
+def _deviation(gamma):
+    """Largest distance of a DP warp from the diagonal, in columns."""
+    n = gamma.size - 1
+    return float(np.max(np.abs(gamma * n - np.arange(n + 1))))
+
+
+@pytest.mark.parametrize("closed", [True, False])
+@pytest.mark.parametrize("neighbourhood", [2, 4])
+def test_the_banded_dp_is_the_whole_grids_dp_where_the_band_holds_its_path(neighbourhood, closed):
+    """Curves near alignment (a silhouette against a slightly warped copy, and against another one): wherever
+    the whole grid's best path keeps inside the band, the banded DP returns that path and its energy to the
+    last bit; a band too narrow for it is reported (``inside`` False) or holds a path no better."""
+    n = 100
+    steps = dp.dp_steps(neighbourhood)
+    u = np.arange(n) / n
+    checked = 0
+    for name, other in (("horse", "deer"), ("cup", "octopus"), ("bird", "bird")):
+        poly = prepare_outline(extract_contour(hs.SHAPES[name]()))
+        q0 = srv_of_outline(poly, n)
+        for q1 in (
+            srv_from_curve(sample_closed(poly, u + 0.03 * np.sin(2 * np.pi * u))),
+            silhouette_srv(other, n),
+        ):
+            full_gamma, full_energy = dp.solve_dp(dp.edge_costs(q0, q1[None], steps, closed), steps)
+            deviation = _deviation(full_gamma[0])
+            for width in (3, 8, 16, 40, n):
+                gamma, energy, inside = dp.solve_dp_srv(q0, q1, steps, closed, width)
+                check_warp(gamma, neighbourhood)
+                assert _deviation(gamma) <= width + 1e-9
+                assert energy <= full_energy[0]
+                if deviation <= width:
+                    checked += 1
+                    np.testing.assert_array_equal(gamma, full_gamma[0])
+                    assert energy == full_energy[0]
+                if width >= n:
+                    assert inside
+                if not np.array_equal(gamma, full_gamma[0]):
+                    assert energy < full_energy[0] or not inside or deviation > width
+    assert checked >= 6
+
+
+def test_a_band_cutting_off_the_best_path_is_reported():
+    """A warp far from the identity (a start point shifted by 20 samples) does not fit a band of 5 columns:
+    the banded path runs along its edge."""
+    n = 100
+    steps = dp.dp_steps(4)
+    poly = prepare_outline(blob(3))
+    u = np.arange(n) / n
+    q0 = srv_from_curve(sample_closed(poly, u))
+    q1 = srv_from_curve(sample_closed(poly, u + 0.25 * np.sin(np.pi * u) ** 2))
+    full_gamma, _ = dp.solve_dp(dp.edge_costs(q0, q1[None], steps), steps)
+    assert _deviation(full_gamma[0]) > 8
+    _, _, inside = dp.solve_dp_srv(q0, q1, steps, width=5)
+    assert not inside
+    with pytest.raises(ValueError, match="half-width"):
+        dp.solve_dp_srv(q0, q1, steps, width=0)
+
+
+def test_reparametrize_dp_with_a_band_falls_back_to_the_whole_grid():
+    n = 100
+    poly = prepare_outline(blob(3))
+    u = np.arange(n) / n
+    q0 = srv_from_curve(sample_closed(poly, u))
+    for warp in (0.02 * np.sin(2 * np.pi * u), 0.25 * np.sin(np.pi * u) ** 2):  # near and far from the identity
+        q1 = srv_from_curve(sample_closed(poly, u + warp))
+        for band in (5, 16):
+            np.testing.assert_array_equal(reparametrize_dp(q0, q1, band=band), reparametrize_dp(q0, q1))

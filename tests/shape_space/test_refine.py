@@ -4,7 +4,7 @@ from scipy.optimize import approx_fprime
 
 from shapes_core.polygon import sample_closed
 from shapes_core.shape_space.align import align_outline, optimal_rotation, reparametrize_dp, srv_of_outline
-from shapes_core.shape_space.refine import _WarpObjective, refine_warp
+from shapes_core.shape_space.refine import _lbfgsb_loop, _WarpObjective, refine_warp
 from shapes_core.shape_space.srv import l2_inner, prepare_outline, rotate, srv_from_curve
 from tests.shape_space.curves import blob, star
 
@@ -62,3 +62,20 @@ def test_elastic_alignment_is_at_least_as_good_as_without_the_refinement(monkeyp
     plain = align_outline(q0, poly, elastic=True)
     assert refined.value >= plain.value
     assert refined.value == pytest.approx(float(l2_inner(q0, refined.q)), abs=1e-9)
+
+
+@pytest.mark.parametrize("theta", [None, 0.3])
+def test_the_optimiser_loop_is_scipys_minimize_to_the_last_bit(theta):
+    """refine_warp drives scipy's L-BFGS-B step itself (without minimize's wrappers): the same iterates."""
+    from scipy.optimize import minimize
+
+    q0 = srv_of_outline(prepare_outline(star(k=3, amp=0.3)), N)
+    poly = prepare_outline(blob(11, rot=0.7, start=1.0))
+    objective = _WarpObjective(q0, poly, theta)
+    rng = np.random.default_rng(4)
+    for iterations in (1, 7, 30):
+        x0 = np.concatenate([[0.02], 0.2 * rng.standard_normal(N)])
+        expected = minimize(objective, x0, jac=True, method="L-BFGS-B", options={"maxiter": iterations})
+        x, f = _lbfgsb_loop(objective, x0, iterations)
+        np.testing.assert_array_equal(x, expected.x)
+        assert f == float(expected.fun)

@@ -3,12 +3,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from shapes_core.contours import extract_contour
 from shapes_core.errors import DegenerateShapeError, InvalidInputError, NotOnManifoldError
 from shapes_core.manifolds import Manifold
 from shapes_core.polygon import polygon_length, resample_closed, sample_closed
 from shapes_core.shape_space import GeodesicCache, ShapeSpace, WarmStartedSpace
 from shapes_core.shape_space.closed import closure_residual
 from shapes_core.shape_space.srv import l2_inner, quarter_turn
+from tests import hard_shapes as hs
 from tests.shape_space.curves import blob, ellipse, smooth_warp, star
 
 N = 100
@@ -66,6 +68,21 @@ def test_distance_is_invariant_to_pose_start_point_and_sampling(space, elastic, 
         assert s.distance(xy, moved) < 1e-3 * far
     warped = make(n=3000, warp=smooth_warp)  # a smooth reparametrisation of the same outline
     assert elastic.distance(xy, warped) < 1e-3 * elastic.distance(xy, other)
+
+
+def test_an_outline_and_its_own_uniform_sampling_are_at_distance_zero(space, elastic):
+    """The N-gon that from_curve samples is the same shape: the reverse match of a reference (aligning its
+    N-gon to the other outline) finds that exactly, also for a silhouette with thin parts."""
+    for xy in (star(k=3, amp=0.3), extract_contour(hs.SHAPES["horse"]())):
+        own = elastic.to_curve(elastic.from_curve(xy))
+        assert elastic.distance(xy, own) < 1e-9
+        assert elastic.distance(own, xy) < 1e-9
+
+
+def test_distance_is_the_shorter_one_sided_geodesic(elastic):
+    a, b = star(k=3, amp=0.3), blob(5)
+    one_sided = [float(elastic.shape_geodesic(x, y)[0].length) for x, y in ((a, b), (b, a))]
+    assert elastic.distance(a, b) == pytest.approx(min(one_sided), abs=1e-12)
 
 
 def test_elastic_distance_is_smaller_than_rigid(space, elastic):
