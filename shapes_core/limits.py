@@ -9,8 +9,13 @@ limit                  default                what it bounds
 ``image_pixels``       50,000,000             width x height of a keyframe image (checked from the header)
 ``project_bytes``      4 MiB                  size of a project file
 ``keyframes``          1,000                  keyframes of a morph (a project, or images on the command line)
-``export_bytes``       2 GiB                  memory an export needs (frames held at once, e.g. a GIF's palette
-                                              sample and encoder buffers; estimated before it starts)
+``export_bytes``       2 GiB                  memory an export needs, estimated before it starts
+                                              (:mod:`shapes_core.export.memory`): every format streams its
+                                              frames, so it is the writer's working set at the frame size
+                                              (frames in flight, encoder buffers, a GIF's palette sample), a
+                                              chunk of outlines, a few bytes a frame, and what an encoder keeps
+                                              of every frame (WebP's compressed frames); 100,000 frames of
+                                              1080p MP4 need about 0.2 GiB
 =====================  =====================  ====================================================================
 
 Frame sizes and frame counts are bounded by the option table (:data:`shapes_core.options.BOUNDS`). Only the

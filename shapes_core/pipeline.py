@@ -7,6 +7,12 @@ file, and fills in a :class:`RenderReport`: the keyframes that face the other wa
 (:func:`shapes_core.mirror.mirror_hints`) and the frames whose outline crosses itself
 (:func:`shapes_core.polygon.crossing_frames`), which ``crossing_summary`` puts in one line. Long steps take
 ``progress(fraction)`` / ``should_stop()`` and raise ``Cancelled``.
+
+:func:`export_morph` is the one export path of a fitted morph: ``shapemorph batch`` (through
+:func:`write_project`) and the desktop app's export (``app/gui/compute.py``) both call it. Its frames stream end
+to end: the outlines are computed in chunks as the writer asks for them
+(:class:`~shapes_core.export.stream.FrameOutlines`), checked for crossings and for reaching outside the output
+frame chunk by chunk, and dropped once written, so the memory does not grow with the frame count.
 """
 
 from __future__ import annotations
@@ -25,13 +31,15 @@ from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import check_export_memory, export, format_entry_for_path
+from .export.registry import DEFAULT_SVG_MODE
+from .export.stream import CHUNK, FrameOutlines
 from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .polygon import crossing_frames
-from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, Project, framed_size
+from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
 from .render.style import DEFAULT_FILL, RenderStyle
-from .render.texture import texture_painter
+from .render.texture import keyframe_pictures
 
 
 def _noop(*_args: object) -> None:
@@ -356,10 +364,8 @@ def render_project(
         limits=limits,
         compare_beside=compare_beside,
     )
-    stage("computing frames")
-    outlines = morph.outlines(times, progress=progress, should_stop=should_stop)
-    stage("rendering and writing")
-    return write_project(project, morph, times, outlines, out, progress, should_stop, report=report, limits=limits)
+    stage("computing frames")  # and writing them: the frames stream to the file as they are computed
+    return write_project(project, morph, times, None, out, progress, should_stop, report=report, limits=limits)
 
 
 def fit_project(
@@ -383,7 +389,8 @@ def fit_project(
 
     With :func:`write_project`, and the frames evaluated in between (in chunks, possibly elsewhere:
     ``morph.outlines(times[a:b])``; a :class:`~shapes_core.morph.Morph` pickles), this is
-    :func:`render_project` split for a distributed run.
+    :func:`render_project` split for a distributed run; without the frames, :func:`write_project` computes
+    them itself as they are written.
     """
     stage = stage or _noop
     report = RenderReport() if report is None else report
@@ -417,7 +424,7 @@ def write_project(
     project: Project,
     morph: Morph,
     times: np.ndarray,
-    outlines: np.ndarray,
+    outlines: ArrayLike | None,
     out: os.PathLike[str] | str,
     progress: ProgressFn = None,
     should_stop: StopFn = None,
@@ -425,42 +432,189 @@ def write_project(
     report: RenderReport | None = None,
     limits: Limits = DEFAULT_LIMITS,
 ) -> Path:
-    """The last step of :func:`render_project`: check the frames ``outlines`` (at ``times``) for crossings,
-    place them in the output frame and export them to ``out`` (atomically). Returns what was written."""
-    report = RenderReport() if report is None else report
+    """The last step of :func:`render_project`: :func:`export_morph` of the project's output options, its
+    keyframes' pictures for a picture fill. Returns what was written.
+
+    ``outlines`` are the frames at ``times`` already computed (``(F, P, 2)``, e.g. in chunks on a cluster), or
+    None: then they are computed in chunks as they are written.
+    """
     opts = project.output
-    report.crossing = crossing_frames(outlines)
-    size = output_size(morph, opts.size, opts.margin)
-    pixels = to_output_pixels(morph, outlines, size, opts.margin)
-    report.outside = frames_outside(pixels, size)
-    report.outside_scale = _output_scale(morph, size, opts.margin)
-    report.margin = opts.margin
+    pictures, inner = None, []
+    if opts.fill == IMAGE_FILL:
+        pictures = [keyframe_picture(entry, limits) for entry in project.keyframes]
+        inner = [(i, np.array(e.interior_pins, float)) for i, e in enumerate(project.keyframes) if e.interior_pins]
+    given = None if outlines is None else np.asarray(outlines, dtype=float)
+    return export_morph(
+        morph,
+        times,
+        opts,
+        out,
+        frames=None if given is None else (lambda lo, hi: given[lo:hi]),
+        pictures=pictures,
+        interior_pins=inner,
+        progress=progress,
+        should_stop=should_stop,
+        report=report,
+        limits=limits,
+    )
+
+
+#: ``frames(lo, hi)``: the morph's outlines (frame coordinates) of frames ``lo <= k < hi`` of an export's times
+MorphFrames = Callable[[int, int], np.ndarray]
+
+
+def export_morph(
+    morph: Morph,
+    times: ArrayLike,
+    output: OutputOptions,
+    out: os.PathLike[str] | str,
+    *,
+    frames: MorphFrames | None = None,
+    frame_range: tuple[int, int] | None = None,
+    pictures: Sequence[np.ndarray] | None = None,
+    interior_pins: Sequence[tuple[int, np.ndarray]] = (),
+    svg_mode: str = DEFAULT_SVG_MODE,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    report: RenderReport | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> Path:
+    """Export the frames of ``morph`` at ``times`` as ``output`` says, to ``out`` (atomically; the format from
+    the extension): the one export path of ``shapemorph batch`` and the desktop app.
+
+    The outlines are computed in chunks of :data:`~shapes_core.export.stream.CHUNK` frames (chunk ``c`` is frames
+    ``c * CHUNK`` up to ``(c + 1) * CHUNK`` of ``times``, whatever the range) as the writer asks for them;
+    each chunk is checked for outlines that cross themselves (:func:`~shapes_core.polygon.crossing_frames`),
+    placed in the output frame (:func:`to_output_pixels`) and measured for how far it reaches outside it
+    (:func:`frames_outside`), into ``report``.
+
+    Parameters
+    ----------
+    morph : Morph
+    times : array_like of shape (F,)
+        The morph times of the frames.
+    output : OutputOptions
+        Size (None: the morph's frame grown by the margin), margin, fps, colours, fill (``"image"``: the
+        keyframes' pictures, ``pictures``), GIF loop count, ping-pong, video quality. ``frames`` is not read
+        (``times`` are the frames).
+    out : path-like
+        The target; missing folders above it are created.
+    frames : callable ``(lo, hi) -> ndarray (hi - lo, P, 2)``, optional
+        The morph's outlines of frames ``lo <= k < hi``, where they are known already (the desktop app's frame
+        cache); default ``morph.outlines(times[lo:hi])``.
+    frame_range : tuple of int, optional
+        ``(start, stop)``: export frames ``start <= k < stop`` only (the chunks stay those of all ``times``).
+    pictures : sequence of ndarray (H_i, W_i, 3) uint8, optional
+        The keyframes' images in the morph's order, for ``output.fill == "image"``.
+    interior_pins : sequence of (int, ndarray (m, 2, 2)), optional
+        The picture fill's interior pins (:class:`~shapes_core.render.texture.KeyframePictures`).
+    svg_mode : {'animated', 'per-frame'}, optional
+    progress, should_stop : callable, optional
+    report : RenderReport, optional
+        Filled in when the frames are written: ``crossing`` and ``outside`` of the frames exported, the scale
+        and margin, the path.
+    limits : Limits, optional
+        The export's memory limit (:func:`shapes_core.export.export`).
+
+    Returns
+    -------
+    Path
+        What was written.
+
+    Raises
+    ------
+    ExportError, InvalidInputError, Cancelled
+        As :func:`shapes_core.export.export` raises them (a picture fill in a format of outlines is an
+        ExportError; so is a picture fill without ``pictures``).
+    """
+    times = np.asarray(times, dtype=float)
+    report = RenderReport() if report is None else report
+    size = output_size(morph, output.size, output.margin)
+    placed = _PlacedFrames(morph, times, size, output.margin, frames, should_stop)
+    picture = output.fill == IMAGE_FILL
+    style = RenderStyle(
+        fill=DEFAULT_FILL if picture else output.fill, outline=output.outline, background=output.background
+    )
+    painter = None
+    if picture:
+        if pictures is None:
+            raise ExportError("the picture fill needs the keyframes' images")
+        painter = _picture_painter(morph, pictures, interior_pins, times, size, style.background)
     out = Path(out)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ExportError(f"cannot create the folder {out.parent}: {exc.strerror or exc}") from None
-    picture = opts.fill == IMAGE_FILL
-    style = RenderStyle(fill=DEFAULT_FILL if picture else opts.fill, outline=opts.outline, background=opts.background)
-    painter = None
-    if picture:
-        images = [keyframe_picture(entry, limits) for entry in project.keyframes]
-        inner = [(i, np.array(e.interior_pins, float)) for i, e in enumerate(project.keyframes) if e.interior_pins]
-        texture = texture_painter(morph, images, times, pixels, size, style.background, inner)
-        painter = texture.frames_at
     report.path = export(
         out,
-        pixels,
+        placed.stream,
         times=times,
         size=size,
-        fps=opts.fps,
+        fps=output.fps,
         style=style,
-        loop=opts.gif_loop,
-        quality=opts.quality,
-        ping_pong=opts.ping_pong,
+        loop=output.gif_loop,
+        quality=output.quality,
+        ping_pong=output.ping_pong,
+        frames=frame_range,
+        svg_mode=svg_mode,
         painter=painter,
         progress=progress,
         should_stop=should_stop,
         memory_limit=limits.export_bytes,
     )
+    start, stop = frame_range or (0, len(times))
+    report.crossing, report.outside = placed.crossing[start:stop], placed.outside[start:stop]
+    report.outside_scale, report.margin = _output_scale(morph, size, output.margin), output.margin
     return report.path
+
+
+class _PlacedFrames:
+    """The frames of an export as :class:`~shapes_core.export.stream.FrameOutlines` in output pixels, each chunk
+    checked for crossings and measured against the output frame the first time it is computed."""
+
+    def __init__(
+        self,
+        morph: Morph,
+        times: np.ndarray,
+        size: tuple[int, int],
+        margin: int,
+        frames: MorphFrames | None,
+        should_stop: StopFn,
+    ):
+        self.morph, self.times, self.size, self.margin = morph, times, size, margin
+        self.frames, self.should_stop = frames, should_stop
+        n = len(times)
+        self.crossing, self.outside, self._seen = np.zeros(n, bool), np.zeros(n), np.zeros(n, bool)
+        self.stream = FrameOutlines(n, len(morph.keyframe_outlines[0]), self._chunk, chunk=CHUNK)
+
+    def _chunk(self, lo: int, hi: int) -> np.ndarray:
+        if self.frames is None:
+            raw = self.morph.outlines(self.times[lo:hi], should_stop=self.should_stop)
+        else:
+            raw = self.frames(lo, hi)
+        raw = np.asarray(raw, dtype=float)
+        pixels = to_output_pixels(self.morph, raw, self.size, self.margin)
+        if not self._seen[lo]:  # a chunk computed again (read twice) has the same frames
+            self.crossing[lo:hi] = crossing_frames(raw)
+            self.outside[lo:hi] = frames_outside(pixels, self.size)
+            self._seen[lo:hi] = True
+        return pixels
+
+
+def _picture_painter(
+    morph: Morph,
+    images: Sequence[np.ndarray],
+    interior_pins: Sequence[tuple[int, np.ndarray]],
+    times: np.ndarray,
+    size: tuple[int, int],
+    background: tuple[int, int, int, int] | None,
+) -> Callable[[int, np.ndarray], np.ndarray]:
+    """The picture fill's painter: frame ``k`` of outline ``outline`` (output pixels) filled with the keyframes'
+    pictures mixed by its weights (:class:`~shapes_core.render.texture.KeyframePictures`)."""
+    keyframes = keyframe_pictures(morph, images, interior_pins)
+    weights = morph.keyframe_weights(times)
+
+    def paint(k: int, outline: np.ndarray) -> np.ndarray:
+        return keyframes.paint(outline, weights[k], size, background)
+
+    return paint

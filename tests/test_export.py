@@ -12,18 +12,16 @@ import pytest
 from PIL import Image
 
 from shapes_core.errors import Cancelled, ExportError, InvalidInputError
-from shapes_core.export import checked as checked_module
 from shapes_core.export import (
     export,
     format_for_path,
     gif_durations,
     load_outlines,
-    svg,
     write_gif,
     write_mp4,
     write_svg,
 )
-from shapes_core.export import outlines as outlines_module
+from shapes_core.export import stream as stream_module
 from shapes_core.render import RenderStyle, render_frame, render_frames
 
 SIZE = (64, 48)
@@ -366,15 +364,15 @@ def _disk_full(*args, **kwargs):
 
 
 def _fail_after_two_frames(monkeypatch):
-    real = checked_module.iter_checked_frames
+    real = stream_module.FrameOutlines.iter
 
     def failing(*args, **kwargs):
-        for k, frame in enumerate(real(*args, **kwargs)):
+        for k, outline in enumerate(real(*args, **kwargs)):
             if k == 2:
                 _disk_full()
-            yield frame
+            yield outline
 
-    monkeypatch.setattr(checked_module, "iter_checked_frames", failing)  # where every raster writer gets frames
+    monkeypatch.setattr(stream_module.FrameOutlines, "iter", failing)  # where every writer reads its frames
 
 
 @pytest.mark.parametrize("name", ALL_TARGETS)
@@ -392,14 +390,7 @@ def test_failed_export_keeps_existing_target(tmp_path, outlines, monkeypatch, na
         path.write_bytes(b"previous export")
         existing = path
     before_listing = sorted(os.listdir(tmp_path))
-    if name == "out.json":
-        monkeypatch.setattr(outlines_module.json, "dump", _disk_full)
-    elif name == "out.npz":
-        monkeypatch.setattr(outlines_module.np, "savez_compressed", _disk_full)
-    elif name.startswith("out.svg"):
-        monkeypatch.setattr(svg, "_write_xml", _disk_full)
-    else:
-        _fail_after_two_frames(monkeypatch)
+    _fail_after_two_frames(monkeypatch)  # the disk fills up with two frames written
     with pytest.raises(ExportError, match=r"cannot write .*No space left on device") as info:
         export(path, outlines, size=SIZE, **kwargs)
     assert str(tmp_path) in str(info.value)

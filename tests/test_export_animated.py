@@ -65,9 +65,10 @@ def test_the_new_formats_are_in_the_registry_the_cli_and_the_dialog():
         a.description or "" for a in build_parser()._subparsers._group_actions[0].choices.values()
     )
     assert ".apng" in help_text and ".webp" in help_text
-    # APNG and WebP stream their frames (nothing of every frame is held), GIF keeps one palette index a pixel
-    assert export_format("webp").held_bytes_per_pixel == export_format("apng").held_bytes_per_pixel == 0
-    assert export_format("gif").held_bytes_per_pixel == 1
+    # every writer takes its frames one at a time; of every frame only WebP's encoder keeps something (the
+    # compressed frame, until it assembles the file), GIF and APNG nothing (only the previous frame)
+    assert export_format("gif").held_bytes_per_pixel == export_format("apng").held_bytes_per_pixel == 0
+    assert 0 < export_format("webp").held_bytes_per_pixel < 1
 
 
 def test_millisecond_durations_never_drift():

@@ -220,28 +220,41 @@ def test_a_png_with_a_lying_header_is_refused_before_decoding(tmp_path):
 # ------------------------------------------------------------------ the memory an export needs
 def test_an_export_that_would_exhaust_memory_is_refused_before_any_frame_is_computed(tmp_path, capsys):
     started = time.monotonic()
-    out = tmp_path / "big.gif"
-    assert main(["batch", str(RABBIT), str(HEART), "-o", str(out), "--frames", "300", "--size", "4000x4000"]) == 1
+    out = tmp_path / "big.webm"
+    assert main(["batch", str(RABBIT), str(HEART), "-o", str(out), "--frames", "3", "--size", "16000x16000"]) == 1
     err = capsys.readouterr().err
-    assert "would need about 4.8 GiB" in err and "PNG frames or MP4" in err and "computing frames" not in err
+    assert "would need about 3" in err and "lower the frame size" in err and "computing frames" not in err
     assert not out.exists() and time.monotonic() - started < 60
-    # outlines formats hold points, not pixels: the frame count is what matters
-    assert main(["batch", str(RABBIT), str(HEART), "-o", str(tmp_path / "m.npz"), "--frames", "100000"]) == 1
-    assert "frames of" in capsys.readouterr().err
+    # a format that keeps something of every frame (WebP's compressed frames): the frame count matters too
+    webp = ["-o", str(tmp_path / "m.webp"), "--frames", "100000", "--size", "1000x1000"]
+    assert main(["batch", str(RABBIT), str(HEART), *webp]) == 1
+    assert "PNG frames or MP4" in capsys.readouterr().err
 
 
-def test_the_memory_estimate_counts_held_frames_and_streamed_ones():
+def test_the_memory_estimate_is_flat_in_the_frame_count_but_for_held_frames():
     from shapes_core.errors import ExportError
     from shapes_core.export import check_export_memory, export_format, export_memory
+    from shapes_core.export.memory import PER_FRAME_BYTES, outline_memory
+    from shapes_core.export.stream import CHUNK, KEEP_BYTES
 
-    gif, png, npz = export_format("gif"), export_format("png"), export_format("npz")
-    frame = 100 * 50
-    assert export_memory(gif, 10, (100, 50), 200) == 3 * 10 * 200 * 16 + 8_000_000 + 4 * frame + 10 * frame + 16 * frame
-    assert export_memory(png, 10, (100, 50), 200) == 3 * 10 * 200 * 16 + 16 * 100 * 50  # one frame at a time
-    assert export_memory(npz, 10, (100, 50), 200) == 3 * 10 * 200 * 16
+    frame = 200 * 16  # bytes of a frame's outline of 200 points
+    assert outline_memory(10, 200) == 6 * 10 * frame + 10 * frame + PER_FRAME_BYTES * 10
+    assert outline_memory(100_000, 200) == 6 * CHUNK * frame + KEEP_BYTES + PER_FRAME_BYTES * 100_000
+    for key in ("gif", "apng", "png", "mp4", "webm", "svg", "json", "npz"):  # streamed: a few bytes a frame
+        fmt = export_format(key)
+        grows = export_memory(fmt, 100_000, (640, 360), 1000) - export_memory(fmt, 5_000, (640, 360), 1000)
+        assert grows == PER_FRAME_BYTES * 95_000, key
+    webp = export_format("webp")  # libwebp keeps every compressed frame
+    assert export_memory(webp, 2000, (640, 360), 1000) - export_memory(webp, 1000, (640, 360), 1000) > 1000 * 20_000
+    gif, png = export_format("gif"), export_format("png")
+    use = gif.footprint
+    assert export_memory(gif, 10, (100, 50), 200) == outline_memory(10, 200) + use.fixed + int(use.per_pixel * 5000)
     check_export_memory(png, 100_000, (4000, 4000), 10)  # PNG frames stream: fine
-    with pytest.raises(ExportError, match="GIF animation would need"):
-        check_export_memory(gif, 300, (4000, 4000), 2000)
+    check_export_memory(export_format("mp4"), 100_000, (1920, 1080), 1000)  # 100,000 frames of 1080p MP4: fine
+    with pytest.raises(ExportError, match="GIF animation would need .*lower the frame size"):
+        check_export_memory(gif, 300, (16000, 16000), 2000)
+    with pytest.raises(ExportError, match="WebP would need .*or export PNG frames or MP4"):
+        check_export_memory(webp, 100_000, (640, 360), 1000)
     check_export_memory(gif, 120, (1000, 1000), 2000)  # 0.1 GiB: fine
 
 
@@ -253,7 +266,7 @@ def test_power_users_raise_or_lower_the_limits_from_the_command_line(tmp_path, c
     assert "at most 2 (--max-keyframes)" in capsys.readouterr().err
     gif = tmp_path / "big.gif"
     args = ["batch", str(RABBIT), str(HEART), "-o", str(gif), "--frames", "40", "--size", "600x600"]
-    assert main([*args, "--max-export-gib", "0.01"]) == 1  # 40 x 600 x 600 x 1 B + the sample: 24 MiB
+    assert main([*args, "--max-export-gib", "0.01"]) == 1  # the palette's tables and sample, 600 x 600 frames
     assert "limit is 0.01 GiB" in capsys.readouterr().err
     assert main([*args, "--quiet"]) == 0 and gif.exists()
     project = tmp_path / "p.json"

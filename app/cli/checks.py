@@ -36,7 +36,8 @@ def check_not_an_input(output: str | os.PathLike[str], inputs: Iterable[str | os
 
 def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None:
     """Reject a bad output format for ``out`` before any work is done (the option values were checked when
-    parsed): a frame rate the format cannot play, a picture fill in a format of outlines.
+    parsed): a frame rate the format cannot play, a picture fill in a format of outlines
+    (:func:`shapes_core.export.compat.conflicts`, which the library and the export dialog decide by too).
 
     Raises
     ------
@@ -45,17 +46,14 @@ def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None
     ExportError
         The extension names no format.
     """
-    from shapes_core.export import export_format, format_for_path
+    from shapes_core.export import format_entry_for_path
+    from shapes_core.export.compat import conflicts
+    from shapes_core.project import IMAGE_FILL
 
-    fmt = export_format(format_for_path(path))
-    if fmt.max_fps is not None and out.fps > fmt.max_fps:
-        raise UsageError(
-            f"{fmt.key.upper()} cannot play at {out.fps:g} fps (at most {fmt.max_fps:g}); use a lower --fps, or MP4"
-        )
-    if out.fill == "image" and not fmt.raster:
-        raise UsageError(
-            f"--fill image needs a raster format (GIF, APNG, WebP, PNG frames, MP4, WebM); {fmt.label} stores outlines"
-        )
+    fmt = format_entry_for_path(path)
+    for conflict in conflicts(fmt, fps=out.fps, picture=out.fill == IMAGE_FILL):
+        if conflict.blocking:
+            raise UsageError(conflict.usage)
 
 
 __all__ = ["check_not_an_input", "check_output_early"]

@@ -16,10 +16,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from shapes_core.cancel import ProgressFn, StopFn, check_stop
-from shapes_core.project import IMAGE_FILL, ExtractionOptions
+from shapes_core.project import ExtractionOptions, OutputOptions
 
-if TYPE_CHECKING:  # the shape space and the renderer load slowly: imported where used, not at start
-    from shapes_core.render.style import RenderStyle
+if TYPE_CHECKING:  # the shape space loads slowly: imported where used, not at start
     from shapes_core.shape_space.pose import ChainAlignment
 
 #: Frames evaluated per call of ``Morph.outlines`` by :func:`compute_frames`.
@@ -354,17 +353,11 @@ class ExportJob:
 
     path: Path
     times: np.ndarray  # (F,) frame times of the whole timeline
-    size: tuple  # (w, h) output size
-    fps: float
-    style: RenderStyle
-    loop: int
-    ping_pong: bool
+    output: OutputOptions  # what the frames look like: size, margin, fps, colours, loop, ping-pong, quality
     frames: tuple  # (start, stop), Python slice convention
     svg_mode: str = "animated"
-    quality: int = 70  # video quality 1..100 (shapes_core.options.DEFAULT_VIDEO_QUALITY)
     pictures: list | None = None  # the keyframe images (RGB uint8, morph order): the picture fill
     interior_pins: list | None = None  # (k, pins (m, 2, 2)) of the picture fill
-    margin: int = 0  # pixels added to the morph's frame on every side (shapes_core.pipeline.to_output_pixels)
 
     @classmethod
     def from_settings(cls, settings, times, pictures=None, interior_pins=None) -> ExportJob:
@@ -383,26 +376,16 @@ class ExportJob:
         Raises
         ------
         ShapeMorphError
-            When the colours make no :class:`~shapes_core.render.style.RenderStyle`.
+            When the settings make no :class:`~shapes_core.project.OutputOptions` (bad colours).
         """
-        from shapes_core.render.style import DEFAULT_FILL, RenderStyle
-
         s = settings
-        fill = DEFAULT_FILL if s.fill == IMAGE_FILL else s.fill  # outline formats keep a flat colour
-        style = RenderStyle(fill=fill, outline=s.outline, background=s.background)
         return cls(
             path=Path(s.path),
             times=np.array(times, float),
-            size=(s.width, s.height),
-            fps=float(s.fps),
-            style=style,
-            loop=int(s.gif_loop),
-            ping_pong=bool(s.ping_pong),
+            output=s.output_options(),
             frames=(s.start, s.stop),
-            quality=int(s.quality),
             pictures=list(pictures) if s.picture else None,
             interior_pins=list(interior_pins or []) if s.picture else None,
-            margin=int(s.margin),
         )
 
 
@@ -414,10 +397,11 @@ def run_export(
     progress: ProgressFn = None,
     should_stop: StopFn = None,
 ) -> Path:
-    """Compute the missing frames of the range, map them to the output size and export.
+    """Export the frames of the range: :func:`shapes_core.pipeline.export_morph`, the function
+    ``shapemorph batch`` exports with, so the GUI and the batch command write the same files.
 
-    The mapping to output pixels is :func:`shapes_core.pipeline.to_output_pixels`, the one
-    ``shapemorph batch`` uses, so the GUI and the batch command write the same frames.
+    The frames are streamed to the file in chunks: those in the frame cache are taken from it, the others are
+    computed as the writer reaches them.
 
     Parameters
     ----------
@@ -436,52 +420,36 @@ def run_export(
     ------
     ExportError, InvalidInputError, Cancelled
     """
-    from shapes_core.export import export
-    from shapes_core.pipeline import to_output_pixels
+    from shapes_core.pipeline import export_morph
 
-    start, stop = job.frames
     times = np.asarray(job.times, float)
-    want = np.arange(start, stop)
-    if cached is not None and ready is not None:
-        outlines = np.array(cached[start:stop], float)
-        todo = want[~ready[start:stop]]
-    else:
-        outlines, todo = None, want
-    done = 0
-    for lo in range(0, len(todo), CHUNK):
-        _stop(should_stop)
-        idx = todo[lo : lo + CHUNK]
-        outs = handle.outlines(times[idx], should_stop=should_stop)
-        if outlines is None:
-            outlines = np.zeros((len(want),) + outs.shape[1:], float)
-        outlines[idx - start] = outs
-        done += len(idx)
-        if progress is not None:
-            progress(0.5 * done / len(todo))
-    base = 0.5 if len(todo) else 0.0
-    assert outlines is not None  # the range is never empty (ExportSettings), so it was cached or computed
-    scaled = to_output_pixels(handle.morph, outlines, tuple(job.size), job.margin)
-    export_progress = None if progress is None else (lambda f: progress(base + (1 - base) * f))
-    painter = None
-    if job.pictures is not None:
-        from shapes_core.render.texture import texture_painter
-
-        background = job.style.background
-        painter = texture_painter(
-            handle.morph, job.pictures, times[start:stop], scaled, tuple(job.size), background, job.interior_pins or []
-        )
-    return export(
+    frames = None if cached is None or ready is None else _cached_frames(handle, times, cached, ready, should_stop)
+    return export_morph(
+        handle.morph,
+        times,
+        job.output,
         job.path,
-        scaled,
-        times=times[start:stop],
-        size=tuple(job.size),
-        fps=job.fps,
-        style=job.style,
-        loop=job.loop,
-        ping_pong=job.ping_pong,
+        frames=frames,
+        frame_range=tuple(job.frames),
+        pictures=job.pictures,
+        interior_pins=job.interior_pins or [],
         svg_mode=job.svg_mode,
-        quality=job.quality,
-        painter=None if painter is None else painter.frames_at,
-        progress=export_progress,
+        progress=progress,
         should_stop=should_stop,
     )
+
+
+def _cached_frames(handle: MorphHandle, times: np.ndarray, cached: np.ndarray, ready: np.ndarray, should_stop: StopFn):
+    """``frames(lo, hi)`` of :func:`~shapes_core.pipeline.export_morph`: the frame cache's outlines where they are
+    ready, the others computed (a chunk with none ready as one call, as ``shapemorph batch`` computes it)."""
+
+    def frames(lo: int, hi: int) -> np.ndarray:
+        todo = np.flatnonzero(~ready[lo:hi]) + lo
+        if len(todo) == hi - lo:
+            return handle.outlines(times[lo:hi], should_stop=should_stop)
+        out = np.array(cached[lo:hi], float)
+        if len(todo):
+            out[todo - lo] = handle.outlines(times[todo], should_stop=should_stop)
+        return out
+
+    return frames

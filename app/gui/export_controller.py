@@ -109,22 +109,7 @@ class ExportController:
         )
         full = last is None or last.stop - last.start >= n or last.stop > n
         start, stop = (0, n) if full else (base.start, base.stop)
-        return ExportSettings(
-            format=base.format,
-            path=base.path,
-            start=start,
-            stop=stop,
-            width=int(w),
-            height=int(h),
-            fps=out.fps,
-            gif_loop=out.gif_loop,
-            background=out.background,
-            fill=out.fill,
-            outline=out.outline,
-            ping_pong=out.ping_pong,
-            quality=out.quality,
-            margin=out.margin,
-        )
+        return ExportSettings.for_output(out, (w, h), format=base.format, path=base.path, start=start, stop=stop)
 
     def again_settings(self) -> ExportSettings | None:
         """The last export's settings with the frame range clamped to the timeline; None when there are none
@@ -156,17 +141,7 @@ class ExportController:
         self._remember(settings)
         s = settings
         framed = framed_size(session.morph.frame_size, s.margin)
-        session.set_output(
-            fps=float(s.fps),
-            gif_loop=int(s.gif_loop),
-            quality=int(s.quality),
-            background=s.background,
-            fill=s.fill,
-            outline=s.outline,
-            ping_pong=bool(s.ping_pong),
-            size=None if (s.width, s.height) == framed else (s.width, s.height),
-            margin=int(s.margin),
-        )
+        session.set_output(**s.output_fields(), size=None if (s.width, s.height) == framed else (s.width, s.height))
         cache, handle = session.cache, session.fit.handle
         cached = None if cache.outlines is None else cache.outlines.copy()
         ready = cache.ready.copy()

@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
+from shapes_core.export.compat import FPS, conflicts
 from shapes_core.project import IMAGE_FILL, framed_size
 
 from .export_settings import FORMAT_BY_KEY, ExportSettings, format_label, path_for_format
@@ -299,7 +300,7 @@ class ExportDialog(QDialog):
         if text:
             with QSignalBlocker(self.path_edit):
                 self.path_edit.setText(path_for_format(text, fmt.key))
-        if fmt.max_fps is not None and self.fps_spin.value() > fmt.max_fps:
+        if any(c.kind == FPS for c in conflicts(fmt, fps=self.fps_spin.value())) and fmt.max_fps is not None:
             self.fps_spin.setValue(fmt.max_fps)
         self._update_state()
 
@@ -335,23 +336,22 @@ class ExportDialog(QDialog):
         s = self.export_settings()
         self.duration_label.setText(f"{s.n_frames} frames → {s.duration:.2f} s")
         in_order = self.stop_spin.value() >= self.start_spin.value()
-        too_fast = fmt.max_fps is not None and s.fps > fmt.max_fps
-        name = fmt.key.upper()
-        notes = []
-        if too_fast:
-            notes.append(f"{name} plays at most {fmt.max_fps:g} fps (its delays are in 1/100 s).")
-        if fmt.transparency and not fmt.partial_alpha and s.background is None:
-            notes.append(f"{name} transparency is 1-bit: edges are not antialiased against the page.")
-        if fmt.colours and not fmt.transparency and self.transparent.isChecked():
-            notes.append(f"{name} has no transparency: the background will be white.")
-        if self.fill_kind.currentData() == IMAGE_FILL and not fmt.raster:
-            notes.append(f"{name} stores outlines, not pixels: its frames are filled with the colour.")
+        # what the format cannot do of what was chosen (a note each), and of what would be exported (a picture
+        # fill it cannot show is exported with the fill colour, as its note says: only the rest blocks)
+        chosen = conflicts(
+            fmt,
+            fps=s.fps,
+            picture=self.fill_kind.currentData() == IMAGE_FILL,
+            transparent=self.transparent.isChecked(),
+        )
+        blocked = any(c.blocking for c in conflicts(fmt, fps=s.fps, picture=s.picture))
+        notes = [c.note for c in chosen]
         if not in_order:
             notes.append("The range ends before it starts.")
         if not s.path:
             notes.append("Choose where to save.")
         self.note.setText(" ".join(notes))
-        self.export_button.setEnabled(bool(s.path) and in_order and not too_fast)
+        self.export_button.setEnabled(bool(s.path) and in_order and not blocked)
 
     def _browse(self):
         chosen = self.browse()

@@ -8,8 +8,9 @@ from pathlib import Path
 
 from shapes_core.errors import InvalidInputError, InvalidOptionError
 from shapes_core.export import ExportFormat, path_formats
+from shapes_core.export.compat import PICTURE, conflicts
 from shapes_core.options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
-from shapes_core.project import IMAGE_FILL
+from shapes_core.project import IMAGE_FILL, OutputOptions
 from shapes_core.render.style import DEFAULT_FILL
 
 #: The dialog's formats by key: the formats of the export registry that a path selects
@@ -98,8 +99,36 @@ class ExportSettings:
 
     @property
     def picture(self) -> bool:
-        """Whether the frames are filled with the keyframes' pictures (and the format draws pixels)."""
-        return self.fill == IMAGE_FILL and FORMAT_BY_KEY[self.format].raster
+        """Whether the frames are filled with the keyframes' pictures (asked for, and the format can show them:
+        :func:`shapes_core.export.compat.conflicts`)."""
+        if self.fill != IMAGE_FILL:
+            return False
+        return all(c.kind != PICTURE for c in conflicts(FORMAT_BY_KEY[self.format], fps=self.fps, picture=True))
+
+    def output_fields(self) -> dict:
+        """The fields shared with the project's output options (:data:`OUTPUT_FIELDS`), by name."""
+        return {name: getattr(self, name) for name in OUTPUT_FIELDS}
+
+    def output_options(self) -> OutputOptions:
+        """What the export writes, as the project's :class:`~shapes_core.project.OutputOptions`: the size, and
+        the fill colour where the format cannot show the pictures (the dialog's note says so).
+
+        Raises
+        ------
+        InvalidOptionError
+            A field the output options refuse (bad colours).
+        """
+        fields = self.output_fields()
+        if fields["fill"] == IMAGE_FILL and not self.picture:
+            fields["fill"] = DEFAULT_FILL
+        return OutputOptions(size=(self.width, self.height), **fields)
+
+    @classmethod
+    def for_output(cls, output: OutputOptions, size: tuple[int, int], **fields) -> ExportSettings:
+        """Settings of the project's output options ``output`` (:data:`OUTPUT_FIELDS`) at ``size``, with the
+        other ``fields`` (format, path, range) given."""
+        shared = {name: getattr(output, name) for name in OUTPUT_FIELDS}
+        return cls(width=int(size[0]), height=int(size[1]), **shared, **fields)
 
     @property
     def n_frames(self) -> int:
@@ -136,6 +165,14 @@ class ExportSettings:
         if kwargs.get("format") not in FORMAT_BY_KEY:
             kwargs.pop("format", None)
         return cls(**kwargs)
+
+
+#: The export settings that are the project's output options too (:class:`~shapes_core.project.OutputOptions`),
+#: in its order: fps, colours, GIF loop, ping-pong, quality, margin. Read from both classes, so a new output
+#: option is listed nowhere else; the size is the settings' ``width`` and ``height``.
+OUTPUT_FIELDS = tuple(
+    f.name for f in dataclasses.fields(OutputOptions) if f.name in {g.name for g in dataclasses.fields(ExportSettings)}
+)
 
 
 def _stored(value, default):

@@ -7,10 +7,16 @@ writer, which trusts them. The public ``write_*`` functions check their own argu
 writers.
 
 Modules: :mod:`.dispatch` (:func:`export`), :mod:`.registry` (the format table, :func:`format_for_path`),
-:mod:`.checked` (argument checks, :class:`CheckedExport`), :mod:`.memory` (the memory an export needs), one
-module per format (:mod:`.gif` with :mod:`.gif_palette`, :mod:`.apng`, :mod:`.webp`, :mod:`.png`,
+:mod:`.compat` (what a format can hold of what the options ask for: the one place that decides it),
+:mod:`.checked` (argument checks, :class:`CheckedExport`), :mod:`.stream` (the outlines, computed in chunks as
+the writer reads them: :class:`FrameOutlines`), :mod:`.memory` (the memory an export needs), one module per
+format (:mod:`.gif` with :mod:`.gif_palette` and :mod:`.gif_stream`, :mod:`.apng`, :mod:`.webp`, :mod:`.png`,
 :mod:`.video` for MP4 and WebM, :mod:`.svg`, :mod:`.outlines`), :mod:`.prefetch` (frames rendered ahead of the
 encoder), and the helpers they share (:mod:`._common`, :mod:`._atomic`).
+
+Every writer streams: it reads the outlines one frame at a time (computed in chunks when they are a
+:class:`FrameOutlines`), draws and writes each, and keeps nothing of it but what the format needs of the previous
+frame, so the memory does not grow with the frame count (WebP aside: libwebp keeps the compressed frames).
 
 Every writer is **atomic** (through :mod:`shapes_core.atomic`): it writes a temporary file (or folder) next
 to the target, named ``.<target name>.<random>.part...``, and moves it into place with :func:`os.replace` only
@@ -24,10 +30,10 @@ frames last ``F / fps`` seconds in every format.
 
 Input
 -----
-``outlines`` is a float array of shape ``(F, N, 2)``: F frames, each a closed polygon of N points (same
-count and order in every frame) in output-pixel coordinates (``x`` right, ``y`` down, pixel ``(row i, column
-j)`` covering ``[j, j + 1] x [i, i + 1]``, so the frame spans ``[0, W] x [0, H]``; see
-:mod:`shapes_core.render.frames`).
+``outlines`` is a float array of shape ``(F, N, 2)``, or a :class:`FrameOutlines` of that shape: F frames, each
+a closed polygon of N points (same count and order in every frame) in output-pixel coordinates (``x`` right,
+``y`` down, pixel ``(row i, column j)`` covering ``[j, j + 1] x [i, i + 1]``, so the frame spans
+``[0, W] x [0, H]``; see :mod:`shapes_core.render.frames`).
 That is SVG's own convention, so the SVG exports use ``viewBox="0 0 W H"`` and overlay the raster exports
 exactly, and the JSON/NPZ coordinates are those of :mod:`shapes_core.contours`.
 """
@@ -50,6 +56,7 @@ from .registry import (
     format_for_path,
     path_formats,
 )
+from .stream import FrameOutlines
 from .svg import write_svg, write_svg_frames
 from .video import write_mp4
 
@@ -58,6 +65,7 @@ __all__ = [
     "GIF_MAX_FPS",
     "CheckedExport",
     "ExportFormat",
+    "FrameOutlines",
     "check_export_memory",
     "describe_targets",
     "export",

@@ -85,7 +85,7 @@ def write_checked_apng(
     """An animated PNG of inputs already checked: each frame replaces the last (no blending), ``loop`` plays;
     RGB where the background is opaque, RGBA otherwise."""
     w, h = checked.size
-    n = checked.outlines.shape[0]
+    n = checked.n_frames
     opaque = checked.style.background is not None and checked.style.background[3] == 255
     frames = (f[..., :3] if opaque else f for f in checked.frames(should_stop))
     durations = frame_durations_ms(n, checked.fps)

@@ -16,12 +16,14 @@ from numpy.typing import ArrayLike
 from ..cancel import StopFn, check_stop
 from ..errors import InvalidInputError
 from ..options import BOUNDS, DEFAULT_VIDEO_QUALITY
-from ..render.frames import iter_checked_frames
+from ..render.raster import rasterize
 from ..render.style import RenderStyle, validate_style
-from ..render.validate import validate_outlines, validate_size
+from ..render.validate import validate_size
+from .stream import FrameOutlines, as_frame_outlines
 
-#: ``painter(indices)``: the RGBA frames (H, W, 4) uint8 of those frame indices, one at a time
-Painter = Callable[[np.ndarray], Iterator[np.ndarray]]
+#: ``painter(index, outline)``: the RGBA frame (H, W, 4) uint8 of frame ``index`` (among the frames given), whose
+#: outline in output pixels is ``outline`` (N, 2)
+Painter = Callable[[int, np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True, eq=False)
@@ -30,8 +32,9 @@ class CheckedExport:
 
     Attributes
     ----------
-    outlines : ndarray of shape (F, N, 2)
-        float64, finite, N >= 3: the frames to write (frame range and ping-pong already applied).
+    outlines : FrameOutlines
+        The outlines of the frames given, (F0, N, 2) in output pixels, N >= 3, computed as they are read
+        (:mod:`.stream`); :attr:`source` says which are written, in which order.
     size : tuple of int
         ``(W, H)``, positive.
     style : RenderStyle
@@ -40,17 +43,17 @@ class CheckedExport:
     loop : int
         Number of plays, >= 0 (0 = forever).
     times : ndarray of shape (F,), or None
-        Morph time of each frame; None where the writer does not store times.
+        Morph time of each frame written; None where the writer does not store times.
     quality : int
         Video quality 1..100 (``BOUNDS["quality"]``; the H.264 and VP9 writers).
     painter : callable or None
-        ``painter(indices)`` yields the RGBA frames of the given original frame indices, drawn by someone
-        else (the picture morph, :mod:`shapes_core.render.texture`); None: the outlines are rendered with ``style``.
-    source : ndarray of int, shape (F,), or None
+        ``painter(index, outline)`` draws frame ``index`` (among the frames given) of that outline, instead
+        of the outlines being rendered with ``style`` (the picture morph, :mod:`shapes_core.render.texture`).
+    source : ndarray of int, shape (F,)
         For each frame written, its index among the frames given (frame range and ping-pong applied).
     """
 
-    outlines: np.ndarray
+    outlines: FrameOutlines
     size: tuple[int, int]
     style: RenderStyle = field(default_factory=RenderStyle)
     fps: float = 24.0
@@ -58,17 +61,36 @@ class CheckedExport:
     times: np.ndarray | None = None
     quality: int = DEFAULT_VIDEO_QUALITY
     painter: Painter | None = None
-    source: np.ndarray | None = None
+    source: np.ndarray = field(default_factory=lambda: np.zeros(0, np.intp))
+
+    @property
+    def n_frames(self) -> int:
+        """Frames written (F)."""
+        return int(self.source.shape[0])
+
+    @property
+    def n_points(self) -> int:
+        """Points of every outline (N)."""
+        return self.outlines.n_points
+
+    def outline_frames(self, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
+        """The outline (N, 2) of every ``step``-th frame to write, one at a time (computed as it is read);
+        ``should_stop`` is polled before each."""
+        for outline in self.outlines.iter(self.source[::step]):
+            check_stop(should_stop, "export cancelled")
+            yield outline
 
     def frames(self, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
         """Every ``step``-th frame to write, as straight RGBA uint8 (H, W, 4), one at a time."""
+        outlines = self.outlines.iter(self.source[::step])
         if self.painter is None:
-            yield from iter_checked_frames(self.outlines[::step], self.size, self.style, should_stop)
+            for outline in outlines:
+                check_stop(should_stop, "rendering cancelled")
+                yield rasterize(outline, self.size, self.style)
             return
-        source = np.arange(self.outlines.shape[0]) if self.source is None else self.source
-        for frame in self.painter(source[::step]):
+        for k, outline in zip(self.source[::step].tolist(), outlines):
             check_stop(should_stop, "export cancelled")
-            yield frame
+            yield self.painter(k, outline)
 
 
 def validate_fps(fps: float) -> float:
@@ -108,7 +130,7 @@ def _frame_range(frames: tuple[int, int], n_frames: int) -> tuple[int, int]:
 
 
 def check_writer_args(
-    outlines: ArrayLike,
+    outlines: ArrayLike | FrameOutlines,
     size: tuple[int, int],
     *,
     fps: float = 24.0,
@@ -121,7 +143,7 @@ def check_writer_args(
 
 
 def check_export(
-    outlines: ArrayLike,
+    outlines: ArrayLike | FrameOutlines,
     *,
     times: ArrayLike | None,
     size: tuple[int, int],
@@ -136,7 +158,10 @@ def check_export(
     """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
 
     The frame range ``frames`` (``(start, stop)``, slice convention) is applied first, then ping-pong (the
-    frames in reverse without repeating the ends are appended, to ``times`` too).
+    frames in reverse without repeating the ends are appended, to ``times`` too): to the frame times and the
+    indices of the frames to write (:attr:`CheckedExport.source`), not to the outlines, which are computed as
+    the writer reads them. An array of outlines is checked here; a :class:`FrameOutlines` checks each chunk
+    as it is computed.
 
     Returns
     -------
@@ -147,23 +172,22 @@ def check_export(
     InvalidInputError
         On any bad argument.
     """
-    arr = validate_outlines(outlines)
+    stream = as_frame_outlines(outlines)
     fps = validate_fps(fps)
     size = validate_size(size)
     style = validate_style(style)
     loop = validate_loop(loop)
     quality = int(BOUNDS["quality"].check(quality, "quality"))
-    all_times = validate_times(times, arr.shape[0], fps)
-    source = np.arange(arr.shape[0])
+    all_times = validate_times(times, stream.n_frames, fps)
+    source = np.arange(stream.n_frames)
     if frames is not None:
-        start, stop = _frame_range(frames, arr.shape[0])
-        arr, all_times, source = arr[start:stop], all_times[start:stop], source[start:stop]
-    if ping_pong and arr.shape[0] > 2:
-        arr = np.concatenate([arr, arr[-2:0:-1]])
+        start, stop = _frame_range(frames, stream.n_frames)
+        all_times, source = all_times[start:stop], source[start:stop]
+    if ping_pong and source.shape[0] > 2:
         all_times = np.concatenate([all_times, all_times[-2:0:-1]])
         source = np.concatenate([source, source[-2:0:-1]])
     return CheckedExport(
-        outlines=arr,
+        outlines=stream,
         size=size,
         style=style,
         fps=fps,

@@ -8,19 +8,20 @@ from pathlib import Path
 
 from numpy.typing import ArrayLike
 
-from ..errors import ExportError
 from ..limits import DEFAULT_LIMITS
 from ..options import DEFAULT_VIDEO_QUALITY
 from ..render.style import RenderStyle
 from ._common import ProgressFn, StopFn
 from .checked import Painter, check_export
+from .compat import check_compatible
 from .memory import check_export_memory
 from .registry import format_entry_for_path
+from .stream import FrameOutlines
 
 
 def export(
     path: os.PathLike[str] | str,
-    outlines: ArrayLike,
+    outlines: ArrayLike | FrameOutlines,
     *,
     times: ArrayLike | None = None,
     size: tuple[int, int],
@@ -47,8 +48,10 @@ def export(
         ``.gif``, ``.apng``, ``.webp``, ``.mp4`` (H.264), ``.webm`` (VP9), ``.svg``, ``.json``, ``.npz``, or a
         folder (an existing one, or a path without extension) for a PNG sequence ``frame-0001.png``, ... With
         ``svg_mode='per-frame'``, ``x.svg`` writes the folder ``x`` with ``frame-0001.svg``, ...
-    outlines : array_like of shape (F, N, 2)
-        One closed polygon per frame, output-pixel coordinates.
+    outlines : array_like of shape (F, N, 2), or FrameOutlines
+        One closed polygon per frame, output-pixel coordinates: an array, or outlines computed in chunks as
+        the writer reads them (:class:`~shapes_core.export.stream.FrameOutlines`), so that no more than a
+        chunk of them is in memory.
     times : array_like of shape (F,), optional
         Morph time of each frame, stored by JSON/NPZ. Default ``arange(F) / fps``.
     size : tuple of int
@@ -70,8 +73,9 @@ def export(
         Video quality 1..100, higher is better (MP4 and WebM; :func:`shapes_core.export.video.crf`).
         Default :data:`shapes_core.options.DEFAULT_VIDEO_QUALITY`.
     painter : callable, optional
-        ``painter(indices)`` yields the RGBA frames of those frame indices instead of rendering the outlines
-        with ``style`` (the picture morph: :func:`shapes_core.render.texture_painter`). Raster formats only.
+        ``painter(index, outline)`` draws the RGBA frame of frame ``index`` (among the frames given) of its
+        outline instead of rendering the outline with ``style`` (the picture morph:
+        :class:`shapes_core.render.texture.KeyframePictures`). Raster formats only.
     progress : callable (float) -> None, optional
         Called with the fraction done.
     should_stop : callable () -> bool, optional
@@ -87,20 +91,17 @@ def export(
     Raises
     ------
     InvalidInputError
-        On bad arguments.
+        On bad arguments, or a frame rate the format cannot play (:mod:`.compat`).
     ExportError
-        On an unsupported extension, an export that would need more memory than
-        :attr:`shapes_core.limits.Limits.export_bytes` (:mod:`.memory`), or a failed write (an existing target
-        is then left untouched).
+        On an unsupported extension, a picture fill in a format of outlines (:mod:`.compat`), an export that
+        would need more memory than :attr:`shapes_core.limits.Limits.export_bytes` (:mod:`.memory`), or a
+        failed write (an existing target is then left untouched).
     Cancelled
         When ``should_stop()`` returns True.
     """
     fmt = format_entry_for_path(path, svg_mode)
-    if painter is not None and not fmt.raster:
-        raise ExportError(
-            f"cannot export to {path}: {fmt.label} stores outlines, not pixels, so it cannot show the picture "
-            "fill; use a raster format (GIF, APNG, WebP, PNG frames, MP4, WebM) or a flat fill colour"
-        )
+    if painter is not None:
+        check_compatible(fmt, path, fps=0.0, picture=True)
     checked = check_export(
         outlines,
         times=times,
@@ -113,8 +114,8 @@ def export(
         quality=quality,
         painter=painter,
     )
-    n_frames, n_points = checked.outlines.shape[:2]
-    check_export_memory(fmt, n_frames, checked.size, n_points, memory_limit)
+    check_compatible(fmt, path, fps=checked.fps)
+    check_export_memory(fmt, checked.n_frames, checked.size, checked.n_points, memory_limit)
     target = fmt.target(Path(path))
     fmt.writer(target, checked, progress, should_stop)
     return target

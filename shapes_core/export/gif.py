@@ -1,4 +1,9 @@
-"""Animated GIF with Pillow: exact frame timing, one shared adaptive palette, 1-bit transparency."""
+"""Animated GIF: exact frame timing, one shared adaptive palette, 1-bit transparency, written frame by frame.
+
+Pillow's GIF writer keeps every frame until the end (it compares each with the previous one, and merges a
+frame identical to the previous one into it); :mod:`.gif_stream` writes the same bytes keeping only the
+previous frame.
+"""
 
 from __future__ import annotations
 
@@ -15,10 +20,14 @@ from ..render.style import RenderStyle
 from ._atomic import export_file
 from ._common import ProgressFn, StopFn, check_stop, opaque_frames, report
 from .checked import CheckedExport, check_writer_args, validate_fps
+from .compat import fps_conflict
 from .gif_palette import PaletteIndex, gif_palette, pack
+from .gif_stream import write_gif_frames
 
 #: GIF delays are in 1/100 s and browsers slow down delays under 20 ms, so GIF cannot go faster than this.
 GIF_MAX_FPS = 50.0
+#: why (the messages of :mod:`.compat`)
+GIF_FPS_REASON = "its delays are in 1/100 s and browsers slow down delays under 20 ms"
 
 
 def gif_durations(n_frames: int, fps: float) -> list[int]:
@@ -50,11 +59,9 @@ def gif_durations(n_frames: int, fps: float) -> list[int]:
 
 def _durations(n_frames: int, fps: float) -> list[int]:
     """:func:`gif_durations` of a checked ``fps``; only GIF's own speed limit is checked here."""
-    if fps > GIF_MAX_FPS:
-        raise InvalidInputError(
-            f"GIF cannot play at {fps:g} fps: its delays are in 1/100 s and browsers slow down delays under "
-            f"20 ms; use fps <= {GIF_MAX_FPS:g}, or MP4"
-        )
+    too_fast = fps_conflict("GIF", fps, GIF_MAX_FPS, GIF_FPS_REASON)
+    if too_fast is not None:
+        raise InvalidInputError(too_fast.error)
     ends = np.floor(100.0 * np.arange(1, n_frames + 1) / fps + 0.5).astype(np.int64)
     return (np.diff(ends, prepend=0) * 10).tolist()
 
@@ -99,9 +106,10 @@ def write_gif(
     One adaptive palette (exact when the frames have at most 255 colours, else the 16 most frequent colours
     exactly plus a median cut of the blends) is shared by all frames and applied without dithering, so flat
     fills are noise-free and colours do not flicker between frames. The palette comes from a rendered sample of
-    the frames; then each frame is rendered and quantised as the encoder asks for it.
-    Pillow merges a frame identical to the previous one into it (adding their delays), so such frames are
-    not counted twice by readers; the total duration is unchanged.
+    the frames; then each frame is rendered, quantised and written, holding only the previous frame
+    (:func:`~shapes_core.export.gif_stream.write_gif_frames`, the bytes of Pillow's writer).
+    A frame identical to the previous one is merged into it (adding their delays), as Pillow does, so such
+    frames are not counted twice by readers; the total duration is unchanged.
     """
     checked = check_writer_args(outlines, size, fps=fps, style=style, loop=loop)
     return write_checked(Path(path), checked, progress, should_stop)
@@ -121,26 +129,26 @@ def write_checked(path: Path, checked: CheckedExport, progress: ProgressFn = Non
     -------
     pathlib.Path
     """
-    arr, size, style = checked.outlines, checked.size, checked.style
-    durations = _durations(arr.shape[0], checked.fps)
+    n, size, style = checked.n_frames, checked.size, checked.style
+    durations = _durations(n, checked.fps)
     transparent = style.background is None
 
     def frames(step=1):  # GIF has no partial transparency: a translucent background is made opaque
         return checked.frames(should_stop, step) if transparent else opaque_frames(checked, should_stop, step)
 
     with export_file(path, should_stop) as tmp:
-        palette = _sample_palette(frames, arr.shape[0], size, transparent)
+        palette = _sample_palette(frames, n, size, transparent)
         report(progress, 0.1)
-        images = _indexed_frames(frames(), arr.shape[0], size, transparent, palette, should_stop, progress)
-        first = next(images)
-        options = dict(save_all=True, append_images=images, duration=durations, optimize=False)
+        images = _indexed_frames(frames(), n, size, transparent, palette, should_stop, progress)
+        options: dict[str, int] = {}
         if checked.loop != 1:
             options["loop"] = 0 if checked.loop == 0 else checked.loop - 1
         if transparent:
             options.update(transparency=0, disposal=2)
         else:
             options.update(disposal=1)
-        first.save(tmp, format="GIF", **options)
+        with open(tmp, "wb") as fp:
+            write_gif_frames(fp, images, durations, options)
         report(progress, 1.0)
     return path
 
@@ -154,7 +162,9 @@ def _sample_palette(frames, n_frames: int, size: tuple[int, int], transparent: b
     (``frames(step)`` yields them)."""
     width, height = size
     step = max(1, int(np.ceil(n_frames * width * height / PALETTE_SAMPLE_PIXELS)))
-    sampled = np.stack(list(frames(step)))
+    sampled = np.empty((len(range(0, n_frames, step)), height, width, 4), np.uint8)
+    for k, frame in enumerate(frames(step)):
+        sampled[k] = frame
     if transparent:
         sample = sampled[..., :3][sampled[..., 3] >= 128]
     else:  # every pixel is opaque

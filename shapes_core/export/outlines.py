@@ -1,9 +1,15 @@
-"""The outlines themselves, without rendering: JSON and NPZ writers, and :func:`load_outlines` to read them."""
+"""The outlines themselves, without rendering: JSON and NPZ writers, and :func:`load_outlines` to read them.
+
+Both files hold every frame, but the writers do not: they write the frames as they are computed (the JSON
+document's ``frames`` come last, and an NPZ is a zip file whose members are written as streams), with the bytes
+``json.dump`` and ``numpy.savez_compressed`` would write.
+"""
 
 from __future__ import annotations
 
 import json
 import os
+import zipfile
 from pathlib import Path
 from typing import TypedDict, cast
 
@@ -82,23 +88,23 @@ def write_checked_json(
     -------
     pathlib.Path
     """
-    arr, times = checked.outlines, cast(np.ndarray, checked.times)  # set, as documented (not checked again)
-    with export_file(path, should_stop) as tmp:
-        frames = []
-        for k in range(arr.shape[0]):
-            check_stop(should_stop)
-            frames.append(arr[k].tolist())
-            report(progress, 0.9 * (k + 1) / arr.shape[0])
-        doc = {
-            "format": "shapemorph-outlines",
-            "version": 1,
-            "fps": checked.fps,
-            "times": times.tolist(),
-            "size": list(checked.size),
-            "frames": frames,
-        }
-        with open(tmp, "w", encoding="utf-8") as fh:
-            json.dump(doc, fh)
+    times, n = cast(np.ndarray, checked.times), checked.n_frames  # set, as documented (not checked again)
+    doc = {
+        "format": "shapemorph-outlines",
+        "version": 1,
+        "fps": checked.fps,
+        "times": times.tolist(),
+        "size": list(checked.size),
+        "frames": [],
+    }
+    head = json.dumps(doc)
+    assert head.endswith("[]}")  # the frames come last: written one by one between "[" and "]}"
+    with export_file(path, should_stop) as tmp, open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(head[:-2])
+        for k, outline in enumerate(checked.outline_frames(should_stop)):
+            fh.write((", " if k else "") + json.dumps(outline.tolist()))
+            report(progress, 0.9 * (k + 1) / n)
+        fh.write("]}")
         report(progress, 1.0)
     return path
 
@@ -128,7 +134,8 @@ def write_outlines_npz(
     times : array_like of shape (F,), optional
         Default ``arange(F) / fps``.
     progress, should_stop : callable, optional
-        Polled before writing and once more before the file is moved into place.
+        Progress in [0, 1]; cancellation, polled before every frame and once more before the file is moved
+        into place.
 
     Returns
     -------
@@ -153,17 +160,24 @@ def write_checked_npz(
     -------
     pathlib.Path
     """
-    times = cast(np.ndarray, checked.times)  # set, as documented (not checked again)
+    times, n = cast(np.ndarray, checked.times), checked.n_frames  # set, as documented (not checked again)
     with export_file(path, should_stop) as tmp:
         check_stop(should_stop)
-        with open(tmp, "wb") as fh:
-            np.savez_compressed(
-                fh,
-                outlines=checked.outlines,
-                times=times,
-                fps=np.float64(checked.fps),
-                size=np.asarray(checked.size, np.int64),
-            )
+        with (
+            open(tmp, "wb") as fh,
+            zipfile.ZipFile(fh, mode="w", compression=zipfile.ZIP_DEFLATED, allowZip64=True) as zf,
+        ):
+            # numpy.savez_compressed's members, the outlines streamed frame by frame
+            with zf.open("outlines.npy", "w", force_zip64=True) as member:
+                header = {"descr": np.lib.format.dtype_to_descr(np.dtype(float)), "fortran_order": False}
+                np.lib.format.write_array_header_1_0(member, {**header, "shape": (n, checked.n_points, 2)})
+                for k, outline in enumerate(checked.outline_frames(should_stop)):
+                    member.write(np.ascontiguousarray(outline, float).tobytes())
+                    report(progress, 0.95 * (k + 1) / n)
+            extra = {"times": times, "fps": np.float64(checked.fps), "size": np.asarray(checked.size, np.int64)}
+            for name, value in extra.items():
+                with zf.open(f"{name}.npy", "w", force_zip64=True) as member:
+                    np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=True)
         report(progress, 1.0)
     return path
 

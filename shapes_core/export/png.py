@@ -60,7 +60,7 @@ def write_checked(
     ----------
     folder : pathlib.Path
     checked : CheckedExport
-        Uses ``outlines``, ``size`` and ``style``.
+        Uses ``outlines``, ``size`` and ``style`` (and ``painter``).
     progress, should_stop : callable, optional
 
     Returns
@@ -68,8 +68,8 @@ def write_checked(
     list of pathlib.Path
         The F files written.
     """
-    arr, style = checked.outlines, checked.style
-    names = frame_names(arr.shape[0], "png")
+    style = checked.style
+    names = frame_names(checked.n_frames, "png")
     opaque = style.background is not None and style.background[3] == 255
 
     def save(item: tuple[np.ndarray, str]) -> None:

@@ -21,10 +21,39 @@ from ._common import ProgressFn, StopFn
 from .checked import CheckedExport
 
 SVG_MODES = ("animated", "per-frame")
+_MIB = 1024**2
 DEFAULT_SVG_MODE = SVG_MODES[0]
 
 #: ``writer(path, checked, progress, should_stop)``: writes inputs already checked, returns nothing useful.
 Writer = Callable[[Path, CheckedExport, ProgressFn, StopFn], object]
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """The memory a format's writer needs besides the outlines (:mod:`.memory`), measured on 1080p frames
+    (peak RSS against the same export at 64x48, on 2 cores) and rounded up.
+
+    Attributes
+    ----------
+    fixed : int
+        Bytes whatever the frame size: encoder tables (GIF's colour look-up table, 32 MiB, and its palette
+        sample of up to 2 megapixels), the codec's own start-up.
+    per_pixel : float
+        Bytes per pixel of the frame size that the writer has in use at once: the frame drawn, its copies and
+        conversions, the frames queued ahead of the encoder, the encoder's buffers.
+    per_worker_pixel : float
+        Bytes per pixel for each thread of the pool that compresses the frames (PNG sequence, APNG: one a
+        core; two frames in flight each).
+    held_per_pixel : float
+        Bytes per pixel of every frame that stay in memory until the end: 0 where nothing of a frame is kept
+        once it is written; WebP's encoder (libwebp's animation encoder) keeps every compressed frame until it
+        assembles the file (about 0.05 bytes a pixel for flat-coloured frames; more for photographs).
+    """
+
+    fixed: int = 0
+    per_pixel: float = 0.0
+    per_worker_pixel: float = 0.0
+    held_per_pixel: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -57,10 +86,12 @@ class ExportFormat:
         It stores each frame's morph time.
     max_fps : float or None
         The fastest frame rate it can play, if it has a limit.
-    held_bytes_per_pixel : int
-        Bytes per pixel of every frame the encoder keeps until the end (GIF: Pillow keeps each frame's palette
-        index image, to write the frames as differences); 0 where frames are written one at a time (every
-        other format: APNG keeps only the previous frame, WebP hands Pillow one frame at a time).
+    max_fps_reason : str
+        Why (for the messages of :mod:`.compat`).
+    footprint : Footprint
+        The memory its writer needs besides the outlines (:mod:`.memory`). Every writer takes the frames one
+        at a time, and GIF and APNG keep only the previous one; only WebP's encoder keeps something of every
+        frame.
     svg_mode : str or None
         The ``svg_mode`` that selects it among the formats sharing its extension (None: the only one).
     quality : bool
@@ -83,10 +114,16 @@ class ExportFormat:
     times: bool
     writer: Writer
     max_fps: float | None = None
+    max_fps_reason: str = ""
     svg_mode: str | None = None
-    held_bytes_per_pixel: int = 0
+    footprint: Footprint = Footprint()
     quality: bool = False
     raster: bool = True
+
+    @property
+    def held_bytes_per_pixel(self) -> float:
+        """Bytes per pixel of every frame kept until the end (:attr:`Footprint.held_per_pixel`)."""
+        return self.footprint.held_per_pixel
 
     @property
     def holds_frames(self) -> bool:
@@ -123,7 +160,8 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         times=False,
         writer=gif.write_checked,
         max_fps=gif.GIF_MAX_FPS,
-        held_bytes_per_pixel=1,
+        max_fps_reason=gif.GIF_FPS_REASON,
+        footprint=Footprint(fixed=56 * _MIB, per_pixel=24),
     ),
     ExportFormat(
         "apng",
@@ -137,6 +175,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=True,
         times=False,
         writer=apng.write_checked_apng,
+        footprint=Footprint(per_pixel=8, per_worker_pixel=4),
     ),
     ExportFormat(
         "webp",
@@ -150,6 +189,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=True,
         times=False,
         writer=webp.write_checked_webp,
+        footprint=Footprint(per_pixel=48, held_per_pixel=0.1),
     ),
     ExportFormat(
         "png",
@@ -163,6 +203,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         colours=True,
         times=False,
         writer=png.write_checked,
+        footprint=Footprint(per_pixel=16, per_worker_pixel=8),
     ),
     ExportFormat(
         "mp4",
@@ -177,6 +218,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         times=False,
         writer=video.write_checked_h264,
         quality=True,
+        footprint=Footprint(fixed=32 * _MIB, per_pixel=68),
     ),
     ExportFormat(
         "webm",
@@ -191,6 +233,7 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         times=False,
         writer=video.write_checked_webm,
         quality=True,
+        footprint=Footprint(fixed=40 * _MIB, per_pixel=150),
     ),
     ExportFormat(
         "svg",

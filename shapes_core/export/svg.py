@@ -1,10 +1,19 @@
-"""SVG: one SMIL-animated file, or a folder of one static file per frame (``viewBox="0 0 W H"``)."""
+"""SVG: one SMIL-animated file, or a folder of one static file per frame (``viewBox="0 0 W H"``).
+
+The animated SVG holds every frame (its path's ``values``), but the writer does not: the document is laid out by
+ElementTree with stand-ins for the long attributes, and the frames' path data is written between its pieces as
+the frames are computed, so the file has the bytes ElementTree would write and the memory stays flat with the
+frame count.
+"""
 
 from __future__ import annotations
 
+import io
 import os
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -12,7 +21,7 @@ from numpy.typing import ArrayLike
 from ..errors import InvalidInputError
 from ..render.style import RGBA, RenderStyle, color_to_hex
 from ._atomic import export_dir, export_file
-from ._common import ProgressFn, StopFn, check_stop, frame_names, report
+from ._common import ProgressFn, StopFn, frame_names, report
 from .checked import CheckedExport, check_writer_args
 
 _SVG_NS = "http://www.w3.org/2000/svg"
@@ -24,6 +33,11 @@ def _path_data(outlines: np.ndarray) -> list[str]:
     n = outlines.shape[1]
     template = "M%.2f,%.2f" + " L%.2f,%.2f" * (n - 1) + " Z"
     return [template % tuple(frame.ravel()) for frame in outlines]
+
+
+def _frame_path_data(outline: np.ndarray) -> str:
+    """:func:`_path_data` of one outline (N, 2)."""
+    return _path_data(outline[None])[0]
 
 
 def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET.Element]:
@@ -123,33 +137,64 @@ def write_checked_animated(
     -------
     pathlib.Path
     """
-    arr, n = checked.outlines, checked.outlines.shape[0]
-    with export_file(path, should_stop) as tmp:
-        data = []
-        for k in range(n):
-            check_stop(should_stop)
-            data.extend(_path_data(arr[k : k + 1]))
-            report(progress, 0.9 * (k + 1) / n)
-        key_times = [f"{k / n:.6g}" for k in range(n)]
-        if calc_mode == "linear":
-            data.append(data[-1])
-            key_times.append("1")
+    n = checked.n_frames
+    with export_file(path, should_stop) as tmp, open(tmp, "wb") as out:
+        frames = (_frame_path_data(outline) for outline in checked.outline_frames(should_stop))
+        first = next(frames)
         root, shape = _svg_root(checked.size, checked.style)
-        shape.set("d", data[0])
+        shape.set("d", first)
         ET.SubElement(
             shape,
             "animate",
             attributeName="d",
             dur=f"{n / checked.fps:.6g}s",
-            values=";".join(data),
-            keyTimes=";".join(key_times),
+            values=_VALUES,
+            keyTimes=_KEY_TIMES,
             calcMode=calc_mode,
             repeatCount="indefinite" if checked.loop == 0 else str(checked.loop),
             fill="freeze",
         )
-        _write_xml(root, tmp)
+        head, middle, tail = _pieces(root)
+        out.write(head)
+        last = _write_values(out, first, frames, n, progress)
+        if calc_mode == "linear":  # the last frame once more, at key time 1
+            out.write(b";" + last.encode("ascii"))
+        out.write(middle)
+        for lo in range(0, n, 4096):
+            key_times = ";".join(f"{k / n:.6g}" for k in range(lo, min(n, lo + 4096)))
+            out.write(((";" if lo else "") + key_times).encode())
+        if calc_mode == "linear":
+            out.write(b";1")
+        out.write(tail)
         report(progress, 1.0)
     return path
+
+
+#: stand-ins for the animated path's values and key times in the laid-out document (no colour or number
+#: of an SVG attribute can contain them)
+_VALUES, _KEY_TIMES = "@values@", "@keyTimes@"
+
+
+def _pieces(root: ET.Element) -> tuple[bytes, bytes, bytes]:
+    """The document as ElementTree writes it, cut at the stand-ins: before the values, between the values and
+    the key times, after the key times."""
+    buffer = io.BytesIO()
+    ET.ElementTree(root).write(buffer, encoding="utf-8", xml_declaration=True)
+    head, rest = buffer.getvalue().split(_VALUES.encode(), 1)
+    middle, tail = rest.split(_KEY_TIMES.encode(), 1)
+    return head, middle, tail
+
+
+def _write_values(out: BinaryIO, first: str, frames: Iterator[str], n: int, progress: ProgressFn) -> str:
+    """Write the frames' path data joined by ``;`` (``first``, then ``frames``); returns the last."""
+    last = first
+    out.write(first.encode("ascii"))
+    report(progress, 0.9 / n)
+    for k, data in enumerate(frames, start=2):
+        out.write(b";" + data.encode("ascii"))
+        last = data
+        report(progress, 0.9 * k / n)
+    return last
 
 
 # ---------------------------------------------------------------------------------------------- per frame
@@ -202,13 +247,11 @@ def write_checked_frames(
     list of pathlib.Path
         The F files written.
     """
-    arr = checked.outlines
-    names = frame_names(arr.shape[0], "svg")
+    names = frame_names(checked.n_frames, "svg")
     with export_dir(folder, r"frame-\d+\.svg", should_stop) as tmp:
-        for k in range(arr.shape[0]):
-            check_stop(should_stop)
+        for k, outline in enumerate(checked.outline_frames(should_stop)):
             root, shape = _svg_root(checked.size, checked.style)
-            shape.set("d", _path_data(arr[k : k + 1])[0])
+            shape.set("d", _frame_path_data(outline))
             _write_xml(root, tmp / names[k])
             report(progress, (k + 1) / len(names))
     return [folder / n for n in names]

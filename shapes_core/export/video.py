@@ -113,7 +113,7 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
     import av  # FFmpeg's libraries take 0.2 s to load: only when a video is written
 
     container_format, encoder, _, _, options = _CODECS[kind]
-    arr, (w, h) = checked.outlines, checked.size
+    n, (w, h) = checked.n_frames, checked.size
     style = opaque_style(checked.style)
     assert style.background is not None  # opaque_style always sets an opaque background
     even = (w + w % 2, h + h % 2)
@@ -135,14 +135,14 @@ def _write(path: Path, checked: CheckedExport, kind: str, progress: ProgressFn, 
             for k, yuv in enumerate(prefetched(frames)):
                 for packet in stream.encode(av.VideoFrame.from_ndarray(yuv, format="yuv420p")):
                     container.mux(packet)
-                report(progress, 0.95 * (k + 1) / arr.shape[0])
+                report(progress, 0.95 * (k + 1) / n)
             for packet in stream.encode():
                 container.mux(packet)
         except av.FFmpegError as exc:
             raise ExportError(f"cannot write {path}: the {encoder} encoder failed: {exc}") from None
         finally:
             container.close()
-        _verify(av, tmp, path, arr.shape[0], even)
+        _verify(av, tmp, path, n, even)
         report(progress, 1.0)
 
 

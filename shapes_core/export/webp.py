@@ -44,7 +44,7 @@ class _FrameStream(Image.Image):
 
 def _images(checked: CheckedExport, progress: ProgressFn, should_stop: StopFn) -> Iterator[Image.Image]:
     opaque = checked.style.background is not None and checked.style.background[3] == 255
-    n = checked.outlines.shape[0]
+    n = checked.n_frames
     for k, frame in enumerate(checked.frames(should_stop)):
         yield Image.fromarray(frame[..., :3] if opaque else frame)
         report(progress, 0.95 * (k + 1) / n)
@@ -54,7 +54,7 @@ def write_checked_webp(
     path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
 ) -> Path:
     """A lossless animated WebP of inputs already checked, ``loop`` plays (0 = forever)."""
-    n = checked.outlines.shape[0]
+    n = checked.n_frames
     images = _images(checked, progress, should_stop)
     first = next(images)
     rest = [_FrameStream(images, n - 1)] if n > 1 else []
