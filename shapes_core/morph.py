@@ -39,7 +39,7 @@ from .settings import MorphSettings
 
 if TYPE_CHECKING:
     from .bezier import PiecewiseBezier
-    from .detail import DetailLayer
+    from .keyframe_detail import DetailLayer
     from .manifolds.base import Manifold
     from .shape_space.pose import ChainAlignment, Pose
     from .shape_space.space import ShapeSpace

@@ -26,13 +26,13 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .beside import beside, can_fork
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import check_export_memory, export, format_entry_for_path
 from .export.registry import DEFAULT_SVG_MODE
 from .export.stream import CHUNK, FrameOutlines
+from .forked_call import beside, can_fork
 from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
@@ -384,7 +384,7 @@ def fit_project(
     the export to ``out`` fits in memory. Returns the morph and the times of its frames.
 
     With ``compare_beside`` the mirror check runs in a forked process while the path is fitted
-    (:mod:`shapes_core.beside`; where no process can be forked, before the fit as without it), and its
+    (:mod:`shapes_core.forked_call`; where no process can be forked, before the fit as without it), and its
     warnings come after the fit.
 
     With :func:`write_project`, and the frames evaluated in between (in chunks, possibly elsewhere:

@@ -43,7 +43,7 @@ class MorphSettings:
         for keyframes that are deliberately turned a lot from one to the next). Used with pose "keep" only:
         normalised frames show the aligned shapes, where the best alignment leaves no turn to limit.
     detail : bool
-        Carry every keyframe's own outline at full detail (:mod:`shapes_core.detail`): the frame at a
+        Carry every keyframe's own outline at full detail (:mod:`shapes_core.keyframe_detail`): the frame at a
         keyframe's time is that keyframe's outline, thin parts included, and in-between frames blend the
         keyframes' detail over the ``n_samples``-point path. Off: frames have exactly ``n_samples`` points.
     """

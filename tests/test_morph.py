@@ -5,7 +5,6 @@ import numpy as np
 import pytest
 
 from shapes_core.bezier import fit_c1
-from shapes_core.detail import morph_parameter_to_outline
 from shapes_core.errors import (
     Cancelled,
     DegenerateShapeError,
@@ -13,6 +12,7 @@ from shapes_core.errors import (
     NonIncreasingTimesError,
     TooFewPointsError,
 )
+from shapes_core.keyframe_detail import morph_parameter_to_outline
 from shapes_core.manifolds import Euclidean
 from shapes_core.morph import Keyframe, Morph
 from shapes_core.polygon import sample_closed

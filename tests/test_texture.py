@@ -10,7 +10,7 @@ from PIL import Image
 
 from app.cli import main, sample_keyframe_paths
 from shapes_core.contours import extract_contour, load_image
-from shapes_core.detail import blend_weights
+from shapes_core.keyframe_detail import blend_weights
 from shapes_core.polygon import mean_value_coordinates
 from shapes_core.project import OutputOptions, load_project
 from shapes_core.render import RenderStyle, render_frame, warp_texture

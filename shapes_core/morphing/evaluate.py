@@ -5,7 +5,7 @@ batch of a segment is computed cold, every later batch is warm-started from the 
 are one frame step away (a :class:`~shapes_core.shape_space.GeodesicCache` of the call, passed to the shape
 space through a :class:`~shapes_core.shape_space.WarmStartedSpace`). A frame is the shape ``to_curve(q(t))``
 placed in the frame (:class:`~shapes_core.morphing.framing.Framing`), with the keyframes' detail blended in
-at its time (:mod:`shapes_core.detail`).
+at its time (:mod:`shapes_core.keyframe_detail`).
 
 Nothing here modifies the :class:`~shapes_core.morphing.fit.MorphPath` or its ``ShapeSpace``: every call owns
 its warm-start caches, so several threads may evaluate one path at the same time, with the same results as
@@ -26,7 +26,7 @@ from ..shape_space.warm import GeodesicCache, WarmStartedSpace
 
 if TYPE_CHECKING:
     from ..bezier import PiecewiseBezier
-    from ..detail import DetailLayer
+    from ..keyframe_detail import DetailLayer
     from ..shape_space.space import ShapeSpace
     from .fit import MorphPath
     from .timing import MorphTiming
@@ -98,7 +98,8 @@ def shape_path_points(
 
 def with_detail(detail: DetailLayer | None, timing: MorphTiming, coarse: np.ndarray, path_ts: np.ndarray) -> np.ndarray:
     """N-sample outlines ``coarse`` (F, N, 2) at path times ``path_ts`` (F,) with the keyframes' detail blended
-    in (:meth:`~shapes_core.detail.DetailLayer.apply`): shape (F, P, 2); ``coarse`` itself without ``detail``."""
+    in (:meth:`~shapes_core.keyframe_detail.DetailLayer.apply`): shape (F, P, 2); ``coarse`` itself without
+    ``detail``."""
     if detail is None:
         return coarse
     return detail.apply(coarse, timing.blend_weights(path_ts))

@@ -7,7 +7,7 @@
 3. **Fit the shape path**: :func:`~shapes_core.bezier.fit_c1` on
    :class:`~shapes_core.shape_space.ShapeSpace` through the ``q_i``, untangled
    (:func:`~shapes_core.morphing.untangle.untangled_fit`), with the keyframes' detail layer
-   (:class:`~shapes_core.detail.DetailLayer`) when ``settings.detail``.
+   (:class:`~shapes_core.keyframe_detail.DetailLayer`) when ``settings.detail``.
 4. **Fit the pose path and the frame** (:meth:`~shapes_core.morphing.framing.Framing.fit`), at the same times.
 
 :mod:`shapes_core.morphing.evaluate` computes outlines of the fitted :class:`MorphPath` at any times.
@@ -23,8 +23,8 @@ import numpy as np
 
 from ..bezier import PiecewiseBezier
 from ..cancel import ProgressFn, StopFn, check_stop
-from ..detail import DetailLayer
 from ..errors import InvalidInputError, TooFewPointsError
+from ..keyframe_detail import DetailLayer
 from ..settings import MorphSettings
 from ..shape_space.pose import ChainAlignment
 from ..shape_space.space import ShapeSpace

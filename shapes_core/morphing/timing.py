@@ -18,8 +18,8 @@ from numpy.typing import ArrayLike
 
 from .. import frame_placement
 from ..bezier import check_increasing_times
-from ..detail import blend_weights
 from ..errors import InvalidInputError
+from ..keyframe_detail import blend_weights
 from ..options import BOUNDS
 from ..settings import MorphSettings
 
@@ -202,7 +202,7 @@ class MorphTiming:
 
     def blend_weights(self, path_ts: np.ndarray) -> np.ndarray:
         """Each keyframe's weight at path times ``path_ts``, shape (T, n): the C1 partition of unity of
-        :func:`shapes_core.detail.blend_weights` (one-hot at a keyframe's time)."""
+        :func:`shapes_core.keyframe_detail.blend_weights` (one-hot at a keyframe's time)."""
         return blend_weights(self.path_times, path_ts, self.holds.size, self.loop)
 
     def frame_times(self, n_frames: int) -> np.ndarray:

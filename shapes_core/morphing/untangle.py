@@ -21,7 +21,7 @@ from ..polygon import crossing_frames
 from .evaluate import with_detail
 
 if TYPE_CHECKING:
-    from ..detail import DetailLayer
+    from ..keyframe_detail import DetailLayer
     from ..settings import MorphSettings
     from ..shape_space.space import ShapeSpace
     from .timing import MorphTiming

@@ -2,13 +2,13 @@
 
 For a frame at time t with outline ``F`` (output pixels, the dense outline the frame is drawn with) and keyframe
 i with outline ``S_i`` (its own image's pixels, at the same points: point k of ``F`` corresponds to point k of
-``S_i``; :mod:`shapes_core.detail`):
+``S_i``; :mod:`shapes_core.keyframe_detail`):
 
 * **Warp.** Keyframe i's mesh (:mod:`shapes_core.render.mesh`) has its corners sent to the frame by the
   mean-value coordinates of ``S_i`` applied to ``F``, and Skia draws the mesh textured with the keyframe image
   (piecewise-affine texture mapping, bilinear sampling). Interior pins move the corners further
   (:mod:`shapes_core.render.texture_pins`).
-* **Blend.** The warped images are added with :func:`~shapes_core.detail.blend_weights` (a C1 partition of
+* **Blend.** The warped images are added with :func:`~shapes_core.keyframe_detail.blend_weights` (a C1 partition of
   unity: exactly keyframe i at its own time, no jump in rate of change at a keyframe) as their alpha, each
   premultiplied by its own silhouette's coverage, in floating point, and the sum is divided by the summed
   coverage, so the background of a keyframe image never bleeds in (and where two triangles of a folded map
@@ -299,7 +299,7 @@ class TexturePainter:
         The frames' outlines as drawn, in output pixels (their silhouettes are the picture's alpha), in
         correspondence with the pictures' sources.
     weights : ndarray (F, n)
-        Keyframe weights per frame (:func:`~shapes_core.detail.blend_weights`).
+        Keyframe weights per frame (:func:`~shapes_core.keyframe_detail.blend_weights`).
     size : tuple of int
         Output ``(W, H)``.
     background : tuple or None

@@ -1,4 +1,4 @@
-"""shapes_core.beside: a pure call in a forked process, with the caller's process as the fallback; and the
+"""shapes_core.forked_call: a pure call in a forked process, with the caller's process as the fallback; and the
 batch's mirror check run beside the fit, with the same hints as before it."""
 
 import os
@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from shapes_core import beside as beside_module
-from shapes_core.beside import beside, can_fork
+from shapes_core import forked_call as beside_module
 from shapes_core.errors import InvalidInputError
+from shapes_core.forked_call import beside, can_fork
 
 
 @pytest.fixture
