@@ -22,7 +22,8 @@ Qt modules: :mod:`~app.gui.workers` (QRunnable workers, cancel, generations, the
 :mod:`~app.gui.playback`, :mod:`~app.gui.undo` (undo and redo on a ``QUndoStack``), :mod:`~app.gui.dialogs`,
 :mod:`~app.gui.export_progress`, :mod:`~app.gui.focus`, :mod:`~app.gui.help_texts`, :mod:`~app.gui.qt_draw`
 (numpy to ``QImage`` and ``QPainterPath``), the widgets (:mod:`~app.gui.keyframe_panel`, :mod:`~app.gui.canvas`,
-:mod:`~app.gui.pin_editor`, :mod:`~app.gui.timeline`, :mod:`~app.gui.speed_plot`, :mod:`~app.gui.settings_panel`,
+:mod:`~app.gui.pin_editor`, :mod:`~app.gui.timeline`, :mod:`~app.gui.speed_plot` (built with the first morph,
+:mod:`~app.gui.speed_plot_slot` stands in for it until then), :mod:`~app.gui.settings_panel`,
 :mod:`~app.gui.export_dialog`), and :mod:`~app.gui.main_window` with :func:`~app.gui.main_window.run_gui`, which
 builds the widgets and connects them. Importing this package does not import Qt; :mod:`app.gui.main_window` does.
 """

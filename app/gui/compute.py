@@ -303,8 +303,12 @@ def compute_frames(
     progress: ProgressFn = None,
     should_stop: StopFn = None,
     crossing: bool = False,
+    first: int | None = None,
 ) -> int:
     """Evaluate frames in chunks and hand each chunk to ``partial(indices, outlines)``.
+
+    With ``first`` the first chunk is only ``order``'s first ``first`` frames (the playhead's frame, which is
+    on the screen: it comes before the rest, and one frame costs about a third of a chunk of eight).
 
     With ``crossing`` each chunk is also checked for outlines that cross themselves
     (:func:`shapes_core.polygon.crossing_frames`, here on the worker thread) and handed over as
@@ -323,6 +327,8 @@ def compute_frames(
     progress, should_stop : callable, optional
     crossing : bool, optional
         Also report which frames' outlines cross themselves.
+    first : int, optional
+        Frames of the first chunk (default ``chunk``).
 
     Returns
     -------
@@ -333,9 +339,10 @@ def compute_frames(
     order = np.asarray(order, int)
     if crossing:
         from shapes_core.polygon import crossing_frames
-    for start in range(0, len(order), chunk):
+    head = chunk if first is None else min(max(1, int(first)), chunk)
+    for start in (0, *range(head, len(order), chunk)) if len(order) else ():
         _stop(should_stop)
-        idx = order[start : start + chunk]
+        idx = order[start : start + (head if start == 0 else chunk)]
         outlines = handle.outlines(times[idx], should_stop=should_stop)
         if crossing:
             partial(idx, outlines, crossing_frames(outlines))

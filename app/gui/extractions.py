@@ -3,7 +3,9 @@
 Plain Python, no Qt; part of a :class:`~app.gui.session.Session`. A new keyframe is extracted at once; an
 edit of its extraction options extracts it again after a short delay (a slider being dragged starts one
 job), cancelling the running extraction. The result goes to the document
-(:meth:`~app.gui.document.Document.set_extraction_result`, or ``set_extraction_error``). An image added
+(:meth:`~app.gui.document.Document.set_extraction_result`, or ``set_extraction_error``); an outline equal to
+the one the keyframe has keeps that very array, so that what was computed from it (the alignment, the fit,
+the mirror check) is seen to be up to date and is not computed again. An image added
 just now that cannot be used at all is removed again and reported, so that adding a broken file changes
 nothing; a keyframe that fails after an option edit stays, marked as failing.
 """
@@ -13,6 +15,8 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from . import compute
 from .document import Document, KeyframeItem
@@ -99,7 +103,15 @@ class Extractions:
         if uid not in {k.uid for k in self.doc.keyframes}:
             return
         self._refuse_on_error.discard(uid)
-        self.doc.set_extraction_result(uid, result.outline, result.info, result.image, result.mirrored)
+        item = self.doc.item(uid)
+        outline = result.outline
+        if (
+            item.outline is not None
+            and item.image_mirrored == result.mirrored
+            and np.array_equal(item.outline, outline)
+        ):
+            outline = item.outline  # the same outline (e.g. a manual threshold at the level "auto" found)
+        self.doc.set_extraction_result(uid, outline, result.info, result.image, result.mirrored)
 
     def _failed(self, uid: int, message: str) -> None:
         try:

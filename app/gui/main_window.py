@@ -47,7 +47,7 @@ from .project_files import ProjectFiles
 from .session import Session
 from .session_view import SessionView
 from .settings_panel import SettingsPanel
-from .speed_plot import SpeedPlot
+from .speed_plot_slot import SpeedPlotSlot
 from .timeline import TimelinePanel
 from .undo import attach_undo_stack
 from .workers import QtJobRunner
@@ -246,7 +246,7 @@ class MainWindow(QMainWindow):
         box_layout.addWidget(self.overlay_bar)
         box_layout.addWidget(self.views, 1)
 
-        self.speed_plot = SpeedPlot()
+        self.speed_plot = SpeedPlotSlot(self.pool)  # built with the first morph (matplotlib loads meanwhile)
         self.speed_plot.timeRequested.connect(lambda t: self.seek(self.session.frame_at(t)))
         self.timeline = TimelinePanel()
         self.speed_plot.set_axis_margins(*self.timeline.axis_margins())  # times line up with the ruler

@@ -4,10 +4,14 @@ Plain Python, no Qt. A :class:`Session` owns a :class:`~app.gui.document.Documen
 the document changes, which jobs must run (through a :class:`~app.gui.jobs.JobRunner`):
 
 - a keyframe added, or its extraction options changed: extract that keyframe's outline again;
-- outlines, order, settings or times changed: fit the morph again (once for a burst of changes), check the
-  keyframes for mirrored ones, then compute the frames into a :class:`~app.gui.frame_cache.FrameCache`
-  (from the playhead on) and the speed curve;
+- outlines, order, settings or times changed: fit the morph again (once for a burst of changes), then compute
+  the frames into a :class:`~app.gui.frame_cache.FrameCache` (the playhead's frame first, then on from
+  there), then the speed curve, then check the keyframes for mirrored ones;
 - the frame count changed: compute the frames of the fitted morph again.
+
+Nothing is computed again that cannot change: a fit whose input (outlines, times, pins, settings) equals that
+of the morph shown is not started (an option edit that extracts the very same outline, such as unticking
+*Auto threshold* at the threshold it found, ends with the extraction).
 
 A new request cancels the previous one of its kind, and the result of a cancelled request is never applied.
 What the user should see is told to a :class:`SessionListener` (the window's is
@@ -37,6 +41,60 @@ from .mirror_checks import MirrorChecks
 MORPH_DELAY_MS = 250
 #: after an extraction result (already debounced by the extraction's own delay) the fit starts almost at once
 EXTRACTED_DELAY_MS = 15
+
+
+class FitInput:
+    """What a fit is fitted from: the keyframes as :func:`~app.gui.compute.fit_morph` takes them (outline,
+    time, name, image size, hold, ease, pins), the settings, the morph factory and the keyframes' uids.
+
+    Two are equal when a fit of one gives the fit of the other: the same values, arrays compared element by
+    element (the same array object is equal at once).
+    """
+
+    def __init__(self, keyframes: list[dict], settings, factory, uids: list[int]):
+        self.keyframes, self.settings, self.factory, self.uids = keyframes, settings, factory, list(uids)
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, FitInput):
+            return NotImplemented
+        return (
+            self.factory is other.factory
+            and self.uids == other.uids
+            and self.settings == other.settings
+            and len(self.keyframes) == len(other.keyframes)
+            and all(_same_keyframe(a, b) for a, b in zip(self.keyframes, other.keyframes))
+        )
+
+    __hash__ = None  # type: ignore[assignment]  # mutable contents, compared by value
+
+
+class FitRequests:
+    """What the current morph was fitted from (``fitted``) and what the last fit asked for was to be fitted
+    from (``asked``): :class:`FitInput` objects, or None."""
+
+    def __init__(self):
+        self.fitted: FitInput | None = None
+        self.asked: FitInput | None = None
+
+    def unchanged(self, asked: FitInput) -> bool:
+        """True when the current morph was fitted from ``asked`` and no other fit was asked for since (so that
+        nothing shown is stale): fitting it again cannot change anything."""
+        return self.fitted is not None and self.fitted is self.asked and self.fitted == asked
+
+
+def _same_keyframe(a: dict, b: dict) -> bool:
+    if a.keys() != b.keys():
+        return False
+    for name, x in a.items():
+        y = b[name]
+        if x is y:
+            continue
+        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+            if x is None or y is None or not np.array_equal(x, y):
+                return False
+        elif x != y:
+            return False
+    return True
 
 
 class SessionListener:
@@ -146,6 +204,7 @@ class Session:
         self.hints_slot = self.mirror_checks.slot
         self.fit: compute.FitResult | None = None
         self.fit_uids: list[int] = []  # the keyframes the fitted morph went through, in its order
+        self.requests = FitRequests()
         self.alignments = AlignmentMemo()  # the last fit's alignment, reused by a time edit
         self.ready_text = ""  # the status line of a finished morph
         self.cache: FrameCache | None = None
@@ -366,8 +425,9 @@ class Session:
     def start_morph(self) -> None:
         """Fit the morph now (cancelling the fit, frames and speed in progress); waits for extractions.
 
-        After an outline edit a quick preview of the playhead's frame comes first (:meth:`_start_preview`),
-        then the exact fit; the mirror check runs after the fit (it matters less than the frame on screen).
+        After an outline edit a quick preview of the playhead's frame comes first (:meth:`_start_preview`), then
+        the exact fit; the mirror check after the frames and speed curve (it matters less than the frame on
+        screen). Nothing starts when the current morph was fitted from this very input.
         """
         self.morph_timer.stop()
         self.extracted_timer.stop()
@@ -375,11 +435,12 @@ class Session:
             self.listener.status("Extracting outlines…")
             return
         items = self.doc.morph_items()
-        self.frames_slot.cancel()
-        self.speed_slot.cancel()
         if len(items) < 2:
+            self.frames_slot.cancel()
+            self.speed_slot.cancel()
             self.fit_slot.cancel()
             self.fit = self.cache = None
+            self.requests = FitRequests()
             self.listener.morph_cleared()
             bad = len(self.doc.keyframes) - len(items)
             self.listener.status(
@@ -402,6 +463,13 @@ class Session:
             for k, nxt in zip(items, [*items[1:], None])
         ]
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
+        asked = FitInput(keyframes, settings, factory, uids)
+        if self.fit is not None and self.requests.unchanged(asked):
+            self._kept(items)
+            return
+        self.requests.asked = asked
+        self.frames_slot.cancel()
+        self.speed_slot.cancel()
         outlines = [k.outline for k in items]
         pins = [kf["pins"] for kf in keyframes]
         alignment = self.alignments.reusable(outlines, settings, pins)
@@ -412,7 +480,7 @@ class Session:
         def start_exact():
             self.fit_slot.start(
                 lambda ctx: compute.fit_morph(keyframes, settings, ctx.progress, ctx.should_stop, factory, alignment),
-                on_result=lambda r: self._morph_ready(r, uids, pins),
+                on_result=lambda r: self._morph_ready(r, uids, pins, asked),
                 on_error=self._morph_failed,
             )
 
@@ -423,6 +491,13 @@ class Session:
             self._start_preview(keyframes, settings, prefix, start_exact)
         else:
             start_exact()
+
+    def _kept(self, items: list[KeyframeItem]) -> None:
+        """The morph stays: its jobs go on, or are done (the hints the edit dropped come back from the check)."""
+        self._hints_after_fit = items
+        if self.cache is not None and self.cache.complete and not self.speed_slot.busy:
+            self.listener.status(self.ready_text)
+            self.mirror_checks.start(items)
 
     def _start_preview(self, keyframes, settings, prefix, then: Callable[[], None]) -> None:
         """Only outline ``prefix[1]`` is new since the last fit: compute a quick approximation of the
@@ -447,8 +522,8 @@ class Session:
         self.listener.status(f"Morph: {message}")
         self.listener.notice(f"Morph: {message}", 15000)
 
-    def _morph_ready(self, result: compute.FitResult, uids: list[int], pins: list) -> None:
-        self.fit, self.fit_uids = result, list(uids)
+    def _morph_ready(self, result: compute.FitResult, uids: list[int], pins: list, asked: FitInput) -> None:
+        self.fit, self.fit_uids, self.requests.fitted = result, list(uids), asked
         chain = getattr(result.morph, "chain", None)
         if chain is not None:
             items = {k.uid: k for k in self.doc.keyframes}
@@ -457,7 +532,6 @@ class Session:
         self.morph_error = None
         self.listener.morph_installed(result, uids)
         self._start_frames()
-        self.mirror_checks.start(self._hints_after_fit)
 
     # ------------------------------------------------------------------------------------------ frames
     def _start_frames(self) -> None:
@@ -475,6 +549,7 @@ class Session:
                 lambda i, o, c: ctx.partial((i, o, c)),
                 should_stop=ctx.should_stop,
                 crossing=True,
+                first=1,  # the playhead's frame alone first: it is on the screen
             ),
             on_partial=lambda chunk: self._frames_arrived(cache, chunk),
             on_result=lambda n: self._frames_done(cache),
@@ -520,4 +595,5 @@ class Session:
             ),
             on_partial=lambda tv: self.listener.speed_arrived(tv[0], tv[1], key_times, names, span),
             on_result=lambda v: self._speed_done(),
+            on_finished=lambda: self.mirror_checks.start(self._hints_after_fit),  # it waited for the frames
         )

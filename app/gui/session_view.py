@@ -32,7 +32,7 @@ class SessionView(SessionListener):
     session : Session
     canvas : MorphCanvas
     timeline : TimelinePanel
-    speed_plot : SpeedPlot
+    speed_plot : SpeedPlot or SpeedPlotSlot
     keyframe_panel : KeyframePanel
     player : Player
         The playhead (its frame is the one drawn).

@@ -168,6 +168,38 @@ def test_editing_extraction_options_re_extracts_only_that_keyframe_and_refits(ma
     assert session.frames_complete
 
 
+def test_unticking_auto_threshold_at_the_threshold_it_found_computes_nothing_after_the_extraction(make_session, images):
+    session, runner, factory, listener = make_session()
+    disk, square, triangle = session.add_keyframes(images)
+    runner.run_until_idle()
+    fit, cache, outline = session.fit, session.cache, square.outline
+    assert square.entry.extraction.threshold is None and square.info.threshold == 0.5
+    runner.started.clear()
+    listener.calls.clear()
+    session.set_extraction(square.uid, threshold=square.info.threshold)  # what unticking "Auto" asks for
+    assert square.entry.extraction.threshold == 0.5 and session.doc.dirty  # the option is the user's now
+    runner.run_until_idle()
+    # the outline must be traced again to be known the same (a manual threshold is on the grey level, "auto"
+    # on the distance to the background colour); it is, so nothing else starts
+    assert runner.started == ["extract square"]
+    assert square.outline is outline and session.fit is fit and session.cache is cache and len(factory.calls) == 1
+    assert not called(listener, "fit_started") and not called(listener, "frames_started")
+    assert session.frames_complete and called(listener, "status")[-1][0].startswith("Ready: 9 frames")
+    session.set_extraction(square.uid, threshold=0.3)  # another threshold: another outline, a new fit
+    runner.run_until_idle()
+    assert square.outline is not outline and len(factory.calls) == 2 and "morph fit" in runner.started
+
+
+def test_the_playheads_frame_comes_first_alone_then_the_rest_then_the_speed_and_the_mirror_check(make_session, images):
+    session, runner, factory, listener = make_session(current_frame=lambda: 5)
+    session.add_keyframes(images)
+    runner.run_until_idle()
+    arrived = [args[1].tolist() for args in called(listener, "frames_arrived")]
+    assert arrived == [[5], [6, 7, 8, 0, 1, 2, 3, 4]]  # the frame on the screen alone, then from there on
+    jobs = [n for n in runner.started if not n.startswith("extract")]
+    assert jobs == ["morph fit", "frames", "speed", "mirror check"]  # one after the other, the screen first
+
+
 def test_a_burst_of_edits_starts_one_fit(make_session, images):
     session, runner, factory, listener = make_session()
     session.add_keyframes(images)
@@ -406,3 +438,28 @@ def test_a_mirror_hint_goes_to_the_document_and_is_told_once(make_session, image
     assert square.mirror_message is None
     runner.run_until_idle()
     assert len(checked) == 2
+
+
+def test_an_edit_that_extracts_the_same_outline_brings_the_mirror_hint_back_without_a_new_check(
+    make_session, images, monkeypatch
+):
+    from shapes_core.mirror import MirrorHint
+
+    checked = []
+
+    def hints(outlines, names, settings, progress=None, should_stop=None):
+        checked.append(list(names))
+        return [MirrorHint(1, names[1], 0.4, 0.1, 0.75)]
+
+    monkeypatch.setattr(compute, "compute_mirror_hints", hints)
+    session, runner, factory, listener = make_session()
+    disk, square, triangle = session.add_keyframes(images)
+    runner.run_until_idle()
+    message = square.mirror_message
+    assert message and len(checked) == 1
+    listener.calls.clear()
+    session.set_extraction(square.uid, threshold=square.info.threshold)
+    assert square.mirror_message is None  # dropped with the edit, as any option change drops it
+    runner.run_until_idle()
+    assert square.mirror_message == message and len(checked) == 1  # the same outline: the same answer
+    assert (message, 12000) not in called(listener, "notice")  # told once, when it was found

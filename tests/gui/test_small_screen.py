@@ -8,6 +8,8 @@ pytest.importorskip("PySide6")
 
 from PySide6.QtWidgets import QDockWidget  # noqa: E402
 
+from app.cli import sample_keyframe_paths  # noqa: E402
+
 
 def test_the_window_works_at_1024_by_700(qtbot, make_window, wait_for_frames):
     w = make_window(samples=True)
@@ -39,3 +41,22 @@ def test_the_window_module_does_not_load_the_shape_space_at_start():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_window_module_does_not_load_matplotlib_and_the_speed_plot_comes_with_the_first_morph(
+    qtbot, make_window, wait_for_frames
+):
+    """matplotlib (about half a second) is imported in the background once a morph is shown, not before the
+    window is."""
+    import subprocess
+    import sys
+
+    code = "import sys, app.gui.main_window; print([m for m in ('matplotlib',) if m in sys.modules])"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+    w = make_window()
+    assert not w.speed_plot.built and w.speed_plot.times.size == 0 and w.speed_plot.playhead_time() is None
+    w.files.add_images(sample_keyframe_paths())
+    wait_for_frames(w)
+    qtbot.waitUntil(lambda: w.speed_plot.built and len(w.speed_plot.times) == 16, timeout=20000)
+    assert w.speed_plot.axes.get_xlim() == pytest.approx((w.session.cache.times[0], w.session.cache.times[-1]))
