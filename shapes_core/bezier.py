@@ -59,6 +59,19 @@ def de_casteljau(manifold: Manifold, control_points: ArrayLike, s: ArrayLike) ->
     return level[0]
 
 
+#: the default ramp of :func:`pull_weight`: the pull of :attr:`PiecewiseBezier.geodesic_pull` is full on the
+#: middle of a segment, between this local parameter and one minus it, and eases in from each end
+PULL_RAMP = 0.3
+
+
+def pull_weight(s: ArrayLike, ramp: ArrayLike = PULL_RAMP) -> np.ndarray:
+    """The shape of the geodesic pull along a segment: ``w(s) = S(min(s, 1 - s) / ramp)``, ``S`` the
+    smoothstep ``3x^2 - 2x^3`` (clipped to 1), so that ``w(0) = w(1) = 0`` and ``w'(0) = w'(1) = 0``."""
+    s = np.asarray(s, dtype=float)
+    x = np.clip(np.minimum(s, 1.0 - s) / np.asarray(ramp, dtype=float), 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
 # ---------------------------------------------------------------------------------------------- the curve
 @dataclass
 class PiecewiseBezier:
@@ -82,6 +95,14 @@ class PiecewiseBezier:
     periodic : bool
         ``True`` for a closed loop: ``beta(times[-1]) = beta(times[0])``, C1 across the wrap; ``__call__``
         and :meth:`evaluate` take times modulo the period.
+    geodesic_pull : ndarray of shape (n_segments, 2) or None
+        Strength ``lambda_k`` in ``[0, 1]`` and ramp ``r_k`` in ``(0, 1/2]`` of a smooth pull of segment k
+        towards the geodesic between its end points (:func:`pull_weight`): the point at local parameter
+        ``s`` moves from the Bézier point ``B(s)`` along the geodesic towards the geodesic's own point
+        ``G(s)``, by the fraction ``lambda_k w(s; r_k)``, where ``w`` and ``w'`` vanish at both ends. The
+        knots, and the velocities at them, are those of the Bézier segments, so the curve stays C1 and
+        interpolating; with ``lambda_k = 1`` the middle of the segment is the geodesic. None: no pull (the
+        plain Bézier curve).
     """
 
     manifold: Manifold
@@ -91,6 +112,7 @@ class PiecewiseBezier:
     directions: np.ndarray | None = None
     knot_velocities: np.ndarray | None = None
     periodic: bool = False
+    geodesic_pull: np.ndarray | None = None
     _stacks: dict[int, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict, repr=False)
 
     @property
@@ -144,6 +166,13 @@ class PiecewiseBezier:
             stack, lookup = self._segment_stack(int(degree))
             ctrl = np.moveaxis(stack[lookup[idx[sel]]], 1, 0)  # (degree + 1, T_sel, *point_shape)
             out[sel] = de_casteljau(self.manifold, ctrl, s[sel])
+        if self.geodesic_pull is not None:
+            strength = self.geodesic_pull[idx, 0] * pull_weight(s, self.geodesic_pull[idx, 1])
+            pulled = strength > 0.0
+            if np.any(pulled):
+                ends = np.stack([self.segments[k][[0, -1]] for k in range(self.n_segments)])[idx[pulled]]
+                on_geodesic = self.manifold.geodesic(ends[:, 0], ends[:, 1], s[pulled])
+                out[pulled] = self.manifold.geodesic(out[pulled], on_geodesic, strength[pulled])
         return out
 
     def evaluate(self, ts: ArrayLike) -> np.ndarray:
@@ -323,6 +352,9 @@ def fit_c1(
     periodic: bool = False,
     period_shift: ArrayLike | None = None,
     velocity_scale: ArrayLike | None = None,
+    handle_bound: float | None = None,
+    monotone: bool = False,
+    tcb: ArrayLike | None = None,
 ) -> PiecewiseBezier:
     """C1 piecewise-Bézier interpolation of data points on a manifold (seed paper, section II, corrected).
 
@@ -352,6 +384,27 @@ def fit_c1(
         point's control points on it (zero velocity: the curve stops there, still C1), and with 0 at both ends
         of a segment that segment is the geodesic between its data points. Used to take the tension out of a
         fit that overshoots (:mod:`shapes_core.morphing.untangle` does, where the fit would tangle a shape).
+    handle_bound : float, optional
+        Shape-preserving bound (the corridor): each control-point handle at most this share of the geodesic
+        distance from its data point to the neighbour on that side, ``h |u_i| <= kappa d(p_i, p_{i +- 1})``
+        (with the 3/2 of the quadratic end segments). A longer velocity is shortened, its direction kept, so
+        the fit stays C1. In R^1 with ``kappa = 1`` this is the box of Fritsch and Carlson (1980), inside
+        which a cubic never overshoots monotone data.
+    monotone : bool
+        Euclidean spaces only: Fritsch–Carlson per coordinate. A coordinate whose data is a local extremum
+        at a knot (the chords on its two sides differ in sign, or one is flat) gets velocity 0 there, and
+        every other is limited to ``h |u| <= |chord|`` on both sides (``(3/2) h |u|`` next to a quadratic
+        end), so each coordinate of the curve is monotone wherever its data is.
+    tcb : array_like of shape (n + 1, 3) (or (n, 3) for ``periodic``), optional
+        Kochanek–Bartels tension, continuity and bias per data point, each in ``[-1, 1]`` (end points of an
+        open curve ignored), applied last. With the chord velocities ``A = -Log_{p_i} p_{i-1} / h_i`` and
+        ``B = Log_{p_i} p_{i+1} / h_{i+1}`` the incoming and outgoing velocities are
+        ``u_in = (1 - T)(u + D_in / 3)`` and ``u_out = (1 - T)(u + D_out / 3)`` with
+        ``D_in = [(B - C - BC) A + (C - B - BC) B] / 2`` and ``D_out = [(B + C + BC) A + (BC - B - C) B] / 2``
+        (bias B, continuity C, tension T): the classic spline's tangents taken relative to Catmull–Rom's, so
+        zeros keep the fit above. Tension > 0 tightens (1: the knot stops), < 0 loosens up to twice the
+        velocity; bias > 0 leans on the incoming chord; continuity != 0 gives different velocities on the
+        two sides (a corner at -1): the curve is then no longer C1 there, by request.
 
     Returns
     -------
@@ -437,6 +490,24 @@ def fit_c1(
         alphas, v = None, None
         u = _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off)
 
+    steps_minus, steps_plus = _handle_steps(h, knots, periodic)
+    knot_data = (base, log_prev, log_next, h_left, h_right, steps_minus, steps_plus, knots, n_pts)
+    u_in, u_out, alphas = _shaped_velocities(m, knot_data, u, alphas, velocity_scale, handle_bound, monotone, tcb)
+
+    segments = _control_points(m, points, steps_minus, steps_plus, knots, u_in, u_out, periodic)
+    if shift is not None:  # the last segment ends at the lifted first point
+        segments[-1] = segments[-1].copy()
+        segments[-1][2:] += shift
+    return PiecewiseBezier(
+        m, times, segments, alphas=alphas, directions=v, knot_velocities=3.0 * u_out, periodic=periodic
+    )
+
+
+def _shaped_velocities(m, knot_data, u, alphas, velocity_scale, handle_bound, monotone, tcb):
+    """The knots' incoming and outgoing velocities after ``velocity_scale``, ``handle_bound``, ``monotone`` and
+    ``tcb`` (see :func:`fit_c1`), and the magnitudes ``alphas`` where they are still multiples of the
+    directions (None otherwise)."""
+    base, log_prev, log_next, h_left, h_right, steps_minus, steps_plus, knots, n_pts = knot_data
     if velocity_scale is not None:
         scale = np.asarray(velocity_scale, dtype=float)
         if scale.shape != (n_pts,) or not np.all((scale >= 0.0) & (scale <= 1.0)):
@@ -447,11 +518,80 @@ def fit_c1(
         if alphas is not None:
             alphas = alphas * scale[knots]
 
-    segments = _control_points(m, points, h, knots, u, periodic)
-    if shift is not None:  # the last segment ends at the lifted first point
-        segments[-1] = segments[-1].copy()
-        segments[-1][2:] += shift
-    return PiecewiseBezier(m, times, segments, alphas=alphas, directions=v, knot_velocities=3.0 * u, periodic=periodic)
+    if handle_bound is not None:
+        if not (isinstance(handle_bound, (int, float)) and 0 < handle_bound < np.inf):
+            raise InvalidInputError(f"handle_bound must be a finite number > 0, got {handle_bound!r}")
+        shrink = _corridor_factors(m, base, u, log_prev, log_next, steps_minus, steps_plus, float(handle_bound))
+        u = m._scale(shrink, u)
+        if alphas is not None:
+            alphas = alphas * shrink
+    if monotone:
+        if not isinstance(m, Euclidean):
+            raise InvalidInputError("monotone=True needs a Euclidean space")
+        u = _monotone_velocities(u, log_prev, log_next, steps_minus, steps_plus)
+        alphas = None  # limited per coordinate: no longer a multiple of the directions
+    u_in = u_out = u
+    if tcb is not None:
+        u_in, u_out = _kochanek_bartels(m, u, log_prev, log_next, h_left, h_right, _validate_tcb(tcb, n_pts)[knots])
+        if alphas is not None and not np.array_equal(u_in, u):
+            alphas = None
+
+    return u_in, u_out, alphas
+
+
+def _handle_steps(h, knots, periodic):
+    """The time steps of each knot's two handles, ``(h_i, h_{i+1})``, with 3/2 next to a quadratic end."""
+    if periodic:
+        return np.roll(h, 1), h.copy()
+    n = h.shape[0]
+    return np.where(knots == 1, 1.5, 1.0) * h[knots - 1], np.where(knots == n - 1, 1.5, 1.0) * h[knots]
+
+
+def _corridor_factors(m, base, u, log_prev, log_next, steps_minus, steps_plus, kappa):
+    """Factors in (0, 1] that bring each handle within ``kappa`` times the distance to that side's neighbour."""
+    speed = m.norm(base, u)
+    room = np.minimum(
+        kappa * m.norm(base, log_prev) / np.maximum(steps_minus, 1e-300),
+        kappa * m.norm(base, log_next) / np.maximum(steps_plus, 1e-300),
+    )
+    return np.where(speed > room, room / np.maximum(speed, 1e-300), 1.0)
+
+
+#: with ``monotone``, at a knot where a coordinate's data has a local extremum its velocity is limited to this
+#: share of the monotone bound instead of Fritsch–Carlson's 0, so the path keeps moving through the keyframe
+#: (a zero in every coordinate is a visible stop) while the overshoot past the extremum stays a small fraction
+#: of the shorter chord
+EXTREMUM_HANDLE = 0.5
+
+
+def _monotone_velocities(u, log_prev, log_next, steps_minus, steps_plus):
+    """Fritsch–Carlson per coordinate (see :func:`fit_c1`, ``monotone``)."""
+    before, after = -log_prev, log_next  # the chords into and out of each knot
+    expand = (slice(None),) + (None,) * (u.ndim - 1)
+    limit = np.minimum(np.abs(before) / steps_minus[expand], np.abs(after) / steps_plus[expand])
+    limit = np.where(before * after > 0.0, limit, EXTREMUM_HANDLE * limit)
+    return np.clip(u, -limit, limit)
+
+
+def _validate_tcb(tcb, n_pts):
+    values = np.asarray(tcb, dtype=float)
+    if values.shape != (n_pts, 3) or not np.all(np.isfinite(values)) or np.any(np.abs(values) > 1.0):
+        raise InvalidInputError(f"tcb must have shape ({n_pts}, 3) with values in [-1, 1], got {tcb!r}")
+    return values
+
+
+def _kochanek_bartels(m, u, log_prev, log_next, h_left, h_right, tcb):
+    """Incoming and outgoing velocities with Kochanek–Bartels tension, continuity and bias (see :func:`fit_c1`)."""
+    tension, cont, bias = tcb[:, 0], tcb[:, 1], tcb[:, 2]
+    before = m._scale(-1.0 / h_left, log_prev)
+    after = m._scale(1.0 / h_right, log_next)
+    bc = bias * cont
+
+    def side(a_coef, b_coef):
+        delta = m._scale(a_coef / 6.0, before) + m._scale(b_coef / 6.0, after)
+        return m._scale(1.0 - tension, u + delta)  # the chords are tangent at the knot: so is the sum
+
+    return side(bias - cont - bc, cont - bias - bc), side(bias + cont + bc, bc - bias - cont)
 
 
 def _solve_cyclic_tridiagonal(diag, off, rhs, periodic):
@@ -505,20 +645,18 @@ def _solve_free(m, base, diag, off_h, rhs_vec, periodic, n_off):
     return np.einsum("k...d,kd->k...", basis, x)
 
 
-def _control_points(m, points, h, knots, u, periodic):
-    """Control points of every segment from the knot velocities ``u`` (``c1-bezier.md`` section 3)."""
-    n_seg = h.shape[0]
+def _control_points(m, points, steps_minus, steps_plus, knots, u_in, u_out, periodic):
+    """Control points of every segment from the knot velocities (``c1-bezier.md`` section 3): ``u_in`` sets
+    the handle ``b_i^-`` that ends the segment into knot i, ``u_out`` the handle ``b_i^+`` that starts the next
+    (the same for a C1 fit); ``steps_*`` from :func:`_handle_steps`."""
+    n_seg = len(knots) if periodic else len(knots) + 1
     if periodic:
-        n_pts = points.shape[0]
-        steps_plus, steps_minus = h, np.roll(h, 1)  # b_j^+ starts segment j, b_j^- ends the one before
+        n_pts = points.shape[0]  # b_j^+ starts segment j, b_j^- ends the one before
         base = points
     else:
         n = n_seg
-        # knot i (1..n-1) <-> row i-1 of u; factor 3/2 next to the quadratic end segments
-        steps_plus = np.where(knots == n - 1, 1.5, 1.0) * h[knots]  # h_{i+1}
-        steps_minus = np.where(knots == 1, 1.5, 1.0) * h[knots - 1]  # h_i
-        base = points[knots]
-    handle_plus, handle_minus = m._scale(steps_plus, u), m._scale(-steps_minus, u)
+        base = points[knots]  # knot i (1..n-1) <-> row i-1 of u
+    handle_plus, handle_minus = m._scale(steps_plus, u_out), m._scale(-steps_minus, u_in)
     ok = m.within_injectivity_radius(base, handle_plus) & m.within_injectivity_radius(base, handle_minus)
     if not np.all(ok):
         longest = float(np.max(np.maximum(m.norm(base, handle_plus), m.norm(base, handle_minus))))

@@ -33,6 +33,7 @@ from .morphing.evaluate import BATCH
 from .morphing.fit import MorphPath, fit_path
 from .morphing.framing import NORMALIZED_FILL
 from .morphing.keyframes import Keyframe, align_keyframes
+from .morphing.segment_report import SegmentReport, segment_reports
 from .morphing.timing import MIN_SEGMENT_SHARE, SAME_SHAPE_DISTANCE, MorphTiming
 from .morphing.untangle import TANGLE_CHECKS, TENSION_ROUNDS
 from .settings import MorphSettings
@@ -82,6 +83,8 @@ class Morph:
         The path in shape space (points are SRV arrays).
     velocity_scale : ndarray of shape (n,)
         The velocity factors of the shape path's fit (ease, 0 at a hold, and what untangling took out).
+    segment_report : list of SegmentReport
+        Per segment: which fold, how much the fit was tempered, and why (one sentence each: ``message``).
     pose_curve : PiecewiseBezier
         The path of poses in R^4.
     detail : DetailLayer or None
@@ -148,6 +151,12 @@ class Morph:
     def velocity_scale(self) -> np.ndarray:
         """The velocity factors of the shape path's fit."""
         return self.path.velocity_scale
+
+    @property
+    def segment_report(self) -> list[SegmentReport]:
+        """Per segment: which fold, by how much the fit was tempered, and why
+        (:class:`~shapes_core.morphing.segment_report.SegmentReport`; empty for an unchecked quick fit)."""
+        return segment_reports([k.name for k in self.keyframes], self.chain.folds, self.path.segment_fits)
 
     @property
     def pose_curve(self) -> PiecewiseBezier:
@@ -294,6 +303,7 @@ __all__ = [
     "MorphPath",
     "MorphSettings",
     "MorphTiming",
+    "SegmentReport",
     "align_keyframes",
     "fit_path",
 ]

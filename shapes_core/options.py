@@ -130,6 +130,10 @@ BOUNDS: dict[str, Bound] = {
         # how long a keyframe holds still, and the velocity factor at it
         Bound("hold", False, 0, 1e6),
         Bound("ease", False, 0, 1),
+        # the animator's spline controls at a keyframe (Kochanek-Bartels)
+        Bound("tension", False, -1, 1),
+        Bound("continuity", False, -1, 1),
+        Bound("bias", False, -1, 1),
     )
 }
 

@@ -36,6 +36,7 @@ from .forked_call import beside, can_fork
 from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
+from .morphing.segment_report import SegmentReport
 from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
 from .render.style import DEFAULT_FILL, RenderStyle
@@ -115,6 +116,9 @@ def keyframes_from_project(
                 hold=entry.hold,
                 ease=entry.ease,
                 pins=entry.pin_array(),
+                tension=entry.tension,
+                continuity=entry.continuity,
+                bias=entry.bias,
             )
         )
         progress((i + 1) / len(project.keyframes))
@@ -222,6 +226,8 @@ class RenderReport:
         What was written.
     n_frames : int or None
         How many frames were computed (the project's count, or the morph's default one).
+    segments : list of SegmentReport
+        The morph's per-segment report (:attr:`~shapes_core.morph.Morph.segment_report`), after the fit.
     """
 
     mirror_hints: list[MirrorHint] = field(default_factory=list)
@@ -232,6 +238,12 @@ class RenderReport:
     outside: np.ndarray | None = None
     outside_scale: float = 1.0
     margin: int = 0
+    segments: list[SegmentReport] = field(default_factory=list)
+
+    @property
+    def segment_messages(self) -> list[str]:
+        """The sentence of every segment that folds or whose fit was tempered (see :attr:`segments`)."""
+        return [s.message for s in self.segments if s.folds or s.tempered]
 
     @property
     def crossing_summary(self) -> str | None:
@@ -405,6 +417,7 @@ def fit_project(
     stage("fitting the path")
     with beside(project_mirror_hints, project, keyframes, enabled=in_parallel) as hints:
         morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
+        report.segments = morph.segment_report
         if in_parallel:
             _report_mirror_hints(report, hints.result(), warn)
     times = opts.frame_times(morph)

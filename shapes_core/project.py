@@ -19,6 +19,9 @@ Format (version 1)::
 
 Image paths are stored relative to the project file's folder when possible, so a project folder can be
 moved. ``time`` is used when ``settings.timing`` is ``"explicit"`` (null otherwise allowed).
+``hold`` (default 0) and ``ease`` (default 1) are the keyframe's timing; ``tension``, ``continuity`` and
+``bias`` (each in -1..1, default 0; files written before them load unchanged) are its Kochanek–Bartels spline
+controls (see :class:`shapes_core.morph.Keyframe`).
 ``extraction.mirror`` (default false, so files written before it existed load unchanged) flips the keyframe
 image left-right before its outline is extracted (see :mod:`shapes_core.mirror`).
 ``pins`` (default none) are correspondence pins to the next keyframe: pairs ``[[x, y], [x, y]]`` of a point
@@ -94,12 +97,17 @@ class ExtractionOptions:
         return replace(self, **changes)
 
 
+#: a keyframe's Kochanek–Bartels spline controls (:class:`KeyframeEntry` fields and project file keys)
+TCB_NAMES = ("tension", "continuity", "bias")
+
+
 @dataclass
 class KeyframeEntry:
     """One keyframe of a project: an image file, an optional explicit time, extraction options, and its timing
-    (``hold``: how long the shape stays still there; ``ease``: the velocity factor at it, 0..1; see
-    :class:`shapes_core.morph.Keyframe`), and its correspondence pins to the next keyframe (``pins``: a tuple
-    of ``((x, y), (x, y))`` pairs, see the module docstring)."""
+    (``hold``: how long the shape stays still there; ``ease``: the velocity factor at it, 0..1; ``tension``,
+    ``continuity``, ``bias``: the spline controls at it, each -1..1; see :class:`shapes_core.morph.Keyframe`),
+    and its correspondence pins to the next keyframe (``pins``: a tuple of ``((x, y), (x, y))`` pairs, see the
+    module docstring)."""
 
     image: Path
     time: float | None = None
@@ -108,6 +116,9 @@ class KeyframeEntry:
     ease: float = 1.0
     pins: tuple = ()
     interior_pins: tuple = ()
+    tension: float = 0.0
+    continuity: float = 0.0
+    bias: float = 0.0
 
     def __post_init__(self):
         self.pins = checked_pins(self.pins, "pins")
@@ -277,6 +288,8 @@ class Project:
                     "time": k.time,
                     "hold": k.hold,
                     "ease": k.ease,
+                    # written only where set, so a project without them opens in a shapemorph before them
+                    **{name: getattr(k, name) for name in TCB_NAMES if getattr(k, name)},
                     "extraction": k.extraction.to_dict(),
                     **({"pins": [[list(a), list(b)] for a, b in k.pins]} if k.pins else {}),
                     **({"interior_pins": [[list(a), list(b)] for a, b in k.interior_pins]} if k.interior_pins else {}),
@@ -371,7 +384,8 @@ def _json(value) -> str:
 
 def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pre = f"keyframes[{i}]."
-    entry = _object(path, entry, pre, ["image", "time", "hold", "ease", "extraction", "pins", "interior_pins"])
+    known = ["image", "time", "hold", "ease", *TCB_NAMES, "extraction", "pins", "interior_pins"]
+    entry = _object(path, entry, pre, known)
     image = entry.get("image")
     if not isinstance(image, str) or not image.strip():
         raise _bad(path, pre + "image", f"must be a file name, got {_json(image)}")
@@ -382,10 +396,14 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     options = _build(path, pre + "extraction.", lambda: ExtractionOptions.from_dict(extraction))
     hold = _build(path, pre, lambda: BOUNDS["hold"].check(entry.get("hold", 0.0), "hold"))
     ease = _build(path, pre, lambda: BOUNDS["ease"].check(entry.get("ease", 1.0), "ease"))
+    tcb = {
+        name: _build(path, pre, lambda name=name: BOUNDS[name].check(entry.get(name, 0.0), name)) for name in TCB_NAMES
+    }
     pins = _build(path, pre, lambda: checked_pins(entry.get("pins") or [], "pins"))
     inner = _build(path, pre, lambda: checked_pins(entry.get("interior_pins") or [], "interior_pins"))
     img = Path(image)
-    return KeyframeEntry(img if img.is_absolute() else path.parent / img, time, options, hold, ease, pins, inner)
+    image_path = img if img.is_absolute() else path.parent / img
+    return KeyframeEntry(image_path, time, options, hold, ease, pins, inner, **tcb)
 
 
 def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:

@@ -33,20 +33,27 @@ import numpy as np
 __all__ = [
     "HORSE_POSES",
     "SHAPES",
+    "apple",
     "bat",
     "bird",
+    "bottle",
     "camel",
+    "car",
     "contact_sheet",
     "cup",
     "deer",
+    "duck",
     "elephant",
     "fill_outline",
     "fish",
     "four_horses",
+    "heart",
     "horse",
+    "letter",
     "letter_p_image",
     "mask",
     "octopus",
+    "photo",
 ]
 
 FG = 255
@@ -409,6 +416,207 @@ def octopus():
     return _finish(img)
 
 
+# ------------------------------------------------------------------ shapes of other classes (issue 20)
+def heart():
+    """A heart, 400 x 360: the classic parametric curve, two round lobes over a pointed tip."""
+    img = _canvas(400, 360)
+    t = np.linspace(0.0, 2.0 * np.pi, 400, endpoint=False)
+    x = 16.0 * np.sin(t) ** 3
+    y = 13.0 * np.cos(t) - 5.0 * np.cos(2 * t) - 2.0 * np.cos(3 * t) - np.cos(4 * t)
+    _poly(img, np.column_stack([200.0 + 11.0 * x, 170.0 - 11.0 * y]))
+    return _finish(img)
+
+
+def apple(facing="right"):
+    """An apple, 360 x 400: a round body wider at the top, with a dimple on top and a smaller one below, a thin
+    stem (5 px wide, about 60 px long, curving right) and a leaf (26 px wide) on a short stalk off the stem.
+
+    The stem is what balloons in today's cross-class morphs: it is thin on a large round outline.
+    """
+    img = _canvas(360, 400)
+    phi = np.linspace(-np.pi, np.pi, 720, endpoint=False)  # 0 = straight up, clockwise on screen
+    r = 140.0 * (
+        1.0
+        - 0.15 * np.exp(-((phi / 0.30) ** 2))  # the dimple round the stem
+        - 0.05 * np.exp(-(((np.abs(phi) - np.pi) / 0.35) ** 2))  # the small dimple at the bottom
+        + 0.04 * np.cos(2.0 * phi)  # wider across the shoulders than through the middle
+    )
+    centre = np.array([180.0, 245.0])
+    _poly(img, centre + r[:, None] * np.column_stack([np.sin(phi), -np.cos(phi)]))
+    top = centre + np.array([0.0, -140.0 * 0.86 + 8.0])  # inside the dimple: the stem grows out of the body
+    _limb(img, [top, top + (2, -30), top + (12, -62)], 6, 4.5)  # stem
+    stalk = top + (4, -40)
+    tip = stalk + (78, -26)
+    _limb(img, [stalk, stalk + (12, -4)], 4, 4, smooth=False)
+    _leaf(img, stalk + (10, -3), tip, 26)
+    return _finish(img, facing)
+
+
+def _leaf(img, base, tip, width):
+    """An almond-shaped leaf from ``base`` to ``tip``, ``width`` px across at its middle."""
+    base, tip = np.asarray(base, float), np.asarray(tip, float)
+    u = np.linspace(0.0, 1.0, 60)
+    along = tip - base
+    across = np.array([-along[1], along[0]]) / np.linalg.norm(along)
+    half = 0.5 * width * np.sin(np.pi * u) ** 0.8
+    mid = base + u[:, None] * along
+    _poly(img, np.vstack([mid + half[:, None] * across, (mid - half[:, None] * across)[::-1]]))
+
+
+def bottle(facing="right"):
+    """A wine bottle, 240 x 480: a tall body (100 px wide), rounded shoulders, a long neck (28 px wide, 120 px
+    long) and a lip."""
+    img = _canvas(240, 480)
+    cx = 120.0
+    s = np.linspace(0.0, 1.0, 40)
+    shoulder_y = 230.0 - 80.0 * s  # body top to neck bottom
+    shoulder_half = 14.0 + 36.0 * np.cos(0.5 * np.pi * s) ** 1.5
+    right = np.column_stack([cx + shoulder_half, shoulder_y])
+    left = np.column_stack([cx - shoulder_half, shoulder_y])[::-1]
+    _poly(
+        img,
+        np.vstack(
+            [
+                [(cx - 50, 440), (cx - 44, 452), (cx + 44, 452), (cx + 50, 440)],  # bottom, corners cut
+                right,
+                [(cx + 14, 42), (cx + 17, 42), (cx + 17, 28), (cx - 17, 28), (cx - 17, 42), (cx - 14, 42)],  # lip
+                left,
+            ]
+        ),
+    )
+    return _finish(img, facing)
+
+
+def duck(facing="right"):
+    """A duck seen from the side, 400 x 300: a long body with a pointed, raised tail, a neck, a round head
+    and a flat bill."""
+    img = _canvas(400, 300)
+    _ellipse(img, (185, 195), (110, 52), -4)  # body
+    _poly(img, [(90, 160), (46, 128), (60, 170), (100, 214)])  # tail, pointing up and back
+    _ellipse(img, (210, 178), (62, 26), -12)  # folded wing on the back
+    _limb(img, [(262, 190), (282, 150), (292, 116)], 52, 40)  # neck
+    _disc(img, (298, 98), 40)  # head
+    _poly(img, [(330, 94), (372, 100), (382, 110), (372, 118), (330, 120)])  # bill
+    return _finish(img, facing)
+
+
+def car(facing="right"):
+    """A car seen from the side, 480 x 260: a long body with a bonnet and a boot, a cabin with a sloping
+    windscreen and rear window, and two wheels standing out below the body."""
+    img = _canvas(480, 260)
+    body = [(28, 160), (34, 128), (120, 116), (170, 66), (300, 62), (362, 114), (444, 124), (454, 150), (450, 182)]
+    body += [(30, 182)]
+    _poly(img, body)
+    for x in (118, 366):
+        _disc(img, (x, 186), 36)  # wheels: they stand out below the body's bottom
+    return _finish(img, facing)
+
+
+def letter(ch="S", font=cv2.FONT_HERSHEY_DUPLEX, thickness=30):
+    """One glyph drawn by :func:`cv2.putText` in a thick Hershey font, about 300 px tall, on a canvas of
+    200-500 px a side (only its outer outline matters: holes, as in "R", are filled by :func:`mask`).
+
+    Parameters
+    ----------
+    ch : str
+        The glyph (one character, default "S"); glyphs of several pieces ("i", "%") are drawn, but only their
+        largest piece is what :func:`shapes_core.contours.extract_contour` traces.
+    font : int
+        A ``cv2.FONT_HERSHEY_*`` constant.
+    thickness : int
+        Stroke width in pixels.
+    """
+    scale = 9.0
+    (w, h), base = cv2.getTextSize(ch, font, scale, thickness)
+    margin = 30 + thickness // 2
+    width = int(np.clip(w + 2 * margin, 200, 500))
+    height = int(np.clip(h + base + 2 * margin, 200, 500))
+    img = _canvas(width, height)
+    origin = ((width - w) // 2, margin + h)
+    cv2.putText(img, ch, origin, font, scale, FG, thickness, cv2.LINE_8)
+    return _finish(img)
+
+
+def photo(image, seed=0):
+    """A synthetic colour *photo* of a silhouette: the object painted and shaded, on a cluttered background.
+
+    The object (the image's white pixels) is painted yellow-orange with a texture of soft spots, shaded as
+    a dome lit from the upper left, with a soft (antialiased) edge; the background is a blue-grey to brown
+    gradient with blotches, low-contrast clutter (rectangles, discs, lines in background-like colours) all
+    over and a few dark, high-contrast objects kept at least 12 px away from the object; sensor noise
+    everywhere. :func:`shapes_core.contours.extract_contour` still recovers the object's outline (its colour
+    distance to the border's median colour separates it; the dark clutter are separate, smaller pieces).
+
+    Parameters
+    ----------
+    image : ndarray of shape (H, W), uint8
+        A silhouette, white on black (one of :data:`SHAPES`).
+    seed : int
+        Seed of the clutter and the noise (deterministic for a given seed).
+
+    Returns
+    -------
+    ndarray of shape (H, W, 3), uint8
+        RGB.
+    """
+    obj = np.asarray(image) > 127
+    h, w = obj.shape
+    rng = np.random.default_rng(seed)
+    picture = _cluttered_background(h, w, obj, rng)
+    alpha = cv2.GaussianBlur(obj.astype(np.float64), (0, 0), 0.6)[..., None]
+    out = (1.0 - alpha) * picture + alpha * _painted_object(obj, rng)
+    out += 4.0 * rng.standard_normal(out.shape)
+    return np.clip(np.round(out), 0, 255).astype(np.uint8)
+
+
+def _cluttered_background(h, w, obj, rng):
+    """Gradient, blotches, low-contrast clutter anywhere and dark clutter away from the object (float RGB)."""
+    yy, xx = np.mgrid[0:h, 0:w] / max(h, w)
+    ramp = np.clip(0.6 * xx + 0.4 * yy, 0.0, 1.0)[..., None]
+    bg = (1.0 - ramp) * np.array([96.0, 110.0, 126.0]) + ramp * np.array([138.0, 124.0, 100.0])
+    blotches = cv2.GaussianBlur(rng.standard_normal((h, w)), (0, 0), 10.0)
+    bg += (10.0 / max(blotches.std(), 1e-9)) * blotches[..., None]
+    faint = np.zeros((h, w, 3))
+    for _ in range(24):
+        colour = tuple(float(c) for c in rng.uniform(-30.0, 30.0, 3))
+        x, y = int(rng.integers(0, w)), int(rng.integers(0, h))
+        size = int(rng.integers(8, 40))
+        kind = int(rng.integers(0, 3))
+        if kind == 0:
+            cv2.rectangle(faint, (x, y), (x + size, y + size // 2), colour, -1)
+        elif kind == 1:
+            cv2.circle(faint, (x, y), size // 2, colour, -1)
+        else:
+            cv2.line(faint, (x, y), (x + 3 * size, y + size), colour, 3)
+    bg += faint
+    dark = np.zeros((h, w), np.uint8)
+    for _ in range(5):
+        x, y = int(rng.integers(0, w)), int(rng.integers(0, h))
+        if rng.random() < 0.5:
+            cv2.circle(dark, (x, y), int(rng.integers(4, 10)), 255, -1)
+        else:
+            cv2.line(dark, (x, y), (x + int(rng.integers(-50, 50)), y + int(rng.integers(-50, 50))), 255, 2)
+    away = cv2.distanceTransform((~obj).astype(np.uint8), cv2.DIST_L2, 5) > 12
+    bg[(dark > 0) & away] = (34.0, 30.0, 40.0)
+    return bg
+
+
+def _painted_object(obj, rng):
+    """The object painted yellow-orange with soft spots, shaded as a dome lit from the upper left (float RGB)."""
+    h, w = obj.shape
+    depth = cv2.distanceTransform(obj.astype(np.uint8), cv2.DIST_L2, 5)
+    height = cv2.GaussianBlur(np.sqrt(np.minimum(depth, 40.0)), (0, 0), 2.0)
+    gy, gx = np.gradient(height)
+    normal = np.dstack([-gx, -gy, np.full_like(gx, 0.25)])
+    normal /= np.linalg.norm(normal, axis=2, keepdims=True)
+    light = np.array([-0.5, -0.6, 0.62]) / np.linalg.norm([-0.5, -0.6, 0.62])
+    shade = 0.72 + 0.28 * np.clip(normal @ light, 0.0, 1.0)
+    spots = cv2.GaussianBlur(rng.standard_normal((h, w)), (0, 0), 4.0)
+    spots = np.clip(spots / max(spots.std(), 1e-9), -2.0, 2.0)[..., None]
+    paint = np.array([236.0, 176.0, 58.0]) + spots * np.array([10.0, 14.0, 8.0])
+    return paint * shade[..., None]
+
+
 SHAPES = {
     "horse": horse,
     "deer": deer,
@@ -419,6 +627,12 @@ SHAPES = {
     "bat": bat,
     "cup": cup,
     "octopus": octopus,
+    "heart": heart,
+    "apple": apple,
+    "bottle": bottle,
+    "duck": duck,
+    "car": car,
+    "letter": letter,
 }
 
 
@@ -477,24 +691,44 @@ def letter_p_image(path, flip=False, offset=(0, 0), size=(240, 200)):
     return path
 
 
+#: the glyphs and the photographed silhouettes the contact sheet shows besides :data:`SHAPES`
+SHEET_LETTERS = ("S", "G", "R", "e")
+SHEET_PHOTOS = ("duck", "car", "cup")
+
+
 def contact_sheet(path, tile=240):
-    """Write every shape (and the four horses, and a horse facing left) to a PNG contact sheet at ``path``."""
+    """Write every shape (the four horses, a horse facing left, some letters, and photos with the outline that
+    :func:`shapes_core.contours.extract_contour` recovers from them, in magenta) to a PNG contact sheet."""
     images = [(f"horse {p}", horse(p)) for p in HORSE_POSES] + [("horse left", horse(0.0, "left"))]
-    images += [(name, f()) for name, f in SHAPES.items() if name != "horse"]
+    images += [(name, f()) for name, f in SHAPES.items() if name not in ("horse", "letter")]
+    images += [(f"letter {ch}", letter(ch)) for ch in SHEET_LETTERS]
+    images += [(f"photo {name}", _photo_with_outline(SHAPES[name]())) for name in SHEET_PHOTOS]
     tiles = []
     for name, im in images:
-        h, w = im.shape
+        h, w = im.shape[:2]
+        colour = cv2.cvtColor(im, cv2.COLOR_GRAY2BGR) if im.ndim == 2 else im[..., ::-1]
         s = (tile - 20) / max(w, h)
-        small = cv2.resize(im, (max(1, int(w * s)), max(1, int(h * s))), interpolation=cv2.INTER_AREA)
-        t = np.full((tile, tile), 60, np.uint8)
+        small = cv2.resize(colour, (max(1, int(w * s)), max(1, int(h * s))), interpolation=cv2.INTER_AREA)
+        t = np.full((tile, tile, 3), 60, np.uint8)
         t[20 : 20 + small.shape[0], : small.shape[1]] = small
-        cv2.putText(t, f"{name} {w}x{h}", (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, 200, 1, cv2.LINE_AA)
+        cv2.putText(t, f"{name} {w}x{h}", (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4, (200, 200, 200), 1, cv2.LINE_AA)
         tiles.append(t)
-    cols = 5
+    cols = 6
     while len(tiles) % cols:
-        tiles.append(np.full((tile, tile), 60, np.uint8))
+        tiles.append(np.full((tile, tile, 3), 60, np.uint8))
     rows = [np.hstack(tiles[i : i + cols]) for i in range(0, len(tiles), cols)]
     cv2.imwrite(str(path), np.vstack(rows))
+
+
+def _photo_with_outline(silhouette):
+    """:func:`photo` of ``silhouette`` (RGB) with the outline that ``extract_contour`` finds in it, in magenta."""
+    from shapes_core.contours import extract_contour
+
+    picture = photo(silhouette)
+    xy = extract_contour(picture)
+    out = np.ascontiguousarray(picture)
+    cv2.polylines(out, [np.round(xy - 0.5).astype(np.int32)], True, (255, 0, 255), 1, cv2.LINE_AA)
+    return out
 
 
 if __name__ == "__main__":  # pragma: no cover - a preview by hand

@@ -152,14 +152,15 @@ def test_two_threads_evaluating_one_morph_get_the_sequential_results(keyframes):
 
 
 def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
-    """The pose path fits (centroid, log radius of gyration, angle) of the sampled keyframes, and each frame
+    """The pose path fits (centroid, log radius of gyration, angle) of the sampled keyframes (Fritsch-Carlson
+    monotone per coordinate), and each frame
     is scaled to the interpolated radius of gyration (at a keyframe: to its own length)."""
     from shapes_core.polygon import polygon_length, radius_of_gyration
 
     pose = morph.chain.pose()
     log_size = np.log(radius_of_gyration(morph.chain.curves))
     flat = np.column_stack([pose.centroid / morph._unit, log_size, pose.angle])
-    r4 = fit_c1(Euclidean(4), flat, morph.times)
+    r4 = fit_c1(Euclidean(4), flat, morph.times, monotone=True)  # the pose track is monotone where its data is
     ts = np.linspace(morph.t_start, morph.t_end, 23)
     ours = morph._pose_at(ts)
     ref = r4.evaluate(ts)

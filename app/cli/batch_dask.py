@@ -65,9 +65,10 @@ def _write(out: Path, fitted: Fitted, *chunks: np.ndarray) -> tuple[str, list[st
     from shapes_core.pipeline import RenderReport, write_project
 
     project, morph, times, messages = fitted  # the project the parent built: not read and parsed again
-    report = RenderReport()
+    report = RenderReport(segments=morph.segment_report)
     written = write_project(project, morph, times, np.concatenate(chunks), out, report=report)
-    notes = [line for line in (report.crossing_summary, report.outside_summary) if line]
+    notes = [f"segment {m}" for m in report.segment_messages]
+    notes += [line for line in (report.crossing_summary, report.outside_summary) if line]
     return str(written), notes, messages
 
 

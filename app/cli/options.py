@@ -56,7 +56,8 @@ def add_extraction_options(p: argparse.ArgumentParser, keyframes: bool = False) 
 
 
 def add_morph_options(p: argparse.ArgumentParser) -> None:
-    """The ``morph`` group: samples, detail, elastic, pose, directions, timing, times, turn limit, loop."""
+    """The ``morph`` group: samples, detail, elastic, pose, directions, timing, times, turn limit, loop, and
+    the keyframes' spline controls (tension, continuity, bias)."""
     g = p.add_argument_group("morph")
     g.add_argument(
         "--samples",
@@ -118,6 +119,35 @@ def add_morph_options(p: argparse.ArgumentParser) -> None:
         action="store_true",
         default=None,
         help="closed loop back to the first keyframe, smooth across the wrap",
+    )
+    _add_spline_options(g)
+
+
+def _add_spline_options(g) -> None:
+    """``--tension``, ``--continuity``, ``--bias``: every keyframe's spline controls (Kochanek–Bartels)."""
+    g.add_argument(
+        "--tension",
+        type=bounded("tension"),
+        default=None,
+        metavar="T",
+        help="spline tension at every keyframe, -1..1 (default: the project's, else 0): > 0 tightens the path "
+        "there (1: it stops at each keyframe), < 0 loosens it (up to twice the velocity)",
+    )
+    g.add_argument(
+        "--continuity",
+        type=bounded("continuity"),
+        default=None,
+        metavar="C",
+        help="spline continuity at every keyframe, -1..1 (default: the project's, else 0): != 0 makes the "
+        "velocities into and out of a keyframe differ (-1: a corner), giving up the smooth (C1) path there",
+    )
+    g.add_argument(
+        "--bias",
+        type=bounded("bias"),
+        default=None,
+        metavar="B",
+        help="spline bias at every keyframe, -1..1 (default: the project's, else 0): > 0 leans the path on "
+        "the way into a keyframe, < 0 on the way out",
     )
 
 

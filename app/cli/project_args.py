@@ -37,6 +37,9 @@ OUTPUT_OPTION_NAMES = (
 #: the ``batch`` options that set a project's morph settings (MorphSettings fields of the same names)
 SETTING_OPTION_NAMES = ("n_samples", "elastic", "pose", "directions", "timing", "loop", "max_rotation", "detail")
 
+#: the ``batch`` options that set every keyframe's spline controls (KeyframeEntry fields of the same names)
+KEYFRAME_OPTION_NAMES = ("tension", "continuity", "bias")
+
 
 def limits_from_args(args: argparse.Namespace) -> Limits:
     """The :class:`~shapes_core.limits.Limits` the command line asks for (the defaults where not given).
@@ -98,6 +101,7 @@ def project_from_args(args: argparse.Namespace, project_file: Path | None = None
         project = Project([KeyframeEntry(Path(p)) for p in images])
     _apply_extraction_options(project, args)
     _apply_settings(project, args)
+    _apply_keyframe_options(project, args)
     changes = {name: getattr(args, name) for name in OUTPUT_OPTION_NAMES if getattr(args, name) is not None}
     for name in ("outline", "background"):
         if changes.get(name) == "none":
@@ -129,6 +133,22 @@ def _apply_extraction_options(project: Project, args: argparse.Namespace) -> Non
             k.extraction = k.extraction.with_(mirror=True)
 
 
+def _apply_keyframe_options(project: Project, args: argparse.Namespace) -> None:
+    """``--tension``/``--continuity``/``--bias`` for every keyframe, each checked against its bound."""
+    from shapes_core.options import BOUNDS
+
+    for name in KEYFRAME_OPTION_NAMES:
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        try:
+            value = BOUNDS[name].check(value, f"--{name}")
+        except ShapeMorphError as exc:
+            raise UsageError(str(exc)) from None
+        for k in project.keyframes:
+            setattr(k, name, value)
+
+
 def _apply_settings(project: Project, args: argparse.Namespace) -> None:
     """The morph options given on the command line, and ``--times`` (explicit timing)."""
     settings = {k: getattr(args, k) for k in SETTING_OPTION_NAMES if getattr(args, k) is not None}
@@ -144,4 +164,10 @@ def _apply_settings(project: Project, args: argparse.Namespace) -> None:
         raise UsageError(str(exc)) from None
 
 
-__all__ = ["OUTPUT_OPTION_NAMES", "SETTING_OPTION_NAMES", "limits_from_args", "project_from_args"]
+__all__ = [
+    "KEYFRAME_OPTION_NAMES",
+    "OUTPUT_OPTION_NAMES",
+    "SETTING_OPTION_NAMES",
+    "limits_from_args",
+    "project_from_args",
+]

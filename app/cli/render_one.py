@@ -66,6 +66,8 @@ def render_one(project: Project, output: Path, *, quiet: bool, limits: Limits, s
         )
     finally:
         bar.done()
+    for message in report.segment_messages:  # the per-segment report: what folds, what the fit did, why
+        print(f"segment {message}", file=sys.stderr)
     if report.crossing is not None:
         # the tangle report: a defect (frames crossing themselves) is a warning, shown also with --quiet
         if report.crossing.any():

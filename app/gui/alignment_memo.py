@@ -1,8 +1,9 @@
 """The last fit's keyframe alignment, kept so that an edit aligns again only what it changed.
 
-A time, hold, ease, timing, loop or directions edit leaves the alignment of the keyframes as it was; an
-outline, a pin or an alignment setting (samples, elastic, max rotation, pose) changes it. The memo hands the
-last :class:`~shapes_core.shape_space.pose.ChainAlignment` back whole when none of those changed
+A time, hold, ease, tension, continuity, bias, timing, loop or directions edit leaves the alignment of the
+keyframes as it was (the path is refitted on the same chain); an outline, a pin or an alignment setting
+(samples, elastic, max rotation, pose) changes it. The memo hands the last
+:class:`~shapes_core.shape_space.pose.ChainAlignment` back whole when none of those changed
 (:meth:`AlignmentMemo.reusable`), and with the index of the first changed outline when only outlines from
 there on changed (:meth:`AlignmentMemo.prefix`): the keyframes before it need no new alignment.
 """

@@ -192,7 +192,9 @@ def fit_morph(
     Parameters
     ----------
     keyframes : list of dict
-        ``outline``, ``time`` (None unless timing is explicit), ``name``, ``image_size`` per keyframe.
+        ``outline``, ``time`` (None unless timing is explicit), ``name``, ``image_size`` per keyframe, and
+        optionally ``hold``, ``ease``, ``pins``, ``tension``, ``continuity``, ``bias``
+        (:class:`shapes_core.morph.Keyframe`'s defaults when left out).
     settings : MorphSettings
     progress, should_stop : callable, optional
     morph_factory : callable, optional
@@ -271,6 +273,9 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
             hold=k.get("hold", 0.0),
             ease=k.get("ease", 1.0),
             pins=k.get("pins"),
+            tension=k.get("tension", 0.0),
+            continuity=k.get("continuity", 0.0),
+            bias=k.get("bias", 0.0),
         )
         for k in keyframes
     ]

@@ -391,19 +391,35 @@ class Document:
         with self._edit(f"Change time of keyframe {self.item(uid).name}"):
             self._set_time(uid, time, fill_times)
 
-    def set_timing(self, uid: int, *, hold: float | None = None, ease: float | None = None) -> None:
-        """Change how long keyframe ``uid`` holds still (``hold``) and its velocity factor (``ease``, 0..1).
+    def set_timing(
+        self,
+        uid: int,
+        *,
+        hold: float | None = None,
+        ease: float | None = None,
+        tension: float | None = None,
+        continuity: float | None = None,
+        bias: float | None = None,
+    ) -> None:
+        """Change keyframe ``uid``'s timing: how long it holds still (``hold``), its velocity factor (``ease``,
+        0..1) and its spline controls (``tension``, ``continuity``, ``bias``, each -1..1; see
+        :class:`shapes_core.morph.Keyframe`). None leaves a value as it is.
 
-        Validated with :data:`shapes_core.options.BOUNDS`; observers hear ``"settings"`` (the morph is refitted).
+        Validated with :data:`shapes_core.options.BOUNDS`; one undoable edit named after the first value that
+        changed; observers hear ``"settings"`` (the morph is refitted).
         """
         item = self.item(uid)
-        new_hold = item.entry.hold if hold is None else BOUNDS["hold"].check(hold)
-        new_ease = item.entry.ease if ease is None else BOUNDS["ease"].check(ease)
-        if (new_hold, new_ease) == (item.entry.hold, item.entry.ease):
+        asked = {"hold": hold, "ease": ease, "tension": tension, "continuity": continuity, "bias": bias}
+        new = {
+            name: getattr(item.entry, name) if value is None else BOUNDS[name].check(value)
+            for name, value in asked.items()
+        }
+        changed = [name for name, value in new.items() if value != getattr(item.entry, name)]
+        if not changed:
             return
-        what = "hold" if new_hold != item.entry.hold else "ease"
-        with self._edit(f"Change {what} of keyframe {item.name}"):
-            item.entry.hold, item.entry.ease = new_hold, new_ease
+        with self._edit(f"Change {changed[0]} of keyframe {item.name}"):
+            for name in changed:
+                setattr(item.entry, name, new[name])
             self._touch()
             self._emit("settings")
 

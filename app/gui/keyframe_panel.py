@@ -1,6 +1,7 @@
-"""The keyframe panel: thumbnails in morph order (drag to reorder), add/remove, per-keyframe time and
-extraction controls (Mirror included) with a live preview, the extraction's warnings, and the mirror hint
-(a blue badge: the keyframe seems to face the other way from the one before)."""
+"""The keyframe panel: thumbnails in morph order (drag to reorder), add/remove, per-keyframe time, timing
+(hold, ease, and the spline's tension, continuity and bias) and extraction controls (Mirror included) with a
+live preview, the extraction's warnings, and the mirror hint (a blue badge: the keyframe seems to face the
+other way from the one before)."""
 
 from __future__ import annotations
 
@@ -32,6 +33,26 @@ from .qt_draw import thumbnail
 THUMB = 72
 PREVIEW = 220
 INVERT_CHOICES = (("Automatic", None), ("Dark object on light", False), ("Light object on dark", True))
+#: the spline controls at a keyframe (Kochanek–Bartels): name, label, tooltip
+TCB_FIELDS = (
+    (
+        "tension",
+        "T",
+        "Tension at this keyframe, -1..1 (default 0): > 0 tightens the path here (1: it stops here), "
+        "< 0 loosens it (up to twice the velocity)",
+    ),
+    (
+        "continuity",
+        "C",
+        "Continuity at this keyframe, -1..1 (default 0): away from 0 the velocities into and out of the "
+        "keyframe differ (-1: a corner); the path is no longer smooth (C1) here",
+    ),
+    (
+        "bias",
+        "B",
+        "Bias at this keyframe, -1..1 (default 0): > 0 leans the path on the way in, < 0 on the way out",
+    ),
+)
 MIRROR_TIP = (
     "Flip the image left-right before extracting the outline: for a keyframe that faces the other "
     "way from its neighbours (a blue ↔ badge suggests it)"
@@ -156,6 +177,29 @@ class KeyframePanel(QWidget):
         timing_row.addWidget(QLabel("ease"))
         timing_row.addWidget(self.ease_spin)
         form.addRow("Hold", timing_row)
+
+        spline_row = QHBoxLayout()
+        self.tcb_spins: dict[str, QDoubleSpinBox] = {}
+        for name, label, tip in TCB_FIELDS:
+            spin = QDoubleSpinBox()
+            spin.setDecimals(2)
+            set_range(spin, name)
+            spin.setSingleStep(0.1)
+            spin.setKeyboardTracking(False)
+            spin.setToolTip(tip)
+            spin.valueChanged.connect(lambda v, name=name: self._timing_edited(**{name: v}))
+            caption = QLabel(label)
+            caption.setToolTip(tip)
+            spline_row.addWidget(caption)
+            spline_row.addWidget(spin)
+            self.tcb_spins[name] = spin
+        self.tension_spin = self.tcb_spins["tension"]
+        self.continuity_spin = self.tcb_spins["continuity"]
+        self.bias_spin = self.tcb_spins["bias"]
+        spline = QLabel("Spline")
+        spline.setToolTip("Tension (T), continuity (C) and bias (B) of the path at this keyframe")
+        spline_row.insertWidget(0, spline)
+        form.addRow(spline_row)
 
         thr_row = QHBoxLayout()
         self.auto_threshold = QCheckBox("Auto")
@@ -294,6 +338,7 @@ class KeyframePanel(QWidget):
                 self.time_spin,
                 self.hold_spin,
                 self.ease_spin,
+                *self.tcb_spins.values(),
                 self.auto_threshold,
                 self.threshold_slider,
                 self.invert_combo,
@@ -305,6 +350,8 @@ class KeyframePanel(QWidget):
         self.time_spin.setValue(t if t is not None else float(self.doc.index_of(uid)))
         self.hold_spin.setValue(k.entry.hold)
         self.ease_spin.setValue(k.entry.ease)
+        for name, spin in self.tcb_spins.items():
+            spin.setValue(getattr(k.entry, name))
         self.auto_threshold.setChecked(ex.threshold is None)
         shown = ex.threshold if ex.threshold is not None else getattr(k.info, "threshold", 0.5)
         self.threshold_slider.setValue(int(round(100 * min(max(shown, 0.01), 0.99))))

@@ -45,7 +45,8 @@ EXTRACTED_DELAY_MS = 15
 
 class FitInput:
     """What a fit is fitted from: the keyframes as :func:`~app.gui.compute.fit_morph` takes them (outline,
-    time, name, image size, hold, ease, pins), the settings, the morph factory and the keyframes' uids.
+    time, name, image size, hold, ease, tension, continuity, bias, pins), the settings, the morph factory and
+    the keyframes' uids.
 
     Two are equal when a fit of one gives the fit of the other: the same values, arrays compared element by
     element (the same array object is equal at once).
@@ -95,6 +96,25 @@ def _same_keyframe(a: dict, b: dict) -> bool:
         elif x != y:
             return False
     return True
+
+
+def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None) -> dict:
+    """Keyframe ``k`` as :func:`~app.gui.compute.fit_morph` takes it: its outline, its time (with ``explicit``
+    timing; else None), name, image size, timing (hold, ease, tension, continuity, bias) and ``pins`` (its pins
+    to the next keyframe of the morph, or None)."""
+    entry = k.entry
+    return dict(
+        outline=k.outline,
+        time=entry.time if explicit else None,
+        name=k.name,
+        image_size=k.image_size,
+        hold=entry.hold,
+        ease=entry.ease,
+        tension=entry.tension,
+        continuity=entry.continuity,
+        bias=entry.bias,
+        pins=pins,
+    )
 
 
 class SessionListener:
@@ -451,14 +471,8 @@ class Session:
         self._hints_after_fit = items
         explicit = self.doc.settings.timing == "explicit"
         keyframes = [
-            dict(
-                outline=k.outline,
-                time=k.entry.time if explicit else None,
-                name=k.name,
-                image_size=k.image_size,
-                hold=k.entry.hold,
-                ease=k.entry.ease,
-                pins=k.entry.pin_array() if nxt is not None and self.doc.next_item(k.uid) is nxt else None,
+            _fit_keyframe(
+                k, explicit, k.entry.pin_array() if nxt is not None and self.doc.next_item(k.uid) is nxt else None
             )
             for k, nxt in zip(items, [*items[1:], None])
         ]
@@ -572,6 +586,10 @@ class Session:
             from shapes_core.pipeline import crossing_summary
 
             text += f"; {crossing_summary(cache.crossing)} (red on the timeline)"
+        # the morph's per-segment report: what folds, what the fit did about it, and why
+        noted = [r.message for r in self.fit.morph.segment_report if r.folds or r.tempered]
+        if noted:
+            text += "; segment " + "; segment ".join(noted)
         self.ready_text = text
         self.listener.status(text + "; the speed plot is still filling")
         self.listener.frames_done(cache)

@@ -31,7 +31,7 @@ from ..shape_space.space import ShapeSpace
 from .framing import Framing
 from .keyframes import Keyframe, align_keyframes
 from .timing import MorphTiming
-from .untangle import untangled_fit
+from .untangle import SegmentFit, untangled_fit
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,6 +56,9 @@ class MorphPath:
         The path in shape space (points are SRV arrays), on the path times.
     velocity_scale : ndarray of shape (n,)
         The velocity factors of the shape path's fit: ease (0 at a hold) times what untangling took out.
+    segment_fits : list of SegmentFit
+        Per segment, its folds and what the fit did about them (:class:`~.untangle.SegmentFit`); empty when
+        the fit was not checked (``untangle=False``, or a single geodesic).
     framing : Framing
         The frame's size and the pose path.
     timings : dict
@@ -71,6 +74,7 @@ class MorphPath:
     detail: DetailLayer | None
     shape_curve: PiecewiseBezier
     velocity_scale: np.ndarray
+    segment_fits: list[SegmentFit]
     framing: Framing
     timings: dict[str, float]
 
@@ -99,8 +103,8 @@ def fit_path(
         ``n_samples``, ``elastic``, ``max_rotation`` and ``pose``: reused instead of aligning again. Ignored
         when its shape does not fit.
     untangle : bool
-        Take the velocity out where the C1 fit would tangle an outline that the geodesics do not (the
-        default). False skips that check (about half the fit's time): for an editor's quick preview.
+        Untangle the C1 fit where it would tangle an outline that the geodesics do not (the default;
+        :mod:`~.untangle`). False skips that check (about half the fit's time): for an editor's quick preview.
 
     Returns
     -------
@@ -148,13 +152,26 @@ def fit_path(
 
     check_stop(should_stop, "cancelled while fitting the path")
     detail = DetailLayer.build(chain.outlines, chain.params, chain.curves) if settings.detail else None
-    shape_curve, velocity_scale = untangled_fit(space, q, timing, settings, detail, should_stop, untangle)
+    shape_curve, velocity_scale, segment_fits = untangled_fit(
+        space, q, timing, settings, detail, should_stop, untangle, tcb=timing.tcb
+    )
     report(0.9)
     framing = Framing.fit(keyframes, chain, space, timing, settings)
     timings["fit"] = clock() - started - timings["alignment"] - timings["distances"]
     report(1.0)
     return MorphPath(
-        keyframes, settings, space, chain, distances, timing, detail, shape_curve, velocity_scale, framing, timings
+        keyframes,
+        settings,
+        space,
+        chain,
+        distances,
+        timing,
+        detail,
+        shape_curve,
+        velocity_scale,
+        segment_fits,
+        framing,
+        timings,
     )
 
 

@@ -105,6 +105,8 @@ class Framing:
             periodic=settings.loop,
             period_shift=shift,
             velocity_scale=timing.ease,
+            monotone=True,
+            tcb=timing.tcb,
         )
         size = frame_size(keyframes, chain.outlines)
         scale, centre = normalised_frame(space.to_curve(chain.q), size)

@@ -2,7 +2,9 @@
 
 Each keyframe's outline is resampled to ``n_samples`` points and aligned to the previous one (rotation and
 starting point by FFT, optionally elastic reparametrisation, through the keyframes' correspondence pins):
-:func:`~shapes_core.shape_space.pose.align_chain`, here with a morph's settings.
+:func:`~shapes_core.shape_space.pose.align_chain`, here with a morph's settings. With elastic matching the
+correspondence is tangle-aware (:mod:`.correspondence`): where the best alignment's geodesic folds an outline,
+a near-optimal one that folds less is taken.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from numpy.typing import ArrayLike
 from ..settings import MorphSettings
 from ..shape_space.pins import PinError
 from ..shape_space.pose import ChainAlignment, align_chain, carried_chain
+from ..shape_space.space import ShapeSpace
+from .correspondence import FoldAwareChoice
 
 
 @dataclass
@@ -26,6 +30,13 @@ class Keyframe:
     ``hold`` is how long (in morph time) the shape stays still at this keyframe; ``ease`` scales the path's
     velocity at it (1: the C1 fit's own, 0: it slows to rest there). A held keyframe is reached and left at
     rest, so the path stays C1 across the hold.
+
+    ``tension``, ``continuity`` and ``bias`` (each in [-1, 1], default 0) are the animator's spline controls
+    (Kochanek–Bartels) at this keyframe, applied to both the shape path and the pose path: tension > 0
+    tightens the path there (1: it stops), < 0 loosens it, past the overshoot bound the fit keeps by default,
+    up to twice the velocity; bias > 0 leans the path on the way in, < 0 on the way out; continuity != 0 makes
+    the velocities on the two sides differ (-1: a corner), giving up C1 at this keyframe by request
+    (:func:`~shapes_core.bezier.fit_c1`, ``tcb``).
 
     ``pins`` (shape (m, 2, 2), or None) pair points of this outline with points of the next keyframe's
     outline, in the outlines' coordinates: ``pins[k] = ((x, y) here, (x, y) on the next)``. The matching of
@@ -41,6 +52,9 @@ class Keyframe:
     hold: float = 0.0
     ease: float = 1.0
     pins: ArrayLike | None = None
+    tension: float = 0.0
+    continuity: float = 0.0
+    bias: float = 0.0
 
 
 def align_keyframes(
@@ -79,7 +93,12 @@ def align_keyframes(
     n, elastic = settings.n_samples, settings.elastic
     if quick and reuse is not None:
         return carried_chain(reuse[0], outlines, reuse[1], n, elastic, max_rotation=max_rotation, pins=pins)
-    return align_chain(outlines, n, elastic, max_rotation=max_rotation, pins=pins, reuse=reuse)
+    choose = None
+    if elastic:
+        # geodesics as the fit will take them: re-optimising the rotation only without a turn limit
+        space = ShapeSpace(n_samples=n, elastic=elastic, realign=max_rotation is None)
+        choose = FoldAwareChoice(space)
+    return align_chain(outlines, n, elastic, max_rotation=max_rotation, pins=pins, reuse=reuse, choose=choose)
 
 
 def _chain_pins(keyframes: Sequence[Keyframe], loop: bool) -> list:

@@ -119,6 +119,8 @@ class MorphTiming:
     ease : ndarray of shape (n,)
         Velocity factor of the fit at each keyframe: its ease, or 0 where it is held.
     loop : bool
+    tcb : ndarray of shape (n, 3) or None
+        The keyframes' tension, continuity and bias (:class:`Keyframe`); None where all are 0.
     """
 
     times: np.ndarray
@@ -127,6 +129,7 @@ class MorphTiming:
     hold_starts: np.ndarray
     ease: np.ndarray
     loop: bool
+    tcb: np.ndarray | None = None
 
     @classmethod
     def build(cls, keyframes: Sequence[Keyframe], settings: MorphSettings, distances: ArrayLike) -> MorphTiming:
@@ -165,6 +168,7 @@ class MorphTiming:
             hold_starts=path_times[:n] + before[:n],
             ease=ease,
             loop=settings.loop,
+            tcb=_checked_tcb(keyframes),
         )
 
     @property
@@ -238,6 +242,15 @@ class MorphTiming:
 
 def _checked_hold(keyframe: Keyframe, i: int) -> float:
     return float(BOUNDS["hold"].check(keyframe.hold, f"keyframe {i + 1}'s hold"))
+
+
+def _checked_tcb(keyframes: Sequence[Keyframe]) -> np.ndarray | None:
+    names = ("tension", "continuity", "bias")
+    tcb = np.array(
+        [[BOUNDS[n].check(getattr(k, n), f"keyframe {i + 1}'s {n}") for n in names] for i, k in enumerate(keyframes)],
+        dtype=float,
+    )
+    return tcb if np.any(tcb) else None
 
 
 def _checked_ease(keyframe: Keyframe, i: int) -> float:

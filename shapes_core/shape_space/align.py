@@ -596,6 +596,73 @@ def align_to_reference(
     return reverse
 
 
+#: the gentler warp bound of the alternative alignments (:func:`alignment_candidates`): a warp that may not
+#: squeeze parts of an outline as hard folds less often on the way
+GENTLE_SLOPES = (3.0, 2.0)
+#: rotation / start-point seeds whose elastic matches are alternatives of their own
+CANDIDATE_SEEDS = 6
+
+
+def alignment_candidates(
+    q0: np.ndarray,
+    ref_curve: np.ndarray,
+    poly: np.ndarray,
+    subsample: bool = True,
+    rotation_range: tuple[float, float] | None = None,
+    ref_theta: float = 0.0,
+    best: Alignment | None = None,
+) -> list[Alignment]:
+    """Near-optimal elastic alignments of an outline to a reference, best first: the alternatives a morph
+    may prefer when the best one's geodesic folds an outline.
+
+    The candidates are the two-sided best match (:func:`align_to_reference`, always first), the direct and
+    the reverse match each on its own, the same under the gentler warp bounds :data:`GENTLE_SLOPES`, and the
+    direct match started from each of the other :data:`CANDIDATE_SEEDS` rotation / start-point seeds alone
+    (the best match follows only the most promising one). Duplicates (the same warp to 1e-6) are dropped.
+
+    Parameters
+    ----------
+    q0, ref_curve, poly, subsample, rotation_range, ref_theta
+        As for :func:`align_to_reference` (elastic matching is implied).
+    best : Alignment, optional
+        :func:`align_to_reference`'s result for these arguments, when the caller has it: it is returned first
+        as it is (the same alignment, computed again, otherwise).
+
+    Returns
+    -------
+    list of Alignment
+        The first is what :func:`align_to_reference` returns; the rest by decreasing ``value``.
+    """
+    n = q0.shape[0]
+    back_range = None if rotation_range is None else (ref_theta - rotation_range[0], rotation_range[1])
+    q_poly = srv_of_outline(poly, n)
+    sampler = _Sampler(poly)
+    ref_fractions = arc_fractions(ref_curve)
+
+    def reverse(slope):
+        back = align_outline(q_poly, ref_curve, True, subsample, rotation_range=back_range, max_slope=slope)
+        u = limit_slope(_invert_params(back.u, ref_fractions), slope)
+        return _rotated_onto(q0, rotation_range, u, *sampler.unit_srv(u))
+
+    found = []
+    for slope in (MAX_SLOPE, *GENTLE_SLOPES):
+        found.append(align_outline(q0, poly, True, subsample, rotation_range=rotation_range, max_slope=slope))
+        found.append(reverse(slope))
+    aligner = _Aligner(q0, poly, subsample, rotation_range, 4, MAX_SLOPE)
+    for seed in aligner.seeds(CANDIDATE_SEEDS)[1:]:
+        found.append(aligner.elastic([seed], 4))
+    for al in found:
+        al.q = project_to_closed(al.q)
+    first = max(found[:2], key=lambda a: a.value)  # align_to_reference's choice
+    rest = sorted((a for a in found if a is not first), key=lambda a: -a.value)
+    best = first if best is None else best
+    out = [best]
+    for al in rest:
+        if all(np.max(np.abs(np.mod(al.u - o.u + 0.5, 1.0) - 0.5)) > 1e-6 for o in out):
+            out.append(al)
+    return out
+
+
 def srv_of_outline(poly: np.ndarray, n_samples: int) -> np.ndarray:
     """Unit-length SRV in C of an outline sampled uniformly from its first vertex: shape ``(n_samples, 2)``."""
     return _unit_srv(poly, np.arange(n_samples) / n_samples)[0]
@@ -603,9 +670,11 @@ def srv_of_outline(poly: np.ndarray, n_samples: int) -> np.ndarray:
 
 __all__ = [
     "Alignment",
+    "GENTLE_SLOPES",
     "MAX_SLOPE",
     "align_outline",
     "align_to_reference",
+    "alignment_candidates",
     "best_rotation_shift",
     "limit_slope",
     "limited_rotation",

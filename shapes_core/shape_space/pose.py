@@ -12,8 +12,8 @@ consecutive ones differ by less than pi.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -26,7 +26,15 @@ from ..polygon import (
     radius_of_gyration,
     sample_closed,
 )
-from .align import _rotated_onto, _unit_srv, align_to_reference, srv_of_outline, wrap_angle
+from .align import (
+    Alignment,
+    _rotated_onto,
+    _unit_srv,
+    align_to_reference,
+    alignment_candidates,
+    srv_of_outline,
+    wrap_angle,
+)
 from .closed import project_to_closed
 from .pins import align_through_pins, check_pin_array, pin_fractions
 from .srv import check_n_samples, prepare_outline, rotate
@@ -152,6 +160,11 @@ class ChainAlignment:
     outlines : list of ndarray of shape (M_i, 2)
         The keyframe outlines as validated (counter-clockwise, no repeated vertex): ``params`` are arc-length
         fractions along these.
+    folds : ndarray of shape (n, 3)
+        For keyframe ``i >= 1`` aligned by a ``choose`` of :func:`align_chain`: how many checked in-between
+        shapes of the geodesic from keyframe ``i - 1`` fold (cross themselves) with the best alignment, with
+        the one chosen, and how many candidates were compared (0 when only the best was looked at). -1
+        where nothing was checked (no ``choose``, pins, rigid matching; row 0).
     """
 
     q: np.ndarray
@@ -162,6 +175,7 @@ class ChainAlignment:
     curves: np.ndarray
     values: np.ndarray
     outlines: list[np.ndarray]
+    folds: np.ndarray = field(default_factory=lambda: np.full((0, 3), -1))
 
     def pose(self, i: int | None = None) -> Pose:
         """Pose of keyframe ``i`` (all keyframes, batched, if ``i`` is None)."""
@@ -192,6 +206,7 @@ def align_chain(
     max_rotation: float | None = None,
     pins: Sequence[ArrayLike | None] | None = None,
     reuse: tuple[ChainAlignment, int] | None = None,
+    choose: AlignmentChoice | None = None,
 ) -> ChainAlignment:
     """Align each keyframe outline to the previous aligned one and record its pose.
 
@@ -223,6 +238,14 @@ def align_chain(
         ``k`` outlines (and pins between them) with the same settings, and only the later ones are aligned:
         the result is the same as aligning them all (each keyframe depends only on the ones before it). An
         editor passes its last chain and the first keyframe that changed.
+    choose : callable, optional
+        ``choose(i, q_prev, best, candidates) -> (alignment, folds_best, folds_chosen, compared)``: with
+        elastic matching and no pins, keyframe ``i`` is aligned by the alignment this returns: ``best`` (the
+        alignment :func:`align_chain` makes without it) or one of ``candidates()`` (which computes
+        :func:`~.align.alignment_candidates`, near-optimal alternatives, ``best`` first, only when called);
+        the three counts go to :attr:`ChainAlignment.folds`. A morph passes one that prefers alignments
+        whose geodesic does not fold an outline (:mod:`shapes_core.morphing.correspondence`). Default: the
+        best alignment.
 
     Returns
     -------
@@ -250,7 +273,7 @@ def align_chain(
         keep = max(0, min(int(reuse[1]), len(polys), reuse[0].q.shape[0]))
         chain.copy_from(reuse[0], keep)
     for i in range(max(keep, 1), len(polys)):
-        chain.align(i, pin_arrays[i - 1], elastic, subsample, max_rotation)
+        chain.align(i, pin_arrays[i - 1], elastic, subsample, max_rotation, choose)
     return chain.result()
 
 
@@ -319,6 +342,10 @@ def _checked_max_rotation(max_rotation):
     return float(max_rotation)
 
 
+#: ``choose(i, q_prev, best, candidates) -> (alignment, folds of the best, folds of the chosen, compared)``
+AlignmentChoice = Callable[[int, np.ndarray, Alignment, Callable[[], list[Alignment]]], tuple[Alignment, int, int, int]]
+
+
 class _Chain:
     """The arrays of a chain alignment being built, keyframe by keyframe."""
 
@@ -330,6 +357,7 @@ class _Chain:
         self.thetas = np.zeros(n)
         self.values = np.ones(n)
         self.angles = np.zeros(n)
+        self.folds = np.full((n, 3), -1)
         self.params[0] = np.arange(n_samples) / n_samples
         self.q[0] = srv_of_outline(polys[0], n_samples)
 
@@ -338,13 +366,16 @@ class _Chain:
         self.q[:count], self.params[:count] = chain.q[:count], chain.params[:count]
         self.values[:count], self.angles[:count] = chain.values[:count], chain.angles[:count]
         self.thetas[:count] = -chain.angles[:count]
+        if chain.folds.shape[0] >= count:
+            self.folds[:count] = chain.folds[:count]
 
     def _limit(self, i, max_rotation):
         # pose angle phi_i = -theta_i; limiting |phi_i - phi_{i-1}| means theta_i near -phi_{i-1}
         return None if max_rotation is None else (-self.angles[i - 1], max_rotation)
 
-    def align(self, i, pins, elastic, subsample, max_rotation) -> None:
-        """Keyframe ``i`` aligned to keyframe ``i - 1`` (through ``pins`` when there are any)."""
+    def align(self, i, pins, elastic, subsample, max_rotation, choose=None) -> None:
+        """Keyframe ``i`` aligned to keyframe ``i - 1`` (through ``pins`` when there are any; by ``choose``
+        among the near-optimal candidates when it is given, elastic, without pins)."""
         limit = self._limit(i, max_rotation)
         polys, params = self.polys, self.params
         if len(pins):
@@ -353,15 +384,24 @@ class _Chain:
             positions = outline_to_morph_parameter(fa, params[i - 1])
             al = align_through_pins(self.q[i - 1], polys[i], positions, fb, elastic, limit, where=where)
         else:
+            ref = sample_closed(polys[i - 1], params[i - 1])
             al = align_to_reference(
                 self.q[i - 1],
-                sample_closed(polys[i - 1], params[i - 1]),
+                ref,
                 polys[i],
                 elastic=elastic,
                 subsample=subsample,
                 rotation_range=limit,
                 ref_theta=self.thetas[i - 1],
             )
+            if choose is not None and elastic:
+                q_prev, theta_prev = self.q[i - 1], self.thetas[i - 1]
+
+                def candidates() -> list[Alignment]:
+                    return alignment_candidates(q_prev, ref, polys[i], subsample, limit, theta_prev, best=al)
+
+                al, *counts = choose(i, q_prev, al, candidates)
+                self.folds[i] = counts
         self.set(i, al.q, al.u, al.theta, al.value)
 
     def carry(self, i, old: ChainAlignment, max_rotation) -> None:
@@ -391,6 +431,7 @@ class _Chain:
             curves=curves,
             values=self.values,
             outlines=self.polys,
+            folds=self.folds,
         )
 
 

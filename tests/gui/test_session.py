@@ -33,6 +33,7 @@ class FakeMorph:
         self.centres = np.array([o.mean(axis=0) for o in outlines])
         self.radii = np.array([np.linalg.norm(o - o.mean(axis=0), axis=1).mean() for o in outlines])
         self.keyframe_outlines = [self._circle(c, r) for c, r in zip(self.centres, self.radii)]
+        self.segment_report = []  # a circle never folds (Morph.segment_report)
 
     def _circle(self, centre, radius):
         a = np.linspace(0, 2 * np.pi, self.N, endpoint=False)

@@ -1,0 +1,139 @@
+"""Morphs between dissimilar shapes (issue 20): correspondence that avoids folds, untangling that keeps the
+path moving, a fit that does not balloon, and the per-segment report. The shapes are the project's own
+(:mod:`hard_shapes`); ``benchmarks/bench_dissimilar.py`` prints the whole table, MPEG-7 chains included."""
+
+import morph_quality as mq
+import numpy as np
+import pytest
+from hard_shapes import SHAPES
+
+from shapes_core.morph import Morph
+from shapes_core.morphing.correspondence import DISTANCE_SLACK, FOLD_CHECKS, FoldAwareChoice
+from shapes_core.morphing.untangle import MIN_VELOCITY_FACTOR
+from shapes_core.settings import MorphSettings
+from shapes_core.shape_space import ShapeSpace, align_chain
+
+
+def keyframes(*names):
+    return [mq.image_keyframe(SHAPES[n](), n) for n in names]
+
+
+@pytest.fixture(scope="module")
+def horse_deer_camel():
+    keys = keyframes("horse", "deer", "camel")
+    return keys, Morph(keys, MorphSettings())
+
+
+@pytest.fixture(scope="module")
+def horse_deer_camel_row(horse_deer_camel):
+    return mq.sequence_row("horse -> deer -> camel", horse_deer_camel[0])
+
+
+def test_horse_deer_camel_meets_every_target_of_the_table(horse_deer_camel_row):
+    """Before issue 20 this morph crossed itself in 45 % of its in-between frames (the C0 geodesic of its
+    correspondence 64 %) and stopped at the deer (velocity zeroed by untangling)."""
+    row = horse_deer_camel_row
+    assert row["crossings_default"] <= mq.CROSSING_MAX
+    assert row["crossings_default"] <= min(row["crossings_naive"], row["crossings_c0"])
+    assert row["resting"] == 0, row["speed_ratios"]
+    assert row["size_excess"] <= mq.SIZE_EXCESS_MAX and row["extent_excess"] <= mq.EXTENT_EXCESS_MAX
+    assert not mq.naive_looks_better(row)
+
+
+def test_the_cup_octopus_deer_bird_morph_does_not_balloon():
+    """The fit's handles stay in each segment's corridor: before, a frame here was 33 % larger than both its
+    keyframes (the corridor bound of the shape path and the monotone pose track take that out)."""
+    row = mq.sequence_row("cup -> octopus -> deer -> bird", keyframes("cup", "octopus", "deer", "bird"))
+    assert row["size_excess"] <= mq.SIZE_EXCESS_MAX
+    assert row["resting"] == 0, row["speed_ratios"]
+
+
+def test_fold_aware_choice_picks_a_near_alignment_that_folds_less():
+    keys = keyframes("horse", "deer", "camel")
+    outlines = [k.outline for k in keys]
+    settings = MorphSettings()
+    space = ShapeSpace(settings.n_samples, True, realign=False)
+    limit = settings.rotation_limit
+    plain = align_chain(outlines, settings.n_samples, True, max_rotation=limit)
+    chosen = align_chain(outlines, settings.n_samples, True, max_rotation=limit, choose=FoldAwareChoice(space))
+    folds = chosen.folds
+    assert np.all(folds[0] == -1)  # the first keyframe is aligned to nothing
+    assert np.all(folds[1:, 1] <= folds[1:, 0])  # never more folds than the best alignment
+    improved = np.flatnonzero(folds[1:, 1] < folds[1:, 0]) + 1
+    assert improved.size > 0
+    choice = FoldAwareChoice(space)
+    for i in improved:  # the counts are those of the geodesics, recomputed independently here
+        shapes = space.geodesic(chosen.q[i - 1], chosen.q[i], FOLD_CHECKS)
+        from shapes_core.polygon import crossing_frames
+
+        assert crossing_frames(space.to_curve(shapes)).sum() == folds[i, 1]
+        best_d = float(space.dist(plain.q[i - 1], plain.q[i]))
+        assert float(space.dist(chosen.q[i - 1], chosen.q[i])) <= (1 + DISTANCE_SLACK) * best_d + 1e-9
+    assert choice.slack == DISTANCE_SLACK
+    # the elastic distance the library reports is the best alignment's, not the morph's choice
+    free = ShapeSpace(settings.n_samples, True)
+    d = float(free.distance(outlines[0], outlines[1]))
+    assert d == pytest.approx(float(ShapeSpace(settings.n_samples, True).distance(outlines[0], outlines[1])))
+
+
+def test_a_pair_whose_best_alignment_does_not_fold_keeps_it():
+    keys = keyframes("heart", "apple")
+    outlines = [k.outline for k in keys]
+    space = ShapeSpace(200, True)
+    plain = align_chain(outlines, 200, True)
+    chosen = align_chain(outlines, 200, True, choose=FoldAwareChoice(space))
+    assert tuple(chosen.folds[1]) == (0, 0, 0)
+    np.testing.assert_array_equal(chosen.q, plain.q)
+
+
+def test_untangling_keeps_the_keyframes_moving_and_c1(horse_deer_camel):
+    _, morph = horse_deer_camel
+    assert np.all(morph.velocity_scale >= MIN_VELOCITY_FACTOR)
+    curve = morph.shape_curve
+    space = morph.space
+    for j, t in enumerate(curve.times[1:-1]):  # one-sided velocities at the interior keyframe agree
+        eps = 1e-5
+        left = space.log(curve.evaluate(np.array([t]))[0], curve.evaluate(np.array([t - eps]))[0]) / -eps
+        right = space.log(curve.evaluate(np.array([t]))[0], curve.evaluate(np.array([t + eps]))[0]) / eps
+        assert np.linalg.norm(left - right) <= 1e-2 * np.linalg.norm(right)
+        assert np.linalg.norm(right) > 0.1 * np.linalg.norm(curve.knot_velocities[j]) > 0
+
+
+def test_the_pull_moves_a_segment_towards_its_geodesic_and_leaves_the_knots():
+    keys = keyframes("octopus", "bat", "horse")
+    morph = Morph(keys, MorphSettings())
+    pulled = [f for f in morph.path.segment_fits if f.pull > 0]
+    assert pulled, [f for f in morph.path.segment_fits]
+    curve = morph.shape_curve
+    k = pulled[0].index
+    s = np.array([0.5])
+    geo = morph.space.geodesic(curve.segments[k][0], curve.segments[k][-1], s)
+    unpulled_pull, curve.geodesic_pull = curve.geodesic_pull, None
+    try:
+        plain_mid = curve.evaluate_local(np.array([k]), s)[0]
+        plain_ends = curve.evaluate_local(np.array([k, k]), np.array([0.0, 1.0]))
+    finally:
+        curve.geodesic_pull = unpulled_pull
+    mid = curve.evaluate_local(np.array([k]), s)[0]
+    ends = curve.evaluate_local(np.array([k, k]), np.array([0.0, 1.0]))
+    np.testing.assert_allclose(ends, plain_ends, atol=1e-12)
+    assert morph.space.dist(mid, geo[0]) < morph.space.dist(plain_mid, geo[0])
+
+
+def test_the_segment_report_names_what_folds_and_why(horse_deer_camel):
+    keys, morph = horse_deer_camel
+    report = morph.segment_report
+    assert [r.index for r in report] == [0, 1]
+    assert [r.names for r in report] == [("horse", "deer"), ("deer", "camel")]
+    for r, fit in zip(report, morph.path.segment_fits):
+        assert (r.path_folds, r.pull, r.velocity_factor) == (fit.path_folds, fit.pull, fit.velocity_factor)
+        assert r.message.startswith(f"{r.names[0]} -> {r.names[1]}: ")
+    chosen = [r for r in report if r.best_alignment_folds]
+    assert chosen and all("alignment" in r.message or "geodesic" in r.message for r in chosen)
+
+
+def test_a_segment_whose_every_candidate_folds_says_so():
+    morph = Morph(keyframes("camel", "octopus", "bird"), MorphSettings())
+    folding = [r for r in morph.segment_report if r.geodesic_folds > 0 and r.candidates_compared]
+    assert folding
+    assert all("the geodesic itself folds at every alignment tried" in r.message for r in folding)
