@@ -137,3 +137,17 @@ def test_a_segment_whose_every_candidate_folds_says_so():
     folding = [r for r in morph.segment_report if r.geodesic_folds > 0 and r.candidates_compared]
     assert folding
     assert all("the geodesic itself folds at every alignment tried" in r.message for r in folding)
+
+
+def test_a_pulled_morph_stays_c1_the_velocity_jump_halves_with_each_doubling_of_frames():
+    morph = Morph(keyframes("octopus", "bat", "horse"), MorphSettings())
+    assert any(f.pull > 0 for f in morph.path.segment_fits)
+    t = float(morph.times[1])
+    jumps = []
+    for h in (0.02, 0.01, 0.005):
+        before, at, after = morph.outlines(np.array([t - h, t, t + h]))
+        jumps.append(np.abs((after - at) - (at - before)).max() / h)
+    speed = np.abs(morph.outlines(np.array([t + 0.005]))[0] - morph.outlines(np.array([t]))[0]).max() / 0.005
+    assert speed > 0
+    ratios = np.array(jumps[1:]) / np.array(jumps[:-1])
+    assert np.all(ratios < 0.6), (jumps, ratios)
