@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from .timing import MorphTiming
 
 #: local parameters at which each segment of the shape path is checked for outlines that cross themselves
-TANGLE_CHECKS = np.linspace(0.0, 1.0, 21)[1:-1]
+TANGLE_CHECKS = np.linspace(0.0, 1.0, 12)[1:-1]
 #: (strength, ramp) of the pull towards the geodesic tried, in turn, on a segment that tangles where its
 #: geodesic does not (:func:`~shapes_core.bezier.pull_weight`): half, then full in the middle, then full ever
 #: closer to the keyframes
