@@ -140,8 +140,12 @@ def test_the_message_names_the_keyframe_and_the_fix():
 
 def test_the_outlines_are_compared_as_the_user_has_them():
     a, m = letter_p(), mirror_outline(letter_p())
-    assert [h.index for h in mirror_hints([a, m, m])] == [1]  # the third matches the second as it is
-    assert [h.index for h in mirror_hints([a, m, a])] == [1, 2]
+    # along the chain as it will be once the hints are followed: with the second keyframe mirrored, the
+    # third (facing as the second did) faces the other way from it, and one facing as the first does not
+    first, second = mirror_hints([a, m, m])
+    assert (first.index, first.previous_mirrored) == (1, False)
+    assert (second.index, second.previous_mirrored) == (2, True)
+    assert [h.index for h in mirror_hints([a, m, a])] == [1]
     assert mirror_hints([m, mirror_outline(m)]) != []  # a mirrored first keyframe too
     assert mirror_hints([m, m + 7]) == []
 
@@ -222,10 +226,11 @@ def test_the_coarse_screen_changes_no_verdict(monkeypatch):
 
 
 def test_with_the_morph_s_turn_limit_the_hint_also_compares_the_matches_the_morph_makes():
-    """A horse facing left before a deer facing right (the procedural test shapes): at any rotation the
-    mirrored deer is 2.7 % closer, within the morph's 45 degrees 5.5 % (the horse cannot be turned over onto
-    the deer, so the morph matches head to tail). With the limit the larger gain decides, and its distances
-    are the morph's own (``Morph.distances``, an independent path through the keyframe chain)."""
+    """A deer facing left before a rearing horse facing right (the procedural test shapes): at any rotation
+    the mirrored horse is 10 % closer, within the morph's 45 degrees 18 % (the deer cannot be turned over onto
+    the horse, so the morph matches head to tail); no in-between shape crosses itself either way. The pair is
+    matched as the morph matches it, with or without the limit, and the distances are the morph's own
+    (``Morph.distances``, an independent path through the keyframe chain)."""
     import math
     import sys
     from pathlib import Path
@@ -237,28 +242,30 @@ def test_with_the_morph_s_turn_limit_the_hint_also_compares_the_matches_the_morp
     from shapes_core.morph import Keyframe, Morph
     from shapes_core.settings import MorphSettings
 
-    horse = extract_contour(hs.horse(0.0, "left"))
-    deer = extract_contour(hs.deer(0.15, "right"))
+    deer = extract_contour(hs.deer(0.15, "left"))
+    horse = extract_contour(hs.horse(0.25, "right"))
     settings = MorphSettings(n_samples=N)
     limit = settings.rotation_limit
     assert limit == pytest.approx(math.radians(45.0))
-    free = mirror_hints([horse, deer], threshold=0.0, min_difference=0.0)
-    limited = mirror_hints([horse, deer], threshold=0.0, min_difference=0.0, max_rotation=limit)
+    free = mirror_hints([deer, horse], threshold=0.0, min_difference=0.0)
+    limited = mirror_hints([deer, horse], threshold=0.0, min_difference=0.0, max_rotation=limit)
     assert len(free) == 1 and len(limited) == 1
     assert limited[0].gain > free[0].gain + 0.01, (free, limited)
-    morph_d = Morph([Keyframe(horse), Keyframe(deer)], settings).distances[0]
-    morph_d_m = Morph([Keyframe(horse), Keyframe(mirror_outline(deer))], settings).distances[0]
-    assert limited[0].distance == pytest.approx(morph_d, rel=1e-9)
-    assert limited[0].mirrored_distance == pytest.approx(morph_d_m, rel=1e-9)
+    for hint, morph_settings in ((limited[0], settings), (free[0], MorphSettings(n_samples=N, max_rotation=180))):
+        morph_d = Morph([Keyframe(deer), Keyframe(horse)], morph_settings).distances[0]
+        morph_d_m = Morph([Keyframe(deer), Keyframe(mirror_outline(horse))], morph_settings).distances[0]
+        assert hint.distance == pytest.approx(morph_d, rel=1e-9)
+        assert hint.mirrored_distance == pytest.approx(morph_d_m, rel=1e-9)
+        assert hint.crossings == hint.mirrored_crossings  # the distances decide
     # a threshold between the two gains: only the comparison with the morph's limit gives the hint
     between = (free[0].gain + limited[0].gain) / 2
-    assert mirror_hints([horse, deer], threshold=between, min_difference=0.0) == []
+    assert mirror_hints([deer, horse], threshold=between, min_difference=0.0) == []
     assert [
-        h.index for h in mirror_hints([horse, deer], threshold=between, min_difference=0.0, max_rotation=limit)
+        h.index for h in mirror_hints([deer, horse], threshold=between, min_difference=0.0, max_rotation=limit)
     ] == [1]
     # same-facing keyframes get no hint either way
-    right = extract_contour(hs.horse(0.0, "right"))
-    assert mirror_hints([right, deer], max_rotation=limit) == []
+    left = extract_contour(hs.horse(0.25, "left"))
+    assert mirror_hints([deer, left], max_rotation=limit) == mirror_hints([deer, left]) == []
 
 
 def test_a_bad_max_rotation_is_refused_by_name():

@@ -215,13 +215,17 @@ def test_hold_and_ease_from_the_keyframe_panel_are_undoable(qtbot, make_window, 
 def test_a_time_edit_refits_without_aligning_again_an_outline_edit_aligns(
     qtbot, make_window, wait_for_frames, monkeypatch
 ):
-    import shapes_core.morphing.keyframes as morph_module
+    import shapes_core.morph as morph_module
+    import shapes_core.morphing.fit as fit_module
 
     w = make_window(samples=True)
     wait_for_frames(w)
     calls = []
-    real = morph_module.align_chain
-    monkeypatch.setattr(morph_module, "align_chain", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = fit_module.align_keyframes
+    # the morph's own alignment, by the fit or by the app's partial realignment (the mirror check, which
+    # matches pairs as the morph would, aligns on its own and is not counted)
+    for module in (fit_module, morph_module):
+        monkeypatch.setattr(module, "align_keyframes", lambda *a, **k: calls.append(1) or real(*a, **k))
     turtle = w.doc.keyframes[1]
     w.session.set_time(turtle.uid, 1.2, fill_times={k.uid: float(i) for i, k in enumerate(w.doc.keyframes)})
     qtbot.waitUntil(
@@ -230,7 +234,7 @@ def test_a_time_edit_refits_without_aligning_again_an_outline_edit_aligns(
     assert calls == []  # the alignment was reused
     w.session.set_extraction(turtle.uid, smoothing=3.0)  # a new outline: aligned again
     qtbot.waitUntil(lambda: bool(calls) and w.session.frames_complete, timeout=20000)
-    assert calls == [1]
+    assert calls in ([1], [1, 1])  # aligned again: the exact fit, after the preview's quick alignment if any
 
 
 def test_reusing_an_alignment_gives_the_same_morph():
