@@ -151,3 +151,21 @@ def test_a_pulled_morph_stays_c1_the_velocity_jump_halves_with_each_doubling_of_
     assert speed > 0
     ratios = np.array(jumps[1:]) / np.array(jumps[:-1])
     assert np.all(ratios < 0.6), (jumps, ratios)
+
+
+def test_batch_prints_the_segment_report_on_stderr(tmp_path, capsys):
+    import cv2
+
+    from app.cli import main
+
+    paths = []
+    for name in ("camel", "octopus", "bird"):
+        path = tmp_path / f"{name}.png"
+        cv2.imwrite(str(path), SHAPES[name]())
+        paths.append(str(path))
+    out = tmp_path / "m.npz"
+    assert main(["batch", *paths, "-o", str(out), "--frames", "21", "--quiet"]) == 0
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.startswith("segment ")]
+    assert lines and all(" -> " in line for line in lines)
+    assert any("the geodesic itself folds at every alignment tried" in line for line in lines)
