@@ -353,7 +353,7 @@ def fit_c1(
     period_shift: ArrayLike | None = None,
     velocity_scale: ArrayLike | None = None,
     handle_bound: float | None = None,
-    monotone: bool = False,
+    monotone: bool | ArrayLike = False,
     tcb: ArrayLike | None = None,
 ) -> PiecewiseBezier:
     """C1 piecewise-Bézier interpolation of data points on a manifold (seed paper, section II, corrected).
@@ -390,11 +390,15 @@ def fit_c1(
         (with the 3/2 of the quadratic end segments). A longer velocity is shortened, its direction kept, so
         the fit stays C1. In R^1 with ``kappa = 1`` this is the box of Fritsch and Carlson (1980), inside
         which a cubic never overshoots monotone data.
-    monotone : bool
-        Euclidean spaces only: Fritsch–Carlson per coordinate. A coordinate whose data is a local extremum
-        at a knot (the chords on its two sides differ in sign, or one is flat) gets velocity 0 there, and
-        every other is limited to ``h |u| <= |chord|`` on both sides (``(3/2) h |u|`` next to a quadratic
-        end), so each coordinate of the curve is monotone wherever its data is.
+    monotone : bool or array_like of shape point_shape
+        Euclidean spaces only: Fritsch–Carlson per coordinate. Every coordinate whose data is monotone at a
+        knot (the chords on its two sides have one sign) is limited to ``h |u| <= |chord|`` on both sides
+        (``(3/2) h |u|`` next to a quadratic end), so the curve's coordinate is monotone wherever its data
+        is. Where the data has a local extremum at the knot, Fritsch and Carlson set the velocity to 0;
+        here it is limited to a share of the same bound instead (True: :data:`EXTREMUM_HANDLE` for every
+        coordinate; an array: a share in [0, 1] per coordinate, 0 being Fritsch–Carlson's rest), so that a
+        path whose coordinates turn back at one keyframe keeps moving through it, with an overshoot past
+        the extremum of a small share of the shorter chord.
     tcb : array_like of shape (n + 1, 3) (or (n, 3) for ``periodic``), optional
         Kochanek–Bartels tension, continuity and bias per data point, each in ``[-1, 1]`` (end points of an
         open curve ignored), applied last. With the chord velocities ``A = -Log_{p_i} p_{i-1} / h_i`` and
@@ -525,10 +529,13 @@ def _shaped_velocities(m, knot_data, u, alphas, velocity_scale, handle_bound, mo
         u = m._scale(shrink, u)
         if alphas is not None:
             alphas = alphas * shrink
-    if monotone:
+    if monotone is not False:
         if not isinstance(m, Euclidean):
-            raise InvalidInputError("monotone=True needs a Euclidean space")
-        u = _monotone_velocities(u, log_prev, log_next, steps_minus, steps_plus)
+            raise InvalidInputError("monotone needs a Euclidean space")
+        share = np.broadcast_to(EXTREMUM_HANDLE if monotone is True else np.asarray(monotone, float), m.point_shape)
+        if not np.all((share >= 0.0) & (share <= 1.0)):
+            raise InvalidInputError(f"monotone shares must be in [0, 1], got {monotone!r}")
+        u = _monotone_velocities(u, log_prev, log_next, steps_minus, steps_plus, share)
         alphas = None  # limited per coordinate: no longer a multiple of the directions
     u_in = u_out = u
     if tcb is not None:
@@ -564,12 +571,12 @@ def _corridor_factors(m, base, u, log_prev, log_next, steps_minus, steps_plus, k
 EXTREMUM_HANDLE = 0.5
 
 
-def _monotone_velocities(u, log_prev, log_next, steps_minus, steps_plus):
+def _monotone_velocities(u, log_prev, log_next, steps_minus, steps_plus, extremum_share):
     """Fritsch–Carlson per coordinate (see :func:`fit_c1`, ``monotone``)."""
     before, after = -log_prev, log_next  # the chords into and out of each knot
     expand = (slice(None),) + (None,) * (u.ndim - 1)
     limit = np.minimum(np.abs(before) / steps_minus[expand], np.abs(after) / steps_plus[expand])
-    limit = np.where(before * after > 0.0, limit, EXTREMUM_HANDLE * limit)
+    limit = np.where(before * after > 0.0, limit, extremum_share * limit)
     return np.clip(u, -limit, limit)
 
 

@@ -15,6 +15,7 @@ from shapes_core.errors import (
 from shapes_core.keyframe_detail import morph_parameter_to_outline
 from shapes_core.manifolds import Euclidean
 from shapes_core.morph import Keyframe, Morph
+from shapes_core.morphing.framing import POSE_EXTREMUM_SHARES
 from shapes_core.polygon import sample_closed
 from shapes_core.sample_shapes import SAMPLE_SHAPES
 from shapes_core.settings import MorphSettings
@@ -160,7 +161,7 @@ def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
     pose = morph.chain.pose()
     log_size = np.log(radius_of_gyration(morph.chain.curves))
     flat = np.column_stack([pose.centroid / morph._unit, log_size, pose.angle])
-    r4 = fit_c1(Euclidean(4), flat, morph.times, monotone=True)  # the pose track is monotone where its data is
+    r4 = fit_c1(Euclidean(4), flat, morph.times, monotone=POSE_EXTREMUM_SHARES)  # monotone where its data is
     ts = np.linspace(morph.t_start, morph.t_end, 23)
     ours = morph._pose_at(ts)
     ref = r4.evaluate(ts)

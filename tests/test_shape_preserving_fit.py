@@ -141,3 +141,14 @@ def test_pull_weight_vanishes_with_its_slope_at_both_ends_and_is_full_in_the_mid
     np.testing.assert_allclose(w[(s >= 0.2) & (s <= 0.8)], 1.0)
     h = 1e-6
     assert abs(pull_weight(h, 0.2) / h) < 1e-3 and abs(pull_weight(1 - h, 0.2) / h) < 1e-3
+
+
+def test_a_zero_extremum_share_is_fritsch_carlson_s_rest_for_that_coordinate_only():
+    data = np.array([[0.0, 0.0], [1.0, 2.0], [2.0, 1.0], [3.0, 3.0]])  # y turns back at knots 1 and 2
+    curve = fit_c1(Euclidean(2), data, monotone=[0.5, 0.0])
+    np.testing.assert_allclose(curve.knot_velocities[:, 1], 0.0, atol=1e-15)  # y rests at its extrema
+    assert np.all(curve.knot_velocities[:, 0] > 0)  # x (monotone data) keeps moving
+    _, xy = _dense(curve)
+    assert xy[:, 1].max() <= 3.0 + 1e-12 and xy[(xy[:, 0] <= 1.0), 1].max() <= 2.0 + 1e-9  # no overshoot in y
+    with pytest.raises(InvalidInputError, match="shares"):
+        fit_c1(Euclidean(2), data, monotone=[0.5, 1.5])

@@ -25,6 +25,12 @@ from ..manifolds import Euclidean
 from ..polygon import area_centroid, polygon_length
 from ..shape_space.pose import Pose, compose_at_size, size_pose_points
 
+#: the pose track is monotone per coordinate where its keyframes are (``fit_c1(monotone=...)``); where a
+#: coordinate turns back at a keyframe, the centroid and the angle keep half the monotone bound, so the shape
+#: keeps moving there, and the size stops turning (Fritsch–Carlson's 0): an in-between frame is never larger or
+#: smaller than its keyframes by the pose
+POSE_EXTREMUM_SHARES = np.array([0.5, 0.5, 0.0, 0.5])
+
 if TYPE_CHECKING:
     from ..settings import MorphSettings
     from ..shape_space.pose import ChainAlignment
@@ -105,7 +111,7 @@ class Framing:
             periodic=settings.loop,
             period_shift=shift,
             velocity_scale=timing.ease,
-            monotone=True,
+            monotone=POSE_EXTREMUM_SHARES,
             tcb=timing.tcb,
         )
         size = frame_size(keyframes, chain.outlines)
