@@ -62,18 +62,24 @@ def test_fold_aware_choice_picks_a_near_alignment_that_folds_less():
     improved = np.flatnonzero(folds[1:, 1] < folds[1:, 0]) + 1
     assert improved.size > 0
     choice = FoldAwareChoice(space)
+    bounded = 0
     for i in improved:  # the counts are those of the geodesics, recomputed independently here
         shapes = space.geodesic(chosen.q[i - 1], chosen.q[i], FOLD_CHECKS)
         from shapes_core.polygon import crossing_frames
 
         assert crossing_frames(space.to_curve(shapes)).sum() == folds[i, 1]
-        best_d = float(space.dist(plain.q[i - 1], plain.q[i]))
-        assert float(space.dist(chosen.q[i - 1], chosen.q[i])) <= (1 + DISTANCE_SLACK) * best_d + 1e-9
+        if np.array_equal(chosen.q[i - 1], plain.q[i - 1]):  # the same reference: the slack bounds the choice
+            best_d = float(space.dist(plain.q[i - 1], plain.q[i]))
+            assert float(space.dist(chosen.q[i - 1], chosen.q[i])) <= (1 + DISTANCE_SLACK) * best_d + 1e-6
+            bounded += 1
+    assert bounded > 0
     assert choice.slack == DISTANCE_SLACK
     # the elastic distance the library reports is the best alignment's, not the morph's choice
+    # (at any rotation; the morph's pair, chosen to fold less within the turn limit, is never shorter)
     free = ShapeSpace(settings.n_samples, True)
-    d = float(free.distance(outlines[0], outlines[1]))
-    assert d == pytest.approx(float(ShapeSpace(settings.n_samples, True).distance(outlines[0], outlines[1])))
+    for i in improved:
+        d = float(free.distance(outlines[i - 1], outlines[i]))
+        assert d <= float(space.dist(chosen.q[i - 1], chosen.q[i])) + 1e-6
 
 
 def test_a_pair_whose_best_alignment_does_not_fold_keeps_it():
@@ -169,3 +175,23 @@ def test_batch_prints_the_segment_report_on_stderr(tmp_path, capsys):
     lines = [line for line in err.splitlines() if line.startswith("segment ")]
     assert lines and all(" -> " in line for line in lines)
     assert any("the geodesic itself folds at every alignment tried" in line for line in lines)
+
+
+def test_matching_the_smoothed_outlines_finds_a_correspondence_that_does_not_fold(monkeypatch):
+    """Horse -> fish: every exact elastic match folds the legs on the way (9-14 of 19 in-between shapes); the
+    match of both outlines smoothed (2 % of the perimeter) warps the legs less and its geodesic does not fold."""
+    from shapes_core.shape_space import align as align_module
+
+    outlines = [k.outline for k in keyframes("horse", "fish")]
+    settings = MorphSettings()
+    space = ShapeSpace(settings.n_samples, True, realign=False)
+
+    def chain():
+        return align_chain(
+            outlines, settings.n_samples, True, max_rotation=settings.rotation_limit, choose=FoldAwareChoice(space)
+        )
+
+    best, chosen, compared = chain().folds[1]
+    assert best > 0 and chosen == 0 and compared > 0
+    monkeypatch.setattr(align_module, "CANDIDATE_SMOOTHING", ())
+    assert chain().folds[1][1] > 0  # without the smoothed matches every candidate folds

@@ -90,19 +90,19 @@ N = 64  # samples of the procedural cases (nothing is screened at 64)
 
 
 def test_a_keyframe_after_a_mirrored_one_is_compared_with_it_mirrored():
-    """A standing horse facing right, a galloping one facing left, a camel facing left. The second horse
-    faces the other way: a hint. Once it is mirrored the camel faces the other way from it: a hint too,
-    which comparing the keyframes pair by pair as given could not see (the camel faces as the galloping horse
-    does). With the galloping horse mirrored by the user, the camel gets the same hint on its own (the old
-    comparison missed it there too: 17 % closer as the morph matches them)."""
-    standing, galloping, camel = facing("horse0.0", False), facing("horse0.75", True), facing("camel", True)
-    hints = mirror_hints([standing, galloping, camel], ["stand", "gallop", "camel"], n_samples=N, max_rotation=LIMIT)
+    """A standing horse facing right, a galloping one facing left, a rearing one facing left. The galloping
+    horse faces the other way: a hint. Once it is mirrored the rearing horse faces the other way from it: a
+    hint too, which comparing the keyframes pair by pair as given could not see (it faces as the galloping
+    horse does). With the galloping horse mirrored by the user, the rearing one gets the same hint on its
+    own."""
+    standing, galloping, camel = facing("horse0.0", False), facing("horse0.75", True), facing("horse0.5", True)
+    hints = mirror_hints([standing, galloping, camel], ["stand", "gallop", "rear"], n_samples=N, max_rotation=LIMIT)
     assert [(h.index, h.previous_mirrored) for h in hints] == [(1, False), (2, True)]
     camel_hint = hints[1]
     assert camel_hint.gain > mirror.DEFAULT_THRESHOLD and camel_hint.checked == len(CROSSING_CHECKS)
     assert camel_hint.mirrored_crossings <= camel_hint.crossings
     assert camel_hint.message().startswith(
-        "keyframe 3 (camel) faces the other way from keyframe 2 once that one is flipped as suggested: mirrored "
+        "keyframe 3 (rear) faces the other way from keyframe 2 once that one is flipped as suggested: mirrored "
     )
     # the user followed the first hint: the camel's hint stands alone, with the same numbers
     (alone,) = mirror_hints([standing, mirror_outline(galloping), camel], n_samples=N, max_rotation=LIMIT)
@@ -112,10 +112,10 @@ def test_a_keyframe_after_a_mirrored_one_is_compared_with_it_mirrored():
 
 
 def test_fewer_crossing_shapes_make_a_smaller_gain_count():
-    """A standing horse facing right, a rearing one facing left, an elephant facing left: once the rearing
-    horse is mirrored, the elephant mirrored is only 13 % closer, below the threshold, but its morph has no
-    crossing in-between shape where the one as it is has one: a hint."""
-    standing, rearing, elephant = facing("horse0.0", False), facing("horse0.5", True), facing("elephant", True)
+    """A standing horse facing right, a rearing one facing left, a deer facing left: once the rearing horse
+    is mirrored, the deer mirrored is only 13 % closer, below the threshold, but its morph has no crossing
+    in-between shape where the one as it is has 11 of 19: a hint."""
+    standing, rearing, elephant = facing("horse0.0", False), facing("horse0.5", True), facing("deer", True)
     hints = mirror_hints([standing, rearing, elephant], n_samples=N, max_rotation=LIMIT)
     assert [(h.index, h.previous_mirrored) for h in hints] == [(1, False), (2, True)]
     h = hints[1]

@@ -601,6 +601,13 @@ def align_to_reference(
 GENTLE_SLOPES = (3.0, 2.0)
 #: rotation / start-point seeds whose elastic matches are alternatives of their own
 CANDIDATE_SEEDS = 6
+#: widths (standard deviation, share of the perimeter) of the smoothing under which both outlines are matched
+#: again for an alternative: without the thin parts (legs, tentacles, fins) the warp does not squeeze them into
+#: a few samples, and its geodesic often does not fold where the exact match's does (procedural horse -> fish:
+#: at 2 % of the perimeter 0 of 19 in-between shapes fold, 7 % longer, where every exact match folds 9-14)
+CANDIDATE_SMOOTHING = (0.005, 0.01, 0.02, 0.04)
+#: the smoothed outlines are resampled to this many points per sample of the shape space
+_SMOOTH_RESAMPLE = 4
 
 
 def alignment_candidates(
@@ -618,7 +625,9 @@ def alignment_candidates(
     The candidates are the two-sided best match (:func:`align_to_reference`, always first), the direct and
     the reverse match each on its own, the same under the gentler warp bounds :data:`GENTLE_SLOPES`, and the
     direct match started from each of the other :data:`CANDIDATE_SEEDS` rotation / start-point seeds alone
-    (the best match follows only the most promising one). Duplicates (the same warp to 1e-6) are dropped.
+    (the best match follows only the most promising one), and the warps that match both outlines smoothed at
+    the widths :data:`CANDIDATE_SMOOTHING` (:func:`_smoothed_warp`), applied to the outline itself.
+    Duplicates (the same warp to 1e-6) are dropped.
 
     Parameters
     ----------
@@ -651,6 +660,9 @@ def alignment_candidates(
     aligner = _Aligner(q0, poly, subsample, rotation_range, 4, MAX_SLOPE)
     for seed in aligner.seeds(CANDIDATE_SEEDS)[1:]:
         found.append(aligner.elastic([seed], 4))
+    for width in CANDIDATE_SMOOTHING:
+        u = _smoothed_warp(ref_curve, ref_theta, poly, width, subsample, rotation_range)
+        found.append(_rotated_onto(q0, rotation_range, u, *sampler.unit_srv(u)))
     for al in found:
         al.q = project_to_closed(al.q)
     first = max(found[:2], key=lambda a: a.value)  # align_to_reference's choice
@@ -663,6 +675,24 @@ def alignment_candidates(
     return out
 
 
+def _smoothed_warp(ref_curve, ref_theta, poly, width, subsample, rotation_range) -> np.ndarray:
+    """The warp (arc fractions of ``poly``, one per sample of ``ref_curve``) of the elastic match of the two
+    outlines both smoothed by a circular Gaussian of ``width`` times their sample count."""
+    from scipy.ndimage import gaussian_filter1d
+
+    n = ref_curve.shape[0]
+    ref_smooth = gaussian_filter1d(ref_curve, width * n, axis=0, mode="wrap")
+    q_ref = srv_from_curve(ref_smooth)
+    q_ref = project_to_closed(rotate(q_ref / np.sqrt(l2_inner(q_ref, q_ref)), ref_theta))
+    m = _SMOOTH_RESAMPLE * n
+    poly_smooth = gaussian_filter1d(sample_closed(poly, np.arange(m) / m), width * m, axis=0, mode="wrap")
+    al = align_outline(q_ref, poly_smooth, True, subsample, rotation_range=rotation_range)
+    # arc fractions of the smoothed outline -> its vertex, which sits at arc fraction index / m of ``poly``
+    fractions = np.append(arc_fractions(poly_smooth), 1.0)
+    turns = np.floor(al.u)
+    return turns + np.interp(al.u - turns, fractions, np.arange(m + 1)) / m
+
+
 def srv_of_outline(poly: np.ndarray, n_samples: int) -> np.ndarray:
     """Unit-length SRV in C of an outline sampled uniformly from its first vertex: shape ``(n_samples, 2)``."""
     return _unit_srv(poly, np.arange(n_samples) / n_samples)[0]
@@ -670,6 +700,7 @@ def srv_of_outline(poly: np.ndarray, n_samples: int) -> np.ndarray:
 
 __all__ = [
     "Alignment",
+    "CANDIDATE_SMOOTHING",
     "GENTLE_SLOPES",
     "MAX_SLOPE",
     "align_outline",
