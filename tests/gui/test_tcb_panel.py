@@ -78,14 +78,17 @@ def test_a_spin_box_edit_changes_the_keyframe_and_undo_restores_it(qtbot, tmp_pa
 def test_tension_from_the_panel_refits_without_aligning_and_a_saved_project_keeps_it(
     qtbot, make_window, wait_for_frames, dialogs, tmp_path, monkeypatch
 ):
-    import shapes_core.morphing.keyframes as morph_module
+    import shapes_core.morph as morph_module
+    import shapes_core.morphing.fit as fit_module
 
     w = make_window(samples=True)
     wait_for_frames(w)
     default = w.session.morph
     calls = []
-    real = morph_module.align_chain
-    monkeypatch.setattr(morph_module, "align_chain", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = fit_module.align_keyframes
+    # the morph's own alignment, by the fit or the app's partial realignment (not the mirror check's)
+    for module in (fit_module, morph_module):
+        monkeypatch.setattr(module, "align_keyframes", lambda *a, **k: calls.append(1) or real(*a, **k))
     turtle = w.doc.keyframes[1]  # at t = 1 (uniform timing)
     w.keyframe_panel.select(turtle.uid)
     w.keyframe_panel.tension_spin.setValue(1.0)
