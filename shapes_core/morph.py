@@ -63,8 +63,9 @@ class Morph:
         ``elastic``, ``max_rotation`` and ``pose``: reused instead of aligning again (an editor refits after a
         time, hold or ease change without re-aligning). Ignored when its shape does not fit.
     untangle : bool
-        Take the velocity out where the C1 fit would tangle an outline that the geodesics do not (the
-        default). False skips that check (about half the fit's time): for an editor's quick preview.
+        Untangle the C1 fit where it would tangle an outline that the geodesics do not: a smooth pull towards
+        the geodesic (:mod:`~shapes_core.morphing.untangle`; the default). False skips that check (about half
+        the fit's time): for an editor's quick preview.
 
     Attributes
     ----------

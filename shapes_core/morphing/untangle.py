@@ -94,7 +94,7 @@ def untangled_fit(
     timing : MorphTiming
         Their path times, and their velocity factors (ease, 0 at a hold) before any untangling.
     settings : MorphSettings
-        ``directions``, ``loop`` and ``overshoot`` of the fit.
+        ``directions`` and ``loop`` of the fit.
     detail : DetailLayer, optional
         With it, the dense outlines (what the frames show) are checked for crossings.
     should_stop : callable, optional
