@@ -136,14 +136,15 @@ def test_a_keyframe_that_looked_better_mirrored_only_because_of_its_predecessor_
 # ------------------------------------------------------------------ the issue's MPEG-7 cases
 @needs_mpeg7
 def test_mpeg7_a_closer_mirror_whose_morph_crosses_itself_more_gets_no_hint():
-    """MPEG-7 elephant-7 -> elephant-8: mirrored, the second elephant is 24 % closer as the morph matches
-    them (27 % at any rotation, which used to decide), but 10 of the 19 in-between shapes cross themselves
-    instead of 4 (the morph of elephants 7-10 with it mirrored: 9 of 61 frames cross themselves, 3 as it
-    is). No hint."""
+    """MPEG-7 elephant-7 -> elephant-8: mirrored, the second elephant is 27 % closer at any rotation, which
+    used to decide (a hint for keyframe 2). As the morph matches the pair (within the turn limit, choosing
+    among near alignments one that folds less) the mirror is closer, but less than the threshold, and its
+    morph crosses itself no less often (4 of the 19 in-between shapes either way; with the exact best match
+    it was 10 mirrored against 4). No hint."""
     chain = [mpeg7(f"elephant-{k}") for k in (7, 8, 9, 10)]
     d, c = morph_measures(chain[0], chain[1], 200)
     d_m, c_m = morph_measures(chain[0], mirror_outline(chain[1]), 200)
-    assert 1 - d_m / d > 0.15 and c_m > c  # clearly closer mirrored, but crossing more
+    assert d_m < d and 1 - d_m / d < mirror.DEFAULT_THRESHOLD and c_m >= c  # closer, not clearly, no fewer folds
     assert mirror_hints(chain, max_rotation=LIMIT) == []
 
 

@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 #: local parameters of the in-between shapes of a pair's geodesic that are checked for folds
 FOLD_CHECKS = np.linspace(0.0, 1.0, 21)[1:-1]
 #: an alternative alignment may be up to this much longer (relative shape distance) than the best
-DISTANCE_SLACK = 0.15
+DISTANCE_SLACK = 0.25
 
 
 class FoldAwareChoice:
