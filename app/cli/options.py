@@ -123,32 +123,33 @@ def add_morph_options(p: argparse.ArgumentParser) -> None:
     _add_spline_options(g)
 
 
+#: ``--tension``, ``--continuity``, ``--bias``: metavar and what each does at a keyframe
+_SPLINE_OPTIONS = (
+    (
+        "tension",
+        "T",
+        "> 0 tightens the path there (1: it stops at each keyframe), < 0 loosens it (up to twice the velocity)",
+    ),
+    (
+        "continuity",
+        "C",
+        "!= 0 makes the velocities into and out of a keyframe differ (-1: a corner), giving up the smooth (C1) "
+        "path there",
+    ),
+    ("bias", "B", "> 0 leans the path on the way into a keyframe, < 0 on the way out"),
+)
+
+
 def _add_spline_options(g) -> None:
     """``--tension``, ``--continuity``, ``--bias``: every keyframe's spline controls (Kochanek–Bartels)."""
-    g.add_argument(
-        "--tension",
-        type=bounded("tension"),
-        default=None,
-        metavar="T",
-        help="spline tension at every keyframe, -1..1 (default: the project's, else 0): > 0 tightens the path "
-        "there (1: it stops at each keyframe), < 0 loosens it (up to twice the velocity)",
-    )
-    g.add_argument(
-        "--continuity",
-        type=bounded("continuity"),
-        default=None,
-        metavar="C",
-        help="spline continuity at every keyframe, -1..1 (default: the project's, else 0): != 0 makes the "
-        "velocities into and out of a keyframe differ (-1: a corner), giving up the smooth (C1) path there",
-    )
-    g.add_argument(
-        "--bias",
-        type=bounded("bias"),
-        default=None,
-        metavar="B",
-        help="spline bias at every keyframe, -1..1 (default: the project's, else 0): > 0 leans the path on "
-        "the way into a keyframe, < 0 on the way out",
-    )
+    for name, metavar, effect in _SPLINE_OPTIONS:
+        g.add_argument(
+            f"--{name}",
+            type=bounded(name),
+            default=None,
+            metavar=metavar,
+            help=f"spline {name} at every keyframe, -1..1 (default: the project's, else 0): {effect}",
+        )
 
 
 def add_limit_options(p: argparse.ArgumentParser, batch: bool = False) -> None:
