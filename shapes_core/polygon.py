@@ -69,6 +69,7 @@ __all__ = [
     "area_centroid",
     "polygon_length",
     "radius_of_gyration",
+    "outline_size",
     "arc_fractions",
     "sample_closed",
     "nearest_fractions",
@@ -80,6 +81,7 @@ __all__ = [
     "is_simple",
     "crossing_frames",
     "MIN_AREA_RATIO",
+    "MIN_AREA_SHARE",
     "ORIENT_EPS",
     "PAIR_CHUNK",
     "BATCH_EDGES",
@@ -97,6 +99,27 @@ BATCH_EDGES = 1 << 13
 
 
 # ------------------------------------------------------------------ area
+#: :func:`outline_size` counts the square root of the area as at least this share of the radius of gyration
+#: (a circle has 1.77, a galloping horse about 1.4, a thin letter I about 0.6): an outline that crosses itself
+#: can cancel its own area, and would otherwise be scaled up without bound
+MIN_AREA_SHARE = 0.3
+
+
+def outline_size(beta: np.ndarray) -> np.ndarray:
+    """The size a morph gives an outline: the geometric mean of its radius of gyration ``r``
+    (:func:`radius_of_gyration`, its extent) and the square root of its |area| ``A`` (its mass), the latter
+    floored at :data:`MIN_AREA_SHARE` ``r``: ``sqrt(r max(sqrt(A), 0.3 r))``, shape ``(...)``.
+
+    Either alone misleads between dissimilar shapes: a horse becoming a fish keeps a monotone radius of
+    gyration while its area swells 15 % past both (the legs go, the body fills in), and the area of an
+    outline that folds cancels. The geometric mean halves both errors in log size; it is equivariant to
+    scaling and invariant to translation and rotation, like both.
+    """
+    r = radius_of_gyration(beta)
+    root_area = np.sqrt(np.abs(signed_area(beta)))
+    return np.sqrt(r * np.maximum(root_area, MIN_AREA_SHARE * r))
+
+
 def signed_area(xy: ArrayLike) -> np.ndarray | float:
     """Signed (shoelace) area of closed polygons.
 

@@ -18,6 +18,16 @@ def keyframes(*names):
     return [mq.image_keyframe(SHAPES[n](), n) for n in names]
 
 
+def default_measures(*names, n_frames=61):
+    """The default morph's overshoot, keyframe speed ratios and crossing share (the table's measures that
+    need no other morph)."""
+    morph = Morph(keyframes(*names), MorphSettings())
+    frames = mq.morph_frames(morph, n_frames)
+    over = mq.overshoot(frames.frames, frames.segment, morph.keyframe_outlines)
+    ratios = mq.keyframe_speeds(frames.frames, frames.keyframe_frames)
+    return over, ratios, mq.crossing_share(frames.frames, frames.keyframe_frames)
+
+
 @pytest.fixture(scope="module")
 def horse_deer_camel():
     keys = keyframes("horse", "deer", "camel")
@@ -43,9 +53,9 @@ def test_horse_deer_camel_meets_every_target_of_the_table(horse_deer_camel_row):
 def test_the_cup_octopus_deer_bird_morph_does_not_balloon():
     """The fit's handles stay in each segment's corridor: before, a frame here was 33 % larger than both its
     keyframes (the corridor bound of the shape path and the monotone pose track take that out)."""
-    row = mq.sequence_row("cup -> octopus -> deer -> bird", keyframes("cup", "octopus", "deer", "bird"))
-    assert row["size_excess"] <= mq.SIZE_EXCESS_MAX
-    assert row["resting"] == 0, row["speed_ratios"]
+    over, ratios, _ = default_measures("cup", "octopus", "deer", "bird")
+    assert over.max_size_excess <= mq.SIZE_EXCESS_MAX
+    assert not mq.resting_keyframes(ratios).any(), ratios
 
 
 def test_fold_aware_choice_picks_a_near_alignment_that_folds_less():
@@ -195,3 +205,13 @@ def test_matching_the_smoothed_outlines_finds_a_correspondence_that_does_not_fol
     assert best > 0 and chosen == 0 and compared > 0
     monkeypatch.setattr(align_module, "CANDIDATE_SMOOTHING", ())
     assert chain().folds[1][1] > 0  # without the smoothed matches every candidate folds
+
+
+def test_horse_fish_bird_cup_neither_folds_nor_swells():
+    """Before issue 20: 19 % of the in-between frames crossed themselves (every exact match of horse and fish
+    folds the legs) and a frame was 14 % larger in area than both its keyframes (the radius of gyration, all
+    the pose interpolated, stays monotone while the legs fill in). The smoothed-match correspondence and the
+    pose's size (extent and root area) take both out."""
+    over, _, crossings = default_measures("horse", "fish", "bird", "cup")
+    assert crossings <= mq.CROSSING_MAX
+    assert over.max_size_excess <= mq.SIZE_EXCESS_MAX and over.max_extent_excess <= mq.EXTENT_EXCESS_MAX

@@ -153,13 +153,18 @@ def test_two_threads_evaluating_one_morph_get_the_sequential_results(keyframes):
 
 
 def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
-    """The pose path fits (centroid, log radius of gyration, angle) of the sampled keyframes (Fritsch-Carlson
-    monotone per coordinate), and each frame
-    is scaled to the interpolated radius of gyration (at a keyframe: to its own length)."""
-    from shapes_core.polygon import polygon_length, radius_of_gyration
+    """The pose path fits (centroid, log size, angle) of the sampled keyframes (Fritsch-Carlson monotone per
+    coordinate; the size is the geometric mean of the radius of gyration and the root of the area), and each
+    frame is scaled to the interpolated size (at a keyframe: to its own length)."""
+    from shapes_core.polygon import outline_size, polygon_length, radius_of_gyration, signed_area
+
+    def size(c):  # outline_size, from its definition
+        r = radius_of_gyration(c)
+        return np.sqrt(r * np.maximum(np.sqrt(np.abs(signed_area(c))), 0.3 * r))
 
     pose = morph.chain.pose()
-    log_size = np.log(radius_of_gyration(morph.chain.curves))
+    log_size = np.log(size(morph.chain.curves))
+    np.testing.assert_allclose(outline_size(morph.chain.curves), size(morph.chain.curves), rtol=1e-12)
     flat = np.column_stack([pose.centroid / morph._unit, log_size, pose.angle])
     r4 = fit_c1(Euclidean(4), flat, morph.times, monotone=POSE_EXTREMUM_SHARES)  # monotone where its data is
     ts = np.linspace(morph.t_start, morph.t_end, 23)
@@ -169,7 +174,7 @@ def test_pose_path_is_the_c1_fit_of_the_keyframe_poses_in_r4(morph):
     np.testing.assert_allclose(ours.log_length, ref[:, 2], atol=1e-12)
     np.testing.assert_allclose(ours.angle, ref[:, 3], atol=1e-12)
     placed = morph._place(morph.space.to_curve(morph.srvs(ts)), morph.path_time(ts))
-    np.testing.assert_allclose(np.log(radius_of_gyration(placed)), ref[:, 2], atol=1e-9)
+    np.testing.assert_allclose(np.log(size(placed)), ref[:, 2], atol=1e-9)
     keys = morph._place(morph.space.to_curve(morph.chain.q), np.asarray(morph.times)[: len(morph.chain.q)])
     np.testing.assert_allclose(polygon_length(keys), np.exp(pose.log_length), rtol=1e-9)
 

@@ -444,3 +444,15 @@ def test_radius_of_gyration_known_values_and_invariances():
     assert radius_of_gyration(moved) == pytest.approx(2.5 * radius_of_gyration(square), rel=1e-12)
     batch = np.stack([square, moved[::-1]])
     np.testing.assert_allclose(radius_of_gyration(batch), [radius_of_gyration(square), radius_of_gyration(moved)])
+
+
+def test_outline_size_is_the_geometric_mean_of_extent_and_root_area_floored_for_folded_outlines():
+    from shapes_core.polygon import MIN_AREA_SHARE, outline_size, radius_of_gyration
+
+    t = np.linspace(0, 2 * np.pi, 4000, endpoint=False)
+    circle = 7.0 * np.column_stack([np.cos(t), np.sin(t)])
+    assert outline_size(circle) == pytest.approx(7.0 * np.pi**0.25, rel=1e-5)  # sqrt(r * sqrt(pi) r)
+    moved = 2.5 * circle[:, ::-1] + [3.0, -4.0]  # scaled, reflected, moved
+    assert outline_size(moved) == pytest.approx(2.5 * outline_size(circle), rel=1e-12)
+    eight = np.column_stack([np.sin(t), np.sin(t) * np.cos(t)])  # a figure of eight: its signed area cancels
+    assert outline_size(eight) == pytest.approx(np.sqrt(MIN_AREA_SHARE) * radius_of_gyration(eight), rel=1e-9)

@@ -3,7 +3,7 @@
 With pose "keep" a shape is placed by the pose path: :func:`~shapes_core.bezier.fit_c1` on R^4 through the
 keyframes' poses ``(c_x, c_y, s, phi)`` at the same times as the shape path: centroid (in units of the first
 keyframe's length, so that position, log size and angle have comparable scales in the bisector rule), log
-radius of gyration (:func:`~shapes_core.shape_space.pose.size_pose_points`), and the unwrapped angle. A loop
+size (:func:`~shapes_core.shape_space.pose.size_pose_points`), and the unwrapped angle. A loop
 returns to the first keyframe's angle plus ``2 pi k`` (the nearest one): the pose path is then quasi-periodic,
 ``pose(t + T) = pose(t) + (0, 0, 0, 2 pi k)``, which is periodic as a placement. The frame at a keyframe's
 time is then that keyframe's outline, resampled, in place.
@@ -119,7 +119,8 @@ class Framing:
         return cls(size, settings.pose == "normalize", pose_curve, unit, scale, centre)
 
     def pose_at(self, path_ts: np.ndarray) -> Pose:
-        """The interpolated pose at path times ``path_ts``; ``log_length`` holds the log radius of gyration."""
+        """The interpolated pose at path times ``path_ts``; ``log_length`` holds the log size
+        (:func:`~shapes_core.polygon.outline_size`)."""
         x = self.pose_curve.evaluate(path_ts)
         return Pose(x[:, :2] * self.unit, x[:, 2], x[:, 3])
 

@@ -21,9 +21,9 @@ from numpy.typing import ArrayLike
 from ..errors import InvalidInputError, TooFewPointsError
 from ..polygon import (
     area_centroid,
+    outline_size,
     outline_to_morph_parameter,
     polygon_length,
-    radius_of_gyration,
     sample_closed,
 )
 from .align import (
@@ -115,24 +115,27 @@ def compose_pose(curve: np.ndarray, pose: Pose) -> np.ndarray:
 
 def size_pose_points(pose: Pose, curves: np.ndarray, unit: float) -> np.ndarray:
     """Pose points ``[c / unit, log r, phi]`` in R^4 that the morph interpolates, for keyframes at ``pose``
-    whose sampled outlines are ``curves`` (n, N, 2): ``r`` is the outline's radius of gyration
-    (:func:`~shapes_core.polygon.radius_of_gyration`), placed by :func:`compose_at_size`.
+    whose sampled outlines are ``curves`` (n, N, 2): ``r`` is the outline's size
+    (:func:`~shapes_core.polygon.outline_size`: the geometric mean of its radius of gyration and the square
+    root of its area), placed by :func:`compose_at_size`.
 
-    The size interpolated is the extent, not the perimeter: a shape between a cup and an octopus of the same
-    extent has the cup's smooth outline, so at the octopus's perimeter (mostly its tentacles) it would be far
-    larger than either and shrink to the octopus at the last moment (MPEG-7 cup-1 -> octopus-1: sqrt(area)
-    262 -> 289 -> 182 px by perimeter, 262 -> 182 steadily by extent).
+    The size interpolated is the extent and mass, not the perimeter: a shape between a cup and an octopus of
+    the same extent has the cup's smooth outline, so at the octopus's perimeter (mostly its tentacles) it
+    would be far larger than either and shrink to the octopus at the last moment (MPEG-7 cup-1 -> octopus-1:
+    sqrt(area) 262 -> 289 -> 182 px by perimeter, 262 -> 182 steadily by extent). The area takes part so that
+    a thin shape becoming a compact one does not swell past both (horse -> fish: 15 % by area with the radius
+    of gyration alone, 7 % with the mean).
     """
-    log_size = np.log(radius_of_gyration(curves))
+    log_size = np.log(outline_size(curves))
     return np.column_stack([np.asarray(pose.centroid) / unit, log_size, pose.angle])
 
 
 def compose_at_size(curve: np.ndarray, pose: Pose) -> np.ndarray:
-    """Place unit-length shape curves (..., N, 2) at ``pose`` whose ``log_length`` holds the log radius of
-    gyration to give them (:func:`size_pose_points`): :func:`compose_pose` with the scale that takes each
-    curve's own radius of gyration to that one. A keyframe's own size gives back its own length."""
+    """Place unit-length shape curves (..., N, 2) at ``pose`` whose ``log_length`` holds the log size to give
+    them (:func:`size_pose_points`): :func:`compose_pose` with the scale that takes each curve's own
+    :func:`~shapes_core.polygon.outline_size` to that one. A keyframe's own size gives back its own length."""
     curve = np.asarray(curve, dtype=float)
-    log_scale = np.asarray(pose.log_length, dtype=float) - np.log(radius_of_gyration(curve))
+    log_scale = np.asarray(pose.log_length, dtype=float) - np.log(outline_size(curve))
     return compose_pose(curve, Pose(pose.centroid, log_scale, pose.angle))
 
 
