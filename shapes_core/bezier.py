@@ -270,6 +270,8 @@ def _validate(
 ) -> tuple[np.ndarray, np.ndarray]:
     if not isinstance(manifold, Manifold):
         raise InvalidInputError(f"manifold must be a Manifold, got {type(manifold).__name__}")
+    if np.iscomplexobj(points) or (times is not None and np.iscomplexobj(times)):
+        raise InvalidInputError("points and times must be real numbers, got complex values")
     points = np.asarray(points, dtype=float)
     k = len(manifold.point_shape)
     if points.ndim != k + 1:

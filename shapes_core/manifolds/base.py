@@ -23,6 +23,17 @@ from numpy.typing import ArrayLike
 from ..errors import InvalidInputError, NotOnManifoldError
 
 
+def check_dim(dim: object) -> int:
+    """``dim`` as an int if it is a positive integer (not a bool), else :class:`InvalidInputError`."""
+    try:
+        ok = not isinstance(dim, bool) and int(dim) == dim and int(dim) >= 1  # type: ignore[call-overload]
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
+        raise InvalidInputError(f"dim must be a positive integer, got {dim!r}")
+    return int(dim)  # type: ignore[call-overload]
+
+
 class Manifold:
     """A Riemannian manifold embedded in a Euclidean space (abstract base class).
 

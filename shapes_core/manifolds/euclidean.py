@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .base import Manifold
+from .base import Manifold, check_dim
 
 
 class Euclidean(Manifold):
@@ -16,8 +16,7 @@ class Euclidean(Manifold):
     """
 
     def __init__(self, dim: int):
-        if int(dim) != dim or dim < 1:
-            raise ValueError(f"dim must be a positive integer, got {dim!r}")
+        dim = check_dim(dim)
         self.dim = int(dim)
         self.point_shape = (self.dim,)
         self.injectivity_radius = np.inf

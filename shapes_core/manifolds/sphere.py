@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import CutLocusError
-from .base import Manifold
+from .base import Manifold, check_dim
 
 
 def _sinc(x):
@@ -26,8 +26,7 @@ class Sphere(Manifold):
     cut_tolerance = 1e-7
 
     def __init__(self, dim: int = 2):
-        if int(dim) != dim or dim < 1:
-            raise ValueError(f"dim must be a positive integer, got {dim!r}")
+        dim = check_dim(dim)
         self.dim = int(dim)
         self.point_shape = (self.dim + 1,)
         self.injectivity_radius = np.pi

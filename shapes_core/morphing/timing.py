@@ -217,7 +217,11 @@ class MorphTiming:
         InvalidInputError
             ``n_frames`` is not a positive integer.
         """
-        if isinstance(n_frames, bool) or int(n_frames) != n_frames or n_frames < 1:
+        try:
+            ok = not isinstance(n_frames, bool) and int(n_frames) == n_frames and n_frames >= 1
+        except (TypeError, ValueError, OverflowError):  # NaN, infinity, a string, None
+            ok = False
+        if not ok:
             raise InvalidInputError(f"n_frames must be a positive integer, got {n_frames!r}")
         n_frames = int(n_frames)
         if self.loop:

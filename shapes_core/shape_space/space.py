@@ -57,6 +57,10 @@ from .geodesic import N_PATH, GeodesicResult, evaluate_path, exp_shoot, path_str
 from .srv import check_int, check_n_samples, curve_from_srv, l2_inner, prepare_outline, quarter_turn, rotate
 from .warm import GeodesicCache
 
+#: the most curves :meth:`ShapeSpace.geodesic_curves` returns (each is an N-sample outline: beyond this a
+#: call holds gigabytes and runs for minutes)
+MAX_PATH_STEPS = 100_000
+
 
 class ShapeSpace(Manifold):
     """The elastic shape space of closed curves; points are SRV arrays of shape ``(n_samples, 2)`` in C.
@@ -460,7 +464,7 @@ class ShapeSpace(Manifold):
             the two computed with either outline as the reference, as :meth:`distance` uses, so its length
             is the distance.
         """
-        n_steps = check_int(n_steps, "n_steps", 2)
+        n_steps = check_int(n_steps, "n_steps", 2, MAX_PATH_STEPS)
         poly_a, poly_b = prepare_outline(xy_a, "xy_a"), prepare_outline(xy_b, "xy_b")
         res, al, reverse = self._shorter_geodesic(poly_a, poly_b, elastic)
         t = np.linspace(0.0, 1.0, n_steps)

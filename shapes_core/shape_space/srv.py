@@ -79,6 +79,8 @@ def prepare_outline(xy: ArrayLike, name: str = "outline") -> np.ndarray:
     DegenerateShapeError
         Fewer than 8 distinct points, an outline that retraces itself (many repeated vertices), or zero area.
     """
+    if np.iscomplexobj(xy):
+        raise InvalidInputError(f"{name} must be an array of shape (M, 2) of real numbers, got complex values")
     try:
         xy = np.asarray(xy, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -111,23 +113,31 @@ def prepare_outline(xy: ArrayLike, name: str = "outline") -> np.ndarray:
     return poly
 
 
-def check_int(value: Any, name: str, minimum: int) -> int:
-    """Return ``value`` as an int after checking that it is an integer ``>= minimum``.
+def check_int(value: Any, name: str, minimum: int, maximum: int | None = None) -> int:
+    """Return ``value`` as an int after checking that it is an integer ``>= minimum`` (and ``<= maximum``).
 
     Raises :class:`InvalidInputError` naming ``name`` for anything else (bools, fractions, NaN, strings, None).
     """
     try:
         ok = not isinstance(value, bool) and int(value) == value and int(value) >= minimum
+        ok = ok and (maximum is None or int(value) <= maximum)
     except (TypeError, ValueError, OverflowError):
         ok = False
     if not ok:
-        raise InvalidInputError(f"{name} must be an integer >= {minimum}, got {value!r}")
+        bounds = f">= {minimum}" if maximum is None else f"in {minimum}..{maximum}"
+        raise InvalidInputError(f"{name} must be an integer {bounds}, got {value!r}")
     return int(value)
 
 
+#: the most samples a shape space takes (the morph's settings allow 2000): beyond it one alignment's arrays
+#: and DP grid run into gigabytes
+MAX_SAMPLES = 20000
+
+
 def check_n_samples(n_samples: object) -> int:
-    """Return ``n_samples`` as an int after checking ``8 <= n_samples``; raise :class:`InvalidInputError`."""
-    return check_int(n_samples, "n_samples", MIN_DISTINCT_POINTS)
+    """Return ``n_samples`` as an int after checking ``8 <= n_samples <=`` :data:`MAX_SAMPLES`; raise
+    :class:`InvalidInputError`."""
+    return check_int(n_samples, "n_samples", MIN_DISTINCT_POINTS, MAX_SAMPLES)
 
 
 # ------------------------------------------------------------------ SRV transform

@@ -251,11 +251,11 @@ def test_bad_points_and_outlines_are_rejected(space):
 
 @pytest.mark.parametrize("bad", ["abc", None, float("nan"), float("inf"), 2.5, True])
 def test_integer_settings_reject_non_integers_with_a_named_error(space, bad):
-    with pytest.raises(InvalidInputError, match="n_samples must be an integer >= 8"):
+    with pytest.raises(InvalidInputError, match=r"n_samples must be an integer in 8\.\.20000"):
         ShapeSpace(bad)
     with pytest.raises(InvalidInputError, match="n_path must be an integer >= 2"):
         ShapeSpace(N, n_path=bad)
-    with pytest.raises(InvalidInputError, match="n_steps must be an integer >= 2"):
+    with pytest.raises(InvalidInputError, match=r"n_steps must be an integer in 2\.\.100000"):
         space.geodesic_curves(star(), blob(1), n_steps=bad)
 
 

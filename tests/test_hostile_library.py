@@ -1,0 +1,62 @@
+"""Library calls a hostile script makes (issue 25): every bad value is a ShapeMorphError naming it, never a
+plain ValueError, a silent truncation, or gigabytes of memory."""
+
+import numpy as np
+import pytest
+
+from shapes_core.bezier import fit_c1
+from shapes_core.errors import InvalidInputError, ShapeMorphError
+from shapes_core.manifolds import Euclidean, Sphere
+from shapes_core.morph import Keyframe, Morph
+from shapes_core.sample_shapes import SAMPLE_SHAPES
+from shapes_core.settings import MorphSettings
+from shapes_core.shape_space import ShapeSpace
+from shapes_core.shape_space.space import MAX_PATH_STEPS
+from shapes_core.shape_space.srv import MAX_SAMPLES
+
+
+@pytest.fixture(scope="module")
+def morph():
+    keys = [Keyframe(SAMPLE_SHAPES[n]()) for n in ("rabbit", "heart")]
+    return Morph(keys, MorphSettings(n_samples=48, elastic=False, detail=False))
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), "12", None, 0, -3, 2.5, True])
+def test_frame_times_refuses_anything_but_a_positive_integer(morph, bad):
+    with pytest.raises(InvalidInputError, match="n_frames must be a positive integer"):
+        morph.frame_times(bad)
+
+
+def test_frame_times_takes_an_integral_float_and_a_numpy_integer(morph):
+    np.testing.assert_array_equal(morph.frame_times(5.0), morph.frame_times(np.int64(5)))
+
+
+@pytest.mark.parametrize("manifold", [Sphere, Euclidean])
+@pytest.mark.parametrize("bad", [0, -1, 1.5, float("nan"), "2", None, True])
+def test_a_manifold_of_a_bad_dimension_is_an_input_error(manifold, bad):
+    with pytest.raises(InvalidInputError, match="dim must be a positive integer"):
+        manifold(bad)
+    assert issubclass(InvalidInputError, ShapeMorphError)
+
+
+def test_a_shape_space_of_a_billion_samples_is_refused_before_it_allocates():
+    with pytest.raises(InvalidInputError, match=f"n_samples must be an integer in 8..{MAX_SAMPLES}"):
+        ShapeSpace(n_samples=10**9)
+    assert ShapeSpace(n_samples=MAX_SAMPLES).n_samples == MAX_SAMPLES
+
+
+def test_a_billion_geodesic_steps_are_refused_at_once():
+    a, b = SAMPLE_SHAPES["rabbit"](), SAMPLE_SHAPES["heart"]()
+    with pytest.raises(InvalidInputError, match=f"n_steps must be an integer in 2..{MAX_PATH_STEPS}"):
+        ShapeSpace(n_samples=48, elastic=False).geodesic_curves(a, b, 10**9)
+
+
+def test_a_complex_outline_is_refused_not_truncated_to_its_real_part():
+    heart = SAMPLE_SHAPES["heart"]()
+    bent = heart + 1j * heart[:, ::-1]
+    with pytest.raises(InvalidInputError, match="real numbers"):
+        ShapeSpace(n_samples=48, elastic=False).distance(heart, bent)
+    with pytest.raises(InvalidInputError, match="real numbers"):
+        Morph([Keyframe(heart), Keyframe(bent)], MorphSettings(n_samples=48, elastic=False))
+    with pytest.raises(InvalidInputError, match="real numbers"):
+        fit_c1(Euclidean(2), np.array([[0, 0], [1, 1j], [2, 0]]))
