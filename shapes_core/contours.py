@@ -129,16 +129,16 @@ def load_image(
     Parameters
     ----------
     path_or_array : str, os.PathLike or ndarray
-        A file Pillow can read, or an array of shape (H, W), (H, W, 1), (H, W, 3) (RGB) or (H, W, 4) (RGBA)
-        of integer, boolean or float dtype. Integer arrays are scaled by their dtype's maximum; float arrays
-        must lie in [0, 1].
+        A file Pillow can read, or an array of shape (H, W), (H, W, 1), (H, W, 2) (grey + alpha), (H, W, 3)
+        (RGB) or (H, W, 4) (RGBA) of integer, boolean or float dtype. Integer arrays are scaled by their
+        dtype's maximum; float arrays must lie in [0, 1].
     max_pixels : int, default 50_000_000
         Largest accepted ``H * W``; larger images are refused before being decoded.
 
     Returns
     -------
-    ndarray of shape (H, W) or (H, W, C), C in {2, 3, 4}, float64 in [0, 1]
-        Grey, grey + alpha, RGB or RGBA.
+    ndarray of shape (H, W) or (H, W, C), C in {3, 4}, float64 in [0, 1]
+        Grey, RGB or RGBA (grey + alpha comes back as RGBA with equal colour channels).
 
     Raises
     ------
@@ -157,8 +157,12 @@ def load_image(
 def _check_array(a: np.ndarray, max_pixels: int) -> np.ndarray:
     if a.ndim == 3 and a.shape[2] == 1:
         a = a[..., 0]
+    if a.ndim == 3 and a.shape[2] == 2:  # grey + alpha: as RGBA, which the rest reads
+        a = np.concatenate([a[..., :1], a[..., :1], a[..., :1], a[..., 1:]], axis=2)
     if a.ndim not in (2, 3) or (a.ndim == 3 and a.shape[2] not in (3, 4)):
-        raise ContourError(f"image array must have shape (H, W), (H, W, 3) or (H, W, 4); got shape {a.shape}")
+        raise ContourError(
+            f"image array must have shape (H, W), (H, W, 2), (H, W, 3) or (H, W, 4); got shape {a.shape}"
+        )
     if a.size == 0:
         raise ContourError(f"the image is empty (shape {a.shape})")
     _check_pixels(a.shape[1], a.shape[0], max_pixels)
@@ -313,8 +317,8 @@ def extract_contour(
     Parameters
     ----------
     path_or_array : str, os.PathLike or ndarray
-        An image file (PNG, JPEG, BMP, TIFF, GIF, ...) or an array of shape (H, W), (H, W, 3) or (H, W, 4);
-        see :func:`load_image`.
+        An image file (PNG, JPEG, BMP, TIFF, GIF, ...) or an array of shape (H, W), (H, W, 2), (H, W, 3) or
+        (H, W, 4); see :func:`load_image`.
     threshold : float in (0, 1), optional
         Manual threshold on the grey level, as a fraction of the full range (0.5 is 128 of 255). With an alpha
         mask, the threshold on alpha. Default: automatic, halfway between the typical background and object

@@ -331,6 +331,8 @@ def _read_json(path: Path, limits: Limits = DEFAULT_LIMITS):
         raise ProjectFileError(f"{path} is not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
     except RecursionError:
         raise ProjectFileError(f"{path} is not a project file: its JSON is nested too deeply") from None
+    except ValueError:  # an integer literal longer than Python converts (4300 digits)
+        raise ProjectFileError(f"{path} is not a project file: it holds a number too long to read") from None
 
 
 def _check_header(path: Path, data) -> None:

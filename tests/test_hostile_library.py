@@ -60,3 +60,34 @@ def test_a_complex_outline_is_refused_not_truncated_to_its_real_part():
         Morph([Keyframe(heart), Keyframe(bent)], MorphSettings(n_samples=48, elastic=False))
     with pytest.raises(InvalidInputError, match="real numbers"):
         fit_c1(Euclidean(2), np.array([[0, 0], [1, 1j], [2, 0]]))
+
+
+def test_a_grey_and_alpha_png_keyframe_is_read_by_its_alpha(tmp_path):
+    """The README lists grey with alpha among the keyframe images; it was refused ("got shape (H, W, 2)")."""
+    from PIL import Image
+
+    from shapes_core.contours import extract_contour, load_image
+
+    la = np.zeros((80, 80, 2), np.uint8)
+    la[..., 0] = 90  # one grey everywhere: the object is where the alpha is
+    la[20:50, 30:70, 1] = 255
+    Image.fromarray(la, "LA").save(tmp_path / "la.png")
+    image = load_image(tmp_path / "la.png")
+    assert image.shape == (80, 80, 4)
+    outline = extract_contour(image)
+    np.testing.assert_allclose(outline.min(axis=0), [30, 20], atol=1.0)
+    np.testing.assert_allclose(outline.max(axis=0), [70, 50], atol=1.0)
+
+
+def test_a_project_with_an_integer_of_5000_digits_is_a_project_error_and_batch_exits_cleanly(tmp_path, capsys):
+    from app.cli import main
+    from shapes_core.errors import ProjectFileError
+    from shapes_core.project import load_project
+
+    path = tmp_path / "huge.smproj"
+    path.write_text('{"format": "shapemorph-project", "version": ' + "9" * 5000 + ', "keyframes": []}')
+    with pytest.raises(ProjectFileError, match="a number too long to read"):
+        load_project(path)
+    code = main(["batch", "--project", str(path), "-o", str(tmp_path / "out.gif")])
+    err = capsys.readouterr().err
+    assert code not in (0, 70) and "number too long" in err and "Traceback" not in err
