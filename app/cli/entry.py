@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from app.cli.batch import cmd_batch
 from app.cli.boundary import run_guarded
 from app.cli.contour import cmd_contour
-from app.cli.errors import EXIT_OK, EXIT_USAGE
+from app.cli.errors import EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE
 from app.cli.figures import cmd_figures
 from app.cli.gui import cmd_gui
 from app.cli.interrupt import Interruption, listening
@@ -48,12 +48,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         N interrupted the run (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
     """
     usable_stderr()
-    parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
-    try:
+    try:  # Ctrl-C before the command's own handlers listen: the same line and code as after
+        parser = build_parser()
         args = parser.parse_args(argv if argv and argv != ["--verbose"] else argv + ["gui"])
     except SystemExit as exc:  # argparse already printed the usage message
         return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
+    except KeyboardInterrupt:
+        print("shapemorph: interrupted (SIGINT)", file=sys.stderr)
+        return EXIT_INTERRUPTED
     command = COMMANDS[args.command]
     interruption = Interruption()
     listen = listening(interruption) if args.command in COOPERATIVE else contextlib.nullcontext(interruption)
