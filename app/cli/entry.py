@@ -22,6 +22,7 @@ from app.cli.gui import cmd_gui
 from app.cli.interrupt import Interruption, listening
 from app.cli.parser import build_parser
 from app.cli.streams import usable_stderr
+from app.launch import INTERRUPTED_LINE, startup_sigint
 
 #: a subcommand: ``command(args, should_stop) -> exit code``
 Command = Callable[[argparse.Namespace, Callable[[], bool]], int]
@@ -49,14 +50,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     usable_stderr()
     argv = list(sys.argv[1:] if argv is None else argv)
-    try:  # Ctrl-C before the command's own handlers listen: the same line and code as after
-        parser = build_parser()
-        args = parser.parse_args(argv if argv and argv != ["--verbose"] else argv + ["gui"])
-    except SystemExit as exc:  # argparse already printed the usage message
-        return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
-    except KeyboardInterrupt:
-        print("shapemorph: interrupted (SIGINT)", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    # Ctrl-C before the command's own handlers listen: the same line and code as after (building the parser
+    # imports numpy, whose C import turns a KeyboardInterrupt into an ImportError)
+    with startup_sigint() as seen:
+        try:
+            parser = build_parser()
+            args = parser.parse_args(argv if argv and argv != ["--verbose"] else argv + ["gui"])
+        except SystemExit as exc:  # argparse already printed the usage message
+            return EXIT_OK if exc.code in (0, None) else EXIT_USAGE
+        except BaseException:
+            if not seen:
+                raise
+            print(INTERRUPTED_LINE, file=sys.stderr)
+            return EXIT_INTERRUPTED
     command = COMMANDS[args.command]
     interruption = Interruption()
     listen = listening(interruption) if args.command in COOPERATIVE else contextlib.nullcontext(interruption)
