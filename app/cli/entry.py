@@ -22,7 +22,7 @@ from app.cli.gui import cmd_gui
 from app.cli.interrupt import Interruption, listening
 from app.cli.parser import build_parser
 from app.cli.streams import usable_stderr
-from app.launch import INTERRUPTED_LINE, startup_sigint
+from app.startup_signal import INTERRUPTED_LINE, startup_sigint
 
 #: a subcommand: ``command(args, should_stop) -> exit code``
 Command = Callable[[argparse.Namespace, Callable[[], bool]], int]
