@@ -176,7 +176,7 @@ def test_loop_option_makes_a_periodic_animation(tmp_path, capsys):
         (["batch", *SAMPLES[:2], "-o", "x.gif", "--times", "0,1,2"], 2, "3 values for 2 keyframes"),
         (["batch", *SAMPLES[:3], "-o", "x.gif", "--times", "0,2,1"], 1, "must increase"),
         (["batch", *SAMPLES[:2], "-o", "x.gif", "--fill", "blueish"], 2, "--fill: expected a colour"),
-        (["batch", *SAMPLES[:2], "-o", "x.docx"], 1, "docx|supported"),
+        (["batch", *SAMPLES[:2], "-o", "x.docx"], 2, "docx|use \\.gif"),  # bad usage (issue 25)
         (["batch", "-o", "x.gif"], 2, "exactly one"),
         (["batch", *SAMPLES[:2]], 2, "required"),
         (["contour", "missing.png", "-o", "x.svg"], 1, "missing.png"),

@@ -36,10 +36,12 @@ def cmd_batch(args: argparse.Namespace, should_stop: Callable[[], bool]) -> int:
             return render_several(args, projects, should_stop)
         project_file = projects[0]
     project = project_from_args(args, project_file)
-    check_output_early(args.output, project.output)
     check_not_an_input(
         args.output, [k.image for k in project.keyframes] + ([project_file] if project_file is not None else [])
     )
+    check_output_early(args.output, project.output)
+    if args.out_format is not None:  # with one output -o's extension decides: --format may only agree with it
+        check_format_agrees(args.out_format, args.output)
     return render_one(project, args.output, quiet=args.quiet, limits=limits_from_args(args), should_stop=should_stop)
 
 
@@ -63,6 +65,32 @@ def expand_projects(given: list[Path]) -> list[Path]:
     return out
 
 
+def output_targets_ext(out_format: str) -> str:
+    """``--format``'s extension (``png`` or ``''`` for PNG frames), checked: :class:`UsageError` naming it
+    where it selects no format."""
+    from shapes_core.export import export_format, format_for_path
+
+    ext = str(out_format).lower().lstrip(".")
+    try:
+        export_format(format_for_path(Path("x") if ext in ("png", "") else Path(f"x.{ext}")))
+    except Exception as exc:  # noqa: BLE001 - the registry's message is the one to show
+        raise UsageError(f"--format {quoted(ext)}: {exc}") from None
+    return ext
+
+
+def check_format_agrees(out_format: str, output: str | Path) -> None:
+    """``--format`` with a single output: :class:`UsageError` where it names no format or not ``output``'s."""
+    from shapes_core.export import format_for_path
+
+    ext = output_targets_ext(out_format)
+    asked = format_for_path(Path("x") if ext in ("png", "") else Path(f"x.{ext}"))
+    if asked != format_for_path(output):
+        raise UsageError(
+            f"--format {quoted(ext)} does not match -o {quoted(output)}; with one output, its extension picks the "
+            "format (--format is for several projects written into a folder)"
+        )
+
+
 def output_targets(out_dir: Path, projects: list[Path], out_format: str) -> list[Path]:
     """Where each of several projects is written: ``OUT/<project name>.<ext>`` (a folder for PNG frames).
 
@@ -71,17 +99,11 @@ def output_targets(out_dir: Path, projects: list[Path], out_format: str) -> list
     UsageError
         OUT is not a folder, ``--format`` names no format, or two projects have the same name.
     """
-    from shapes_core.export import export_format, format_for_path
-
     if out_dir.suffix or (out_dir.exists() and not out_dir.is_dir()):
         raise UsageError(
             f"with several projects, -o must be a folder (they are written into it), got {quoted(out_dir)}"
         )
-    ext = str(out_format).lower().lstrip(".")
-    try:
-        export_format(format_for_path(Path("x") if ext in ("png", "") else Path(f"x.{ext}")))
-    except Exception as exc:  # noqa: BLE001 - the registry's message is the one to show
-        raise UsageError(f"--format {quoted(ext)}: {exc}") from None
+    ext = output_targets_ext(out_format)
     stems = [p.stem for p in projects]
     if len(set(stems)) != len(stems):
         raise UsageError("several projects have the same name; their outputs would overwrite each other")
@@ -97,7 +119,7 @@ def render_several(args: argparse.Namespace, projects: list[Path], should_stop: 
         0 when every project was written, 1 otherwise (the summary names the failed ones).
     """
     out_dir = Path(args.output)
-    targets = output_targets(out_dir, projects, args.out_format)
+    targets = output_targets(out_dir, projects, args.out_format or "gif")
     out_dir.mkdir(parents=True, exist_ok=True)
     if getattr(args, "scheduler", None):
         from app.cli.batch_dask import render_on_cluster

@@ -42,18 +42,34 @@ def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None
     Raises
     ------
     UsageError
-        Saying what the format cannot do and what to use instead.
+        An extension that names no format (listing those that do), or what the format cannot do and what to
+        use instead.
     ExportError
-        The extension names no format.
+        A file format's extension on an existing folder.
     """
-    from shapes_core.export import format_entry_for_path
+    from shapes_core.export import describe_targets, file_extensions, format_entry_for_path
     from shapes_core.export.compat import conflicts
     from shapes_core.project import IMAGE_FILL
 
+    suffix = Path(path).suffix.lower()
+    if suffix and suffix not in file_extensions() and not Path(path).is_dir():
+        raise UsageError(f"-o {quoted(path)}: unsupported extension {suffix!r}; use {describe_targets()}")
     fmt = format_entry_for_path(path)
     for conflict in conflicts(fmt, fps=out.fps, picture=out.fill == IMAGE_FILL):
         if conflict.blocking:
             raise UsageError(conflict.usage)
 
 
-__all__ = ["check_not_an_input", "check_output_early"]
+def check_contour_output(path: str | os.PathLike[str]) -> None:
+    """Refuse a ``contour -o`` whose extension no outline format has (bad usage, before the image is read)."""
+    from shapes_core.contours import SUPPORTED_OUTPUTS
+
+    suffix = Path(path).suffix.lower()
+    if suffix not in SUPPORTED_OUTPUTS:
+        raise UsageError(
+            f"-o {quoted(path)}: cannot save an outline as {suffix or 'a file without extension'!r}; "
+            f"use {', '.join(SUPPORTED_OUTPUTS)}"
+        )
+
+
+__all__ = ["check_contour_output", "check_not_an_input", "check_output_early"]

@@ -7,7 +7,7 @@ import argparse
 import sys
 from collections.abc import Callable
 
-from app.cli.checks import check_not_an_input
+from app.cli.checks import check_contour_output, check_not_an_input
 from app.cli.errors import EXIT_OK
 from app.cli.project_args import limits_from_args
 from shapes_core.cancel import check_stop
@@ -27,6 +27,7 @@ def cmd_contour(args: argparse.Namespace, should_stop: Callable[[], bool]) -> in
 
     not_written = f"cancelled; {args.output} was not written"
     check_not_an_input(args.output, [args.image])
+    check_contour_output(args.output)
     image = load_image(args.image, max_pixels=limits_from_args(args).image_pixels)
     check_stop(should_stop, not_written)
     xy, info = extract_contour(

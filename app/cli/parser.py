@@ -53,7 +53,7 @@ def _add_batch_parser(sub, describe_targets: Callable[[str], str]) -> None:
     batch.add_argument(
         "--format",
         dest="out_format",
-        default="gif",
+        default=None,
         metavar="EXT",
         help="with several projects: the output format of each, by extension (default gif; 'png' for frames)",
     )
