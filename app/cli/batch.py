@@ -65,6 +65,11 @@ def expand_projects(given: list[Path]) -> list[Path]:
     return out
 
 
+def _probe(ext: str) -> Path:
+    """A path whose format is the one ``--format ext`` names (a folder for PNG frames)."""
+    return Path("x") if ext in ("png", "") else Path(f"x.{ext}")
+
+
 def output_targets_ext(out_format: str) -> str:
     """``--format``'s extension (``png`` or ``''`` for PNG frames), checked: :class:`UsageError` naming it
     where it selects no format."""
@@ -72,7 +77,7 @@ def output_targets_ext(out_format: str) -> str:
 
     ext = str(out_format).lower().lstrip(".")
     try:
-        export_format(format_for_path(Path("x") if ext in ("png", "") else Path(f"x.{ext}")))
+        export_format(format_for_path(_probe(ext)))
     except Exception as exc:  # noqa: BLE001 - the registry's message is the one to show
         raise UsageError(f"--format {quoted(ext)}: {exc}") from None
     return ext
@@ -83,7 +88,7 @@ def check_format_agrees(out_format: str, output: str | Path) -> None:
     from shapes_core.export import format_for_path
 
     ext = output_targets_ext(out_format)
-    asked = format_for_path(Path("x") if ext in ("png", "") else Path(f"x.{ext}"))
+    asked = format_for_path(_probe(ext))
     if asked != format_for_path(output):
         raise UsageError(
             f"--format {quoted(ext)} does not match -o {quoted(output)}; with one output, its extension picks the "
