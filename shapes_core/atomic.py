@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import errno
+import hashlib
 import os
 import re
 import secrets
@@ -38,13 +39,102 @@ from .cancel import StopFn, check_stop
 __all__ = [
     "atomic_dir",
     "atomic_file",
+    "check_no_symlink_loop",
+    "check_output_name",
+    "name_max",
     "deferred_signals",
+    "remove_live_temporaries",
     "remove_path",
     "remove_stale_temporaries",
+    "symlink_loop",
     "temp_name",
     "write_bytes_atomic",
     "write_text_atomic",
 ]
+
+
+def symlink_loop(path: str | os.PathLike[str]) -> Path | None:
+    """The first part of ``path`` that is a symlink loop (a link that leads back to itself), or None.
+
+    Writing through such a path fails with an obscure "Not a directory" or "File exists"; the writers check
+    it first to say what is wrong (:func:`check_no_symlink_loop`).
+    """
+    path = Path(os.path.abspath(path))
+    for part in [*reversed(path.parents), path]:
+        try:
+            os.stat(part)
+        except OSError as exc:
+            if exc.errno == errno.ELOOP:
+                return part
+            return None  # missing: the rest does not exist either
+    return None
+
+
+def check_no_symlink_loop(path: str | os.PathLike[str]) -> None:
+    """Raise :class:`OSError` (``ELOOP``) naming the symlink loop on the way to ``path``, if there is one."""
+    loop = symlink_loop(path)
+    if loop is not None:
+        raise OSError(errno.ELOOP, f"{loop} is a symlink loop (a link that leads back to itself)", str(path))
+
+
+def name_max(folder: str | os.PathLike[str]) -> int:
+    """The longest file name, in bytes, that the file system of ``folder`` takes (255 where it cannot say)."""
+    for candidate in (Path(folder), *Path(os.path.abspath(folder)).parents):
+        try:
+            return int(os.pathconf(candidate, "PC_NAME_MAX"))
+        except (OSError, ValueError, AttributeError):
+            continue
+    return _DEFAULT_NAME_MAX
+
+
+_DEFAULT_NAME_MAX = 255
+#: bytes a temporary name adds to its stem at most: "." + "." + pid (10 digits) + "-" + 8 hex + ".part" + a
+#: suffix of up to 16 bytes (the target's own, or the fallback commit's ".old")
+_TEMP_OVERHEAD = 1 + 1 + 10 + 1 + 8 + len(".part") + 16
+
+
+def check_output_name(path: str | os.PathLike[str]) -> None:
+    """Raise :class:`OSError` when ``path`` cannot be written for what its name is, before any work is done.
+
+    A name (of the file or of a folder on the way) longer than its file system takes, or a whole path longer
+    than the system takes (``ENAMETOOLONG``, with the lengths); a symlink loop on the way (``ELOOP``,
+    :func:`check_no_symlink_loop`).
+    """
+    path = Path(os.path.abspath(path))
+    whole, path_max = len(os.fsencode(path)), _path_max()
+    if whole >= path_max:
+        raise OSError(
+            errno.ENAMETOOLONG, f"the path is {whole} bytes long; this system takes at most {path_max - 1}", str(path)
+        )
+    for part in [*reversed(path.parents[:-1]), path]:
+        size, limit = len(os.fsencode(part.name)), name_max(part.parent)
+        if size > limit:
+            what = "the name" if part == path else f"the folder name {part.name[:40]}..."
+            raise OSError(
+                errno.ENAMETOOLONG, f"{what} is {size} bytes long; this file system takes at most {limit}", str(path)
+            )
+    check_no_symlink_loop(path)
+
+
+def _path_max() -> int:
+    try:
+        return int(os.pathconf("/", "PC_PATH_MAX"))
+    except (OSError, ValueError, AttributeError):
+        return 4096
+
+
+def _temp_stem(path: Path) -> str:
+    """The target's name as its temporaries spell it: whole, or (when a temporary name would be too long for
+    the file system) cut and followed by ``~`` and 8 hex digits of the whole name's hash, so that two long
+    names with one beginning still have temporaries of their own."""
+    encoded = os.fsencode(path.name)
+    budget = name_max(path.parent) - _TEMP_OVERHEAD
+    if len(encoded) <= budget:
+        return path.name
+    stem = os.fsdecode(encoded[: max(budget - 9, 1)])
+    while stem and "\udc80" <= stem[-1] <= "\udcff":
+        stem = stem[:-1]  # no half of a character at the cut
+    return f"{stem}~{hashlib.sha1(encoded).hexdigest()[:8]}"
 
 
 def temp_name(path: str | os.PathLike[str], suffix: str = "") -> Path:
@@ -52,9 +142,35 @@ def temp_name(path: str | os.PathLike[str], suffix: str = "") -> Path:
 
     The writer's process id in the name lets a later run tell its own stale temporaries (left by a process
     that was killed, e.g. by SIGKILL) from those of a writer still at work (:func:`remove_stale_temporaries`).
+    A name too long to take the additions is shortened (:func:`_temp_stem`): any name the file system takes
+    can be written.
     """
     path = Path(path)
-    return path.parent / f".{path.name}.{os.getpid()}-{secrets.token_hex(4)}.part{suffix}"
+    return path.parent / f".{_temp_stem(path)}.{os.getpid()}-{secrets.token_hex(4)}.part{suffix}"
+
+
+#: the temporaries this process is writing now (for :func:`remove_live_temporaries`)
+_LIVE: set[Path] = set()
+_LIVE_LOCK = threading.Lock()
+
+
+def _track(tmp: Path, live: bool) -> None:
+    with _LIVE_LOCK:
+        (_LIVE.add if live else _LIVE.discard)(tmp)
+
+
+def remove_live_temporaries() -> list[Path]:
+    """Remove the temporaries this process is still writing; returns them.
+
+    For a process about to end abruptly (``os._exit`` of a worker whose parent died): what it would have
+    removed on the way out of :func:`atomic_file` or :func:`atomic_dir`. Never touches a target.
+    """
+    with _LIVE_LOCK:
+        live = sorted(_LIVE)
+        _LIVE.clear()
+    for tmp in live:
+        remove_path(tmp)
+    return live
 
 
 def _alive(pid: int) -> bool:
@@ -76,7 +192,7 @@ def remove_stale_temporaries(path: str | os.PathLike[str]) -> list[Path]:
     back when the folder itself is missing.
     """
     path = Path(path)
-    pattern = re.compile(rf"\.{re.escape(path.name)}\.(\d+)-[0-9a-f]{{8}}\.part(.*)")
+    pattern = re.compile(rf"\.{re.escape(_temp_stem(path))}\.(\d+)-[0-9a-f]{{8}}\.part(.*)")
     removed: list[Path] = []
     try:
         entries = list(path.parent.iterdir())
@@ -136,12 +252,14 @@ def atomic_file(
         folder); the temporary is removed first.
     """
     path = Path(path)
+    check_output_name(path)
     if path.is_dir():
         raise IsADirectoryError(errno.EISDIR, "it is a folder", str(path))
     remove_stale_temporaries(path)
     tmp = temp_name(path, path.suffix if suffix is None else suffix)
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # the umask applies, as for any new file
     os.close(fd)
+    _track(tmp, True)
     try:
         yield tmp
         _check_stop(should_stop, path)
@@ -150,6 +268,8 @@ def atomic_file(
     except BaseException:
         remove_path(tmp)
         raise
+    finally:
+        _track(tmp, False)
 
 
 @contextlib.contextmanager
@@ -184,12 +304,14 @@ def atomic_dir(
         and is not a folder); the temporary is removed first.
     """
     path = Path(path)
+    check_output_name(path)
     if path.exists() and not path.is_dir():
         raise NotADirectoryError(errno.ENOTDIR, "it exists and is not a folder", str(path))
     remove_stale_temporaries(path)
     pattern = re.compile(replace) if isinstance(replace, str) else replace
     tmp = temp_name(path)
     os.mkdir(tmp)
+    _track(tmp, True)
     try:
         yield tmp
         _check_stop(should_stop, path)
@@ -197,6 +319,8 @@ def atomic_dir(
     except BaseException:
         remove_path(tmp)
         raise
+    finally:
+        _track(tmp, False)
 
 
 def _commit_dir(tmp: Path, path: Path, pattern: re.Pattern[str] | None) -> None:

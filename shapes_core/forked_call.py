@@ -8,16 +8,20 @@ comparison on the second core.
 Forking is only safe where nothing else runs: :func:`beside` forks only when the platform has ``fork``, the
 process is not a daemon (pool and Dask workers are: they have no core to spare and may not have children)
 and it has no other thread. Otherwise, and if the child dies or cannot start, the function runs in the
-caller's process, so the answer is always the same; only where the time goes differs.
+caller's process, so the answer is always the same; only where the time goes differs. The child ends with
+its parent (:func:`~shapes_core.parent_watch.die_with_parent`): a killed batch leaves no comparison running.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import os
 import signal
 import threading
 from collections.abc import Callable
 from typing import Generic, TypeVar
+
+from .parent_watch import ParentWatch, die_with_parent
 
 T = TypeVar("T")
 
@@ -40,7 +44,7 @@ class Beside(Generic[T]):
         if fork:
             context = multiprocessing.get_context("fork")
             self._receiver, sender = context.Pipe(duplex=False)
-            self._process = context.Process(target=_child, args=(fn, args, sender), daemon=True)
+            self._process = context.Process(target=_child, args=(fn, args, sender, os.getpid()), daemon=True)
             try:
                 self._process.start()
             except OSError:  # no memory or process slots: run it here instead
@@ -89,7 +93,10 @@ class Beside(Generic[T]):
         self.close()
 
 
-def _child(fn, args, sender) -> None:
+def _child(fn, args, sender, parent_pid: int) -> None:
+    # a killed parent waits for no answer: the child ends with it (at once on Linux, else within a poll)
+    if not die_with_parent(parent_pid):
+        ParentWatch(parent_pid, lambda: os._exit(1))
     # the parent's handlers (the command line turns SIGTERM and Ctrl-C into exceptions) are not the child's:
     # the parent stops the child when it must, and Ctrl-C reaches the parent, which then does
     for name in ("SIGTERM", "SIGHUP"):

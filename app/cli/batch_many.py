@@ -10,9 +10,13 @@ output is written atomically by the process that renders it, so an interrupted r
 any target.
 
 Interruption (:mod:`app.cli.interrupt`): a signal to the parent raises a halt flag in shared memory that every
-worker's ``should_stop`` reads, drops the projects not started, and waits for the running ones to stop at
-their next checkpoint; a signal to a worker (Ctrl-C reaches the whole process group) stops that worker's
-project.
+worker's ``should_stop`` reads (so no output is replaced after it: the commit checks it last), drops the
+projects not started, and gives the running ones :data:`STOP_GRACE_S` seconds to stop at their next
+checkpoint; workers still busy then are killed and their temporaries removed, so the run ends within about
+two seconds of the signal (128 + its number). A signal to a worker (Ctrl-C reaches the whole process group)
+stops that worker's project. A worker whose parent dies (SIGKILL, a crash) notices within
+:data:`~shapes_core.parent_watch.POLL_S` seconds (:class:`~shapes_core.parent_watch.ParentWatch`), stops its
+project the same way, removes its temporaries and exits, at the latest :data:`ORPHAN_GRACE_S` seconds later.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import io
 import multiprocessing
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -34,11 +39,13 @@ from typing import TYPE_CHECKING
 from app.cli.boundary import error_line, run_guarded, usage_line
 from app.cli.checks import check_not_an_input, check_output_early
 from app.cli.errors import EXIT_ERROR, EXIT_OK, EXIT_USAGE, UsageError
-from app.cli.interrupt import Interruption, install, listening
+from app.cli.interrupt import Interruption, first_doing, install, listening
 from app.cli.project_args import limits_from_args, project_from_args
 from app.cli.render_one import render_one
+from shapes_core.atomic import remove_live_temporaries, remove_stale_temporaries
 from shapes_core.cancel import check_stop
 from shapes_core.errors import ShapeMorphError
+from shapes_core.parent_watch import ParentWatch
 
 if TYPE_CHECKING:
     from shapes_core.limits import Limits
@@ -46,6 +53,10 @@ if TYPE_CHECKING:
 
 #: seconds between two looks at the interruption while the workers run
 POLL_S = 0.1
+#: seconds the running projects get to stop at a checkpoint after a signal, before their workers are killed
+STOP_GRACE_S = 1.5
+#: seconds a worker whose parent died gives its project to stop before it removes its temporaries and exits
+ORPHAN_GRACE_S = 0.5
 
 #: how a project ended: its exit code, what it printed on stderr (the reason of a failure last), seconds
 Outcome = tuple[int, str, float]
@@ -136,7 +147,11 @@ def _run_pool(jobs: dict[Path, ProjectJob], n_jobs: int | None, log: _Log, shoul
     context = multiprocessing.get_context()
     halt = context.RawValue(ctypes.c_bool, False)
     workers = min(len(jobs), n_jobs or os.cpu_count() or 1)
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=_start_worker, initargs=(halt,)) as pool:
+    initargs = (halt, os.getpid())
+    with (
+        first_doing(lambda: setattr(halt, "value", True)),
+        ProcessPoolExecutor(workers, mp_context=context, initializer=_start_worker, initargs=initargs) as pool,
+    ):
         futures = {pool.submit(_render_in_worker, job): path for path, job in jobs.items()}
         order = list(futures)
         waiting = set(futures)
@@ -147,10 +162,31 @@ def _run_pool(jobs: dict[Path, ProjectJob], n_jobs: int | None, log: _Log, shoul
                 for future in sorted(finished, key=order.index):
                     log.report(futures[future], _outcome(future))
         except BaseException:
-            halt.value = True  # the running workers stop at their next checkpoint; leaving the pool waits for them
-            for future in waiting:
-                future.cancel()
+            halt.value = True  # the running workers stop at their next checkpoint, and commit nothing more
+            _stop_workers(waiting, [job.target for job in jobs.values()])
             raise
+
+
+def _stop_workers(unfinished: set[Future[Outcome]], targets: list[Path]) -> None:
+    """After a signal: the running projects get :data:`STOP_GRACE_S` to stop; then the workers are killed.
+
+    The projects not started end at once in their worker (it sees the halt flag first); they are not
+    cancelled here, as Python 3.11's pool fails on a cancelled future when a worker is then killed. Leaving
+    the pool would wait for every running project to reach its next checkpoint, which can be many seconds
+    away (an alignment, a video encoder's flush). A killed worker leaves its temporaries behind, with its pid
+    in their names: once it is reaped, :func:`~shapes_core.atomic.remove_stale_temporaries` removes them.
+    """
+    _, late = wait(unfinished, timeout=STOP_GRACE_S)
+    if not late:
+        return
+    children = multiprocessing.active_children()
+    for child in children:
+        with contextlib.suppress(OSError, ValueError):
+            child.kill()
+    for child in children:
+        child.join(timeout=STOP_GRACE_S)
+    for target in targets:
+        remove_stale_temporaries(target)
 
 
 def _outcome(future: Future[Outcome]) -> Outcome:
@@ -198,32 +234,54 @@ class _WorkerStop:
         self.signals = Interruption()
 
     def __call__(self) -> bool:
-        return (self.halt is not None and bool(self.halt.value)) or self.signals()
+        halted = self.halt is not None and bool(self.halt.value)
+        return halted or self.signals() or any(watch.orphaned.is_set() for watch in _WATCH)
 
 
 #: the parent's halt flag, in this worker (set by the pool's initializer)
 _HALT: list[ctypes.c_bool] = []
+#: the watch on the parent, in this worker
+_WATCH: list[ParentWatch] = []
+#: set while this worker renders no project
+_IDLE = threading.Event()
+_IDLE.set()
 
 
-def _start_worker(halt: ctypes.c_bool) -> None:
-    """The pool's initializer: keep the halt flag; a signal between two projects only ends the wait for one."""
+def _start_worker(halt: ctypes.c_bool, parent_pid: int) -> None:
+    """The pool's initializer: keep the halt flag and watch the parent; a signal between two projects only ends
+    the wait for one."""
     _HALT.append(halt)
     install(Interruption())  # an idle worker outlives a Ctrl-C quietly; the parent ends the pool
+    _WATCH.append(ParentWatch(parent_pid, _end_orphaned_worker))
+
+
+def _end_orphaned_worker() -> None:
+    """The parent died: the project (``should_stop`` now says stop) gets :data:`ORPHAN_GRACE_S` to stop, then
+    this worker removes what it was writing and exits; nobody reads its answer any more."""
+    _IDLE.wait(ORPHAN_GRACE_S)
+    remove_live_temporaries()
+    os._exit(EXIT_ERROR)
 
 
 def _render_in_worker(job: ProjectJob) -> Outcome:
     """Render one project in this (worker) process: its exit code, what it printed on stderr, seconds."""
     started = time.perf_counter()
     stop = _WorkerStop(_HALT[-1] if _HALT else None)
+    if stop():  # the run was interrupted before this project started: nobody reads the outcome
+        return EXIT_ERROR, "interrupted", 0.0
     err = io.StringIO()
-    with contextlib.redirect_stderr(err), listening(stop.signals):
-        code = run_guarded(
-            "batch",
-            lambda: render_one(job.project, job.target, quiet=True, limits=job.limits, should_stop=stop),
-            stop.signals,
-            job.verbose,
-        )
+    _IDLE.clear()
+    try:
+        with contextlib.redirect_stderr(err), listening(stop.signals):
+            code = run_guarded(
+                "batch",
+                lambda: render_one(job.project, job.target, quiet=True, limits=job.limits, should_stop=stop),
+                stop.signals,
+                job.verbose,
+            )
+    finally:
+        _IDLE.set()
     return code, err.getvalue().strip(), time.perf_counter() - started
 
 
-__all__ = ["POLL_S", "Outcome", "ProjectJob", "prepare", "render_in_pool"]
+__all__ = ["ORPHAN_GRACE_S", "POLL_S", "STOP_GRACE_S", "Outcome", "ProjectJob", "prepare", "render_in_pool"]

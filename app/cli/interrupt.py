@@ -89,6 +89,36 @@ def restore(previous: dict[int, Handler]) -> None:
 
 
 @contextlib.contextmanager
+def first_doing(action: Callable[[], None]) -> Iterator[None]:
+    """While the block runs, SIGINT, SIGTERM and SIGHUP first call ``action()``, then the handler they had.
+
+    For what must happen the moment a signal arrives rather than at the next look at ``should_stop`` (the
+    many-project batch raises its workers' halt flag here, so that none commits an output after the signal).
+    ``action`` runs in a signal handler: it may only assign (see the module's docstring). Signals without a
+    Python handler (ignored, default) are left as they are.
+    """
+    previous: dict[int, Handler] = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in SIGNALS:
+            with contextlib.suppress(ValueError, OSError):
+                handler = signal.getsignal(signum)
+                if callable(handler):
+                    previous[signum] = signal.signal(signum, _chain(action, handler))
+    try:
+        yield
+    finally:
+        restore(previous)
+
+
+def _chain(action: Callable[[], None], handler: Callable[[int, FrameType | None], Any]) -> Handler:
+    def handle(signum: int, frame: FrameType | None) -> None:
+        action()
+        handler(signum, frame)
+
+    return handle
+
+
+@contextlib.contextmanager
 def listening(interruption: Interruption) -> Iterator[Interruption]:
     """While the block runs, SIGINT, SIGTERM and SIGHUP set ``interruption`` (see :func:`install`).
 
@@ -104,4 +134,4 @@ def listening(interruption: Interruption) -> Iterator[Interruption]:
         restore(previous)
 
 
-__all__ = ["SIGNALS", "Handler", "Interruption", "install", "listening", "restore"]
+__all__ = ["SIGNALS", "Handler", "Interruption", "first_doing", "install", "listening", "restore"]
