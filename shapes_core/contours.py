@@ -44,10 +44,13 @@ bridged (a blur before thresholding or tracing would close it and fill what it e
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import os
+import threading
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal, overload
@@ -195,6 +198,28 @@ def _check_pixels(width: int, height: int, max_pixels: int) -> None:
         raise ContourError(f"the image is empty ({width} x {height} pixels)")
 
 
+_PILLOW_LIMIT_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _pillow_limit_at_least(max_pixels: int) -> Iterator[None]:
+    """While the block runs, Pillow's own bomb limit is no lower than ours (``max_pixels``).
+
+    ``Image.open`` refuses an image of more than twice ``Image.MAX_IMAGE_PIXELS`` (178,956,970 pixels by
+    default) before we see its size: a ``max_pixels`` the user raised above that must raise Pillow's too. The
+    limit is a module global, so it is changed under a lock and put back; nothing is decoded in ``open``, and
+    our own limit is checked from the header right after it.
+    """
+    with _PILLOW_LIMIT_LOCK:
+        before = Image.MAX_IMAGE_PIXELS
+        if before is not None and max_pixels > before:
+            Image.MAX_IMAGE_PIXELS = int(max_pixels)
+        try:
+            yield
+        finally:
+            Image.MAX_IMAGE_PIXELS = before
+
+
 def _read_file(path: Path, max_pixels: int) -> np.ndarray:
     try:
         check_regular_file(path, "image file")
@@ -209,7 +234,9 @@ def _read_file(path: Path, max_pixels: int) -> np.ndarray:
             # pixels decoded are what counts, and a file it cannot decode still raises below
             warnings.simplefilter("ignore", UserWarning)
             # only the formats the README lists, recognised by content: other decoders are never reached
-            with Image.open(path, formats=IMAGE_FORMATS) as im:
+            with _pillow_limit_at_least(max_pixels):
+                opened = Image.open(path, formats=IMAGE_FORMATS)
+            with opened as im:
                 _check_pixels(im.width, im.height, max_pixels)
                 im.seek(0)
                 a = _pil_to_array(ImageOps.exif_transpose(im))

@@ -17,6 +17,7 @@ frame chunk by chunk, and dropped once written, so the memory does not grow with
 
 from __future__ import annotations
 
+import errno
 import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .atomic import check_no_symlink_loop
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
@@ -49,29 +51,33 @@ def _noop(*_args: object) -> None:
 
 @overload
 def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: Literal[False] = False
+    image: np.ndarray, options: ExtractionOptions, return_info: Literal[False] = False, max_pixels: int = ...
 ) -> np.ndarray: ...
 
 
 @overload
 def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: Literal[True]
+    image: np.ndarray, options: ExtractionOptions, return_info: Literal[True], max_pixels: int = ...
 ) -> tuple[np.ndarray, ContourInfo]: ...
 
 
 @overload
 def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: bool = False
+    image: np.ndarray, options: ExtractionOptions, return_info: bool = False, max_pixels: int = ...
 ) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
 
 
 def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: bool = False
+    image: np.ndarray,
+    options: ExtractionOptions,
+    return_info: bool = False,
+    max_pixels: int = DEFAULT_LIMITS.image_pixels,
 ) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
     """The outline of a keyframe image (an array from :func:`~shapes_core.contours.load_image`) with its options.
 
     With ``options.mirror`` the image is flipped left-right first, so the outline is in the mirrored image's
-    pixel coordinates: with pose "keep" the keyframe's frame overlays the mirrored image.
+    pixel coordinates: with pose "keep" the keyframe's frame overlays the mirrored image. ``max_pixels`` is
+    the limit the image was loaded with (:class:`~shapes_core.limits.Limits`).
 
     Returns
     -------
@@ -84,6 +90,7 @@ def extract_outline(
         smoothing=options.smoothing,
         mirror=bool(options.mirror),
         return_info=return_info,
+        max_pixels=max_pixels,
     )
 
 
@@ -104,7 +111,7 @@ def keyframes_from_project(
         ex = entry.extraction
         try:
             image = load_image(entry.image, max_pixels=limits.image_pixels)
-            xy = extract_outline(image, ex)
+            xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
         except ContourError as exc:
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
         keyframes.append(
@@ -555,8 +562,11 @@ def export_morph(
         painter = _picture_painter(morph, pictures, interior_pins, times, size, style.background)
     out = Path(out)
     try:
+        check_no_symlink_loop(out)
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise ExportError(f"cannot write {out}: {exc.strerror}") from None
         raise ExportError(f"cannot create the folder {out.parent}: {exc.strerror or exc}") from None
     report.path = export(
         out,

@@ -535,9 +535,9 @@ def test_pixel_limit(tmp_path):
 def test_pillow_decompression_bomb_error_becomes_contour_error(tmp_path, monkeypatch):
     path = tmp_path / "bomb.png"
     Image.fromarray(black_on_white(), "L").save(path)
-    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 5_000)  # 19,200 > 2 x 5,000: Pillow raises
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 5_000)  # 19,200 > 2 x 5,000: Pillow raises in open
     with pytest.raises(ContourError, match="refusing to decode bomb.png"):
-        extract_contour(path)
+        extract_contour(path, max_pixels=3_000)  # (a limit of ours above Pillow's raises Pillow's with it)
 
 
 def test_pillow_decompression_bomb_warning_does_not_escape(tmp_path, monkeypatch):

@@ -91,3 +91,30 @@ def test_a_project_with_an_integer_of_5000_digits_is_a_project_error_and_batch_e
     code = main(["batch", "--project", str(path), "-o", str(tmp_path / "out.gif")])
     err = capsys.readouterr().err
     assert code not in (0, 70) and "number too long" in err and "Traceback" not in err
+
+
+def test_a_pixel_limit_above_pillow_s_own_raises_pillow_s_with_it(tmp_path, monkeypatch):
+    from PIL import Image
+
+    from shapes_core.contours import load_image
+
+    monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", 1000)  # Pillow refuses over 2,000 pixels
+    path = tmp_path / "big.png"
+    canvas = np.zeros((100, 100), np.uint8)
+    canvas[30:70, 30:70] = 255
+    Image.fromarray(canvas).save(path)
+    assert load_image(path, max_pixels=20_000).shape == (100, 100)  # ours allows it: Pillow follows
+    with pytest.raises(ShapeMorphError, match="over the limit of 5,000"):
+        load_image(path, max_pixels=5000)  # and ours is the one that refuses, naming itself
+    assert Image.MAX_IMAGE_PIXELS == 1000  # put back
+
+
+def test_extraction_takes_the_pixel_limit_the_image_was_loaded_with():
+    from shapes_core.pipeline import extract_outline
+    from shapes_core.project import ExtractionOptions
+
+    image = np.zeros((100, 100))
+    image[30:70, 30:70] = 1.0
+    assert len(extract_outline(image, ExtractionOptions(), max_pixels=10_000)) > 20
+    with pytest.raises(ShapeMorphError, match="over the limit of 9,999"):
+        extract_outline(image, ExtractionOptions(), max_pixels=9_999)

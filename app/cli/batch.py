@@ -13,7 +13,7 @@ import argparse
 from collections.abc import Callable
 from pathlib import Path
 
-from app.cli.checks import check_not_an_input, check_output_early
+from app.cli.checks import check_not_an_input, check_output_early, check_writable_path
 from app.cli.errors import UsageError, quoted
 from app.cli.project_args import limits_from_args, project_from_args
 from app.cli.render_one import render_one
@@ -55,7 +55,7 @@ def expand_projects(given: list[Path]) -> list[Path]:
     """
     out: list[Path] = []
     for path in given:
-        if path.is_dir():
+        if _is_folder(path):
             found = sorted(p for p in path.iterdir() if p.suffix.lower() in (".smproj", ".json") and p.is_file())
             if not found:
                 raise UsageError(f"the folder {quoted(path)} holds no project files (*.smproj, *.json)")
@@ -63,6 +63,14 @@ def expand_projects(given: list[Path]) -> list[Path]:
         else:
             out.append(path)
     return out
+
+
+def _is_folder(path: Path) -> bool:
+    """Whether ``path`` is a folder; False for a name too long or a symlink loop (reading it says so)."""
+    try:
+        return path.is_dir()
+    except OSError:
+        return False
 
 
 def _probe(ext: str) -> Path:
@@ -104,6 +112,7 @@ def output_targets(out_dir: Path, projects: list[Path], out_format: str) -> list
     UsageError
         OUT is not a folder, ``--format`` names no format, or two projects have the same name.
     """
+    check_writable_path(out_dir)
     if out_dir.suffix or (out_dir.exists() and not out_dir.is_dir()):
         raise UsageError(
             f"with several projects, -o must be a folder (they are written into it), got {quoted(out_dir)}"

@@ -22,9 +22,9 @@ def check_not_an_input(output: str | os.PathLike[str], inputs: Iterable[str | os
     UsageError
         Naming the output and the input.
     """
-    target = Path(output).resolve()
+    target = _real(output)
     for path in inputs:
-        source = Path(path).resolve()
+        source = _real(path)
         if source == target:
             raise UsageError(f"the output {quoted(output)} is also an input; choose another output")
         if target in source.parents:
@@ -32,6 +32,12 @@ def check_not_an_input(output: str | os.PathLike[str], inputs: Iterable[str | os
                 f"the output folder {quoted(output)} holds the input {quoted(path)}, whose frames "
                 "would replace it; choose another output"
             )
+
+
+def _real(path: str | os.PathLike[str]) -> Path:
+    """``path`` with its symlinks resolved as far as they go (a symlink loop is not an error here: reading or
+    writing it says so, with the file's name)."""
+    return Path(os.path.realpath(path))
 
 
 def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None:
@@ -51,6 +57,7 @@ def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None
     from shapes_core.export.compat import conflicts
     from shapes_core.project import IMAGE_FILL
 
+    check_writable_path(path)
     suffix = Path(path).suffix.lower()
     if suffix and suffix not in file_extensions() and not Path(path).is_dir():
         raise UsageError(f"-o {quoted(path)}: unsupported extension {suffix!r}; use {describe_targets()}")
@@ -70,6 +77,25 @@ def check_contour_output(path: str | os.PathLike[str]) -> None:
             f"-o {quoted(path)}: cannot save an outline as {suffix or 'a file without extension'!r}; "
             f"use {', '.join(SUPPORTED_OUTPUTS)}"
         )
+    check_writable_path(path)
 
 
-__all__ = ["check_contour_output", "check_not_an_input", "check_output_early"]
+def check_writable_path(path: str | os.PathLike[str]) -> None:
+    """Refuse, before any work, an output whose path goes through a symlink loop or has a name longer than
+    the file system takes (:func:`shapes_core.atomic.check_output_name`).
+
+    Raises
+    ------
+    ExportError
+        Naming the output and what is wrong with it.
+    """
+    from shapes_core.atomic import check_output_name
+    from shapes_core.errors import ExportError
+
+    try:
+        check_output_name(path)
+    except OSError as exc:
+        raise ExportError(f"cannot write {path}: {exc.strerror}") from None
+
+
+__all__ = ["check_contour_output", "check_not_an_input", "check_output_early", "check_writable_path"]

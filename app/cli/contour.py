@@ -28,10 +28,12 @@ def cmd_contour(args: argparse.Namespace, should_stop: Callable[[], bool]) -> in
     not_written = f"cancelled; {args.output} was not written"
     check_not_an_input(args.output, [args.image])
     check_contour_output(args.output)
-    image = load_image(args.image, max_pixels=limits_from_args(args).image_pixels)
+    max_pixels = limits_from_args(args).image_pixels
+    image = load_image(args.image, max_pixels=max_pixels)
     check_stop(should_stop, not_written)
     xy, info = extract_contour(
         image,
+        max_pixels=max_pixels,
         threshold=args.threshold,
         invert=args.invert,
         smoothing=1.0 if args.smoothing is None else args.smoothing,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 
+from app.cli.checks import check_writable_path
 from app.cli.errors import EXIT_OK, UsageError, quoted
 from shapes_core.cancel import check_stop
 
@@ -22,6 +23,7 @@ def cmd_figures(args: argparse.Namespace, should_stop: Callable[[], bool]) -> in
     """
     from shapes_core.figures import make_figures
 
+    check_writable_path(args.output)
     if args.output.exists() and not args.output.is_dir():
         raise UsageError(f"{quoted(args.output)} is a file; figures are written into a folder (give a folder)")
     which = None if args.only is None else [w.strip() for w in args.only.split(",") if w.strip()]
