@@ -1,6 +1,7 @@
 """Resource limits and hostile inputs (issue 12): non-regular files, exotic decoders, oversized or deeply nested
 project files, too many keyframes, an output folder named like a file, identical keyframes; and property-based
-fuzzing of the image and project loaders (arbitrary bytes and JSON raise only the project's own errors)."""
+fuzzing of the image and project loaders (arbitrary bytes and JSON, huge integers, and symlink loops, dangling
+links and names too long as paths raise only the project's own errors)."""
 
 from __future__ import annotations
 
@@ -199,6 +200,97 @@ def test_arbitrary_json_as_a_project_raises_only_project_errors(tmp_path, data):
 def test_arbitrary_text_as_a_project_raises_only_project_errors(tmp_path, text):
     path = tmp_path / "fuzz.json"
     path.write_bytes(text.encode("utf-8", "surrogatepass"))
+    try:
+        load_project(path)
+    except ProjectFileError:
+        pass
+
+
+#: a JSON number of this many digits or more is beyond Python's int-from-text limit (4,300 digits)
+HUGE = st.integers(4290, 6000).map(lambda digits: "9" * digits) | st.integers(4290, 6000).map(lambda d: "-1" + "0" * d)
+
+
+@settings(max_examples=60, deadline=4000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=projects(), key=st.sampled_from(KEYS), number=HUGE)
+def test_a_project_with_a_huge_integer_anywhere_raises_only_project_errors(tmp_path, data, key, number):
+    data = dict(data)
+    if isinstance(data.get(key), dict):
+        data[key] = {**data[key], "time": "@HUGE@"}
+    else:
+        data[key] = "@HUGE@"
+    path = tmp_path / "fuzz.json"
+    path.write_text(json.dumps(data).replace('"@HUGE@"', number))  # json.dumps cannot write such a number
+    try:
+        load_project(path)
+    except ProjectFileError:
+        pass
+
+
+def _path_of_kind(folder, kind: str, content: bytes):
+    """A path to ``content`` (or to nothing) the way a hostile user names it."""
+    real = folder / "real.bin"
+    real.write_bytes(content)
+    limit = os.pathconf(folder, "PC_NAME_MAX")
+    if kind == "loop":
+        (folder / "loop").symlink_to("loop")
+        return folder / "loop"
+    if kind == "loop-pair":
+        (folder / "a").symlink_to("b")
+        (folder / "b").symlink_to("a")
+        return folder / "a"
+    if kind == "through-loop":
+        (folder / "loop").symlink_to("loop")
+        return folder / "loop" / "x.png"
+    if kind == "dangling":
+        (folder / "dangling").symlink_to("nowhere.png")
+        return folder / "dangling"
+    if kind == "chain":
+        (folder / "l1").symlink_to("real.bin")
+        (folder / "l2").symlink_to("l1")
+        return folder / "l2"
+    if kind == "to-folder":
+        (folder / "sub").mkdir()
+        (folder / "to-folder").symlink_to("sub")
+        return folder / "to-folder"
+    if kind == "name-too-long":
+        return folder / ("n" * (limit + 1))
+    if kind == "folder-name-too-long":
+        return folder / ("d" * (limit + 1)) / "x.png"
+    if kind == "path-too-long":
+        return folder.joinpath(*["p" * 200] * 25, "x.png")
+    if kind == "longest-name":
+        longest = folder / ("m" * limit)
+        os.symlink("real.bin", longest)
+        return longest
+    return real
+
+
+PATH_KINDS = [
+    "plain",
+    "loop",
+    "loop-pair",
+    "through-loop",
+    "dangling",
+    "chain",
+    "to-folder",
+    "name-too-long",
+    "folder-name-too-long",
+    "path-too-long",
+    "longest-name",
+]
+CONTENTS = st.sampled_from([b"", b"\x89PNG\r\n\x1a\n", RABBIT.read_bytes(), b'{"format": "shapemorph-project"}'])
+
+
+@settings(max_examples=80, deadline=4000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(kind=st.sampled_from(PATH_KINDS), content=CONTENTS)
+def test_hostile_paths_to_the_loaders_raise_only_their_errors(tmp_path_factory, kind, content):
+    folder = tmp_path_factory.mktemp("paths")
+    path = _path_of_kind(folder, kind, content)
+    try:
+        image = load_image(path)
+        assert kind in ("plain", "chain", "longest-name") and image.size > 0
+    except ContourError:
+        pass
     try:
         load_project(path)
     except ProjectFileError:

@@ -23,7 +23,8 @@ def cmd_gui(args: argparse.Namespace, should_stop: Callable[[], bool]) -> int:
     args : argparse.Namespace
         The parsed command line.
     should_stop : callable () -> bool
-        Not used: the GUI's own jobs cancel cooperatively, and the process keeps the default signal handlers.
+        Not used: the GUI's own jobs cancel cooperatively, and signals reach its event loop
+        (:mod:`app.gui.signal_route`), which quits the app.
     """
     if not display_available():
         print(

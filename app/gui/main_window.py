@@ -47,6 +47,7 @@ from .project_files import ProjectFiles
 from .session import Session
 from .session_view import SessionView
 from .settings_panel import SettingsPanel
+from .signal_route import SignalRoute
 from .speed_plot_slot import SpeedPlotSlot
 from .timeline import TimelinePanel
 from .undo import attach_undo_stack
@@ -142,6 +143,7 @@ class MainWindow(QMainWindow):
         )
         self.exporter = ExportController(self.session, runner, self.qsettings, self.export_progress)
         self._closing = False
+        self.signal_exit_code: int | None = None
         self.close_wait_ms = self.CLOSE_WAIT_MS
         self.close_timer = QTimer(self, interval=50)  # polls the pool while a close waits for jobs
         self.close_timer.timeout.connect(self._close_when_done)
@@ -495,6 +497,22 @@ class MainWindow(QMainWindow):
         """Names of the jobs whose threads still run (cancelled ones included)."""
         return [slot.name for slot in (*self.session.jobs(), self.exporter.slot) if slot.running]
 
+    #: on a signal, how long the GUI thread waits for the cancelled jobs before it closes the window anyway
+    SIGNAL_CLOSE_WAIT_MS = 1000
+
+    def quit_for_signal(self, signum: int) -> None:
+        """SIGINT, SIGTERM or SIGHUP (:mod:`.signal_route`): close every dialog and the window without asking
+        to save, the jobs cancelled; :func:`run_gui` then returns 128 + ``signum``."""
+        if self.signal_exit_code is not None:
+            return
+        self.signal_exit_code = 128 + int(signum)
+        self._closing = True  # no "save changes?" question: nobody may be there to answer it
+        self.close_wait_ms = min(self.close_wait_ms, self.SIGNAL_CLOSE_WAIT_MS)
+        for widget in QApplication.topLevelWidgets():
+            if widget is not self and widget.isVisible():
+                widget.close()  # a dialog's own event loop ends (rejected), so the window's close can run
+        QTimer.singleShot(0, self.close)
+
     def closeEvent(self, event):  # noqa: D102
         if self.close_timer.isActive():  # already closing, waiting for jobs to end
             event.ignore()
@@ -551,7 +569,9 @@ def run_gui(images=(), project=None) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setOrganizationName("shapemorph")
     app.setApplicationName("shapemorph")
+    route = SignalRoute()  # from here on a signal waits for the event loop, which then quits
     window = MainWindow()
+    route.deliver_to(window.quit_for_signal)
     if project is not None:
         window.files.open_project_file(project)
     if images:
@@ -560,4 +580,5 @@ def run_gui(images=(), project=None) -> int:
     window.show()
     code = app.exec()
     window.shutdown(-1)  # should the loop end another way: no job thread runs into interpreter shutdown
-    return code
+    route.close()
+    return window.signal_exit_code if window.signal_exit_code is not None else code
