@@ -12,6 +12,9 @@ LOCK   := requirements.lock
 PIP    := $(PY) -m pip --disable-pip-version-check
 # pytest-xdist workers: one per core (`make test TEST_JOBS=0` runs the suite in one process)
 TEST_JOBS ?= auto
+# one BLAS/OpenMP thread per test process: the xdist workers already fill the cores, and OpenBLAS's threads of
+# two workers competing for two cores made the suite 60 % slower (measured: 4 min 11 s against 2 min 36 s)
+TEST_THREADS = OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1
 
 .PHONY: run test upgrade demo figures bench clean samples check-python
 
@@ -45,7 +48,7 @@ test: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 	$(PY) -m mypy
-	QT_QPA_PLATFORM=offscreen $(PY) -m pytest -n $(TEST_JOBS)
+	$(TEST_THREADS) QT_QPA_PLATFORM=offscreen $(PY) -m pytest -n $(TEST_JOBS)
 
 demo: $(STAMP)
 	$(VENV)/bin/shapemorph batch --sample-keyframes -o out/sample-morph.gif

@@ -47,7 +47,7 @@ from .project_files import ProjectFiles
 from .session import Session
 from .session_view import SessionView
 from .settings_panel import SettingsPanel
-from .signal_route import SignalRoute
+from .signal_route import SIGNAL_CLOSE_WAIT_MS, SignalRoute, close_other_windows
 from .speed_plot_slot import SpeedPlotSlot
 from .timeline import TimelinePanel
 from .undo import attach_undo_stack
@@ -71,6 +71,15 @@ class _PanelScroll(QScrollArea):
 
     def minimumSizeHint(self) -> QSize:  # noqa: N802 - Qt
         return QSize(DOCK_MIN_WIDTH, 80)
+
+
+def _default_window_size() -> tuple[int, int]:
+    """1400 x 900, or less so that the whole window (timeline included) fits on a small screen."""
+    screen = QApplication.primaryScreen()
+    if screen is None:
+        return 1400, 900
+    avail = screen.availableGeometry()
+    return min(1400, int(avail.width() * 0.95)), min(900, int(avail.height() * 0.92))
 
 
 def _scrolling(panel: QWidget) -> QScrollArea:
@@ -183,17 +192,8 @@ class MainWindow(QMainWindow):
         self.undo_stack.clear()
 
     # ------------------------------------------------------------------------------------------ layout
-    @staticmethod
-    def _default_size():
-        """1400 x 900, or less so that the whole window (timeline included) fits on a small screen."""
-        screen = QApplication.primaryScreen()
-        if screen is None:
-            return 1400, 900
-        avail = screen.availableGeometry()
-        return min(1400, int(avail.width() * 0.95)), min(900, int(avail.height() * 0.92))
-
     def _build(self):
-        self.resize(*self._default_size())
+        self.resize(*_default_window_size())
         self.keyframe_panel = KeyframePanel(self.doc)
         self.keyframe_panel.addRequested.connect(self.files.open_images)
         left = QDockWidget("Keyframes", self)
@@ -497,20 +497,13 @@ class MainWindow(QMainWindow):
         """Names of the jobs whose threads still run (cancelled ones included)."""
         return [slot.name for slot in (*self.session.jobs(), self.exporter.slot) if slot.running]
 
-    #: on a signal, how long the GUI thread waits for the cancelled jobs before it closes the window anyway
-    SIGNAL_CLOSE_WAIT_MS = 1000
-
     def quit_for_signal(self, signum: int) -> None:
-        """SIGINT, SIGTERM or SIGHUP (:mod:`.signal_route`): close every dialog and the window without asking
-        to save, the jobs cancelled; :func:`run_gui` then returns 128 + ``signum``."""
-        if self.signal_exit_code is not None:
-            return
+        """SIGINT, SIGTERM, SIGHUP (:mod:`.signal_route`): close the dialogs and the window without asking to
+        save, the jobs cancelled; :func:`run_gui` then returns 128 + ``signum`` (the route calls it once)."""
         self.signal_exit_code = 128 + int(signum)
         self._closing = True  # no "save changes?" question: nobody may be there to answer it
-        self.close_wait_ms = min(self.close_wait_ms, self.SIGNAL_CLOSE_WAIT_MS)
-        for widget in QApplication.topLevelWidgets():
-            if widget is not self and widget.isVisible():
-                widget.close()  # a dialog's own event loop ends (rejected), so the window's close can run
+        self.close_wait_ms = min(self.close_wait_ms, SIGNAL_CLOSE_WAIT_MS)
+        close_other_windows(self)
         QTimer.singleShot(0, self.close)
 
     def closeEvent(self, event):  # noqa: D102

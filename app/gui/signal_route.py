@@ -16,7 +16,10 @@ import socket
 from collections.abc import Callable
 
 from PySide6.QtCore import QObject, QSocketNotifier, QTimer
+from PySide6.QtWidgets import QApplication, QWidget
 
+#: on a signal, how long the GUI thread waits for the cancelled jobs before the window closes anyway
+SIGNAL_CLOSE_WAIT_MS = 1000
 #: the signals that quit the app (SIGHUP does not exist on Windows)
 SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 
@@ -88,8 +91,16 @@ class SignalRoute(QObject):
         self._writer.close()
 
 
+def close_other_windows(keep: QWidget) -> None:
+    """Close every visible top-level window but ``keep``: a dialog's own event loop ends (rejected), so that
+    closing ``keep`` can run."""
+    for widget in QApplication.topLevelWidgets():
+        if widget is not keep and widget.isVisible():
+            widget.close()
+
+
 def _record(_signum: int, _frame: object) -> None:
     """The Python-level handler: nothing to do (the wakeup fd carries the signal), and above all no raise."""
 
 
-__all__ = ["SIGNALS", "SignalRoute"]
+__all__ = ["SIGNALS", "SIGNAL_CLOSE_WAIT_MS", "SignalRoute", "close_other_windows"]
