@@ -1,5 +1,7 @@
 """Outputs the command line can refuse before any work (issue 25): bad usage, exit 2, one line, no file."""
 
+from pathlib import Path
+
 import pytest
 
 from app.cli import SAMPLE_DIR, main
@@ -29,3 +31,13 @@ def test_an_output_no_format_can_take_is_bad_usage(tmp_path, capsys, argv, messa
 def test_a_format_that_agrees_with_the_single_output_is_fine(tmp_path):
     assert main(["batch", RABBIT, HEART, "-o", str(tmp_path / "m.gif"), "--format", "gif", "--frames", "3"]) == 0
     assert (tmp_path / "m.gif").stat().st_size > 0
+
+
+@pytest.mark.parametrize("command", ["batch", "contour"])
+def test_an_output_that_is_a_symlink_to_an_input_is_bad_usage(tmp_path, capsys, command):
+    link = tmp_path / "link.png"
+    link.symlink_to(HEART)
+    argv = ["batch", RABBIT, HEART, "-o", str(link)] if command == "batch" else ["contour", HEART, "-o", str(link)]
+    assert main(argv) == 2
+    assert "is also an input" in capsys.readouterr().err
+    assert link.is_symlink() and link.resolve() == Path(HEART).resolve()
