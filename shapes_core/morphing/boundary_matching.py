@@ -1,0 +1,244 @@
+"""Which boundary of one keyframe becomes which of the next: parts to parts, holes to holes.
+
+Two keyframes with several parts and holes (:class:`~shapes_core.topology.Artwork`) are matched in two
+assignments (:func:`scipy.optimize.linear_sum_assignment`): first the parts, by their outer boundaries, then,
+within each matched pair of parts, their holes. The cost of a pair combines
+
+* the **elastic shape distance** of the two boundaries (:meth:`ShapeSpace.distance`, invariant to pose),
+* their **position** in their artwork: centroid relative to the artwork's centroid, over the artwork's size,
+* their **size** in their artwork: log of the boundary's size over the artwork's,
+
+so that a glyph moved or scaled as a whole is matched as it was, and the upper hole of a B goes to the upper
+hole of an 8. A boundary may also stay unpaired at :data:`UNPAIRED_COST` (the assignment has a "nobody"
+column and row for each): a part or hole without a partner then grows from, or shrinks to, a point
+(:attr:`BoundaryPair.anchor`): where it would be in the other keyframe (at its offset from the nearest part
+that has a partner, scaled as that one is), and for a hole inside its part's partner.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from ..shape_space import ShapeSpace
+from ..topology import Artwork, Part
+
+#: weight of the position term (a displacement of the artwork's whole size costs this much)
+POSITION_WEIGHT = 1.0
+#: weight of the size term (a factor e of relative size costs this much)
+SIZE_WEIGHT = 0.5
+#: cost of leaving a boundary without a partner (pairs dearer than twice this are not made)
+UNPAIRED_COST = 1.0
+#: samples of the shape space the distances are computed in (a coarse, fast comparison)
+MATCH_SAMPLES = 64
+
+
+@dataclass(frozen=True)
+class BoundaryPair:
+    """One boundary's way from keyframe A to keyframe B.
+
+    Attributes
+    ----------
+    part_a, part_b : int or None
+        The part in A and in B (None: the part appears in B, or vanishes after A).
+    hole_a, hole_b : int or None
+        The hole within that part (None for an outer boundary, or where the hole has no partner).
+    anchor : ndarray (2,) or None
+        Where an unpaired boundary grows from (it is only in B) or shrinks to (only in A), in the other
+        keyframe's image coordinates; None for a pair.
+    cost : float
+        The pair's cost, or :data:`UNPAIRED_COST`.
+    """
+
+    part_a: int | None
+    part_b: int | None
+    hole_a: int | None = None
+    hole_b: int | None = None
+    anchor: np.ndarray | None = None
+    cost: float = 0.0
+
+    @property
+    def role(self) -> str:
+        """``"outer"`` or ``"hole"``."""
+        return "outer" if self.hole_a is None and self.hole_b is None else "hole"
+
+    @property
+    def paired(self) -> bool:
+        """Whether the boundary is in both keyframes."""
+        return self.anchor is None
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """An artwork's reference: centroid and size (root of the area it covers)."""
+
+    centre: np.ndarray
+    size: float
+
+    @classmethod
+    def of(cls, art: Artwork) -> _Frame:
+        outers = [p.outer for p in art.parts]
+        areas = np.array([_area(o) for o in outers])
+        holes = sum(_area(h) for p in art.parts for h in p.holes)
+        centre = np.sum([a * _centroid(o) for a, o in zip(areas, outers)], axis=0) / areas.sum()
+        return cls(centre, float(np.sqrt(max(areas.sum() + holes, 1e-12))))
+
+    def place(self, xy: np.ndarray) -> np.ndarray:
+        return (np.asarray(xy, float) - self.centre) / self.size
+
+    def unplace(self, uv: np.ndarray) -> np.ndarray:
+        return np.asarray(uv, float) * self.size + self.centre
+
+
+def match_boundaries(a: Artwork, b: Artwork, space: ShapeSpace | None = None) -> list[BoundaryPair]:
+    """Match the parts and holes of two consecutive keyframes (see the module docstring).
+
+    Parameters
+    ----------
+    a, b : Artwork
+        The keyframes' boundaries, in their images' coordinates.
+    space : ShapeSpace, optional
+        Where the shape distances are computed; default an elastic space of :data:`MATCH_SAMPLES` samples.
+
+    Returns
+    -------
+    list of BoundaryPair
+        Every part of A and of B once (paired, or unpaired with its anchor), each part followed by its holes'
+        pairs; in the order of A's parts, then the parts that only B has.
+    """
+    space = space or ShapeSpace(n_samples=MATCH_SAMPLES)
+    frame_a, frame_b = _Frame.of(a), _Frame.of(b)
+    outers_a, outers_b = [p.outer for p in a.parts], [p.outer for p in b.parts]
+    part_pairs = _assign(outers_a, outers_b, frame_a, frame_b, space)
+    matched = [(i, j) for i, j, _ in part_pairs if i is not None and j is not None]
+    out: list[BoundaryPair] = []
+    for i, j, cost in sorted(part_pairs, key=lambda p: (p[0] is None, p[0] or 0, p[1] or 0)):
+        if i is not None and j is not None:
+            out.append(BoundaryPair(i, j, cost=cost))
+            out.extend(_match_holes(i, j, a.parts[i], b.parts[j], frame_a, frame_b, space))
+        elif i is not None:  # vanishes: shrinks to where it would be in B, with its holes
+            anchor = _carried(outers_a[i], outers_a, outers_b, matched, frame_a, frame_b)
+            out.append(BoundaryPair(i, None, anchor=anchor, cost=UNPAIRED_COST))
+            out.extend(BoundaryPair(i, None, h, None, anchor, UNPAIRED_COST) for h in range(len(a.parts[i].holes)))
+        elif j is not None:  # appears: grows from where it would have been in A
+            back = [(jj, ii) for ii, jj in matched]
+            anchor = _carried(outers_b[j], outers_b, outers_a, back, frame_b, frame_a)
+            out.append(BoundaryPair(None, j, anchor=anchor, cost=UNPAIRED_COST))
+            out.extend(BoundaryPair(None, j, None, h, anchor, UNPAIRED_COST) for h in range(len(b.parts[j].holes)))
+    return out
+
+
+def _carried(
+    outline: np.ndarray,
+    here: list[np.ndarray],
+    there: list[np.ndarray],
+    matched: list[tuple[int, int]],
+    frame_here: _Frame,
+    frame_there: _Frame,
+) -> np.ndarray:
+    """Where the centroid of ``outline`` (a part of this keyframe without a partner) would be in the other:
+    kept at its offset from the nearest part that has a partner, scaled as that part is (the i's dot above
+    its stem, wherever the stem went); with no matched part, mapped by the two artworks' centroids and sizes."""
+    centre = _centroid(outline)
+    if not matched:
+        return frame_there.unplace(frame_here.place(centre))
+    near, far = min(matched, key=lambda m: float(np.linalg.norm(_centroid(here[m[0]]) - centre)))
+    scale = np.sqrt(_area(there[far]) / max(_area(here[near]), 1e-12))
+    return _centroid(there[far]) + (centre - _centroid(here[near])) * scale
+
+
+def _match_holes(
+    i: int, j: int, part_a: Part, part_b: Part, frame_a: _Frame, frame_b: _Frame, space: ShapeSpace
+) -> list[BoundaryPair]:
+    """The holes of two matched parts, matched by the same costs; an unpaired hole's anchor lies inside the
+    other keyframe's part."""
+    out = []
+    for ha, hb, cost in _assign(list(part_a.holes), list(part_b.holes), frame_a, frame_b, space):
+        if ha is not None and hb is not None:
+            out.append(BoundaryPair(i, j, ha, hb, cost=cost))
+        elif ha is not None:
+            target = frame_b.unplace(frame_a.place(_centroid(part_a.holes[ha])))
+            out.append(BoundaryPair(i, j, ha, None, _inside_point(target, part_b), UNPAIRED_COST))
+        elif hb is not None:
+            target = frame_a.unplace(frame_b.place(_centroid(part_b.holes[hb])))
+            out.append(BoundaryPair(i, j, None, hb, _inside_point(target, part_a), UNPAIRED_COST))
+    return out
+
+
+def _assign(
+    xs: list[np.ndarray], ys: list[np.ndarray], frame_x: _Frame, frame_y: _Frame, space: ShapeSpace
+) -> list[tuple[int | None, int | None, float]]:
+    """Pairs ``(i, j, cost)`` of the cheapest matching of ``xs`` with ``ys``, where each may stay unpaired
+    (``None`` on the other side) at :data:`UNPAIRED_COST`."""
+    n, m = len(xs), len(ys)
+    if n == 0 or m == 0:
+        return [(i, None, UNPAIRED_COST) for i in range(n)] + [(None, j, UNPAIRED_COST) for j in range(m)]
+    pair = np.array([[_pair_cost(x, y, frame_x, frame_y, space) for y in ys] for x in xs])
+    big = 1e9  # no pair of two "nobody"s is worth anything; an unpaired boundary costs UNPAIRED_COST
+    cost = np.full((n + m, m + n), big)
+    cost[:n, :m] = pair
+    cost[:n, m:] = np.where(np.eye(n, dtype=bool), UNPAIRED_COST, big)
+    cost[n:, :m] = np.where(np.eye(m, dtype=bool), UNPAIRED_COST, big)
+    cost[n:, m:] = 0.0
+    rows, cols = linear_sum_assignment(cost)
+    out: list[tuple[int | None, int | None, float]] = []
+    for r, c in zip(rows, cols):
+        if r < n and c < m:
+            out.append((int(r), int(c), float(pair[r, c])))
+        elif r < n:
+            out.append((int(r), None, UNPAIRED_COST))
+        elif c < m:
+            out.append((None, int(c), UNPAIRED_COST))
+    return out
+
+
+def _pair_cost(x: np.ndarray, y: np.ndarray, frame_x: _Frame, frame_y: _Frame, space: ShapeSpace) -> float:
+    """Cost of making boundary ``x`` (of the artwork in ``frame_x``) the boundary ``y`` (in ``frame_y``):
+    elastic shape distance + position and size in their artworks (see the module docstring)."""
+    shape = space.distance(x, y)
+    position = float(np.linalg.norm(frame_x.place(_centroid(x)) - frame_y.place(_centroid(y))))
+    size = abs(np.log(np.sqrt(_area(x)) / frame_x.size) - np.log(np.sqrt(_area(y)) / frame_y.size))
+    return float(shape + POSITION_WEIGHT * position + SIZE_WEIGHT * size)
+
+
+def _area(xy: np.ndarray) -> float:
+    x, y = xy[:, 0], xy[:, 1]
+    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) / 2)
+
+
+def _centroid(xy: np.ndarray) -> np.ndarray:
+    x, y = xy[:, 0], xy[:, 1]
+    cross = x * np.roll(y, -1) - np.roll(x, -1) * y
+    a = cross.sum() / 2
+    if abs(a) < 1e-12:
+        return xy.mean(axis=0)
+    return np.array([np.sum((x + np.roll(x, -1)) * cross), np.sum((y + np.roll(y, -1)) * cross)]) / (6 * a)
+
+
+def _inside_point(target: np.ndarray, part: Part, resolution: int = 120) -> np.ndarray:
+    """``target`` if it lies inside ``part`` (inside its outer boundary, outside its holes); else the point of
+    the part nearest to it on a grid of about ``resolution`` steps across the part."""
+    from matplotlib.path import Path as PolygonPath
+
+    def inside(points: np.ndarray) -> np.ndarray:
+        hit = PolygonPath(part.outer).contains_points(points)
+        for hole in part.holes:
+            hit &= ~PolygonPath(hole).contains_points(points)
+        return hit
+
+    target = np.asarray(target, float)
+    if inside(target[None])[0]:
+        return target
+    lo, hi = part.outer.min(axis=0), part.outer.max(axis=0)
+    step = float(np.max(hi - lo)) / resolution
+    xx, yy = np.meshgrid(np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step))
+    grid = np.column_stack([xx.ravel(), yy.ravel()])
+    grid = grid[inside(grid)]
+    if len(grid) == 0:
+        return _centroid(part.outer)
+    return grid[int(np.argmin(np.linalg.norm(grid - target, axis=1)))]
+
+
+__all__ = ["MATCH_SAMPLES", "POSITION_WEIGHT", "SIZE_WEIGHT", "UNPAIRED_COST", "BoundaryPair", "match_boundaries"]
