@@ -68,7 +68,16 @@ from shapes_core.errors import ContourError, ExportError, InvalidInputError
 from shapes_core.limits import DEFAULT_LIMITS, IMAGE_FORMATS, check_regular_file
 from shapes_core.polygon import signed_area
 
-__all__ = ["ContourInfo", "extract_contour", "load_image", "save_contour", "SUPPORTED_OUTPUTS"]
+__all__ = [
+    "ContourInfo",
+    "Segmentation",
+    "extract_contour",
+    "largest_traced",
+    "load_image",
+    "save_contour",
+    "segment",
+    "SUPPORTED_OUTPUTS",
+]
 
 DEFAULT_MAX_PIXELS = DEFAULT_LIMITS.image_pixels
 """Default limit on width x height of an input image (a guard against decompression bombs)."""
@@ -396,14 +405,9 @@ def extract_contour(
     (array([30., 20.]), array([70., 40.]))
     """
     threshold, invert, smoothing, min_area, mirror = _check_params(threshold, invert, smoothing, min_area, mirror)
-    img = load_image(path_or_array, max_pixels=max_pixels)
-    if mirror:
-        img = img[:, ::-1]
-    h, w = img.shape[:2]
-    if np.ptp(img) == 0:
-        raise ContourError(f"the image is constant (every pixel has the value {img.flat[0]:.4g}): no object")
-    feature, name, inverted, rough = _feature(img, threshold, invert)
-    level = _level(feature, name, threshold, inverted, rough)
+    seg = segment(path_or_array, threshold, invert, mirror, max_pixels)
+    feature, level, inverted, name = seg.feature, seg.level, seg.inverted, seg.name
+    w, h = seg.size
     piece = _largest_piece(feature > level, min_area)
     n_holes = _count_holes(piece.mask)
     xy = _trace(feature[piece.rows, piece.cols], piece.mask, level, piece.origin)
@@ -435,6 +439,44 @@ def extract_contour(
         warnings=notes,
     )
     return xy, info
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """An image's feature (alpha, or grey turned so that the object is high), the level that cuts the object
+    from the background on it, and how they were found; see :func:`segment`."""
+
+    feature: np.ndarray
+    level: float
+    name: str
+    inverted: bool
+    size: tuple[int, int]
+
+
+def segment(
+    path_or_array: str | os.PathLike[str] | np.ndarray,
+    threshold: float | None,
+    invert: bool | None,
+    mirror: bool,
+    max_pixels: int,
+) -> Segmentation:
+    """Load the image and find its object's feature and level, as :func:`extract_contour` does (the options
+    checked by it); :mod:`shapes_core.topology` traces every part and hole on the same segmentation.
+
+    Raises
+    ------
+    ContourError
+        Unreadable or constant image, no object found.
+    """
+    img = load_image(path_or_array, max_pixels=max_pixels)
+    if mirror:
+        img = img[:, ::-1]
+    h, w = img.shape[:2]
+    if np.ptp(img) == 0:
+        raise ContourError(f"the image is constant (every pixel has the value {img.flat[0]:.4g}): no object")
+    feature, name, inverted, rough = _feature(img, threshold, invert)
+    level = _level(feature, name, threshold, inverted, rough)
+    return Segmentation(feature, float(level), name, inverted, (w, h))
 
 
 def _check_params(threshold, invert, smoothing, min_area, mirror):
@@ -610,6 +652,13 @@ def _trace(feature: np.ndarray, mask: np.ndarray, level: float, origin: tuple[in
     contours = find_contours(f, level, fully_connected="high")
     if not contours:
         raise ContourError(f"could not trace the object at level {level:.4g}: the image has no contrast there")
+    return largest_traced(contours, origin)
+
+
+def largest_traced(contours: list[np.ndarray], origin: tuple[int, int]) -> np.ndarray:
+    """The largest of ``find_contours``' (row, col) ``contours`` of a window padded by ``_PAD`` whose top-left
+    pixel is at ``origin``, as a closed outline in image pixel coordinates with positive area (the repeated
+    first vertex and repeated points dropped)."""
     areas = [_signed_area(c[:, ::-1]) for c in contours]
     rc = contours[int(np.argmax(np.abs(areas)))]
     if np.allclose(rc[0], rc[-1]):

@@ -32,11 +32,10 @@ from .contours import (
     DEFAULT_MAX_PIXELS,
     _check_foreground,
     _check_params,
-    _feature,
-    _level,
     _smooth_closed,
     _trace,
-    load_image,
+    largest_traced,
+    segment,
 )
 from .errors import ContourError
 from .polygon import signed_area
@@ -158,14 +157,9 @@ def extract_artwork(
         As ``extract_contour``: unreadable image, no object, an object smaller than ``min_area``, ...
     """
     threshold, invert, smoothing, min_area, mirror = _check_params(threshold, invert, smoothing, min_area, mirror)
-    img = load_image(path_or_array, max_pixels=max_pixels)
-    if mirror:
-        img = img[:, ::-1]
-    h, w = img.shape[:2]
-    if np.ptp(img) == 0:
-        raise ContourError(f"the image is constant (every pixel has the value {img.flat[0]:.4g}): no object")
-    feature, name, inverted, rough = _feature(img, threshold, invert)
-    level = _level(feature, name, threshold, inverted, rough)
+    seg = segment(path_or_array, threshold, invert, mirror, max_pixels)
+    feature, level = seg.feature, seg.level
+    w, h = seg.size
     fg = feature > level
     _check_foreground(fg)
     labels, n_components = ndimage.label(fg, structure=np.ones((3, 3), bool))
@@ -240,14 +234,7 @@ def _trace_hole(
     contours = _find_contours(np.pad(field, _PAD, constant_values=solid), level)
     if not contours:
         raise ContourError(f"could not trace a hole at level {level:.4g}")
-    rc = max(contours, key=lambda c: abs(float(signed_area(c[:, ::-1]))))
-    if np.allclose(rc[0], rc[-1]):
-        rc = rc[:-1]
-    xy = rc[:, ::-1] - _PAD + 0.5 + np.asarray(origin, dtype=float)
-    moved = np.r_[True, np.any(np.abs(np.diff(xy, axis=0)) > 1e-9, axis=1)]
-    xy = xy[moved]
-    if signed_area(xy) < 0:
-        xy = xy[::-1]
+    xy = largest_traced(contours, origin)
     return np.ascontiguousarray(_smoothed(xy, smoothing)[::-1])  # holes turn the other way
 
 
