@@ -106,3 +106,41 @@ def test_the_path_built_from_bytes_is_the_polygon():
         fast, slow = raster._path_from_bytes(outline), raster._path_from_points(outline)
         assert fast.countPoints() == n and fast.countVerbs() == n + 1
         assert bytes(fast.serialize()) == bytes(slow.serialize())
+
+
+# ---------------------------------------------------------------- several boundaries (issue 21)
+def _square(x0, y0, side, clockwise=False):
+    sq = np.array([[x0, y0], [x0 + side, y0], [x0 + side, y0 + side], [x0, y0 + side]], float)
+    return sq[::-1] if clockwise else sq
+
+
+def test_a_hole_is_left_empty_by_both_rules_when_it_turns_the_other_way():
+    from shapes_core.render.raster import coverage
+
+    outer, hole = _square(10.3, 10.6, 60), _square(30.2, 25.7, 20, clockwise=True)
+    expected = 60 * 60 - 20 * 20
+    for rule in ("even-odd", "non-zero"):
+        assert coverage([outer, hole], (90, 90), rule).sum() / 255 == pytest.approx(expected, rel=1e-3)
+    same_way = _square(30.2, 25.7, 20)
+    assert coverage([outer, same_way], (90, 90), "even-odd").sum() / 255 == pytest.approx(expected, rel=1e-3)
+    assert coverage([outer, same_way], (90, 90), "non-zero").sum() / 255 == pytest.approx(3600, rel=1e-3)
+
+
+def test_one_boundary_in_a_list_renders_as_the_array_itself():
+    from shapes_core.render.raster import coverage, rasterize
+    from shapes_core.render.style import RenderStyle
+
+    outline = _square(5.5, 7.25, 30)
+    style = RenderStyle(outline="#000000")
+    np.testing.assert_array_equal(rasterize([outline], (50, 50), style), rasterize(outline, (50, 50), style))
+    np.testing.assert_array_equal(coverage([outline], (50, 50)), coverage(outline, (50, 50)))
+
+
+def test_a_glyph_s_parts_and_holes_fill_as_the_extraction_s_mask():
+    from shapes_core.render.raster import coverage
+    from shapes_core.topology import extract_artwork
+    from tests.test_topology_extraction import glyph, iou
+
+    art = extract_artwork(glyph("%8", 120))
+    drawn = coverage([b for b, _, _ in art.boundaries()], art.image_size, "even-odd") >= 128
+    assert iou(drawn, art.mask()) >= 0.99

@@ -15,8 +15,9 @@ operator in sRGB, straight alpha out.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import skia
@@ -68,6 +69,23 @@ def _bytes_format_holds() -> bool:
 _path = _path_from_bytes if _bytes_format_holds() else _path_from_points
 
 
+#: how overlapping boundaries of one frame fill: ``"non-zero"`` winding or ``"even-odd"``
+FillRule = Literal["non-zero", "even-odd"]
+_FILL_TYPES = {"non-zero": skia.PathFillType.kWinding, "even-odd": skia.PathFillType.kEvenOdd}
+
+
+def _shape_path(outline: np.ndarray | Sequence[np.ndarray], rule: FillRule) -> skia.Path:
+    """One polygon's path, or the compound path of several boundaries (parts and holes) filled by ``rule``."""
+    if isinstance(outline, np.ndarray):
+        path = _path(outline)
+    else:
+        path = skia.Path()
+        for boundary in outline:
+            path.addPath(_path(boundary))
+    path.setFillType(_FILL_TYPES[rule])
+    return path
+
+
 @lru_cache(maxsize=32)
 def _paints(style: RenderStyle) -> tuple[skia.Paint, skia.Paint | None]:
     """The fill paint and the stroke paint (None without an outline) of a style, made once per style."""
@@ -94,17 +112,25 @@ def _infos(w: int, h: int) -> tuple[skia.ImageInfo, skia.ImageInfo]:
     )
 
 
-def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) -> np.ndarray:
+def rasterize(
+    outline: np.ndarray | Sequence[np.ndarray],
+    size: tuple[int, int],
+    style: RenderStyle,
+    rule: FillRule = "non-zero",
+) -> np.ndarray:
     """One frame: ``outline`` (N, 2) filled and optionally stroked over the background, as straight RGBA.
 
     Parameters
     ----------
-    outline : ndarray of shape (N, 2)
-        A closed polygon in output pixels (trusted: validated by the caller).
+    outline : ndarray of shape (N, 2), or a sequence of them
+        A closed polygon in output pixels (trusted: validated by the caller), or the boundaries of a shape
+        with several parts and holes (:class:`~shapes_core.topology.Artwork`), filled together by ``rule``.
     size : tuple of int
         ``(W, H)``.
     style : RenderStyle
         Validated.
+    rule : {"non-zero", "even-odd"}
+        The fill rule of several boundaries.
 
     Returns
     -------
@@ -116,7 +142,7 @@ def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) ->
     surface = skia.Surface.MakeRasterDirect(premul_info, premul)
     canvas = surface.getCanvas()
     canvas.clear(skia.ColorTRANSPARENT if style.background is None else _colour(style.background))
-    path = _path(outline)
+    path = _shape_path(outline, rule)
     fill, stroke = _paints(style)
     canvas.drawPath(path, fill)
     if stroke is not None:
@@ -129,18 +155,22 @@ def rasterize(outline: np.ndarray, size: tuple[int, int], style: RenderStyle) ->
     return straight
 
 
-def coverage(outline: np.ndarray, size: tuple[int, int]) -> np.ndarray:
-    """How much of each pixel a polygon covers, antialiased.
+def coverage(
+    outline: np.ndarray | Sequence[np.ndarray], size: tuple[int, int], rule: FillRule = "non-zero"
+) -> np.ndarray:
+    """How much of each pixel a polygon (or several boundaries filled by ``rule``) covers, antialiased.
 
     The alpha channel of :func:`rasterize` with an opaque fill over no background, drawn straight into a
     one-channel buffer.
 
     Parameters
     ----------
-    outline : ndarray of shape (N, 2)
-        A closed polygon in pixels (trusted).
+    outline : ndarray of shape (N, 2), or a sequence of them
+        A closed polygon in pixels (trusted), or the boundaries of parts and holes.
     size : tuple of int
         ``(W, H)``.
+    rule : {"non-zero", "even-odd"}
+        The fill rule of several boundaries.
 
     Returns
     -------
@@ -151,11 +181,11 @@ def coverage(outline: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     alpha = np.zeros((h, w), np.uint8)
     info = skia.ImageInfo.Make(w, h, skia.ColorType.kAlpha_8_ColorType, skia.AlphaType.kPremul_AlphaType)
     surface = skia.Surface.MakeRasterDirect(info, alpha)
-    surface.getCanvas().drawPath(_path(outline), _COVERAGE_PAINT)
+    surface.getCanvas().drawPath(_shape_path(outline, rule), _COVERAGE_PAINT)
     return alpha
 
 
 _COVERAGE_PAINT = skia.Paint(AntiAlias=True, Color=skia.ColorBLACK)
 
 
-__all__ = ["coverage", "rasterize"]
+__all__ = ["FillRule", "coverage", "rasterize"]
