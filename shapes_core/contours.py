@@ -70,8 +70,10 @@ from shapes_core.polygon import signed_area
 
 __all__ = [
     "ContourInfo",
+    "Pieces",
     "Segmentation",
     "extract_contour",
+    "label_pieces",
     "largest_traced",
     "load_image",
     "save_contour",
@@ -603,28 +605,69 @@ def _check_foreground(fg: np.ndarray) -> None:
         raise ContourError("no object found: the whole image is foreground (try invert or threshold)")
 
 
-def _largest_piece(fg: np.ndarray, min_area: int) -> _Piece:
-    """Label the 8-connected pieces of the mask ``fg``, count the specks and keep the largest piece."""
+@dataclass(frozen=True)
+class Pieces:
+    """The 8-connected pieces of an object mask: their labels (1..n), areas and the speck limit.
+
+    Attributes
+    ----------
+    labels : ndarray of int (H, W)
+        0 on background, ``k + 1`` on piece ``k``.
+    areas : ndarray of int (n,)
+        Pixels of each piece.
+    boxes : list of tuple of slice
+        Each piece's bounding box (:func:`scipy.ndimage.find_objects`).
+    speck_limit : float
+        Pieces smaller than this are specks: ``min_area``, and 0.5 % of the largest piece.
+    """
+
+    labels: np.ndarray
+    areas: np.ndarray
+    boxes: list
+    speck_limit: float
+
+    def window(self, k: int) -> tuple[slice, slice]:
+        """Piece ``k``'s bounding box grown by one pixel on each side (clipped to the image), so that it also
+        holds the background pixels next to the piece."""
+        box_rows, box_cols = self.boxes[k]
+        h, w = self.labels.shape
+        rows = slice(max(box_rows.start - 1, 0), min(box_rows.stop + 1, h))
+        cols = slice(max(box_cols.start - 1, 0), min(box_cols.stop + 1, w))
+        return rows, cols
+
+
+def label_pieces(fg: np.ndarray, min_area: int) -> Pieces:
+    """Label the 8-connected pieces of the mask ``fg`` and find the speck limit.
+
+    Raises
+    ------
+    ContourError
+        No foreground, all foreground, or a largest piece smaller than ``min_area``.
+    """
     _check_foreground(fg)
     labels, n_components = ndimage.label(fg, structure=np.ones((3, 3), bool))
     areas = np.bincount(labels.ravel(), minlength=n_components + 1)[1:]
-    largest = int(np.argmax(areas))
-    area = int(areas[largest])
-    if area < min_area:
-        raise ContourError(f"the object is too small: {area} pixels, at least {min_area} needed (min_area)")
-    speck_limit = max(min_area, _SPECK_FRACTION * area)
-    box_rows, box_cols = ndimage.find_objects(labels, max_label=largest + 1)[largest]
+    largest = int(areas.max())
+    if largest < min_area:
+        raise ContourError(f"the object is too small: {largest} pixels, at least {min_area} needed (min_area)")
+    return Pieces(labels, areas, ndimage.find_objects(labels), float(max(min_area, _SPECK_FRACTION * largest)))
+
+
+def _largest_piece(fg: np.ndarray, min_area: int) -> _Piece:
+    """Label the 8-connected pieces of the mask ``fg``, count the specks and keep the largest piece."""
+    pieces = label_pieces(fg, min_area)
+    largest = int(np.argmax(pieces.areas))
+    rows, cols = pieces.window(largest)
+    box_rows, box_cols = pieces.boxes[largest]
     h, w = fg.shape
-    rows = slice(max(box_rows.start - 1, 0), min(box_rows.stop + 1, h))
-    cols = slice(max(box_cols.start - 1, 0), min(box_cols.stop + 1, w))
     return _Piece(
-        mask=labels[rows, cols] == largest + 1,
+        mask=pieces.labels[rows, cols] == largest + 1,
         rows=rows,
         cols=cols,
-        area=area,
-        n_components=int(n_components),
-        n_specks=int(np.sum(areas < speck_limit)),
-        speck_limit=float(speck_limit),
+        area=int(pieces.areas[largest]),
+        n_components=len(pieces.areas),
+        n_specks=int(np.sum(pieces.areas < pieces.speck_limit)),
+        speck_limit=pieces.speck_limit,
         touches_border=box_rows.start == 0 or box_rows.stop == h or box_cols.start == 0 or box_cols.stop == w,
     )
 

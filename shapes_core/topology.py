@@ -25,15 +25,16 @@ from typing import Literal
 
 import numpy as np
 from scipy import ndimage
+from skimage.measure import find_contours
 
 from .contours import (
     _PAD,
     _SPECK_FRACTION,
     DEFAULT_MAX_PIXELS,
-    _check_foreground,
     _check_params,
     _smooth_closed,
     _trace,
+    label_pieces,
     largest_traced,
     segment,
 )
@@ -160,35 +161,18 @@ def extract_artwork(
     seg = segment(path_or_array, threshold, invert, mirror, max_pixels)
     feature, level = seg.feature, seg.level
     w, h = seg.size
-    fg = feature > level
-    _check_foreground(fg)
-    labels, n_components = ndimage.label(fg, structure=np.ones((3, 3), bool))
-    areas = np.bincount(labels.ravel(), minlength=n_components + 1)[1:]
-    largest = int(areas.max())
-    if largest < min_area:
-        raise ContourError(f"the object is too small: {largest} pixels, at least {min_area} needed (min_area)")
-    speck_limit = max(min_area, _SPECK_FRACTION * largest)
-    boxes = ndimage.find_objects(labels)
-    kept = [k for k in np.argsort(-areas, kind="stable") if areas[k] >= speck_limit]
+    pieces = label_pieces(feature > level, min_area)
+    kept = [k for k in np.argsort(-pieces.areas, kind="stable") if pieces.areas[k] >= pieces.speck_limit]
     parts = []
     for k in kept:
-        rows, cols = _window(boxes[k], (h, w))
-        mask = labels[rows, cols] == k + 1
+        rows, cols = pieces.window(k)
+        mask = pieces.labels[rows, cols] == k + 1
         window = feature[rows, cols]
         origin = (cols.start, rows.start)
         outer = _smoothed(_trace(window, mask, level, origin), smoothing)
-        holes = _holes(window, mask, level, origin, max(min_area, _SPECK_FRACTION * areas[k]), smoothing)
-        parts.append(Part(outer, tuple(holes)))
-    return Artwork(tuple(parts), (w, h), n_specks=int(n_components - len(kept)))
-
-
-def _window(box: tuple[slice, slice], shape: tuple[int, int]) -> tuple[slice, slice]:
-    """The bounding box ``box`` grown by one pixel on each side, clipped to the image."""
-    rows, cols = box
-    return (
-        slice(max(rows.start - 1, 0), min(rows.stop + 1, shape[0])),
-        slice(max(cols.start - 1, 0), min(cols.stop + 1, shape[1])),
-    )
+        hole_limit = max(min_area, _SPECK_FRACTION * pieces.areas[k])
+        parts.append(Part(outer, tuple(_holes(window, mask, level, origin, hole_limit, smoothing))))
+    return Artwork(tuple(parts), (w, h), n_specks=len(pieces.areas) - len(kept))
 
 
 def _smoothed(xy: np.ndarray, smoothing: float) -> np.ndarray:
@@ -231,18 +215,12 @@ def _trace_hole(
     near = ndimage.binary_dilation(hole, structure=np.ones((3, 3), bool))
     solid = max(float(feature.max()), level + 1.0)
     field = np.where(near & (hole | mask), feature, solid)
-    contours = _find_contours(np.pad(field, _PAD, constant_values=solid), level)
+    # the object's pixels (high) 8-connected, as the part was labelled: the hole's then 4-connected
+    contours = find_contours(np.pad(field, _PAD, constant_values=solid), level, fully_connected="high")
     if not contours:
         raise ContourError(f"could not trace a hole at level {level:.4g}")
     xy = largest_traced(contours, origin)
     return np.ascontiguousarray(_smoothed(xy, smoothing)[::-1])  # holes turn the other way
-
-
-def _find_contours(field: np.ndarray, level: float) -> list[np.ndarray]:
-    from skimage.measure import find_contours
-
-    # the object's pixels (high) 8-connected, as the part was labelled; the hole's then 4-connected
-    return find_contours(field, level, fully_connected="high")
 
 
 __all__ = ["Artwork", "Part", "Role", "extract_artwork"]
