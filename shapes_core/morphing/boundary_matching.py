@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..polygon import area_centroid, signed_area
 from ..shape_space import ShapeSpace
 from ..topology import Artwork, Part
 
@@ -204,17 +205,11 @@ def _pair_cost(x: np.ndarray, y: np.ndarray, frame_x: _Frame, frame_y: _Frame, s
 
 
 def _area(xy: np.ndarray) -> float:
-    x, y = xy[:, 0], xy[:, 1]
-    return float(abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) / 2)
+    return abs(float(signed_area(xy)))
 
 
 def _centroid(xy: np.ndarray) -> np.ndarray:
-    x, y = xy[:, 0], xy[:, 1]
-    cross = x * np.roll(y, -1) - np.roll(x, -1) * y
-    a = cross.sum() / 2
-    if abs(a) < 1e-12:
-        return xy.mean(axis=0)
-    return np.array([np.sum((x + np.roll(x, -1)) * cross), np.sum((y + np.roll(y, -1)) * cross)]) / (6 * a)
+    return area_centroid(np.asarray(xy, float))
 
 
 def _inside_point(target: np.ndarray, part: Part, resolution: int = 120) -> np.ndarray:
