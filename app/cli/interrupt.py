@@ -71,13 +71,20 @@ def install(interruption: Interruption) -> dict[int, Handler]:
     dict
         Signal number to the handler it had, for :func:`restore`.
     """
+    return _replace_handlers(lambda current: None if current is signal.SIG_IGN else interruption.handle)
+
+
+def _replace_handlers(handler_for: Callable[[Handler], Handler | None]) -> dict[int, Handler]:
+    """Give each of :data:`SIGNALS` the handler ``handler_for(its current one)`` (None: leave it); returns the
+    handlers replaced. Only the main thread can set handlers: elsewhere nothing is changed."""
     previous: dict[int, Handler] = {}
     if threading.current_thread() is not threading.main_thread():
         return previous
     for signum in SIGNALS:
         with contextlib.suppress(ValueError, OSError):
-            if signal.getsignal(signum) is not signal.SIG_IGN:
-                previous[signum] = signal.signal(signum, interruption.handle)
+            new = handler_for(signal.getsignal(signum))
+            if new is not None:
+                previous[signum] = signal.signal(signum, new)
     return previous
 
 
@@ -97,13 +104,7 @@ def first_doing(action: Callable[[], None]) -> Iterator[None]:
     ``action`` runs in a signal handler: it may only assign (see the module's docstring). Signals without a
     Python handler (ignored, default) are left as they are.
     """
-    previous: dict[int, Handler] = {}
-    if threading.current_thread() is threading.main_thread():
-        for signum in SIGNALS:
-            with contextlib.suppress(ValueError, OSError):
-                handler = signal.getsignal(signum)
-                if callable(handler):
-                    previous[signum] = signal.signal(signum, _chain(action, handler))
+    previous = _replace_handlers(lambda current: _chain(action, current) if callable(current) else None)
     try:
         yield
     finally:
