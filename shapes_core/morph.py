@@ -66,6 +66,9 @@ class Morph:
         Untangle the C1 fit where it would tangle an outline that the geodesics do not: a smooth pull towards
         the geodesic (:mod:`~shapes_core.morphing.untangle`; the default). False skips that check (about half
         the fit's time): for an editor's quick preview.
+    timing : MorphTiming, optional
+        Fit on these keyframe times instead of building them from ``settings`` (:func:`fit_path`): one timing
+        shared by several morphs.
 
     Attributes
     ----------
@@ -118,8 +121,9 @@ class Morph:
         should_stop: StopFn = None,
         alignment: ChainAlignment | None = None,
         untangle: bool = True,
+        timing: MorphTiming | None = None,
     ):
-        self.path: MorphPath = fit_path(keyframes, settings, progress, should_stop, alignment, untangle)
+        self.path: MorphPath = fit_path(keyframes, settings, progress, should_stop, alignment, untangle, timing)
         self.keyframe_outlines: list[np.ndarray] = evaluate.keyframe_outlines(self.path)
 
     # ------------------------------------------------------------------ the fitted path, read-only

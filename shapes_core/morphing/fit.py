@@ -86,6 +86,7 @@ def fit_path(
     should_stop: StopFn = None,
     alignment: ChainAlignment | None = None,
     untangle: bool = True,
+    timing: MorphTiming | None = None,
 ) -> MorphPath:
     """Fit a C1 morph path through keyframes (see the module docstring).
 
@@ -105,6 +106,10 @@ def fit_path(
     untangle : bool
         Untangle the C1 fit where it would tangle an outline that the geodesics do not (the default;
         :mod:`~.untangle`). False skips that check (about half the fit's time): for an editor's quick preview.
+    timing : MorphTiming, optional
+        The keyframe times to fit on, instead of those ``settings`` and the shape distances give: several
+        paths fitted on one timing (the boundaries of :class:`~shapes_core.artwork_morph.ArtworkMorph`).
+        Its keyframe count must be that of ``keyframes``.
 
     Returns
     -------
@@ -146,7 +151,10 @@ def fit_path(
     ends = np.roll(q, -1, axis=0) if settings.loop else q[1:]
     starts = q if settings.loop else q[:-1]
     distances = np.asarray(space.dist(starts, ends))
-    timing = MorphTiming.build(keyframes, settings, distances)
+    if timing is None:
+        timing = MorphTiming.build(keyframes, settings, distances)
+    elif len(timing.ease) != len(keyframes):
+        raise InvalidInputError(f"the timing is for {len(timing.ease)} keyframes, not {len(keyframes)}")
     timings["distances"] = clock() - started - timings["alignment"]
     report(0.6)
 

@@ -1,0 +1,386 @@
+"""The morph of artwork with several parts and holes: one C1 path per boundary, on one timing.
+
+Each keyframe is an :class:`~shapes_core.topology.Artwork` (its parts, each with an outer boundary and its
+holes). :class:`ArtworkMorph`
+
+1. matches the boundaries of consecutive keyframes (:func:`~shapes_core.morphing.boundary_matching.match_boundaries`,
+   or the caller's pairing) and chains the pairs into tracks (:func:`~shapes_core.morphing.tracks.build_tracks`):
+   one per boundary, with stand-ins where it is absent;
+2. times the keyframes once, from the tracks' shape distances weighted by their size (a part or hole that
+   appears or vanishes counts as :data:`APPEAR_DISTANCE`);
+3. fits every track as a :class:`~shapes_core.morph.Morph` with pose "keep" on that one timing. The path is
+   then the paper's C1 fit on the product of the tracks' shape and pose spaces (a product manifold's
+   geodesics, exponential and logarithm are those of its factors, so its Bézier fit at shared times is the
+   factors' fits);
+4. evaluates each track and scales it by its envelope (:meth:`~shapes_core.morphing.tracks.Track.envelope`):
+   a boundary that appears grows from its anchor, one that vanishes shrinks to it, C1 in time.
+
+A frame is the tracks' outlines one after another, ``(N_1 + ... + N_B, 2)`` (:class:`BoundaryLayout` says
+where each begins and its role); outer boundaries run with positive shoelace area and holes negative, so the
+non-zero and the even-odd rule fill them alike. With pose "normalize" each keyframe's artwork as a whole is
+centred in the frame at one size before the fit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .cancel import ProgressFn, StopFn, check_stop
+from .errors import InvalidInputError, TooFewPointsError
+from .morph import Keyframe, Morph
+from .morphing.boundary_matching import BoundaryPair, match_boundaries
+from .morphing.framing import NORMALIZED_FILL, frame_size
+from .morphing.keyframes import align_keyframes
+from .morphing.segment_report import SegmentReport
+from .morphing.timing import MorphTiming
+from .morphing.tracks import Track, build_tracks
+from .polygon import area_centroid, signed_area
+from .settings import MorphSettings
+from .shape_space.space import ShapeSpace
+from .topology import Artwork, Part
+
+#: the shape distance a boundary's appearing or vanishing counts as in the keyframe timing
+APPEAR_DISTANCE = 1.0
+
+
+@dataclass(frozen=True)
+class BoundaryLayout:
+    """What the boundaries of an artwork frame are: a frame is ``(N_1 + ... + N_B, 2)``, boundary ``b`` its
+    ``counts[b]`` points from ``offsets[b]``, its role ``roles[b]``.
+
+    Attributes
+    ----------
+    counts : tuple of int
+        Points of each boundary (N_b >= 3).
+    roles : tuple of {"outer", "hole"}
+    parents : tuple of int or None
+        A hole's part (the index of its outer boundary); None for an outer boundary.
+    """
+
+    counts: tuple[int, ...]
+    roles: tuple[str, ...]
+    parents: tuple[int | None, ...]
+
+    def __post_init__(self) -> None:
+        if not (len(self.counts) == len(self.roles) == len(self.parents)) or not self.counts:
+            raise InvalidInputError("a boundary layout needs one count, role and parent per boundary")
+        if any(int(c) < 3 for c in self.counts):
+            raise InvalidInputError(f"every boundary needs at least 3 points; got {list(self.counts)}")
+        for b, (role, parent) in enumerate(zip(self.roles, self.parents)):
+            if role not in ("outer", "hole"):
+                raise InvalidInputError(f"boundary {b + 1} has role {role!r}, not 'outer' or 'hole'")
+            if (role == "hole") != (parent is not None):
+                raise InvalidInputError(f"boundary {b + 1}: a hole needs its part, an outer boundary has none")
+            if parent is not None and not (0 <= parent < len(self.roles) and self.roles[parent] == "outer"):
+                raise InvalidInputError(f"boundary {b + 1}'s part {parent!r} is not an outer boundary")
+
+    @property
+    def n_boundaries(self) -> int:
+        """B."""
+        return len(self.roles)
+
+    @property
+    def n_points(self) -> int:
+        """Points of a frame, all boundaries together."""
+        return int(sum(self.counts))
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Where each boundary begins in a frame, shape (B + 1,) (the last is :attr:`n_points`)."""
+        return np.concatenate([[0], np.cumsum(self.counts)]).astype(int)
+
+    def split(self, frame: np.ndarray) -> list[np.ndarray]:
+        """A frame ``(..., n_points, 2)`` as its boundaries ``(..., N_b, 2)``."""
+        o = self.offsets
+        return [frame[..., o[b] : o[b + 1], :] for b in range(self.n_boundaries)]
+
+    def as_dict(self) -> dict:
+        """The layout as JSON-ready values."""
+        return {"counts": [int(c) for c in self.counts], "roles": list(self.roles), "parents": list(self.parents)}
+
+
+class ArtworkMorph:
+    """A C1 morph of keyframes with several parts and holes (see the module docstring).
+
+    Parameters
+    ----------
+    keyframes : sequence of Keyframe
+        Two or more: times, holds, ease, names, image sizes; their pins pin the main part (the first track).
+        Their ``outline`` is not read (the artworks hold the boundaries).
+    artworks : sequence of Artwork
+        Each keyframe's boundaries, in its image's coordinates.
+    settings : MorphSettings, optional
+    pairs : sequence of list of BoundaryPair, optional
+        The pairing of consecutive keyframes' boundaries (with ``loop`` one more, the last keyframe with the
+        first); default :func:`~shapes_core.morphing.boundary_matching.match_boundaries` of each segment.
+    progress, should_stop : callable, optional
+    untangle : bool
+        As for :class:`~shapes_core.morph.Morph`.
+
+    Attributes
+    ----------
+    tracks : list of Track
+    morphs : list of Morph
+        One per track, on one timing.
+    pairs : list of list of BoundaryPair
+    layout : BoundaryLayout
+    keyframe_outlines : list of ndarray (B * N, 2)
+        The keyframe frames as the morph reproduces them (the boundaries stacked).
+    """
+
+    def __init__(
+        self,
+        keyframes: Sequence[Keyframe],
+        artworks: Sequence[Artwork],
+        settings: MorphSettings | None = None,
+        *,
+        pairs: Sequence[Sequence[BoundaryPair]] | None = None,
+        progress: ProgressFn = None,
+        should_stop: StopFn = None,
+        untangle: bool = True,
+    ):
+        settings = MorphSettings() if settings is None else settings
+        keyframes, artworks = list(keyframes), list(artworks)
+        if len(keyframes) < 2:
+            raise TooFewPointsError(f"a morph needs at least 2 keyframes, got {len(keyframes)}")
+        if len(artworks) != len(keyframes):
+            raise InvalidInputError(f"{len(keyframes)} keyframes but {len(artworks)} artworks")
+        report = progress or (lambda f: None)
+        self.settings = settings
+        if settings.pose == "normalize":
+            artworks, keyframes = _normalised(artworks, keyframes)
+        n_seg = len(keyframes) if settings.loop else len(keyframes) - 1
+        if pairs is None:
+            pairs = [match_boundaries(artworks[k], artworks[(k + 1) % len(artworks)]) for k in range(n_seg)]
+        self.pairs = [list(p) for p in pairs]
+        self.tracks: list[Track] = build_tracks(artworks, self.pairs, settings.loop)
+        keep = replace(settings, pose="keep")
+        per_track = [_track_keyframes(keyframes, track, first=i == 0) for i, track in enumerate(self.tracks)]
+        check_stop(should_stop, "cancelled while aligning keyframes")
+        chains = [align_keyframes(kfs, keep) for kfs in per_track]
+        report(0.2)
+        timing = MorphTiming.build(keyframes, settings, self._distances(chains, keep))
+        self.morphs: list[Morph] = []
+        for i, (kfs, chain) in enumerate(zip(per_track, chains)):
+            check_stop(should_stop, "cancelled while fitting the path")
+            self.morphs.append(Morph(kfs, keep, alignment=chain, untangle=untangle, timing=timing))
+            report(0.2 + 0.8 * (i + 1) / len(per_track))
+        self._flip = [_orientation_flip(track, m) for track, m in zip(self.tracks, self.morphs)]
+        self.keyframes = keyframes
+        n = len(keyframes)
+        counts = tuple(int(m.keyframe_outlines[0].shape[0]) for m in self.morphs)
+        self.layout = BoundaryLayout(counts, tuple(t.role for t in self.tracks), tuple(t.parent for t in self.tracks))
+        self.keyframe_outlines: list[np.ndarray] = list(self.outlines(self.times[:n]))
+
+    def _distances(self, chains: list, settings: MorphSettings) -> np.ndarray:
+        """The segments' shape distances for the timing: each track's, weighted by its size."""
+        realign = settings.rotation_limit is None
+        space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=realign)
+        total, weights = 0.0, 0.0
+        for track, chain in zip(self.tracks, chains):
+            q = chain.q
+            ends = np.roll(q, -1, axis=0) if settings.loop else q[1:]
+            starts = q if settings.loop else q[:-1]
+            d = np.asarray(space.dist(starts, ends), float)
+            ends_present = track.segment_ends()
+            d = np.where(ends_present[:, 0] != ends_present[:, 1], APPEAR_DISTANCE, d)
+            sizes = [np.sqrt(abs(float(signed_area(o)))) for o, p in zip(track.outlines, track.present) if p]
+            size = float(np.mean(sizes))
+            total, weights = total + size * d, weights + size
+        return np.asarray(total / weights)
+
+    # ------------------------------------------------------------------ timing, read from the shared timing
+    @property
+    def timing(self) -> MorphTiming:
+        """The one timing of every track."""
+        return self.morphs[0].path.timing
+
+    @property
+    def times(self) -> np.ndarray:
+        """Keyframe times (user time)."""
+        return self.timing.times
+
+    @property
+    def t_start(self) -> float:
+        """The first keyframe's time."""
+        return self.timing.t_start
+
+    @property
+    def t_end(self) -> float:
+        """The last keyframe's time (a loop: the end of the period)."""
+        return self.timing.t_end
+
+    @property
+    def frame_size(self) -> tuple[int, int]:
+        """``(w, h)`` of the frame."""
+        return self.morphs[0].frame_size
+
+    def frame_times(self, n_frames: int) -> np.ndarray:
+        """As :meth:`shapes_core.morph.Morph.frame_times`."""
+        return self.timing.frame_times(n_frames)
+
+    def default_frame_times(self) -> np.ndarray:
+        """As :meth:`shapes_core.morph.Morph.default_frame_times`."""
+        return self.timing.default_frame_times()
+
+    def default_frame_count(self) -> int:
+        """As :meth:`shapes_core.morph.Morph.default_frame_count`."""
+        return self.timing.default_frame_count()
+
+    def path_time(self, ts: np.ndarray) -> np.ndarray:
+        """The path's time at user times ``ts``."""
+        return self.timing.path_time(ts)
+
+    def keyframe_weights(self, ts: ArrayLike) -> np.ndarray:
+        """Each keyframe's weight in the frames at ``ts`` (as :meth:`shapes_core.morph.Morph.keyframe_weights`)."""
+        return self.morphs[0].keyframe_weights(ts)
+
+    @property
+    def segment_report(self) -> list[SegmentReport]:
+        """Per segment, the report of the track whose fit folds most there (the main part's where none does)."""
+        reports = [m.segment_report for m in self.morphs]
+        if not reports[0]:
+            return []
+        return [max((r[s] for r in reports if len(r) > s), key=lambda x: x.path_folds) for s in range(len(reports[0]))]
+
+    # ------------------------------------------------------------------ evaluation
+    def boundaries(self, ts: ArrayLike, progress: ProgressFn = None, should_stop: StopFn = None) -> list[np.ndarray]:
+        """The frames' boundaries at times ``ts``: one array ``(T, N_b, 2)`` per boundary, frame pixel
+        coordinates, in the order of :attr:`layout`; an absent boundary is its anchor repeated (no area)."""
+        ts = np.atleast_1d(np.asarray(ts, dtype=float))
+        raw = []
+        for i, m in enumerate(self.morphs):
+            sub = None if progress is None else (lambda f, i=i: progress((i + f) / len(self.morphs)))
+            xy = m.outlines(ts, progress=sub, should_stop=should_stop)
+            raw.append(xy[:, ::-1] if self._flip[i] else xy)
+        segment, u = self._segments(ts)
+        centres = np.stack([area_centroid(xy) for xy in raw], axis=1)  # (T, B, 2)
+        out = []
+        for i, track in enumerate(self.tracks):
+            if track.always_present:
+                out.append(raw[i])
+                continue
+            env = track.envelope(segment, u)
+            about = np.array([i if c is None else c for c in track.centre_track])[segment]
+            centre = centres[np.arange(len(ts)), about][:, None, :]
+            out.append(centre + env[:, None, None] * (raw[i] - centre))
+        return out
+
+    def outlines(self, ts: ArrayLike, progress: ProgressFn = None, should_stop: StopFn = None) -> np.ndarray:
+        """:meth:`boundaries` with each frame's boundaries one after another: shape ``(T, n_points, 2)`` (the
+        frames of :class:`~shapes_core.export.stream.FrameOutlines`; :meth:`BoundaryLayout.split` splits them)."""
+        return np.concatenate(self.boundaries(ts, progress, should_stop), axis=1)
+
+    def _segments(self, ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Segment and local parameter of user times ``ts`` on the path."""
+        timing = self.timing
+        pt = timing.path_time(ts)
+        knots = timing.path_times
+        if timing.loop:
+            pt = knots[0] + np.mod(pt - knots[0], knots[-1] - knots[0])
+        seg = np.clip(np.searchsorted(knots, pt, side="right") - 1, 0, len(knots) - 2)
+        u = (pt - knots[seg]) / (knots[seg + 1] - knots[seg])
+        return seg, np.clip(u, 0.0, 1.0)
+
+    def holes_outside(self, frames: ArrayLike) -> np.ndarray:
+        """Per frame of ``frames`` ``(T, n_points, 2)``: whether a hole reaches outside its part's outer
+        boundary."""
+        return holes_outside(np.asarray(frames, float), self.layout)
+
+
+def holes_outside(frames: np.ndarray, layout: BoundaryLayout) -> np.ndarray:
+    """Per frame of ``frames`` ``(T, n_points, 2)`` (boundaries as ``layout`` says): whether a point of a hole
+    lies outside its part's outer boundary."""
+    b = layout.split(frames)
+    out = np.zeros(frames.shape[0], bool)
+    for i, parent in enumerate(layout.parents):
+        if parent is not None:
+            out |= ~np.all(points_inside(b[i], b[parent]), axis=1)
+    return out
+
+
+def points_inside(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
+    """Whether each point lies inside (or on) its frame's polygon, by the non-zero winding number.
+
+    Parameters
+    ----------
+    points : ndarray (T, P, 2)
+    polygons : ndarray (T, M, 2)
+        Closed polygons (the last point joins the first).
+
+    Returns
+    -------
+    ndarray of bool, shape (T, P)
+        A polygon with no area (a boundary shrunk to a point) contains only its own point.
+    """
+    a = polygons[:, None, :, :]
+    b = np.roll(polygons, -1, axis=1)[:, None, :, :]
+    p = points[:, :, None, :]
+    cross = (b[..., 0] - a[..., 0]) * (p[..., 1] - a[..., 1]) - (p[..., 0] - a[..., 0]) * (b[..., 1] - a[..., 1])
+    up = (a[..., 1] <= p[..., 1]) & (b[..., 1] > p[..., 1]) & (cross > 0)
+    down = (a[..., 1] > p[..., 1]) & (b[..., 1] <= p[..., 1]) & (cross < 0)
+    winding = up.sum(axis=-1) - down.sum(axis=-1)
+    degenerate = np.all(np.abs(p - a) < 1e-9, axis=-1).any(axis=-1)  # a point on a vertex counts as inside
+    return (winding != 0) | degenerate
+
+
+def _track_keyframes(keyframes: Sequence[Keyframe], track: Track, first: bool) -> list[Keyframe]:
+    """One track's keyframes: its outlines with the keyframes' times and timing; the pins only for the main
+    part (the first track), where it is each keyframe's main part and the next one's."""
+    out = []
+    n = len(keyframes)
+    for k, kf in enumerate(keyframes):
+        nxt = track.members[k + 1] if k + 1 < n else None
+        main = first and track.members[k] == (0, None) and nxt == (0, None)
+        out.append(replace(kf, outline=track.outlines[k], pins=kf.pins if main else None))
+    return out
+
+
+def _orientation_flip(track: Track, morph: Morph) -> bool:
+    """Whether the track's frames must run backwards so that outer boundaries have positive area, holes
+    negative (as :class:`~shapes_core.topology.Artwork` has them)."""
+    k = int(np.argmax(track.present))
+    area = float(signed_area(morph.keyframe_outlines[k]))
+    return (area < 0) if track.role == "outer" else (area > 0)
+
+
+def _normalised(artworks: list[Artwork], keyframes: list[Keyframe]) -> tuple[list[Artwork], list[Keyframe]]:
+    """Pose "normalize" for artwork: each keyframe's artwork centred in the (common) frame at one size, the
+    largest filling :data:`NORMALIZED_FILL` of it."""
+    size = frame_size(keyframes, [a.parts[0].outer for a in artworks])
+    centres, scales, extents = [], [], []
+    for art in artworks:
+        outers = [p.outer for p in art.parts]
+        areas = np.array([abs(float(signed_area(o))) for o in outers])
+        centre = np.sum([a * area_centroid(o) for a, o in zip(areas, outers)], axis=0) / areas.sum()
+        scale = 1.0 / np.sqrt(areas.sum())
+        allxy = np.concatenate(outers)
+        centres.append(centre)
+        scales.append(scale)
+        extents.append(np.max(np.abs(allxy - centre), axis=0) * scale)
+    extent = np.max(extents, axis=0)
+    fit = NORMALIZED_FILL * 0.5 * min(size[0] / max(extent[0], 1e-12), size[1] / max(extent[1], 1e-12))
+    middle = np.array([size[0] / 2.0, size[1] / 2.0])
+    places = [(c, s * fit) for c, s in zip(centres, scales)]
+
+    def place(xy: ArrayLike, k: int) -> np.ndarray:
+        c, s = places[k % len(places)]
+        return middle + (np.asarray(xy, float) - c) * s
+
+    out_art, out_kf = [], []
+    for k, (art, kf) in enumerate(zip(artworks, keyframes)):
+        parts = tuple(Part(place(p.outer, k), tuple(place(h, k) for h in p.holes)) for p in art.parts)
+        out_art.append(Artwork(parts, size, art.n_specks))
+        pins = None
+        if kf.pins is not None and np.size(kf.pins):
+            given = np.asarray(kf.pins, float).reshape(-1, 2, 2)
+            pins = np.stack([place(given[:, 0], k), place(given[:, 1], k + 1)], axis=1)
+        out_kf.append(replace(kf, image_size=size, pins=pins))
+    return out_art, out_kf
+
+
+__all__ = ["APPEAR_DISTANCE", "ArtworkMorph", "BoundaryLayout", "holes_outside", "points_inside"]
