@@ -24,11 +24,12 @@ centred in the frame at one size before the fit.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .boundary_layout import BoundaryLayout, holes_outside
 from .cancel import ProgressFn, StopFn, check_stop
 from .errors import InvalidInputError, TooFewPointsError
 from .morph import Keyframe, Morph
@@ -45,62 +46,6 @@ from .topology import Artwork, Part
 
 #: the shape distance a boundary's appearing or vanishing counts as in the keyframe timing
 APPEAR_DISTANCE = 1.0
-
-
-@dataclass(frozen=True)
-class BoundaryLayout:
-    """What the boundaries of an artwork frame are: a frame is ``(N_1 + ... + N_B, 2)``, boundary ``b`` its
-    ``counts[b]`` points from ``offsets[b]``, its role ``roles[b]``.
-
-    Attributes
-    ----------
-    counts : tuple of int
-        Points of each boundary (N_b >= 3).
-    roles : tuple of {"outer", "hole"}
-    parents : tuple of int or None
-        A hole's part (the index of its outer boundary); None for an outer boundary.
-    """
-
-    counts: tuple[int, ...]
-    roles: tuple[str, ...]
-    parents: tuple[int | None, ...]
-
-    def __post_init__(self) -> None:
-        if not (len(self.counts) == len(self.roles) == len(self.parents)) or not self.counts:
-            raise InvalidInputError("a boundary layout needs one count, role and parent per boundary")
-        if any(int(c) < 3 for c in self.counts):
-            raise InvalidInputError(f"every boundary needs at least 3 points; got {list(self.counts)}")
-        for b, (role, parent) in enumerate(zip(self.roles, self.parents)):
-            if role not in ("outer", "hole"):
-                raise InvalidInputError(f"boundary {b + 1} has role {role!r}, not 'outer' or 'hole'")
-            if (role == "hole") != (parent is not None):
-                raise InvalidInputError(f"boundary {b + 1}: a hole needs its part, an outer boundary has none")
-            if parent is not None and not (0 <= parent < len(self.roles) and self.roles[parent] == "outer"):
-                raise InvalidInputError(f"boundary {b + 1}'s part {parent!r} is not an outer boundary")
-
-    @property
-    def n_boundaries(self) -> int:
-        """B."""
-        return len(self.roles)
-
-    @property
-    def n_points(self) -> int:
-        """Points of a frame, all boundaries together."""
-        return int(sum(self.counts))
-
-    @property
-    def offsets(self) -> np.ndarray:
-        """Where each boundary begins in a frame, shape (B + 1,) (the last is :attr:`n_points`)."""
-        return np.concatenate([[0], np.cumsum(self.counts)]).astype(int)
-
-    def split(self, frame: np.ndarray) -> list[np.ndarray]:
-        """A frame ``(..., n_points, 2)`` as its boundaries ``(..., N_b, 2)``."""
-        o = self.offsets
-        return [frame[..., o[b] : o[b + 1], :] for b in range(self.n_boundaries)]
-
-    def as_dict(self) -> dict:
-        """The layout as JSON-ready values."""
-        return {"counts": [int(c) for c in self.counts], "roles": list(self.roles), "parents": list(self.parents)}
 
 
 class ArtworkMorph:
@@ -292,42 +237,6 @@ class ArtworkMorph:
         return holes_outside(np.asarray(frames, float), self.layout)
 
 
-def holes_outside(frames: np.ndarray, layout: BoundaryLayout) -> np.ndarray:
-    """Per frame of ``frames`` ``(T, n_points, 2)`` (boundaries as ``layout`` says): whether a point of a hole
-    lies outside its part's outer boundary."""
-    b = layout.split(frames)
-    out = np.zeros(frames.shape[0], bool)
-    for i, parent in enumerate(layout.parents):
-        if parent is not None:
-            out |= ~np.all(points_inside(b[i], b[parent]), axis=1)
-    return out
-
-
-def points_inside(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
-    """Whether each point lies inside (or on) its frame's polygon, by the non-zero winding number.
-
-    Parameters
-    ----------
-    points : ndarray (T, P, 2)
-    polygons : ndarray (T, M, 2)
-        Closed polygons (the last point joins the first).
-
-    Returns
-    -------
-    ndarray of bool, shape (T, P)
-        A polygon with no area (a boundary shrunk to a point) contains only its own point.
-    """
-    a = polygons[:, None, :, :]
-    b = np.roll(polygons, -1, axis=1)[:, None, :, :]
-    p = points[:, :, None, :]
-    cross = (b[..., 0] - a[..., 0]) * (p[..., 1] - a[..., 1]) - (p[..., 0] - a[..., 0]) * (b[..., 1] - a[..., 1])
-    up = (a[..., 1] <= p[..., 1]) & (b[..., 1] > p[..., 1]) & (cross > 0)
-    down = (a[..., 1] > p[..., 1]) & (b[..., 1] <= p[..., 1]) & (cross < 0)
-    winding = up.sum(axis=-1) - down.sum(axis=-1)
-    degenerate = np.all(np.abs(p - a) < 1e-9, axis=-1).any(axis=-1)  # a point on a vertex counts as inside
-    return (winding != 0) | degenerate
-
-
 def _track_keyframes(keyframes: Sequence[Keyframe], track: Track, first: bool) -> list[Keyframe]:
     """One track's keyframes: its outlines with the keyframes' times and timing; the pins only for the main
     part (the first track), where it is each keyframe's main part and the next one's."""
@@ -383,4 +292,4 @@ def _normalised(artworks: list[Artwork], keyframes: list[Keyframe]) -> tuple[lis
     return out_art, out_kf
 
 
-__all__ = ["APPEAR_DISTANCE", "ArtworkMorph", "BoundaryLayout", "holes_outside", "points_inside"]
+__all__ = ["APPEAR_DISTANCE", "ArtworkMorph", "BoundaryLayout"]

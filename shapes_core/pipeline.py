@@ -27,7 +27,9 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .artwork_morph import ArtworkMorph
 from .atomic import check_no_symlink_loop
+from .boundary_layout import BoundaryLayout, holes_outside
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
@@ -43,6 +45,11 @@ from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
 from .render.style import DEFAULT_FILL, RenderStyle
 from .render.texture import keyframe_pictures
+from .settings import MorphSettings
+from .topology import Artwork, extract_artwork
+
+#: a fitted morph: of one outline a keyframe, or of artwork with several parts and holes
+AnyMorph = Morph | ArtworkMorph
 
 
 def _noop(*_args: object) -> None:
@@ -97,21 +104,52 @@ def extract_outline(
 def keyframes_from_project(
     project: Project, progress: ProgressFn = None, should_stop: StopFn = None, limits: Limits = DEFAULT_LIMITS
 ) -> list[Keyframe]:
-    """Extract the outline of every keyframe image of ``project``.
+    """Extract the outline of every keyframe image of ``project`` (its main part's outer boundary).
 
     Raises
     ------
     ContourError
         Naming the keyframe (number and file) whose image could not be used.
     """
+    return _extract(project, progress, should_stop, limits, artwork=False)[0]
+
+
+def extract_keyframes(
+    project: Project, progress: ProgressFn = None, should_stop: StopFn = None, limits: Limits = DEFAULT_LIMITS
+) -> tuple[list[Keyframe], list[Artwork] | None]:
+    """Extract every keyframe of ``project``: its outline (the main part's outer boundary), and, unless the
+    project's ``main_part_only``, every part and hole (:func:`~shapes_core.topology.extract_artwork`).
+
+    Returns
+    -------
+    keyframes : list of Keyframe
+    artworks : list of Artwork, or None
+        None with ``main_part_only``.
+
+    Raises
+    ------
+    ContourError
+        Naming the keyframe (number and file) whose image could not be used.
+    """
+    return _extract(project, progress, should_stop, limits, artwork=not project.settings.main_part_only)
+
+
+def _extract(
+    project: Project, progress: ProgressFn, should_stop: StopFn, limits: Limits, artwork: bool
+) -> tuple[list[Keyframe], list[Artwork] | None]:
     progress = progress or _noop
-    keyframes = []
+    keyframes, artworks = [], []
     for i, entry in enumerate(project.keyframes):
         check_stop(should_stop, "cancelled while reading keyframes")
         ex = entry.extraction
         try:
             image = load_image(entry.image, max_pixels=limits.image_pixels)
-            xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
+            if artwork:
+                art = extract_keyframe_artwork(image, ex, max_pixels=limits.image_pixels)
+                artworks.append(art)
+                xy = art.parts[0].outer
+            else:
+                xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
         except ContourError as exc:
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
         keyframes.append(
@@ -129,7 +167,37 @@ def keyframes_from_project(
             )
         )
         progress((i + 1) / len(project.keyframes))
-    return keyframes
+    return keyframes, (artworks if artwork else None)
+
+
+def extract_keyframe_artwork(
+    image: np.ndarray, options: ExtractionOptions, max_pixels: int = DEFAULT_LIMITS.image_pixels
+) -> Artwork:
+    """Every part and hole of a keyframe image with its options (as :func:`extract_outline` traces the main
+    part's outer boundary: the same outline is the artwork's first)."""
+    return extract_artwork(
+        image,
+        threshold=options.threshold,
+        invert=options.invert,
+        smoothing=options.smoothing,
+        mirror=bool(options.mirror),
+        max_pixels=max_pixels,
+    )
+
+
+def fit_morph(
+    keyframes: Sequence[Keyframe],
+    artworks: Sequence[Artwork] | None,
+    settings: MorphSettings,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+) -> AnyMorph:
+    """The morph of extracted keyframes: an :class:`~shapes_core.artwork_morph.ArtworkMorph` where a keyframe
+    has more than one part or a hole, else (and with ``artworks`` None) a :class:`~shapes_core.morph.Morph`
+    of the outlines, exactly as before artwork was morphed."""
+    if artworks is None or all(len(a.parts) == 1 and not a.n_holes for a in artworks):
+        return Morph(keyframes, settings, progress=progress, should_stop=should_stop)
+    return ArtworkMorph(keyframes, artworks, settings, progress=progress, should_stop=should_stop)
 
 
 def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
@@ -144,7 +212,7 @@ def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> n
     return np.ascontiguousarray(np.clip(np.rint(rgb * 255), 0, 255).astype(np.uint8))
 
 
-def output_size(morph: Morph, size: Sequence[int] | None = None, margin: int = 0) -> tuple[int, int]:
+def output_size(morph: AnyMorph, size: Sequence[int] | None = None, margin: int = 0) -> tuple[int, int]:
     """The frame size: ``size`` if given, else the morph's frame (the union of the keyframe images'
     rectangles) grown by ``margin`` pixels on every side."""
     if size is not None:
@@ -153,7 +221,7 @@ def output_size(morph: Morph, size: Sequence[int] | None = None, margin: int = 0
     return framed_size(morph.frame_size, margin)
 
 
-def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int], margin: int = 0) -> np.ndarray:
+def to_output_pixels(morph: AnyMorph, outlines: ArrayLike, size: tuple[int, int], margin: int = 0) -> np.ndarray:
     """Map morph outlines into a frame of ``size``.
 
     The morph's coordinates are the pixels of a frame of ``morph.frame_size`` (the union of the keyframe
@@ -170,7 +238,7 @@ def to_output_pixels(morph: Morph, outlines: ArrayLike, size: tuple[int, int], m
     return outlines * scale + offset
 
 
-def _output_scale(morph: Morph, size: tuple[int, int], margin: int) -> float:
+def _output_scale(morph: AnyMorph, size: tuple[int, int], margin: int) -> float:
     """Output pixels per morph pixel of :func:`to_output_pixels`."""
     w0, h0 = output_size(morph, None, margin)
     return min(size[0] / w0, size[1] / h0)
@@ -235,6 +303,9 @@ class RenderReport:
         How many frames were computed (the project's count, or the morph's default one).
     segments : list of SegmentReport
         The morph's per-segment report (:attr:`~shapes_core.morph.Morph.segment_report`), after the fit.
+    holes_outside : ndarray of shape (F,), bool, or None
+        Artwork with holes: which computed frames have a hole reaching outside its part
+        (:func:`~shapes_core.boundary_layout.holes_outside`); None for one outline a frame.
     """
 
     mirror_hints: list[MirrorHint] = field(default_factory=list)
@@ -246,6 +317,7 @@ class RenderReport:
     outside_scale: float = 1.0
     margin: int = 0
     segments: list[SegmentReport] = field(default_factory=list)
+    holes_outside: np.ndarray | None = None
 
     @property
     def segment_messages(self) -> list[str]:
@@ -256,6 +328,17 @@ class RenderReport:
     def crossing_summary(self) -> str | None:
         """:func:`crossing_summary` of :attr:`crossing` (None before the frames were computed)."""
         return None if self.crossing is None else crossing_summary(self.crossing)
+
+    @property
+    def holes_summary(self) -> str | None:
+        """One line about the frames with a hole outside its part, or None where no frame has one (or the
+        frames have no holes)."""
+        if self.holes_outside is None or not self.holes_outside.any():
+            return None
+        bad = np.flatnonzero(self.holes_outside) + 1
+        n = len(self.holes_outside)
+        verb = "has" if len(bad) == 1 else "have"
+        return f"{len(bad)} of {n} frame{'s' if n != 1 else ''} {verb} a hole outside its part: {frame_ranges(bad)}"
 
     @property
     def outside_summary(self) -> str | None:
@@ -398,7 +481,7 @@ def fit_project(
     warn: Callable[[str], None] | None = None,
     limits: Limits = DEFAULT_LIMITS,
     compare_beside: bool = False,
-) -> tuple[Morph, np.ndarray]:
+) -> tuple[AnyMorph, np.ndarray]:
     """The first steps of :func:`render_project`: extract, check for mirrored keyframes, fit, and check that
     the export to ``out`` fits in memory. Returns the morph and the times of its frames.
 
@@ -415,7 +498,7 @@ def fit_project(
     report = RenderReport() if report is None else report
     opts = project.output
     stage("reading keyframes")
-    keyframes = keyframes_from_project(project, progress, should_stop, limits)
+    keyframes, artworks = extract_keyframes(project, progress, should_stop, limits)
     compare = len(keyframes) >= 2
     in_parallel = compare and compare_beside and can_fork()
     if compare and not in_parallel:
@@ -423,7 +506,7 @@ def fit_project(
         _report_mirror_hints(report, project_mirror_hints(project, keyframes, should_stop, progress), warn)
     stage("fitting the path")
     with beside(project_mirror_hints, project, keyframes, enabled=in_parallel) as hints:
-        morph = Morph(keyframes, project.settings, progress=progress, should_stop=should_stop)
+        morph = fit_morph(keyframes, artworks, project.settings, progress, should_stop)
         report.segments = morph.segment_report
         if in_parallel:
             _report_mirror_hints(report, hints.result(), warn)
@@ -442,7 +525,7 @@ def fit_project(
 
 def write_project(
     project: Project,
-    morph: Morph,
+    morph: AnyMorph,
     times: np.ndarray,
     outlines: ArrayLike | None,
     out: os.PathLike[str] | str,
@@ -484,7 +567,7 @@ MorphFrames = Callable[[int, int], np.ndarray]
 
 
 def export_morph(
-    morph: Morph,
+    morph: AnyMorph,
     times: ArrayLike,
     output: OutputOptions,
     out: os.PathLike[str] | str,
@@ -553,10 +636,18 @@ def export_morph(
     placed = _PlacedFrames(morph, times, size, output.margin, frames, should_stop)
     picture = output.fill == IMAGE_FILL
     style = RenderStyle(
-        fill=DEFAULT_FILL if picture else output.fill, outline=output.outline, background=output.background
+        fill=DEFAULT_FILL if picture else output.fill,
+        outline=output.outline,
+        background=output.background,
+        fill_rule=output.fill_rule,  # type: ignore[arg-type]  # checked by OutputOptions
     )
     painter = None
     if picture:
+        if not isinstance(morph, Morph):
+            raise ExportError(
+                "the picture fill of keyframes with several parts or holes is not available yet: "
+                "use a colour, or --main-part-only (settings.main_part_only) for the main part alone"
+            )
         if pictures is None:
             raise ExportError("the picture fill needs the keyframes' images")
         painter = _picture_painter(morph, pictures, interior_pins, times, size, style.background)
@@ -587,6 +678,7 @@ def export_morph(
     )
     start, stop = frame_range or (0, len(times))
     report.crossing, report.outside = placed.crossing[start:stop], placed.outside[start:stop]
+    report.holes_outside = None if placed.holes is None else placed.holes[start:stop]
     report.outside_scale, report.margin = _output_scale(morph, size, output.margin), output.margin
     return report.path
 
@@ -597,7 +689,7 @@ class _PlacedFrames:
 
     def __init__(
         self,
-        morph: Morph,
+        morph: AnyMorph,
         times: np.ndarray,
         size: tuple[int, int],
         margin: int,
@@ -608,7 +700,10 @@ class _PlacedFrames:
         self.frames, self.should_stop = frames, should_stop
         n = len(times)
         self.crossing, self.outside, self._seen = np.zeros(n, bool), np.zeros(n), np.zeros(n, bool)
-        self.stream = FrameOutlines(n, len(morph.keyframe_outlines[0]), self._chunk, chunk=CHUNK)
+        self.layout: BoundaryLayout | None = morph.layout if isinstance(morph, ArtworkMorph) else None
+        self.holes = None if self.layout is None or "hole" not in self.layout.roles else np.zeros(n, bool)
+        points = len(morph.keyframe_outlines[0])
+        self.stream = FrameOutlines(n, points, self._chunk, chunk=CHUNK, layout=self.layout)
 
     def _chunk(self, lo: int, hi: int) -> np.ndarray:
         if self.frames is None:
@@ -618,10 +713,18 @@ class _PlacedFrames:
         raw = np.asarray(raw, dtype=float)
         pixels = to_output_pixels(self.morph, raw, self.size, self.margin)
         if not self._seen[lo]:  # a chunk computed again (read twice) has the same frames
-            self.crossing[lo:hi] = crossing_frames(raw)
+            self.crossing[lo:hi] = self._crossing(raw)
+            if self.holes is not None and self.layout is not None:
+                self.holes[lo:hi] = holes_outside(raw, self.layout)
             self.outside[lo:hi] = frames_outside(pixels, self.size)
             self._seen[lo:hi] = True
         return pixels
+
+    def _crossing(self, raw: np.ndarray) -> np.ndarray:
+        """Frames where a boundary crosses itself (each boundary checked on its own)."""
+        if self.layout is None:
+            return crossing_frames(raw)
+        return np.any([crossing_frames(b) for b in self.layout.split(raw)], axis=0)
 
 
 def _picture_painter(

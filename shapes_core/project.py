@@ -45,8 +45,8 @@ import numpy as np
 from .atomic import write_text_atomic
 from .errors import InvalidInputError, InvalidOptionError, ProjectFileError, shown
 from .limits import DEFAULT_LIMITS, Limits, check_regular_file, read_bounded
-from .options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_colour
-from .render.style import DEFAULT_FILL
+from .options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_choice, check_colour
+from .render.style import DEFAULT_FILL, FILL_RULES
 from .settings import MorphSettings
 
 FORMAT = "shapemorph-project"
@@ -162,6 +162,8 @@ class OutputOptions:
         Pixels added to the morph's frame on every side (``BOUNDS["margin"]``; default 0), for in-between
         frames that reach outside the union of the keyframe images: the content moves by ``margin`` to the
         right and down. With ``size`` the grown frame is scaled into that size.
+    fill_rule : {"non-zero", "even-odd"}
+        How a frame's parts and holes fill (:attr:`shapes_core.render.style.RenderStyle.fill_rule`).
     """
 
     frames: int | None = None
@@ -174,6 +176,7 @@ class OutputOptions:
     ping_pong: bool = False
     quality: int = DEFAULT_VIDEO_QUALITY
     margin: int = 0
+    fill_rule: str = "non-zero"
 
     def __post_init__(self):
         if self.frames is not None:
@@ -198,6 +201,7 @@ class OutputOptions:
         check_bool(self.ping_pong, "ping_pong")
         object.__setattr__(self, "quality", BOUNDS["quality"].check(self.quality))
         object.__setattr__(self, "margin", BOUNDS["margin"].check(self.margin))
+        check_choice(self.fill_rule, "fill_rule", FILL_RULES)
 
     def frame_times(self, morph: Any) -> np.ndarray:
         """The times of the frames to render of ``morph``: :attr:`frames` evenly spaced

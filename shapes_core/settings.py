@@ -46,6 +46,10 @@ class MorphSettings:
         Carry every keyframe's own outline at full detail (:mod:`shapes_core.keyframe_detail`): the frame at a
         keyframe's time is that keyframe's outline, thin parts included, and in-between frames blend the
         keyframes' detail over the ``n_samples``-point path. Off: frames have exactly ``n_samples`` points.
+    main_part_only : bool
+        Morph only each keyframe's main part (its largest piece's outer boundary), as before artwork with
+        several parts and holes was morphed (:mod:`shapes_core.artwork_morph`). Off (the default): every
+        part and hole of the keyframes is morphed. Read by the pipeline, not by :class:`Morph` itself.
     """
 
     n_samples: int = 200
@@ -56,11 +60,12 @@ class MorphSettings:
     loop: bool = False
     max_rotation: float = 45.0
     detail: bool = True
+    main_part_only: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "n_samples", BOUNDS["n_samples"].check(self.n_samples))
         object.__setattr__(self, "max_rotation", BOUNDS["max_rotation"].check(self.max_rotation))
-        for name in ("elastic", "loop", "detail"):
+        for name in ("elastic", "loop", "detail", "main_part_only"):
             check_bool(getattr(self, name), name)
         for name, allowed in (("pose", POSE_MODES), ("directions", DIRECTIONS), ("timing", TIMINGS)):
             check_choice(getattr(self, name), name, allowed)

@@ -34,7 +34,7 @@ from shapes_core.errors import ShapeMorphError
 if TYPE_CHECKING:
     import numpy as np
 
-    from shapes_core.morph import Morph
+    from shapes_core.pipeline import AnyMorph
     from shapes_core.project import Project
 
 #: frames evaluated by one task
@@ -43,7 +43,7 @@ CHUNK = 32
 POLL_S = 0.1
 
 #: a fitted project, as the fit task returns it: the project, its morph, its frame times, the mirror hints
-Fitted = tuple["Project", "Morph", "np.ndarray", list[str]]
+Fitted = tuple["Project", "AnyMorph", "np.ndarray", list[str]]
 
 
 def _fit(project: Project, out: Path) -> Fitted:
@@ -68,7 +68,7 @@ def _write(out: Path, fitted: Fitted, *chunks: np.ndarray) -> tuple[str, list[st
     report = RenderReport(segments=morph.segment_report)
     written = write_project(project, morph, times, np.concatenate(chunks), out, report=report)
     notes = [f"segment {m}" for m in report.segment_messages]
-    notes += [line for line in (report.crossing_summary, report.outside_summary) if line]
+    notes += [line for line in (report.crossing_summary, report.holes_summary, report.outside_summary) if line]
     return str(written), notes, messages
 
 

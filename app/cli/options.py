@@ -120,6 +120,12 @@ def add_morph_options(p: argparse.ArgumentParser) -> None:
         default=None,
         help="closed loop back to the first keyframe, smooth across the wrap",
     )
+    g.add_argument(
+        "--main-part-only",
+        action="store_true",
+        default=None,
+        help="morph only each keyframe's largest part, its holes filled (default: every part and hole)",
+    )
     _add_spline_options(g)
 
 
@@ -245,6 +251,12 @@ def add_output_options(p: argparse.ArgumentParser) -> None:
         help="GIF loop count, 0..65535 (0 = forever, the default)",
     )
     g.add_argument("--ping-pong", action="store_true", default=None, help="play forward then backward")
+    g.add_argument(
+        "--fill-rule",
+        choices=("non-zero", "even-odd"),  # shapes_core.render.style.FILL_RULES (not imported for --help)
+        default=None,
+        help="how parts and holes fill: non-zero (the default) or even-odd (overlapping parts cancel)",
+    )
     g.add_argument(
         "--quality",
         type=bounded("quality"),

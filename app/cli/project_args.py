@@ -32,10 +32,21 @@ OUTPUT_OPTION_NAMES = (
     "gif_loop",
     "ping_pong",
     "quality",
+    "fill_rule",
 )
 
 #: the ``batch`` options that set a project's morph settings (MorphSettings fields of the same names)
-SETTING_OPTION_NAMES = ("n_samples", "elastic", "pose", "directions", "timing", "loop", "max_rotation", "detail")
+SETTING_OPTION_NAMES = (
+    "n_samples",
+    "elastic",
+    "pose",
+    "directions",
+    "timing",
+    "loop",
+    "max_rotation",
+    "detail",
+    "main_part_only",
+)
 
 #: the ``batch`` options that set every keyframe's spline controls (KeyframeEntry fields of the same names)
 KEYFRAME_OPTION_NAMES = ("tension", "continuity", "bias")

@@ -74,6 +74,8 @@ def render_one(project: Project, output: Path, *, quiet: bool, limits: Limits, s
             print(f"warning: {report.crossing_summary}", file=sys.stderr)
         elif not quiet:
             print(report.crossing_summary, file=sys.stderr)
+    if report.holes_summary is not None:  # a hole drawn outside its part: a defect, like a tangle
+        print(f"warning: {report.holes_summary}", file=sys.stderr)
     if report.outside_summary is not None:  # frames cut off at the frame's edge: a warning, with the fix
         print(f"warning: {report.outside_summary} (--margin)", file=sys.stderr)
     if not quiet:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..boundary_layout import BoundaryLayout
 from ..cancel import StopFn, check_stop
 from ..errors import InvalidInputError
 from ..options import BOUNDS, DEFAULT_VIDEO_QUALITY
@@ -73,6 +74,16 @@ class CheckedExport:
         """Points of every outline (N)."""
         return self.outlines.n_points
 
+    @property
+    def layout(self) -> BoundaryLayout | None:
+        """Which points of a frame are which boundary (parts and holes), or None for one outline a frame."""
+        return self.outlines.layout
+
+    def shapes(self, outline: np.ndarray) -> np.ndarray | list[np.ndarray]:
+        """A frame's points as the rasteriser fills them: the outline, or its boundaries."""
+        layout = self.outlines.layout
+        return outline if layout is None else layout.split(outline)
+
     def outline_frames(self, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
         """The outline (N, 2) of every ``step``-th frame to write, one at a time (computed as it is read);
         ``should_stop`` is polled before each."""
@@ -86,7 +97,7 @@ class CheckedExport:
         if self.painter is None:
             for outline in outlines:
                 check_stop(should_stop, "rendering cancelled")
-                yield rasterize(outline, self.size, self.style)
+                yield rasterize(self.shapes(outline), self.size, self.style)
             return
         for k, outline in zip(self.source[::step].tolist(), outlines):
             check_stop(should_stop, "export cancelled")
@@ -137,9 +148,12 @@ def check_writer_args(
     style: RenderStyle | None = None,
     loop: int = 0,
     times: ArrayLike | None = None,
+    layout: BoundaryLayout | None = None,
 ) -> CheckedExport:
     """:func:`check_export` for a public ``write_*`` function: every frame, in order (no range, no ping-pong)."""
-    return check_export(outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=None, ping_pong=False)
+    return check_export(
+        outlines, times=times, size=size, fps=fps, style=style, loop=loop, frames=None, ping_pong=False, layout=layout
+    )
 
 
 def check_export(
@@ -154,6 +168,7 @@ def check_export(
     ping_pong: bool,
     quality: int = DEFAULT_VIDEO_QUALITY,
     painter: Painter | None = None,
+    layout: BoundaryLayout | None = None,
 ) -> CheckedExport:
     """Check the arguments of :func:`shapes_core.export.export` and select the frames to write.
 
@@ -172,7 +187,7 @@ def check_export(
     InvalidInputError
         On any bad argument.
     """
-    stream = as_frame_outlines(outlines)
+    stream = as_frame_outlines(outlines, layout)
     fps = validate_fps(fps)
     size = validate_size(size)
     style = validate_style(style)

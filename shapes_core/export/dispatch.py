@@ -8,6 +8,7 @@ from pathlib import Path
 
 from numpy.typing import ArrayLike
 
+from ..boundary_layout import BoundaryLayout
 from ..limits import DEFAULT_LIMITS
 from ..options import DEFAULT_VIDEO_QUALITY
 from ..render.style import RenderStyle
@@ -36,6 +37,7 @@ def export(
     progress: ProgressFn = None,
     should_stop: StopFn = None,
     memory_limit: int = DEFAULT_LIMITS.export_bytes,
+    layout: BoundaryLayout | None = None,
 ) -> Path:
     """Export a morph, in the format the path's extension picks.
 
@@ -82,6 +84,10 @@ def export(
         Polled during the export; returning True raises :class:`Cancelled` and leaves nothing behind.
     memory_limit : int, optional
         Most bytes the export may need (:mod:`.memory`); default :attr:`shapes_core.limits.Limits.export_bytes`.
+    layout : BoundaryLayout, optional
+        Frames of several boundaries (parts and holes) one after another: which points are which
+        (:mod:`shapes_core.boundary_layout`; a :class:`FrameOutlines` brings its own). They fill together by
+        ``style.fill_rule``, become one SVG path of subpaths, and JSON/NPZ files of layout version 2.
 
     Returns
     -------
@@ -113,6 +119,7 @@ def export(
         ping_pong=ping_pong,
         quality=quality,
         painter=painter,
+        layout=layout,
     )
     check_compatible(fmt, path, fps=checked.fps)
     check_export_memory(fmt, checked.n_frames, checked.size, checked.n_points, memory_limit)

@@ -23,6 +23,7 @@ from collections.abc import Callable, Iterable, Iterator
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..boundary_layout import BoundaryLayout
 from ..errors import InvalidInputError
 from ..render.validate import validate_outlines
 
@@ -50,13 +51,25 @@ class FrameOutlines:
         Frames a call of ``compute`` makes. Default :data:`CHUNK`.
     keep_bytes : int, optional
         Bytes of chunks kept after they were read (the most recent ones). Default :data:`KEEP_BYTES`.
+    layout : BoundaryLayout, optional
+        Frames of several boundaries (parts and holes, one after another): which points are which
+        (:mod:`shapes_core.boundary_layout`). None: each frame is one outline.
     """
 
     def __init__(
-        self, n_frames: int, n_points: int, compute: ChunkFn, chunk: int = CHUNK, keep_bytes: int = KEEP_BYTES
+        self,
+        n_frames: int,
+        n_points: int,
+        compute: ChunkFn,
+        chunk: int = CHUNK,
+        keep_bytes: int = KEEP_BYTES,
+        layout: BoundaryLayout | None = None,
     ):
         if n_frames < 1 or n_points < 3:
             raise InvalidInputError(f"outlines need at least 1 frame of at least 3 points; got {n_frames} x {n_points}")
+        if layout is not None and layout.n_points != n_points:
+            raise InvalidInputError(f"the boundary layout has {layout.n_points} points, the frames {n_points}")
+        self.layout = layout
         self.n_frames, self.n_points = int(n_frames), int(n_points)
         self.chunk = max(1, int(chunk))
         self._compute = compute
@@ -64,11 +77,12 @@ class FrameOutlines:
         self._kept: OrderedDict[int, np.ndarray] = OrderedDict()
 
     @classmethod
-    def of_array(cls, outlines: ArrayLike) -> FrameOutlines:
+    def of_array(cls, outlines: ArrayLike, layout: BoundaryLayout | None = None) -> FrameOutlines:
         """Outlines already in memory, checked (:func:`~shapes_core.render.validate.validate_outlines`), read
         as one chunk."""
         arr = validate_outlines(outlines)
-        return cls(arr.shape[0], arr.shape[1], lambda lo, hi: arr[lo:hi], chunk=arr.shape[0], keep_bytes=0)
+        n, p = arr.shape[:2]
+        return cls(n, p, lambda lo, hi: arr[lo:hi], chunk=n, keep_bytes=0, layout=layout)
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -112,9 +126,14 @@ class FrameOutlines:
             yield data[k - c * self.chunk]
 
 
-def as_frame_outlines(outlines: ArrayLike | FrameOutlines) -> FrameOutlines:
-    """``outlines`` as :class:`FrameOutlines`: itself, or an array checked and wrapped."""
-    return outlines if isinstance(outlines, FrameOutlines) else FrameOutlines.of_array(outlines)
+def as_frame_outlines(outlines: ArrayLike | FrameOutlines, layout: BoundaryLayout | None = None) -> FrameOutlines:
+    """``outlines`` as :class:`FrameOutlines`: itself (with its own layout), or an array checked and wrapped
+    with ``layout``."""
+    if isinstance(outlines, FrameOutlines):
+        if layout is not None and outlines.layout != layout:
+            raise InvalidInputError("the frames already have another boundary layout")
+        return outlines
+    return FrameOutlines.of_array(outlines, layout)
 
 
 __all__ = ["CHUNK", "KEEP_BYTES", "ChunkFn", "FrameOutlines", "as_frame_outlines"]

@@ -18,6 +18,7 @@ from typing import BinaryIO
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..boundary_layout import BoundaryLayout
 from ..errors import InvalidInputError
 from ..render.style import RGBA, RenderStyle, color_to_hex
 from ._atomic import export_dir, export_file
@@ -28,16 +29,20 @@ _SVG_NS = "http://www.w3.org/2000/svg"
 _CALC_MODES = ("linear", "discrete")
 
 
-def _path_data(outlines: np.ndarray) -> list[str]:
-    """SVG path data ``M x,y L x,y ... Z`` for each frame of (F, N, 2); same commands in every frame."""
-    n = outlines.shape[1]
-    template = "M%.2f,%.2f" + " L%.2f,%.2f" * (n - 1) + " Z"
+def _path_data(outlines: np.ndarray, layout: BoundaryLayout | None = None) -> list[str]:
+    """SVG path data ``M x,y L x,y ... Z`` for each frame of (F, N, 2), one subpath per boundary of ``layout``;
+    same commands in every frame."""
+    counts = [outlines.shape[1]] if layout is None else list(layout.counts)
+    template = " ".join("M%.2f,%.2f" + " L%.2f,%.2f" * (n - 1) + " Z" for n in counts)
     return [template % tuple(frame.ravel()) for frame in outlines]
 
 
-def _frame_path_data(outline: np.ndarray) -> str:
-    """:func:`_path_data` of one outline (N, 2)."""
-    return _path_data(outline[None])[0]
+def _frame_path_data(outline: np.ndarray, layout: BoundaryLayout | None = None) -> str:
+    """:func:`_path_data` of one frame (N, 2)."""
+    return _path_data(outline[None], layout)[0]
+
+
+_SVG_FILL_RULES = {"non-zero": "nonzero", "even-odd": "evenodd"}
 
 
 def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET.Element]:
@@ -47,7 +52,7 @@ def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET
     if style.background is not None:
         rect = ET.SubElement(root, "rect", x="0", y="0", width=str(w), height=str(h))
         _paint(rect, "fill", style.background)
-    shape = ET.SubElement(root, "path", {"fill-rule": "nonzero"})
+    shape = ET.SubElement(root, "path", {"fill-rule": _SVG_FILL_RULES[style.fill_rule]})
     _paint(shape, "fill", style.fill)
     if style.outline is not None and style.outline_width > 0:
         _paint(shape, "stroke", style.outline)
@@ -139,7 +144,7 @@ def write_checked_animated(
     """
     n = checked.n_frames
     with export_file(path, should_stop) as tmp, open(tmp, "wb") as out:
-        frames = (_frame_path_data(outline) for outline in checked.outline_frames(should_stop))
+        frames = (_frame_path_data(outline, checked.layout) for outline in checked.outline_frames(should_stop))
         first = next(frames)
         root, shape = _svg_root(checked.size, checked.style)
         shape.set("d", first)
@@ -251,7 +256,7 @@ def write_checked_frames(
     with export_dir(folder, r"frame-\d+\.svg", should_stop) as tmp:
         for k, outline in enumerate(checked.outline_frames(should_stop)):
             root, shape = _svg_root(checked.size, checked.style)
-            shape.set("d", _frame_path_data(outline))
+            shape.set("d", _frame_path_data(outline, checked.layout))
             _write_xml(root, tmp / names[k])
             report(progress, (k + 1) / len(names))
     return [folder / n for n in names]

@@ -17,13 +17,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import lru_cache
-from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import skia
 
-if TYPE_CHECKING:
-    from .style import RenderStyle
+from .style import FillRule, RenderStyle
 
 
 def _colour(rgba) -> int:
@@ -70,7 +68,6 @@ _path = _path_from_bytes if _bytes_format_holds() else _path_from_points
 
 
 #: how overlapping boundaries of one frame fill: ``"non-zero"`` winding or ``"even-odd"``
-FillRule = Literal["non-zero", "even-odd"]
 _FILL_TYPES = {"non-zero": skia.PathFillType.kWinding, "even-odd": skia.PathFillType.kEvenOdd}
 
 
@@ -116,7 +113,7 @@ def rasterize(
     outline: np.ndarray | Sequence[np.ndarray],
     size: tuple[int, int],
     style: RenderStyle,
-    rule: FillRule = "non-zero",
+    rule: FillRule | None = None,
 ) -> np.ndarray:
     """One frame: ``outline`` (N, 2) filled and optionally stroked over the background, as straight RGBA.
 
@@ -129,8 +126,8 @@ def rasterize(
         ``(W, H)``.
     style : RenderStyle
         Validated.
-    rule : {"non-zero", "even-odd"}
-        The fill rule of several boundaries.
+    rule : {"non-zero", "even-odd"}, optional
+        The fill rule of several boundaries; default ``style.fill_rule``.
 
     Returns
     -------
@@ -142,7 +139,7 @@ def rasterize(
     surface = skia.Surface.MakeRasterDirect(premul_info, premul)
     canvas = surface.getCanvas()
     canvas.clear(skia.ColorTRANSPARENT if style.background is None else _colour(style.background))
-    path = _shape_path(outline, rule)
+    path = _shape_path(outline, style.fill_rule if rule is None else rule)
     fill, stroke = _paints(style)
     canvas.drawPath(path, fill)
     if stroke is not None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 
@@ -18,6 +18,10 @@ from ..errors import InvalidInputError
 RGBA = tuple[int, int, int, int]
 #: A colour as :func:`parse_color` reads it: ``'#rrggbb'``, ``'#rrggbbaa'``, or 3 or 4 ints in 0..255.
 ColorLike = str | tuple[int, ...] | list[int] | np.ndarray
+
+#: how several boundaries (parts and holes) fill: SVG's ``fill-rule`` values
+FillRule = Literal["non-zero", "even-odd"]
+FILL_RULES: tuple[str, ...] = ("non-zero", "even-odd")
 
 #: the one default fill colour of a morph (render style, project files, the command line, the GUI)
 DEFAULT_FILL = "#1f4e9c"
@@ -111,6 +115,9 @@ class RenderStyle:
         Scanlines per pixel row of the outline drawn by the exact reference rasteriser of the tests and
         benchmarks (``tests/reference_raster.py``; 1..32; its fill is always exact). The frames' own rasteriser
         (:mod:`shapes_core.render.raster`) does not read it. Default 5.
+    fill_rule : {"non-zero", "even-odd"}
+        How the boundaries of a frame with several parts and holes fill (one outline fills alike with both).
+        Default "non-zero" (SVG's default).
 
     Raises
     ------
@@ -124,6 +131,7 @@ class RenderStyle:
     outline_width: float = 2.0
     background: RGBA | None = cast(RGBA, "#ffffff")
     supersample: int = 5
+    fill_rule: FillRule = "non-zero"
 
     if TYPE_CHECKING:  # what the generated __init__ accepts: colours as any ColorLike
 
@@ -134,6 +142,7 @@ class RenderStyle:
             outline_width: float = 2.0,
             background: ColorLike | None = "#ffffff",
             supersample: int = 5,
+            fill_rule: FillRule = "non-zero",
         ) -> None: ...
 
     def __post_init__(self) -> None:
@@ -154,6 +163,8 @@ class RenderStyle:
         if isinstance(ss, bool) or not isinstance(ss, (int, np.integer)) or not 1 <= ss <= 32:
             raise InvalidInputError(f"supersample must be an integer in 1..32; got {ss!r}")
         object.__setattr__(self, "supersample", int(ss))
+        if self.fill_rule not in FILL_RULES:
+            raise InvalidInputError(f"fill_rule must be one of {', '.join(FILL_RULES)}; got {self.fill_rule!r}")
 
     @property
     def transparent(self) -> bool:
@@ -184,4 +195,14 @@ def validate_style(style: RenderStyle | None) -> RenderStyle:
     return style
 
 
-__all__ = ["DEFAULT_FILL", "RGBA", "ColorLike", "RenderStyle", "color_to_hex", "parse_color", "validate_style"]
+__all__ = [
+    "DEFAULT_FILL",
+    "FILL_RULES",
+    "RGBA",
+    "FillRule",
+    "ColorLike",
+    "RenderStyle",
+    "color_to_hex",
+    "parse_color",
+    "validate_style",
+]

@@ -1,0 +1,181 @@
+"""Artwork with parts and holes through the exports and the command line: every format keeps the holes."""
+
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+import zipfile
+
+import numpy as np
+import pytest
+from PIL import Image
+from test_topology_extraction import glyph, iou
+
+from app.cli import main
+from shapes_core.boundary_layout import BoundaryLayout
+from shapes_core.errors import ExportError, InvalidInputError, InvalidOptionError
+from shapes_core.export import export, load_outlines, write_outlines_json
+from shapes_core.pipeline import RenderReport
+from shapes_core.project import OutputOptions
+from shapes_core.render.raster import rasterize
+from shapes_core.render.style import RenderStyle
+from shapes_core.topology import extract_artwork
+
+SQUARE = np.array([[4, 4], [36, 4], [36, 36], [4, 36]], float)
+HOLE = np.array([[14, 14], [14, 26], [26, 26], [26, 14]], float)  # the other way round
+LAYOUT = BoundaryLayout((4, 4), ("outer", "hole"), (None, 0))
+
+
+def _frames(n: int = 3) -> np.ndarray:
+    """A square with a square hole, moving right one pixel a frame."""
+    return np.stack([np.concatenate([SQUARE, HOLE]) + [k, 0] for k in range(n)])
+
+
+@pytest.fixture(scope="module")
+def glyph_files(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("glyphs")
+    paths = {}
+    for ch, name in (("B", "B"), ("8", "eight"), ("O", "O"), ("i", "i"), ("j", "j"), (":", "colon")):
+        path = folder / f"{name}.png"
+        Image.fromarray((glyph(ch) * 255).astype(np.uint8)).save(path)
+        paths[ch] = path
+    return paths
+
+
+@pytest.mark.parametrize("name", ["x.gif", "x.apng", "x.webp", "frames"])
+def test_raster_formats_cut_the_holes(tmp_path, name):
+    out = export(tmp_path / name, _frames(), size=(48, 40), fps=10, layout=LAYOUT)
+    with Image.open(sorted(out.iterdir())[0] if out.is_dir() else out) as im:
+        first = np.asarray(im.convert("RGB"))
+    assert first[20, 20].tolist() == [255, 255, 255]  # the hole: background
+    assert first[8, 8].tolist() != [255, 255, 255]  # the ink
+    expected = rasterize(LAYOUT.split(_frames()[0]), (48, 40), RenderStyle())[..., :3]
+    assert np.abs(first.astype(int) - expected).max() <= 8  # GIF/WebP palettes round a little
+
+
+def test_video_frames_cut_the_holes(tmp_path):
+    import av
+
+    out = export(tmp_path / "x.mp4", _frames(4), size=(48, 40), fps=10, layout=LAYOUT)
+    with av.open(str(out)) as container:
+        frame = next(container.decode(video=0)).to_ndarray(format="rgb24")
+    assert frame[20, 20].min() > 200 and frame[8, 8].max() < 200
+
+
+@pytest.mark.parametrize("rule, svg_rule", [("non-zero", "nonzero"), ("even-odd", "evenodd")])
+def test_svg_is_one_path_with_a_subpath_per_boundary(tmp_path, rule, svg_rule):
+    out = export(tmp_path / "x.svg", _frames(), size=(48, 40), style=RenderStyle(fill_rule=rule), layout=LAYOUT)
+    path = next(e for e in ET.parse(out).getroot() if e.tag.endswith("path"))
+    assert path.get("fill-rule") == svg_rule
+    assert path.get("d").count("M") == 2 and path.get("d").count("Z") == 2
+    values = next(iter(path)).get("values").split(";")
+    assert all(v.count("M") == 2 for v in values)  # the same commands in every frame: browsers interpolate
+    frames = export(tmp_path / "y.svg", _frames(), size=(48, 40), svg_mode="per-frame", layout=LAYOUT)
+    for f in sorted(frames.iterdir()):
+        d = next(e for e in ET.parse(f).getroot() if e.tag.endswith("path")).get("d")
+        assert d.count("M") == 2
+
+
+@pytest.mark.parametrize("suffix", [".json", ".npz"])
+def test_outline_files_of_artwork_are_layout_version_2_and_read_back(tmp_path, suffix):
+    out = export(tmp_path / f"x{suffix}", _frames(), size=(48, 40), layout=LAYOUT, style=RenderStyle())
+    loaded = load_outlines(out)
+    assert loaded["layout"] == LAYOUT
+    np.testing.assert_array_equal(loaded["outlines"], _frames())
+    if suffix == ".json":
+        doc = json.loads(out.read_text())
+        assert doc["version"] == 2 and doc["fill_rule"] == "non-zero"
+        assert doc["boundaries"] == [{"role": "outer", "part": None}, {"role": "hole", "part": 0}]
+        assert np.asarray(doc["frames"][1][1]).tolist() == (HOLE + [1, 0]).tolist()  # frame 2, the hole
+    else:
+        with zipfile.ZipFile(out) as zf:
+            assert {"boundary_counts.npy", "boundary_roles.npy", "boundary_parents.npy"} <= set(zf.namelist())
+
+
+def test_one_outline_files_stay_version_1_and_old_files_read(tmp_path):
+    out = write_outlines_json(tmp_path / "one.json", _frames()[:, :4], size=(48, 40))
+    doc = json.loads(out.read_text())
+    assert doc["version"] == 1 and "boundaries" not in doc
+    assert load_outlines(out)["layout"] is None
+
+
+def test_bad_layouts_and_layout_files_are_clear_errors(tmp_path):
+    with pytest.raises(InvalidInputError, match="layout has 12 points"):
+        export(
+            tmp_path / "x.gif", _frames(), size=(48, 40), layout=BoundaryLayout((4, 8), ("outer", "hole"), (None, 0))
+        )
+    out = export(tmp_path / "x.json", _frames(), size=(48, 40), layout=LAYOUT)
+    doc = json.loads(out.read_text())
+    doc["frames"][1] = doc["frames"][1][:1]  # a frame that lost its hole
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(doc))
+    with pytest.raises(ExportError, match="same boundaries"):
+        load_outlines(bad)
+    doc = json.loads(out.read_text())
+    doc["boundaries"][1]["part"] = 1  # a hole whose part is itself
+    bad.write_text(json.dumps(doc))
+    with pytest.raises(ExportError):
+        load_outlines(bad)
+    with pytest.raises(InvalidOptionError):
+        OutputOptions(fill_rule="odd")
+    with pytest.raises(InvalidInputError):
+        RenderStyle(fill_rule="winding")  # type: ignore[arg-type]
+
+
+#: half-way between the white background and the default fill's mean level: half-covered pixels
+INK_LEVEL = (255 + np.mean([0x1F, 0x4E, 0x9C])) / 2
+
+
+def _frames_of_gif(path):
+    with Image.open(path) as im:
+        out = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            out.append(np.asarray(im.convert("RGB")))
+    return out
+
+
+def test_batch_of_glyphs_keeps_every_hole_and_part(tmp_path, glyph_files, capsys):
+    for text in ("B8O", "ij:"):
+        out = tmp_path / f"{text.replace(':', 'c')}.gif"
+        code = main(["batch", *[str(glyph_files[c]) for c in text], "-o", str(out), "--frames", "41"])
+        assert code == 0, capsys.readouterr().err
+        frames = _frames_of_gif(out)
+        for k, ch in enumerate(text):
+            art = extract_artwork(glyph(ch))
+            w, h = art.image_size
+            ink = frames[k * 20][:h, :w].mean(axis=2) < INK_LEVEL
+            assert iou(ink, art.mask()) >= 0.97, (text, ch)
+    err = capsys.readouterr().err
+    assert "hole outside" not in err
+
+
+def test_main_part_only_morphs_the_largest_part_alone_holes_filled(tmp_path, glyph_files, capsys):
+    out = tmp_path / "b.gif"
+    args = ["batch", str(glyph_files["B"]), str(glyph_files["i"]), "-o", str(out), "--frames", "3"]
+    assert main([*args, "--main-part-only"]) == 0
+    first, last = _frames_of_gif(out)[0], _frames_of_gif(out)[-1]
+    art_b, art_i = extract_artwork(glyph("B")), extract_artwork(glyph("i"))
+    filled = art_b.mask(rule="non-zero") | art_b.mask()
+    hole = art_b.parts[0].holes[0].mean(axis=0).round().astype(int)
+    assert first[hole[1], hole[0]].mean() < 128  # the B's hole is ink: only its outer boundary is kept
+    dot = art_i.parts[1].outer.mean(axis=0).round().astype(int)
+    assert last[dot[1], dot[0]].mean() > 200  # the i has no dot
+    assert filled.any()
+
+
+def test_a_picture_fill_of_artwork_is_a_clear_error_until_it_is_supported(tmp_path, glyph_files, capsys):
+    code = main(
+        ["batch", str(glyph_files["B"]), str(glyph_files["O"]), "-o", str(tmp_path / "p.gif"), "--fill", "image"]
+    )
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "picture fill" in err and "Traceback" not in err
+    assert not (tmp_path / "p.gif").exists()
+
+
+def test_holes_summary_names_the_frames():
+    report = RenderReport(holes_outside=np.array([False, True, True, False, True]))
+    assert report.holes_summary == "3 of 5 frames have a hole outside its part: 2-3, 5"
+    assert RenderReport(holes_outside=np.zeros(4, bool)).holes_summary is None
+    assert RenderReport().holes_summary is None
