@@ -7,7 +7,8 @@ import pytest
 from matplotlib.path import Path as PolygonPath
 from test_topology_extraction import glyph, iou
 
-from shapes_core.artwork_morph import ArtworkMorph, BoundaryLayout, holes_outside, points_inside
+from shapes_core.artwork_morph import ArtworkMorph
+from shapes_core.boundary_layout import BoundaryLayout, holes_outside, points_inside
 from shapes_core.errors import InvalidInputError, TooFewPointsError
 from shapes_core.morph import Keyframe, Morph
 from shapes_core.morphing.tracks import STAND_IN_SCALE
