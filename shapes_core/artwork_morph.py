@@ -73,6 +73,9 @@ class ArtworkMorph:
         One per track, on one timing.
     pairs : list of list of BoundaryPair
     layout : BoundaryLayout
+    flipped : list of bool
+        Per track, whether its frames run backwards from its morph's points (to give outer boundaries
+        positive area and holes negative).
     keyframe_outlines : list of ndarray (B * N, 2)
         The keyframe frames as the morph reproduces them (the boundaries stacked).
     """
@@ -96,8 +99,10 @@ class ArtworkMorph:
             raise InvalidInputError(f"{len(keyframes)} keyframes but {len(artworks)} artworks")
         report = progress or (lambda f: None)
         self.settings = settings
+        self.image_artworks = artworks
+        self._places: list[tuple[np.ndarray, np.ndarray, float]] | None = None
         if settings.pose == "normalize":
-            artworks, keyframes = _normalised(artworks, keyframes)
+            artworks, keyframes, self._places = _normalised(artworks, keyframes)
         n_seg = len(keyframes) if settings.loop else len(keyframes) - 1
         if pairs is None:
             pairs = [match_boundaries(artworks[k], artworks[(k + 1) % len(artworks)]) for k in range(n_seg)]
@@ -114,7 +119,7 @@ class ArtworkMorph:
             check_stop(should_stop, "cancelled while fitting the path")
             self.morphs.append(Morph(kfs, keep, alignment=chain, untangle=untangle, timing=timing))
             report(0.2 + 0.8 * (i + 1) / len(per_track))
-        self._flip = [_orientation_flip(track, m) for track, m in zip(self.tracks, self.morphs)]
+        self.flipped = [_orientation_flip(track, m) for track, m in zip(self.tracks, self.morphs)]
         self.keyframes = keyframes
         n = len(keyframes)
         counts = tuple(int(m.keyframe_outlines[0].shape[0]) for m in self.morphs)
@@ -201,7 +206,7 @@ class ArtworkMorph:
         for i, m in enumerate(self.morphs):
             sub = None if progress is None else (lambda f, i=i: progress((i + f) / len(self.morphs)))
             xy = m.outlines(ts, progress=sub, should_stop=should_stop)
-            raw.append(xy[:, ::-1] if self._flip[i] else xy)
+            raw.append(xy[:, ::-1] if self.flipped[i] else xy)
         segment, u = self._segments(ts)
         centres = np.stack([area_centroid(xy) for xy in raw], axis=1)  # (T, B, 2)
         out = []
@@ -231,6 +236,18 @@ class ArtworkMorph:
         u = (pt - knots[seg]) / (knots[seg + 1] - knots[seg])
         return seg, np.clip(u, 0.0, 1.0)
 
+    def part_pictures(self, b: int) -> tuple[list[np.ndarray], list[list[np.ndarray]]]:
+        """What the picture fill of part ``b`` (an outer boundary's track) warps: each keyframe's outline of it
+        in the keyframe image's pixels at the points of its frames, and that part's holes there (none where
+        the part is absent)."""
+        sources = [np.asarray(xy, float) for xy in self.morphs[b].keyframe_image_outlines()]
+        if self._places is not None:  # back from the normalised frame to the image
+            sources = [c + (xy - mid) / scale for (mid, c, scale), xy in zip(self._places, sources)]
+        holes = []
+        for k, member in enumerate(self.tracks[b].members):
+            holes.append([] if member is None else list(self.image_artworks[k].parts[member[0]].holes))
+        return sources, holes
+
     def holes_outside(self, frames: ArrayLike) -> np.ndarray:
         """Per frame of ``frames`` ``(T, n_points, 2)``: whether a hole reaches outside its part's outer
         boundary."""
@@ -257,9 +274,12 @@ def _orientation_flip(track: Track, morph: Morph) -> bool:
     return (area < 0) if track.role == "outer" else (area > 0)
 
 
-def _normalised(artworks: list[Artwork], keyframes: list[Keyframe]) -> tuple[list[Artwork], list[Keyframe]]:
+def _normalised(
+    artworks: list[Artwork], keyframes: list[Keyframe]
+) -> tuple[list[Artwork], list[Keyframe], list[tuple[np.ndarray, np.ndarray, float]]]:
     """Pose "normalize" for artwork: each keyframe's artwork centred in the (common) frame at one size, the
-    largest filling :data:`NORMALIZED_FILL` of it."""
+    largest filling :data:`NORMALIZED_FILL` of it; also each keyframe's map ``(middle, centre, scale)``: image
+    point ``x`` to ``middle + (x - centre) * scale``."""
     size = frame_size(keyframes, [a.parts[0].outer for a in artworks])
     centres, scales, extents = [], [], []
     for art in artworks:
@@ -274,11 +294,11 @@ def _normalised(artworks: list[Artwork], keyframes: list[Keyframe]) -> tuple[lis
     extent = np.max(extents, axis=0)
     fit = NORMALIZED_FILL * 0.5 * min(size[0] / max(extent[0], 1e-12), size[1] / max(extent[1], 1e-12))
     middle = np.array([size[0] / 2.0, size[1] / 2.0])
-    places = [(c, s * fit) for c, s in zip(centres, scales)]
+    places = [(middle, c, s * fit) for c, s in zip(centres, scales)]
 
     def place(xy: ArrayLike, k: int) -> np.ndarray:
-        c, s = places[k % len(places)]
-        return middle + (np.asarray(xy, float) - c) * s
+        mid, c, s = places[k % len(places)]
+        return mid + (np.asarray(xy, float) - c) * s
 
     out_art, out_kf = [], []
     for k, (art, kf) in enumerate(zip(artworks, keyframes)):
@@ -289,7 +309,7 @@ def _normalised(artworks: list[Artwork], keyframes: list[Keyframe]) -> tuple[lis
             given = np.asarray(kf.pins, float).reshape(-1, 2, 2)
             pins = np.stack([place(given[:, 0], k), place(given[:, 1], k + 1)], axis=1)
         out_kf.append(replace(kf, image_size=size, pins=pins))
-    return out_art, out_kf
+    return out_art, out_kf, places
 
 
 __all__ = ["APPEAR_DISTANCE", "ArtworkMorph", "BoundaryLayout"]

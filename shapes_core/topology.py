@@ -8,9 +8,12 @@ same feature, level and 8-connected pieces, so its largest part's outer boundary
 
 * every piece of foreground above the speck limit (``min_area`` pixels, and 0.5 % of the largest piece) as a
   :class:`Part`, largest first;
-* in each part, every hole (a 4-connected piece of background enclosed by it; foreground is 8-connected)
-  above the same limit relative to that part, traced at the same level from the same unblurred feature, so
-  that antialiased edges place it between pixels as they place the outer boundary.
+* in each part, every hole (a 4-connected piece of background enclosed by it; foreground is 8-connected) of
+  ``min_area`` pixels and :data:`HOLE_FRACTION` of the part's area or more, traced at the same level from the
+  same unblurred feature, so that antialiased edges place it between pixels as they place the outer
+  boundary. Smaller holes are filled: light patches of a photo's or a texture's object (about 1 % of it
+  each) are no holes, while a letter's counters (17 % and more of the letter in DejaVu Sans) and a cup's
+  handle are.
 
 Orientation follows the fill rules: outer boundaries have positive shoelace area on ``(x, y)`` (as
 ``extract_contour`` gives them), holes negative, so both the non-zero and the even-odd rule fill the object.
@@ -29,7 +32,6 @@ from skimage.measure import find_contours
 
 from .contours import (
     _PAD,
-    _SPECK_FRACTION,
     DEFAULT_MAX_PIXELS,
     _check_params,
     _smooth_closed,
@@ -40,6 +42,9 @@ from .contours import (
 )
 from .errors import ContourError
 from .polygon import signed_area
+
+#: a hole smaller than this share of its part's area (inside its outer boundary) is filled
+HOLE_FRACTION = 0.02
 
 #: the role of a boundary in its part
 Role = Literal["outer", "hole"]
@@ -170,7 +175,7 @@ def extract_artwork(
         window = feature[rows, cols]
         origin = (cols.start, rows.start)
         outer = _smoothed(_trace(window, mask, level, origin), smoothing)
-        hole_limit = max(min_area, _SPECK_FRACTION * pieces.areas[k])
+        hole_limit = max(min_area, HOLE_FRACTION * pieces.areas[k])
         parts.append(Part(outer, tuple(_holes(window, mask, level, origin, hole_limit, smoothing))))
     return Artwork(tuple(parts), (w, h), n_specks=len(pieces.areas) - len(kept))
 

@@ -9,6 +9,7 @@ import zipfile
 import numpy as np
 import pytest
 from PIL import Image
+from scipy import ndimage
 from test_topology_extraction import glyph, iou
 
 from app.cli import main
@@ -164,14 +165,50 @@ def test_main_part_only_morphs_the_largest_part_alone_holes_filled(tmp_path, gly
     assert filled.any()
 
 
-def test_a_picture_fill_of_artwork_is_a_clear_error_until_it_is_supported(tmp_path, glyph_files, capsys):
-    code = main(
-        ["batch", str(glyph_files["B"]), str(glyph_files["O"]), "-o", str(tmp_path / "p.gif"), "--fill", "image"]
-    )
-    assert code == 1
-    err = capsys.readouterr().err
-    assert "picture fill" in err and "Traceback" not in err
-    assert not (tmp_path / "p.gif").exists()
+def cup_image(path, body_width: int, handle: int, shade: int) -> np.ndarray:
+    """A textured cup with a closed handle (its hole shows the white background), saved to ``path``; returns
+    the object mask."""
+    from PIL import ImageDraw
+
+    im = Image.new("L", (320, 260), 255)
+    draw = ImageDraw.Draw(im)
+    left = 40
+    draw.rounded_rectangle([left, 40, left + body_width, 220], radius=30, fill=0)
+    cx = left + body_width
+    draw.ellipse([cx - handle, 130 - handle - 25, cx + handle + 25, 130 + handle + 25], fill=0)
+    draw.ellipse([cx - handle + 25, 130 - handle, cx + handle, 130 + handle], fill=255)
+    mask = np.asarray(im) < 128
+    yy, xx = np.mgrid[0 : mask.shape[0], 0 : mask.shape[1]]
+    texture = np.stack([60 + 40 * np.sin(xx / 7.0), 40 + 30 * np.sin(yy / 5.0), np.full_like(xx, shade)], -1)
+    out = np.full(mask.shape + (3,), 255, np.uint8)
+    out[mask] = texture[mask].astype(np.uint8)
+    Image.fromarray(out).save(path)
+    return mask
+
+
+def test_the_picture_fill_of_a_cup_cuts_its_handle_hole(tmp_path, capsys):
+    masks = [cup_image(tmp_path / "a.png", 150, 45, 90), cup_image(tmp_path / "b.png", 120, 60, 140)]
+    art = extract_artwork(tmp_path / "a.png")
+    assert len(art.parts) == 1 and art.n_holes == 1
+    out = tmp_path / "frames"
+    code = main(["batch", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-o", str(out), "--fill", "image",
+                 "--frames", "5", "--quiet"])  # fmt: skip
+    assert code == 0, capsys.readouterr().err
+    for number, name, mask in ((1, "a.png", masks[0]), (5, "b.png", masks[1])):
+        frame = np.asarray(Image.open(out / f"frame-{number:04d}.png").convert("RGB")).astype(int)
+        image = np.asarray(Image.open(tmp_path / name).convert("RGB")).astype(int)
+        inside = ndimage.binary_erosion(mask, iterations=2)
+        assert np.abs(frame[inside] - image[inside]).mean() < 6  # the cup is its picture
+        hole_mask = ndimage.binary_fill_holes(mask) & ~mask
+        hole_mask = ndimage.binary_erosion(hole_mask, iterations=2)
+        assert hole_mask.sum() > 300
+        assert frame[hole_mask].min() >= 250  # the hole is the output's white background
+    middle = np.asarray(Image.open(out / "frame-0003.png").convert("RGB")).astype(int)
+    assert middle.std() > 30  # a picture in between
+    # and no keyframe's background shows through its ink: light pixels only along the edges (538 measured;
+    # 2,239 when the pictures kept the white of the handle's hole)
+    light = (middle.mean(axis=2) > 150) & (middle.mean(axis=2) < 245)
+    assert light.sum() < 1000
 
 
 def test_holes_summary_names_the_frames():

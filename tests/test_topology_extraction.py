@@ -71,9 +71,14 @@ def test_specks_are_dropped_and_counted_and_small_holes_too():
     assert len(art.parts) == 1 and art.n_specks == 1
     ring = np.ones((120, 120))
     ring[20:100, 20:100] = 0.0
-    ring[57:63, 57:63] = 1.0  # a 36-pixel hole: under min_area (64), over 0.5 % of the part (32)
+    ring[57:63, 57:63] = 1.0  # a 36-pixel hole: 0.6 % of the part, under HOLE_FRACTION (2 %, 128 pixels)
     assert extract_artwork(ring).n_holes == 0
-    assert extract_artwork(ring, min_area=10).n_holes == 1
+    assert extract_artwork(ring, min_area=10).n_holes == 0
+    ring[53:67, 53:67] = 1.0  # 196 pixels: 3 %, over min_area (64)
+    assert extract_artwork(ring).n_holes == 1
+    ring[53:67, 53:67] = 0.0
+    ring[30:36, 30:36] = ring[30:36, 70:76] = 1.0  # two of 36 pixels each: each alone counts
+    assert extract_artwork(ring).n_holes == 0
 
 
 def test_a_part_inside_a_hole_is_a_part_of_its_own():

@@ -252,28 +252,19 @@ class KeyframePictures:
         weights: np.ndarray,
         size: tuple[int, int],
         background: tuple[int, int, int, int] | None,
+        holes: Sequence[np.ndarray] = (),
     ) -> np.ndarray:
         """The frame whose outline is ``outline`` (P, 2) in pixels of a ``size`` ``(W, H)`` frame, filled with
         the keyframes' pictures mixed by ``weights`` (n,), over ``background`` (RGBA, None: transparent):
-        straight RGBA uint8 (H, W, 4)."""
-        w, h = size
-        out = np.empty((h, w, 4), np.uint8)
-        surface = skia.Surface.MakeRasterDirect(_info_8888(w, h, skia.AlphaType.kPremul_AlphaType), out)
-        canvas = surface.getCanvas()
-        canvas.clear(skia.ColorTRANSPARENT if background is None else skia.Color(*background))
-        lo = np.maximum(np.floor(outline.min(axis=0)).astype(int) - 1, 0)
-        hi = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + 1, (w, h))
-        (x0, y0), (bw, bh) = lo.tolist(), (hi - lo).tolist()
-        if bw > 0 and bh > 0:
-            canvas.drawImage(self._picture(outline, weights, x0, y0, bw, bh), x0, y0)
-        if background is not None and background[3] == 255:
-            return out  # opaque: premultiplied and straight alpha are the same
-        straight = np.empty_like(out)  # (a premultiplied pixel of alpha 0 is all 0, so is its straight one)
-        surface.readPixels(_info_8888(w, h, skia.AlphaType.kUnpremul_AlphaType), straight, 0, 0)
-        return straight
+        straight RGBA uint8 (H, W, 4). ``holes`` (boundaries running the other way round) are cut out."""
+        return paint_parts([(self, outline, holes)], weights, size, background)
 
-    def _picture(self, outline: np.ndarray, weights: np.ndarray, x0: int, y0: int, bw: int, bh: int) -> skia.Image:
-        """The blended warped pictures over the box ``(x0, y0, bw, bh)``, the frame's silhouette as alpha."""
+    def picture(
+        self, outline: np.ndarray, weights: np.ndarray, box: tuple[int, int, int, int], holes: Sequence[np.ndarray] = ()
+    ) -> skia.Image:
+        """The blended warped pictures over the box ``(x0, y0, bw, bh)``, the frame's silhouette (``outline``
+        without ``holes``) as alpha."""
+        x0, y0, bw, bh = box
         mix = np.zeros((bh, bw, 4), np.float32)
         surface = skia.Surface.MakeRasterDirect(_f32_info(bw, bh, skia.AlphaType.kPremul_AlphaType), mix)
         canvas = surface.getCanvas()
@@ -284,8 +275,41 @@ class KeyframePictures:
         colour = np.empty((bh, bw, 4), np.uint8)  # the mix divided by its coverage (Skia unpremultiplies)
         surface.readPixels(_info_8888(bw, bh, skia.AlphaType.kUnpremul_AlphaType), colour, 0, 0)
         colour[mix[..., 3] < MIN_COVER] = 0  # no keyframe's picture reaches there: no colour, not rounding noise
-        colour[..., 3] = coverage(outline - (x0, y0), (bw, bh))
+        shift = np.array([x0, y0], float)
+        silhouette = [outline - shift, *(h - shift for h in holes)] if holes else outline - shift
+        colour[..., 3] = coverage(silhouette, (bw, bh))
         return skia.Image.fromarray(colour, colorType=skia.ColorType.kRGBA_8888_ColorType)
+
+
+#: one part of a frame for :func:`paint_parts`: its pictures, its outer boundary (P, 2), its holes
+PicturePart = tuple[KeyframePictures, np.ndarray, Sequence[np.ndarray]]
+
+
+def paint_parts(
+    parts: Sequence[PicturePart],
+    weights: np.ndarray,
+    size: tuple[int, int],
+    background: tuple[int, int, int, int] | None,
+) -> np.ndarray:
+    """A frame of several parts, each filled with its own keyframes' pictures (each part's correspondence
+    warps them) mixed by ``weights``, its holes cut out, drawn in order over ``background`` (RGBA, None:
+    transparent): straight RGBA uint8 (H, W, 4). A part shrunk to a point draws nothing."""
+    w, h = size
+    out = np.empty((h, w, 4), np.uint8)
+    surface = skia.Surface.MakeRasterDirect(_info_8888(w, h, skia.AlphaType.kPremul_AlphaType), out)
+    canvas = surface.getCanvas()
+    canvas.clear(skia.ColorTRANSPARENT if background is None else skia.Color(*background))
+    for pictures, outline, holes in parts:
+        lo = np.maximum(np.floor(outline.min(axis=0)).astype(int) - 1, 0)
+        hi = np.minimum(np.ceil(outline.max(axis=0)).astype(int) + 1, (w, h))
+        (x0, y0), (bw, bh) = lo.tolist(), (hi - lo).tolist()
+        if bw > 0 and bh > 0 and np.ptp(outline, axis=0).max() > 0:
+            canvas.drawImage(pictures.picture(outline, weights, (x0, y0, bw, bh), holes), x0, y0)
+    if background is not None and background[3] == 255:
+        return out  # opaque: premultiplied and straight alpha are the same
+    straight = np.empty_like(out)  # (a premultiplied pixel of alpha 0 is all 0, so is its straight one)
+    surface.readPixels(_info_8888(w, h, skia.AlphaType.kUnpremul_AlphaType), straight, 0, 0)
+    return straight
 
 
 class TexturePainter:
@@ -341,6 +365,8 @@ def keyframe_pictures(
     images: Sequence[np.ndarray],
     interior_pins: Sequence[tuple[int, np.ndarray]] = (),
     max_side: int | None = None,
+    sources: Sequence[np.ndarray] | None = None,
+    holes: Sequence[Sequence[np.ndarray]] | None = None,
 ) -> KeyframePictures:
     """The :class:`KeyframePictures` of a morph's keyframes.
 
@@ -355,6 +381,13 @@ def keyframe_pictures(
     max_side : int, optional
         An image larger than that is used scaled down to it (its outline and pins with it), for a preview that
         is quick to prepare; the frames it paints are in the same frame coordinates.
+    sources : sequence of ndarray (P, 2), optional
+        The keyframes' outlines in their images' pixels at the frames' points; default
+        ``morph.keyframe_image_outlines()`` (one part of artwork gives its own,
+        :meth:`~shapes_core.artwork_morph.ArtworkMorph.part_pictures`).
+    holes : sequence of sequences of ndarray (K, 2), optional
+        Per keyframe, holes of the silhouette (image pixels): their pixels are no part of the picture, so no
+        frame in between shows a keyframe's background through its ink.
 
     Returns
     -------
@@ -365,7 +398,9 @@ def keyframe_pictures(
     InteriorPinError
         An interior pin outside its keyframe's silhouette, or of a keyframe that has no next one.
     """
-    sources = [np.asarray(s, float) for s in morph.keyframe_image_outlines()]  # the frames' dense outlines
+    given = morph.keyframe_image_outlines() if sources is None else sources
+    sources = [np.asarray(s, float) for s in given]  # the frames' dense outlines
+    cut = [[np.asarray(h, float) for h in k] for k in holes] if holes is not None else [[] for _ in sources]
     images, pins = list(images), [(k, np.asarray(p, float)) for k, p in interior_pins]
     if max_side is not None:
         for i, im in enumerate(images):
@@ -375,9 +410,13 @@ def keyframe_pictures(
                 images[i] = cv2.resize(im, size, interpolation=cv2.INTER_AREA)
                 scale = np.array([size[0] / im.shape[1], size[1] / im.shape[0]])
                 sources[i] = sources[i] * scale
+                cut[i] = [h * scale for h in cut[i]]
                 one = np.ones(2)
                 pins = [(k, p * np.stack([scale if k == i else one, scale if k + 1 == i else one])) for k, p in pins]
-    masks = [coverage(s, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0 for s, im in zip(sources, images)]
+    masks = [
+        coverage([s, *c] if c else s, (im.shape[1], im.shape[0])).astype(np.float32) / 255.0
+        for s, c, im in zip(sources, cut, images)
+    ]
     names = [k.name for k in morph.keyframes]
     return KeyframePictures(images, sources, masks, pins, names)
 
@@ -427,7 +466,9 @@ def texture_painter(
 __all__ = [
     "KeyframePictures",
     "TexturePainter",
+    "PicturePart",
     "keyframe_pictures",
+    "paint_parts",
     "padded_colours",
     "premultiplied_texture",
     "texture_painter",
