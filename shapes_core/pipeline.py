@@ -46,6 +46,7 @@ from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions
 from .render.style import DEFAULT_FILL, RenderStyle
 from .render.texture import keyframe_pictures, paint_parts
 from .settings import MorphSettings
+from .svg_input import is_svg, read_svg_artwork, render_svg
 from .topology import Artwork, extract_artwork
 
 #: a fitted morph: of one outline a keyframe, or of artwork with several parts and holes
@@ -143,13 +144,19 @@ def _extract(
         check_stop(should_stop, "cancelled while reading keyframes")
         ex = entry.extraction
         try:
-            image = load_image(entry.image, max_pixels=limits.image_pixels)
-            if artwork:
-                art = extract_keyframe_artwork(image, ex, max_pixels=limits.image_pixels)
-                artworks.append(art)
-                xy = art.parts[0].outer
+            if is_svg(entry.image):  # the drawing's own geometry, not a raster of it
+                art = read_svg_artwork(entry.image, mirror=bool(ex.mirror), max_pixels=limits.image_pixels)
+                image_size, xy = art.image_size, art.parts[0].outer
             else:
-                xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
+                image = load_image(entry.image, max_pixels=limits.image_pixels)
+                image_size = (image.shape[1], image.shape[0])
+                if artwork:
+                    art = extract_keyframe_artwork(image, ex, max_pixels=limits.image_pixels)
+                    xy = art.parts[0].outer
+                else:
+                    xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
+            if artwork:
+                artworks.append(art)
         except ContourError as exc:
             raise ContourError(f"keyframe {i + 1} ({entry.image}): {exc}") from None
         keyframes.append(
@@ -157,7 +164,7 @@ def _extract(
                 outline=xy,
                 time=entry.time,
                 name=Path(entry.image).stem,
-                image_size=(image.shape[1], image.shape[0]),
+                image_size=image_size,
                 hold=entry.hold,
                 ease=entry.ease,
                 pins=entry.pin_array(),
@@ -202,7 +209,10 @@ def fit_morph(
 
 def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
     """A keyframe's image as RGB uint8 (H, W, 3), flipped like its outline when it is mirrored (the picture
-    morph's source)."""
+    morph's source; an SVG keyframe drawn at its document size)."""
+    if is_svg(entry.image):
+        art = read_svg_artwork(entry.image, max_pixels=limits.image_pixels)
+        return render_svg(entry.image, art.image_size, mirror=bool(entry.extraction.mirror))
     image = load_image(entry.image, max_pixels=limits.image_pixels)
     if image.ndim == 2:
         image = image[..., None]
