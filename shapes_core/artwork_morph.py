@@ -41,6 +41,7 @@ from .morphing.timing import MorphTiming
 from .morphing.tracks import Track, build_tracks
 from .polygon import area_centroid, signed_area
 from .settings import MorphSettings
+from .shape_space.pose import ChainAlignment
 from .shape_space.space import ShapeSpace
 from .topology import Artwork, Part
 
@@ -188,6 +189,22 @@ class ArtworkMorph:
     def keyframe_weights(self, ts: ArrayLike) -> np.ndarray:
         """Each keyframe's weight in the frames at ``ts`` (as :meth:`shapes_core.morph.Morph.keyframe_weights`)."""
         return self.morphs[0].keyframe_weights(ts)
+
+    @property
+    def chain(self) -> ChainAlignment:
+        """The main part's aligned keyframes (its track's :attr:`~shapes_core.morph.Morph.chain`)."""
+        return self.morphs[0].chain
+
+    def control_outlines(self) -> list[np.ndarray]:
+        """The main part's Bézier control shapes, placed like the frames
+        (:meth:`~shapes_core.morph.Morph.control_outlines` of its track)."""
+        return self.morphs[0].control_outlines()
+
+    def speed(self, ts: ArrayLike, step: float = 1e-3) -> np.ndarray:
+        """Speed on the product of the tracks' shape spaces at times ``ts``: the root of the sum of the tracks'
+        squared speeds (:meth:`~shapes_core.morph.Morph.speed`), the product manifold's metric."""
+        squares = [np.asarray(m.speed(ts, step), float) ** 2 for m in self.morphs]
+        return np.sqrt(np.sum(squares, axis=0))
 
     @property
     def segment_report(self) -> list[SegmentReport]:

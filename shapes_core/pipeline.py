@@ -43,8 +43,8 @@ from .morph import Keyframe, Morph
 from .morphing.segment_report import SegmentReport
 from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
+from .render.artwork_texture import morph_pictures
 from .render.style import DEFAULT_FILL, RenderStyle
-from .render.texture import keyframe_pictures, paint_parts
 from .settings import MorphSettings
 from .svg_input import is_svg, read_svg_artwork, render_svg
 from .topology import Artwork, extract_artwork
@@ -741,36 +741,12 @@ def _picture_painter(
     background: tuple[int, int, int, int] | None,
 ) -> Callable[[int, np.ndarray], np.ndarray]:
     """The picture fill's painter: frame ``k`` of outline ``outline`` (output pixels) filled with the keyframes'
-    pictures mixed by its weights (:class:`~shapes_core.render.texture.KeyframePictures`). Artwork: each part
-    warps the pictures along its own correspondence (the interior pins go with the main part), its holes cut
-    out (:func:`~shapes_core.render.texture.paint_parts`)."""
+    pictures mixed by its weights (:func:`~shapes_core.render.artwork_texture.morph_pictures`: artwork warps
+    them part by part, its holes cut out)."""
+    pictures = morph_pictures(morph, images, interior_pins)
     weights = morph.keyframe_weights(times)
-    if isinstance(morph, Morph):
-        keyframes = keyframe_pictures(morph, images, interior_pins)
 
-        def paint(k: int, outline: np.ndarray) -> np.ndarray:
-            return keyframes.paint(outline, weights[k], size, background)
+    def paint(k: int, outline: np.ndarray) -> np.ndarray:
+        return pictures.paint(outline, weights[k], size, background)
 
-        return paint
-    layout, flipped = morph.layout, morph.flipped
-    outers = [b for b, role in enumerate(layout.roles) if role == "outer"]
-    per_part = {}
-    for b in outers:
-        sources, holes = morph.part_pictures(b)
-        pins = interior_pins if b == 0 else ()
-        per_part[b] = keyframe_pictures(morph.morphs[b], images, pins, sources=sources, holes=holes)
-
-    def paint_artwork(k: int, outline: np.ndarray) -> np.ndarray:
-        boundaries = layout.split(outline)
-        # a part's pictures follow its own morph's points: in its order, not the one the layout turned round
-        parts = [
-            (
-                per_part[b],
-                boundaries[b][::-1] if flipped[b] else boundaries[b],
-                [boundaries[h] for h, parent in enumerate(layout.parents) if parent == b],
-            )
-            for b in outers
-        ]
-        return paint_parts(parts, weights[k], size, background)
-
-    return paint_artwork
+    return paint

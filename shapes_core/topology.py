@@ -50,7 +50,7 @@ HOLE_FRACTION = 0.02
 Role = Literal["outer", "hole"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Part:
     """One connected piece of the object: its outer boundary and its holes.
 
@@ -66,7 +66,7 @@ class Part:
     holes: tuple[np.ndarray, ...] = ()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Artwork:
     """The parts of an image's object, largest first (see the module docstring).
 
@@ -91,6 +91,17 @@ class Artwork:
             out.append((part.outer, "outer", k))
             out.extend((hole, "hole", k) for hole in part.holes)
         return out
+
+    def same_as(self, other: object) -> bool:
+        """Whether ``other`` is an artwork of the very same boundaries (every coordinate equal) and size."""
+        if not isinstance(other, Artwork) or other.image_size != self.image_size or len(other.parts) != len(self.parts):
+            return False
+        for p, q in zip(self.parts, other.parts):
+            if len(p.holes) != len(q.holes) or not np.array_equal(p.outer, q.outer):
+                return False
+            if not all(np.array_equal(a, b) for a, b in zip(p.holes, q.holes)):
+                return False
+        return True
 
     @property
     def n_holes(self) -> int:

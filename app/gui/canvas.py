@@ -23,7 +23,7 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QImage, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
-from .qt_draw import hue_colours, outline_path, rgba_to_qimage
+from .qt_draw import frame_path, hue_colours, rgba_to_qimage
 
 PAST_COLOUR = QColor(220, 60, 40)  # onion skin: frames before the playhead
 FUTURE_COLOUR = QColor(30, 150, 70)  # onion skin: frames after the playhead
@@ -49,6 +49,8 @@ class MorphCanvas(QWidget):
         self.setMinimumSize(240, 200)
         self.frame_size: tuple[int, int] = (400, 400)
         self._outline: np.ndarray | None = None
+        #: which points of a frame are which boundary (artwork with parts and holes), None: one outline
+        self.boundary_layout = None
         self._picture: QImage | None = None  # the frame filled with the keyframes' pictures, when it is
         self._past: list[np.ndarray] = []
         self._future: list[np.ndarray] = []
@@ -151,6 +153,12 @@ class MorphCanvas(QWidget):
         self.frame_size = (max(1, int(size[0])), max(1, int(size[1])))
         self.update()
 
+    def set_layout(self, layout) -> None:
+        """How the frames and the keyframe outlines given from now on split into boundaries (a
+        :class:`~shapes_core.boundary_layout.BoundaryLayout`), or None for one outline each."""
+        self.boundary_layout = layout
+        self.update()
+
     def set_frame(self, outline, stale: bool = False, picture: np.ndarray | None = None) -> None:
         """Show ``outline`` (N, 2), or nothing (None). ``stale`` dims it (frames of an outdated morph).
 
@@ -237,8 +245,10 @@ class MorphCanvas(QWidget):
         self._paint_background(p, frame_rect)
         p.save()
         if self.show_keyframes:
-            self._paint_outlines(p, tr, self._keyframes, KEYFRAME_COLOUR, Qt.PenStyle.DashLine, 1.3)
-        if self.show_controls:
+            self._paint_outlines(
+                p, tr, self._keyframes, KEYFRAME_COLOUR, Qt.PenStyle.DashLine, 1.3, self.boundary_layout
+            )
+        if self.show_controls:  # the main part's control shapes: one outline each
             self._paint_outlines(p, tr, self._controls, CONTROL_COLOUR, Qt.PenStyle.DotLine, 1.5)
         if self.show_onion:
             self._paint_ghosts(p, tr)
@@ -269,13 +279,13 @@ class MorphCanvas(QWidget):
             p.fillRect(rect, self.background)
 
     @staticmethod
-    def _paint_outlines(p, tr, outlines, colour, style, width):
+    def _paint_outlines(p, tr, outlines, colour, style, width, layout=None):
         pen = QPen(colour, width, style)
         pen.setCosmetic(True)
         p.setPen(pen)
         p.setBrush(Qt.BrushStyle.NoBrush)
         for o in outlines:
-            p.drawPath(outline_path(o, tr))
+            p.drawPath(frame_path(o, layout, tr))
 
     def _paint_ghosts(self, p, tr):
         for ghosts, colour in ((self._past, PAST_COLOUR), (self._future, FUTURE_COLOUR)):
@@ -290,10 +300,10 @@ class MorphCanvas(QWidget):
                 pen.setCosmetic(True)
                 p.setPen(pen)
                 p.setBrush(QBrush(fill))
-                p.drawPath(outline_path(o, tr))
+                p.drawPath(frame_path(o, self.boundary_layout, tr))
 
     def _paint_frame(self, p, tr):
-        path = outline_path(self._outline, tr)
+        path = frame_path(self._outline, self.boundary_layout, tr)
         path.setFillRule(Qt.FillRule.WindingFill)
         if self._picture is not None:
             p.save()
@@ -322,16 +332,20 @@ class MorphCanvas(QWidget):
 
     def _paint_band(self, p, tr):
         assert self._outline is not None  # only painted from _paint_frame, when there is a frame
-        pts = [tr.map(QPointF(x, y)) for x, y in self._outline]
-        n = len(pts)
-        for i, colour in enumerate(hue_colours(n)):
-            pen = QPen(colour, 5.0)
-            pen.setCapStyle(Qt.PenCapStyle.FlatCap)
-            p.setPen(pen)
-            p.drawLine(pts[i], pts[(i + 1) % n])
-        p.setPen(QPen(QColor("black"), 1))
-        p.setBrush(QColor("white"))
-        p.drawEllipse(pts[0], 4.5, 4.5)  # point 0: where the hue wheel starts
+        rings = [self._outline] if self.boundary_layout is None else self.boundary_layout.split(self._outline)
+        for ring in rings:  # each boundary its own hue wheel
+            pts = [tr.map(QPointF(x, y)) for x, y in ring]
+            n = len(pts)
+            if np.ptp(ring, axis=0).max() == 0:
+                continue  # a part or hole shrunk to a point: nothing to show
+            for i, colour in enumerate(hue_colours(n)):
+                pen = QPen(colour, 5.0)
+                pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+                p.setPen(pen)
+                p.drawLine(pts[i], pts[(i + 1) % n])
+            p.setPen(QPen(QColor("black"), 1))
+            p.setBrush(QColor("white"))
+            p.drawEllipse(pts[0], 4.5, 4.5)  # point 0: where the hue wheel starts
 
     def _paint_message(self, p):
         font = p.font()

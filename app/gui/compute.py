@@ -40,6 +40,28 @@ class Extraction:
     info: object
     image: np.ndarray  # (H, W, 4) uint8 straight RGBA, as displayed: flipped when ``mirrored``
     mirrored: bool = False
+    artwork: object | None = None  # every part and hole (shapes_core.topology.Artwork); ``outline`` is its first
+
+
+@dataclass(frozen=True)
+class SvgInfo:
+    """What an SVG keyframe's reading found (its ``warnings``, as a traced image's ContourInfo has them)."""
+
+    warnings: tuple[str, ...] = ()
+    n_parts: int = 1
+    n_holes: int = 0
+
+
+#: the extraction's notes that no longer apply once every part and hole is morphed
+_TOPOLOGY_NOTES = ("separate pieces found", "ignored (only the outer boundary is kept)")
+
+
+def _without_topology_notes(info):
+    """``info`` (a ContourInfo) with the notes on parts and holes left out: the morph keeps them."""
+    import dataclasses
+
+    kept = [w for w in info.warnings if not any(note in w for note in _TOPOLOGY_NOTES)]
+    return dataclasses.replace(info, warnings=kept)
 
 
 def image_to_rgba8(img: np.ndarray) -> np.ndarray:
@@ -100,9 +122,12 @@ def extract_keyframe(
     """
     from shapes_core.contours import load_image
     from shapes_core.mirror import mirror_image
-    from shapes_core.pipeline import extract_outline
+    from shapes_core.pipeline import extract_keyframe_artwork, extract_outline
+    from shapes_core.svg_input import is_svg
 
     mirror = bool(options.mirror)
+    if is_svg(path):
+        return _extract_svg(Path(path), mirror)
     source = load_image(Path(path))
     if image is None:
         image = image_to_rgba8(source)
@@ -111,7 +136,20 @@ def extract_keyframe(
         image = mirror_image(image)
     _stop(should_stop)
     xy, info = extract_outline(source, options, return_info=True)
-    return Extraction(np.asarray(xy, float), info, image, mirror)
+    _stop(should_stop)
+    artwork = extract_keyframe_artwork(source, options)
+    return Extraction(np.asarray(xy, float), _without_topology_notes(info), image, mirror, artwork)
+
+
+def _extract_svg(path: Path, mirror: bool) -> Extraction:
+    """An SVG keyframe: its filled shapes read as geometry (:mod:`shapes_core.svg_input`), drawn for display."""
+    from shapes_core.svg_input import read_svg_artwork, render_svg
+
+    artwork = read_svg_artwork(path, mirror=mirror)
+    rgb = render_svg(path, artwork.image_size, mirror=mirror)
+    image = np.concatenate([rgb, np.full(rgb.shape[:2] + (1,), 255, np.uint8)], axis=2)
+    info = SvgInfo((), len(artwork.parts), artwork.n_holes)
+    return Extraction(np.asarray(artwork.parts[0].outer, float), info, image, mirror, artwork)
 
 
 # ---------------------------------------------------------------------------------------------- mirror hints
@@ -262,6 +300,7 @@ class ChainReuse:
 
 
 def _default_morph_factory(keyframes, settings, progress, should_stop, alignment=None):
+    from shapes_core.artwork_morph import ArtworkMorph
     from shapes_core.morph import Keyframe, Morph, align_keyframes
 
     kfs = [
@@ -279,11 +318,23 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
         )
         for k in keyframes
     ]
-    untangle = True
+    untangle = not (isinstance(alignment, ChainReuse) and alignment.quick)
+    artworks = [k.get("artwork") for k in keyframes]
+    if _morphs_artwork(artworks, settings):  # every part and hole, each on its own track (no alignment reused)
+        return ArtworkMorph(kfs, artworks, settings, progress=progress, should_stop=should_stop, untangle=untangle)
     if isinstance(alignment, ChainReuse):
         untangle = not alignment.quick
         alignment = align_keyframes(kfs, settings, (alignment.chain, alignment.changed), alignment.quick)
     return Morph(kfs, settings, progress=progress, should_stop=should_stop, alignment=alignment, untangle=untangle)
+
+
+def _morphs_artwork(artworks: list, settings) -> bool:
+    """Whether the keyframes are morphed as artwork: every one extracted with its parts and holes, one with
+    more than an outline, and the settings not asking for the main part only (as
+    :func:`shapes_core.pipeline.fit_morph` decides)."""
+    if settings.main_part_only or any(a is None for a in artworks):
+        return False
+    return any(len(a.parts) > 1 or a.n_holes for a in artworks)
 
 
 def preview_frame(

@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QFileDialog, QMessageBox
 from .export_dialog import ExportDialog
 from .export_settings import ExportSettings
 
-IMAGE_FILTER = "Images (*.png *.jpg *.jpeg *.bmp *.tif *.tiff *.gif);;All files (*)"
+IMAGE_FILTER = "Images and SVG drawings (*.png *.jpg *.jpeg *.bmp *.tif *.tiff *.gif *.webp *.svg);;All files (*)"
 PROJECT_FILTER = "shapemorph project (*.smproj *.json);;All files (*)"
 
 

@@ -71,6 +71,9 @@ class KeyframeItem:
         The image as straight RGBA, for thumbnails and previews.
     error : str or None
         Why the last extraction failed (a user-readable message), None when it did not.
+    artwork : Artwork or None
+        Every part and hole the extraction found (:class:`~shapes_core.topology.Artwork`; ``outline`` is its
+        first part's outer boundary), None until extracted.
     image_mirrored : bool
         ``image`` is shown flipped left-right (it was extracted with the ``mirror`` option), so that the
         outline overlays it.
@@ -88,6 +91,7 @@ class KeyframeItem:
     image_mirrored: bool = False
     mirror_hint: object | None = None
     mirror_message: str | None = None
+    artwork: object | None = None
 
     @property
     def name(self) -> str:
@@ -458,13 +462,15 @@ class Document:
                 t = i
             self.keyframes[i].entry.time = float(t)
 
-    def set_extraction_result(self, uid: int, outline, info, image, mirrored: bool = False) -> None:
+    def set_extraction_result(self, uid: int, outline, info, image, mirrored: bool = False, artwork=None) -> None:
         """Store a successful extraction (does not make the document dirty).
 
-        ``mirrored``: ``image`` is the display copy flipped left-right (the ``mirror`` option was on).
+        ``mirrored``: ``image`` is the display copy flipped left-right (the ``mirror`` option was on);
+        ``artwork``: every part and hole found (:class:`~shapes_core.topology.Artwork`).
         """
         item = self.item(uid)
         item.outline, item.info, item.image, item.error = np.asarray(outline, float), info, image, None
+        item.artwork = artwork
         item.image_mirrored = bool(mirrored)
         self._clear_hints()
         self._emit("extracted", uid=uid)
@@ -472,7 +478,7 @@ class Document:
     def set_extraction_error(self, uid: int, message: str, image=None) -> None:
         """Record why a keyframe's extraction failed (the keyframe stays, marked as failing)."""
         item = self.item(uid)
-        item.outline, item.info, item.error = None, None, str(message)
+        item.outline, item.info, item.error, item.artwork = None, None, str(message), None
         if image is not None:
             item.image, item.image_mirrored = image, False
         self._clear_hints()

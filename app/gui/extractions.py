@@ -111,7 +111,7 @@ class Extractions:
             and np.array_equal(item.outline, outline)
         ):
             outline = item.outline  # the same outline (e.g. a manual threshold at the level "auto" found)
-        self.doc.set_extraction_result(uid, outline, result.info, result.image, result.mirrored)
+        self.doc.set_extraction_result(uid, outline, result.info, result.image, result.mirrored, result.artwork)
 
     def _failed(self, uid: int, message: str) -> None:
         try:

@@ -28,7 +28,7 @@ from PySide6.QtWidgets import (
 
 from .document import Document
 from .option_ranges import set_percent_range, set_range
-from .qt_draw import thumbnail
+from .qt_draw import artwork_boundaries, thumbnail
 
 THUMB = 72
 PREVIEW = 220
@@ -57,6 +57,19 @@ MIRROR_TIP = (
     "Flip the image left-right before extracting the outline: for a keyframe that faces the other "
     "way from its neighbours (a blue ↔ badge suggests it)"
 )
+
+
+def topology_text(artwork, main_part_only: bool) -> str:
+    """``", 2 parts, 3 holes"`` for a keyframe with more than one outline (what the morph keeps of it; with
+    ``main_part_only`` it says that only the main part is morphed); ``""`` for one outline."""
+    if artwork is None:
+        return ""
+    parts, holes = len(artwork.parts), artwork.n_holes
+    if parts == 1 and not holes:
+        return ""
+    found = [f"{parts} parts"] if parts > 1 else []
+    found += [f"{holes} hole{'s' if holes != 1 else ''}"] if holes else []
+    return ", " + ", ".join(found) + (" (morphing the main part only)" if main_part_only else "")
 
 
 class KeyframeList(QListWidget):
@@ -283,7 +296,8 @@ class KeyframePanel(QWidget):
         cached = self._thumbs.get(key)
         if cached is not None and all(a is b for a, b in zip(cached[0][:2], state[:2])) and cached[0][2:] == state[2:]:
             return cached[1]
-        pix = thumbnail(k.image, k.outline, size, k.status, bool(k.warnings), k.mirror_hint is not None)
+        drawn = k.outline if k.artwork is None else artwork_boundaries(k.artwork)
+        pix = thumbnail(k.image, drawn, size, k.status, bool(k.warnings), k.mirror_hint is not None)
         self._thumbs[key] = (state, pix)
         return pix
 
@@ -381,6 +395,7 @@ class KeyframePanel(QWidget):
             assert k.outline is not None and k.image_size is not None
             self.message.setText(
                 f"{len(k.outline)} outline points, {k.image_size[0]}×{k.image_size[1]} px"
+                + topology_text(k.artwork, self.doc.settings.main_part_only)
                 + (", mirrored" if ex.mirror else "")
                 + hint
             )

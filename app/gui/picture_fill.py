@@ -120,13 +120,13 @@ class CanvasPictures:
 def _prepare(morph, images, pins):
     """The keyframe pictures for the canvas (a background job): ``(pictures, problem or None)``."""
     from shapes_core.errors import ShapeMorphError
-    from shapes_core.render.texture import keyframe_pictures
+    from shapes_core.render.artwork_texture import morph_pictures
 
     try:
-        return keyframe_pictures(morph, images, pins, max_side=CANVAS_MAX_SIDE), None
+        return morph_pictures(morph, images, pins, max_side=CANVAS_MAX_SIDE), None
     except ShapeMorphError as exc:  # an interior pin outside its silhouette (from a file)
         problem = f"Interior pins left out of the picture: {exc}"
-        return keyframe_pictures(morph, images, max_side=CANVAS_MAX_SIDE), problem
+        return morph_pictures(morph, images, max_side=CANVAS_MAX_SIDE), problem
 
 
 def picture_fill_action(parent, session: Session):

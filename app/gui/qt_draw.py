@@ -32,6 +32,29 @@ def outline_path(xy, transform=None) -> QPainterPath:
     return path if transform is None else transform.map(path)
 
 
+def frame_path(xy, layout=None, transform=None) -> QPainterPath:
+    """:func:`outline_path` of a frame of one outline, or (with a
+    :class:`~shapes_core.boundary_layout.BoundaryLayout`) of its boundaries as subpaths, filled by the winding
+    rule (outer boundaries and holes run opposite ways)."""
+    if layout is None:
+        return outline_path(xy, transform)
+    return boundaries_path(layout.split(np.asarray(xy, float)), transform)
+
+
+def boundaries_path(boundaries, transform=None) -> QPainterPath:
+    """One QPainterPath of several closed boundaries (parts and holes), winding fill."""
+    path = QPainterPath()
+    for b in boundaries:
+        path.addPath(outline_path(b))
+    path.setFillRule(Qt.FillRule.WindingFill)
+    return path if transform is None else transform.map(path)
+
+
+def artwork_boundaries(artwork) -> list[np.ndarray]:
+    """Every boundary of an :class:`~shapes_core.topology.Artwork` (parts, then their holes)."""
+    return [outline for outline, _role, _part in artwork.boundaries()]
+
+
 def thumbnail(
     image: np.ndarray | None, outline, size: int, status: str = "ok", warnings: bool = False, mirror_hint: bool = False
 ) -> QPixmap:
@@ -41,8 +64,8 @@ def thumbnail(
     Parameters
     ----------
     image : ndarray (H, W, 4) uint8 or None
-    outline : ndarray (M, 2) or None
-        In image pixel coordinates.
+    outline : ndarray (M, 2), list of them, or None
+        In image pixel coordinates: the outline, or every boundary of the keyframe's parts and holes.
     size : int
         Side of the thumbnail in pixels.
     status : {"ok", "pending", "error"}
@@ -69,7 +92,7 @@ def thumbnail(
             pen.setCosmetic(True)
             p.setPen(pen)
             p.setBrush(Qt.BrushStyle.NoBrush)
-            p.drawPath(outline_path(outline))
+            p.drawPath(outline_path(outline) if isinstance(outline, np.ndarray) else boundaries_path(outline))
             p.restore()
     if status == "pending":
         p.setPen(QColor(90, 90, 90))

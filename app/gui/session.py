@@ -93,6 +93,9 @@ def _same_keyframe(a: dict, b: dict) -> bool:
         if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
             if x is None or y is None or not np.array_equal(x, y):
                 return False
+        elif name == "artwork":
+            if x is None or not x.same_as(y):
+                return False
         elif x != y:
             return False
     return True
@@ -114,6 +117,7 @@ def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None) -> d
         continuity=entry.continuity,
         bias=entry.bias,
         pins=pins,
+        artwork=k.artwork,
     )
 
 

@@ -115,6 +115,7 @@ class SessionView(SessionListener):
     def morph_installed(self, fit, uids):  # noqa: D102 - SessionListener
         morph = fit.morph
         self.canvas.set_frame_size(morph.frame_size)
+        self.canvas.set_layout(getattr(morph, "layout", None))
         self.canvas.set_keyframe_outlines(fit.keyframe_outlines)
         self.canvas.set_control_outlines(fit.control_outlines)
         self.keyframe_panel.set_morph_times(morph.times, uids)

@@ -70,6 +70,13 @@ class SettingsPanel(QWidget):
         self.loop.setToolTip("The path returns to the first keyframe, smooth across the wrap")
         self.loop.toggled.connect(lambda v: self._set(loop=bool(v)))
         form.addRow(self.loop)
+        self.main_part_only = QCheckBox("Main part only")
+        self.main_part_only.setToolTip(
+            "Morph only each keyframe's largest part, its holes filled.\n"
+            "Off: every part and hole is morphed (letters, logos, a cup's handle)."
+        )
+        self.main_part_only.toggled.connect(lambda v: self._set(main_part_only=bool(v)))
+        form.addRow(self.main_part_only)
         layout.addWidget(box)
         layout.addStretch(1)
         self.error_handler: Callable[[str], None] | None = None  # for invalid values; set by the window
@@ -102,10 +109,11 @@ class SettingsPanel(QWidget):
         """Show the document's settings."""
         s = self.doc.settings
         widgets = (self.samples, self.elastic, self.pose, self.directions, self.timing, self.loop, self.max_rotation)
-        blockers = [QSignalBlocker(w) for w in widgets]
+        blockers = [QSignalBlocker(w) for w in (*widgets, self.main_part_only)]
         self.samples.setValue(s.n_samples)
         self.elastic.setChecked(s.elastic)
         self.loop.setChecked(s.loop)
+        self.main_part_only.setChecked(s.main_part_only)
         self.max_rotation.setValue(int(round(s.max_rotation)))
         self.max_rotation.setEnabled(s.pose == "keep")  # normalised frames use the best alignment
         for combo, value in ((self.pose, s.pose), (self.directions, s.directions), (self.timing, s.timing)):

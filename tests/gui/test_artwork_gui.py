@@ -1,0 +1,72 @@
+"""The desktop app with artwork of several parts and holes: PNG and SVG keyframes, the canvas, the badges."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+from PIL import Image
+
+pytest.importorskip("PySide6")
+
+from svg_glyphs import glyph_svg  # noqa: E402
+from test_topology_extraction import glyph, iou  # noqa: E402
+
+from app.gui.keyframe_panel import topology_text  # noqa: E402
+from shapes_core.artwork_morph import ArtworkMorph  # noqa: E402
+from shapes_core.morph import Morph  # noqa: E402
+from shapes_core.render.raster import coverage  # noqa: E402
+from shapes_core.topology import extract_artwork  # noqa: E402
+
+
+def _glyph_png(folder, ch, name):
+    path = folder / f"{name}.png"
+    Image.fromarray((glyph(ch) * 255).astype(np.uint8)).save(path)
+    return path
+
+
+def _canvas_ink(w) -> np.ndarray:
+    """The canvas's current frame as it fills it: its boundaries split by the canvas's layout, rasterised."""
+    outline = w.canvas.drawn_outline()
+    layout = w.canvas.boundary_layout
+    shapes = outline if layout is None else layout.split(outline)
+    return coverage(shapes, w.session.morph.frame_size) > 127
+
+
+def test_glyph_keyframes_are_morphed_with_their_holes_and_the_canvas_fills_them(
+    qtbot, make_window, wait_for_frames, tmp_path
+):
+    paths = [_glyph_png(tmp_path, "B", "B"), _glyph_png(tmp_path, "8", "eight"), _glyph_png(tmp_path, "O", "O")]
+    w = make_window(frames=9)
+    w.files.add_images(paths)
+    wait_for_frames(w, timeout=60000)
+    morph = w.session.morph
+    assert isinstance(morph, ArtworkMorph) and w.canvas.boundary_layout is morph.layout
+    w.player.seek(0)
+    qtbot.waitUntil(lambda: w.canvas.drawn_outline() is not None, timeout=5000)
+    assert iou(_canvas_ink(w), extract_artwork(glyph("B")).mask(morph.frame_size)) >= 0.97
+    b = w.doc.keyframes[0]
+    assert not b.warnings  # no "holes ignored" any more: the holes are morphed
+    assert topology_text(b.artwork, False) == ", 2 holes"
+    w.canvas.resize(500, 400)
+    w.canvas.show_correspondence = True
+    w.canvas.grab().save(str(tmp_path / "canvas.png"))  # a band per boundary; looked at by hand
+    if (out := os.environ.get("SHAPEMORPH_SHOTS")) is not None:
+        w.canvas.grab().save(os.path.join(out, "artwork-canvas.png"))
+    w.session.set_settings(main_part_only=True)
+    qtbot.waitUntil(lambda: isinstance(w.session.morph, Morph) and w.session.frames_complete, timeout=60000)
+    assert w.canvas.boundary_layout is None
+    assert topology_text(b.artwork, True) == ", 2 holes (morphing the main part only)"
+
+
+def test_svg_keyframes_open_in_the_app(qtbot, make_window, wait_for_frames, tmp_path):
+    paths = [glyph_svg(tmp_path / "i.svg", "i"), glyph_svg(tmp_path / "j.svg", "j")]
+    w = make_window(frames=5)
+    w.files.add_images(paths)
+    wait_for_frames(w, timeout=60000)
+    assert [k.status for k in w.doc.keyframes] == ["ok", "ok"]
+    assert isinstance(w.session.morph, ArtworkMorph) and len(w.session.morph.tracks) == 2
+    first = w.doc.keyframes[0]
+    assert first.image is not None and first.image.shape[2] == 4  # the drawing, rendered for the thumbnail
+    assert topology_text(first.artwork, False) == ", 2 parts"
