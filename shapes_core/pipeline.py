@@ -32,7 +32,7 @@ from .atomic import check_no_symlink_loop
 from .boundary_layout import BoundaryLayout, holes_outside
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
-from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
+from .errors import Cancelled, ContourError, ExportError, InvalidInputError, ShapeMorphError
 from .export import check_export_memory, export, format_entry_for_path
 from .export.registry import DEFAULT_SVG_MODE
 from .export.stream import CHUNK, FrameOutlines
@@ -40,6 +40,7 @@ from .forked_call import beside, can_fork
 from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
+from .morphing.boundary_matching import ForcedPair, match_boundaries
 from .morphing.segment_report import SegmentReport
 from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
@@ -198,13 +199,33 @@ def fit_morph(
     settings: MorphSettings,
     progress: ProgressFn = None,
     should_stop: StopFn = None,
+    boundary_pairs: Sequence[Sequence[ForcedPair]] | None = None,
 ) -> AnyMorph:
     """The morph of extracted keyframes: an :class:`~shapes_core.artwork_morph.ArtworkMorph` where a keyframe
     has more than one part or a hole, else (and with ``artworks`` None) a :class:`~shapes_core.morph.Morph`
-    of the outlines, exactly as before artwork was morphed."""
+    of the outlines, exactly as before artwork was morphed.
+
+    ``boundary_pairs[k]``: the user's pairing of keyframe ``k``'s boundaries with the next one's (a project
+    keyframe's ``boundary_pairs``); the rest is matched automatically.
+
+    Raises
+    ------
+    InvalidInputError
+        A pairing names a boundary a keyframe does not have (the keyframe named), or as the engine raises.
+    """
     if artworks is None or all(len(a.parts) == 1 and not a.n_holes for a in artworks):
         return Morph(keyframes, settings, progress=progress, should_stop=should_stop)
-    return ArtworkMorph(keyframes, artworks, settings, progress=progress, should_stop=should_stop)
+    pairs = None
+    if boundary_pairs is not None and any(boundary_pairs):
+        n = len(artworks)
+        pairs = []
+        for k in range(n if settings.loop else n - 1):
+            try:
+                forced = boundary_pairs[k] if k < n - 1 else ()  # a loop's return cannot be paired by hand
+                pairs.append(match_boundaries(artworks[k], artworks[(k + 1) % n], forced=forced))
+            except InvalidInputError as exc:
+                raise InvalidInputError(f"keyframe {k + 1} ({keyframes[k].name}): boundary_pairs: {exc}") from None
+    return ArtworkMorph(keyframes, artworks, settings, pairs=pairs, progress=progress, should_stop=should_stop)
 
 
 def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
@@ -509,6 +530,7 @@ def fit_project(
     opts = project.output
     stage("reading keyframes")
     keyframes, artworks = extract_keyframes(project, progress, should_stop, limits)
+    pairs = [entry.boundary_pairs for entry in project.keyframes]
     compare = len(keyframes) >= 2
     in_parallel = compare and compare_beside and can_fork()
     if compare and not in_parallel:
@@ -516,7 +538,7 @@ def fit_project(
         _report_mirror_hints(report, project_mirror_hints(project, keyframes, should_stop, progress), warn)
     stage("fitting the path")
     with beside(project_mirror_hints, project, keyframes, enabled=in_parallel) as hints:
-        morph = fit_morph(keyframes, artworks, project.settings, progress, should_stop)
+        morph = fit_morph(keyframes, artworks, project.settings, progress, should_stop, pairs)
         report.segments = morph.segment_report
         if in_parallel:
             _report_mirror_hints(report, hints.result(), warn)

@@ -30,6 +30,12 @@ of this keyframe's image and its partner in the next keyframe's image, in pixels
 ``interior_pins`` (default none) are the same kind of pairs for points *inside* the two silhouettes: the picture
 morph (``fill: "image"``) lands each point of this keyframe's picture and its partner in the next one's on the
 same point of the frames in between (:mod:`shapes_core.render.texture_pins`); the outlines do not change.
+``boundary_pairs`` (default none: the automatic matching) say which part or hole of this keyframe becomes which
+of the next one's, for artwork with several parts and holes: pairs ``[[part, hole], [part, hole]]`` (parts and
+their holes numbered from 0, largest first, as ``shapemorph contour`` lists them; ``hole`` null for a part's
+outer boundary), a side null for a boundary that vanishes (``[[1, null], null]``) or appears
+(``[null, [0, 2]]``); the boundaries not named are matched automatically
+(:func:`shapes_core.morphing.boundary_matching.match_boundaries`).
 """
 
 from __future__ import annotations
@@ -119,14 +125,58 @@ class KeyframeEntry:
     tension: float = 0.0
     continuity: float = 0.0
     bias: float = 0.0
+    boundary_pairs: tuple = ()
 
     def __post_init__(self):
         self.pins = checked_pins(self.pins, "pins")
         self.interior_pins = checked_pins(self.interior_pins, "interior_pins")
+        self.boundary_pairs = checked_boundary_pairs(self.boundary_pairs, "boundary_pairs")
 
     def pin_array(self) -> np.ndarray | None:
         """The pins as an array of shape (m, 2, 2) (None without pins), for :class:`shapes_core.morph.Keyframe`."""
         return np.array(self.pins, dtype=float).reshape(-1, 2, 2) if self.pins else None
+
+
+#: most boundary pairs between two keyframes
+MAX_BOUNDARY_PAIRS = 200
+
+
+def checked_boundary_pairs(pairs: Any, where: str) -> tuple:
+    """``pairs`` as a tuple of ``(side, side)``, each side ``(part, hole or None)`` or None (module docstring).
+
+    Raises
+    ------
+    InvalidOptionError
+        Not a list of such pairs of non-negative integers, both sides null, or too many.
+    """
+    expected = "a list of pairs [[part, hole], [part, hole]] (hole null for an outer boundary; a side null)"
+    if isinstance(pairs, (str, bytes, dict)) or not hasattr(pairs, "__len__"):
+        raise InvalidOptionError(where, expected, pairs)
+    if len(pairs) > MAX_BOUNDARY_PAIRS:
+        raise InvalidOptionError(where, problem=f"has {len(pairs)} pairs; at most {MAX_BOUNDARY_PAIRS} are allowed")
+    out = []
+    for pair in pairs:
+        if isinstance(pair, (str, bytes, dict)) or not hasattr(pair, "__len__") or len(pair) != 2:
+            raise InvalidOptionError(where, expected, pair)
+        sides = tuple(_boundary_ref(side, where, expected) for side in pair)
+        if sides == (None, None):
+            raise InvalidOptionError(where, expected + ", not both", pair)
+        out.append(sides)
+    return tuple(out)
+
+
+def _boundary_ref(side: Any, where: str, expected: str) -> tuple[int, int | None] | None:
+    if side is None:
+        return None
+    if isinstance(side, (str, bytes, dict)) or not hasattr(side, "__len__") or len(side) != 2:
+        raise InvalidOptionError(where, expected, side)
+    part, hole = side
+    for value in (part, hole):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0):
+            raise InvalidOptionError(where, expected, side)
+    if part is None:
+        raise InvalidOptionError(where, expected, side)
+    return (int(part), None if hole is None else int(hole))
 
 
 def framed_size(frame_size: tuple[int, int], margin: int) -> tuple[int, int]:
@@ -297,6 +347,7 @@ class Project:
                     "extraction": k.extraction.to_dict(),
                     **({"pins": [[list(a), list(b)] for a, b in k.pins]} if k.pins else {}),
                     **({"interior_pins": [[list(a), list(b)] for a, b in k.interior_pins]} if k.interior_pins else {}),
+                    **({"boundary_pairs": _pairs_json(k.boundary_pairs)} if k.boundary_pairs else {}),
                 }
                 for k in self.keyframes
             ],
@@ -304,6 +355,10 @@ class Project:
             "output": self.output.to_dict(),
         }
         return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
+
+
+def _pairs_json(pairs: tuple) -> list:
+    return [[None if side is None else list(side) for side in pair] for pair in pairs]
 
 
 def save_project(project: Project, path: str | os.PathLike[str]) -> None:
@@ -390,7 +445,7 @@ def _json(value) -> str:
 
 def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pre = f"keyframes[{i}]."
-    known = ["image", "time", "hold", "ease", *TCB_NAMES, "extraction", "pins", "interior_pins"]
+    known = ["image", "time", "hold", "ease", *TCB_NAMES, "extraction", "pins", "interior_pins", "boundary_pairs"]
     entry = _object(path, entry, pre, known)
     image = entry.get("image")
     if not isinstance(image, str) or not image.strip():
@@ -407,9 +462,10 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     }
     pins = _build(path, pre, lambda: checked_pins(entry.get("pins") or [], "pins"))
     inner = _build(path, pre, lambda: checked_pins(entry.get("interior_pins") or [], "interior_pins"))
+    pairs = _build(path, pre, lambda: checked_boundary_pairs(entry.get("boundary_pairs") or [], "boundary_pairs"))
     img = Path(image)
     image_path = img if img.is_absolute() else path.parent / img
-    return KeyframeEntry(image_path, time, options, hold, ease, pins, inner, **tcb)
+    return KeyframeEntry(image_path, time, options, hold, ease, pins, inner, **tcb, boundary_pairs=pairs)
 
 
 def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:

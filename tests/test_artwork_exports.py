@@ -216,3 +216,38 @@ def test_holes_summary_names_the_frames():
     assert report.holes_summary == "3 of 5 frames have a hole outside its part: 2-3, 5"
     assert RenderReport(holes_outside=np.zeros(4, bool)).holes_summary is None
     assert RenderReport().holes_summary is None
+
+
+def test_a_project_s_boundary_pairs_override_the_matching_and_round_trip(tmp_path, glyph_files, capsys):
+    from shapes_core.project import KeyframeEntry, Project, load_project, save_project
+
+    project = Project(
+        [KeyframeEntry(glyph_files["i"], boundary_pairs=[[[1, None], None]]), KeyframeEntry(glyph_files["j"])]
+    )
+    path = tmp_path / "p.smproj"
+    save_project(project, path)
+    assert load_project(path).keyframes[0].boundary_pairs == (((1, None), None),)
+    out = tmp_path / "o.json"
+    assert main(["batch", "--project", str(path), "-o", str(out), "--frames", "5", "--quiet"]) == 0
+    layout = load_outlines(out)["layout"]
+    assert layout.roles == ("outer", "outer", "outer")  # the stem, the i's dot (vanishes), the j's (appears)
+    doc = json.loads(path.read_text())
+    doc["keyframes"][0]["boundary_pairs"] = [[[4, None], [0, None]]]
+    path.write_text(json.dumps(doc))
+    assert main(["batch", "--project", str(path), "-o", str(out), "--frames", "5", "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "keyframe 1" in err and "no part 4" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "bad", [[[0, None]], [[None, None]], [[[0, -1], None]], [[["a", None], None]], "x", [[[0, None, 1], None]]]
+)
+def test_bad_boundary_pairs_in_a_project_file_are_named(tmp_path, bad):
+    from shapes_core.errors import ProjectFileError
+    from shapes_core.project import load_project
+
+    path = tmp_path / "p.smproj"
+    doc = {"format": "shapemorph-project", "version": 1, "keyframes": [{"image": "a.png", "boundary_pairs": bad}]}
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ProjectFileError, match="boundary_pairs"):
+        load_project(path)

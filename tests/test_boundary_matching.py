@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from matplotlib.path import Path as PolygonPath
 
+from shapes_core.errors import InvalidInputError
 from shapes_core.morphing.boundary_matching import match_boundaries
 from shapes_core.topology import Artwork, Part, extract_artwork
 from tests.test_topology_extraction import glyph
@@ -97,3 +98,32 @@ def test_every_boundary_of_both_keyframes_appears_once(glyphs):
         for art, side in ((glyphs[a], "a"), (glyphs[b], "b")):
             expected = [(k, h) for k, part in enumerate(art.parts) for h in range(-1, len(part.holes))]
             assert boundaries_of(pairs, side) == sorted(expected), (a, b, side)
+
+
+def _holes_paired(pairs):
+    return sorted((p.hole_a, p.hole_b) for p in pairs if p.role == "hole" and p.paired)
+
+
+def test_the_user_s_pairing_comes_first_and_the_rest_is_matched():
+    b, eight = extract_artwork(glyph("B")), extract_artwork(glyph("8"))
+    auto = _holes_paired(match_boundaries(b, eight))
+    swapped = _holes_paired(match_boundaries(b, eight, forced=[((0, 0), (0, auto[0][1] ^ 1))]))
+    assert swapped == [(0, auto[0][1] ^ 1), (1, auto[1][1] ^ 1)]  # one pair given, the other follows
+    kept_apart = match_boundaries(b, eight, forced=[((0, 1), None)])
+    assert _holes_paired(kept_apart) == [(0, auto[0][1])]  # hole 1 vanishes, so does one of the 8's
+    assert sum(1 for p in kept_apart if p.role == "hole" and not p.paired) == 2
+    i, j = extract_artwork(glyph("i")), extract_artwork(glyph("j"))
+    apart = match_boundaries(i, j, forced=[((1, None), None)])  # the i's dot vanishes, the j's dot appears
+    assert [(p.part_a, p.part_b) for p in apart if p.role == "outer"] == [(0, 0), (1, None), (None, 1)]
+
+
+@pytest.mark.parametrize(
+    ("forced", "message"),
+    [([((3, None), (0, None))], "no part 3"), ([((0, 5), (0, 0))], "no hole 5"),
+     ([((0, None), (0, 0))], "outer boundaries pair with outer ones"),
+     ([((0, 0), (0, 0)), ((0, 0), (0, 1))], "paired twice")],
+)  # fmt: skip
+def test_a_pairing_that_names_what_is_not_there_is_refused(forced, message):
+    b, eight = extract_artwork(glyph("B")), extract_artwork(glyph("8"))
+    with pytest.raises(InvalidInputError, match=message):
+        match_boundaries(b, eight, forced=forced)

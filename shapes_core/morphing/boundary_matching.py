@@ -13,15 +13,21 @@ hole of an 8. A boundary may also stay unpaired at :data:`UNPAIRED_COST` (the as
 column and row for each): a part or hole without a partner then grows from, or shrinks to, a point
 (:attr:`BoundaryPair.anchor`): where it would be in the other keyframe (at its offset from the nearest part
 that has a partner, scaled as that one is), and for a hole inside its part's partner.
+
+The user's pairing (``forced``: a project keyframe's ``boundary_pairs``) comes first: each pair given is
+made (a hole pair makes its parts' pair too), each boundary given without a partner stays unpaired, and the
+assignment matches the others.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..errors import InvalidInputError
 from ..polygon import area_centroid, signed_area
 from ..shape_space import ShapeSpace
 from ..topology import Artwork, Part
@@ -34,6 +40,13 @@ SIZE_WEIGHT = 0.5
 UNPAIRED_COST = 1.0
 #: samples of the shape space the distances are computed in (a coarse, fast comparison)
 MATCH_SAMPLES = 64
+#: a cost no assignment takes
+_NEVER = 1e9
+
+#: a boundary of a keyframe: ``(part, hole)``, hole None for the part's outer boundary
+BoundaryRef = tuple[int, int | None]
+#: a pairing the user asked for: this keyframe's boundary and the next one's (None: it vanishes / appears)
+ForcedPair = tuple[BoundaryRef | None, BoundaryRef | None]
 
 
 @dataclass(frozen=True)
@@ -93,7 +106,9 @@ class _Frame:
         return np.asarray(uv, float) * self.size + self.centre
 
 
-def match_boundaries(a: Artwork, b: Artwork, space: ShapeSpace | None = None) -> list[BoundaryPair]:
+def match_boundaries(
+    a: Artwork, b: Artwork, space: ShapeSpace | None = None, forced: Sequence[ForcedPair] = ()
+) -> list[BoundaryPair]:
     """Match the parts and holes of two consecutive keyframes (see the module docstring).
 
     Parameters
@@ -102,23 +117,32 @@ def match_boundaries(a: Artwork, b: Artwork, space: ShapeSpace | None = None) ->
         The keyframes' boundaries, in their images' coordinates.
     space : ShapeSpace, optional
         Where the shape distances are computed; default an elastic space of :data:`MATCH_SAMPLES` samples.
+    forced : sequence of ForcedPair, optional
+        Pairs the user asked for, ``((part, hole) in A or None, (part, hole) in B or None)``.
 
     Returns
     -------
     list of BoundaryPair
         Every part of A and of B once (paired, or unpaired with its anchor), each part followed by its holes'
         pairs; in the order of A's parts, then the parts that only B has.
+
+    Raises
+    ------
+    InvalidInputError
+        A forced pair names a boundary the keyframe does not have, an outer boundary with a hole, a boundary
+        twice, or a hole pair whose parts are kept apart.
     """
     space = space or ShapeSpace(n_samples=MATCH_SAMPLES)
     frame_a, frame_b = _Frame.of(a), _Frame.of(b)
     outers_a, outers_b = [p.outer for p in a.parts], [p.outer for p in b.parts]
-    part_pairs = _assign(outers_a, outers_b, frame_a, frame_b, space)
+    rules = _forced_rules(a, b, forced)
+    part_pairs = _assign(outers_a, outers_b, frame_a, frame_b, space, rules.parts)
     matched = [(i, j) for i, j, _ in part_pairs if i is not None and j is not None]
     out: list[BoundaryPair] = []
     for i, j, cost in sorted(part_pairs, key=lambda p: (p[0] is None, p[0] or 0, p[1] or 0)):
         if i is not None and j is not None:
             out.append(BoundaryPair(i, j, cost=cost))
-            out.extend(_match_holes(i, j, a.parts[i], b.parts[j], frame_a, frame_b, space))
+            out.extend(_match_holes(i, j, a.parts[i], b.parts[j], frame_a, frame_b, space, rules.holes(i, j)))
         elif i is not None:  # vanishes: shrinks to where it would be in B, with its holes
             anchor = _carried(outers_a[i], outers_a, outers_b, matched, frame_a, frame_b)
             out.append(BoundaryPair(i, None, anchor=anchor, cost=UNPAIRED_COST))
@@ -128,7 +152,71 @@ def match_boundaries(a: Artwork, b: Artwork, space: ShapeSpace | None = None) ->
             anchor = _carried(outers_b[j], outers_b, outers_a, back, frame_b, frame_a)
             out.append(BoundaryPair(None, j, anchor=anchor, cost=UNPAIRED_COST))
             out.extend(BoundaryPair(None, j, None, h, anchor, UNPAIRED_COST) for h in range(len(b.parts[j].holes)))
+    if rules.hole_pairs:  # a part pair that was asked for is always made: this cannot be left, but say so
+        i, j = next(iter(rules.hole_pairs))
+        raise InvalidInputError(f"holes of parts {i} and {j} were paired, but those parts are not")
     return out
+
+
+#: what the user fixed of one assignment: pairs ``(i, j)``, the rows and the columns that stay unpaired
+_Rule = tuple[list[tuple[int, int]], set[int], set[int]]
+
+
+@dataclass
+class _Forced:
+    """The user's pairs as rules: of the part assignment, and per pair of parts of its holes' assignment."""
+
+    parts: _Rule
+    hole_pairs: dict[tuple[int, int], list[tuple[int, int]]]
+    lonely_holes_a: dict[int, set[int]]
+    lonely_holes_b: dict[int, set[int]]
+
+    def holes(self, i: int, j: int) -> _Rule:
+        """The rule of the holes of parts ``i`` (A) and ``j`` (B), paired."""
+        return self.hole_pairs.pop((i, j), []), self.lonely_holes_a.get(i, set()), self.lonely_holes_b.get(j, set())
+
+
+def _forced_rules(a: Artwork, b: Artwork, forced: Sequence[ForcedPair]) -> _Forced:
+    """The forced pairs as rules (see :class:`_Forced`), checked against the two artworks."""
+    rules = _Forced(([], set(), set()), {}, {}, {})
+    seen: set[tuple[str, BoundaryRef]] = set()
+    for x, y in forced:
+        for side, ref, art in (("this keyframe", x, a), ("the next keyframe", y, b)):
+            if ref is not None:
+                _check_ref(ref, art, side)
+                if (side, ref) in seen:
+                    raise InvalidInputError(f"{_name(ref)} of {side} is paired twice")
+                seen.add((side, ref))
+        if x is not None and y is not None:
+            if (x[1] is None) != (y[1] is None):
+                raise InvalidInputError(
+                    f"{_name(x)} and {_name(y)}: outer boundaries pair with outer ones, holes with holes"
+                )
+            if (x[0], y[0]) not in rules.parts[0]:
+                rules.parts[0].append((x[0], y[0]))  # a hole pair makes its parts' pair too
+            if x[1] is not None and y[1] is not None:
+                rules.hole_pairs.setdefault((x[0], y[0]), []).append((x[1], y[1]))
+        elif x is not None:
+            (rules.parts[1] if x[1] is None else rules.lonely_holes_a.setdefault(x[0], set())).add(
+                x[0] if x[1] is None else x[1]
+            )
+        elif y is not None:
+            (rules.parts[2] if y[1] is None else rules.lonely_holes_b.setdefault(y[0], set())).add(
+                y[0] if y[1] is None else y[1]
+            )
+    return rules
+
+
+def _check_ref(ref: BoundaryRef, art: Artwork, side: str) -> None:
+    part, hole = ref
+    if not 0 <= part < len(art.parts):
+        raise InvalidInputError(f"{side} has no part {part} (it has {len(art.parts)}, numbered from 0)")
+    if hole is not None and not 0 <= hole < len(art.parts[part].holes):
+        raise InvalidInputError(f"part {part} of {side} has no hole {hole}")
+
+
+def _name(ref: BoundaryRef) -> str:
+    return f"part {ref[0]}" if ref[1] is None else f"hole {ref[1]} of part {ref[0]}"
 
 
 def _carried(
@@ -151,12 +239,19 @@ def _carried(
 
 
 def _match_holes(
-    i: int, j: int, part_a: Part, part_b: Part, frame_a: _Frame, frame_b: _Frame, space: ShapeSpace
+    i: int,
+    j: int,
+    part_a: Part,
+    part_b: Part,
+    frame_a: _Frame,
+    frame_b: _Frame,
+    space: ShapeSpace,
+    rule: _Rule = ([], set(), set()),
 ) -> list[BoundaryPair]:
-    """The holes of two matched parts, matched by the same costs; an unpaired hole's anchor lies inside the
-    other keyframe's part."""
+    """The holes of two matched parts, matched by the same costs (and the user's ``rule``); an unpaired hole's
+    anchor lies inside the other keyframe's part."""
     out = []
-    for ha, hb, cost in _assign(list(part_a.holes), list(part_b.holes), frame_a, frame_b, space):
+    for ha, hb, cost in _assign(list(part_a.holes), list(part_b.holes), frame_a, frame_b, space, rule):
         if ha is not None and hb is not None:
             out.append(BoundaryPair(i, j, ha, hb, cost=cost))
         elif ha is not None:
@@ -169,19 +264,36 @@ def _match_holes(
 
 
 def _assign(
-    xs: list[np.ndarray], ys: list[np.ndarray], frame_x: _Frame, frame_y: _Frame, space: ShapeSpace
+    xs: list[np.ndarray],
+    ys: list[np.ndarray],
+    frame_x: _Frame,
+    frame_y: _Frame,
+    space: ShapeSpace,
+    rule: _Rule = ([], set(), set()),
 ) -> list[tuple[int | None, int | None, float]]:
     """Pairs ``(i, j, cost)`` of the cheapest matching of ``xs`` with ``ys``, where each may stay unpaired
-    (``None`` on the other side) at :data:`UNPAIRED_COST`."""
+    (``None`` on the other side) at :data:`UNPAIRED_COST`; ``rule``: pairs that must be made, rows and columns
+    that must stay unpaired."""
     n, m = len(xs), len(ys)
     if n == 0 or m == 0:
         return [(i, None, UNPAIRED_COST) for i in range(n)] + [(None, j, UNPAIRED_COST) for j in range(m)]
     pair = np.array([[_pair_cost(x, y, frame_x, frame_y, space) for y in ys] for x in xs])
-    big = 1e9  # no pair of two "nobody"s is worth anything; an unpaired boundary costs UNPAIRED_COST
+    big = _NEVER  # no pair of two "nobody"s is worth anything; an unpaired boundary costs UNPAIRED_COST
+    made, lonely_rows, lonely_cols = rule
+    allowed = np.ones((n, m), bool)
+    for i, j in made:
+        allowed[i, :], allowed[:, j] = False, False
+        allowed[i, j] = True
+    allowed[sorted(lonely_rows), :] = False
+    allowed[:, sorted(lonely_cols)] = False
     cost = np.full((n + m, m + n), big)
-    cost[:n, :m] = pair
+    cost[:n, :m] = np.where(allowed, pair, big)
+    for i, j in made:
+        cost[i, j] = -big  # taken whatever the rest costs
     cost[:n, m:] = np.where(np.eye(n, dtype=bool), UNPAIRED_COST, big)
     cost[n:, :m] = np.where(np.eye(m, dtype=bool), UNPAIRED_COST, big)
+    for i, _ in made:
+        cost[i, m:] = big  # a pair that must be made is not left unpaired either
     cost[n:, m:] = 0.0
     rows, cols = linear_sum_assignment(cost)
     out: list[tuple[int | None, int | None, float]] = []
@@ -236,4 +348,13 @@ def _inside_point(target: np.ndarray, part: Part, resolution: int = 120) -> np.n
     return grid[int(np.argmin(np.linalg.norm(grid - target, axis=1)))]
 
 
-__all__ = ["MATCH_SAMPLES", "POSITION_WEIGHT", "SIZE_WEIGHT", "UNPAIRED_COST", "BoundaryPair", "match_boundaries"]
+__all__ = [
+    "MATCH_SAMPLES",
+    "POSITION_WEIGHT",
+    "SIZE_WEIGHT",
+    "UNPAIRED_COST",
+    "BoundaryPair",
+    "BoundaryRef",
+    "ForcedPair",
+    "match_boundaries",
+]
