@@ -50,7 +50,7 @@ import json
 import os
 import threading
 import warnings
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal, overload
@@ -752,7 +752,10 @@ def _signed_area(xy: np.ndarray) -> float:
 # Saving
 # --------------------------------------------------------------------------------------------------------------
 def save_contour(
-    xy: ArrayLike, out_path: str | os.PathLike[str], image: str | os.PathLike[str] | np.ndarray | None = None
+    xy: ArrayLike,
+    out_path: str | os.PathLike[str],
+    image: str | os.PathLike[str] | np.ndarray | None = None,
+    others: Sequence[tuple[str, np.ndarray]] = (),
 ) -> Path:
     """Write an outline as SVG, JSON or a PNG overlay, picked by the extension of ``out_path``.
 
@@ -764,6 +767,10 @@ def save_contour(
         Destination; ``.svg`` (a path, viewBox = image size), ``.json``
         (``{"format": "shapemorph-outline", "version": 1, "points": [[x, y], ...], "image_size": [w, h]}``),
         or ``.png`` (the image with the outline drawn over it, antialiased).
+    others : sequence of (str, ndarray (K, 2)), optional
+        The artwork's other boundaries (:class:`~shapes_core.topology.Artwork`), each with its name (``"part 1"``,
+        ``"hole 0 of part 0"``): drawn too (SVG, PNG; holes in another colour), and listed in the JSON's
+        ``boundaries`` (``[{"name": ..., "points": [...]}, ...]``; ``points`` stays the main outline).
     image : str, os.PathLike or ndarray, optional
         The image the outline came from: gives the size (SVG, JSON) and the picture (PNG). Without it the size
         is the outline's bounding box rounded up (JSON: ``image_size`` is null) and the PNG background is
@@ -799,34 +806,48 @@ def save_contour(
     else:
         width, height = (int(v) for v in np.ceil(np.maximum(pts.max(axis=0), 1.0)))
         size = (width, height)
+    rest = [(name, np.asarray(b, float)) for name, b in others]
     if ext == ".svg":
-        data = _svg(pts, size).encode("utf-8")
+        data = _svg(pts, size, rest).encode("utf-8")
     elif ext == ".json":
-        doc = {
+        doc: dict = {
             "format": "shapemorph-outline",
             "version": 1,
             "points": pts.tolist(),
             "image_size": list(size) if img is not None else None,
         }
+        if rest:
+            doc["boundaries"] = [{"name": name, "points": b.tolist()} for name, b in rest]
         data = json.dumps(doc).encode("utf-8")
     else:
-        data = _png_overlay(pts, img, size)
+        data = _png_overlay(pts, img, size, rest)
     _atomic_write(out_path, data)
     return out_path
 
 
-def _svg(pts: np.ndarray, size: tuple[int, int]) -> str:
+#: the colour of holes drawn by :func:`save_contour` (outer boundaries: the outline's colour)
+_HOLE_COLOUR = (0, 160, 90)
+
+
+def _svg(pts: np.ndarray, size: tuple[int, int], others: Sequence[tuple[str, np.ndarray]] = ()) -> str:
     w, h = size
-    coords = " L ".join(f"{x:.3f},{y:.3f}" for x, y in pts)
+    width = f"{max(1.0, min(w, h) / 200):.2f}"
+    paths = []
+    for name, ring in [("main", pts), *others]:
+        coords = " L ".join(f"{x:.3f},{y:.3f}" for x, y in ring)
+        colour = "#00a05a" if name.startswith("hole") else "#ff0080"
+        paths.append(f'  <path d="M {coords} Z" fill="none" stroke="{colour}" stroke-width="{width}"/>\n')
     return (
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">\n'
-        f'  <path d="M {coords} Z" fill="none" stroke="#ff0080" stroke-width="{max(1.0, min(w, h) / 200):.2f}"/>\n'
-        "</svg>\n"
+        + "".join(paths)
+        + "</svg>\n"
     )
 
 
-def _png_overlay(pts: np.ndarray, img: np.ndarray | None, size: tuple[int, int]) -> bytes:
+def _png_overlay(
+    pts: np.ndarray, img: np.ndarray | None, size: tuple[int, int], others: Sequence[tuple[str, np.ndarray]] = ()
+) -> bytes:
     w, h = size
     if img is None:
         rgb = np.full((h, w, 3), 255, np.uint8)
@@ -846,6 +867,10 @@ def _png_overlay(pts: np.ndarray, img: np.ndarray | None, size: tuple[int, int])
     poly = np.round((pts - 0.5) * (1 << shift)).astype(np.int32)  # cv2 puts pixel centres at integers
     thickness = max(1, round(min(w, h) / 250))
     cv2.polylines(rgb, [poly], True, _OUTLINE_COLOUR, thickness, cv2.LINE_AA, shift)
+    for name, ring in others:
+        colour = _HOLE_COLOUR if name.startswith("hole") else _OUTLINE_COLOUR
+        fixed = np.round((ring - 0.5) * (1 << shift)).astype(np.int32)
+        cv2.polylines(rgb, [fixed], True, colour, thickness, cv2.LINE_AA, shift)
     start = tuple(int(v) for v in poly[0])
     cv2.circle(rgb, start, (thickness + 2) << shift, _OUTLINE_COLOUR, -1, cv2.LINE_AA, shift)
     buf = io.BytesIO()

@@ -251,3 +251,21 @@ def test_bad_boundary_pairs_in_a_project_file_are_named(tmp_path, bad):
     path.write_text(json.dumps(doc))
     with pytest.raises(ProjectFileError, match="boundary_pairs"):
         load_project(path)
+
+
+def test_contour_lists_and_draws_every_part_and_hole(tmp_path, glyph_files, capsys):
+    out = tmp_path / "b.json"
+    assert main(["contour", str(glyph_files["B"]), "-o", str(out)]) == 0
+    printed = capsys.readouterr()
+    assert "hole 0 of part 0" in printed.out and "hole 1 of part 0" in printed.out
+    assert "ignored" not in printed.err  # the holes are kept, not ignored
+    doc = json.loads(out.read_text())
+    art = extract_artwork(glyph("B"))
+    assert [b["name"] for b in doc["boundaries"]] == ["hole 0 of part 0", "hole 1 of part 0"]
+    np.testing.assert_allclose(doc["boundaries"][1]["points"], art.parts[0].holes[1])
+    assert main(["contour", str(glyph_files["B"]), "-o", str(out), "--main-part-only"]) == 0
+    printed = capsys.readouterr()
+    assert "2 holes ignored" in printed.err and "boundaries" not in json.loads(out.read_text())
+    svg_out = tmp_path / "b.svg"
+    assert main(["contour", str(glyph_files[":"]), "-o", str(svg_out)]) == 0
+    assert svg_out.read_text().count("<path") == 2

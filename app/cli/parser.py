@@ -102,6 +102,11 @@ def build_parser() -> argparse.ArgumentParser:
     contour.add_argument("image", type=Path)
     contour.add_argument("-o", "--output", type=output_path, required=True, metavar="OUT")
     add_extraction_options(contour)
+    contour.add_argument(
+        "--main-part-only",
+        action="store_true",
+        help="the largest part's outer boundary only (default: every part and hole is drawn and listed)",
+    )
     add_limit_options(contour)
 
     figures = sub.add_parser("figures", help="reproduce the seed paper's figures as PNGs")
