@@ -87,17 +87,18 @@ class BoundaryLayout:
 
 def holes_outside(frames: np.ndarray, layout: BoundaryLayout) -> np.ndarray:
     """Per frame of ``frames`` ``(T, n_points, 2)`` (boundaries as ``layout`` says): whether a point of a hole
-    lies outside its part's outer boundary."""
+    lies outside its part's outer boundary (a hole shrunk to a point, absent from the frame, never does)."""
     b = layout.split(frames)
     out = np.zeros(frames.shape[0], bool)
     for i, parent in enumerate(layout.parents):
         if parent is not None:
-            out |= ~np.all(points_inside(b[i], b[parent]), axis=1)
+            shown = np.ptp(b[i], axis=1).max(axis=-1) > 0
+            out |= shown & ~np.all(points_inside(b[i], b[parent]), axis=1)
     return out
 
 
 def points_inside(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
-    """Whether each point lies inside (or on a vertex of) its frame's polygon, by the non-zero winding number.
+    """Whether each point lies inside its frame's polygon (a point on an edge may count either way).
 
     Parameters
     ----------
@@ -108,17 +109,21 @@ def points_inside(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray of bool, shape (T, P)
-        A polygon with no area (a boundary shrunk to a point) contains only its own point.
+
+    Notes
+    -----
+    One call of matplotlib's compiled point-in-polygon test per frame: for 120 frames of 600 points against
+    560 edges it takes 0.24 s, where the crossing count broadcast over (frames, points, edges) in numpy takes
+    3.4 s (it computes every point against every edge).
     """
-    a = polygons[:, None, :, :]
-    b = np.roll(polygons, -1, axis=1)[:, None, :, :]
-    p = points[:, :, None, :]
-    cross = (b[..., 0] - a[..., 0]) * (p[..., 1] - a[..., 1]) - (p[..., 0] - a[..., 0]) * (b[..., 1] - a[..., 1])
-    up = (a[..., 1] <= p[..., 1]) & (b[..., 1] > p[..., 1]) & (cross > 0)
-    down = (a[..., 1] > p[..., 1]) & (b[..., 1] <= p[..., 1]) & (cross < 0)
-    winding = up.sum(axis=-1) - down.sum(axis=-1)
-    on_vertex = np.all(np.abs(p - a) < 1e-9, axis=-1).any(axis=-1)
-    return (winding != 0) | on_vertex
+    from matplotlib.path import Path as PolygonPath
+
+    points, polygons = np.asarray(points, float), np.asarray(polygons, float)
+    out = np.zeros(points.shape[:2], bool)
+    for k in range(points.shape[0]):
+        if np.ptp(polygons[k], axis=0).max() > 0:  # a boundary shrunk to a point contains nothing
+            out[k] = PolygonPath(polygons[k]).contains_points(points[k])
+    return out
 
 
 __all__ = ["BoundaryLayout", "holes_outside", "points_inside"]

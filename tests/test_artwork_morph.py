@@ -137,13 +137,18 @@ def test_a_loop_joins_the_tracks_and_returns_to_the_first_keyframe():
     np.testing.assert_allclose(first, end, atol=1e-6)
 
 
+SQUARE = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+
+
 def test_holes_outside_finds_a_hole_that_leaves_its_part():
-    square = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    square = SQUARE
     hole = np.array([[2, 2], [2, 4], [4, 4], [4, 2]], float)
     layout = BoundaryLayout((4, 4), ("outer", "hole"), (None, 0))
     inside = np.concatenate([square, hole])
     outside = np.concatenate([square, hole + [7, 0]])  # reaches x = 11
     assert holes_outside(np.stack([inside, outside, inside]), layout).tolist() == [False, True, False]
+    gone = np.concatenate([np.repeat(SQUARE[:1], 4, axis=0), np.repeat(SQUARE[:1], 4, axis=0)])
+    assert holes_outside(gone[None], layout).tolist() == [False]  # a part shrunk to a point with its hole
 
 
 def test_points_inside_agrees_with_matplotlib():
