@@ -78,8 +78,11 @@ def test_format_for_path(tmp_path):
     assert format_for_path(tmp_path / "seq") == "png"
     assert format_for_path(tmp_path / "a.GIF") == "gif"
     assert format_for_path(tmp_path / "a.svg", "per-frame") == "svg-frames"
+    assert format_for_path(tmp_path / "a.svg", "layered") == "svg-layers"
+    assert format_for_path(tmp_path / "a.lottie") == "lottie"
     with pytest.raises(
-        ExportError, match=r"unsupported extension '\.bmp'.*\.gif, \.apng, \.webp, \.mp4, \.webm, \.svg, \.json, \.npz"
+        ExportError,
+        match=r"unsupported extension '\.bmp'.*\.gif, \.apng, \.webp, \.mp4, \.webm, \.svg, \.lottie, \.json, \.npz",
     ):
         format_for_path(tmp_path / "a.bmp")
     with pytest.raises(InvalidInputError, match="svg_mode"):

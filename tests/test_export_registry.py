@@ -78,7 +78,18 @@ def test_each_path_selects_one_format_by_default(tmp_path):
     by_default = {format_for_path(tmp_path / f"a{ext}") for ext in file_extensions()}
     by_default.add(format_for_path(tmp_path / "seq"))
     assert by_default == {f.key for f in path_formats()}
-    assert [f.key for f in path_formats()] == ["gif", "apng", "webp", "png", "mp4", "webm", "svg", "json", "npz"]
+    assert [f.key for f in path_formats()] == [
+        "gif",
+        "apng",
+        "webp",
+        "png",
+        "mp4",
+        "webm",
+        "svg",
+        "lottie",
+        "json",
+        "npz",
+    ]
 
 
 def test_unsupported_extension_lists_the_registry(tmp_path):
@@ -86,7 +97,8 @@ def test_unsupported_extension_lists_the_registry(tmp_path):
         format_for_path(tmp_path / "a.bmp")
     assert describe_targets() in str(info.value)
     assert describe_targets() == (
-        ".gif, .apng, .webp, .mp4, .webm, .svg, .json, .npz, or a folder (a path without extension) for a PNG sequence"
+        ".gif, .apng, .webp, .mp4, .webm, .svg, .lottie, .json, .npz, or a folder (a path without extension) for a PNG "
+        "sequence"
     )
 
 

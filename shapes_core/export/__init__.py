@@ -1,5 +1,5 @@
 """Morph outlines -> files: GIF, animated PNG, animated WebP, PNG sequence, MP4 (H.264), WebM (VP9), SVG
-(animated, or one file per frame), JSON / NPZ outlines.
+(animated, one file per frame, or one layer per frame), Lottie (dotLottie), JSON / NPZ outlines.
 
 The formats are declared once, in :data:`EXPORT_FORMATS` (:mod:`.registry`); :func:`export` picks one from
 the path, checks its arguments once (:mod:`.checked`) and its memory (:mod:`.memory`), and calls that format's
@@ -11,8 +11,8 @@ Modules: :mod:`.dispatch` (:func:`export`), :mod:`.registry` (the format table, 
 :mod:`.checked` (argument checks, :class:`CheckedExport`), :mod:`.stream` (the outlines, computed in chunks as
 the writer reads them: :class:`FrameOutlines`), :mod:`.memory` (the memory an export needs), one module per
 format (:mod:`.gif` with :mod:`.gif_palette` and :mod:`.gif_stream`, :mod:`.apng`, :mod:`.webp`, :mod:`.png`,
-:mod:`.video` for MP4 and WebM, :mod:`.svg`, :mod:`.outlines`), :mod:`.prefetch` (frames rendered ahead of the
-encoder), and the helpers they share (:mod:`._common`, :mod:`._atomic`).
+:mod:`.video` for MP4 and WebM, :mod:`.svg`, :mod:`.lottie`, :mod:`.outlines`), :mod:`.prefetch` (frames
+rendered ahead of the encoder), and the helpers they share (:mod:`._common`, :mod:`._atomic`).
 
 Every writer streams: it reads the outlines one frame at a time (computed in chunks when they are a
 :class:`FrameOutlines`), draws and writes each, and keeps nothing of it but what the format needs of the previous
@@ -43,6 +43,7 @@ from __future__ import annotations
 from .checked import CheckedExport
 from .dispatch import export
 from .gif import GIF_MAX_FPS, gif_durations, write_gif
+from .lottie import write_lottie
 from .memory import check_export_memory, export_memory
 from .outlines import load_outlines, write_outlines_json, write_outlines_npz
 from .png import write_png_sequence
@@ -57,7 +58,7 @@ from .registry import (
     path_formats,
 )
 from .stream import FrameOutlines
-from .svg import write_svg, write_svg_frames
+from .svg import write_svg, write_svg_frames, write_svg_layers
 from .video import write_mp4
 
 __all__ = [
@@ -78,10 +79,12 @@ __all__ = [
     "load_outlines",
     "path_formats",
     "write_gif",
+    "write_lottie",
     "write_mp4",
     "write_outlines_json",
     "write_outlines_npz",
     "write_png_sequence",
     "write_svg",
     "write_svg_frames",
+    "write_svg_layers",
 ]

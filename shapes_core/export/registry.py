@@ -16,11 +16,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ExportError, InvalidInputError
-from . import apng, gif, outlines, png, svg, video, webp
+from . import apng, gif, lottie, outlines, png, svg, video, webp
 from ._common import ProgressFn, StopFn
 from .checked import CheckedExport
 
-SVG_MODES = ("animated", "per-frame")
+SVG_MODES = ("animated", "per-frame", "layered")
 _MIB = 1024**2
 DEFAULT_SVG_MODE = SVG_MODES[0]
 
@@ -266,6 +266,37 @@ EXPORT_FORMATS: tuple[ExportFormat, ...] = (
         svg_mode="per-frame",
     ),
     ExportFormat(
+        "svg-layers",
+        "SVG layers",
+        (".svg",),
+        folder=False,
+        transparency=True,
+        partial_alpha=True,
+        loops=False,
+        fps=False,
+        colours=True,
+        times=False,
+        writer=svg.write_checked_layered,
+        raster=False,
+        svg_mode="layered",
+        footprint=Footprint(fixed=_MIB),
+    ),
+    ExportFormat(
+        "lottie",
+        "Lottie animation",
+        (".lottie",),
+        folder=False,
+        transparency=True,
+        partial_alpha=True,
+        loops=True,
+        fps=True,
+        colours=True,
+        times=False,
+        writer=lottie.write_checked_lottie,
+        raster=False,
+        footprint=Footprint(fixed=_MIB),
+    ),
+    ExportFormat(
         "json",
         "JSON outlines",
         (".json",),
@@ -343,14 +374,15 @@ def format_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") ->
     ----------
     path : str or PathLike
         Target. An existing folder, or a path without extension, means a numbered PNG sequence.
-    svg_mode : {'animated', 'per-frame'}, optional
-        For ``.svg``: one animated file, or one file per frame.
+    svg_mode : {'animated', 'per-frame', 'layered'}, optional
+        For ``.svg``: one animated file, one file per frame, or one file of one layer per frame.
 
     Returns
     -------
     str
         The ``key`` of an entry of :data:`EXPORT_FORMATS`: ``'gif'``, ``'apng'``, ``'webp'``, ``'png'``,
-        ``'mp4'``, ``'webm'``, ``'svg'``, ``'svg-frames'``, ``'json'`` or ``'npz'``.
+        ``'mp4'``, ``'webm'``, ``'svg'``, ``'svg-frames'``, ``'svg-layers'``, ``'lottie'``, ``'json'`` or
+        ``'npz'``.
 
     Raises
     ------
@@ -366,7 +398,7 @@ def format_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") ->
 def format_entry_for_path(path: os.PathLike[str] | str, svg_mode: str = "animated") -> ExportFormat:
     """:func:`format_for_path`, returning the registry entry itself."""
     if svg_mode not in SVG_MODES:
-        raise InvalidInputError(f"svg_mode must be 'animated' or 'per-frame'; got {svg_mode!r}")
+        raise InvalidInputError(f"svg_mode must be one of {', '.join(map(repr, SVG_MODES))}; got {svg_mode!r}")
     path = Path(path)
     suffix = path.suffix.lower()
     by_extension = [f for f in EXPORT_FORMATS if suffix and suffix in f.extensions]

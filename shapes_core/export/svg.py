@@ -1,9 +1,10 @@
-"""SVG: one SMIL-animated file, or a folder of one static file per frame (``viewBox="0 0 W H"``).
+"""SVG: one SMIL-animated file, a folder of one static file per frame, or one static file of one Inkscape layer
+per frame (``viewBox="0 0 W H"``).
 
-The animated SVG holds every frame (its path's ``values``), but the writer does not: the document is laid out by
-ElementTree with stand-ins for the long attributes, and the frames' path data is written between its pieces as
-the frames are computed, so the file has the bytes ElementTree would write and the memory stays flat with the
-frame count.
+The animated and the layered SVG hold every frame (the path's ``values``; the layers), but the writers do not: the
+document is laid out by ElementTree with stand-ins for what grows with the frame count, and the frames are
+written between its pieces as they are computed, so the file has the bytes ElementTree would write and the memory
+stays flat with the frame count.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from ._common import ProgressFn, StopFn, frame_names, report
 from .checked import CheckedExport, check_writer_args
 
 _SVG_NS = "http://www.w3.org/2000/svg"
+_INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 _CALC_MODES = ("linear", "discrete")
 
 
@@ -47,12 +49,25 @@ _SVG_FILL_RULES = {"non-zero": "nonzero", "even-odd": "evenodd"}
 
 def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET.Element]:
     """An ``<svg>`` element (``viewBox="0 0 W H"``, the render convention) with background and an empty path."""
+    root = _svg_canvas(size, style)
+    return root, _add_path(root, style)
+
+
+def _svg_canvas(size: tuple[int, int], style: RenderStyle, namespaces: dict[str, str] | None = None) -> ET.Element:
+    """An ``<svg>`` element (``viewBox="0 0 W H"``) with the background rectangle, if any, declaring the SVG
+    namespace and ``namespaces`` (``{prefix: uri}``)."""
     w, h = size
-    root = ET.Element("svg", xmlns=_SVG_NS, width=str(w), height=str(h), viewBox=f"0 0 {w} {h}")
+    declared = {"xmlns": _SVG_NS, **{f"xmlns:{prefix}": uri for prefix, uri in (namespaces or {}).items()}}
+    root = ET.Element("svg", declared, width=str(w), height=str(h), viewBox=f"0 0 {w} {h}")
     if style.background is not None:
         rect = ET.SubElement(root, "rect", x="0", y="0", width=str(w), height=str(h))
         _paint(rect, "fill", style.background)
-    shape = ET.SubElement(root, "path", {"fill-rule": _SVG_FILL_RULES[style.fill_rule]})
+    return root
+
+
+def _add_path(parent: ET.Element, style: RenderStyle) -> ET.Element:
+    """An empty ``<path>`` in ``parent``, painted with the style's fill, fill rule and outline."""
+    shape = ET.SubElement(parent, "path", {"fill-rule": _SVG_FILL_RULES[style.fill_rule]})
     _paint(shape, "fill", style.fill)
     if style.outline is not None and style.outline_width > 0:
         _paint(shape, "stroke", style.outline)
@@ -60,7 +75,7 @@ def _svg_root(size: tuple[int, int], style: RenderStyle) -> tuple[ET.Element, ET
         shape.set("stroke-linejoin", "round")
     else:
         shape.set("stroke", "none")
-    return root, shape
+    return shape
 
 
 def _paint(element: ET.Element, attr: str, colour: RGBA) -> None:
@@ -260,3 +275,105 @@ def write_checked_frames(
             _write_xml(root, tmp / names[k])
             report(progress, (k + 1) / len(names))
     return [folder / n for n in names]
+
+
+# ---------------------------------------------------------------------------------------------- layered
+def write_svg_layers(
+    path: os.PathLike[str] | str,
+    outlines: ArrayLike,
+    size: tuple[int, int],
+    style: RenderStyle = RenderStyle(),
+    layout: BoundaryLayout | None = None,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+) -> Path:
+    """Write one static SVG whose every frame is an Inkscape layer (atomically), for editing the frames.
+
+    Layer ``k`` is ``<g inkscape:groupmode="layer" inkscape:label="frame 0001" id="frame-0001">`` (4 digits, more
+    from 10000 frames on, as the per-frame files are numbered) holding the frame's path, drawn as
+    :func:`write_svg_frames` draws it; only the first layer is shown (the others have ``style="display:none"``).
+    The background rectangle, if any, is drawn once, under the layers. Inkscape shows the layers as layers; an
+    editor that knows no Inkscape layers sees one group a frame.
+
+    Parameters
+    ----------
+    path : str or PathLike
+        Target ``.svg`` file.
+    outlines : array_like of shape (F, N, 2)
+        One closed polygon per frame (or the boundaries of ``layout`` one after another).
+    size : tuple of int
+        ``(W, H)``; the viewBox is ``0 0 W H``, the coordinates of the raster formats.
+    style : RenderStyle, optional
+        Colours, fill rule and outline; no background rectangle when ``background`` is None (transparent).
+    layout : BoundaryLayout, optional
+        Frames of several boundaries: each frame's path has one subpath per boundary, filled by
+        ``style.fill_rule``.
+    progress, should_stop : callable, optional
+        Progress in [0, 1]; cancellation, polled before every frame.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    InvalidInputError
+        On bad arguments.
+    ExportError
+        When the file cannot be written (an existing one is then left untouched).
+    Cancelled
+        When ``should_stop()`` returns True (nothing is left behind).
+    """
+    checked = check_writer_args(outlines, size, style=style, layout=layout)
+    return write_checked_layered(Path(path), checked, progress, should_stop)
+
+
+def write_checked_layered(
+    path: Path, checked: CheckedExport, progress: ProgressFn = None, should_stop: StopFn = None
+) -> Path:
+    """:func:`write_svg_layers` of inputs already checked (they are not checked again).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    checked : CheckedExport
+        Uses ``outlines``, ``size``, ``style`` and ``layout``.
+    progress, should_stop : callable, optional
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    n = checked.n_frames
+    ids = [name.removesuffix(".svg") for name in frame_names(n, "svg")]
+    head, tail = _layered_pieces(checked.size, checked.style)
+    with export_file(path, should_stop) as tmp, open(tmp, "wb") as out:
+        out.write(head)
+        for k, outline in enumerate(checked.outline_frames(should_stop)):
+            layer = _layer(ids[k], visible=k == 0, style=checked.style)
+            layer[0].set("d", _frame_path_data(outline, checked.layout))
+            out.write(ET.tostring(layer, encoding="unicode").encode("utf-8"))
+            report(progress, 0.99 * (k + 1) / n)
+        out.write(tail)
+    report(progress, 1.0)
+    return path
+
+
+def _layered_pieces(size: tuple[int, int], style: RenderStyle) -> tuple[bytes, bytes]:
+    """The layered document as ElementTree writes it, without its layers: before them, after them."""
+    root = _svg_canvas(size, style, {"inkscape": _INKSCAPE_NS})
+    stand_in = ET.SubElement(root, "layers")  # where the layers go: after the background
+    buffer = io.BytesIO()
+    ET.ElementTree(root).write(buffer, encoding="utf-8", xml_declaration=True)
+    head, tail = buffer.getvalue().split(ET.tostring(stand_in), 1)
+    return head, tail
+
+
+def _layer(layer_id: str, *, visible: bool, style: RenderStyle) -> ET.Element:
+    """An Inkscape layer ``layer_id`` (``frame-0001``: labelled ``frame 0001``) holding an empty styled path."""
+    label = layer_id.replace("-", " ")
+    layer = ET.Element("g", {"inkscape:groupmode": "layer", "inkscape:label": label, "id": layer_id})
+    if not visible:
+        layer.set("style", "display:none")
+    _add_path(layer, style)
+    return layer
