@@ -200,13 +200,15 @@ def fit_morph(
     progress: ProgressFn = None,
     should_stop: StopFn = None,
     boundary_pairs: Sequence[Sequence[ForcedPair]] | None = None,
+    untangle: bool = True,
 ) -> AnyMorph:
     """The morph of extracted keyframes: an :class:`~shapes_core.artwork_morph.ArtworkMorph` where a keyframe
     has more than one part or a hole, else (and with ``artworks`` None) a :class:`~shapes_core.morph.Morph`
     of the outlines, exactly as before artwork was morphed.
 
     ``boundary_pairs[k]``: the user's pairing of keyframe ``k``'s boundaries with the next one's (a project
-    keyframe's ``boundary_pairs``); the rest is matched automatically.
+    keyframe's ``boundary_pairs``); the rest is matched automatically. ``untangle`` as for
+    :class:`~shapes_core.morph.Morph` (False: an editor's quick preview).
 
     Raises
     ------
@@ -214,7 +216,7 @@ def fit_morph(
         A pairing names a boundary a keyframe does not have (the keyframe named), or as the engine raises.
     """
     if artworks is None or all(len(a.parts) == 1 and not a.n_holes for a in artworks):
-        return Morph(keyframes, settings, progress=progress, should_stop=should_stop)
+        return Morph(keyframes, settings, progress=progress, should_stop=should_stop, untangle=untangle)
     pairs = None
     if boundary_pairs is not None and any(boundary_pairs):
         n = len(artworks)
@@ -225,7 +227,9 @@ def fit_morph(
                 pairs.append(match_boundaries(artworks[k], artworks[(k + 1) % n], forced=forced))
             except InvalidInputError as exc:
                 raise InvalidInputError(f"keyframe {k + 1} ({keyframes[k].name}): boundary_pairs: {exc}") from None
-    return ArtworkMorph(keyframes, artworks, settings, pairs=pairs, progress=progress, should_stop=should_stop)
+    return ArtworkMorph(
+        keyframes, artworks, settings, pairs=pairs, progress=progress, should_stop=should_stop, untangle=untangle
+    )
 
 
 def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
@@ -460,8 +464,10 @@ def render_project(
     warn: Callable[[str], None] | None = None,
     limits: Limits = DEFAULT_LIMITS,
     compare_beside: bool = False,
+    svg_mode: str = DEFAULT_SVG_MODE,
 ) -> Path:
-    """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension).
+    """Extract, fit, evaluate, render and export ``project`` to ``out`` (format from the extension; an SVG in
+    ``svg_mode``: animated, per-frame or layered).
 
     ``stage(label)`` is called at the start of each step, ``progress(fraction)`` within it.
 
@@ -498,7 +504,9 @@ def render_project(
         compare_beside=compare_beside,
     )
     stage("computing frames")  # and writing them: the frames stream to the file as they are computed
-    return write_project(project, morph, times, None, out, progress, should_stop, report=report, limits=limits)
+    return write_project(
+        project, morph, times, None, out, progress, should_stop, report=report, limits=limits, svg_mode=svg_mode
+    )
 
 
 def fit_project(
@@ -566,6 +574,7 @@ def write_project(
     *,
     report: RenderReport | None = None,
     limits: Limits = DEFAULT_LIMITS,
+    svg_mode: str = DEFAULT_SVG_MODE,
 ) -> Path:
     """The last step of :func:`render_project`: :func:`export_morph` of the project's output options, its
     keyframes' pictures for a picture fill. Returns what was written.
@@ -587,6 +596,7 @@ def write_project(
         frames=None if given is None else (lambda lo, hi: given[lo:hi]),
         pictures=pictures,
         interior_pins=inner,
+        svg_mode=svg_mode,
         progress=progress,
         should_stop=should_stop,
         report=report,
@@ -643,7 +653,7 @@ def export_morph(
         The keyframes' images in the morph's order, for ``output.fill == "image"``.
     interior_pins : sequence of (int, ndarray (m, 2, 2)), optional
         The picture fill's interior pins (:class:`~shapes_core.render.texture.KeyframePictures`).
-    svg_mode : {'animated', 'per-frame'}, optional
+    svg_mode : {'animated', 'per-frame', 'layered'}, optional
     progress, should_stop : callable, optional
     report : RenderReport, optional
         Filled in when the frames are written: ``crossing`` and ``outside`` of the frames exported, the scale

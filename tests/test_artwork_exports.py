@@ -269,3 +269,22 @@ def test_contour_lists_and_draws_every_part_and_hole(tmp_path, glyph_files, caps
     svg_out = tmp_path / "b.svg"
     assert main(["contour", str(glyph_files[":"]), "-o", str(svg_out)]) == 0
     assert svg_out.read_text().count("<path") == 2
+
+
+def test_svg_mode_layered_from_the_command_line(tmp_path, glyph_files, capsys):
+    from shapes_core.export.registry import SVG_MODES
+
+    out = tmp_path / "l.svg"
+    args = ["batch", str(glyph_files["B"]), str(glyph_files["O"]), "-o", str(out), "--frames", "4", "--quiet"]
+    assert main([*args, "--svg-mode", "layered"]) == 0
+    root = ET.parse(out).getroot()
+    layers = [g for g in root if g.tag.endswith("g")]
+    assert len(layers) == 4 and all(next(iter(g)).get("d").count("M") == 3 for g in layers[:1])
+    assert main([*args[:4], str(tmp_path / "l.gif"), *args[5:], "--svg-mode", "layered"]) == 2
+    assert "--svg-mode layered is for an .svg output" in capsys.readouterr().err
+    from app.cli.parser import build_parser
+
+    action = next(
+        a for a in build_parser()._subparsers._group_actions[0].choices["batch"]._actions if a.dest == "svg_mode"
+    )
+    assert tuple(action.choices) == SVG_MODES

@@ -39,10 +39,14 @@ def cmd_batch(args: argparse.Namespace, should_stop: Callable[[], bool]) -> int:
     check_not_an_input(
         args.output, [k.image for k in project.keyframes] + ([project_file] if project_file is not None else [])
     )
-    check_output_early(args.output, project.output)
+    svg_mode = getattr(args, "svg_mode", None)
+    check_output_early(args.output, project.output, svg_mode)
     if args.out_format is not None:  # with one output -o's extension decides: --format may only agree with it
         check_format_agrees(args.out_format, args.output)
-    return render_one(project, args.output, quiet=args.quiet, limits=limits_from_args(args), should_stop=should_stop)
+    limits = limits_from_args(args)
+    if svg_mode is None:
+        return render_one(project, args.output, quiet=args.quiet, limits=limits, should_stop=should_stop)
+    return render_one(project, args.output, quiet=args.quiet, limits=limits, should_stop=should_stop, svg_mode=svg_mode)
 
 
 def expand_projects(given: list[Path]) -> list[Path]:

@@ -40,7 +40,7 @@ def _real(path: str | os.PathLike[str]) -> Path:
     return Path(os.path.realpath(path))
 
 
-def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None:
+def check_output_early(path: str | os.PathLike[str], out: OutputOptions, svg_mode: str | None = None) -> None:
     """Reject a bad output format for ``out`` before any work is done (the option values were checked when
     parsed): a frame rate the format cannot play, a picture fill in a format of outlines
     (:func:`shapes_core.export.compat.conflicts`, which the library and the export dialog decide by too).
@@ -48,8 +48,8 @@ def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None
     Raises
     ------
     UsageError
-        An extension that names no format (listing those that do), or what the format cannot do and what to
-        use instead.
+        An extension that names no format (listing those that do), an ``svg_mode`` (``--svg-mode``) with an
+        output that is no SVG, or what the format cannot do and what to use instead.
     ExportError
         A file format's extension on an existing folder.
     """
@@ -61,7 +61,9 @@ def check_output_early(path: str | os.PathLike[str], out: OutputOptions) -> None
     suffix = Path(path).suffix.lower()
     if suffix and suffix not in file_extensions() and not Path(path).is_dir():
         raise UsageError(f"-o {quoted(path)}: unsupported extension {suffix!r}; use {describe_targets()}")
-    fmt = format_entry_for_path(path)
+    if svg_mode is not None and suffix != ".svg":
+        raise UsageError(f"--svg-mode {svg_mode} is for an .svg output, not -o {quoted(path)}")
+    fmt = format_entry_for_path(path) if svg_mode is None else format_entry_for_path(path, svg_mode)
     for conflict in conflicts(fmt, fps=out.fps, picture=out.fill == IMAGE_FILL):
         if conflict.blocking:
             raise UsageError(conflict.usage)

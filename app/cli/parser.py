@@ -58,6 +58,13 @@ def _add_batch_parser(sub, describe_targets: Callable[[str], str]) -> None:
         help="with several projects: the output format of each, by extension (default gif; 'png' for frames)",
     )
     batch.add_argument(
+        "--svg-mode",
+        choices=("animated", "per-frame", "layered"),  # shapes_core.export.registry.SVG_MODES (not imported for --help)
+        default=None,
+        help="an .svg output: one animated SVG (the default), a folder of one SVG a frame, or one SVG of one "
+        "Inkscape layer a frame (for Inkscape, Figma, After Effects)",
+    )
+    batch.add_argument(
         "--sample-keyframes",
         dest="use_samples",
         action="store_true",

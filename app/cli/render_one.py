@@ -21,7 +21,9 @@ if TYPE_CHECKING:
     from shapes_core.project import Project
 
 
-def render_one(project: Project, output: Path, *, quiet: bool, limits: Limits, should_stop: StopFn) -> int:
+def render_one(
+    project: Project, output: Path, *, quiet: bool, limits: Limits, should_stop: StopFn, svg_mode: str | None = None
+) -> int:
     """Render ``project`` to ``output`` (:func:`shapes_core.pipeline.render_project`); returns the exit code.
 
     Parameters
@@ -36,6 +38,8 @@ def render_one(project: Project, output: Path, *, quiet: bool, limits: Limits, s
         Resource limits.
     should_stop : callable () -> bool or None
         Polled at the pipeline's checkpoints (the run's :class:`~app.cli.interrupt.Interruption`).
+    svg_mode : str, optional
+        An SVG output's mode (``--svg-mode``: animated, per-frame, layered); default animated.
 
     Returns
     -------
@@ -63,6 +67,7 @@ def render_one(project: Project, output: Path, *, quiet: bool, limits: Limits, s
             warn=warn,
             limits=limits,
             compare_beside=(os.cpu_count() or 1) > 1,
+            **({} if svg_mode is None else {"svg_mode": svg_mode}),
         )
     finally:
         bar.done()

@@ -300,8 +300,8 @@ class ChainReuse:
 
 
 def _default_morph_factory(keyframes, settings, progress, should_stop, alignment=None):
-    from shapes_core.artwork_morph import ArtworkMorph
     from shapes_core.morph import Keyframe, Morph, align_keyframes
+    from shapes_core.pipeline import fit_morph as fit_artwork
 
     kfs = [
         Keyframe(
@@ -321,7 +321,8 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
     untangle = not (isinstance(alignment, ChainReuse) and alignment.quick)
     artworks = [k.get("artwork") for k in keyframes]
     if _morphs_artwork(artworks, settings):  # every part and hole, each on its own track (no alignment reused)
-        return ArtworkMorph(kfs, artworks, settings, progress=progress, should_stop=should_stop, untangle=untangle)
+        pairs = [k.get("boundary_pairs") or () for k in keyframes]
+        return fit_artwork(kfs, artworks, settings, progress, should_stop, pairs, untangle=untangle)
     if isinstance(alignment, ChainReuse):
         untangle = not alignment.quick
         alignment = align_keyframes(kfs, settings, (alignment.chain, alignment.changed), alignment.quick)

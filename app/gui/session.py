@@ -101,10 +101,11 @@ def _same_keyframe(a: dict, b: dict) -> bool:
     return True
 
 
-def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None) -> dict:
+def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None, pairs: tuple = ()) -> dict:
     """Keyframe ``k`` as :func:`~app.gui.compute.fit_morph` takes it: its outline, its time (with ``explicit``
-    timing; else None), name, image size, timing (hold, ease, tension, continuity, bias) and ``pins`` (its pins
-    to the next keyframe of the morph, or None)."""
+    timing; else None), name, image size, timing (hold, ease, tension, continuity, bias), ``pins`` (its pins
+    to the next keyframe of the morph, or None), its artwork and ``pairs`` (its boundary pairs to that next
+    keyframe)."""
     entry = k.entry
     return dict(
         outline=k.outline,
@@ -118,6 +119,7 @@ def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None) -> d
         bias=entry.bias,
         pins=pins,
         artwork=k.artwork,
+        boundary_pairs=pairs,
     )
 
 
@@ -474,12 +476,11 @@ class Session:
             return
         self._hints_after_fit = items
         explicit = self.doc.settings.timing == "explicit"
-        keyframes = [
-            _fit_keyframe(
-                k, explicit, k.entry.pin_array() if nxt is not None and self.doc.next_item(k.uid) is nxt else None
-            )
-            for k, nxt in zip(items, [*items[1:], None])
-        ]
+        keyframes = []
+        for k, nxt in zip(items, [*items[1:], None]):
+            to_next = nxt is not None and self.doc.next_item(k.uid) is nxt  # pins and pairs are to the next one
+            pinned = k.entry.pin_array() if to_next else None
+            keyframes.append(_fit_keyframe(k, explicit, pinned, k.entry.boundary_pairs if to_next else ()))
         settings, factory, uids = self.doc.settings, self.morph_factory, [k.uid for k in items]
         asked = FitInput(keyframes, settings, factory, uids)
         if self.fit is not None and self.requests.unchanged(asked):

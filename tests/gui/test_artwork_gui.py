@@ -70,3 +70,19 @@ def test_svg_keyframes_open_in_the_app(qtbot, make_window, wait_for_frames, tmp_
     first = w.doc.keyframes[0]
     assert first.image is not None and first.image.shape[2] == 4  # the drawing, rendered for the thumbnail
     assert topology_text(first.artwork, False) == ", 2 parts"
+
+
+def test_a_project_s_boundary_pairs_are_used_and_kept_by_the_app(qtbot, make_window, wait_for_frames, tmp_path):
+    from shapes_core.project import KeyframeEntry, Project, load_project, save_project
+
+    paths = [_glyph_png(tmp_path, "i", "i"), _glyph_png(tmp_path, "j", "j")]
+    path = tmp_path / "p.smproj"
+    save_project(Project([KeyframeEntry(paths[0], boundary_pairs=[[[1, None], None]]), KeyframeEntry(paths[1])]), path)
+    w = make_window(frames=5)
+    assert w.files.open_project_file(path)
+    wait_for_frames(w, timeout=60000)
+    assert len(w.session.morph.tracks) == 3  # the stem, the i's dot vanishing, the j's appearing
+    w.session.set_settings(loop=True)  # an edit, then saved: the pairs stay
+    wait_for_frames(w, timeout=60000)
+    assert w.files.save_to(tmp_path / "q.smproj")
+    assert load_project(tmp_path / "q.smproj").keyframes[0].boundary_pairs == (((1, None), None),)
