@@ -33,7 +33,8 @@ from .boundary_layout import BoundaryLayout, holes_outside
 from .cancel import ProgressFn, StopFn, check_stop
 from .errors import InvalidInputError, TooFewPointsError
 from .morph import Keyframe, Morph
-from .morphing.boundary_matching import BoundaryPair, match_boundaries
+from .morphing.boundary_matching import BoundaryPair, ForcedPair, match_boundaries
+from .morphing.boundary_pins import pin_pairs, pinned_boundaries, route_pins
 from .morphing.framing import NORMALIZED_FILL, frame_size
 from .morphing.keyframes import align_keyframes
 from .morphing.segment_report import SegmentReport
@@ -62,7 +63,11 @@ class ArtworkMorph:
     settings : MorphSettings, optional
     pairs : sequence of list of BoundaryPair, optional
         The pairing of consecutive keyframes' boundaries (with ``loop`` one more, the last keyframe with the
-        first); default :func:`~shapes_core.morphing.boundary_matching.match_boundaries` of each segment.
+        first); default :func:`~shapes_core.morphing.boundary_matching.match_boundaries` of each segment,
+        through the pairs ``forced`` and those the pins ask for.
+    forced : sequence of sequences of ForcedPair, optional
+        Per keyframe, the user's pairing of its boundaries with the next keyframe's (a project keyframe's
+        ``boundary_pairs``); the pins' pairs follow, the rest is matched.
     progress, should_stop : callable, optional
     untangle : bool
         As for :class:`~shapes_core.morph.Morph`.
@@ -88,6 +93,7 @@ class ArtworkMorph:
         settings: MorphSettings | None = None,
         *,
         pairs: Sequence[Sequence[BoundaryPair]] | None = None,
+        forced: Sequence[Sequence[ForcedPair]] | None = None,
         progress: ProgressFn = None,
         should_stop: StopFn = None,
         untangle: bool = True,
@@ -104,13 +110,14 @@ class ArtworkMorph:
         self._places: list[tuple[np.ndarray, np.ndarray, float]] | None = None
         if settings.pose == "normalize":
             artworks, keyframes, self._places = _normalised(artworks, keyframes)
-        n_seg = len(keyframes) if settings.loop else len(keyframes) - 1
+        pinned = _pinned(keyframes, artworks)
         if pairs is None:
-            pairs = [match_boundaries(artworks[k], artworks[(k + 1) % len(artworks)]) for k in range(n_seg)]
+            pairs = _matched(keyframes, artworks, pinned, forced, settings.loop)
         self.pairs = [list(p) for p in pairs]
         self.tracks: list[Track] = build_tracks(artworks, self.pairs, settings.loop)
         keep = replace(settings, pose="keep")
-        per_track = [_track_keyframes(keyframes, track, first=i == 0) for i, track in enumerate(self.tracks)]
+        routed = _routed(keyframes, pinned, self.tracks)
+        per_track = [_track_keyframes(keyframes, track, routed[i]) for i, track in enumerate(self.tracks)]
         check_stop(should_stop, "cancelled while aligning keyframes")
         chains = [align_keyframes(kfs, keep) for kfs in per_track]
         report(0.2)
@@ -271,16 +278,58 @@ class ArtworkMorph:
         return holes_outside(np.asarray(frames, float), self.layout)
 
 
-def _track_keyframes(keyframes: Sequence[Keyframe], track: Track, first: bool) -> list[Keyframe]:
-    """One track's keyframes: its outlines with the keyframes' times and timing; the pins only for the main
-    part (the first track), where it is each keyframe's main part and the next one's."""
-    out = []
-    n = len(keyframes)
+def _where(k: int, keyframe: Keyframe) -> str:
+    return f"keyframe {k + 1}" + (f" ({keyframe.name})" if keyframe.name else "")
+
+
+def _pinned(keyframes: Sequence[Keyframe], artworks: Sequence[Artwork]) -> list[list[ForcedPair]]:
+    """Per keyframe, the boundaries each of its pins joins (:func:`~.morphing.boundary_pins.pinned_boundaries`)."""
+    out: list[list[ForcedPair]] = []
     for k, kf in enumerate(keyframes):
-        nxt = track.members[k + 1] if k + 1 < n else None
-        main = first and track.members[k] == (0, None) and nxt == (0, None)
-        out.append(replace(kf, outline=track.outlines[k], pins=kf.pins if main else None))
+        has_pins = kf.pins is not None and np.size(kf.pins) > 0 and k + 1 < len(keyframes)
+        out.append(
+            pinned_boundaries(np.asarray(kf.pins), artworks[k], artworks[k + 1], _where(k, kf)) if has_pins else []
+        )
     return out
+
+
+def _matched(
+    keyframes: Sequence[Keyframe],
+    artworks: Sequence[Artwork],
+    pinned: list[list[ForcedPair]],
+    forced: Sequence[Sequence[ForcedPair]] | None,
+    loop: bool,
+) -> list[list[BoundaryPair]]:
+    """Every segment's pairing: the pairs given, then the pins', then the matching of the rest."""
+    n = len(artworks)
+    out = []
+    for k in range(n if loop else n - 1):
+        given = list(forced[k]) if forced is not None and k < len(forced) and k < n - 1 else []
+        try:
+            out.append(match_boundaries(artworks[k], artworks[(k + 1) % n], forced=pin_pairs(pinned[k], given)))
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"{_where(k, keyframes[k])}: boundary_pairs: {exc}") from None
+    return out
+
+
+def _routed(
+    keyframes: Sequence[Keyframe], pinned: list[list[ForcedPair]], tracks: list[Track]
+) -> list[list[np.ndarray | None]]:
+    """Per track, per keyframe, the pins of that keyframe on the track's boundary (None: none)."""
+    n = len(keyframes)
+    out: list[list[np.ndarray | None]] = [[None] * n for _ in tracks]
+    for k, kf in enumerate(keyframes):
+        if pinned[k]:
+            here = [t.members[k] for t in tracks]
+            there = [t.members[k + 1] for t in tracks]
+            for t, pins in enumerate(route_pins(np.asarray(kf.pins), pinned[k], here, there, _where(k, kf))):
+                out[t][k] = pins
+    return out
+
+
+def _track_keyframes(keyframes: Sequence[Keyframe], track: Track, pins: list[np.ndarray | None]) -> list[Keyframe]:
+    """One track's keyframes: its outlines with the keyframes' times and timing, and the pins on its boundary."""
+    return [replace(kf, outline=track.outlines[k], pins=pins[k]) for k, kf in enumerate(keyframes)]
 
 
 def _orientation_flip(track: Track, morph: Morph) -> bool:

@@ -32,7 +32,7 @@ from .atomic import check_no_symlink_loop
 from .boundary_layout import BoundaryLayout, holes_outside
 from .cancel import ProgressFn, StopFn, check_stop
 from .contours import ContourInfo, extract_contour, load_image
-from .errors import Cancelled, ContourError, ExportError, InvalidInputError, ShapeMorphError
+from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import check_export_memory, export, format_entry_for_path
 from .export.registry import DEFAULT_SVG_MODE
 from .export.stream import CHUNK, FrameOutlines
@@ -40,7 +40,7 @@ from .forked_call import beside, can_fork
 from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
-from .morphing.boundary_matching import ForcedPair, match_boundaries
+from .morphing.boundary_matching import ForcedPair
 from .morphing.segment_report import SegmentReport
 from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
@@ -217,18 +217,14 @@ def fit_morph(
     """
     if artworks is None or all(len(a.parts) == 1 and not a.n_holes for a in artworks):
         return Morph(keyframes, settings, progress=progress, should_stop=should_stop, untangle=untangle)
-    pairs = None
-    if boundary_pairs is not None and any(boundary_pairs):
-        n = len(artworks)
-        pairs = []
-        for k in range(n if settings.loop else n - 1):
-            try:
-                forced = boundary_pairs[k] if k < n - 1 else ()  # a loop's return cannot be paired by hand
-                pairs.append(match_boundaries(artworks[k], artworks[(k + 1) % n], forced=forced))
-            except InvalidInputError as exc:
-                raise InvalidInputError(f"keyframe {k + 1} ({keyframes[k].name}): boundary_pairs: {exc}") from None
     return ArtworkMorph(
-        keyframes, artworks, settings, pairs=pairs, progress=progress, should_stop=should_stop, untangle=untangle
+        keyframes,
+        artworks,
+        settings,
+        forced=boundary_pairs,
+        progress=progress,
+        should_stop=should_stop,
+        untangle=untangle,
     )
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from matplotlib.path import Path as PolygonPath
@@ -184,3 +186,32 @@ def test_stand_ins_are_the_partner_at_a_quarter_size_at_the_anchor(b8o):
     source = arts[1].parts[0].holes[1]
     size = np.sqrt(abs(signed_area(stand_in)) / abs(signed_area(source)))
     assert size == pytest.approx(STAND_IN_SCALE)
+
+
+def _point_on(xy: np.ndarray, k: int = 0) -> list[float]:
+    return [float(v) for v in xy[k]]
+
+
+def test_a_pin_on_a_hole_pins_that_hole_and_pairs_it():
+    arts = [extract_artwork(glyph(c)) for c in "B8"]
+    auto, _ = glyph_morph("B8")
+    upper = next(t for t in auto.tracks if t.role == "hole" and t.members[0] == (0, 0))
+    other = 1 - upper.members[1][1]  # the 8's hole the B's hole 0 does not become by itself
+    pin = [_point_on(arts[0].parts[0].holes[0]), _point_on(arts[1].parts[0].holes[other])]
+    keys = [Keyframe(outline=a.parts[0].outer, image_size=a.image_size, pins=p) for a, p in zip(arts, ([pin], None))]
+    morph = ArtworkMorph(keys, arts)
+    track = next(i for i, t in enumerate(morph.tracks) if t.members[0] == (0, 0))
+    assert morph.tracks[track].members[1] == (0, other)  # the pin's pairing
+    np.testing.assert_allclose(morph.morphs[track].keyframes[0].pins, [pin])  # its morph goes through the pin
+    assert morph.morphs[0].keyframes[0].pins is None  # not the outer boundary's
+
+
+def test_pins_that_cannot_hold_are_named():
+    arts = [extract_artwork(glyph(c)) for c in "B8"]
+    across = [_point_on(arts[0].parts[0].outer), _point_on(arts[1].parts[0].holes[0])]
+    keys = [Keyframe(outline=a.parts[0].outer, image_size=a.image_size, name=n) for a, n in zip(arts, "B8")]
+    with pytest.raises(InvalidInputError, match=r"keyframe 1 \(B\): pin 1 joins an outer boundary to a hole"):
+        ArtworkMorph([dataclasses.replace(keys[0], pins=[across]), keys[1]], arts)
+    holes = [_point_on(arts[0].parts[0].holes[0]), _point_on(arts[1].parts[0].holes[0])]
+    with pytest.raises(InvalidInputError, match="pin 1 joins two boundaries that the pairing keeps apart"):
+        ArtworkMorph([dataclasses.replace(keys[0], pins=[holes]), keys[1]], arts, forced=[[((0, 0), (0, 1))]])

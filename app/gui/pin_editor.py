@@ -25,7 +25,7 @@ from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from .document import Document
-from .qt_draw import OUTLINE_COLOUR, hue_colours, outline_path, rgba_to_qimage
+from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hue_colours, outline_path, rgba_to_qimage
 
 #: a click within this many screen pixels of an outline snaps to it; of a pin's end, grabs that pin
 SNAP_PX = 24.0
@@ -38,10 +38,15 @@ MARGIN = 14.0
 Pin = tuple[tuple[float, float], tuple[float, float]]
 
 
-def _snap(outline, point):
+def _snap(data: dict, point):
+    """The nearest point of the side's outline, or of any of its parts and holes when it has artwork."""
+    if data.get("artwork") is not None:
+        from shapes_core.morphing.boundary_pins import snap_to_boundaries
+
+        return snap_to_boundaries(data["artwork"], point)
     from shapes_core.shape_space.pins import snap_to_outline  # the shape space loads slowly: not at start
 
-    return snap_to_outline(outline, point)
+    return snap_to_outline(data["outline"], point)
 
 
 class PinCanvas(QWidget):
@@ -138,7 +143,7 @@ class PinCanvas(QWidget):
         data = self.sides[side]
         if data is None:
             return None
-        point, distance = _snap(data["outline"], self.to_image(side, pos))
+        point, distance = _snap(data, self.to_image(side, pos))
         if distance * self._screen_scale(side) > SNAP_PX:
             return None
         return float(point[0]), float(point[1])
@@ -192,7 +197,7 @@ class PinCanvas(QWidget):
         if data is None:
             return
         if self.selected_kind == "pins":
-            point, _ = _snap(data["outline"], self.to_image(side, event.position()))
+            point, _ = _snap(data, self.to_image(side, event.position()))
         else:
             point = self.to_image(side, event.position())
         ends = list(self._drag_pins[k])
@@ -266,6 +271,10 @@ class PinCanvas(QWidget):
         else:
             p.setPen(QPen(OUTLINE_COLOUR, 2.0))
             p.drawPath(outline_path(data["outline"], tr))
+        if data.get("artwork") is not None:  # the other parts and the holes, where pins may go too
+            p.setPen(QPen(OUTLINE_COLOUR, 1.5, Qt.PenStyle.DashLine))
+            for xy in artwork_boundaries(data["artwork"])[1:]:
+                p.drawPath(outline_path(xy, tr))
         font = QFont(p.font())
         font.setBold(True)
         p.setFont(font)
@@ -374,7 +383,8 @@ class PinEditor(QWidget):
         else:
             a, b = self.doc.item(uid), self.doc.next_item(uid)
             matched = self.correspondence(a.uid, b.uid) if b is not None else None
-            canvas.sides = [self._side(a, "A", matched, 0), self._side(b, "B", matched, 1)]
+            parts = not self.doc.settings.main_part_only  # pins may go on every part and hole
+            canvas.sides = [self._side(a, "A", matched, 0, parts), self._side(b, "B", matched, 1, parts)]
             if list(a.entry.pins) != canvas.pins or list(a.entry.interior_pins) != canvas.inner:
                 canvas.selected = None
             canvas.pins, canvas.inner = list(a.entry.pins), list(a.entry.interior_pins)
@@ -384,11 +394,13 @@ class PinEditor(QWidget):
         canvas.update()
 
     @staticmethod
-    def _side(item, letter, matched, index) -> dict | None:
+    def _side(item, letter, matched, index, parts: bool = True) -> dict | None:
         if item is None or item.outline is None:
             return None
         band = None if matched is None else matched[index]
-        return {"outline": item.outline, "image": item.image, "band": band, "title": f"{letter}: {item.name}"}
+        artwork = item.artwork if parts and item.artwork is not None and _several(item.artwork) else None
+        title = f"{letter}: {item.name}"
+        return {"outline": item.outline, "image": item.image, "band": band, "title": title, "artwork": artwork}
 
     def say(self, text: str, refused: bool = False) -> None:
         colour = "#b41e1e" if refused else "#444444"
@@ -403,12 +415,26 @@ class PinEditor(QWidget):
             return None
         return a.outline, b.outline
 
+    def _artworks(self):
+        """The two keyframes' artwork when the morph keeps their parts and holes, else None."""
+        uid = self.uid()
+        a = self.doc.item(uid) if uid is not None else None
+        b = self.doc.next_item(uid) if uid is not None else None
+        if a is None or b is None or a.artwork is None or b.artwork is None or self.doc.settings.main_part_only:
+            return None
+        return (a.artwork, b.artwork) if _several(a.artwork) or _several(b.artwork) else None
+
     def _apply(self, pins: list[Pin], label: str, kind: str = "pins") -> bool:
         outlines = self._outlines()
         uid = self.uid()
         if outlines is None or uid is None:
             return False
-        if kind == "pins":
+        artworks = self._artworks()
+        if kind == "pins" and artworks is not None:  # pins on any part or hole, one pair of boundaries each
+            from shapes_core.morphing.boundary_pins import artwork_pins_problem
+
+            problem = artwork_pins_problem(artworks[0], artworks[1], np.array(pins, float).reshape(-1, 2, 2))
+        elif kind == "pins":
             from shapes_core.shape_space.pins import pins_problem  # the shape space loads slowly: not at start
 
             problem = pins_problem(outlines[0], outlines[1], np.array(pins, float).reshape(-1, 2, 2))
@@ -456,6 +482,11 @@ class PinEditor(QWidget):
             cleared = self._apply([], "Clear pins") or cleared
         if cleared:
             self.say("Pins cleared")
+
+
+def _several(artwork) -> bool:
+    """Whether an artwork has more than one outline (a second part or a hole)."""
+    return len(artwork.parts) > 1 or artwork.n_holes > 0
 
 
 def _pin_name(kind: str, index: int) -> str:

@@ -86,3 +86,28 @@ def test_a_project_s_boundary_pairs_are_used_and_kept_by_the_app(qtbot, make_win
     wait_for_frames(w, timeout=60000)
     assert w.files.save_to(tmp_path / "q.smproj")
     assert load_project(tmp_path / "q.smproj").keyframes[0].boundary_pairs == (((1, None), None),)
+
+
+def test_pins_on_holes_in_the_pin_editor_pin_those_holes(qtbot, make_window, wait_for_frames, tmp_path):
+    from PySide6.QtCore import QPointF, Qt
+    from PySide6.QtTest import QTest
+
+    w = make_window(frames=5)
+    w.files.add_images([_glyph_png(tmp_path, "B", "B"), _glyph_png(tmp_path, "8", "eight")])
+    wait_for_frames(w, timeout=60000)
+    w.resize(1400, 900)
+    a, b = w.doc.keyframes
+    w.keyframe_panel.select(a.uid)
+    w.pins_action.trigger()
+    canvas = w.pin_editor.canvas
+    auto = next(t for t in w.session.morph.tracks if t.members[0] == (0, 0)).members[1][1]
+    other = 1 - auto  # pin B's hole 0 to the 8's hole it would not become
+    for side, xy in ((0, a.artwork.parts[0].holes[0][10]), (1, b.artwork.parts[0].holes[other][10])):
+        QTest.mouseClick(canvas, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier,
+                         canvas.transform(side).map(QPointF(*xy)).toPoint())  # fmt: skip
+    assert len(a.entry.pins) == 1  # the click snapped onto the holes, not the outer boundaries
+    wait_for_frames(w, timeout=60000)
+    track = next(t for t in w.session.morph.tracks if t.members[0] == (0, 0))
+    assert track.members[1] == (0, other)
+    ((end_a, _),) = a.entry.pins
+    assert np.min(np.linalg.norm(a.artwork.parts[0].holes[0] - end_a, axis=1)) < 1.5
