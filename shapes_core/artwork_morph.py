@@ -40,7 +40,7 @@ from .morphing.keyframes import align_keyframes
 from .morphing.segment_report import SegmentReport
 from .morphing.timing import MorphTiming
 from .morphing.tracks import Track, build_tracks
-from .polygon import area_centroid, signed_area
+from .polygon import area_centroid, polygon_length, signed_area
 from .settings import MorphSettings
 from .shape_space.pose import ChainAlignment
 from .shape_space.space import ShapeSpace
@@ -48,6 +48,8 @@ from .topology import Artwork, Part
 
 #: the shape distance a boundary's appearing or vanishing counts as in the keyframe timing
 APPEAR_DISTANCE = 1.0
+#: the fewest shape-space samples of a track (a part or hole much shorter than the longest one)
+MIN_TRACK_SAMPLES = 48
 
 
 class ArtworkMorph:
@@ -118,14 +120,15 @@ class ArtworkMorph:
         keep = replace(settings, pose="keep")
         routed = _routed(keyframes, pinned, self.tracks)
         per_track = [_track_keyframes(keyframes, track, routed[i]) for i, track in enumerate(self.tracks)]
+        track_settings = _track_settings(self.tracks, keep)
         check_stop(should_stop, "cancelled while aligning keyframes")
-        chains = [align_keyframes(kfs, keep) for kfs in per_track]
+        chains = [align_keyframes(kfs, s) for kfs, s in zip(per_track, track_settings)]
         report(0.2)
-        timing = MorphTiming.build(keyframes, settings, self._distances(chains, keep))
+        timing = MorphTiming.build(keyframes, settings, self._distances(chains, track_settings))
         self.morphs: list[Morph] = []
-        for i, (kfs, chain) in enumerate(zip(per_track, chains)):
+        for i, (kfs, chain, own) in enumerate(zip(per_track, chains, track_settings)):
             check_stop(should_stop, "cancelled while fitting the path")
-            self.morphs.append(Morph(kfs, keep, alignment=chain, untangle=untangle, timing=timing))
+            self.morphs.append(Morph(kfs, own, alignment=chain, untangle=untangle, timing=timing))
             report(0.2 + 0.8 * (i + 1) / len(per_track))
         self.flipped = [_orientation_flip(track, m) for track, m in zip(self.tracks, self.morphs)]
         self.keyframes = keyframes
@@ -134,12 +137,13 @@ class ArtworkMorph:
         self.layout = BoundaryLayout(counts, tuple(t.role for t in self.tracks), tuple(t.parent for t in self.tracks))
         self.keyframe_outlines: list[np.ndarray] = list(self.outlines(self.times[:n]))
 
-    def _distances(self, chains: list, settings: MorphSettings) -> np.ndarray:
+    def _distances(self, chains: list, track_settings: list[MorphSettings]) -> np.ndarray:
         """The segments' shape distances for the timing: each track's, weighted by its size."""
-        realign = settings.rotation_limit is None
-        space = ShapeSpace(n_samples=settings.n_samples, elastic=settings.elastic, realign=realign)
+        settings = track_settings[0]
         total, weights = 0.0, 0.0
-        for track, chain in zip(self.tracks, chains):
+        for track, chain, own in zip(self.tracks, chains, track_settings):
+            realign = own.rotation_limit is None
+            space = ShapeSpace(n_samples=own.n_samples, elastic=own.elastic, realign=realign)
             q = chain.q
             ends = np.roll(q, -1, axis=0) if settings.loop else q[1:]
             starts = q if settings.loop else q[:-1]
@@ -327,6 +331,19 @@ def _routed(
     return out
 
 
+def _track_settings(tracks: list[Track], settings: MorphSettings) -> list[MorphSettings]:
+    """Each track's settings: ``settings`` with samples in proportion to the track's length against the
+    longest track's (which has ``settings.n_samples``), at least :data:`MIN_TRACK_SAMPLES`: a small dot
+    needs fewer samples than the letter it dots, and the fit and frames cost in proportion to them."""
+    lengths = [max(float(polygon_length(xy)) for xy, p in zip(t.outlines, t.present) if p) for t in tracks]
+    longest = max(lengths)
+    out = []
+    for length in lengths:
+        n = int(np.clip(np.ceil(settings.n_samples * length / longest), MIN_TRACK_SAMPLES, settings.n_samples))
+        out.append(settings if n == settings.n_samples else replace(settings, n_samples=n))
+    return out
+
+
 def _track_keyframes(keyframes: Sequence[Keyframe], track: Track, pins: list[np.ndarray | None]) -> list[Keyframe]:
     """One track's keyframes: its outlines with the keyframes' times and timing, and the pins on its boundary."""
     return [replace(kf, outline=track.outlines[k], pins=pins[k]) for k, kf in enumerate(keyframes)]
@@ -378,4 +395,4 @@ def _normalised(
     return out_art, out_kf, places
 
 
-__all__ = ["APPEAR_DISTANCE", "ArtworkMorph", "BoundaryLayout"]
+__all__ = ["APPEAR_DISTANCE", "MIN_TRACK_SAMPLES", "ArtworkMorph", "BoundaryLayout"]

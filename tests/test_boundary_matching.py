@@ -127,3 +127,32 @@ def test_a_pairing_that_names_what_is_not_there_is_refused(forced, message):
     b, eight = extract_artwork(glyph("B")), extract_artwork(glyph("8"))
     with pytest.raises(InvalidInputError, match=message):
         match_boundaries(b, eight, forced=forced)
+
+
+def _dots(shift: float, n: int = 5) -> Artwork:
+    """An n x n grid of discs of slightly different sizes, moved right by ``shift`` pixels."""
+    t = np.linspace(0, 2 * np.pi, 40, endpoint=False)
+    parts = []
+    for k in range(n * n):
+        r = 6 + 0.2 * k
+        centre = np.array([40 + 40 * (k % n) + shift, 40 + 40 * (k // n)])
+        parts.append(Part(centre + r * np.column_stack([np.cos(t), np.sin(t)])))
+    parts.sort(key=lambda p: -abs(float(np.sum(p.outer[:, 0] * np.roll(p.outer[:, 1], -1)))))
+    return Artwork(tuple(parts), (260, 260))
+
+
+def test_many_parts_are_matched_to_their_neighbours_with_a_linear_number_of_shape_distances(monkeypatch):
+    from shapes_core.shape_space import ShapeSpace
+
+    calls = []
+    original = ShapeSpace.distance
+    monkeypatch.setattr(
+        ShapeSpace, "distance", lambda self, x, y, elastic=None: calls.append(1) or original(self, x, y)
+    )
+    a, b = _dots(0.0), _dots(6.0)
+    pairs = match_boundaries(a, b)
+    for p in pairs:
+        assert p.paired
+        moved = b.parts[p.part_b].outer.mean(axis=0) - a.parts[p.part_a].outer.mean(axis=0)
+        np.testing.assert_allclose(moved, [6.0, 0.0], atol=1e-9)  # each disc became itself, moved
+    assert len(calls) <= 2 * 4 * 25  # at most CANDIDATES partners a side, not all 625 pairs

@@ -42,6 +42,8 @@ UNPAIRED_COST = 1.0
 MATCH_SAMPLES = 64
 #: a cost no assignment takes
 _NEVER = 1e9
+#: with more boundaries than this on a side, each is compared by shape only with this many nearest partners
+CANDIDATES = 4
 
 #: a boundary of a keyframe: ``(part, hole)``, hole None for the part's outer boundary
 BoundaryRef = tuple[int, int | None]
@@ -277,7 +279,7 @@ def _assign(
     n, m = len(xs), len(ys)
     if n == 0 or m == 0:
         return [(i, None, UNPAIRED_COST) for i in range(n)] + [(None, j, UNPAIRED_COST) for j in range(m)]
-    pair = np.array([[_pair_cost(x, y, frame_x, frame_y, space) for y in ys] for x in xs])
+    pair = _pair_costs(xs, ys, frame_x, frame_y, space, rule[0])
     big = _NEVER  # no pair of two "nobody"s is worth anything; an unpaired boundary costs UNPAIRED_COST
     made, lonely_rows, lonely_cols = rule
     allowed = np.ones((n, m), bool)
@@ -287,7 +289,7 @@ def _assign(
     allowed[sorted(lonely_rows), :] = False
     allowed[:, sorted(lonely_cols)] = False
     cost = np.full((n + m, m + n), big)
-    cost[:n, :m] = np.where(allowed, pair, big)
+    cost[:n, :m] = np.where(allowed & np.isfinite(pair), pair, big)
     for i, j in made:
         cost[i, j] = -big  # taken whatever the rest costs
     cost[:n, m:] = np.where(np.eye(n, dtype=bool), UNPAIRED_COST, big)
@@ -307,13 +309,41 @@ def _assign(
     return out
 
 
-def _pair_cost(x: np.ndarray, y: np.ndarray, frame_x: _Frame, frame_y: _Frame, space: ShapeSpace) -> float:
-    """Cost of making boundary ``x`` (of the artwork in ``frame_x``) the boundary ``y`` (in ``frame_y``):
-    elastic shape distance + position and size in their artworks (see the module docstring)."""
-    shape = space.distance(x, y)
-    position = float(np.linalg.norm(frame_x.place(_centroid(x)) - frame_y.place(_centroid(y))))
-    size = abs(np.log(np.sqrt(_area(x)) / frame_x.size) - np.log(np.sqrt(_area(y)) / frame_y.size))
-    return float(shape + POSITION_WEIGHT * position + SIZE_WEIGHT * size)
+def _pair_costs(
+    xs: list[np.ndarray],
+    ys: list[np.ndarray],
+    frame_x: _Frame,
+    frame_y: _Frame,
+    space: ShapeSpace,
+    made: list[tuple[int, int]],
+) -> np.ndarray:
+    """Costs (n, m) of making boundary ``xs[i]`` the boundary ``ys[j]``: elastic shape distance + position and
+    size in their artworks (see the module docstring); ``inf`` for a pair that no optimal assignment makes.
+
+    The position and size terms are cheap, the shape distance is not (a geodesic each): it is computed only
+    for the pairs whose cheap terms stay under the cost of leaving both unpaired (a dearer pair is never
+    optimal), and, with many boundaries, only for each one's :data:`CANDIDATES` cheapest partners (and the
+    pairs ``made`` by the user), so that artwork of dozens of parts is matched in about linear time."""
+    place_x = np.array([frame_x.place(_centroid(x)) for x in xs])
+    place_y = np.array([frame_y.place(_centroid(y)) for y in ys])
+    size_x = np.log(np.sqrt([_area(x) for x in xs]) / frame_x.size)
+    size_y = np.log(np.sqrt([_area(y) for y in ys]) / frame_y.size)
+    position = np.linalg.norm(place_x[:, None] - place_y[None], axis=-1)
+    cheap = POSITION_WEIGHT * position + SIZE_WEIGHT * np.abs(size_x[:, None] - size_y[None])
+    wanted = cheap < 2 * UNPAIRED_COST
+    if len(xs) > CANDIDATES or len(ys) > CANDIDATES:
+        near = np.zeros_like(wanted)
+        rows = np.argsort(cheap, axis=1)[:, :CANDIDATES]
+        near[np.arange(len(xs))[:, None], rows] = True
+        cols = np.argsort(cheap, axis=0)[:CANDIDATES]
+        near[cols, np.arange(len(ys))[None]] = True
+        wanted &= near
+    for i, j in made:
+        wanted[i, j] = True
+    out = np.full(cheap.shape, np.inf)
+    for i, j in zip(*np.nonzero(wanted)):
+        out[i, j] = cheap[i, j] + space.distance(xs[i], ys[j])
+    return out
 
 
 def _area(xy: np.ndarray) -> float:
@@ -349,6 +379,7 @@ def _inside_point(target: np.ndarray, part: Part, resolution: int = 120) -> np.n
 
 
 __all__ = [
+    "CANDIDATES",
     "MATCH_SAMPLES",
     "POSITION_WEIGHT",
     "SIZE_WEIGHT",
