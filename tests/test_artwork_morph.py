@@ -215,3 +215,20 @@ def test_pins_that_cannot_hold_are_named():
     holes = [_point_on(arts[0].parts[0].holes[0]), _point_on(arts[1].parts[0].holes[0])]
     with pytest.raises(InvalidInputError, match="pin 1 joins two boundaries that the pairing keeps apart"):
         ArtworkMorph([dataclasses.replace(keys[0], pins=[holes]), keys[1]], arts, forced=[[((0, 0), (0, 1))]])
+
+
+def test_pose_normalize_centres_each_keyframe_s_artwork_at_one_size():
+    morph, arts = glyph_morph("B8", MorphSettings(pose="normalize"))
+    w, h = morph.frame_size
+    sizes = []
+    for k in range(2):
+        frame = morph.layout.split(morph.keyframe_outlines[k])
+        outers = [b for b, role in zip(frame, morph.layout.roles) if role == "outer"]
+        area = sum(abs(float(signed_area(o))) for o in outers)
+        centre = sum(abs(float(signed_area(o))) * area_centroid(o) for o in outers) / area
+        np.testing.assert_allclose(centre, [w / 2, h / 2], atol=1.0)
+        sizes.append(np.sqrt(area))
+        assert iou(coverage(frame, (w, h), rule="even-odd") > 127, coverage(frame, (w, h)) > 127) > 0.99
+    assert sizes[0] == pytest.approx(sizes[1], rel=0.02)  # one size: the ink's area
+    sources, holes = morph.part_pictures(0)  # back in the images' pixels, for the picture fill
+    np.testing.assert_allclose(sources[0].min(axis=0), arts[0].parts[0].outer.min(axis=0), atol=1.0)
