@@ -288,3 +288,16 @@ def test_svg_mode_layered_from_the_command_line(tmp_path, glyph_files, capsys):
         a for a in build_parser()._subparsers._group_actions[0].choices["batch"]._actions if a.dest == "svg_mode"
     )
     assert tuple(action.choices) == SVG_MODES
+
+
+def test_one_outline_keyframes_give_the_frames_of_before_byte_for_byte(tmp_path):
+    from app.cli import sample_keyframe_paths
+
+    samples = [str(p) for p in sample_keyframe_paths()]
+    assert all(extract_artwork(p).n_holes == 0 and len(extract_artwork(p).parts) == 1 for p in samples)
+    out_all, out_main = tmp_path / "all.npz", tmp_path / "main.npz"
+    assert main(["batch", *samples, "-o", str(out_all), "--frames", "9", "--quiet"]) == 0
+    assert main(["batch", *samples, "-o", str(out_main), "--frames", "9", "--quiet", "--main-part-only"]) == 0
+    every, only_main = load_outlines(out_all), load_outlines(out_main)
+    assert every["layout"] is None  # one outline a frame: layout version 1, as before
+    np.testing.assert_array_equal(every["outlines"], only_main["outlines"])
