@@ -150,10 +150,7 @@ def checked_boundary_pairs(pairs: Any, where: str) -> tuple:
         Not a list of such pairs of non-negative integers, both sides null, or too many.
     """
     expected = "a list of pairs [[part, hole], [part, hole]] (hole null for an outer boundary; a side null)"
-    if isinstance(pairs, (str, bytes, dict)) or not hasattr(pairs, "__len__"):
-        raise InvalidOptionError(where, expected, pairs)
-    if len(pairs) > MAX_BOUNDARY_PAIRS:
-        raise InvalidOptionError(where, problem=f"has {len(pairs)} pairs; at most {MAX_BOUNDARY_PAIRS} are allowed")
+    _check_list(pairs, where, expected, MAX_BOUNDARY_PAIRS, "pairs")
     out = []
     for pair in pairs:
         if isinstance(pair, (str, bytes, dict)) or not hasattr(pair, "__len__") or len(pair) != 2:
@@ -279,6 +276,14 @@ class OutputOptions:
 MAX_PINS = 200
 
 
+def _check_list(value: Any, where: str, expected: str, most: int, what: str) -> None:
+    """:class:`InvalidOptionError` unless ``value`` is a list (not a string or a mapping) of at most ``most``."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__len__"):
+        raise InvalidOptionError(where, expected, value)
+    if len(value) > most:
+        raise InvalidOptionError(where, problem=f"has {len(value)} {what}; at most {most} are allowed")
+
+
 def checked_pins(pins: Any, where: str) -> tuple:
     """``pins`` as a tuple of ``((x, y), (x, y))`` float pairs, at most :data:`MAX_PINS`.
 
@@ -288,10 +293,7 @@ def checked_pins(pins: Any, where: str) -> tuple:
         Not a list of pairs of points of finite numbers, or too many.
     """
     expected = "a list of pin pairs [[x, y], [x, y]] of numbers"
-    if isinstance(pins, (str, bytes, dict)) or not hasattr(pins, "__len__"):
-        raise InvalidOptionError(where, expected, pins)
-    if len(pins) > MAX_PINS:
-        raise InvalidOptionError(where, problem=f"has {len(pins)} pins; at most {MAX_PINS} are allowed")
+    _check_list(pins, where, expected, MAX_PINS, "pins")
     out = []
     for pair in pins:
         try:
