@@ -48,6 +48,9 @@ HOLE_FRACTION = 0.02
 
 #: the role of a boundary in its part
 Role = Literal["outer", "hole"]
+#: one boundary of an artwork: ``(part, hole)``, hole None for the part's outer boundary (parts and their holes
+#: numbered from 0, largest first, as ``shapemorph contour`` lists them and project files name them)
+BoundaryRef = tuple[int, int | None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,6 +94,19 @@ class Artwork:
             out.append((part.outer, "outer", k))
             out.extend((hole, "hole", k) for hole in part.holes)
         return out
+
+    def refs(self) -> list[tuple[BoundaryRef, np.ndarray]]:
+        """Every boundary with its reference ``(part, hole)``, in the order of :meth:`boundaries`."""
+        out: list[tuple[BoundaryRef, np.ndarray]] = []
+        for k, part in enumerate(self.parts):
+            out.append(((k, None), part.outer))
+            out.extend(((k, h), hole) for h, hole in enumerate(part.holes))
+        return out
+
+    def outline_of(self, ref: BoundaryRef) -> np.ndarray:
+        """The boundary ``ref`` (``(part, hole)``, hole None for the outer boundary)."""
+        part = self.parts[ref[0]]
+        return part.outer if ref[1] is None else part.holes[ref[1]]
 
     def same_as(self, other: object) -> bool:
         """Whether ``other`` is an artwork of the very same boundaries (every coordinate equal) and size."""
@@ -239,4 +255,11 @@ def _trace_hole(
     return np.ascontiguousarray(_smoothed(xy, smoothing)[::-1])  # holes turn the other way
 
 
-__all__ = ["Artwork", "Part", "Role", "extract_artwork"]
+__all__ = [
+    "HOLE_FRACTION",
+    "Artwork",
+    "BoundaryRef",
+    "Part",
+    "Role",
+    "extract_artwork",
+]

@@ -63,12 +63,9 @@ def _about_topology(warning: str) -> bool:
 
 def _other_boundaries(art) -> list:
     """Every boundary of the artwork but the main part's outer one, named as ``boundary_pairs`` number them."""
-    out = []
-    for k, part in enumerate(art.parts):
-        if k:
-            out.append((f"part {k}", part.outer))
-        out.extend((f"hole {h} of part {k}", hole) for h, hole in enumerate(part.holes))
-    return out
+    return [
+        (f"part {part}" if hole is None else f"hole {hole} of part {part}", xy) for (part, hole), xy in art.refs()[1:]
+    ]
 
 
 __all__ = ["cmd_contour"]

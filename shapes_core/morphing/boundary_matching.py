@@ -30,7 +30,7 @@ from scipy.optimize import linear_sum_assignment
 from ..errors import InvalidInputError
 from ..polygon import area_centroid, signed_area
 from ..shape_space import ShapeSpace
-from ..topology import Artwork, Part
+from ..topology import Artwork, BoundaryRef, Part
 
 #: weight of the position term (a displacement of the artwork's whole size costs this much)
 POSITION_WEIGHT = 1.0
@@ -45,8 +45,6 @@ _NEVER = 1e9
 #: with more boundaries than this on a side, each is compared by shape only with this many nearest partners
 CANDIDATES = 4
 
-#: a boundary of a keyframe: ``(part, hole)``, hole None for the part's outer boundary
-BoundaryRef = tuple[int, int | None]
 #: a pairing the user asked for: this keyframe's boundary and the next one's (None: it vanishes / appears)
 ForcedPair = tuple[BoundaryRef | None, BoundaryRef | None]
 

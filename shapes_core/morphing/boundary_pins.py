@@ -17,21 +17,13 @@ from numpy.typing import ArrayLike
 
 from ..errors import InvalidInputError
 from ..polygon import nearest_fractions
-from ..topology import Artwork
-from .boundary_matching import BoundaryRef, ForcedPair
-
-
-def _refs(art: Artwork) -> list[tuple[BoundaryRef, np.ndarray]]:
-    out: list[tuple[BoundaryRef, np.ndarray]] = []
-    for p, part in enumerate(art.parts):
-        out.append(((p, None), part.outer))
-        out.extend(((p, h), hole) for h, hole in enumerate(part.holes))
-    return out
+from ..topology import Artwork, BoundaryRef
+from .boundary_matching import ForcedPair
 
 
 def nearest_boundary(art: Artwork, points: np.ndarray) -> list[BoundaryRef]:
     """The boundary of ``art`` nearest to each of ``points`` (m, 2)."""
-    refs = _refs(art)
+    refs = art.refs()
     distances = np.stack([nearest_fractions(np.asarray(xy, float), points)[1] for _, xy in refs])
     return [refs[int(i)][0] for i in np.argmin(distances, axis=0)]
 
@@ -104,7 +96,7 @@ def artwork_pins_problem(a: Artwork, b: Artwork, pins: np.ndarray) -> str | None
             return f"pin {j + 1} joins an outer boundary to a hole"
         if partner_of_a.setdefault(x, y) != y or partner_of_b.setdefault(y, x) != x:
             return f"pin {j + 1} pins a boundary to a second one (each part or hole becomes one other)"
-    outlines_a, outlines_b = dict(_refs(a)), dict(_refs(b))
+    outlines_a, outlines_b = dict(a.refs()), dict(b.refs())
     for x, y in partner_of_a.items():
         group = np.array([pins[j] for j, end in enumerate(ends) if end == (x, y)])
         problem = pins_problem(outlines_a[x], outlines_b[y], group)
@@ -117,7 +109,7 @@ def snap_to_boundaries(art: Artwork, point: ArrayLike) -> tuple[np.ndarray, floa
     """The point of any boundary of ``art`` nearest ``point`` (2,), and its distance."""
     from ..shape_space.pins import snap_to_outline
 
-    best = min((snap_to_outline(xy, point) for _, xy in _refs(art)), key=lambda found: found[1])
+    best = min((snap_to_outline(xy, point) for _, xy in art.refs()), key=lambda found: found[1])
     return best[0], best[1]
 
 

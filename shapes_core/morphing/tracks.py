@@ -22,14 +22,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..polygon import area_centroid
-from ..topology import Artwork, Role
+from ..topology import Artwork, BoundaryRef, Role
 from .boundary_matching import BoundaryPair
 
 #: a stand-in is its nearest present outline at this share of its size (the envelope then takes it to 0)
 STAND_IN_SCALE = 0.25
 
-#: a boundary of one keyframe: ``(part, hole)``, hole None for the part's outer boundary
-BoundaryId = tuple[int, int | None]
+#: a boundary of one keyframe (:data:`shapes_core.topology.BoundaryRef`)
+BoundaryId = BoundaryRef
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,19 +83,6 @@ class Track:
         u = np.clip(np.asarray(u, float), 0.0, 1.0)
         step = u * u * (3.0 - 2.0 * u)
         return ends[..., 0] + (ends[..., 1] - ends[..., 0]) * step
-
-
-def _ids(art: Artwork) -> list[BoundaryId]:
-    out: list[BoundaryId] = []
-    for p, part in enumerate(art.parts):
-        out.append((p, None))
-        out.extend((p, h) for h in range(len(part.holes)))
-    return out
-
-
-def _outline(art: Artwork, bid: BoundaryId) -> np.ndarray:
-    part = art.parts[bid[0]]
-    return part.outer if bid[1] is None else part.holes[bid[1]]
 
 
 def _side_a(pair: BoundaryPair) -> BoundaryId | None:
@@ -161,8 +148,8 @@ class _Chainer:
             self.members[tb] = [None] * self.n
             return
         # both tracks are in some keyframe together: one vanishes where the other appears
-        self.anchors[ta][nxt] = area_centroid(_outline(self.artworks[nxt], b))
-        self.anchors[tb][k] = area_centroid(_outline(self.artworks[k], a))
+        self.anchors[ta][nxt] = area_centroid(self.artworks[nxt].outline_of(b))
+        self.anchors[tb][k] = area_centroid(self.artworks[k].outline_of(a))
 
 
 def build_tracks(
@@ -190,7 +177,7 @@ def build_tracks(
     if len(pairs) != expected:
         raise ValueError(f"{n} keyframes need {expected} segments of pairs, got {len(pairs)}")
     chainer = _Chainer(artworks)
-    for bid in _ids(artworks[0]):
+    for bid, _ in artworks[0].refs():
         chainer.new(0, bid)
     for k in range(n - 1):
         chainer.segment(k, k + 1, pairs[k], closing=False)
@@ -256,14 +243,14 @@ def _with_stand_ins(
     for k in range(n):
         bid = track.members[k]
         if bid is not None:
-            outlines.append(np.asarray(_outline(artworks[k], bid), float))
+            outlines.append(np.asarray(artworks[k].outline_of(bid), float))
             continue
         source, beside = _nearest_present(present, k, track.loop)
-        shape = np.asarray(_outline(artworks[source], _member(track, source)), float)
+        shape = np.asarray(artworks[source].outline_of(_member(track, source)), float)
         centre = area_centroid(shape)
         parent = tracks[track.parent] if track.parent is not None else None
         if parent is not None and not parent.present[beside] and parent.present[source]:
-            centre = area_centroid(np.asarray(_outline(artworks[source], _member(parent, source)), float))
+            centre = area_centroid(np.asarray(artworks[source].outline_of(_member(parent, source)), float))
         anchor = anchors.get(beside, centre)
         outlines.append(anchor + STAND_IN_SCALE * (shape - centre))
     ends = track.segment_ends()
