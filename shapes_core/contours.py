@@ -293,6 +293,17 @@ def _pil_to_array(im: Image.Image) -> np.ndarray:
 # --------------------------------------------------------------------------------------------------------------
 # Extraction
 # --------------------------------------------------------------------------------------------------------------
+#: the words of the extraction's notes about the pieces and holes that one outline leaves out
+PIECES_FOUND = "separate pieces found"
+HOLES_IGNORED = "ignored (only the outer boundary is kept)"
+
+
+def is_topology_note(note: str) -> bool:
+    """Whether an extraction note (:attr:`ContourInfo.warnings`) is about the other pieces or the holes, which
+    the morph of artwork keeps (:mod:`shapes_core.topology`): a caller that keeps them drops the note."""
+    return PIECES_FOUND in note or HOLES_IGNORED in note
+
+
 @overload
 def extract_contour(
     path_or_array: str | os.PathLike[str] | np.ndarray,
@@ -419,14 +430,14 @@ def extract_contour(
     notes = []
     n_pieces = piece.n_components - piece.n_specks
     if n_pieces > 1:
-        notes.append(f"{n_pieces} separate pieces found; kept the largest ({piece.area} pixels)")
+        notes.append(f"{n_pieces} {PIECES_FOUND}; kept the largest ({piece.area} pixels)")
     if piece.n_specks:
         s = "s" if piece.n_specks > 1 else ""
         notes.append(f"{piece.n_specks} speck{s} under {int(np.ceil(piece.speck_limit))} pixels dropped")
     if piece.touches_border:
         notes.append("the object touches the image border; its outline was closed along the edge")
     if n_holes:
-        notes.append(f"{n_holes} hole{'s' if n_holes > 1 else ''} ignored (only the outer boundary is kept)")
+        notes.append(f"{n_holes} hole{'s' if n_holes > 1 else ''} {HOLES_IGNORED}")
     if not return_info:
         return xy
     info = ContourInfo(

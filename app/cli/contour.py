@@ -23,7 +23,7 @@ def cmd_contour(args: argparse.Namespace, should_stop: Callable[[], bool]) -> in
     should_stop : callable () -> bool
         The run's interruption, checked after each step (reading, extracting) and before the output is written.
     """
-    from shapes_core.contours import extract_contour, load_image, save_contour
+    from shapes_core.contours import extract_contour, is_topology_note, load_image, save_contour
     from shapes_core.svg_input import is_svg, read_svg_artwork, render_svg
     from shapes_core.topology import Artwork, extract_artwork
 
@@ -44,7 +44,7 @@ def cmd_contour(args: argparse.Namespace, should_stop: Callable[[], bool]) -> in
         options = dict(threshold=args.threshold, invert=args.invert, smoothing=smoothing, max_pixels=max_pixels)
         xy, info = extract_contour(image, return_info=True, **options)
         art = None if args.main_part_only else extract_artwork(image, **options)
-        warnings = [w for w in info.warnings if art is None or not _about_topology(w)]
+        warnings = [w for w in info.warnings if art is None or not is_topology_note(w)]
     check_stop(should_stop, not_written)
     others = [] if art is None or args.main_part_only else _other_boundaries(art)
     save_contour(xy, args.output, image=image if args.output.suffix.lower() == ".png" else None, others=others)
@@ -54,11 +54,6 @@ def cmd_contour(args: argparse.Namespace, should_stop: Callable[[], bool]) -> in
     if others:  # numbered as a project's boundary_pairs name them
         print(f"  part 0: {len(xy)} points; " + "; ".join(f"{name}: {len(b)} points" for name, b in others))
     return EXIT_OK
-
-
-def _about_topology(warning: str) -> bool:
-    """Whether an extraction note is about the pieces and holes that the artwork keeps."""
-    return "separate pieces found" in warning or "ignored (only the outer boundary is kept)" in warning
 
 
 def _other_boundaries(art) -> list:

@@ -52,16 +52,13 @@ class SvgInfo:
     n_holes: int = 0
 
 
-#: the extraction's notes that no longer apply once every part and hole is morphed
-_TOPOLOGY_NOTES = ("separate pieces found", "ignored (only the outer boundary is kept)")
-
-
 def _without_topology_notes(info):
     """``info`` (a ContourInfo) with the notes on parts and holes left out: the morph keeps them."""
     import dataclasses
 
-    kept = [w for w in info.warnings if not any(note in w for note in _TOPOLOGY_NOTES)]
-    return dataclasses.replace(info, warnings=kept)
+    from shapes_core.contours import is_topology_note
+
+    return dataclasses.replace(info, warnings=[w for w in info.warnings if not is_topology_note(w)])
 
 
 def image_to_rgba8(img: np.ndarray) -> np.ndarray:
