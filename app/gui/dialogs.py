@@ -65,6 +65,17 @@ class Dialogs:
         """Show some information (the keyboard shortcuts, About)."""
         QMessageBox.information(parent, title, text)
 
+    def ask_restore(self, parent, text: str) -> bool:
+        """Whether to restore the unsaved project a crash left behind (:mod:`.recovery`); ``text`` says which."""
+        answer = QMessageBox.question(
+            parent,
+            "Restore unsaved changes?",
+            text,
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+            QMessageBox.StandardButton.Yes,
+        )
+        return answer == QMessageBox.StandardButton.Yes
+
     def error(self, parent, title: str, text: str) -> None:
         """Tell the user something went wrong (and what to do about it)."""
         QMessageBox.warning(parent, title, text)

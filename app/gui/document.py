@@ -560,6 +560,15 @@ class Document:
             self.dirty = False
             self._emit("dirty")
 
+    def mark_unsaved(self, path) -> None:
+        """Record that the document is the project ``path`` (None: untitled) with changes no file holds (a
+        project restored after a crash, :mod:`.recovery`)."""
+        path = None if path is None else Path(path)
+        if path != self.path:
+            self.path = path
+            self._emit("path")
+        self._touch()
+
     def mark_clean(self) -> None:
         """Record that nothing needs saving (the state the app started with)."""
         if self.dirty:

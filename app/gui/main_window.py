@@ -44,6 +44,7 @@ from .picture_fill import picture_fill_action
 from .pin_editor import PinEditor
 from .playback import Player, keyframe_step
 from .project_files import ProjectFiles
+from .recovery import offer_recovery, recovery_beside
 from .session import Session
 from .session_view import SessionView
 from .settings_panel import SettingsPanel
@@ -151,6 +152,7 @@ class MainWindow(QMainWindow):
             status=self._status, notice=self._notice, error=self._error, finished=self.exportFinished.emit
         )
         self.exporter = ExportController(self.session, runner, self.qsettings, self.export_progress)
+        self.recovery = recovery_beside(self.qsettings, self.doc, self)
         self._closing = False
         self.signal_exit_code: int | None = None
         self.close_wait_ms = self.CLOSE_WAIT_MS
@@ -501,6 +503,7 @@ class MainWindow(QMainWindow):
         """SIGINT, SIGTERM, SIGHUP (:mod:`.signal_route`): close the dialogs and the window without asking to
         save, the jobs cancelled; :func:`run_gui` then returns 128 + ``signum`` (the route calls it once)."""
         self.signal_exit_code = 128 + int(signum)
+        self.recovery.save_now()  # the unsaved changes, offered back at the next start
         self._closing = True  # no "save changes?" question: nobody may be there to answer it
         self.close_wait_ms = min(self.close_wait_ms, SIGNAL_CLOSE_WAIT_MS)
         close_other_windows(self)
@@ -514,6 +517,8 @@ class MainWindow(QMainWindow):
             event.ignore()
             return
         self._closing = True
+        if self.signal_exit_code is None:  # closed by the user, who saved or discarded: nothing to recover
+            self.recovery.discard()
         self.qsettings.setValue("window/geometry", self.saveGeometry())
         self.qsettings.setValue("window/state", self.saveState())
         self.qsettings.sync()
@@ -526,22 +531,26 @@ class MainWindow(QMainWindow):
         event.accept()
 
     def _wait_for_jobs(self):
-        central = self.centralWidget()
-        assert central is not None  # set in _build
-        for widget in (self.menuBar(), central, *self.findChildren(QDockWidget)):
-            widget.setEnabled(False)
-        for action in self.findChildren(QAction):
-            action.setEnabled(False)
-        names = ", ".join(self.running_jobs()) or "background jobs"
-        text = f"Closing: waiting for {names} to finish…"
+        text = f"Closing: waiting for {', '.join(self.running_jobs()) or 'background jobs'} to finish…"
         self._status(text)
-        self.statusBar().showMessage(text)
+        _disable_while_closing(self, text)
         self.close_timer.start()
 
     def _close_when_done(self):
         if self.pool.waitForDone(0):
             self.close_timer.stop()
             self.close()
+
+
+def _disable_while_closing(window: QMainWindow, text: str) -> None:
+    """Grey out the window's menus, panels and actions and say ``text``: it closes when its jobs end."""
+    central = window.centralWidget()
+    assert central is not None  # set in _build
+    for widget in (window.menuBar(), central, *window.findChildren(QDockWidget)):
+        widget.setEnabled(False)
+    for action in window.findChildren(QAction):
+        action.setEnabled(False)
+    window.statusBar().showMessage(text)
 
 
 def run_gui(images=(), project=None) -> int:
@@ -571,6 +580,7 @@ def run_gui(images=(), project=None) -> int:
         window.files.add_images(images)
     window.start_clean()
     window.show()
+    QTimer.singleShot(0, lambda: offer_recovery(window))  # a crash's unsaved changes, once the window shows
     code = app.exec()
     window.shutdown(-1)  # should the loop end another way: no job thread runs into interpreter shutdown
     route.close()

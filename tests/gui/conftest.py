@@ -25,6 +25,8 @@ class ScriptedDialogs:
         self.overwrite_asked: list[str] = []
         self.texts: list[tuple[str, str]] = []
         self.export_hook = None  # callable(settings, n_frames, frame_size) -> ExportSettings | None
+        self.restore_answer = False
+        self.restore_asked: list[str] = []
 
     def open_images(self, parent, folder):
         return list(self.images)
@@ -45,6 +47,10 @@ class ScriptedDialogs:
 
     def show_text(self, parent, title, text):
         self.texts.append((title, text))
+
+    def ask_restore(self, parent, text):
+        self.restore_asked.append(text)
+        return self.restore_answer
 
     def error(self, parent, title, text):
         self.errors.append((title, text))
