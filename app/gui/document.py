@@ -127,6 +127,19 @@ class Snapshot:
     settings: MorphSettings
     output: OutputOptions
 
+    def without(self, item: KeyframeItem) -> Snapshot:
+        """This snapshot as if ``item`` had never been added."""
+        return Snapshot(tuple(p for p in self.keyframes if p[0] is not item), self.settings, self.output)
+
+    def same_as(self, other: Snapshot) -> bool:
+        """Whether putting back ``other`` would change nothing of this one."""
+        return (
+            len(self.keyframes) == len(other.keyframes)
+            and all(a is c and b == d for (a, b), (c, d) in zip(self.keyframes, other.keyframes))
+            and self.settings == other.settings
+            and self.output == other.output
+        )
+
 
 EditListener = Callable[[str, Snapshot, Snapshot], None]
 
@@ -149,6 +162,8 @@ class Document:
     _observers: list[Observer] = field(default_factory=list, repr=False)
     #: ``on_edit(label, before, after)`` after every edit the user made (the undo stack records it)
     on_edit: EditListener | None = field(default=None, repr=False)
+    #: ``on_refused(item)`` after :meth:`remove` took out a refused keyframe (the undo stack forgets it)
+    on_refused: Callable[[KeyframeItem], None] | None = field(default=None, repr=False)
 
     # ------------------------------------------------------------------------------------------ observers
     def subscribe(self, callback: Observer) -> Callable[[], None]:
@@ -257,16 +272,20 @@ class Document:
             self._emit("keyframes")
         return new
 
-    def remove(self, uid: int) -> None:
-        """Remove keyframe ``uid``."""
+    def remove(self, uid: int, refused: bool = False) -> None:
+        """Remove keyframe ``uid``; ``refused``: as if it had never been added (its image cannot be used), no
+        edit: :attr:`on_refused` lets the history forget it, an add of it alone then being no step at all."""
         item = self.item(uid)
-        with self._edit(f"Remove keyframe {item.name}"):
+        with contextlib.nullcontext() if refused else self._edit(f"Remove keyframe {item.name}"):
             nexts = self._next_uids()
             self.keyframes.remove(item)
             self._drop_unpaired_pins(nexts)
             self._clear_hints()
-            self._touch()
+            if not refused:
+                self._touch()
             self._emit("keyframes")
+        if refused and self.on_refused is not None:
+            self.on_refused(item)
 
     def move(self, uid: int, new_index: int) -> None:
         """Move keyframe ``uid`` to position ``new_index`` in morph order."""
@@ -550,24 +569,18 @@ class Document:
         self._emit("dirty")
         return list(self.keyframes)
 
-    def mark_saved(self, path) -> None:
-        """Record that the document was written to ``path``."""
-        path = Path(path)
-        if path != self.path:
-            self.path = path
-            self._emit("path")
-        if self.dirty:
-            self.dirty = False
-            self._emit("dirty")
-
-    def mark_unsaved(self, path) -> None:
-        """Record that the document is the project ``path`` (None: untitled) with changes no file holds (a
-        project restored after a crash, :mod:`.recovery`)."""
+    def mark_saved(self, path, saved: bool = True) -> None:
+        """Record that the document was written to ``path``; with ``saved`` False, that it is the project
+        ``path`` (None: untitled) with changes no file holds (restored after a crash, :mod:`.recovery`)."""
         path = None if path is None else Path(path)
         if path != self.path:
             self.path = path
             self._emit("path")
-        self._touch()
+        if not saved:
+            self._touch()
+        elif self.dirty:
+            self.dirty = False
+            self._emit("dirty")
 
     def mark_clean(self) -> None:
         """Record that nothing needs saving (the state the app started with)."""

@@ -121,7 +121,7 @@ class Extractions:
         listener = self._listener()
         if uid in self._refuse_on_error and item.image is None:
             self._refuse_on_error.discard(uid)
-            self.doc.remove(uid)
+            self.doc.remove(uid, refused=True)
             text = f"{item.entry.image.name} was not added: {message}"
             listener.status(text)
             listener.notice(text, 15000)

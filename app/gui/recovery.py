@@ -152,7 +152,7 @@ def offer_recovery(window) -> bool:
     if restore:
         try:
             window.session.open_project(found.project_file)
-            window.doc.mark_unsaved(found.original)
+            window.doc.mark_saved(found.original, saved=False)
             restored = True
         except ShapeMorphError as exc:
             window.dialogs.error(window, "Cannot restore the project", str(exc))
