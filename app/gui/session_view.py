@@ -123,6 +123,7 @@ class SessionView(SessionListener):
         self._on_morph(fit)
 
     def preview_frame(self, outline):  # noqa: D102 - SessionListener
+        self._last_outline = outline  # shown (dimmed) until the exact frame replaces it, not the old frame again
         self.canvas.set_frame(outline, stale=True)
 
     def morph_cleared(self):  # noqa: D102 - SessionListener

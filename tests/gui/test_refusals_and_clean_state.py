@@ -64,3 +64,36 @@ def test_undoing_back_to_the_saved_state_is_saved_again(qtbot, make_window, tmp_
     assert not w.doc.dirty and "*" not in w.windowTitle()
     w.actions_by_key["redo"].trigger()
     assert w.doc.dirty
+
+
+def test_after_an_outline_edit_the_preview_stays_until_the_exact_frame_replaces_it(qtbot, make_window, wait_for_frames):
+    import numpy as np
+
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    w.seek(6)
+    qtbot.waitUntil(lambda: w.canvas.drawn_outline() is not None, timeout=5000)
+    old = w.canvas.drawn_outline()
+    shown = []
+    original = w.canvas.set_frame
+
+    def record(outline, stale=False, picture=None):
+        shown.append((None if outline is None else np.array(outline), stale))
+        original(outline, stale=stale, picture=picture)
+
+    w.canvas.set_frame = record
+    previews = []
+
+    def preview(outline, view=w.view):
+        previews.append(np.array(outline))
+        type(view).preview_frame(view, outline)
+
+    w.session.listener.preview_frame = preview
+    fit = w.session.fit
+    w.session.set_extraction(w.doc.keyframes[1].uid, threshold=0.3)
+    qtbot.waitUntil(lambda: w.session.fit is not fit and w.session.frames_complete, timeout=30000)
+    assert previews, "an outline edit shows a preview"
+    first = next(i for i, (o, _) in enumerate(shown) if o is not None and np.array_equal(o, previews[0]))
+    later = shown[first + 1 :]
+    assert not any(o is not None and np.array_equal(o, old) for o, _ in later)  # the old frame never comes back
+    assert not later[-1][1] and not np.array_equal(later[-1][0], previews[0])  # the exact frame, not dimmed
