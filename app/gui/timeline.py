@@ -38,7 +38,9 @@ TICK_GRAB_PX = 6
 
 class TimelineRuler(QWidget):
     """Frame ruler; click or drag to scrub (``frameRequested(int)``). Dragging a keyframe tick moves that
-    keyframe in time: ``keyframeMoved(k, position)`` on release, with ``position`` in fractional frames."""
+    keyframe in time: ``keyframeMoved(k, position)`` on release, with ``position`` in frames: snapped to a
+    frame and held at least a frame from the keyframes before and after it (the times stay increasing). Where
+    the playhead and a tick are both under the press, the playhead wins: the press scrubs."""
 
     frameRequested = Signal(int)
     keyframeMoved = Signal(int, float)
@@ -122,9 +124,19 @@ class TimelineRuler(QWidget):
         k = int(np.argmin(gaps))
         return k if gaps[k] <= TICK_GRAB_PX else None
 
+    def drag_position(self, k: int, x: float) -> float:
+        """Where dragging tick ``k`` to widget x ``x`` puts it: the nearest frame, a frame or more from its
+        neighbours' ticks (and within the ruler)."""
+        low = self.key_frames[k - 1] + 1.0 if k > 0 else 0.0
+        high = self.key_frames[k + 1] - 1.0 if k + 1 < len(self.key_frames) else self.n_frames - 1.0
+        frame = float(round(self.position_at(x)))
+        return float(min(max(frame, np.ceil(low)), max(np.floor(high), np.ceil(low))))
+
     def mousePressEvent(self, event):  # noqa: D102
         if event.button() == Qt.MouseButton.LeftButton:
-            self.dragging = self.tick_at(event.position().x())
+            x = event.position().x()
+            on_playhead = abs(self._x(self.current) - x) <= TICK_GRAB_PX
+            self.dragging = None if on_playhead else self.tick_at(x)
             if self.dragging is None:
                 self.frameRequested.emit(self.frame_at(event.position().x()))
             else:
@@ -136,14 +148,14 @@ class TimelineRuler(QWidget):
         if self.dragging is None:
             self.frameRequested.emit(self.frame_at(event.position().x()))
         else:
-            self.key_frames[self.dragging] = self.position_at(event.position().x())  # the tick follows
+            self.key_frames[self.dragging] = self.drag_position(self.dragging, event.position().x())  # it follows
             self.update()
 
     def mouseReleaseEvent(self, event):  # noqa: D102
         if self.dragging is not None and event.button() == Qt.MouseButton.LeftButton:
             k, self.dragging = self.dragging, None
             self.unsetCursor()
-            self.keyframeMoved.emit(k, self.position_at(event.position().x()))
+            self.keyframeMoved.emit(k, self.drag_position(k, event.position().x()))
 
     def paintEvent(self, event):  # noqa: D102
         p = QPainter(self)
