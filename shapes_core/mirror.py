@@ -82,7 +82,9 @@ class MirrorHint:
     checked: int = 0
     previous_mirrored: bool = False
 
-    def message(self, number: int | None = None, previous: int | None = None, mirrored: bool = False) -> str:
+    def message(
+        self, number: int | None = None, previous: int | None = None, mirrored: bool = False, app: bool = False
+    ) -> str:
         """The user-facing sentence.
 
         Parameters
@@ -93,6 +95,8 @@ class MirrorHint:
             keyframe that failed extraction lies between).
         mirrored : bool
             The keyframe is mirrored already (then the fix is to take the mirror off).
+        app : bool
+            Said in the desktop app: the fix names the keyframe's Mirror box only (no command-line option).
 
         Examples
         --------
@@ -113,11 +117,15 @@ class MirrorHint:
                 f" ({self.crossings} of {self.checked} in-between outlines cross themselves, "
                 f"mirrored {self.mirrored_crossings})"
             )
-        if mirrored:
+        if mirrored and app:
+            fix = "it is mirrored now: clear its Mirror box"
+        elif mirrored:
             fix = (
                 f"it is mirrored now: take the mirror off (drop {number} from --mirror, or clear the "
                 "keyframe's Mirror box)"
             )
+        elif app:
+            fix = "tick its Mirror box to flip it"
         else:
             fix = f"mirror it with --mirror {number} or the keyframe's Mirror box"
         return (

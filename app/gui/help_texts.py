@@ -14,11 +14,22 @@ ABOUT_TEXT = (
 )
 
 
+#: keys that act in one place rather than through an action: ``(key, what it does)``
+WIDGET_KEYS = (
+    ("Escape", "Pin editor: drop a half-placed pin; a field: give the keyboard back"),
+    ("Enter", "A field: give the keyboard back (Space and the arrows play and step again)"),
+    ("Delete", "Pin editor: remove the selected pin"),
+)
+
+
 def shortcuts_text(actions: Iterable[QAction]) -> str:
-    """Every action that has a shortcut, one per line: ``Ctrl+Z           Undo``."""
-    lines = []
+    """Every action that has a shortcut (each once), one per line: ``Ctrl+Z           Undo``, then the keys of
+    :data:`WIDGET_KEYS`."""
+    lines, seen = [], set()
     for action in actions:
         keys = action.shortcut().toString(QKeySequence.SequenceFormat.NativeText)
-        if keys:
+        if keys and id(action) not in seen:
+            seen.add(id(action))
             lines.append(f"{keys:<16} {action.text().replace('&', '').rstrip('…')}")
+    lines.extend(f"{keys:<16} {what}" for keys, what in WIDGET_KEYS)
     return "\n".join(lines)

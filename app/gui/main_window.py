@@ -365,7 +365,8 @@ class MainWindow(QMainWindow):
 
     def show_shortcuts(self) -> None:
         """Help ▸ Keyboard shortcuts."""
-        self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text(self.actions_by_key.values()))
+        views = [*self.overlay_actions.values(), self.picture_action, self.pins_action]
+        self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text([*self.actions_by_key.values(), *views]))
 
     def show_about(self) -> None:
         """Help ▸ About."""

@@ -64,7 +64,7 @@ class MirrorChecks:
                 number, previous = self.doc.index_of(item.uid) + 1, self.doc.index_of(before.uid) + 1
             except (KeyError, IndexError):
                 return  # the keyframes changed meanwhile (then this result is stale)
-            shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror))
+            shown[item.uid] = (h, h.message(number, previous, mirrored=item.entry.extraction.mirror, app=True))
         self.doc.set_mirror_hints(shown)
         for _, message in list(shown.values())[:1] if tell else []:
             self.listener().notice(message, 12000)

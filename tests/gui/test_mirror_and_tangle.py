@@ -194,6 +194,8 @@ def test_a_keyframe_facing_the_other_way_gets_a_badge_and_the_mirror_box_fixes_i
     first, second = w.doc.keyframes
     assert first.mirror_message is None
     assert second.mirror_message.startswith("keyframe 2 (p-right) faces the other way from keyframe 1")
+    assert second.mirror_message.endswith("tick its Mirror box to flip it")  # the app's own fix, no --mirror
+    assert "--mirror" not in second.mirror_message
     assert w.session.mirror_hint_messages() == [second.mirror_message]
     panel = w.keyframe_panel
     assert "faces the other way" in panel.list.item(1).text()

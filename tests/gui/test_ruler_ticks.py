@@ -57,3 +57,13 @@ def test_the_playhead_wins_over_a_tick_under_it(ruler):
     moved, scrubbed = _drag(ruler, 20, 25)
     assert moved == [] and scrubbed[-1] == 25  # a scrub, the keyframe stays
     assert ruler.key_frames == [0.0, 20.0, 40.0]
+
+
+def test_the_shortcut_list_names_every_key(make_window, dialogs):
+    w = make_window()
+    w.actions_by_key["shortcuts"].trigger()
+    title, text = dialogs.texts[-1]
+    keys = {line.split()[0] for line in text.splitlines()}
+    assert {"P", "O", "K", "B", "C", "Escape", "Space", "F1", "Ctrl+Z"} <= keys
+    if w.picture_action.shortcut().toString():
+        assert w.picture_action.shortcut().toString() in keys  # the picture fill's key (I)
