@@ -379,18 +379,21 @@ class PinEditor(QWidget):
         canvas = self.canvas
         if uid is None:
             canvas.sides, canvas.pins = [None, None], []
-            self.say("Pins need two keyframes")
+            self.say(NEED_TWO)
         else:
             a, b = self.doc.item(uid), self.doc.next_item(uid)
             matched = self.correspondence(a.uid, b.uid) if b is not None else None
             parts = not self.doc.settings.main_part_only  # pins may go on every part and hole
             canvas.sides = [self._side(a, "A", matched, 0, parts), self._side(b, "B", matched, 1, parts)]
-            if list(a.entry.pins) != canvas.pins or list(a.entry.interior_pins) != canvas.inner:
+            changed = list(a.entry.pins) != canvas.pins or list(a.entry.interior_pins) != canvas.inner
+            if changed:
                 canvas.selected = None
             canvas.pins, canvas.inner = list(a.entry.pins), list(a.entry.interior_pins)
             self.clear_button.setEnabled(bool(canvas.pins or canvas.inner))
-            if not self.hint.text():
-                self.say("Click a point on the left outline, then its partner on the right")
+            # an undo, another pair or keyframes that arrived make the last message stale (an edit made
+            # here says its own afterwards)
+            if changed or keep != uid or NEED_TWO in self.hint.text() or not self.hint.text():
+                self.say(START_HINT)
         canvas.update()
 
     @staticmethod
@@ -482,6 +485,11 @@ class PinEditor(QWidget):
             cleared = self._apply([], "Clear pins") or cleared
         if cleared:
             self.say("Pins cleared")
+
+
+#: the pin editor's hints: without a pair of keyframes, and what to do first
+NEED_TWO = "Pins need two keyframes"
+START_HINT = "Click a point on the left outline, then its partner on the right"
 
 
 def _several(artwork) -> bool:

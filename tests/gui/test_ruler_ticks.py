@@ -67,3 +67,21 @@ def test_the_shortcut_list_names_every_key(make_window, dialogs):
     assert {"P", "O", "K", "B", "C", "Escape", "Space", "F1", "Ctrl+Z"} <= keys
     if w.picture_action.shortcut().toString():
         assert w.picture_action.shortcut().toString() in keys  # the picture fill's key (I)
+
+
+def test_the_pin_editor_s_hint_follows_the_keyframes_and_undo(qtbot, make_window, wait_for_frames):
+    from app.cli import sample_keyframe_paths
+    from app.gui.pin_editor import NEED_TWO, START_HINT
+
+    w = make_window()
+    w.resize(1400, 900)
+    w.pins_action.trigger()  # opened before any keyframe is there
+    assert NEED_TWO in w.pin_editor.hint.text()
+    w.files.add_images(sample_keyframe_paths()[:2])
+    wait_for_frames(w)
+    assert START_HINT in w.pin_editor.hint.text()  # not "Pins need two keyframes" with two loaded
+    a = w.doc.keyframes[0]
+    w.doc.set_pins(a.uid, [((100.0, 100.0), (120.0, 110.0))], "Add pin 1")
+    w.pin_editor.say("Pin 1 moved")
+    w.actions_by_key["undo"].trigger()
+    assert "moved" not in w.pin_editor.hint.text() and START_HINT in w.pin_editor.hint.text()
