@@ -429,7 +429,9 @@ class Document:
         :class:`shapes_core.morph.Keyframe`). None leaves a value as it is.
 
         Validated with :data:`shapes_core.options.BOUNDS`; one undoable edit named after the first value that
-        changed; observers hear ``"settings"`` (the morph is refitted).
+        changed; observers hear ``"settings"`` (the morph is refitted). With explicit times a longer (shorter)
+        hold moves every later keyframe later (earlier) by as much, as a hold does in the other timings, so
+        the segment after it keeps its duration.
         """
         item = self.item(uid)
         asked = {"hold": hold, "ease": ease, "tension": tension, "continuity": continuity, "bias": bias}
@@ -441,6 +443,12 @@ class Document:
         if not changed:
             return
         with self._edit(f"Change {changed[0]} of keyframe {item.name}"):
+            longer = new["hold"] - item.entry.hold
+            if longer and self.settings.timing == "explicit":
+                later = self.keyframes[self.keyframes.index(item) + 1 :]
+                for other in later:
+                    if other.entry.time is not None:
+                        other.entry.time = round(other.entry.time + longer, 9)
             for name in changed:
                 setattr(item.entry, name, new[name])
             self._touch()

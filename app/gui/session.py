@@ -101,6 +101,13 @@ def _same_keyframe(a: dict, b: dict) -> bool:
     return True
 
 
+#: what the app says when a dragged tick makes the timing explicit
+EXPLICIT_NOTICE = (
+    "Timing is now explicit (it was {was}): every keyframe keeps the time it has; a hold moves the later ones "
+    "later. Settings ▸ Timing goes back."
+)
+
+
 def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None, pairs: tuple = ()) -> dict:
     """Keyframe ``k`` as :func:`~app.gui.compute.fit_morph` takes it: its outline, its time (with ``explicit``
     timing; else None), name, image size, timing (hold, ease, tension, continuity, bias), ``pins`` (its pins
@@ -306,7 +313,10 @@ class Session:
             return
         assert self.fit is not None  # position_time() is None without a fitted morph
         times = dict(zip(self.fit_uids, (float(x) for x in self.fit.morph.times)))
+        was = self.doc.settings.timing
         self.doc.set_time(self.fit_uids[k], round(t, 6), fill_times=times)
+        if was != "explicit" and self.doc.settings.timing == "explicit":
+            self.listener.notice(EXPLICIT_NOTICE.format(was=was), 8000)
 
     def matched_pair(self, uid_a: int, uid_b: int):
         """Keyframes ``uid_a`` and ``uid_b`` as the fitted morph samples and matches them (sample k of one to

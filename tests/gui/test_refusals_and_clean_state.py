@@ -97,3 +97,26 @@ def test_after_an_outline_edit_the_preview_stays_until_the_exact_frame_replaces_
     later = shown[first + 1 :]
     assert not any(o is not None and np.array_equal(o, old) for o, _ in later)  # the old frame never comes back
     assert not later[-1][1] and not np.array_equal(later[-1][0], previews[0])  # the exact frame, not dimmed
+
+
+def test_with_explicit_times_a_hold_moves_the_later_keyframes_later(qtbot, make_window, wait_for_frames):
+    import numpy as np
+
+    w = make_window(samples=True)
+    wait_for_frames(w)
+    notices = []
+    w.session.listener.notice = lambda text, ms: notices.append(text)
+    w.session.move_keyframe_in_time(3, w.session.key_frame_positions()[3] - 1)  # a tick dragged: explicit now
+    assert w.doc.settings.timing == "explicit" and "Timing is now explicit" in notices[-1]
+    qtbot.waitUntil(lambda: w.session.frames_complete and w.doc.settings.timing == "explicit", timeout=30000)
+    before = np.array(w.session.morph.times, float)
+    turtle = w.doc.keyframes[1]
+    fit = w.session.fit
+    w.doc.set_timing(turtle.uid, hold=0.5)
+    qtbot.waitUntil(lambda: w.session.fit is not fit and w.session.frames_complete, timeout=30000)
+    after = np.array(w.session.morph.times, float)
+    np.testing.assert_allclose(after[:2], before[:2])
+    np.testing.assert_allclose(after[2:], before[2:] + 0.5)  # turtle -> bottle keeps its duration after the hold
+    w.actions_by_key["undo"].trigger()  # one step: the hold and the later times together
+    assert turtle.entry.hold == 0.0
+    np.testing.assert_allclose([k.entry.time for k in w.doc.keyframes], before)
