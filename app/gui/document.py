@@ -144,6 +144,32 @@ class Snapshot:
 EditListener = Callable[[str, Snapshot, Snapshot], None]
 
 
+def _interpolate_times(keyframes: list[KeyframeItem], missing: list[int]) -> None:
+    """Times for the keyframes at positions ``missing``: linear by position between the nearest keyframes
+    with a time, one unit per keyframe beyond the ends, the position itself when no keyframe has one."""
+    known = [(i, k.entry.time) for i, k in enumerate(keyframes) if k.entry.time is not None]
+    for i in missing:
+        below = [(j, t) for j, t in known if j < i]
+        above = [(j, t) for j, t in known if j > i]
+        if below and above:
+            (j0, t0), (j1, t1) = below[-1], above[0]
+            t = t0 + (t1 - t0) * (i - j0) / (j1 - j0)
+        elif below:
+            t = below[-1][1] + (i - below[-1][0])
+        elif above:
+            t = above[0][1] - (above[0][0] - i)
+        else:
+            t = i
+        keyframes[i].entry.time = float(t)
+
+
+def _shift_times(items: list[KeyframeItem], by: float) -> None:
+    """Move the explicit times of ``items`` by ``by`` (those without a time keep none)."""
+    for item in items:
+        if item.entry.time is not None and by:
+            item.entry.time = round(item.entry.time + by, 9)
+
+
 @dataclass
 class Document:
     """The project being edited, observable.
@@ -253,8 +279,12 @@ class Document:
         """Position of keyframe ``uid`` in morph order."""
         return self.keyframes.index(self.item(uid))
 
-    def add_images(self, paths: Iterable, index: int | None = None) -> list[KeyframeItem]:
-        """Append (or insert at ``index``) one keyframe per image path; returns the new items.
+    def add_images(
+        self, paths: Iterable, index: int | None = None, time: float | None = None, fill_times=None
+    ) -> list[KeyframeItem]:
+        """Append (or insert at ``index``) one keyframe per image path; returns the new items. With ``time``
+        (one image: a keyframe from the playhead) it gets that time, in the same undoable edit, as with
+        :meth:`set_time` (``fill_times`` for the others).
 
         The images are not read here: the GUI extracts them in the background and reports a bad one with
         :meth:`set_extraction_error` (or removes it with :meth:`remove`).
@@ -267,6 +297,8 @@ class Document:
             nexts = self._next_uids()
             self.keyframes[at:at] = new
             self._drop_unpaired_pins(nexts)
+            if time is not None:
+                self._set_time(new[0].uid, time, fill_times)
             self._clear_hints()
             self._touch()
             self._emit("keyframes")
@@ -443,12 +475,8 @@ class Document:
         if not changed:
             return
         with self._edit(f"Change {changed[0]} of keyframe {item.name}"):
-            longer = new["hold"] - item.entry.hold
-            if longer and self.settings.timing == "explicit":
-                later = self.keyframes[self.keyframes.index(item) + 1 :]
-                for other in later:
-                    if other.entry.time is not None:
-                        other.entry.time = round(other.entry.time + longer, 9)
+            if self.settings.timing == "explicit":
+                _shift_times(self.keyframes[self.keyframes.index(item) + 1 :], new["hold"] - item.entry.hold)
             for name in changed:
                 setattr(item.entry, name, new[name])
             self._touch()
@@ -464,30 +492,12 @@ class Document:
                 if item.entry.time is None and item.uid != uid:
                     missing.append(i)
         self.item(uid).entry.time = float(time)
-        self._interpolate_times(missing)
+        _interpolate_times(self.keyframes, missing)
         if not explicit:
             self.settings = self.settings.with_(timing="explicit")
             self._emit("settings")
         self._touch()
         self._emit("time", uid=uid)
-
-    def _interpolate_times(self, missing: list[int]) -> None:
-        """Times for the keyframes at positions ``missing``: linear by position between the nearest keyframes
-        with a time, one unit per keyframe beyond the ends, the position itself when no keyframe has one."""
-        known = [(i, k.entry.time) for i, k in enumerate(self.keyframes) if k.entry.time is not None]
-        for i in missing:
-            below = [(j, t) for j, t in known if j < i]
-            above = [(j, t) for j, t in known if j > i]
-            if below and above:
-                (j0, t0), (j1, t1) = below[-1], above[0]
-                t = t0 + (t1 - t0) * (i - j0) / (j1 - j0)
-            elif below:
-                t = below[-1][1] + (i - below[-1][0])
-            elif above:
-                t = above[0][1] - (above[0][0] - i)
-            else:
-                t = i
-            self.keyframes[i].entry.time = float(t)
 
     def set_extraction_result(self, uid: int, outline, info, image, mirrored: bool = False, artwork=None) -> None:
         """Store a successful extraction (does not make the document dirty).

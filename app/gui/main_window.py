@@ -43,6 +43,7 @@ from .keyframe_panel import KeyframePanel
 from .picture_fill import picture_fill_action
 from .pin_editor import PinEditor
 from .playback import Player, keyframe_step
+from .playhead_keyframe import keyframe_from_playhead
 from .project_files import ProjectFiles
 from .recovery import offer_recovery, recovery_beside
 from .session import Session
@@ -336,6 +337,7 @@ class MainWindow(QMainWindow):
             self.actions_by_key[key] = action
         edit_menu.addSeparator()
         add(edit_menu, "remove", "&Remove keyframe", self.keyframe_panel.remove_selected, "Delete")
+        add(edit_menu, "keyframe_here", "&Keyframe from the playhead", lambda: keyframe_from_playhead(self), "Ctrl+K")
 
         view_menu = bar.addMenu("&View")
         for action in self.overlay_actions.values():
