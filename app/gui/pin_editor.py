@@ -25,10 +25,10 @@ from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from .document import Document
-from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hue_colours, outline_path, rgba_to_qimage
+from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, outline_path, rgba_to_qimage
 
 #: a click within this many screen pixels of an outline snaps to it; of a pin's end, grabs that pin
-SNAP_PX = 24.0
+SNAP_PX = 10.0
 GRAB_PX = 9.0
 PIN_COLOUR = QColor(20, 20, 20)
 SELECTED_COLOUR = QColor(255, 200, 0)
@@ -62,7 +62,7 @@ class PinCanvas(QWidget):
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setMinimumSize(240, 200)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
-        self.setMouseTracking(False)
+        self.setMouseTracking(True)  # the snap preview follows the pointer
         self.sides: list[dict | None] = [None, None]  # per side: outline, image, band
         self.pins: list[Pin] = []
         self.inner: list[Pin] = []  # the interior pins
@@ -72,6 +72,8 @@ class PinCanvas(QWidget):
         self.selected_kind = "pins"
         self._drag: tuple[int, int] | None = None  # (pin, side) being dragged
         self._drag_pins: list[Pin] | None = None
+        #: the snap preview: ``(side, point)`` where a click would place a pin's end, or None
+        self.hover: tuple[int, tuple[float, float]] | None = None
 
     # ------------------------------------------------------------------------------------------ geometry
     def panel(self, side: int) -> QRectF:
@@ -191,6 +193,12 @@ class PinCanvas(QWidget):
 
     def mouseMoveEvent(self, event):  # noqa: D102, N802 - Qt API
         if self._drag is None or self._drag_pins is None:
+            side = self.side_at(event.position())
+            near = self.snapped(side, event.position())
+            hover = None if near is None else (side, near)
+            if hover != self.hover:
+                self.hover = hover
+                self.update()
             return
         k, side = self._drag
         data = self.sides[side]
@@ -261,9 +269,9 @@ class PinCanvas(QWidget):
             p.setOpacity(1.0)
         p.restore()
         band = data.get("band")
-        if band is not None:
-            pts = [tr.map(QPointF(x, y)) for x, y in band]
-            for i, colour in enumerate(hue_colours(len(pts))):
+        if band is not None:  # the outline itself, each piece coloured by the sample it is matched at
+            pts = [tr.map(QPointF(x, y)) for x, y in data["outline"]]
+            for i, colour in enumerate(band_colours(data["outline"], band)):
                 pen = QPen(colour, 4.0)
                 pen.setCapStyle(Qt.PenCapStyle.FlatCap)
                 p.setPen(pen)
@@ -283,6 +291,10 @@ class PinCanvas(QWidget):
         for k, pin in enumerate(inner):
             q = tr.map(QPointF(*pin[side]))
             self._paint_pin(p, q, f"i{k + 1}", self._is_selected("interior_pins", k), square=True)
+        if self.hover is not None and self.hover[0] == side:  # where a click would put the pin's end
+            p.setPen(QPen(PENDING_COLOUR, 1.5, Qt.PenStyle.DotLine))
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawEllipse(tr.map(QPointF(*self.hover[1])), 6.0, 6.0)
         if side == 0 and self.pending is not None:
             q = tr.map(QPointF(*self.pending))
             p.setPen(QPen(PENDING_COLOUR, 2.5))
@@ -490,6 +502,16 @@ class PinEditor(QWidget):
 #: the pin editor's hints: without a pair of keyframes, and what to do first
 NEED_TWO = "Pins need two keyframes"
 START_HINT = "Click a point on the left outline, then its partner on the right"
+
+
+def band_colours(outline: np.ndarray, samples: np.ndarray) -> list:
+    """A colour for every edge of the dense ``outline``: the hue of the position along the matched
+    ``samples`` (N, 2) nearest to it, so the band follows every detail of the outline (an antler the N
+    samples step over), coloured as the correspondence of those samples."""
+    from shapes_core.polygon import nearest_fractions
+
+    fractions, _ = nearest_fractions(np.asarray(samples, float), np.asarray(outline, float))
+    return [QColor.fromHsv(int(360 * f) % 360, 220, 235) for f in fractions]
 
 
 def _several(artwork) -> bool:
