@@ -67,6 +67,7 @@ from shapes_core.atomic import write_bytes_atomic
 from shapes_core.errors import ContourError, ExportError, InvalidInputError
 from shapes_core.limits import DEFAULT_LIMITS, IMAGE_FORMATS, check_regular_file
 from shapes_core.polygon import signed_area
+from shapes_core.strokes import Stroke, checked_strokes, refine_feature
 
 __all__ = [
     "ContourInfo",
@@ -314,6 +315,7 @@ def extract_contour(
     min_area: int = ...,
     mirror: bool = ...,
     max_pixels: int = ...,
+    strokes: Sequence[Stroke] = ...,
     return_info: Literal[False] = ...,
 ) -> np.ndarray: ...
 
@@ -328,6 +330,7 @@ def extract_contour(
     min_area: int = ...,
     mirror: bool = ...,
     max_pixels: int = ...,
+    strokes: Sequence[Stroke] = ...,
     return_info: Literal[True],
 ) -> tuple[np.ndarray, ContourInfo]: ...
 
@@ -342,6 +345,7 @@ def extract_contour(
     min_area: int = ...,
     mirror: bool = ...,
     max_pixels: int = ...,
+    strokes: Sequence[Stroke] = ...,
     return_info: bool = ...,
 ) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
 
@@ -355,6 +359,7 @@ def extract_contour(
     min_area: int = 64,
     mirror: bool = False,
     max_pixels: int = DEFAULT_MAX_PIXELS,
+    strokes: Sequence[Stroke] = (),
     return_info: bool = False,
 ) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
     """Outer boundary of the main object of an image, at sub-pixel accuracy, keeping the gaps the image has.
@@ -388,6 +393,9 @@ def extract_contour(
         same curve as the plain outline with ``x -> W - x`` (W the image width), still with positive area.
     max_pixels : int, default 50_000_000
         Largest accepted width x height.
+    strokes : sequence of Stroke, optional
+        Include and exclude brush marks (image pixels, after ``mirror``) that correct the thresholded mask
+        through GrabCut (:mod:`shapes_core.strokes`).
     return_info : bool, default False
         Also return a :class:`ContourInfo`.
 
@@ -418,7 +426,7 @@ def extract_contour(
     (array([30., 20.]), array([70., 40.]))
     """
     threshold, invert, smoothing, min_area, mirror = _check_params(threshold, invert, smoothing, min_area, mirror)
-    seg = segment(path_or_array, threshold, invert, mirror, max_pixels)
+    seg = segment(path_or_array, threshold, invert, mirror, max_pixels, strokes)
     feature, level, inverted, name = seg.feature, seg.level, seg.inverted, seg.name
     w, h = seg.size
     piece = _largest_piece(feature > level, min_area)
@@ -472,9 +480,11 @@ def segment(
     invert: bool | None,
     mirror: bool,
     max_pixels: int,
+    strokes: Sequence[Stroke] = (),
 ) -> Segmentation:
     """Load the image and find its object's feature and level, as :func:`extract_contour` does (the options
-    checked by it); :mod:`shapes_core.topology` traces every part and hole on the same segmentation.
+    checked by it), corrected by ``strokes`` (:func:`shapes_core.strokes.refine_feature`);
+    :mod:`shapes_core.topology` traces every part and hole on the same segmentation.
 
     Raises
     ------
@@ -489,6 +499,7 @@ def segment(
         raise ContourError(f"the image is constant (every pixel has the value {img.flat[0]:.4g}): no object")
     feature, name, inverted, rough = _feature(img, threshold, invert)
     level = _level(feature, name, threshold, inverted, rough)
+    feature = refine_feature(img, feature, float(level), checked_strokes(strokes))
     return Segmentation(feature, float(level), name, inverted, (w, h))
 
 

@@ -100,6 +100,7 @@ def extract_outline(
         mirror=bool(options.mirror),
         return_info=return_info,
         max_pixels=max_pixels,
+        strokes=options.strokes,
     )
 
 
@@ -190,6 +191,7 @@ def extract_keyframe_artwork(
         smoothing=options.smoothing,
         mirror=bool(options.mirror),
         max_pixels=max_pixels,
+        strokes=options.strokes,
     )
 
 

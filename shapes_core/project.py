@@ -49,11 +49,12 @@ from typing import Any
 import numpy as np
 
 from .atomic import write_text_atomic
-from .errors import InvalidInputError, InvalidOptionError, ProjectFileError, shown
+from .errors import ContourError, InvalidInputError, InvalidOptionError, ProjectFileError, shown
 from .limits import DEFAULT_LIMITS, Limits, check_regular_file, read_bounded
 from .options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_choice, check_colour
 from .render.style import DEFAULT_FILL, FILL_RULES
 from .settings import MorphSettings
+from .strokes import checked_strokes
 
 FORMAT = "shapemorph-project"
 #: the ``fill`` that paints the keyframes' pictures instead of a flat colour
@@ -75,12 +76,16 @@ class ExtractionOptions:
         Boundary smoothing in pixels (``BOUNDS["smoothing"]``).
     mirror : bool
         Flip the image left-right before extraction (a keyframe that faces the other way).
+    strokes : tuple of Stroke
+        Include and exclude brush marks that refine the mask (:mod:`shapes_core.strokes`; image pixels, after
+        ``mirror``). Saved as ``[{"include": true, "radius": 6.0, "points": [[x, y], ...]}, ...]``.
     """
 
     threshold: float | None = None
     invert: bool | None = None
     smoothing: float = 1.0
     mirror: bool = False
+    strokes: tuple = ()
 
     def __post_init__(self):
         if self.threshold is not None:
@@ -88,10 +93,17 @@ class ExtractionOptions:
         check_bool(self.invert, "invert", allow_none=True)
         object.__setattr__(self, "smoothing", BOUNDS["smoothing"].check(self.smoothing))
         check_bool(self.mirror, "mirror")
+        try:
+            object.__setattr__(self, "strokes", checked_strokes(self.strokes))
+        except ContourError as exc:
+            raise InvalidOptionError("strokes", problem=str(exc)) from None
 
     def to_dict(self) -> dict:
-        """Plain dict (for JSON project files)."""
-        return asdict(self)
+        """Plain dict (for JSON project files; strokes only where there are some)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "strokes"}
+        if self.strokes:
+            out["strokes"] = [s.to_dict() for s in self.strokes]
+        return out
 
     @classmethod
     def from_dict(cls, data: dict) -> ExtractionOptions:

@@ -23,6 +23,7 @@ A part inside another part's hole (a dot in an O) is a part of its own.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -42,6 +43,7 @@ from .contours import (
 )
 from .errors import ContourError
 from .polygon import signed_area
+from .strokes import Stroke
 
 #: a hole smaller than this share of its part's area (inside its outer boundary) is filled
 HOLE_FRACTION = 0.02
@@ -169,12 +171,13 @@ def extract_artwork(
     min_area: int = 64,
     mirror: bool = False,
     max_pixels: int = DEFAULT_MAX_PIXELS,
+    strokes: Sequence[Stroke] = (),
 ) -> Artwork:
     """Every part of the image's object and the holes of each, as closed sub-pixel outlines.
 
     Parameters
     ----------
-    path_or_array, threshold, invert, smoothing, min_area, mirror, max_pixels
+    path_or_array, threshold, invert, smoothing, min_area, mirror, max_pixels, strokes
         As for :func:`~shapes_core.contours.extract_contour`; ``min_area`` (pixels) is also the smallest
         hole kept, with 0.5 % of the part's area.
 
@@ -190,7 +193,7 @@ def extract_artwork(
         As ``extract_contour``: unreadable image, no object, an object smaller than ``min_area``, ...
     """
     threshold, invert, smoothing, min_area, mirror = _check_params(threshold, invert, smoothing, min_area, mirror)
-    seg = segment(path_or_array, threshold, invert, mirror, max_pixels)
+    seg = segment(path_or_array, threshold, invert, mirror, max_pixels, strokes)
     feature, level = seg.feature, seg.level
     w, h = seg.size
     pieces = label_pieces(feature > level, min_area)
