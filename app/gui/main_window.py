@@ -51,6 +51,7 @@ from .session_view import SessionView
 from .settings_panel import SettingsPanel
 from .signal_route import SIGNAL_CLOSE_WAIT_MS, SignalRoute, close_other_windows
 from .speed_plot_slot import SpeedPlotSlot
+from .stroke_editor import install_stroke_editor
 from .timeline import TimelinePanel
 from .undo import attach_undo_stack
 from .workers import QtJobRunner
@@ -244,6 +245,7 @@ class MainWindow(QMainWindow):
         self.views = QStackedWidget()
         self.views.addWidget(self.canvas)
         self.views.addWidget(self.pin_editor)
+        self.strokes_action = install_stroke_editor(self)
         canvas_box = QWidget()
         box_layout = QVBoxLayout(canvas_box)
         box_layout.setContentsMargins(0, 0, 0, 0)
@@ -367,7 +369,7 @@ class MainWindow(QMainWindow):
 
     def show_shortcuts(self) -> None:
         """Help ▸ Keyboard shortcuts."""
-        views = [*self.overlay_actions.values(), self.picture_action, self.pins_action]
+        views = [*self.overlay_actions.values(), self.picture_action, self.pins_action, self.strokes_action]
         self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text([*self.actions_by_key.values(), *views]))
 
     def show_about(self) -> None:
