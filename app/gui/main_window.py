@@ -76,6 +76,29 @@ class _PanelScroll(QScrollArea):
         return QSize(DOCK_MIN_WIDTH, 80)
 
 
+#: the canvas keeps at least this width when the side panels are widened to their contents
+CANVAS_MIN_WIDTH = 400
+
+
+def fit_docks(window: QMainWindow) -> None:
+    """Widen each side dock that is narrower than its panel needs (no sideways scrolling: every button and
+    field shows), as far as the canvas keeps :data:`CANVAS_MIN_WIDTH`; wider docks (the user's) stay."""
+    docks = [d for d in window.findChildren(QDockWidget) if d.isVisible() and not d.isFloating()]
+    needs, widths = [], []
+    for dock in docks:
+        area = dock.widget()
+        panel = area.widget() if isinstance(area, QScrollArea) else area
+        bar = area.verticalScrollBar().sizeHint().width() if isinstance(area, QScrollArea) else 0
+        need = panel.minimumSizeHint().width() + bar + 2 if panel is not None else dock.width()
+        needs.append(max(0, need - dock.width()))
+        widths.append(dock.width())
+    room = window.width() - sum(widths) - CANVAS_MIN_WIDTH
+    if not any(needs) or room <= 0:
+        return
+    share = min(1.0, room / sum(needs))
+    window.resizeDocks(docks, [w + int(n * share) for w, n in zip(widths, needs)], Qt.Orientation.Horizontal)
+
+
 def _default_window_size() -> tuple[int, int]:
     """1400 x 900, or less so that the whole window (timeline included) fits on a small screen."""
     screen = QApplication.primaryScreen()
@@ -437,12 +460,7 @@ class MainWindow(QMainWindow):
 
     def show_pins(self, on: bool) -> None:
         """Show the pin editor (for the selected keyframe and the next) instead of the morph (P)."""
-        if on:
-            self.pin_editor.refresh()
-            self.pin_editor.set_pair(self.keyframe_panel.selected_uid())
-        self.views.setCurrentWidget(self.pin_editor if on else self.canvas)
-        if self.pins_action.isChecked() != on:
-            self.pins_action.setChecked(on)
+        _show_pins(self, on)
 
     # ------------------------------------------------------------------------------------------ export
     def export_dialog(self) -> None:
@@ -472,6 +490,10 @@ class MainWindow(QMainWindow):
         self.exporter.cancel()
 
     # ------------------------------------------------------------------------------------------ drag & drop
+    def resizeEvent(self, event):  # noqa: D102, N802 - Qt API
+        super().resizeEvent(event)
+        QTimer.singleShot(0, lambda: fit_docks(self))  # once the new size is laid out
+
     def dragEnterEvent(self, event):  # noqa: D102
         if event.mimeData().hasUrls() and any(u.isLocalFile() for u in event.mimeData().urls()):
             event.acceptProposedAction()
@@ -545,6 +567,17 @@ class MainWindow(QMainWindow):
         if self.pool.waitForDone(0):
             self.close_timer.stop()
             self.close()
+
+
+def _show_pins(window: MainWindow, on: bool) -> None:
+    if on:
+        window.pin_editor.refresh()
+        window.pin_editor.set_pair(window.keyframe_panel.selected_uid())
+        window.views.setCurrentWidget(window.pin_editor)
+    elif window.views.currentWidget() is window.pin_editor:
+        window.views.setCurrentWidget(window.canvas)
+    if window.pins_action.isChecked() != on:
+        window.pins_action.setChecked(on)
 
 
 def _disable_while_closing(window: QMainWindow, text: str) -> None:

@@ -25,7 +25,7 @@ from PySide6.QtGui import QColor, QFont, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from .document import Document
-from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, outline_path, rgba_to_qimage
+from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hint_label, outline_path, rgba_to_qimage
 
 #: a click within this many screen pixels of an outline snaps to it; of a pin's end, grabs that pin
 SNAP_PX = 10.0
@@ -340,8 +340,7 @@ class PinEditor(QWidget):
         self.pair.currentIndexChanged.connect(lambda _: self.refresh())
         self.clear_button = QPushButton("Clear pins")
         self.clear_button.clicked.connect(self.clear)
-        self.hint = QLabel()
-        self.hint.setWordWrap(True)
+        self.hint = hint_label()
         bar = QHBoxLayout()
         bar.setContentsMargins(6, 4, 6, 0)
         bar.addWidget(QLabel("Pins between"))

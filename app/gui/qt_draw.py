@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QPainterPath, QPen, QPixmap
+from PySide6.QtWidgets import QLabel
 
 OUTLINE_COLOUR = QColor(236, 0, 140)  # magenta: visible over black, white and photos
 WARNING_COLOUR = QColor(230, 150, 0)
@@ -53,6 +54,16 @@ def boundaries_path(boundaries, transform=None) -> QPainterPath:
 def artwork_boundaries(artwork) -> list[np.ndarray]:
     """Every boundary of an :class:`~shapes_core.topology.Artwork` (parts, then their holes)."""
     return [outline for outline, _role, _part in artwork.boundaries()]
+
+
+def hint_label(lines: int = 2) -> QLabel:
+    """A hint line for an editor: wraps, and keeps the height of ``lines`` lines whatever it says, so the
+    editor below does not jump when a message wraps onto a second line."""
+    label = QLabel()
+    label.setWordWrap(True)
+    label.setMinimumHeight(lines * label.fontMetrics().lineSpacing() + 4)
+    label.setContentsMargins(6, 0, 6, 0)
+    return label
 
 
 def thumbnail(

@@ -23,7 +23,7 @@ from PySide6.QtGui import QAction, QColor, QKeySequence, QPainter, QPainterPath,
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QSpinBox, QVBoxLayout, QWidget
 
 from .document import Document
-from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, outline_path, rgba_to_qimage
+from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hint_label, outline_path, rgba_to_qimage
 
 INCLUDE_COLOUR = QColor(40, 200, 90, 150)
 EXCLUDE_COLOUR = QColor(220, 50, 50, 150)
@@ -162,7 +162,7 @@ class StrokeEditor(QWidget):
         self.undo_button.clicked.connect(self.drop_last)
         self.clear_button = QPushButton("Clear strokes")
         self.clear_button.clicked.connect(self.clear)
-        self.hint = QLabel()
+        self.hint = hint_label()
         bar = QHBoxLayout()
         bar.setContentsMargins(6, 4, 6, 0)
         bar.addWidget(QLabel("Brush"))

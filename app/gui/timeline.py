@@ -5,7 +5,7 @@ loop, ping-pong, fps, frame count)."""
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRectF, QSignalBlocker, Qt, Signal
+from PySide6.QtCore import QPointF, QRectF, QSignalBlocker, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPen, QPolygonF
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -316,10 +316,36 @@ class TimelinePanel(QWidget):
         self.frames_spin.setSuffix(" frames")
         self.frames_spin.setKeyboardTracking(False)
         self.frames_spin.valueChanged.connect(self.framesChanged)
+        # the playback options: beside the buttons where there is room, on a row of their own on a narrow
+        # window (a 1024 px screen with both side panels whole), so that the timeline never forces the width
+        self.options = QWidget()
+        options = QHBoxLayout(self.options)
+        options.setContentsMargins(0, 0, 0, 0)
         for w in (self.loop_check, self.ping_pong_check, self.fps_spin, self.frames_spin):
             w.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
-            bar.addWidget(w)
+            options.addWidget(w)
+        self.bar, self.second_row = bar, QHBoxLayout()
+        self.second_row.addStretch(1)
+        bar.addWidget(self.options)
         layout.addLayout(bar)
+        layout.addLayout(self.second_row)
+
+    def minimumSizeHint(self) -> QSize:  # noqa: D102, N802 - Qt API: as narrow as the buttons alone
+        hint = super().minimumSizeHint()
+        if self.options.parentWidget() is self and self.bar.indexOf(self.options) >= 0:
+            hint.setWidth(max(0, hint.width() - self.options.minimumSizeHint().width()))
+        return hint
+
+    def resizeEvent(self, event):  # noqa: D102, N802 - Qt API
+        super().resizeEvent(event)
+        buttons = sum(b.sizeHint().width() for b in self.buttons.values()) + 8 + self.position.minimumWidth()
+        one_row = self.width() >= buttons + self.options.sizeHint().width() + 24
+        if one_row and self.second_row.indexOf(self.options) >= 0:
+            self.second_row.removeWidget(self.options)
+            self.bar.addWidget(self.options)
+        elif not one_row and self.bar.indexOf(self.options) >= 0:
+            self.bar.removeWidget(self.options)
+            self.second_row.insertWidget(0, self.options)
 
     def axis_margins(self) -> tuple[int, int]:
         """Pixels from this panel's left and right edges to the ruler's first and last frame.

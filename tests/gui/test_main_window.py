@@ -24,7 +24,10 @@ def test_samples_morph_and_keyframe_frame_shows_the_keyframe(qtbot, make_window,
     w.actions_by_key["next_key"].trigger()
     assert w.player.frame == 4 and w.current_time() == pytest.approx(1.0)
     np.testing.assert_allclose(w.canvas.drawn_outline(), w.session.morph.keyframe_outlines[1], atol=1e-6)
-    # and what is painted is that silhouette: compare with the turtle image's mask (IoU)
+    # and what is painted is that silhouette: compare with the turtle image's mask (IoU); the window laid out
+    # first at a size where nothing reflows, so that the canvas keeps the size given to it here
+    w.resize(1400, 900)
+    qtbot.wait(50)
     w.canvas.resize(400 + 24, 400 + 24)
     w.canvas.set_style("#000000", None, "#ffffff")
     painted = np.asarray(Image.fromarray(_grab_rgb(w.canvas)).convert("L")) < 128

@@ -60,3 +60,22 @@ def test_the_window_module_does_not_load_matplotlib_and_the_speed_plot_comes_wit
     wait_for_frames(w)
     qtbot.waitUntil(lambda: w.speed_plot.built and len(w.speed_plot.times) == 16, timeout=20000)
     assert w.speed_plot.axes.get_xlim() == pytest.approx((w.session.cache.times[0], w.session.cache.times[-1]))
+
+
+def test_at_1024_by_700_the_side_panels_show_whole_and_come_back_whole(qtbot, make_window, wait_for_frames):
+    from PySide6.QtWidgets import QScrollArea
+
+    w = make_window(samples=True)
+    w.show()
+    wait_for_frames(w)
+
+    def sideways() -> list[int]:
+        areas = [d.widget() for d in w.findChildren(QDockWidget) if isinstance(d.widget(), QScrollArea)]
+        return [a.horizontalScrollBar().maximum() for a in areas]
+
+    for size in ((1024, 700), (1400, 900), (1024, 700)):
+        w.resize(*size)
+        qtbot.waitUntil(lambda size=size: (w.width(), w.height()) == size, timeout=5000)
+        # the docks are fitted once the new size is laid out: Remove, ▲/▼ and T, C, B show without scrolling
+        qtbot.waitUntil(lambda: bool(sideways()) and all(m == 0 for m in sideways()), timeout=3000)
+    assert w.canvas.width() >= 300
