@@ -296,8 +296,9 @@ def test_one_outline_keyframes_give_the_frames_of_before_byte_for_byte(tmp_path)
     samples = [str(p) for p in sample_keyframe_paths()]
     assert all(extract_artwork(p).n_holes == 0 and len(extract_artwork(p).parts) == 1 for p in samples)
     out_all, out_main = tmp_path / "all.npz", tmp_path / "main.npz"
-    assert main(["batch", *samples, "-o", str(out_all), "--frames", "9", "--quiet"]) == 0
-    assert main(["batch", *samples, "-o", str(out_main), "--frames", "9", "--quiet", "--main-part-only"]) == 0
+    fast = ["--frames", "9", "--samples", "64", "--quiet"]
+    assert main(["batch", *samples, "-o", str(out_all), *fast]) == 0
+    assert main(["batch", *samples, "-o", str(out_main), *fast, "--main-part-only"]) == 0
     every, only_main = load_outlines(out_all), load_outlines(out_main)
     assert every["layout"] is None  # one outline a frame: layout version 1, as before
     np.testing.assert_array_equal(every["outlines"], only_main["outlines"])

@@ -125,7 +125,7 @@ def test_one_outline_artwork_gives_the_same_frames_as_the_morph_of_today():
     keyframes = [Keyframe(outline=o) for o in outlines]
     arts = [Artwork((Part(o),), (400, 400)) for o in outlines]
     for loop in (False, True):
-        settings = MorphSettings(loop=loop)
+        settings = MorphSettings(loop=loop, n_samples=64)
         plain, art = Morph(keyframes, settings), ArtworkMorph(keyframes, arts, settings)
         ts = plain.frame_times(25)
         np.testing.assert_array_equal(art.outlines(ts), plain.outlines(ts))
