@@ -92,16 +92,18 @@ def extract_outline(
     -------
     ndarray (M, 2), or (ndarray, ContourInfo) with ``return_info``
     """
-    return extract_contour(
-        image,
-        threshold=options.threshold,
-        invert=options.invert,
-        smoothing=options.smoothing,
-        mirror=bool(options.mirror),
-        return_info=return_info,
-        max_pixels=max_pixels,
-        strokes=options.strokes,
-    )
+    return extract_contour(image, return_info=return_info, max_pixels=max_pixels, **_tracing(options))
+
+
+def _tracing(options: ExtractionOptions) -> dict:
+    """The keyword arguments of ``extract_contour`` and ``extract_artwork`` that a keyframe's options give."""
+    return {
+        "threshold": options.threshold,
+        "invert": options.invert,
+        "smoothing": options.smoothing,
+        "mirror": bool(options.mirror),
+        "strokes": options.strokes,
+    }
 
 
 def keyframes_from_project(
@@ -184,15 +186,7 @@ def extract_keyframe_artwork(
 ) -> Artwork:
     """Every part and hole of a keyframe image with its options (as :func:`extract_outline` traces the main
     part's outer boundary: the same outline is the artwork's first)."""
-    return extract_artwork(
-        image,
-        threshold=options.threshold,
-        invert=options.invert,
-        smoothing=options.smoothing,
-        mirror=bool(options.mirror),
-        max_pixels=max_pixels,
-        strokes=options.strokes,
-    )
+    return extract_artwork(image, max_pixels=max_pixels, **_tracing(options))
 
 
 def fit_morph(
