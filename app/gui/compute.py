@@ -121,6 +121,7 @@ def extract_keyframe(
     from shapes_core.mirror import mirror_image
     from shapes_core.pipeline import extract_keyframe_artwork, extract_outline
     from shapes_core.svg_input import is_svg
+    from shapes_core.topology import Artwork, Part
 
     mirror = bool(options.mirror)
     if is_svg(path):
@@ -134,7 +135,10 @@ def extract_keyframe(
     _stop(should_stop)
     xy, info = extract_outline(source, options, return_info=True)
     _stop(should_stop)
-    artwork = extract_keyframe_artwork(source, options)
+    if info.n_components - info.n_specks <= 1 and not info.n_holes:  # one piece, no hole: the outline is all
+        artwork = Artwork((Part(np.asarray(xy, float)),), info.image_size)
+    else:
+        artwork = extract_keyframe_artwork(source, options)
     return Extraction(np.asarray(xy, float), _without_topology_notes(info), image, mirror, artwork)
 
 

@@ -14,11 +14,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
-
-from shapes_core.atomic import write_bytes_atomic
-from shapes_core.render.raster import rasterize
-from shapes_core.render.style import RenderStyle
 
 #: the fill of the keyframe image when the output is filled with the pictures (a plain shape to extract)
 PLAIN_FILL = "#000000"
@@ -35,6 +30,9 @@ def keyframe_folder(doc, fallback: Path) -> Path:
 def frame_image(morph, outline: np.ndarray, fill: str, picture: np.ndarray | None = None) -> np.ndarray:
     """Frame ``outline`` (the morph's frame coordinates) drawn over white at the morph's frame size: RGB uint8.
     ``picture``: the frame already painted with the keyframes' pictures (RGBA at that size), drawn instead."""
+    from shapes_core.render.raster import rasterize  # Skia: loaded when a keyframe is drawn, not at start
+    from shapes_core.render.style import RenderStyle
+
     size = morph.frame_size
     if picture is not None and picture.shape[:2] == (size[1], size[0]):
         alpha = picture[..., 3:4].astype(float) / 255.0
@@ -67,8 +65,9 @@ def add_keyframe_at_playhead(session, folder: Path, frame: int, picture: np.ndar
     folder.mkdir(parents=True, exist_ok=True)
     target = _free_name(folder, f"frame-{frame + 1:04d}")
     image = frame_image(morph, outline, doc.output.fill, picture)
-    buffer = _png_bytes(image)
-    write_bytes_atomic(target, buffer)
+    from shapes_core.atomic import write_bytes_atomic
+
+    write_bytes_atomic(target, _png_bytes(image))
     at = insertion_index(key_times, t)
     before = session.fit_uids[at - 1] if at > 0 else None
     index = 0 if before is None else doc.index_of(before) + 1
@@ -104,6 +103,8 @@ def _free_name(folder: Path, stem: str) -> Path:
 
 def _png_bytes(image: np.ndarray) -> bytes:
     import io
+
+    from PIL import Image
 
     out = io.BytesIO()
     Image.fromarray(image, "RGB").save(out, format="PNG")
