@@ -20,6 +20,7 @@ from shapes_core.errors import Cancelled, ExportError, InvalidInputError
 from shapes_core.export import FrameOutlines, export, write_lottie
 from shapes_core.export import stream as stream_module
 from shapes_core.render import RenderStyle
+from tests.test_export import StopAfter
 
 SIZE = (64, 48)
 F = 7
@@ -66,18 +67,6 @@ def _items(animation):
 def _written(x: np.ndarray) -> np.ndarray:
     """Coordinates as written, to 1/100 pixel."""
     return np.vectorize(lambda v: float(f"{v:.2f}"))(x)
-
-
-class StopAfter:
-    """A should_stop callback that answers True from call ``n + 1`` on."""
-
-    def __init__(self, n):
-        self.n = n
-        self.calls = 0
-
-    def __call__(self):
-        self.calls += 1
-        return self.calls > self.n
 
 
 # ---------------------------------------------------------------------------------------------- the archive

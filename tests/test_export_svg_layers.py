@@ -14,6 +14,7 @@ from shapes_core.boundary_layout import BoundaryLayout
 from shapes_core.errors import Cancelled, InvalidInputError
 from shapes_core.export import FrameOutlines, export, write_svg_frames, write_svg_layers
 from shapes_core.render import RenderStyle
+from tests.test_export import StopAfter
 
 SIZE = (64, 48)
 F = 6
@@ -44,18 +45,6 @@ def _layers(root: ET.Element) -> list[ET.Element]:
 
 def _numbers(d: str) -> np.ndarray:
     return np.asarray(re.findall(r"-?\d+\.\d+", d), float).reshape(-1, 2)
-
-
-class StopAfter:
-    """A should_stop callback that answers True from call ``n + 1`` on."""
-
-    def __init__(self, n):
-        self.n = n
-        self.calls = 0
-
-    def __call__(self):
-        self.calls += 1
-        return self.calls > self.n
 
 
 # ---------------------------------------------------------------------------------------------- the document
