@@ -96,9 +96,7 @@ class Recovery(QObject):
         self._count = 0
         for path in (self.project_file, self.info_file):
             try:
-                path.unlink()
-            except FileNotFoundError:
-                pass
+                path.unlink(missing_ok=True)
             except OSError:
                 pass  # cannot be removed: it is offered at the next start, which is the safe side
 

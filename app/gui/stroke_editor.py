@@ -135,8 +135,9 @@ class StrokeCanvas(QWidget):
         pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
         p.setPen(pen)
         p.setBrush(Qt.BrushStyle.NoBrush)
-        p.drawPath(tr.map(path) if len(points) > 1 else tr.map(path))
-        if len(points) == 1:
+        if len(points) > 1:
+            p.drawPath(tr.map(path))
+        else:  # a click without a drag: a dot of the brush's size
             p.drawPoint(tr.map(QPointF(*points[0])))
 
 
