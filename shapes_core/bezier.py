@@ -380,12 +380,16 @@ def fit_c1(
         cyclic tridiagonal and the curve is C1 across the wrap.
     period_shift : array_like of shape point_shape, optional
         Quasi-periodic loop in R^m: the path returns to ``points[0] + period_shift``.
-    velocity_scale : array_like of shape (n + 1,) (or (n,) for ``periodic``), optional
+    velocity_scale : array_like of shape (n + 1,) or (n + 1, 2) (or (n,), (n, 2) for ``periodic``), optional
         Factor in ``[0, 1]`` applied to each data point's optimal velocity after the solve (the values at the
         two end points of an open curve, which have no velocity, are ignored). 1 is the fit above; 0 puts the
         point's control points on it (zero velocity: the curve stops there, still C1), and with 0 at both ends
         of a segment that segment is the geodesic between its data points. Used to take the tension out of a
         fit that overshoots (:mod:`shapes_core.morphing.untangle` does, where the fit would tangle a shape).
+        With two columns, the factors of the incoming and of the outgoing velocity (an animator's ease in and
+        ease out): the larger one scales the velocity before ``handle_bound``, ``monotone`` and ``tcb``, and
+        the smaller side is then shortened by their ratio, so where they differ the direction stays continuous
+        but the speed jumps (the curve is G1 there, no longer C1).
     handle_bound : float, optional
         Shape-preserving bound (the corridor): each control-point handle at most this share of the geodesic
         distance from its data point to the neighbour on that side, ``h |u_i| <= kappa d(p_i, p_{i +- 1})``
@@ -514,12 +518,19 @@ def _shaped_velocities(m, knot_data, u, alphas, velocity_scale, handle_bound, mo
     ``tcb`` (see :func:`fit_c1`), and the magnitudes ``alphas`` where they are still multiples of the
     directions (None otherwise)."""
     base, log_prev, log_next, h_left, h_right, steps_minus, steps_plus, knots, n_pts = knot_data
+    sides = None  # the in and out factors relative to the common one, where they differ
     if velocity_scale is not None:
         scale = np.asarray(velocity_scale, dtype=float)
-        if scale.shape != (n_pts,) or not np.all((scale >= 0.0) & (scale <= 1.0)):
+        if scale.shape not in ((n_pts,), (n_pts, 2)) or not np.all((scale >= 0.0) & (scale <= 1.0)):
             raise InvalidInputError(
-                f"velocity_scale must have shape ({n_pts},) with values in [0, 1], got {velocity_scale!r}"
+                f"velocity_scale must have shape ({n_pts},) or ({n_pts}, 2) with values in [0, 1], "
+                f"got {velocity_scale!r}"
             )
+        if scale.ndim == 2:
+            common = scale.max(axis=1)
+            if not np.array_equal(scale[:, 0], scale[:, 1]):
+                sides = scale / np.where(common > 0, common, 1.0)[:, None]
+            scale = common
         u = m._scale(scale[knots], u)
         if alphas is not None:
             alphas = alphas * scale[knots]
@@ -544,6 +555,9 @@ def _shaped_velocities(m, knot_data, u, alphas, velocity_scale, handle_bound, mo
         u_in, u_out = _kochanek_bartels(m, u, log_prev, log_next, h_left, h_right, _validate_tcb(tcb, n_pts)[knots])
         if alphas is not None and not np.array_equal(u_in, u):
             alphas = None
+    if sides is not None:
+        u_in, u_out = m._scale(sides[knots, 0], u_in), m._scale(sides[knots, 1], u_out)
+        alphas = None
 
     return u_in, u_out, alphas
 

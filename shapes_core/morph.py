@@ -85,7 +85,7 @@ class Morph:
     space : ShapeSpace
     shape_curve : PiecewiseBezier
         The path in shape space (points are SRV arrays).
-    velocity_scale : ndarray of shape (n,)
+    velocity_scale : ndarray of shape (n,) or (n, 2)
         The velocity factors of the shape path's fit (ease, 0 at a hold, and what untangling took out).
     segment_report : list of SegmentReport
         Per segment: which fold, how much the fit was tempered, and why (one sentence each: ``message``).

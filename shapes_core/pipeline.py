@@ -42,6 +42,7 @@ from .mirror import MirrorHint, mirror_hints
 from .morph import Keyframe, Morph
 from .morphing.boundary_matching import ForcedPair
 from .morphing.segment_report import SegmentReport
+from .outline_edit import apply_outline_edit
 from .polygon import crossing_frames
 from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
 from .render.artwork_texture import morph_pictures
@@ -159,6 +160,8 @@ def _extract(
                     xy = art.parts[0].outer
                 else:
                     xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
+            if entry.edited_outline:  # drawn by hand: it replaces the traced main outline
+                xy, art = apply_outline_edit(xy, art if artwork else None, entry.edited_outline)
             if artwork:
                 artworks.append(art)
         except ContourError as exc:
@@ -171,6 +174,7 @@ def _extract(
                 image_size=image_size,
                 hold=entry.hold,
                 ease=entry.ease,
+                ease_out=entry.ease_out,
                 pins=entry.pin_array(),
                 tension=entry.tension,
                 continuity=entry.continuity,

@@ -36,6 +36,12 @@ their holes numbered from 0, largest first, as ``shapemorph contour`` lists them
 outer boundary), a side null for a boundary that vanishes (``[[1, null], null]``) or appears
 (``[null, [0, 2]]``); the boundaries not named are matched automatically
 (:func:`shapes_core.morphing.boundary_matching.match_boundaries`).
+``ease_out`` (default null: the same as ``ease``) is the velocity factor leaving the keyframe, ``ease`` then
+being the one arriving at it (different values make the speed jump there, the direction stays smooth).
+``edited_outline`` (default none: the traced outline) is an outline edited by hand: its control points
+``[[x, y], ...]`` in pixels of the image as extracted (after ``mirror``); the keyframe's outline (its main
+part's outer boundary) is then the closed curve through them (:mod:`shapes_core.outline_edit`), whatever the
+extraction options trace.
 """
 
 from __future__ import annotations
@@ -52,6 +58,7 @@ from .atomic import write_text_atomic
 from .errors import ContourError, InvalidInputError, InvalidOptionError, ProjectFileError, shown
 from .limits import DEFAULT_LIMITS, Limits, check_regular_file, read_bounded
 from .options import BOUNDS, DEFAULT_VIDEO_QUALITY, check_bool, check_choice, check_colour
+from .outline_edit import checked_outline_edit
 from .render.style import DEFAULT_FILL, FILL_RULES
 from .settings import MorphSettings
 from .strokes import checked_strokes
@@ -122,10 +129,11 @@ TCB_NAMES = ("tension", "continuity", "bias")
 @dataclass
 class KeyframeEntry:
     """One keyframe of a project: an image file, an optional explicit time, extraction options, and its timing
-    (``hold``: how long the shape stays still there; ``ease``: the velocity factor at it, 0..1; ``tension``,
-    ``continuity``, ``bias``: the spline controls at it, each -1..1; see :class:`shapes_core.morph.Keyframe`),
-    and its correspondence pins to the next keyframe (``pins``: a tuple of ``((x, y), (x, y))`` pairs, see the
-    module docstring)."""
+    (``hold``: how long the shape stays still there; ``ease``: the velocity factor at it, 0..1, ``ease_out``
+    the one leaving it where it differs (None: ``ease``); ``tension``, ``continuity``, ``bias``: the spline
+    controls at it, each -1..1; see :class:`shapes_core.morph.Keyframe`), its correspondence pins to the next
+    keyframe (``pins``: a tuple of ``((x, y), (x, y))`` pairs, see the module docstring), and an outline
+    edited by hand (``edited_outline``: control points, empty for the traced outline)."""
 
     image: Path
     time: float | None = None
@@ -138,8 +146,13 @@ class KeyframeEntry:
     continuity: float = 0.0
     bias: float = 0.0
     boundary_pairs: tuple = ()
+    ease_out: float | None = None
+    edited_outline: tuple = ()
 
     def __post_init__(self):
+        if self.ease_out is not None:
+            self.ease_out = float(BOUNDS["ease"].check(self.ease_out, "ease_out"))
+        self.edited_outline = checked_outline_edit(self.edited_outline, "edited_outline")
         self.pins = checked_pins(self.pins, "pins")
         self.interior_pins = checked_pins(self.interior_pins, "interior_pins")
         self.boundary_pairs = checked_boundary_pairs(self.boundary_pairs, "boundary_pairs")
@@ -356,12 +369,14 @@ class Project:
                     "time": k.time,
                     "hold": k.hold,
                     "ease": k.ease,
+                    **({"ease_out": k.ease_out} if k.ease_out is not None else {}),
                     # written only where set, so a project without them opens in a shapemorph before them
                     **{name: getattr(k, name) for name in TCB_NAMES if getattr(k, name)},
                     "extraction": k.extraction.to_dict(),
                     **({"pins": [[list(a), list(b)] for a, b in k.pins]} if k.pins else {}),
                     **({"interior_pins": [[list(a), list(b)] for a, b in k.interior_pins]} if k.interior_pins else {}),
                     **({"boundary_pairs": _pairs_json(k.boundary_pairs)} if k.boundary_pairs else {}),
+                    **({"edited_outline": [list(p) for p in k.edited_outline]} if k.edited_outline else {}),
                 }
                 for k in self.keyframes
             ],
@@ -459,7 +474,19 @@ def _json(value) -> str:
 
 def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pre = f"keyframes[{i}]."
-    known = ["image", "time", "hold", "ease", *TCB_NAMES, "extraction", "pins", "interior_pins", "boundary_pairs"]
+    known = [
+        "image",
+        "time",
+        "hold",
+        "ease",
+        "ease_out",
+        *TCB_NAMES,
+        "extraction",
+        "pins",
+        "interior_pins",
+        "boundary_pairs",
+        "edited_outline",
+    ]
     entry = _object(path, entry, pre, known)
     image = entry.get("image")
     if not isinstance(image, str) or not image.strip():
@@ -477,9 +504,25 @@ def _keyframe(path: Path, i: int, entry) -> KeyframeEntry:
     pins = _build(path, pre, lambda: checked_pins(entry.get("pins") or [], "pins"))
     inner = _build(path, pre, lambda: checked_pins(entry.get("interior_pins") or [], "interior_pins"))
     pairs = _build(path, pre, lambda: checked_boundary_pairs(entry.get("boundary_pairs") or [], "boundary_pairs"))
+    ease_out = entry.get("ease_out")
+    if ease_out is not None:
+        ease_out = _build(path, pre, lambda: BOUNDS["ease"].check(ease_out, "ease_out"))
+    edited = _build(path, pre, lambda: checked_outline_edit(entry.get("edited_outline") or [], "edited_outline"))
     img = Path(image)
     image_path = img if img.is_absolute() else path.parent / img
-    return KeyframeEntry(image_path, time, options, hold, ease, pins, inner, **tcb, boundary_pairs=pairs)
+    return KeyframeEntry(
+        image_path,
+        time,
+        options,
+        hold,
+        ease,
+        pins,
+        inner,
+        **tcb,
+        boundary_pairs=pairs,
+        ease_out=ease_out,
+        edited_outline=edited,
+    )
 
 
 def load_project(path: str | os.PathLike[str], limits: Limits = DEFAULT_LIMITS) -> Project:

@@ -99,3 +99,68 @@ def test_timing_round_trips_through_a_project_file_and_batch_renders_it(tmp_path
     path.write_text(json.dumps(bad))
     with pytest.raises(Exception, match=r"keyframes\[1\].ease' must be a number in 0..1"):
         load_project(path)
+
+
+def test_ease_in_and_ease_out_scale_the_two_sides_of_a_keyframe_separately():
+    eps = 1e-4
+    ts = np.array([1.0 - eps, 1.0 + eps])
+    free = Morph(keyframes(), SETTINGS)
+    out_slow = Morph(keyframes({1: {"ease": 1.0, "ease_out": 0.25}}), SETTINGS)
+    in_slow = Morph(keyframes({1: {"ease": 0.25, "ease_out": 1.0}}), SETTINGS)
+    v_free, v_out, v_in = free.speed(ts), out_slow.speed(ts), in_slow.speed(ts)
+    # arriving as the free path does, leaving at a quarter of its speed (and the other way round)
+    assert v_out[0] == pytest.approx(v_free[0], rel=1e-3) and v_out[1] == pytest.approx(0.25 * v_free[1], rel=1e-2)
+    assert v_in[1] == pytest.approx(v_free[1], rel=1e-3) and v_in[0] == pytest.approx(0.25 * v_free[0], rel=1e-2)
+    # the direction stays continuous: the shape path's velocities on the two sides are parallel
+    curve = out_slow.path.shape_curve
+    before = curve.evaluate(np.array([1.0 - eps])) - curve.evaluate(np.array([1.0 - 2 * eps]))
+    after = curve.evaluate(np.array([1.0 + 2 * eps])) - curve.evaluate(np.array([1.0 + eps]))
+    cosine = np.sum(before * after) / (np.linalg.norm(before) * np.linalg.norm(after))
+    assert cosine > 0.999
+    # an ease out equal to the ease is the fit of that ease alone, to the bit
+    same = Morph(keyframes({1: {"ease": 0.5, "ease_out": 0.5}}), SETTINGS)
+    alone = Morph(keyframes({1: {"ease": 0.5}}), SETTINGS)
+    np.testing.assert_array_equal(same.outlines([0.5, 1.3]), alone.outlines([0.5, 1.3]))
+
+
+def test_a_bad_ease_out_is_refused_and_it_round_trips_through_a_project(tmp_path):
+    from app.cli import SAMPLE_DIR
+    from shapes_core.project import KeyframeEntry, Project, load_project, save_project
+
+    with pytest.raises(InvalidInputError, match="keyframe 2's ease_out"):
+        Morph(keyframes({1: {"ease_out": 1.5}}), SETTINGS)
+    images = [SAMPLE_DIR / f"{n}.png" for n in ("rabbit", "turtle")]
+    path = tmp_path / "p.smproj"
+    save_project(Project([KeyframeEntry(images[0], ease=0.6, ease_out=0.2), KeyframeEntry(images[1])]), path)
+    loaded = load_project(path)
+    assert [(k.ease, k.ease_out) for k in loaded.keyframes] == [(0.6, 0.2), (1.0, None)]
+    import json
+
+    saved = json.loads(path.read_text())["keyframes"]
+    assert saved[0]["ease_out"] == 0.2 and "ease_out" not in saved[1]  # written only where it differs
+    with pytest.raises(Exception, match="ease_out"):
+        KeyframeEntry(images[0], ease_out=-1.0)
+
+
+def test_fit_c1_takes_separate_incoming_and_outgoing_factors():
+    from shapes_core.bezier import fit_c1
+    from shapes_core.manifolds import Euclidean
+
+    pts = np.array([[0.0, 0.0], [1.0, 1.0], [2.0, 0.5], [3.0, 2.0]])
+    plain = fit_c1(Euclidean(2), pts)
+    sided = fit_c1(Euclidean(2), pts, velocity_scale=np.array([[1, 1], [0.5, 1.0], [1.0, 0.2], [1, 1]]))
+    h = 1e-6
+
+    def slopes(curve, t):
+        left = (curve.evaluate(np.array([t]))[0] - curve.evaluate(np.array([t - h]))[0]) / h
+        right = (curve.evaluate(np.array([t + h]))[0] - curve.evaluate(np.array([t]))[0]) / h
+        return left, right
+
+    (pl, pr), (l1, r1), (l2, r2) = slopes(plain, 1.0), slopes(sided, 1.0), slopes(sided, 2.0)
+    np.testing.assert_allclose(l1, 0.5 * pl, rtol=1e-4)
+    np.testing.assert_allclose(r1, pr, rtol=1e-4)
+    pl2, pr2 = slopes(plain, 2.0)
+    np.testing.assert_allclose(l2, pl2, rtol=1e-4)
+    np.testing.assert_allclose(r2, 0.2 * pr2, rtol=1e-4)
+    with pytest.raises(InvalidInputError, match="velocity_scale"):
+        fit_c1(Euclidean(2), pts, velocity_scale=np.ones((4, 3)))

@@ -232,7 +232,7 @@ def fit_morph(
     ----------
     keyframes : list of dict
         ``outline``, ``time`` (None unless timing is explicit), ``name``, ``image_size`` per keyframe, and
-        optionally ``hold``, ``ease``, ``pins``, ``tension``, ``continuity``, ``bias``
+        optionally ``hold``, ``ease``, ``ease_out``, ``pins``, ``tension``, ``continuity``, ``bias``
         (:class:`shapes_core.morph.Keyframe`'s defaults when left out).
     settings : MorphSettings
     progress, should_stop : callable, optional
@@ -312,6 +312,7 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
             image_size=k["image_size"],
             hold=k.get("hold", 0.0),
             ease=k.get("ease", 1.0),
+            ease_out=k.get("ease_out"),
             pins=k.get("pins"),
             tension=k.get("tension", 0.0),
             continuity=k.get("continuity", 0.0),

@@ -110,7 +110,7 @@ EXPLICIT_NOTICE = (
 
 def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None, pairs: tuple = ()) -> dict:
     """Keyframe ``k`` as :func:`~app.gui.compute.fit_morph` takes it: its outline, its time (with ``explicit``
-    timing; else None), name, image size, timing (hold, ease, tension, continuity, bias), ``pins`` (its pins
+    timing; else None), name, image size, timing (hold, ease, ease out, tension, continuity, bias), ``pins`` (its pins
     to the next keyframe of the morph, or None), its artwork and ``pairs`` (its boundary pairs to that next
     keyframe)."""
     entry = k.entry
@@ -121,6 +121,7 @@ def _fit_keyframe(k: KeyframeItem, explicit: bool, pins: np.ndarray | None, pair
         image_size=k.image_size,
         hold=entry.hold,
         ease=entry.ease,
+        ease_out=entry.ease_out,
         tension=entry.tension,
         continuity=entry.continuity,
         bias=entry.bias,

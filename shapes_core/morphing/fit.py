@@ -54,7 +54,7 @@ class MorphPath:
         The keyframes' detail carried along the path (``settings.detail``).
     shape_curve : PiecewiseBezier
         The path in shape space (points are SRV arrays), on the path times.
-    velocity_scale : ndarray of shape (n,)
+    velocity_scale : ndarray of shape (n,) or (n, 2)
         The velocity factors of the shape path's fit: ease (0 at a hold) times what untangling took out.
     segment_fits : list of SegmentFit
         Per segment, its folds and what the fit did about them (:class:`~.untangle.SegmentFit`); empty when

@@ -110,7 +110,7 @@ class Framing:
             settings.directions,
             periodic=settings.loop,
             period_shift=shift,
-            velocity_scale=timing.ease,
+            velocity_scale=timing.velocity_factors(),
             monotone=POSE_EXTREMUM_SHARES,
             tcb=timing.tcb,
         )

@@ -29,7 +29,9 @@ class Keyframe:
 
     ``hold`` is how long (in morph time) the shape stays still at this keyframe; ``ease`` scales the path's
     velocity at it (1: the C1 fit's own, 0: it slows to rest there). A held keyframe is reached and left at
-    rest, so the path stays C1 across the hold.
+    rest, so the path stays C1 across the hold. ``ease_out`` (None: the same as ``ease``) scales the velocity
+    leaving the keyframe separately, ``ease`` then being the one arriving (an animator's ease in and ease
+    out): where they differ the path's direction stays continuous but its speed jumps, by request.
 
     ``tension``, ``continuity`` and ``bias`` (each in [-1, 1], default 0) are the animator's spline controls
     (Kochanek–Bartels) at this keyframe, applied to both the shape path and the pose path: tension > 0
@@ -55,6 +57,7 @@ class Keyframe:
     tension: float = 0.0
     continuity: float = 0.0
     bias: float = 0.0
+    ease_out: float | None = None
 
 
 def align_keyframes(

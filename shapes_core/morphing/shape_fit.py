@@ -44,8 +44,9 @@ def shape_preserving_fit(
         Their times on the path (one more for a loop).
     settings : MorphSettings
         ``directions`` and ``loop``.
-    velocity_scale : ndarray of shape (n,)
-        Velocity factors in [0, 1] per keyframe (ease, 0 at a hold, what untangling took out).
+    velocity_scale : ndarray of shape (n,) or (n, 2)
+        Velocity factors in [0, 1] per keyframe (ease, 0 at a hold, what untangling took out); two columns, in
+        and out, where a keyframe eases out differently.
     tcb : ndarray of shape (n, 3), optional
         Tension, continuity and bias per keyframe.
 

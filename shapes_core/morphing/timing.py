@@ -117,10 +117,14 @@ class MorphTiming:
     hold_starts : ndarray of shape (n,)
         User time at which each keyframe's hold starts (its own time).
     ease : ndarray of shape (n,)
-        Velocity factor of the fit at each keyframe: its ease, or 0 where it is held.
+        Velocity factor of the fit at each keyframe: its ease, or 0 where it is held (arriving at it, and
+        leaving it too unless ``ease_out`` differs).
     loop : bool
     tcb : ndarray of shape (n, 3) or None
         The keyframes' tension, continuity and bias (:class:`Keyframe`); None where all are 0.
+    ease_out : ndarray of shape (n,) or None
+        Velocity factor leaving each keyframe (its ``ease_out``, else its ease; 0 where held); None where it
+        equals ``ease`` everywhere.
     """
 
     times: np.ndarray
@@ -130,6 +134,7 @@ class MorphTiming:
     ease: np.ndarray
     loop: bool
     tcb: np.ndarray | None = None
+    ease_out: np.ndarray | None = None
 
     @classmethod
     def build(cls, keyframes: Sequence[Keyframe], settings: MorphSettings, distances: ArrayLike) -> MorphTiming:
@@ -156,6 +161,9 @@ class MorphTiming:
         n = len(keyframes)
         holds = np.array([_checked_hold(k, i) for i, k in enumerate(keyframes)])
         ease = np.array([0.0 if h > 0 else _checked_ease(k, i) for i, (k, h) in enumerate(zip(keyframes, holds))])
+        ease_out = np.array(
+            [0.0 if h > 0 else _checked_ease(k, i, "ease_out") for i, (k, h) in enumerate(zip(keyframes, holds))]
+        )
         if settings.timing == "explicit" and np.any(holds):
             path_times = _explicit_path_times(path_times, holds)
         path_times = np.asarray(path_times, dtype=float)
@@ -169,7 +177,18 @@ class MorphTiming:
             ease=ease,
             loop=settings.loop,
             tcb=_checked_tcb(keyframes),
+            ease_out=None if np.array_equal(ease_out, ease) else ease_out,
         )
+
+    def velocity_factors(self, multiplier: np.ndarray | None = None) -> np.ndarray:
+        """The fit's velocity factors (:func:`~shapes_core.bezier.fit_c1`'s ``velocity_scale``): ``ease``,
+        shape (n,), or, where some keyframe eases out differently, ``(ease, ease_out)`` of shape (n, 2);
+        times ``multiplier`` (n,) where given (what untangling leaves of them)."""
+        factors = self.ease if self.ease_out is None else np.column_stack([self.ease, self.ease_out])
+        if multiplier is None:
+            return factors.copy()
+        m = np.asarray(multiplier, dtype=float)
+        return factors * (m if factors.ndim == 1 else m[:, None])
 
     @property
     def t_start(self) -> float:
@@ -257,8 +276,9 @@ def _checked_tcb(keyframes: Sequence[Keyframe]) -> np.ndarray | None:
     return tcb if np.any(tcb) else None
 
 
-def _checked_ease(keyframe: Keyframe, i: int) -> float:
-    return float(BOUNDS["ease"].check(keyframe.ease, f"keyframe {i + 1}'s ease"))
+def _checked_ease(keyframe: Keyframe, i: int, side: str = "ease") -> float:
+    value = keyframe.ease if side == "ease" or keyframe.ease_out is None else keyframe.ease_out
+    return float(BOUNDS["ease"].check(value, f"keyframe {i + 1}'s {side}"))
 
 
 def _explicit_path_times(user_times: np.ndarray, holds: np.ndarray) -> np.ndarray:

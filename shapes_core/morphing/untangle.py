@@ -108,22 +108,24 @@ def untangled_fit(
     -------
     curve : PiecewiseBezier
         The shape path.
-    velocity_scale : ndarray of shape (n,)
-        The velocity factors of ``curve``'s fit: the keyframes' own, times what untangling took out.
+    velocity_scale : ndarray of shape (n,) or (n, 2)
+        The velocity factors of ``curve``'s fit: the keyframes' own, times what untangling left of them
+        (:meth:`~.timing.MorphTiming.velocity_factors`: two columns, in and out, where some keyframe eases
+        out differently).
     segments : list of SegmentFit
         Per segment; empty without untangling.
     """
     n_pts = q.shape[0]
     path_times = timing.path_times
-    scale = timing.ease.copy()  # the keyframes' own ease (and rest at a hold), before any untangling
+    left = np.ones(n_pts)  # what untangling leaves of each keyframe's own velocity factors (ease, 0 at a hold)
 
     def fit(pull=None):
-        curve = shape_preserving_fit(space, q, path_times, settings, scale, tcb)
+        curve = shape_preserving_fit(space, q, path_times, settings, timing.velocity_factors(left), tcb)
         return curve if pull is None else _with_pull(curve, pull)
 
     curve = fit()
     if n_pts + settings.loop < 3 or not untangle:  # a single geodesic: nothing to overshoot
-        return curve, scale, []
+        return curve, timing.velocity_factors(left), []
     n_seg = curve.n_segments
     idx = np.repeat(np.arange(n_seg), TANGLE_CHECKS.size)
     s = np.tile(TANGLE_CHECKS, n_seg)
@@ -146,14 +148,11 @@ def untangled_fit(
         if round_ >= len(PULL_STEPS):  # full pull was not enough: the crossing is next to a keyframe
             for k in bad:
                 for j in (k, (k + 1) % n_pts):
-                    scale[j] = max(scale[j] * 0.5, MIN_VELOCITY_FACTOR * timing.ease[j])
+                    left[j] = max(left[j] * 0.5, MIN_VELOCITY_FACTOR)
         pull[bad] = strength
         curve = fit(pull)
         path_tangled = tangled(curve.evaluate_local(idx, s))
     checks = TANGLE_CHECKS.size
-
-    def left(j: int) -> float:  # what untangling left of keyframe j's own velocity factor
-        return float(scale[j] / timing.ease[j]) if timing.ease[j] > 0 else 1.0
 
     report = [
         SegmentFit(
@@ -162,11 +161,16 @@ def untangled_fit(
             path_folds=float(np.mean(path_tangled[k * checks : (k + 1) * checks])),
             pull=float(pull[k, 0]),
             pull_ramp=float(pull[k, 1]),
-            velocity_factor=(left(k), left((k + 1) % n_pts)),
+            velocity_factor=(_left(left, timing, k), _left(left, timing, (k + 1) % n_pts)),
         )
         for k in range(n_seg)
     ]
-    return curve, scale, report
+    return curve, timing.velocity_factors(left), report
+
+
+def _left(left: np.ndarray, timing: MorphTiming, j: int) -> float:
+    """What untangling left of keyframe ``j``'s own velocity factor (1 at a hold: nothing to take)."""
+    return float(left[j]) if timing.ease[j] > 0 else 1.0
 
 
 def _worse_than_geodesic(path_tangled: np.ndarray, geodesic_tangled: np.ndarray, n_seg: int) -> np.ndarray:
