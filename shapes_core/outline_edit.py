@@ -16,15 +16,20 @@ mirrored image (:func:`mirrored_controls` flips them with it).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
-from scipy.spatial import cKDTree
 
 from .errors import InvalidInputError, InvalidOptionError
-from .topology import Artwork, Part
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
+
+    from .topology import Artwork
+
+# scipy and the topology module are imported where they are used: project files and the app's document load
+# this module at start, before anything needs a spline
 
 #: how far the curve through the control points may stray from the traced outline: this share of the
 #: outline's bounding-box diagonal, at least :data:`MIN_TOLERANCE_PX` (a 350 px bird: 1.4 px, ~70 points)
@@ -102,6 +107,8 @@ def control_points(outline: ArrayLike, tolerance: float | None = None) -> np.nda
     start = min(START_POINTS, len(xy))
     chosen = np.unique(np.searchsorted(arc, np.linspace(0.0, arc[-1], start, endpoint=False)))
     chosen = chosen[chosen < len(xy)]
+    from scipy.spatial import cKDTree
+
     outline_tree = cKDTree(xy)
     while len(chosen) < MAX_CONTROL_POINTS:
         add = _points_to_add(xy, chosen, outline_tree, tolerance)
@@ -113,6 +120,8 @@ def control_points(outline: ArrayLike, tolerance: float | None = None) -> np.nda
 
 def _points_to_add(xy: np.ndarray, chosen: np.ndarray, outline_tree: cKDTree, tolerance: float) -> np.ndarray:
     """One new outline index for every span of ``chosen`` whose curve strays more than ``tolerance``."""
+    from scipy.spatial import cKDTree
+
     dense, span_of_sample = _dense_curve(xy[chosen], _SPAN_SAMPLES)
     curve_tree = cKDTree(dense)
     off_outline = outline_tree.query(dense)[0]  # the curve's distance from the outline, per curve sample
@@ -176,6 +185,8 @@ def apply_outline_edit(
     through ``controls`` (its holes and the other parts stay as traced); unchanged without an edit."""
     if controls is None or len(controls) == 0:
         return outline, artwork
+    from .topology import Artwork, Part
+
     edited = outline_from_controls(controls)
     if artwork is None:
         return edited, None
@@ -227,6 +238,8 @@ def _checked_points(controls: ArrayLike) -> np.ndarray:
 def _dense_curve(pts: np.ndarray, per_span: int) -> tuple[np.ndarray, np.ndarray]:
     """The periodic spline through ``pts`` at ``per_span`` samples per span (closed: the first sample is not
     repeated), and the span of every sample."""
+    from scipy.interpolate import CubicSpline
+
     closed = np.vstack([pts, pts[:1]])
     t = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
     spline = CubicSpline(t, closed, bc_type="periodic")

@@ -18,7 +18,8 @@ Events sent to observers, as ``callback(event, **data)``:
 ``"interior_pins"`` (``uid``)
     its interior pins changed (only the picture fill changes).
 ``"extracted"`` (``uid``)
-    an extraction result (outline or error) arrived for one keyframe; nothing the user edited changed.
+    one keyframe's outline changed: an extraction result (outline or error) arrived, or its outline was
+    edited by hand (:meth:`Document.set_outline_edit`).
 ``"hints"``
     the mirror hints changed (:meth:`Document.set_mirror_hints`; they are dropped, with this event, whenever
     the keyframes, their order, their extraction options or their outlines change).
@@ -43,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from shapes_core.options import BOUNDS
+from shapes_core.outline_edit import apply_outline_edit, checked_outline_edit, mirrored_controls
 from shapes_core.project import KeyframeEntry, OutputOptions, Project, checked_pins
 from shapes_core.settings import MorphSettings
 
@@ -80,6 +82,10 @@ class KeyframeItem:
     mirror_hint : MirrorHint or None
         Set when this keyframe matches the one before it clearly better mirrored
         (:func:`shapes_core.mirror.mirror_hints`); ``mirror_message`` is the sentence shown to the user.
+    traced : tuple (outline, artwork) or None
+        What the extraction traced; ``outline`` and ``artwork`` are these with the entry's
+        ``edited_outline`` applied (:func:`shapes_core.outline_edit.apply_outline_edit`), the same objects
+        without one.
     """
 
     uid: int
@@ -92,6 +98,8 @@ class KeyframeItem:
     mirror_hint: object | None = None
     mirror_message: str | None = None
     artwork: object | None = None
+    traced: tuple | None = None
+    applied_edit: tuple | None = None  # (traced outline, traced artwork, edit) that outline/artwork were made of
 
     @property
     def name(self) -> str:
@@ -161,6 +169,47 @@ def _interpolate_times(keyframes: list[KeyframeItem], missing: list[int]) -> Non
         else:
             t = i
         keyframes[i].entry.time = float(t)
+
+
+def apply_edit(item: KeyframeItem) -> bool:
+    """Make ``item.outline`` and ``item.artwork`` its traced ones with its entry's outline edit; True when they
+    changed (they keep their identity while neither the traced outline nor the edit changes)."""
+    if item.traced is None:
+        return False
+    outline, artwork = item.traced
+    edit = item.entry.edited_outline
+    applied = item.applied_edit
+    if applied is not None and applied[0] is outline and applied[1] is artwork and applied[2] == edit:
+        return False
+    item.outline, item.artwork = apply_outline_edit(outline, artwork, edit)
+    item.applied_edit = (outline, artwork, edit)
+    return True
+
+
+def mirror_marks(keyframes: list[KeyframeItem], item: KeyframeItem) -> list[tuple[str, int]]:
+    """Flip what was placed on ``item``'s image left-right with it: its pins and the previous keyframe's pins
+    to it (``x -> width - 1 - x``) and its edited outline (:func:`~shapes_core.outline_edit.mirrored_controls`).
+    Without an image size they are dropped. Returns the ``(pin kind, uid)`` of the pins that changed."""
+    size = item.image_size
+    i = keyframes.index(item)
+    previous = keyframes[i - 1] if i > 0 else None
+    changed = []
+    for owner, end in ((item, 0), (previous, 1)):
+        for kind in PIN_KINDS:
+            if owner is None or not getattr(owner.entry, kind):
+                continue
+            changed.append((kind, owner.uid))
+            flipped = []
+            if size is not None:  # without an image size the pins are dropped
+                for pair in getattr(owner.entry, kind):
+                    ends = list(pair)
+                    ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
+                    flipped.append(tuple(ends))
+            setattr(owner.entry, kind, tuple(flipped))
+    if item.entry.edited_outline:
+        edit = () if size is None else mirrored_controls(item.entry.edited_outline, size[0])
+        item.entry.edited_outline = checked_outline_edit(edit, "edited_outline")
+    return changed
 
 
 def _shift_times(items: list[KeyframeItem], by: float) -> None:
@@ -261,6 +310,9 @@ class Document:
             self._emit("output", fields=changed)
         for uid in again:
             self._emit("keyframe", uid=uid)
+        for item in self.keyframes:  # an outline edit undone or redone
+            if apply_edit(item):
+                self._emit("extracted", uid=item.uid)
 
     def _touch(self) -> None:
         if not self.dirty:
@@ -353,7 +405,8 @@ class Document:
     def set_extraction(self, uid: int, **changes) -> None:
         """Change a keyframe's extraction options (``threshold``, ``invert``, ``smoothing``, ``mirror``).
 
-        Mirroring flips the keyframe's pin points with the image (or drops them while its size is unknown).
+        Mirroring flips the keyframe's pin points and edited outline with the image (or drops them while its
+        size is unknown).
         """
         item = self.item(uid)
         new = dataclasses.replace(item.entry.extraction, **changes)
@@ -361,12 +414,29 @@ class Document:
             return
         label = ("Mirror" if new.mirror else "Unmirror") if set(changes) == {"mirror"} else "Change extraction of"
         with self._edit(f"{label} keyframe {item.name}"):
-            if new.mirror != item.entry.extraction.mirror:
-                self._mirror_pins(item)
+            flipped = mirror_marks(self.keyframes, item) if new.mirror != item.entry.extraction.mirror else []
             item.entry.extraction = new
             self._clear_hints()
             self._touch()
+            for kind, owner in flipped:
+                self._emit(kind, uid=owner)
             self._emit("keyframe", uid=uid)
+
+    def set_outline_edit(self, uid: int, controls, label: str = "Edit outline of") -> None:
+        """Give keyframe ``uid`` an outline edited by hand (control points, :mod:`shapes_core.outline_edit`),
+        or take it back (empty: the traced outline again): one undoable edit, ``label`` and the keyframe's
+        name; observers hear ``"extracted"``. A bad edit raises its ``InvalidOptionError`` and changes nothing.
+        """
+        item = self.item(uid)
+        new = checked_outline_edit(controls, "edited_outline")
+        if new == item.entry.edited_outline:
+            return
+        with self._edit(f"{label} keyframe {item.name}"):
+            item.entry.edited_outline = new
+            apply_edit(item)
+            self._clear_hints()
+            self._touch()
+            self._emit("extracted", uid=uid)
 
     # ------------------------------------------------------------------------------------------ pins
     def next_item(self, uid: int) -> KeyframeItem | None:
@@ -409,27 +479,6 @@ class Document:
             if now[item.uid] != before.get(item.uid):
                 item.entry.pins = item.entry.interior_pins = ()
 
-    def _mirror_pins(self, item: KeyframeItem) -> None:
-        """Flip the pin points on ``item``'s image left-right (``x -> width - 1 - x``, as the image flips)."""
-        size = item.image_size
-        i = self.keyframes.index(item)
-        previous = self.keyframes[i - 1] if i > 0 else None
-        changed = []
-        for owner, end in ((item, 0), (previous, 1)):
-            for kind in PIN_KINDS:
-                if owner is None or not getattr(owner.entry, kind):
-                    continue
-                changed.append((kind, owner.uid))
-                flipped = []
-                if size is not None:  # without an image size the pins are dropped
-                    for pair in getattr(owner.entry, kind):
-                        ends = list(pair)
-                        ends[end] = (size[0] - 1 - ends[end][0], ends[end][1])
-                        flipped.append(tuple(ends))
-                setattr(owner.entry, kind, tuple(flipped))
-        for kind, uid in changed:
-            self._emit(kind, uid=uid)
-
     def set_time(self, uid: int, time: float, fill_times: Mapping[int, float] | None = None) -> None:
         """Give keyframe ``uid`` an explicit time; switches the timing to ``"explicit"``.
 
@@ -455,9 +504,11 @@ class Document:
         tension: float | None = None,
         continuity: float | None = None,
         bias: float | None = None,
+        ease_out: float | str | None = None,
     ) -> None:
         """Change keyframe ``uid``'s timing: how long it holds still (``hold``), its velocity factor (``ease``,
-        0..1) and its spline controls (``tension``, ``continuity``, ``bias``, each -1..1; see
+        0..1; arriving, and leaving too unless ``ease_out`` differs; ``ease_out="same"`` links them again) and
+        its spline controls (``tension``, ``continuity``, ``bias``, each -1..1; see
         :class:`shapes_core.morph.Keyframe`). None leaves a value as it is.
 
         Validated with :data:`shapes_core.options.BOUNDS`; one undoable edit named after the first value that
@@ -471,6 +522,10 @@ class Document:
             name: getattr(item.entry, name) if value is None else BOUNDS[name].check(value)
             for name, value in asked.items()
         }
+        if ease_out is None:
+            new["ease_out"] = item.entry.ease_out
+        else:
+            new["ease_out"] = None if ease_out == "same" else BOUNDS["ease"].check(ease_out)
         changed = [name for name, value in new.items() if value != getattr(item.entry, name)]
         if not changed:
             return
@@ -506,8 +561,9 @@ class Document:
         ``artwork``: every part and hole found (:class:`~shapes_core.topology.Artwork`).
         """
         item = self.item(uid)
-        item.outline, item.info, item.image, item.error = np.asarray(outline, float), info, image, None
-        item.artwork = artwork
+        item.info, item.image, item.error = info, image, None
+        item.traced = (np.asarray(outline, float), artwork)
+        apply_edit(item)
         item.image_mirrored = bool(mirrored)
         self._clear_hints()
         self._emit("extracted", uid=uid)
@@ -516,6 +572,7 @@ class Document:
         """Record why a keyframe's extraction failed (the keyframe stays, marked as failing)."""
         item = self.item(uid)
         item.outline, item.info, item.error, item.artwork = None, None, str(message), None
+        item.traced = item.applied_edit = None
         if image is not None:
             item.image, item.image_mirrored = image, False
         self._clear_hints()

@@ -104,13 +104,9 @@ class Extractions:
             return
         self._refuse_on_error.discard(uid)
         item = self.doc.item(uid)
-        outline = result.outline
-        if (
-            item.outline is not None
-            and item.image_mirrored == result.mirrored
-            and np.array_equal(item.outline, outline)
-        ):
-            outline = item.outline  # the same outline (e.g. a manual threshold at the level "auto" found)
+        outline, traced = result.outline, (item.traced[0] if item.traced is not None else None)
+        if traced is not None and item.image_mirrored == result.mirrored and np.array_equal(traced, outline):
+            outline = traced  # the same outline (e.g. a manual threshold at the level "auto" found)
         self.doc.set_extraction_result(uid, outline, result.info, result.image, result.mirrored, result.artwork)
 
     def _failed(self, uid: int, message: str) -> None:

@@ -27,6 +27,7 @@ from PySide6.QtWidgets import (
 )
 
 from .document import Document
+from .ease_view import EaseCurve
 from .option_ranges import set_percent_range, set_range
 from .qt_draw import artwork_boundaries, thumbnail
 
@@ -179,17 +180,12 @@ class KeyframePanel(QWidget):
             "leaves at rest, so the path stays smooth"
         )
         self.hold_spin.valueChanged.connect(lambda v: self._timing_edited(hold=v))
-        self.ease_spin = QDoubleSpinBox()
-        self.ease_spin.setDecimals(2)
-        set_range(self.ease_spin, "ease")
-        self.ease_spin.setSingleStep(0.1)
-        self.ease_spin.setKeyboardTracking(False)
-        self.ease_spin.setToolTip("Velocity at this keyframe: 1 the smooth path's own, 0 it slows to rest there")
-        self.ease_spin.valueChanged.connect(lambda v: self._timing_edited(ease=v))
+        ease_row = self._build_ease_row()
         timing_row.addWidget(self.hold_spin)
-        timing_row.addWidget(QLabel("ease"))
-        timing_row.addWidget(self.ease_spin)
+        timing_row.addStretch(1)
+        timing_row.addWidget(self.ease_curve)  # above the ease fields it draws
         form.addRow("Hold", timing_row)
+        form.addRow("Ease", ease_row)
 
         spline_row = QHBoxLayout()
         self.tcb_spins: dict[str, QDoubleSpinBox] = {}
@@ -352,6 +348,8 @@ class KeyframePanel(QWidget):
                 self.time_spin,
                 self.hold_spin,
                 self.ease_spin,
+                self.ease_out_spin,
+                self.ease_link,
                 *self.tcb_spins.values(),
                 self.auto_threshold,
                 self.threshold_slider,
@@ -364,6 +362,10 @@ class KeyframePanel(QWidget):
         self.time_spin.setValue(t if t is not None else float(self.doc.index_of(uid)))
         self.hold_spin.setValue(k.entry.hold)
         self.ease_spin.setValue(k.entry.ease)
+        ease_out = k.entry.ease if k.entry.ease_out is None else k.entry.ease_out
+        self.ease_out_spin.setValue(ease_out)
+        self.ease_link.setChecked(k.entry.ease_out is None)
+        self.ease_curve.set_eases(k.entry.ease, ease_out)
         for name, spin in self.tcb_spins.items():
             spin.setValue(getattr(k.entry, name))
         self.auto_threshold.setChecked(ex.threshold is None)
@@ -381,6 +383,8 @@ class KeyframePanel(QWidget):
             if k.mirror_message
             else ""
         )
+        if k.entry.edited_outline:
+            hint += "<br>✎ Outline edited by hand: extraction settings no longer change it (Outline view, E)"
         if k.status == "error":
             self.message.setText(
                 f"<span style='color:#c81e1e'>✖ {k.error}</span><br>This keyframe "
@@ -399,6 +403,46 @@ class KeyframePanel(QWidget):
                 + (", mirrored" if ex.mirror else "")
                 + hint
             )
+
+    def _build_ease_row(self) -> QHBoxLayout:
+        """Ease in and out (linked unless *Link* is unticked); their curve is made here, shown on the Hold row."""
+        row = QHBoxLayout()
+        self.ease_spin, self.ease_out_spin = QDoubleSpinBox(), QDoubleSpinBox()
+        for spin, side, edit in (
+            (self.ease_spin, "arriving at", self._ease_in_edited),
+            (self.ease_out_spin, "leaving", self._ease_out_edited),
+        ):
+            spin.setDecimals(2)
+            set_range(spin, "ease")
+            spin.setSingleStep(0.1)
+            spin.setKeyboardTracking(False)
+            spin.setToolTip(f"Velocity {side} this keyframe: 1 the smooth path's own, 0 it slows to rest there")
+            spin.valueChanged.connect(edit)
+        self.ease_link = QCheckBox("Link")
+        self.ease_link.setToolTip(
+            "Ease in and out together (the path stays C1); unlinked they may differ: the direction stays "
+            "smooth but the speed jumps at the keyframe"
+        )
+        self.ease_link.toggled.connect(self._ease_link_toggled)
+        self.ease_curve = EaseCurve()
+        for widget in (QLabel("in"), self.ease_spin, QLabel("out"), self.ease_out_spin, self.ease_link):
+            row.addWidget(widget)
+        return row
+
+    def _ease_in_edited(self, value: float) -> None:
+        self._timing_edited(ease=value)
+
+    def _ease_out_edited(self, value: float) -> None:
+        if self.ease_link.isChecked():  # typing a different ease out unlinks them
+            self._timing_edited(ease=value)
+        else:
+            self._timing_edited(ease_out=value)
+
+    def _ease_link_toggled(self, on: bool) -> None:
+        uid = self.selected_uid()
+        if uid:
+            item = self.doc.item(uid)
+            self._timing_edited(ease_out="same" if on else item.entry.ease)
 
     # ------------------------------------------------------------------------------------------ view -> model
     def _selected(self, row):
