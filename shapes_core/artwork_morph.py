@@ -395,4 +395,43 @@ def _normalised(
     return out_art, out_kf, places
 
 
-__all__ = ["APPEAR_DISTANCE", "MIN_TRACK_SAMPLES", "ArtworkMorph", "BoundaryLayout"]
+#: a fitted morph: of one outline a keyframe, or of artwork with several parts and holes
+AnyMorph = Morph | ArtworkMorph
+
+
+def fit_morph(
+    keyframes: Sequence[Keyframe],
+    artworks: Sequence[Artwork] | None,
+    settings: MorphSettings,
+    progress: ProgressFn = None,
+    should_stop: StopFn = None,
+    boundary_pairs: Sequence[Sequence[ForcedPair]] | None = None,
+    untangle: bool = True,
+) -> AnyMorph:
+    """The morph of extracted keyframes: an :class:`~shapes_core.artwork_morph.ArtworkMorph` where a keyframe
+    has more than one part or a hole, else (and with ``artworks`` None) a :class:`~shapes_core.morph.Morph`
+    of the outlines, exactly as before artwork was morphed.
+
+    ``boundary_pairs[k]``: the user's pairing of keyframe ``k``'s boundaries with the next one's (a project
+    keyframe's ``boundary_pairs``); the rest is matched automatically. ``untangle`` as for
+    :class:`~shapes_core.morph.Morph` (False: an editor's quick preview).
+
+    Raises
+    ------
+    InvalidInputError
+        A pairing names a boundary a keyframe does not have (the keyframe named), or as the engine raises.
+    """
+    if artworks is None or all(len(a.parts) == 1 and not a.n_holes for a in artworks):
+        return Morph(keyframes, settings, progress=progress, should_stop=should_stop, untangle=untangle)
+    return ArtworkMorph(
+        keyframes,
+        artworks,
+        settings,
+        forced=boundary_pairs,
+        progress=progress,
+        should_stop=should_stop,
+        untangle=untangle,
+    )
+
+
+__all__ = ["APPEAR_DISTANCE", "MIN_TRACK_SAMPLES", "AnyMorph", "ArtworkMorph", "BoundaryLayout", "fit_morph"]

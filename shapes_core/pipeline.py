@@ -1,6 +1,6 @@
 """Images to files: the end-to-end pipeline shared by ``shapemorph batch`` and the GUI's project export.
 
-``extract_outline`` extracts one keyframe image's outline with its options (the GUI uses it too, so both
+``extract_outline`` (:mod:`.tracing`) extracts one keyframe image's outline with its options (the GUI uses it, so both
 trace the same outlines); ``keyframes_from_project`` extracts each keyframe's outline; ``to_output_pixels``
 maps a morph's outlines into a frame of the output size; ``render_project`` does everything and writes the
 file, and fills in a :class:`RenderReport`: the keyframes that face the other way
@@ -22,16 +22,15 @@ import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .artwork_morph import ArtworkMorph
+from .artwork_morph import AnyMorph, ArtworkMorph, fit_morph
 from .atomic import check_no_symlink_loop
 from .boundary_layout import BoundaryLayout, holes_outside
 from .cancel import ProgressFn, StopFn, check_stop
-from .contours import ContourInfo, extract_contour, load_image
+from .contours import load_image
 from .errors import Cancelled, ContourError, ExportError, ShapeMorphError
 from .export import check_export_memory, export, format_entry_for_path
 from .export.registry import DEFAULT_SVG_MODE
@@ -39,72 +38,20 @@ from .export.stream import CHUNK, FrameOutlines
 from .forked_call import beside, can_fork
 from .limits import DEFAULT_LIMITS, Limits
 from .mirror import MirrorHint, mirror_hints
-from .morph import Keyframe, Morph
-from .morphing.boundary_matching import ForcedPair
+from .morph import Keyframe
 from .morphing.segment_report import SegmentReport
 from .outline_edit import apply_outline_edit
 from .polygon import crossing_frames
-from .project import IMAGE_FILL, ExtractionOptions, KeyframeEntry, OutputOptions, Project, framed_size
+from .project import IMAGE_FILL, KeyframeEntry, OutputOptions, Project, framed_size
 from .render.artwork_texture import morph_pictures
 from .render.style import DEFAULT_FILL, RenderStyle
-from .settings import MorphSettings
 from .svg_input import is_svg, read_svg_artwork, render_svg
-from .topology import Artwork, extract_artwork
-
-#: a fitted morph: of one outline a keyframe, or of artwork with several parts and holes
-AnyMorph = Morph | ArtworkMorph
+from .topology import Artwork
+from .tracing import extract_keyframe_artwork, extract_outline
 
 
 def _noop(*_args: object) -> None:
     return None
-
-
-@overload
-def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: Literal[False] = False, max_pixels: int = ...
-) -> np.ndarray: ...
-
-
-@overload
-def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: Literal[True], max_pixels: int = ...
-) -> tuple[np.ndarray, ContourInfo]: ...
-
-
-@overload
-def extract_outline(
-    image: np.ndarray, options: ExtractionOptions, return_info: bool = False, max_pixels: int = ...
-) -> np.ndarray | tuple[np.ndarray, ContourInfo]: ...
-
-
-def extract_outline(
-    image: np.ndarray,
-    options: ExtractionOptions,
-    return_info: bool = False,
-    max_pixels: int = DEFAULT_LIMITS.image_pixels,
-) -> np.ndarray | tuple[np.ndarray, ContourInfo]:
-    """The outline of a keyframe image (an array from :func:`~shapes_core.contours.load_image`) with its options.
-
-    With ``options.mirror`` the image is flipped left-right first, so the outline is in the mirrored image's
-    pixel coordinates: with pose "keep" the keyframe's frame overlays the mirrored image. ``max_pixels`` is
-    the limit the image was loaded with (:class:`~shapes_core.limits.Limits`).
-
-    Returns
-    -------
-    ndarray (M, 2), or (ndarray, ContourInfo) with ``return_info``
-    """
-    return extract_contour(image, return_info=return_info, max_pixels=max_pixels, **_tracing(options))
-
-
-def _tracing(options: ExtractionOptions) -> dict:
-    """The keyword arguments of ``extract_contour`` and ``extract_artwork`` that a keyframe's options give."""
-    return {
-        "threshold": options.threshold,
-        "invert": options.invert,
-        "smoothing": options.smoothing,
-        "mirror": bool(options.mirror),
-        "strokes": options.strokes,
-    }
 
 
 def keyframes_from_project(
@@ -183,49 +130,6 @@ def _extract(
         )
         progress((i + 1) / len(project.keyframes))
     return keyframes, (artworks if artwork else None)
-
-
-def extract_keyframe_artwork(
-    image: np.ndarray, options: ExtractionOptions, max_pixels: int = DEFAULT_LIMITS.image_pixels
-) -> Artwork:
-    """Every part and hole of a keyframe image with its options (as :func:`extract_outline` traces the main
-    part's outer boundary: the same outline is the artwork's first)."""
-    return extract_artwork(image, max_pixels=max_pixels, **_tracing(options))
-
-
-def fit_morph(
-    keyframes: Sequence[Keyframe],
-    artworks: Sequence[Artwork] | None,
-    settings: MorphSettings,
-    progress: ProgressFn = None,
-    should_stop: StopFn = None,
-    boundary_pairs: Sequence[Sequence[ForcedPair]] | None = None,
-    untangle: bool = True,
-) -> AnyMorph:
-    """The morph of extracted keyframes: an :class:`~shapes_core.artwork_morph.ArtworkMorph` where a keyframe
-    has more than one part or a hole, else (and with ``artworks`` None) a :class:`~shapes_core.morph.Morph`
-    of the outlines, exactly as before artwork was morphed.
-
-    ``boundary_pairs[k]``: the user's pairing of keyframe ``k``'s boundaries with the next one's (a project
-    keyframe's ``boundary_pairs``); the rest is matched automatically. ``untangle`` as for
-    :class:`~shapes_core.morph.Morph` (False: an editor's quick preview).
-
-    Raises
-    ------
-    InvalidInputError
-        A pairing names a boundary a keyframe does not have (the keyframe named), or as the engine raises.
-    """
-    if artworks is None or all(len(a.parts) == 1 and not a.n_holes for a in artworks):
-        return Morph(keyframes, settings, progress=progress, should_stop=should_stop, untangle=untangle)
-    return ArtworkMorph(
-        keyframes,
-        artworks,
-        settings,
-        forced=boundary_pairs,
-        progress=progress,
-        should_stop=should_stop,
-        untangle=untangle,
-    )
 
 
 def keyframe_picture(entry: KeyframeEntry, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:

@@ -119,9 +119,9 @@ def extract_keyframe(
     """
     from shapes_core.contours import load_image
     from shapes_core.mirror import mirror_image
-    from shapes_core.pipeline import extract_keyframe_artwork, extract_outline
     from shapes_core.svg_input import is_svg
     from shapes_core.topology import Artwork, Part
+    from shapes_core.tracing import extract_keyframe_artwork, extract_outline
 
     mirror = bool(options.mirror)
     if is_svg(path):
@@ -301,8 +301,8 @@ class ChainReuse:
 
 
 def _default_morph_factory(keyframes, settings, progress, should_stop, alignment=None):
+    from shapes_core.artwork_morph import fit_morph as fit_artwork
     from shapes_core.morph import Keyframe, Morph, align_keyframes
-    from shapes_core.pipeline import fit_morph as fit_artwork
 
     kfs = [
         Keyframe(
@@ -334,7 +334,7 @@ def _default_morph_factory(keyframes, settings, progress, should_stop, alignment
 def _morphs_artwork(artworks: list, settings) -> bool:
     """Whether the keyframes are morphed as artwork: every one extracted with its parts and holes, one with
     more than an outline, and the settings not asking for the main part only (as
-    :func:`shapes_core.pipeline.fit_morph` decides)."""
+    :func:`shapes_core.artwork_morph.fit_morph` decides)."""
     if settings.main_part_only or any(a is None for a in artworks):
         return False
     return any(len(a.parts) > 1 or a.n_holes for a in artworks)
