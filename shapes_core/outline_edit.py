@@ -183,7 +183,7 @@ def apply_outline_edit(
 ) -> tuple[np.ndarray, Artwork | None]:
     """A keyframe's outline and artwork with its edit: the main part's outer boundary replaced by the curve
     through ``controls`` (its holes and the other parts stay as traced); unchanged without an edit."""
-    if controls is None or len(controls) == 0:
+    if controls is None or np.size(controls) == 0:
         return outline, artwork
     from .topology import Artwork, Part
 

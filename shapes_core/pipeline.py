@@ -108,7 +108,9 @@ def _extract(
                 else:
                     xy = extract_outline(image, ex, max_pixels=limits.image_pixels)
             if entry.edited_outline:  # drawn by hand: it replaces the traced main outline
-                xy, art = apply_outline_edit(xy, art if artwork else None, entry.edited_outline)
+                xy, edited = apply_outline_edit(xy, art if artwork else None, entry.edited_outline)
+                if artwork and edited is not None:
+                    art = edited
             if artwork:
                 artworks.append(art)
         except ContourError as exc:

@@ -148,7 +148,7 @@ def untangled_fit(
         if round_ >= len(PULL_STEPS):  # full pull was not enough: the crossing is next to a keyframe
             for k in bad:
                 for j in (k, (k + 1) % n_pts):
-                    left[j] = max(left[j] * 0.5, MIN_VELOCITY_FACTOR)
+                    left[j] = max(float(left[j]) * 0.5, MIN_VELOCITY_FACTOR)
         pull[bad] = strength
         curve = fit(pull)
         path_tangled = tangled(curve.evaluate_local(idx, s))
