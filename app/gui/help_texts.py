@@ -19,6 +19,9 @@ WIDGET_KEYS = (
     ("Escape", "Pin editor: drop a half-placed pin; a field: give the keyboard back"),
     ("Enter", "A field: give the keyboard back (Space and the arrows play and step again)"),
     ("Delete", "Pin editor: remove the selected pin"),
+    ("Wheel", "Pin editor: zoom about the pointer; a middle drag (or Space or Alt with a left drag) pans"),
+    ("F", "Pin editor: fit the panels again (also a double-click on the background)"),
+    ("Ctrl+Wheel", "Timeline: zoom about the pointer (the wheel scrolls; a double-click shows every frame)"),
 )
 
 

@@ -40,8 +40,9 @@ from .export_progress import ExportProgress
 from .focus import give_keyboard_back
 from .help_texts import ABOUT_TEXT, shortcuts_text
 from .keyframe_panel import KeyframePanel
+from .outline_editor import install_outline_editor
 from .picture_fill import picture_fill_action
-from .pin_editor import PinEditor
+from .pin_editor import pin_editor_for, with_pin_editor
 from .playback import Player, keyframe_step
 from .playhead_keyframe import keyframe_from_playhead
 from .project_files import ProjectFiles
@@ -53,6 +54,7 @@ from .signal_route import SIGNAL_CLOSE_WAIT_MS, SignalRoute, close_other_windows
 from .speed_plot_slot import SpeedPlotSlot
 from .stroke_editor import install_stroke_editor
 from .timeline import TimelinePanel
+from .timeline_wiring import connect_timeline
 from .undo import attach_undo_stack
 from .workers import QtJobRunner
 
@@ -197,7 +199,7 @@ class MainWindow(QMainWindow):
             on_morph=self.morphApplied.emit,
             on_frames_complete=self.framesComplete.emit,
         )
-        self.session.listener = self.view
+        self.session.listener = with_pin_editor(self.view, self.pin_editor)  # the in-between's frames too
         self.doc.subscribe(self._on_doc)
         self.player.frameChanged.connect(self.view.show_frame)
         self.view.sync_output()
@@ -255,7 +257,7 @@ class MainWindow(QMainWindow):
             action.toggled.connect(lambda on, key=key: self.set_overlay(key, on))
             self.overlay_bar.addAction(action)
             self.overlay_actions[key] = action
-        self.pin_editor = PinEditor(self.doc, self.session.matched_pair, lambda text: self._notice(text, 8000))
+        self.pin_editor = pin_editor_for(self)
         self.pins_action = QAction("Pins", self, checkable=True)
         self.pins_action.setToolTip("Edit the correspondence pins between two keyframes (P)")
         self.pins_action.setShortcut(QKeySequence("P"))
@@ -264,11 +266,11 @@ class MainWindow(QMainWindow):
         self.overlay_bar.addSeparator()
         self.overlay_bar.addAction(self.picture_action)
         self.overlay_bar.addAction(self.pins_action)
-        self.morphApplied.connect(lambda _: self.pin_editor.refresh())
         self.views = QStackedWidget()
         self.views.addWidget(self.canvas)
         self.views.addWidget(self.pin_editor)
         self.strokes_action = install_stroke_editor(self)
+        self.outline_action = install_outline_editor(self)
         canvas_box = QWidget()
         box_layout = QVBoxLayout(canvas_box)
         box_layout.setContentsMargins(0, 0, 0, 0)
@@ -289,7 +291,6 @@ class MainWindow(QMainWindow):
         self.timeline.pingPongChanged.connect(lambda v: self.session.set_output(ping_pong=bool(v)))
         self.timeline.fpsChanged.connect(lambda v: self.session.set_output(fps=float(v)))
         self.timeline.framesChanged.connect(lambda v: self.session.set_output(frames=int(v) or None))
-        self.player.playingChanged.connect(self.timeline.set_playing)
 
         self.splitter = QSplitter(Qt.Orientation.Vertical)
         self.splitter.addWidget(canvas_box)
@@ -380,8 +381,9 @@ class MainWindow(QMainWindow):
         add(play_menu, "next", "Next frame", lambda: self.step(1), "Right")
         add(play_menu, "prev_key", "Previous keyframe", lambda: self.step_keyframe(-1), "Shift+Left")
         add(play_menu, "next_key", "Next keyframe", lambda: self.step_keyframe(1), "Shift+Right")
-        add(play_menu, "first", "First frame", lambda: self.seek(0), "Home")
-        add(play_menu, "last", "Last frame", lambda: self.seek(self.n_frames - 1), "End")
+        add(play_menu, "first", "First frame (the In point with a play range)", self.player.to_start, "Home")
+        add(play_menu, "last", "Last frame (the Out point with a play range)", self.player.to_end, "End")
+        connect_timeline(self, play_menu)  # the play range, Go to frame, the fps achieved, the speed plot's zoom
 
         help_menu = bar.addMenu("&Help")
         add(help_menu, "shortcuts", "&Keyboard shortcuts", self.show_shortcuts, "F1")
@@ -392,7 +394,7 @@ class MainWindow(QMainWindow):
 
     def show_shortcuts(self) -> None:
         """Help ▸ Keyboard shortcuts."""
-        views = [*self.overlay_actions.values(), self.picture_action, self.pins_action, self.strokes_action]
+        views = self.overlay_bar.actions()  # the overlays and the views: picture, pins, strokes, outline
         self.dialogs.show_text(self, "Keyboard shortcuts", shortcuts_text([*self.actions_by_key.values(), *views]))
 
     def show_about(self) -> None:

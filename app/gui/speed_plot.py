@@ -9,7 +9,9 @@ line's data (and the y limits when they change), and full redraws are throttled 
 :data:`REDRAW_INTERVAL_MS`, the last one always coming, so the GUI thread is never held for a redraw per chunk.
 
 The axes keep fixed pixel margins (:meth:`SpeedPlot.set_axis_margins`): the window gives it the timeline
-ruler's, so that a time sits at the same x in the plot and on the ruler below it.
+ruler's, so that a time sits at the same x in the plot and on the ruler below it; when the ruler is zoomed in,
+the window gives the plot the ruler's range of time (:meth:`SpeedPlot.set_view`), which it keeps for the next
+morph's curve too.
 """
 
 from __future__ import annotations
@@ -50,6 +52,9 @@ class SpeedPlot(QWidget):
         self.speed = np.zeros(0)
         self._background = None
         self._shown = None  # (key times, names, span) the axes were built for; "empty" when cleared
+        self._span: tuple[float, float] | None = None  # the whole time axis
+        self._view: tuple[float, float] | None = None  # the part shown (the zoomed ruler's), None: all
+        self._labels: list = []  # (time, annotation) of the keyframe names
         self._last_draw = -float("inf")  # time.monotonic() of the last full draw
         self._redraw_timer = QTimer(self, singleShot=True)
         self._redraw_timer.timeout.connect(self.canvas.draw_idle)
@@ -94,7 +99,8 @@ class SpeedPlot(QWidget):
         if self._curve is not None and shown == self._shown:
             self._curve.set_data(self.times, self.speed)
             if span is None:
-                self.axes.set_xlim(t0, t1)
+                self._span = (float(t0), float(t1))
+                self._apply_view()
             ylim = self._ylim()
             if ylim != tuple(self.axes.get_ylim()):
                 self.axes.set_ylim(*ylim)
@@ -105,7 +111,7 @@ class SpeedPlot(QWidget):
         for t, name in zip(key_times, list(key_names) + [""] * len(key_times)):
             ax.axvline(t, color="#e0a000", lw=1, ls="--")
             at_end = t >= t1 - 1e-9 * max(1.0, abs(t1 - t0))  # no room on the right: label on the left
-            ax.annotate(
+            label = ax.annotate(
                 name,
                 (t, 1),
                 xycoords=("data", "axes fraction"),
@@ -116,11 +122,40 @@ class SpeedPlot(QWidget):
                 va="top",
                 ha="right" if at_end else "left",
             )
+            self._labels.append((float(t), label))
         ax.set_ylim(*self._ylim())
-        ax.set_xlim(t0, t1)
+        self._span = (float(t0), float(t1))
+        self._apply_view()
         self._playhead = ax.axvline(self.times[0], color="#dc2828", lw=1.5, animated=True)
         self._shown = shown
         self._request_draw()
+
+    def set_view(self, view: tuple[float, float] | None) -> None:
+        """Show times ``view`` = (first, last) of the time axis (the zoomed ruler's range), or None: all of it.
+
+        Kept for the next curves (a new morph) until changed.
+        """
+        view = None if view is None else (float(view[0]), float(view[1]))
+        if view == self._view:
+            return
+        self._view = view
+        if self._apply_view():
+            self.canvas.draw_idle()
+
+    def visible_times(self) -> tuple[float, float]:
+        """The times at the ends of the time axis as shown."""
+        lo, hi = self.axes.get_xlim()
+        return float(lo), float(hi)
+
+    def _apply_view(self) -> bool:
+        """Set the time axis's limits to the view (or the whole span); True when there is a curve to show."""
+        if self._curve is None or self._span is None:
+            return False
+        lo, hi = self._span if self._view is None or self._view[1] <= self._view[0] else self._view
+        self.axes.set_xlim(lo, hi)
+        for t, label in self._labels:  # the names of the keyframes out of view would be drawn in the margins
+            label.set_visible(lo - 1e-9 * max(1.0, abs(hi)) <= t <= hi + 1e-9 * max(1.0, abs(hi)))
+        return True
 
     def _ylim(self) -> tuple[float, float]:
         top = float(np.nanmax(self.speed)) if np.isfinite(self.speed).any() else 1.0
@@ -135,6 +170,7 @@ class SpeedPlot(QWidget):
         ax.grid(True, alpha=0.3)
         self._curve = self._playhead = None
         self._background = None
+        self._labels = []
         return ax
 
     def _build_empty(self):

@@ -57,6 +57,7 @@ class SpeedPlotSlot(QWidget):
         self._margins: tuple[int, int] | None = None
         self._data: tuple | None = None  # the last set_data arguments
         self._time: float | None = None
+        self._view: tuple[float, float] | None = None
         self._flush = False
 
     # ------------------------------------------------------------------------------------------ building
@@ -87,6 +88,7 @@ class SpeedPlotSlot(QWidget):
             self.plot = plot
             if self._margins is not None:
                 plot.set_axis_margins(*self._margins)
+            plot.set_view(self._view)
             if self._data is not None:
                 plot.set_data(*self._data)
             plot.set_time(self._time)
@@ -129,6 +131,12 @@ class SpeedPlotSlot(QWidget):
             self.plot.set_data(times, speed, key_times, key_names, span)
         else:
             self.load()
+
+    def set_view(self, view: tuple[float, float] | None) -> None:
+        """See :meth:`app.gui.speed_plot.SpeedPlot.set_view`."""
+        self._view = None if view is None else (float(view[0]), float(view[1]))
+        if self.plot is not None:
+            self.plot.set_view(view)
 
     def set_time(self, t: float | None) -> None:
         """See :meth:`app.gui.speed_plot.SpeedPlot.set_time`."""
