@@ -3,7 +3,8 @@
 Opens the main window with the sample keyframes (settings in a temporary file, not the user's), waits for
 the morph, its frames and the speed curve, moves the playhead between two keyframes and saves
 ``screenshot-main.png``; then opens the export dialog and saves ``screenshot-export.png``; then the window
-at two screen sizes, the pin editor, and the picture fill of textured keyframes (``screenshot-picture.png``).
+at two screen sizes, the pin editor, the timeline zoomed with a play range, the outline editor, and the
+picture fill of textured keyframes (``screenshot-picture.png``).
 Works on a real display, under Xvfb, or with ``QT_QPA_PLATFORM=offscreen``.
 """
 
@@ -74,6 +75,8 @@ def main(out_dir) -> int:
                 time.sleep(0.02)
             window.grab().save(str(out / f"screenshot-{w}x{h}.png"))
         pin_screenshot(app, window, out / "screenshot-pins.png")
+        timeline_screenshot(app, window, out / "screenshot-timeline.png")
+        outline_screenshot(app, window, out / "screenshot-outline.png")
         window.doc.dirty = False
         window.close()
         picture_screenshot(app, settings, Path(tmp), out / "screenshot-picture.png")
@@ -96,6 +99,55 @@ def pin_screenshot(app, window, path) -> None:
         time.sleep(0.02)
     window.grab().save(str(path))
     window.show_pins(False)
+
+
+def settle(app, seconds: float = 0.4) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        app.processEvents()
+        time.sleep(0.02)
+
+
+def timeline_screenshot(app, window, path) -> None:
+    """The timeline zoomed in about the second keyframe, with an in/out play range, while playing (the frame
+    rate achieved beside the fps box); the turtle's ease out unlinked and lowered (the ease curve)."""
+    window.resize(1400, 900)
+    turtle = window.doc.keyframes[1]
+    window.keyframe_panel.select(turtle.uid)
+    window.doc.set_timing(turtle.uid, ease=1.0, ease_out=0.3)
+    wait(app, lambda: window.session.frames_complete)
+    wait(app, lambda: len(window.speed_plot.times) == window.session.speed_samples)
+    ruler = window.timeline.ruler
+    keys = window.session.key_frame_positions()
+    window.player.set_in(int(round(keys[1])) - 12)
+    window.player.set_out(int(round(keys[1])) + 24)
+    ruler.zoom_by(2.5, ruler._x(keys[1]))
+    window.seek(int(round(keys[1])) - 6)
+    window.toggle_play()
+    settle(app, 1.5)
+    window.grab().save(str(path))
+    window.toggle_play()
+    window.player.clear_play_range()
+    ruler.fit()
+
+
+def outline_screenshot(app, window, path) -> None:
+    """The outline editor on the turtle, one control point dragged (its front flipper longer)."""
+    window.resize(1400, 900)
+    turtle = window.doc.keyframes[1]
+    window.keyframe_panel.select(turtle.uid)
+    window.outline_action.trigger()
+    editor = window.outline_editor
+    controls = editor.controls().copy()
+    k = int(np.argmin(controls[:, 1]))  # the head: the highest point
+    controls[k] += [0.0, -30.0]
+    editor.commit(controls, "Move outline point of", f"Point {k + 1} moved")
+    editor.canvas.selected = k
+    wait(app, lambda: window.session.frames_complete)
+    wait(app, lambda: len(window.speed_plot.times) == window.session.speed_samples)
+    settle(app)
+    window.grab().save(str(path))
+    window.outline_action.trigger()
 
 
 def picture_screenshot(app, settings, tmp: Path, path) -> None:
