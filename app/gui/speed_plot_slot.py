@@ -3,8 +3,9 @@
 matplotlib takes about half a second to import (its Qt backend, the figure and the text machinery: 40 % of
 the window's imports, more on a busy machine), and the speed plot is the last thing a morph shows (its curve
 comes after every frame). So the window does not import it: a :class:`SpeedPlotSlot` stands where the plot
-will be, with the plot's own placeholder text, and when the first morph is being shown (the first
-:meth:`SpeedPlotSlot.set_data`) a background job imports :mod:`app.gui.speed_plot`; the
+will be, with the plot's own placeholder text, and when the first speed curve arrives (the first
+:meth:`SpeedPlotSlot.set_data` with one: after the morph's frames, so that the import does not slow the first
+frame) a background job imports :mod:`app.gui.speed_plot`; the
 :class:`~app.gui.speed_plot.SpeedPlot` is then built on the GUI thread and given what the slot was told
 meanwhile. :meth:`SpeedPlotSlot.build` builds it at once (importing on the GUI thread if need be).
 
@@ -125,11 +126,12 @@ class SpeedPlotSlot(QWidget):
             self.plot.set_axis_margins(left, right)
 
     def set_data(self, times, speed, key_times, key_names, span=None) -> None:
-        """See :meth:`app.gui.speed_plot.SpeedPlot.set_data`; the first call loads the plot."""
+        """See :meth:`app.gui.speed_plot.SpeedPlot.set_data`; the first call with a curve loads the plot (not
+        the empty one a new morph starts with: the import would compete with its first frames)."""
         self._data, self._flush = (times, speed, list(key_times), list(key_names), span), False
         if self.plot is not None:
             self.plot.set_data(times, speed, key_times, key_names, span)
-        else:
+        elif times is not None:
             self.load()
 
     def set_view(self, view: tuple[float, float] | None) -> None:
