@@ -246,7 +246,10 @@ class OutlineEditor(QWidget):
         self.hint.setText(text)
 
     def refresh(self) -> None:
-        """Point count, button and hint after a change of the keyframe or its outline."""
+        """Point count, button and hint after a change of the keyframe or its outline (only while shown:
+        simplifying an outline takes a few tens of milliseconds, and the editor refreshes when it is shown)."""
+        if self.isHidden():  # another view of the window's stack is shown
+            return
         item = self.item()
         controls = self.controls()
         edited = item is not None and bool(item.entry.edited_outline)
@@ -309,8 +312,8 @@ def install_outline_editor(window) -> QAction:
         if on:
             for other in others:
                 other.setChecked(False)
-            editor.refresh()
             window.views.setCurrentWidget(editor)
+            editor.refresh()
         elif window.views.currentWidget() is editor:
             window.views.setCurrentWidget(window.canvas)
 
