@@ -23,8 +23,11 @@ count; ``--repeat R`` measures each mode R times, interleaved (idle, busy, idle,
 load drifts), and prints the median and the range. The busy medians should stay within twice the idle ones
 for the window, the first frame and an edit's preview.
 
-Targets: window <= 2 s, first new frame <= 0.3 s after an edit (4 keyframes, N=200), playback at the chosen
-fps (24), quitting <= 1 s; busy <= 2x idle for the window, the first frame and the edit -> preview rows.
+Targets (issue 22's, idle): window <= 1 s, first exact morph frame <= 2.5 s, first new frame <= 0.3 s after an
+edit (4 keyframes, N=200), playback at the chosen fps (24), quitting <= 1 s; busy <= 2x idle for the window,
+the first frame and the edit -> preview rows. This sandbox sets PYTHONDONTWRITEBYTECODE=1, so a module changed
+since its last compiled copy is compiled again at every start (0.1-0.5 s more); run with
+``env -u PYTHONDONTWRITEBYTECODE`` to measure what a user's machine does.
 """
 
 from __future__ import annotations
@@ -241,9 +244,9 @@ def measure_all() -> list[tuple[str, float, str]]:
     """One measurement of every row: ``(what, value, target)``; the last row is frames per second."""
     window, shown, frame = measure_start()
     rows = [
-        ("start: window shown", window, "<= 2 s"),
+        ("start: window shown", window, "<= 1 s"),
         ("start: first frame drawn (preview or exact)", shown, ""),
-        ("start: first exact morph frame on the canvas", frame, ""),
+        ("start: first exact morph frame on the canvas", frame, "<= 2.5 s"),
     ]
     rows += [(name, t, "" if "exact" in name else "<= 0.3 s") for name, t in measure_edits().items()]
     preview, exact = measure_window_edit()
