@@ -21,7 +21,7 @@ from collections.abc import Callable
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QAction, QColor, QKeySequence, QPainter, QPen, QTransform
+from PySide6.QtGui import QAction, QColor, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
 
 from shapes_core.errors import InvalidInputError
@@ -34,12 +34,12 @@ from shapes_core.outline_edit import (
 )
 
 from .document import Document
+from .editor_views import fitted_transform, install_view
 from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hint_label, outline_path, rgba_to_qimage
 
 #: a press this close (screen pixels) to a control point grabs it; a double-click this close to the curve adds one
 GRAB_PX = 9.0
 HANDLE_PX = 4.0
-MARGIN = 12.0
 HANDLE_COLOUR = QColor(255, 255, 255)
 SELECTED_COLOUR = QColor(255, 170, 0)
 TRACED_COLOUR = QColor(150, 150, 150)
@@ -62,14 +62,7 @@ class OutlineCanvas(QWidget):
     def transform(self) -> QTransform:
         """Image pixels to widget pixels: the image fitted into the widget with a margin."""
         item = self.editor.item()
-        tr = QTransform()
-        if item is None or item.image is None:
-            return tr
-        h, w = item.image.shape[:2]
-        scale = min((self.width() - 2 * MARGIN) / w, (self.height() - 2 * MARGIN) / h)
-        tr.translate((self.width() - w * scale) / 2, (self.height() - h * scale) / 2)
-        tr.scale(scale, scale)
-        return tr
+        return fitted_transform(self, None if item is None else item.image)
 
     def to_image(self, pos: QPointF) -> np.ndarray:
         """A widget point in image pixels."""
@@ -302,25 +295,8 @@ def install_outline_editor(window) -> QAction:
     """The outline editor in ``window``'s views, and its checkable *Outline* action (E) on the overlay bar,
     which shows it instead of the morph (the pin and stroke editors give way to it, and it to them)."""
     editor = OutlineEditor(window.doc, window.keyframe_panel.selected_uid)
-    window.views.addWidget(editor)
-    action = QAction("Outline", window, checkable=True)
-    action.setToolTip("Drag, add and delete the points of the selected keyframe's outline (E)")
-    action.setShortcut(QKeySequence("E"))
-    others = (window.pins_action, window.strokes_action)
-
-    def show(on: bool) -> None:
-        if on:
-            for other in others:
-                other.setChecked(False)
-            window.views.setCurrentWidget(editor)
-            editor.refresh()
-        elif window.views.currentWidget() is editor:
-            window.views.setCurrentWidget(window.canvas)
-
-    action.toggled.connect(show)
-    for other in others:
-        other.toggled.connect(lambda on: action.setChecked(False) if on else None)
-    window.overlay_bar.addAction(action)
+    tip = "Drag, add and delete the points of the selected keyframe's outline"
+    action = install_view(window, editor, "Outline", tip, "E", [window.pins_action, window.strokes_action])
     window.keyframe_panel.selectionChanged.connect(lambda _uid: editor.refresh())
     window.outline_editor = editor
     return action

@@ -19,17 +19,17 @@ from collections.abc import Callable
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QAction, QColor, QKeySequence, QPainter, QPainterPath, QPen, QTransform
+from PySide6.QtGui import QAction, QColor, QPainter, QPainterPath, QPen, QTransform
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QSpinBox, QVBoxLayout, QWidget
 
 from .document import Document
+from .editor_views import fitted_transform, install_view
 from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hint_label, outline_path, rgba_to_qimage
 
 INCLUDE_COLOUR = QColor(40, 200, 90, 150)
 EXCLUDE_COLOUR = QColor(220, 50, 50, 150)
 #: the brush radius a new editor starts with (image pixels)
 DEFAULT_RADIUS = 8
-MARGIN = 12.0
 
 
 class StrokeCanvas(QWidget):
@@ -47,14 +47,7 @@ class StrokeCanvas(QWidget):
     def transform(self) -> QTransform:
         """Image pixels to widget pixels: the image fitted into the widget with a margin."""
         item = self.editor.item()
-        tr = QTransform()
-        if item is None or item.image is None:
-            return tr
-        h, w = item.image.shape[:2]
-        scale = min((self.width() - 2 * MARGIN) / w, (self.height() - 2 * MARGIN) / h)
-        tr.translate((self.width() - w * scale) / 2, (self.height() - h * scale) / 2)
-        tr.scale(scale, scale)
-        return tr
+        return fitted_transform(self, None if item is None else item.image)
 
     def to_image(self, pos: QPointF) -> tuple[float, float]:
         """A widget point in image pixels."""
@@ -233,25 +226,10 @@ class StrokeEditor(QWidget):
 
 def install_stroke_editor(window) -> QAction:
     """The stroke editor in ``window``'s views, and its checkable *Strokes* action (S) on the overlay bar,
-    which shows it instead of the morph (and takes the pin editor's place when that was shown)."""
+    which shows it instead of the morph (the pin editor gives way to it, and it to the pin editor)."""
     editor = StrokeEditor(window.doc, window.keyframe_panel.selected_uid)
-    window.views.addWidget(editor)
-    action = QAction("Strokes", window, checkable=True)
-    action.setToolTip("Paint include/exclude strokes on the selected keyframe's image to fix its outline (S)")
-    action.setShortcut(QKeySequence("S"))
-
-    def show(on: bool) -> None:
-        if on and window.pins_action.isChecked():
-            window.pins_action.setChecked(False)
-        if on:
-            editor.refresh()
-            window.views.setCurrentWidget(editor)
-        elif window.views.currentWidget() is editor:
-            window.views.setCurrentWidget(window.canvas)
-
-    action.toggled.connect(show)
-    window.pins_action.toggled.connect(lambda on: action.setChecked(False) if on else None)
-    window.overlay_bar.addAction(action)
+    tip = "Paint include/exclude strokes on the selected keyframe's image to fix its outline"
+    action = install_view(window, editor, "Strokes", tip, "S", [window.pins_action])
     window.stroke_editor = editor
     return action
 
