@@ -42,6 +42,9 @@ def test_the_speed_plot_shows_the_zoomed_ruler_s_range_of_time(qtbot, make_windo
     w.show()
     qtbot.waitExposed(w)
     plot, ruler = w.speed_plot, w.timeline.ruler
+    # the settings make_window sets start the morph timer; with no keyframes it fires into "no morph", which
+    # clears the plot: let it fire before the plot is given the curve (on a loaded machine it fired after)
+    qtbot.waitUntil(lambda: not w.session.morph_timer.active and not w.session.extracted_timer.active)
     times = np.linspace(0.0, 3.0, 16)
     plot.set_data(times, 1 + np.sin(times), [0.0, 1.0, 2.0, 3.0], ["a", "b", "c", "d"], (0.0, 3.0))
     plot.build()
