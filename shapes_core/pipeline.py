@@ -642,7 +642,13 @@ class _PlacedFrames:
         self.layout: BoundaryLayout | None = morph.layout if isinstance(morph, ArtworkMorph) else None
         self.holes = None if self.layout is None or "hole" not in self.layout.roles else np.zeros(n, bool)
         points = len(morph.keyframe_outlines[0])
-        self.stream = FrameOutlines(n, points, self._chunk, chunk=CHUNK, layout=self.layout)
+        at = self._sampled if frames is None else None  # frames made already: read whole chunks of them
+        self.stream = FrameOutlines(n, points, self._chunk, chunk=CHUNK, layout=self.layout, compute_at=at)
+
+    def _sampled(self, indices: np.ndarray) -> np.ndarray:
+        """Frames ``indices`` alone, for a sample (a GIF's palette); the report is made from the written ones."""
+        raw = self.morph.outlines(self.times[indices], should_stop=self.should_stop)
+        return to_output_pixels(self.morph, np.asarray(raw, dtype=float), self.size, self.margin)
 
     def _chunk(self, lo: int, hi: int) -> np.ndarray:
         if self.frames is None:

@@ -60,6 +60,83 @@ def test_chunks_are_computed_when_first_read_and_recent_ones_are_kept(outlines):
     assert calls == [(0, 3), (3, 6), (0, 3)]
 
 
+def test_a_sample_computes_only_the_sampled_frames_where_the_source_can(outlines):
+    calls: list = []
+    at_calls: list = []
+
+    def compute(lo, hi):
+        calls.append((lo, hi))
+        return outlines[lo:hi]
+
+    def compute_at(indices):
+        at_calls.append(list(indices))
+        return outlines[indices].copy()
+
+    frames = [0, 2, 4, 6, 8, 10, 9]
+    # without compute_at a sample reads the chunks its frames are in
+    np.testing.assert_array_equal(
+        np.stack(list(FrameOutlines(F, 60, compute, chunk=3).sample(frames))), outlines[frames]
+    )
+    assert calls == [(0, 3), (3, 6), (6, 9), (9, 11)]
+    # every chunk kept: reading them for the sample leaves nothing to compute for the frames written
+    calls.clear()
+    kept = FrameOutlines(F, 60, compute, chunk=3, compute_at=compute_at)
+    list(kept.sample(frames))
+    list(kept.iter())
+    assert calls == [(0, 3), (3, 6), (6, 9), (9, 11)] and at_calls == []
+    # more chunks than are kept: those frames only, a chunk's worth a call, then the chunks for what is written
+    calls.clear()
+    sampled = FrameOutlines(F, 60, compute, chunk=3, keep_bytes=0, compute_at=compute_at)
+    np.testing.assert_array_equal(np.stack(list(sampled.sample(frames))), outlines[frames])
+    assert calls == [] and at_calls == [[0, 2, 4], [6, 8, 10], [9]]
+    np.testing.assert_array_equal(np.stack(list(sampled.iter())), outlines)
+    assert calls == [(0, 3), (3, 6), (6, 9), (9, 11)]
+    nan = np.full((2, 60, 2), np.nan)
+    bad = FrameOutlines(F, 60, compute, chunk=3, keep_bytes=0, compute_at=lambda k: nan[: len(k)])
+    with pytest.raises(InvalidInputError, match=r"frames 1\.\.5 \(a sample\) contain NaN"):
+        list(bad.sample([0, 4]))
+
+
+def test_a_long_gif_computes_each_outline_once_and_its_palette_sample_besides(tmp_path, monkeypatch):
+    """Before, the palette's every k-th frame computed the whole chunk it was in, and with more chunks than are
+    kept the frames written computed them again: a long GIF computed every outline twice. A short one (every
+    chunk kept) still computes each frame once, the sample included."""
+    from app.samples import SAMPLE_DIR
+    from shapes_core.export.gif import PALETTE_SAMPLE_PIXELS
+    from shapes_core.export.stream import CHUNK, KEEP_BYTES
+    from shapes_core.morph import Morph
+    from shapes_core.pipeline import render_project
+    from shapes_core.project import KeyframeEntry, OutputOptions, Project
+    from shapes_core.settings import MorphSettings
+
+    computed: list[int] = []
+    points: list[int] = []
+    outlines = Morph.outlines
+
+    def counting(self, ts, *args, **kwargs):
+        out = outlines(self, ts, *args, **kwargs)
+        computed.append(len(out))
+        points.append(out.shape[1])
+        return out
+
+    monkeypatch.setattr(Morph, "outlines", counting)
+    keys = [KeyframeEntry(SAMPLE_DIR / "rabbit.png"), KeyframeEntry(SAMPLE_DIR / "heart.png")]
+    settings = MorphSettings(n_samples=40, elastic=False)
+    for n, size in ((1500, (64, 48)), (300, (160, 120))):
+        computed.clear()
+        render_project(Project(keys, settings, OutputOptions(frames=n, size=size)), tmp_path / f"m{n}.gif")
+        step = int(np.ceil(n * size[0] * size[1] / PALETTE_SAMPLE_PIXELS))
+        kept = KEEP_BYTES // (CHUNK * points[0] * 16)
+        assert step > 1 and len(set(points)) == 1
+        if -(-n // CHUNK) > kept:  # more chunks than are kept: the sample alone, then every frame once
+            assert sum(computed) == n + len(range(0, n, step)), (n, kept)
+        else:  # every chunk kept: each frame once
+            assert sum(computed) == n, (n, kept)
+        with Image.open(tmp_path / f"m{n}.gif") as im:
+            assert im.n_frames == n
+    assert -(-1500 // CHUNK) > KEEP_BYTES // (CHUNK * points[0] * 16) >= -(-300 // CHUNK)  # both cases ran
+
+
 def test_what_a_chunk_function_returns_is_checked(outlines):
     bad = outlines.copy()
     bad[4, 2] = np.nan

@@ -84,16 +84,23 @@ class CheckedExport:
         layout = self.outlines.layout
         return outline if layout is None else layout.split(outline)
 
+    def _read(self, step: int) -> Iterator[np.ndarray]:
+        """The outlines of every ``step``-th frame: every frame as it is written, or, with ``step`` > 1, a
+        sample of them (:meth:`~shapes_core.export.stream.FrameOutlines.sample`: only those frames computed)."""
+        indices = self.source[::step]
+        return self.outlines.iter(indices) if step == 1 else self.outlines.sample(indices)
+
     def outline_frames(self, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
         """The outline (N, 2) of every ``step``-th frame to write, one at a time (computed as it is read);
-        ``should_stop`` is polled before each."""
-        for outline in self.outlines.iter(self.source[::step]):
+        ``should_stop`` is polled before each. With ``step`` > 1 a sample (:meth:`_read`)."""
+        for outline in self._read(step):
             check_stop(should_stop, "export cancelled")
             yield outline
 
     def frames(self, should_stop: StopFn = None, step: int = 1) -> Iterator[np.ndarray]:
-        """Every ``step``-th frame to write, as straight RGBA uint8 (H, W, 4), one at a time."""
-        outlines = self.outlines.iter(self.source[::step])
+        """Every ``step``-th frame to write, as straight RGBA uint8 (H, W, 4), one at a time (with ``step`` > 1
+        a sample, :meth:`_read`)."""
+        outlines = self._read(step)
         if self.painter is None:
             for outline in outlines:
                 check_stop(should_stop, "rendering cancelled")

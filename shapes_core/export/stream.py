@@ -7,10 +7,12 @@ how many points each has, and computes the frames of chunk ``c`` (frames ``c * c
 The chunks are fixed by frame number, not by the order of the reads, so a frame has the same outline whatever
 asks for it, in whatever order, and however often.
 
-The chunks made last are kept, up to :data:`KEEP_BYTES`, for a writer that reads frames twice: a GIF's palette
-comes from a sample of the frames before every frame is written, and ping-pong goes back over the frames. With
-fewer frames than that, nothing is computed twice; with more, the memory stays at that bound and the frames
-read again are computed again (with the same result).
+The chunks made last are kept, up to :data:`KEEP_BYTES`, for a writer that reads frames twice: ping-pong goes
+back over the frames. With fewer frames than that, nothing is computed twice; with more, the memory stays at
+that bound and the frames read again are computed again (with the same result). A GIF's palette comes from a
+sample of the frames before every frame is written: :meth:`FrameOutlines.sample` computes only the sampled
+frames where the source can (``compute_at``), not the whole chunks they fall in (a 5,000-frame GIF computed
+every outline twice that way).
 
 An array of outlines in memory (:meth:`FrameOutlines.of_array`) is read through the same interface.
 """
@@ -35,6 +37,8 @@ KEEP_BYTES = 8 * 1024**2
 
 #: ``compute(lo, hi)``: the outlines of frames ``lo <= k < hi``, shape ``(hi - lo, N, 2)``
 ChunkFn = Callable[[int, int], np.ndarray]
+#: ``compute_at(indices)``: the outlines of the frames ``indices`` (in that order), shape ``(len(indices), N, 2)``
+FramesFn = Callable[[np.ndarray], np.ndarray]
 
 
 class FrameOutlines:
@@ -54,6 +58,8 @@ class FrameOutlines:
     layout : BoundaryLayout, optional
         Frames of several boundaries (parts and holes, one after another): which points are which
         (:mod:`shapes_core.boundary_layout`). None: each frame is one outline.
+    compute_at : callable ``(indices) -> ndarray (len(indices), N, 2)``, optional
+        The outlines of any frames, for :meth:`sample` (without it a sample reads whole chunks).
     """
 
     def __init__(
@@ -64,6 +70,7 @@ class FrameOutlines:
         chunk: int = CHUNK,
         keep_bytes: int = KEEP_BYTES,
         layout: BoundaryLayout | None = None,
+        compute_at: FramesFn | None = None,
     ):
         if n_frames < 1 or n_points < 3:
             raise InvalidInputError(f"outlines need at least 1 frame of at least 3 points; got {n_frames} x {n_points}")
@@ -72,7 +79,7 @@ class FrameOutlines:
         self.layout = layout
         self.n_frames, self.n_points = int(n_frames), int(n_points)
         self.chunk = max(1, int(chunk))
-        self._compute = compute
+        self._compute, self._compute_at = compute, compute_at
         self._keep = max(0, int(keep_bytes)) // max(1, self.chunk * self.n_points * 16)  # chunks kept
         self._kept: OrderedDict[int, np.ndarray] = OrderedDict()
 
@@ -82,7 +89,7 @@ class FrameOutlines:
         as one chunk."""
         arr = validate_outlines(outlines)
         n, p = arr.shape[:2]
-        return cls(n, p, lambda lo, hi: arr[lo:hi], chunk=n, keep_bytes=0, layout=layout)
+        return cls(n, p, lambda lo, hi: arr[lo:hi], chunk=n, keep_bytes=0, layout=layout, compute_at=lambda k: arr[k])
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -99,17 +106,38 @@ class FrameOutlines:
             return kept
         lo, hi = c * self.chunk, min((c + 1) * self.chunk, self.n_frames)
         out = np.asarray(self._compute(lo, hi), dtype=float)
-        if out.shape != (hi - lo, self.n_points, 2):
-            raise InvalidInputError(
-                f"outlines of frames {lo + 1}-{hi} must have shape {(hi - lo, self.n_points, 2)}; got {out.shape}"
-            )
-        if not np.all(np.isfinite(out)):
-            raise InvalidInputError(f"outlines of frames {lo + 1}-{hi} contain NaN or infinite coordinates")
+        self._check(out, f"{lo + 1}-{hi}", hi - lo)
         if self._keep:
             self._kept[c] = out
             while len(self._kept) > self._keep:
                 self._kept.popitem(last=False)
         return out
+
+    def _check(self, out: np.ndarray, frames: str, n: int) -> None:
+        if out.shape != (n, self.n_points, 2):
+            expected = (n, self.n_points, 2)
+            raise InvalidInputError(f"outlines of frames {frames} must have shape {expected}; got {out.shape}")
+        if not np.all(np.isfinite(out)):
+            raise InvalidInputError(f"outlines of frames {frames} contain NaN or infinite coordinates")
+
+    def sample(self, indices: Iterable[int]) -> Iterator[np.ndarray]:
+        """The outlines of frames ``indices``, for a sample of the export (a GIF's palette): with
+        ``compute_at``, and more chunks than are kept, only those frames, ``chunk`` of them a call, nothing
+        kept; otherwise as :meth:`iter` (the chunks read stay kept for the frames written after).
+
+        A sampled frame is computed in another batch than the chunk it is written from, so it can differ from
+        it within the geodesics' convergence tolerance (far below a pixel): good for a sample, and never what
+        is written.
+        """
+        if self._compute_at is None or -(-self.n_frames // self.chunk) <= self._keep:
+            yield from self.iter(indices)  # every chunk stays kept for the writing: nothing is computed twice
+            return
+        wanted = np.asarray(list(indices), dtype=np.int64)
+        for start in range(0, len(wanted), self.chunk):
+            batch = wanted[start : start + self.chunk]
+            out = np.asarray(self._compute_at(batch), dtype=float)
+            self._check(out, f"{batch[0] + 1}..{batch[-1] + 1} (a sample)", len(batch))
+            yield from out
 
     def iter(self, indices: Iterable[int] | None = None) -> Iterator[np.ndarray]:
         """The outlines (N, 2) of frames ``indices`` (default all, in order), one at a time.
@@ -136,4 +164,4 @@ def as_frame_outlines(outlines: ArrayLike | FrameOutlines, layout: BoundaryLayou
     return FrameOutlines.of_array(outlines, layout)
 
 
-__all__ = ["CHUNK", "KEEP_BYTES", "ChunkFn", "FrameOutlines", "as_frame_outlines"]
+__all__ = ["CHUNK", "KEEP_BYTES", "ChunkFn", "FrameOutlines", "FramesFn", "as_frame_outlines"]
