@@ -576,6 +576,7 @@ def _show_pins(window: MainWindow, on: bool) -> None:
         window.pin_editor.refresh()
         window.pin_editor.set_pair(window.keyframe_panel.selected_uid())
         window.views.setCurrentWidget(window.pin_editor)
+        window.pin_editor.frames_changed()  # the in-between of the frames made while another view was shown
     elif window.views.currentWidget() is window.pin_editor:
         window.views.setCurrentWidget(window.canvas)
     if window.pins_action.isChecked() != on:

@@ -35,6 +35,7 @@ from PySide6.QtWidgets import (
     QPushButton,
     QSizePolicy,
     QSlider,
+    QStackedWidget,
     QToolBar,
     QVBoxLayout,
     QWidget,
@@ -575,8 +576,9 @@ class PinEditor(QWidget):
 
     # ------------------------------------------------------------------------------------------ in-between
     def frames_changed(self) -> None:
-        """The session's morph or frames changed: show the in-between frame of the pair (from its frames)."""
-        if self.between is None:
+        """The session's morph or frames changed: show the in-between frame of the pair (from its frames).
+        Nothing while the window shows another view (the window calls it again when it shows the editor)."""
+        if self.between is None or self._behind():
             return
         uid = self.uid()
         b = self.doc.next_item(uid) if uid is not None else None
@@ -593,6 +595,11 @@ class PinEditor(QWidget):
         canvas.place_slider()
         if before is None or _differs(before, canvas.between):
             canvas.update()
+
+    def _behind(self) -> bool:
+        """Whether the window's views show another one than this editor (frames then need no lookup)."""
+        stack = self.parentWidget()
+        return isinstance(stack, QStackedWidget) and stack.currentWidget() is not self
 
     def choose_frame(self, k: int) -> None:
         """Show the ``k``-th of the segment's frames in the in-between panel (the slider)."""
