@@ -1,15 +1,70 @@
-"""What the keyframe editors shown in the canvas's place (strokes, outline) share: the selected keyframe's image
-fitted into a widget, and a checkable action on the overlay bar that shows the editor instead of the morph."""
+"""What the keyframe editors shown in the canvas's place (strokes, outline) share: their layout (a bar of
+controls, a hint line, a canvas) around the selected keyframe (:class:`KeyframeEditor`), its image fitted into
+the canvas, and a checkable action on the overlay bar that shows the editor instead of the morph."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 
 from PySide6.QtGui import QAction, QKeySequence, QTransform
-from PySide6.QtWidgets import QWidget
+from PySide6.QtWidgets import QHBoxLayout, QVBoxLayout, QWidget
+
+from .document import Document, KeyframeItem
+from .qt_draw import hint_label
 
 #: pixels between an editor's widget edges and the image fitted into it
 MARGIN = 12.0
+
+
+class KeyframeEditor(QWidget):
+    """An editor of the selected keyframe: a bar of controls, a hint line and a canvas (:meth:`lay_out`); it
+    refreshes after every change of the document (subclasses define ``refresh``).
+
+    Parameters
+    ----------
+    doc : Document
+    selected : callable
+        ``selected()`` -> the uid of the keyframe edited (the keyframe panel's selection).
+    """
+
+    def __init__(self, doc: Document, selected: Callable[[], int | None]):
+        super().__init__()
+        self.doc, self.selected = doc, selected
+        self.hint = hint_label()
+
+    def lay_out(self, bar: Sequence[QWidget | None], canvas: QWidget) -> None:
+        """The bar of ``bar``'s widgets (None: a stretch), the hint line and ``canvas`` below; then refresh
+        now and after every document change."""
+        row = QHBoxLayout()
+        row.setContentsMargins(6, 4, 6, 0)
+        for widget in bar:
+            if widget is None:
+                row.addStretch(1)
+            else:
+                row.addWidget(widget)
+        self.canvas = canvas
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addLayout(row)
+        layout.addWidget(self.hint)
+        layout.addWidget(canvas, 1)
+        self.doc.subscribe(lambda event, **data: self.refresh())
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Show the keyframe's state (subclasses)."""
+
+    def item(self) -> KeyframeItem | None:
+        """The keyframe being edited, or None."""
+        uid = self.selected()
+        try:
+            return None if uid is None else self.doc.item(uid)
+        except KeyError:
+            return None
+
+    def say(self, text: str) -> None:
+        """Show ``text`` on the hint line."""
+        self.hint.setText(text)
 
 
 def fitted_transform(widget: QWidget, image, margin: float = MARGIN) -> QTransform:
@@ -50,4 +105,4 @@ def install_view(window, editor, text: str, tip: str, key: str, others: Iterable
     return action
 
 
-__all__ = ["MARGIN", "fitted_transform", "install_view"]
+__all__ = ["MARGIN", "KeyframeEditor", "fitted_transform", "install_view"]

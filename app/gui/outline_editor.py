@@ -22,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QAction, QColor, QPainter, QPen, QTransform
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QLabel, QPushButton, QSizePolicy, QWidget
 
 from shapes_core.errors import InvalidInputError
 from shapes_core.outline_edit import (
@@ -34,8 +34,8 @@ from shapes_core.outline_edit import (
 )
 
 from .document import Document
-from .editor_views import fitted_transform, install_view
-from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hint_label, outline_path, rgba_to_qimage
+from .editor_views import KeyframeEditor, fitted_transform, install_view
+from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, outline_path, rgba_to_qimage
 
 #: a press this close (screen pixels) to a control point grabs it; a double-click this close to the curve adds one
 GRAB_PX = 9.0
@@ -181,7 +181,7 @@ class OutlineCanvas(QWidget):
             p.drawRect(QRectF(x - HANDLE_PX, y - HANDLE_PX, 2 * HANDLE_PX, 2 * HANDLE_PX))
 
 
-class OutlineEditor(QWidget):
+class OutlineEditor(KeyframeEditor):
     """The *Reset outline* button, a hint line and the :class:`OutlineCanvas` of the selected keyframe.
 
     Parameters
@@ -191,36 +191,16 @@ class OutlineEditor(QWidget):
         ``selected()`` -> the uid of the keyframe whose outline is edited (the keyframe panel's selection).
     """
 
+    canvas: OutlineCanvas
+
     def __init__(self, doc: Document, selected: Callable[[], int | None]):
-        super().__init__()
-        self.doc, self.selected = doc, selected
+        super().__init__(doc, selected)
         self._simplified: tuple[object, np.ndarray] | None = None  # (outline it was made of, control points)
         self.count = QLabel()
         self.reset_button = QPushButton("Reset outline")
         self.reset_button.setToolTip("Forget the edits: the keyframe's outline is traced from its image again")
         self.reset_button.clicked.connect(self.reset)
-        self.hint = hint_label()
-        bar = QHBoxLayout()
-        bar.setContentsMargins(6, 4, 6, 0)
-        bar.addWidget(self.count)
-        bar.addStretch(1)
-        bar.addWidget(self.reset_button)
-        self.canvas = OutlineCanvas(self)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addLayout(bar)
-        layout.addWidget(self.hint)
-        layout.addWidget(self.canvas, 1)
-        doc.subscribe(lambda event, **data: self.refresh())
-        self.refresh()
-
-    def item(self):
-        """The keyframe being edited, or None."""
-        uid = self.selected()
-        try:
-            return None if uid is None else self.doc.item(uid)
-        except KeyError:
-            return None
+        self.lay_out([self.count, None, self.reset_button], OutlineCanvas(self))
 
     def controls(self) -> np.ndarray | None:
         """The keyframe's control points: its saved edit, else the traced outline simplified (kept until the
@@ -233,10 +213,6 @@ class OutlineEditor(QWidget):
         if self._simplified is None or self._simplified[0] is not item.outline:
             self._simplified = (item.outline, control_points(item.outline))
         return self._simplified[1]
-
-    def say(self, text: str) -> None:
-        """Show ``text`` on the hint line."""
-        self.hint.setText(text)
 
     def refresh(self) -> None:
         """Point count, button and hint after a change of the keyframe or its outline (only while shown:

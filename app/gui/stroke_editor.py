@@ -20,11 +20,11 @@ from collections.abc import Callable
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QAction, QColor, QPainter, QPainterPath, QPen, QTransform
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QSizePolicy, QSpinBox, QVBoxLayout, QWidget
+from PySide6.QtWidgets import QLabel, QPushButton, QSizePolicy, QSpinBox, QWidget
 
 from .document import Document
-from .editor_views import fitted_transform, install_view
-from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, hint_label, outline_path, rgba_to_qimage
+from .editor_views import KeyframeEditor, fitted_transform, install_view
+from .qt_draw import OUTLINE_COLOUR, artwork_boundaries, outline_path, rgba_to_qimage
 
 INCLUDE_COLOUR = QColor(40, 200, 90, 150)
 EXCLUDE_COLOUR = QColor(220, 50, 50, 150)
@@ -134,7 +134,7 @@ class StrokeCanvas(QWidget):
             p.drawPoint(tr.map(QPointF(*points[0])))
 
 
-class StrokeEditor(QWidget):
+class StrokeEditor(KeyframeEditor):
     """The brush radius, the buttons, a hint line and the :class:`StrokeCanvas` of the selected keyframe.
 
     Parameters
@@ -144,9 +144,10 @@ class StrokeEditor(QWidget):
         ``selected()`` -> the uid of the keyframe whose strokes are edited (the keyframe panel's selection).
     """
 
+    canvas: StrokeCanvas
+
     def __init__(self, doc: Document, selected: Callable[[], int | None]):
-        super().__init__()
-        self.doc, self.selected = doc, selected
+        super().__init__(doc, selected)
         self.radius = QSpinBox()
         self.radius.setRange(1, 100)
         self.radius.setValue(DEFAULT_RADIUS)
@@ -156,34 +157,7 @@ class StrokeEditor(QWidget):
         self.undo_button.clicked.connect(self.drop_last)
         self.clear_button = QPushButton("Clear strokes")
         self.clear_button.clicked.connect(self.clear)
-        self.hint = hint_label()
-        bar = QHBoxLayout()
-        bar.setContentsMargins(6, 4, 6, 0)
-        bar.addWidget(QLabel("Brush"))
-        bar.addWidget(self.radius)
-        bar.addStretch(1)
-        bar.addWidget(self.undo_button)
-        bar.addWidget(self.clear_button)
-        self.canvas = StrokeCanvas(self)
-        layout = QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addLayout(bar)
-        layout.addWidget(self.hint)
-        layout.addWidget(self.canvas, 1)
-        doc.subscribe(lambda event, **data: self.refresh())
-        self.refresh()
-
-    def item(self):
-        """The keyframe being edited, or None."""
-        uid = self.selected()
-        try:
-            return None if uid is None else self.doc.item(uid)
-        except KeyError:
-            return None
-
-    def say(self, text: str) -> None:
-        """Show ``text`` on the hint line."""
-        self.hint.setText(text)
+        self.lay_out([QLabel("Brush"), self.radius, None, self.undo_button, self.clear_button], StrokeCanvas(self))
 
     def refresh(self) -> None:
         """Buttons and hint after a change of the keyframe or its strokes."""
